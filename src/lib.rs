@@ -1,0 +1,7 @@
+//! rotviz: headless, deterministic figures and animations of rigid-body rotation.
+//!
+//! The pipeline runs one way: scene → motion → frame → render → output. This crate's modules
+//! follow it; see `docs/architecture.md`.
+
+pub mod convert;
+pub mod rotation;

@@ -4,4 +4,5 @@
 //! follow it; see `docs/architecture.md`.
 
 pub mod convert;
+pub mod dynamics;
 pub mod rotation;

@@ -1,0 +1,154 @@
+//! Jacobi elliptic functions sn, cn, dn, the complete integral K and the incomplete integral F,
+//! all for a parameter m = k² in [0, 1], by the arithmetic–geometric mean (A&S 16.4, 17.6)
+//! and Carlson's symmetric R_F.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The AGM ladder for parameter m: `a_n`, `c_n` of A&S 17.6.
+struct Agm {
+    a: [f64; 24],
+    c: [f64; 24],
+    len: usize,
+}
+
+fn agm(m: f64) -> Agm {
+    let mut out = Agm {
+        a: [0.0; 24],
+        c: [0.0; 24],
+        len: 1,
+    };
+    let (mut a, mut b) = (1.0_f64, (1.0 - m).sqrt());
+    out.a[0] = a;
+    out.c[0] = m.sqrt();
+    while out.len < 24 {
+        let c = 0.5 * (a - b);
+        if c.abs() <= f64::EPSILON * a {
+            break;
+        }
+        let next = 0.5 * (a + b);
+        b = (a * b).sqrt();
+        a = next;
+        out.a[out.len] = a;
+        out.c[out.len] = c;
+        out.len += 1;
+    }
+    out
+}
+
+/// The complete elliptic integral of the first kind K(m) = π / (2·AGM(1, √(1−m))); infinite at m = 1.
+pub fn complete_k(m: f64) -> f64 {
+    if m >= 1.0 {
+        return f64::INFINITY;
+    }
+    let ladder = agm(m);
+    FRAC_PI_2 / ladder.a[ladder.len - 1]
+}
+
+/// (sn u, cn u, dn u) for parameter m ∈ [0, 1].
+pub fn sn_cn_dn(u: f64, m: f64) -> (f64, f64, f64) {
+    if m <= 0.0 {
+        let (s, c) = u.sin_cos();
+        return (s, c, 1.0);
+    }
+    if m >= 1.0 {
+        let sech = 1.0 / u.cosh();
+        return (u.tanh(), sech, sech);
+    }
+    let ladder = agm(m);
+    let n = ladder.len - 1;
+    let a_n = ladder.a[n];
+    // Reduce u by the period 4K of sn and cn, so that the ladder starts from a small angle.
+    let four_k = 2.0 * PI / a_n;
+    let u = u - four_k * (u / four_k).round();
+    let mut phi = (1u64 << n) as f64 * a_n * u;
+    let mut previous = phi;
+    for i in (1..=n).rev() {
+        previous = phi;
+        phi = 0.5 * (phi + (ladder.c[i] / ladder.a[i] * phi.sin()).asin());
+    }
+    let (s, c) = phi.sin_cos();
+    let dn = if n == 0 {
+        1.0
+    } else {
+        c / (previous - phi).cos()
+    };
+    (s, c, dn)
+}
+
+/// Carlson's symmetric integral R_F(x, y, z), by duplication.
+fn carlson_rf(mut x: f64, mut y: f64, mut z: f64) -> f64 {
+    loop {
+        let mean = (x + y + z) / 3.0;
+        let dx = 1.0 - x / mean;
+        let dy = 1.0 - y / mean;
+        let dz = 1.0 - z / mean;
+        if dx.abs().max(dy.abs()).max(dz.abs()) < 1e-3 {
+            let e2 = dx * dy - dz * dz;
+            let e3 = dx * dy * dz;
+            return (1.0 - e2 / 10.0 + e3 / 14.0 + e2 * e2 / 24.0 - 3.0 * e2 * e3 / 44.0)
+                / mean.sqrt();
+        }
+        let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
+        let lambda = sx * sy + sy * sz + sz * sx;
+        x = 0.25 * (x + lambda);
+        y = 0.25 * (y + lambda);
+        z = 0.25 * (z + lambda);
+    }
+}
+
+/// The incomplete elliptic integral of the first kind F(φ | m), for any real amplitude φ:
+/// the u with am(u) = φ, so that sn u = sin φ and cn u = cos φ. Needs m < 1.
+pub fn incomplete_f(phi: f64, m: f64) -> f64 {
+    let turns = (phi / PI).round();
+    let rest = phi - turns * PI;
+    let (s, c) = rest.sin_cos();
+    let partial = s * carlson_rf(c * c, 1.0 - m * s * s, 1.0);
+    partial + 2.0 * turns * complete_k(m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identities_and_special_values() {
+        for &m in &[0.0, 1e-9, 0.1, 0.5, 0.9, 0.999999] {
+            let k = complete_k(m);
+            for i in -40..40 {
+                let u = i as f64 * 0.37;
+                let (s, c, d) = sn_cn_dn(u, m);
+                assert!((s * s + c * c - 1.0).abs() < 1e-15);
+                assert!((d * d + m * s * s - 1.0).abs() < 1e-14, "m={m} u={u}");
+                // F inverts am: F(am u) = u on the principal branch.
+                if u.abs() < 2.0 * k {
+                    assert!(
+                        (incomplete_f(s.atan2(c), m) - u).abs() < 1e-12 * u.abs().max(1.0),
+                        "m={m} u={u}"
+                    );
+                }
+            }
+            let (s, c, d) = sn_cn_dn(k, m);
+            assert!(
+                (s - 1.0).abs() < 1e-12 && c.abs() < 1e-7 && (d - (1.0 - m).sqrt()).abs() < 1e-12
+            );
+        }
+        // K(1/2) = Γ(1/4)² / (4√π).
+        assert!((complete_k(0.5) - 1.854_074_677_301_372).abs() < 1e-15);
+    }
+
+    #[test]
+    fn derivatives_match_the_definitions() {
+        // d sn/du = cn dn, d cn/du = −sn dn, d dn/du = −m sn cn.
+        let m = 0.73;
+        let h = 1e-5;
+        for i in 0..50 {
+            let u = -7.0 + 0.29 * i as f64;
+            let (sp, cp, dp) = sn_cn_dn(u + h, m);
+            let (sm, cm, dm) = sn_cn_dn(u - h, m);
+            let (s, c, d) = sn_cn_dn(u, m);
+            assert!(((sp - sm) / (2.0 * h) - c * d).abs() < 1e-9);
+            assert!(((cp - cm) / (2.0 * h) + s * d).abs() < 1e-9);
+            assert!(((dp - dm) / (2.0 * h) + m * s * c).abs() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,112 @@
+//! Rigid-body dynamics (f64): inertia, the exact torque-free solution, the heavy top, and
+//! prescribed Euler-angle motions, behind one [`Motion`] that yields the [`State`] at any time.
+
+pub mod elliptic;
+pub mod heavy_top;
+pub mod inertia;
+pub mod prescribed;
+mod quadrature;
+pub mod torque_free;
+
+use glam::{DMat3, DVec3};
+
+pub use heavy_top::{BlowUp, HeavyTop, TopParameters};
+pub use inertia::{
+    InertiaError, box_moments, check_moments, kinetic_energy, parallel_axis, principal_axes,
+};
+pub use prescribed::{ConstantRates, Easing, EulerSweep};
+pub use torque_free::TorqueFree;
+
+use crate::rotation::{Convention, EulerAngles, body_omega};
+
+/// The body's state at one time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    pub t: f64,
+    /// Euler angles (z-x-z): the prescribed ones where the motion has them, else the canonical
+    /// angles of `orientation` (θ ∈ [0, π], φ and ψ in (−π, π]).
+    pub euler: EulerAngles,
+    /// The passive A (`x_body = A · x_space`).
+    pub orientation: DMat3,
+    /// ω in body axes.
+    pub omega: DVec3,
+    /// L in space axes.
+    pub angular_momentum: DVec3,
+    /// Kinetic plus potential energy.
+    pub energy: f64,
+}
+
+/// A motion of the body, defined at every time.
+#[derive(Debug, Clone)]
+pub enum Motion {
+    TorqueFree(Box<TorqueFree>),
+    HeavyTop(HeavyTop),
+    EulerSweep {
+        sweep: EulerSweep,
+        moments: DVec3,
+    },
+    EulerRates {
+        rates: ConstantRates,
+        moments: DVec3,
+    },
+}
+
+impl Motion {
+    /// Principal moments used for L and T (about the fixed point for the heavy top).
+    pub fn moments(&self) -> DVec3 {
+        match self {
+            Motion::TorqueFree(m) => m.moments(),
+            Motion::HeavyTop(top) => top.parameters().moments,
+            Motion::EulerSweep { moments, .. } | Motion::EulerRates { moments, .. } => *moments,
+        }
+    }
+
+    /// The period of the motion's ω where one exists (torque-free motion).
+    pub fn period(&self) -> Option<f64> {
+        match self {
+            Motion::TorqueFree(m) => m.omega_period(),
+            _ => None,
+        }
+    }
+
+    pub fn state(&self, t: f64) -> State {
+        let moments = self.moments();
+        let (euler, orientation, omega, potential) = match self {
+            Motion::TorqueFree(m) => {
+                let a = m.orientation(t);
+                (None, a, m.omega(t), 0.0)
+            }
+            Motion::HeavyTop(top) => {
+                let (omega, a) = top.omega_orientation(t);
+                (None, a, omega, top.potential_energy(a))
+            }
+            Motion::EulerSweep { sweep, .. } => {
+                let (angles, rates) = sweep.angles_rates(t);
+                (
+                    Some(angles),
+                    angles.matrix(),
+                    body_omega(angles, rates),
+                    0.0,
+                )
+            }
+            Motion::EulerRates { rates, .. } => {
+                let angles = rates.angles(t);
+                (
+                    Some(angles),
+                    angles.matrix(),
+                    body_omega(angles, rates.rates),
+                    0.0,
+                )
+            }
+        };
+        let euler = euler.unwrap_or_else(|| Convention::TEXTBOOK.decompose(orientation).angles);
+        State {
+            t,
+            euler,
+            orientation,
+            omega,
+            angular_momentum: orientation.transpose() * (moments * omega),
+            energy: kinetic_energy(moments, omega) + potential,
+        }
+    }
+}

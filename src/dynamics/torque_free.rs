@@ -1,0 +1,298 @@
+//! Torque-free motion of a rigid body, solved exactly: ω(t) in Jacobi elliptic functions
+//! (trigonometric for a symmetric body), the orientation from the invariable frame in which L
+//! is the z axis: θ and ψ from the body components of L, φ from the quadrature of
+//! `φ̇ = |L|(I1ω1² + I2ω2²)/(I1²ω1² + I2²ω2²)` over one period plus a remainder.
+
+use std::f64::consts::PI;
+
+use glam::{DMat3, DVec3};
+
+use super::elliptic::{complete_k, incomplete_f, sn_cn_dn};
+use super::quadrature::GaussLegendre;
+use crate::rotation::{EulerAngles, passive_elementary};
+
+/// How ω(t) is written.
+#[derive(Debug, Clone)]
+enum OmegaSolution {
+    /// ω constant (rotation about a principal axis, or a spherical body).
+    Constant(DVec3),
+    /// Two equal moments: ω_s constant along the symmetry axis s, and (ω_j + iω_k) turning at Ω.
+    Symmetric {
+        axes: [usize; 3],
+        omega0: DVec3,
+        rate: f64,
+    },
+    /// ω_q = A_q cn u, ω_b = A_b sn u, ω_p = A_p dn u, with u = λt + u0.
+    Elliptic {
+        q: usize,
+        b: usize,
+        p: usize,
+        amplitude: DVec3,
+        lambda: f64,
+        u0: f64,
+        m: f64,
+    },
+}
+
+/// The exact torque-free motion from an initial orientation and angular velocity.
+#[derive(Debug, Clone)]
+pub struct TorqueFree {
+    moments: DVec3,
+    omega: OmegaSolution,
+    /// Space → invariable frame (whose z is along L).
+    to_invariable: DMat3,
+    /// The orientation at t = 0, for the constant-ω case.
+    initial: DMat3,
+    l_magnitude: f64,
+    phi0: f64,
+    /// The period of φ̇ and φ's advance over it, with the panels that integrate it to rounding.
+    phi_period: Option<f64>,
+    phi_per_period: f64,
+    panels_per_period: usize,
+}
+
+impl TorqueFree {
+    /// `initial` is the passive A at t = 0; `omega0` is ω in body (principal) axes.
+    pub fn new(moments: DVec3, initial: DMat3, omega0: DVec3) -> Self {
+        let omega = solve_omega(moments, omega0);
+        let l_body = moments * omega0;
+        let l_magnitude = l_body.length();
+        let l_space = initial.transpose() * l_body;
+        let to_invariable = invariable_frame(if l_magnitude > 0.0 {
+            l_space / l_magnitude
+        } else {
+            DVec3::Z
+        });
+        let mut motion = Self {
+            moments,
+            omega,
+            to_invariable,
+            initial,
+            l_magnitude,
+            phi0: 0.0,
+            phi_period: None,
+            phi_per_period: 0.0,
+            panels_per_period: 0,
+        };
+        if !matches!(motion.omega, OmegaSolution::Constant(_)) {
+            // φ0 from the whole matrix, so it is exact even where θ is small.
+            let (theta, psi) = motion.theta_psi(omega0);
+            let d = passive_elementary(0, theta).transpose()
+                * passive_elementary(2, psi).transpose()
+                * initial
+                * to_invariable.transpose();
+            motion.phi0 = d.y_axis.x.atan2(d.x_axis.x);
+            motion.phi_period = motion.phi_dot_period();
+            if let Some(period) = motion.phi_period {
+                let mut panels = 4;
+                let mut previous = motion.integrate_phi_dot(0.0, period, panels);
+                while panels < 1 << 14 {
+                    panels *= 2;
+                    let next = motion.integrate_phi_dot(0.0, period, panels);
+                    let converged = (next - previous).abs() <= 1e-15 * next.abs().max(1.0);
+                    previous = next;
+                    if converged {
+                        break;
+                    }
+                }
+                motion.panels_per_period = panels;
+                motion.phi_per_period = previous;
+            }
+        }
+        motion
+    }
+
+    pub fn moments(&self) -> DVec3 {
+        self.moments
+    }
+
+    /// The period of ω(t) in seconds, where ω is periodic and not constant.
+    pub fn omega_period(&self) -> Option<f64> {
+        match &self.omega {
+            OmegaSolution::Constant(_) => None,
+            OmegaSolution::Symmetric { rate, .. } => (*rate != 0.0).then(|| 2.0 * PI / rate.abs()),
+            OmegaSolution::Elliptic { lambda, m, .. } => {
+                (*m < 1.0).then(|| 4.0 * complete_k(*m) / lambda)
+            }
+        }
+    }
+
+    /// ω in body axes at time t.
+    pub fn omega(&self, t: f64) -> DVec3 {
+        match &self.omega {
+            OmegaSolution::Constant(w) => *w,
+            OmegaSolution::Symmetric {
+                axes: [s, j, k],
+                omega0,
+                rate,
+            } => {
+                let (sin, cos) = (rate * t).sin_cos();
+                let mut w = DVec3::ZERO;
+                w[*s] = omega0[*s];
+                w[*j] = omega0[*j] * cos - omega0[*k] * sin;
+                w[*k] = omega0[*j] * sin + omega0[*k] * cos;
+                w
+            }
+            OmegaSolution::Elliptic {
+                q,
+                b,
+                p,
+                amplitude,
+                lambda,
+                u0,
+                m,
+            } => {
+                let (sn, cn, dn) = sn_cn_dn(lambda * t + u0, *m);
+                let mut w = DVec3::ZERO;
+                w[*q] = amplitude[*q] * cn;
+                w[*b] = amplitude[*b] * sn;
+                w[*p] = amplitude[*p] * dn;
+                w
+            }
+        }
+    }
+
+    /// The passive orientation A at time t.
+    pub fn orientation(&self, t: f64) -> DMat3 {
+        if let OmegaSolution::Constant(w) = self.omega {
+            // Rotation about a fixed body axis: A(t) = R(ω t)ᵀ-about-that-axis · A0.
+            let angle = w.length() * t;
+            if angle == 0.0 {
+                return self.initial;
+            }
+            let turn = crate::rotation::AxisAngle {
+                axis: Some(w.normalize()),
+                angle,
+            };
+            return turn.matrix() * self.initial;
+        }
+        let omega = self.omega(t);
+        let (theta, psi) = self.theta_psi(omega);
+        let phi = self.phi(t);
+        EulerAngles::new(phi, theta, psi).matrix() * self.to_invariable
+    }
+
+    /// θ and ψ of the invariable-frame Euler angles, from L in body axes = |L|(sθ sψ, sθ cψ, cθ).
+    fn theta_psi(&self, omega: DVec3) -> (f64, f64) {
+        let l = self.moments * omega;
+        (l.x.hypot(l.y).atan2(l.z), l.x.atan2(l.y))
+    }
+
+    fn phi_dot(&self, t: f64) -> f64 {
+        let w = self.omega(t);
+        let i = self.moments;
+        let num = i.x * w.x * w.x + i.y * w.y * w.y;
+        let den = (i.x * w.x).powi(2) + (i.y * w.y).powi(2);
+        self.l_magnitude * num / den
+    }
+
+    /// The period of φ̇: that of ω1² and ω2², half the period of ω (a dn-only axis 3 has the
+    /// same). `None` where φ̇ is constant or the motion is not periodic.
+    fn phi_dot_period(&self) -> Option<f64> {
+        match &self.omega {
+            OmegaSolution::Symmetric { axes, .. } if axes[0] == 2 => None,
+            _ => self.omega_period().map(|p| 0.5 * p),
+        }
+    }
+
+    fn integrate_phi_dot(&self, from: f64, to: f64, panels: usize) -> f64 {
+        GaussLegendre::get().integrate(|t| self.phi_dot(t), from, to, panels)
+    }
+
+    fn phi(&self, t: f64) -> f64 {
+        match self.phi_period {
+            Some(period) => {
+                let whole = (t / period).floor();
+                let rest = t - whole * period;
+                let panels = ((rest / period) * self.panels_per_period as f64)
+                    .ceil()
+                    .max(1.0) as usize;
+                self.phi0 + whole * self.phi_per_period + self.integrate_phi_dot(0.0, rest, panels)
+            }
+            None => match &self.omega {
+                // Constant φ̇ (symmetric about z′).
+                OmegaSolution::Symmetric { axes, .. } if axes[0] == 2 => {
+                    self.phi0 + self.phi_dot(0.0) * t
+                }
+                // On the separatrix: no period; integrate from 0 with a density set by λ.
+                OmegaSolution::Elliptic { lambda, .. } => {
+                    let panels = (lambda * t.abs() * 16.0).ceil().max(1.0) as usize;
+                    self.phi0 + self.integrate_phi_dot(0.0, t, panels)
+                }
+                _ => self.phi0,
+            },
+        }
+    }
+}
+
+/// A rotation whose third row is `l`: it takes the unit vector `l` to z.
+fn invariable_frame(l: DVec3) -> DMat3 {
+    let helper = if l.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+    let u = (helper - l * helper.dot(l)).normalize();
+    let v = l.cross(u);
+    DMat3::from_cols(u, v, l).transpose()
+}
+
+fn solve_omega(moments: DVec3, w0: DVec3) -> OmegaSolution {
+    let nonzero = (0..3).filter(|&i| w0[i] != 0.0).count();
+    let i = moments;
+    if nonzero <= 1 || (i.x == i.y && i.y == i.z) {
+        return OmegaSolution::Constant(w0);
+    }
+    // Two equal moments: the symmetric top, in trigonometric functions.
+    for s in 0..3 {
+        let (j, k) = ((s + 1) % 3, (s + 2) % 3);
+        if i[j] == i[k] {
+            let rate = (i[s] - i[j]) * w0[s] / i[j];
+            return OmegaSolution::Symmetric {
+                axes: [s, j, k],
+                omega0: w0,
+                rate,
+            };
+        }
+    }
+    // Euler's equations ω̇_i = c_i ω_j ω_k, (i, j, k) cyclic.
+    let c = DVec3::new((i.y - i.z) / i.x, (i.z - i.x) / i.y, (i.x - i.y) / i.z);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| i[a].total_cmp(&i[b]));
+    let [small, b, large] = order;
+    let two_t = w0.dot(i * w0);
+    let l2 = (i * w0).length_squared();
+    // The axis about which ω never changes sign (dn) is the largest-moment axis when
+    // L² > 2T·I_b, the smallest otherwise; sn is the middle axis, cn the remaining one.
+    let (p, q) = if l2 >= two_t * i[b] {
+        (large, small)
+    } else {
+        (small, large)
+    };
+    let amp_q = ((l2 - two_t * i[p]) / (i[q] * (i[q] - i[p])))
+        .max(0.0)
+        .sqrt();
+    let amp_p = ((l2 - two_t * i[q]) / (i[p] * (i[p] - i[q])))
+        .max(0.0)
+        .sqrt()
+        .copysign(w0[p]);
+    let lambda = (-c[b] * c[q]).max(0.0).sqrt() * amp_p.abs();
+    let amp_b = c[b] * amp_q * amp_p / lambda;
+    let m = (c[p] * amp_q * amp_q / (c[q] * amp_p * amp_p)).clamp(0.0, 1.0);
+    // u0 from sn u0 = ω_b/A_b, cn u0 = ω_q/A_q (A_q > 0).
+    let amplitude_angle = (w0[b] / amp_b).atan2(w0[q] / amp_q);
+    let u0 = if m < 1.0 {
+        incomplete_f(amplitude_angle, m)
+    } else {
+        (w0[b] / amp_b).atanh()
+    };
+    let mut amplitude = DVec3::ZERO;
+    amplitude[q] = amp_q;
+    amplitude[b] = amp_b;
+    amplitude[p] = amp_p;
+    OmegaSolution::Elliptic {
+        q,
+        b,
+        p,
+        amplitude,
+        lambda,
+        u0,
+        m,
+    }
+}

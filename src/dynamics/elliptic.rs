@@ -61,17 +61,13 @@ pub fn sn_cn_dn(u: f64, m: f64) -> (f64, f64, f64) {
     let four_k = 2.0 * PI / a_n;
     let u = u - four_k * (u / four_k).round();
     let mut phi = (1u64 << n) as f64 * a_n * u;
-    let mut previous = phi;
     for i in (1..=n).rev() {
-        previous = phi;
         phi = 0.5 * (phi + (ladder.c[i] / ladder.a[i] * phi.sin()).asin());
     }
     let (s, c) = phi.sin_cos();
-    let dn = if n == 0 {
-        1.0
-    } else {
-        c / (previous - phi).cos()
-    };
+    // dn² = 1 − m sn² = (1 − m) + m cn²: a sum of two non-negative terms, accurate even at
+    // u = K where A&S's cos φ0 / cos(φ1 − φ0) is 0/0.
+    let dn = ((1.0 - m) + m * c * c).sqrt();
     (s, c, dn)
 }
 
@@ -119,17 +115,19 @@ mod tests {
                 let (s, c, d) = sn_cn_dn(u, m);
                 assert!((s * s + c * c - 1.0).abs() < 1e-15);
                 assert!((d * d + m * s * s - 1.0).abs() < 1e-14, "m={m} u={u}");
-                // F inverts am: F(am u) = u on the principal branch.
+                // F inverts am: F(am u) = u on the principal branch, with the conditioning
+                // du/dφ = 1/dn (large near u = ±K as m → 1).
                 if u.abs() < 2.0 * k {
                     assert!(
-                        (incomplete_f(s.atan2(c), m) - u).abs() < 1e-12 * u.abs().max(1.0),
+                        (incomplete_f(s.atan2(c), m) - u).abs() < 1e-13 * u.abs().max(1.0) / d,
                         "m={m} u={u}"
                     );
                 }
             }
             let (s, c, d) = sn_cn_dn(k, m);
             assert!(
-                (s - 1.0).abs() < 1e-12 && c.abs() < 1e-7 && (d - (1.0 - m).sqrt()).abs() < 1e-12
+                (s - 1.0).abs() < 1e-12 && c.abs() < 1e-7 && (d - (1.0 - m).sqrt()).abs() < 1e-12,
+                "m={m}: sn K = {s}, cn K = {c}, dn K = {d}"
             );
         }
         // K(1/2) = Γ(1/4)² / (4√π).

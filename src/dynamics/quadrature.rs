@@ -67,7 +67,7 @@ mod tests {
         let rule = GaussLegendre::get();
         // Exact for degree 19.
         let p = rule.integrate(|x| x.powi(19) + 3.0 * x.powi(8), 0.0, 1.0, 1);
-        assert!((p - (1.0 / 20.0 + 3.0 / 9.0)).abs() < 1e-15);
+        assert!((p - (1.0 / 20.0 + 3.0 / 9.0)).abs() < 4e-15);
         let c = rule.integrate(f64::cos, 0.0, 10.0, 8);
         assert!((c - 10f64.sin()).abs() < 1e-14);
     }

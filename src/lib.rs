@@ -5,4 +5,7 @@
 
 pub mod convert;
 pub mod dynamics;
+pub mod output;
 pub mod rotation;
+pub mod scene;
+pub mod simulate;

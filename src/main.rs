@@ -1,12 +1,15 @@
 //! The `rotviz` command: a thin layer over the library that parses arguments and maps errors
 //! to exit codes (0 ok, 1 "differs", 2 bad input or usage).
 
+use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
 use rotviz::convert::{RotationInput, summarize};
 use rotviz::rotation::{Convention, EulerAngles};
+use rotviz::scene::{Scene, preset, presets};
 
 #[derive(Parser)]
 #[command(name = "rotviz", version, about = "Headless renderer of rigid-body rotation", long_about = None)]
@@ -20,6 +23,38 @@ enum Command {
     /// Convert one rotation between Euler angles, the matrix A, Euler parameters,
     /// Cayley–Klein parameters and Euler's axis and angle.
     Convert(ConvertArgs),
+    /// Simulate a scene and print its state at every frame time (CSV or JSON).
+    Simulate(SimulateArgs),
+    /// List the built-in scenes.
+    Presets,
+}
+
+#[derive(Args)]
+#[command(group(clap::ArgGroup::new("scene_source").required(true).args(["scene", "preset"])))]
+#[command(
+    after_help = "CSV columns: t,phi,theta,psi,omega_x,omega_y,omega_z,L_x,L_y,L_z,energy,a11..a33 \
+(Euler angles z-x-z with θ in [0, π] and φ, ψ continuous in time; ω in body axes; L in space axes; \
+energy = kinetic + potential; aij the passive A(t)). Frame k is at t = k / fps.\n\n\
+Examples:\n  rotviz simulate scenes/ex14-symmetric-box.toml\n  rotviz simulate --preset heavy-top --format json --out top.json"
+)]
+struct SimulateArgs {
+    /// The scene file (TOML; see docs/scene-format.md)
+    scene: Option<PathBuf>,
+    /// A built-in scene instead of a file (see `rotviz presets`)
+    #[arg(long)]
+    preset: Option<String>,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    format: Format,
+    /// Write to FILE (atomically) instead of standard output
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Format {
+    Csv,
+    Json,
 }
 
 #[derive(Args)]
@@ -76,6 +111,13 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Convert(args) => convert(args),
+        Command::Simulate(args) => simulate(args),
+        Command::Presets => {
+            for p in presets() {
+                println!("{:<20} {}", p.name, p.summary);
+            }
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -107,4 +149,34 @@ fn convert(args: ConvertArgs) -> Result<(), String> {
         print!("{}", summary.table());
     }
     Ok(())
+}
+
+fn load_scene(file: Option<&Path>, preset_name: Option<&str>) -> Result<Scene, String> {
+    match (file, preset_name) {
+        (Some(path), _) => Scene::from_path(path).map_err(|e| e.to_string()),
+        (None, Some(name)) => preset(name).map_err(|e| e.to_string()),
+        (None, None) => Err("give a scene file or --preset NAME".into()),
+    }
+}
+
+fn simulate(args: SimulateArgs) -> Result<(), String> {
+    let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
+    let motion = scene.build_motion().map_err(|e| e.to_string())?;
+    let write = |out: &mut dyn Write| match args.format {
+        Format::Csv => rotviz::simulate::write_csv(&scene, &motion, out),
+        Format::Json => rotviz::simulate::write_json(&scene, &motion, out),
+    };
+    match &args.out {
+        Some(path) => rotviz::output::write_atomically(path, |file| write(file))
+            .map_err(|e| format!("cannot write {}: {e}", path.display())),
+        None => {
+            let stdout = std::io::stdout();
+            let mut out = std::io::BufWriter::new(stdout.lock());
+            match write(&mut out).and_then(|()| out.flush()) {
+                // A closed pipe (`| head`) is the reader's choice, not an error.
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+                other => other.map_err(|e| format!("cannot write the output: {e}")),
+            }
+        }
+    }
 }

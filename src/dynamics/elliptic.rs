@@ -5,6 +5,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The AGM ladder for parameter m: `a_n`, `c_n` of A&S 17.6.
+#[derive(Clone)]
 struct Agm {
     a: [f64; 24],
     c: [f64; 24],
@@ -46,29 +47,62 @@ pub fn complete_k(m: f64) -> f64 {
 
 /// (sn u, cn u, dn u) for parameter m ∈ [0, 1].
 pub fn sn_cn_dn(u: f64, m: f64) -> (f64, f64, f64) {
-    if m <= 0.0 {
-        let (s, c) = u.sin_cos();
-        return (s, c, 1.0);
+    Jacobi::new(m).sn_cn_dn(u)
+}
+
+/// Jacobi elliptic functions for one parameter m ∈ [0, 1], with the AGM ladder computed once.
+#[derive(Clone)]
+pub struct Jacobi {
+    m: f64,
+    ladder: Agm,
+}
+
+impl std::fmt::Debug for Jacobi {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Jacobi {{ m: {} }}", self.m)
     }
-    if m >= 1.0 {
-        let sech = 1.0 / u.cosh();
-        return (u.tanh(), sech, sech);
+}
+
+impl Jacobi {
+    pub fn new(m: f64) -> Self {
+        let m = m.clamp(0.0, 1.0);
+        Self {
+            m,
+            ladder: agm(if m < 1.0 { m } else { 0.0 }),
+        }
     }
-    let ladder = agm(m);
-    let n = ladder.len - 1;
-    let a_n = ladder.a[n];
-    // Reduce u by the period 4K of sn and cn, so that the ladder starts from a small angle.
-    let four_k = 2.0 * PI / a_n;
-    let u = u - four_k * (u / four_k).round();
-    let mut phi = (1u64 << n) as f64 * a_n * u;
-    for i in (1..=n).rev() {
-        phi = 0.5 * (phi + (ladder.c[i] / ladder.a[i] * phi.sin()).asin());
+
+    pub fn m(&self) -> f64 {
+        self.m
     }
-    let (s, c) = phi.sin_cos();
-    // dn² = 1 − m sn² = (1 − m) + m cn²: a sum of two non-negative terms, accurate even at
-    // u = K where A&S's cos φ0 / cos(φ1 − φ0) is 0/0.
-    let dn = ((1.0 - m) + m * c * c).sqrt();
-    (s, c, dn)
+
+    /// (sn u, cn u, dn u).
+    pub fn sn_cn_dn(&self, u: f64) -> (f64, f64, f64) {
+        let m = self.m;
+        if m == 0.0 {
+            let (s, c) = u.sin_cos();
+            return (s, c, 1.0);
+        }
+        if m == 1.0 {
+            let sech = 1.0 / u.cosh();
+            return (u.tanh(), sech, sech);
+        }
+        let ladder = &self.ladder;
+        let n = ladder.len - 1;
+        let a_n = ladder.a[n];
+        // Reduce u by the period 4K of sn and cn, so that the ladder starts from a small angle.
+        let four_k = 2.0 * PI / a_n;
+        let u = u - four_k * (u / four_k).round();
+        let mut phi = (1u64 << n) as f64 * a_n * u;
+        for i in (1..=n).rev() {
+            phi = 0.5 * (phi + (ladder.c[i] / ladder.a[i] * phi.sin()).asin());
+        }
+        let (s, c) = phi.sin_cos();
+        // dn² = 1 − m sn² = (1 − m) + m cn²: a sum of two non-negative terms, accurate even at
+        // u = K where A&S's cos φ0 / cos(φ1 − φ0) is 0/0.
+        let dn = ((1.0 - m) + m * c * c).sqrt();
+        (s, c, dn)
+    }
 }
 
 /// Carlson's symmetric integral R_F(x, y, z), by duplication.

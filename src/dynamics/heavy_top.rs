@@ -9,7 +9,7 @@ use glam::{DMat3, DQuat, DVec3};
 
 use crate::rotation::EulerParameters;
 
-const CHECKPOINT_EVERY: usize = 64;
+const CHECKPOINT_EVERY: usize = 8;
 
 /// Parameters of a heavy top.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -7,11 +7,13 @@ use std::f64::consts::PI;
 
 use glam::{DMat3, DVec3};
 
-use super::elliptic::{complete_k, incomplete_f, sn_cn_dn};
-use super::quadrature::GaussLegendre;
+use super::elliptic::{Jacobi, complete_k, incomplete_f};
+use super::quadrature::{GaussLegendre, PiecewiseIntegral};
 use crate::rotation::{EulerAngles, passive_elementary};
 
 /// How ω(t) is written.
+// One per motion, so the size of the elliptic variant (its AGM ladder) does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 enum OmegaSolution {
     /// ω constant (rotation about a principal axis, or a spherical body).
@@ -30,7 +32,7 @@ enum OmegaSolution {
         amplitude: DVec3,
         lambda: f64,
         u0: f64,
-        m: f64,
+        jacobi: Jacobi,
     },
 }
 
@@ -45,10 +47,9 @@ pub struct TorqueFree {
     initial: DMat3,
     l_magnitude: f64,
     phi0: f64,
-    /// The period of φ̇ and φ's advance over it, with the panels that integrate it to rounding.
+    /// The period of φ̇, and φ − φ0 over one period as a table.
     phi_period: Option<f64>,
-    phi_per_period: f64,
-    panels_per_period: usize,
+    phi_table: Option<PiecewiseIntegral>,
 }
 
 impl TorqueFree {
@@ -71,8 +72,7 @@ impl TorqueFree {
             l_magnitude,
             phi0: 0.0,
             phi_period: None,
-            phi_per_period: 0.0,
-            panels_per_period: 0,
+            phi_table: None,
         };
         if !matches!(motion.omega, OmegaSolution::Constant(_)) {
             // φ0 from the whole matrix, so it is exact even where θ is small.
@@ -84,19 +84,22 @@ impl TorqueFree {
             motion.phi0 = d.y_axis.x.atan2(d.x_axis.x);
             motion.phi_period = motion.phi_dot_period();
             if let Some(period) = motion.phi_period {
+                // As many panels as Gauss–Legendre needs to integrate one period to rounding;
+                // the Chebyshev table on those panels is as accurate and far cheaper to query.
+                let rule = GaussLegendre::get();
+                let phi_dot = |t: f64| motion.phi_dot(t);
                 let mut panels = 4;
-                let mut previous = motion.integrate_phi_dot(0.0, period, panels);
+                let mut previous = rule.integrate(phi_dot, 0.0, period, panels);
                 while panels < 1 << 14 {
                     panels *= 2;
-                    let next = motion.integrate_phi_dot(0.0, period, panels);
+                    let next = rule.integrate(phi_dot, 0.0, period, panels);
                     let converged = (next - previous).abs() <= 1e-15 * next.abs().max(1.0);
                     previous = next;
                     if converged {
                         break;
                     }
                 }
-                motion.panels_per_period = panels;
-                motion.phi_per_period = previous;
+                motion.phi_table = Some(PiecewiseIntegral::new(phi_dot, 0.0, period, panels));
             }
         }
         motion
@@ -111,8 +114,8 @@ impl TorqueFree {
         match &self.omega {
             OmegaSolution::Constant(_) => None,
             OmegaSolution::Symmetric { rate, .. } => (*rate != 0.0).then(|| 2.0 * PI / rate.abs()),
-            OmegaSolution::Elliptic { lambda, m, .. } => {
-                (*m < 1.0).then(|| 4.0 * complete_k(*m) / lambda)
+            OmegaSolution::Elliptic { lambda, jacobi, .. } => {
+                (jacobi.m() < 1.0).then(|| 4.0 * complete_k(jacobi.m()) / lambda)
             }
         }
     }
@@ -140,9 +143,9 @@ impl TorqueFree {
                 amplitude,
                 lambda,
                 u0,
-                m,
+                jacobi,
             } => {
-                let (sn, cn, dn) = sn_cn_dn(lambda * t + u0, *m);
+                let (sn, cn, dn) = jacobi.sn_cn_dn(lambda * t + u0);
                 let mut w = DVec3::ZERO;
                 w[*q] = amplitude[*q] * cn;
                 w[*b] = amplitude[*b] * sn;
@@ -195,32 +198,22 @@ impl TorqueFree {
         }
     }
 
-    fn integrate_phi_dot(&self, from: f64, to: f64, panels: usize) -> f64 {
-        GaussLegendre::get().integrate(|t| self.phi_dot(t), from, to, panels)
-    }
-
     fn phi(&self, t: f64) -> f64 {
-        match self.phi_period {
-            Some(period) => {
-                let whole = (t / period).floor();
-                let rest = t - whole * period;
-                let panels = ((rest / period) * self.panels_per_period as f64)
-                    .ceil()
-                    .max(1.0) as usize;
-                self.phi0 + whole * self.phi_per_period + self.integrate_phi_dot(0.0, rest, panels)
+        if let (Some(period), Some(table)) = (self.phi_period, &self.phi_table) {
+            let whole = (t / period).floor();
+            return self.phi0 + whole * table.total() + table.at(t - whole * period);
+        }
+        match &self.omega {
+            // Constant φ̇ (symmetric about z′).
+            OmegaSolution::Symmetric { axes, .. } if axes[0] == 2 => {
+                self.phi0 + self.phi_dot(0.0) * t
             }
-            None => match &self.omega {
-                // Constant φ̇ (symmetric about z′).
-                OmegaSolution::Symmetric { axes, .. } if axes[0] == 2 => {
-                    self.phi0 + self.phi_dot(0.0) * t
-                }
-                // On the separatrix: no period; integrate from 0 with a density set by λ.
-                OmegaSolution::Elliptic { lambda, .. } => {
-                    let panels = (lambda * t.abs() * 16.0).ceil().max(1.0) as usize;
-                    self.phi0 + self.integrate_phi_dot(0.0, t, panels)
-                }
-                _ => self.phi0,
-            },
+            // On the separatrix: no period; integrate from 0 with a density set by λ.
+            OmegaSolution::Elliptic { lambda, .. } => {
+                let panels = (lambda * t.abs() * 16.0).ceil().max(1.0) as usize;
+                self.phi0 + GaussLegendre::get().integrate(|s| self.phi_dot(s), 0.0, t, panels)
+            }
+            _ => self.phi0,
         }
     }
 }
@@ -275,6 +268,7 @@ fn solve_omega(moments: DVec3, w0: DVec3) -> OmegaSolution {
     let lambda = (-c[b] * c[q]).max(0.0).sqrt() * amp_p.abs();
     let amp_b = c[b] * amp_q * amp_p / lambda;
     let m = (c[p] * amp_q * amp_q / (c[q] * amp_p * amp_p)).clamp(0.0, 1.0);
+    let jacobi = Jacobi::new(m);
     // u0 from sn u0 = ω_b/A_b, cn u0 = ω_q/A_q (A_q > 0).
     let amplitude_angle = (w0[b] / amp_b).atan2(w0[q] / amp_q);
     let u0 = if m < 1.0 {
@@ -293,6 +287,6 @@ fn solve_omega(moments: DVec3, w0: DVec3) -> OmegaSolution {
         amplitude,
         lambda,
         u0,
-        m,
+        jacobi,
     }
 }

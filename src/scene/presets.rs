@@ -1,0 +1,52 @@
+//! Built-in scenes: the chapter's figures. Each is a scene file under `scenes/`, embedded.
+
+use super::{Scene, SceneError};
+
+/// A built-in scene.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    pub name: &'static str,
+    pub summary: &'static str,
+    pub source: &'static str,
+}
+
+const PRESETS: &[Preset] = &[
+    Preset {
+        name: "euler-sweep",
+        summary: "φ 0→60°, then θ 0→40°, then ψ 0→75°: the Euler angles of Theorem 2",
+        source: include_str!("../../scenes/euler-sweep.toml"),
+    },
+    Preset {
+        name: "ex14-symmetric-box",
+        summary: "Example 14: torque-free box with edges 2a, 2a, 2b; ω precesses about z′",
+        source: include_str!("../../scenes/ex14-symmetric-box.toml"),
+    },
+    Preset {
+        name: "tennis-racket",
+        summary: "spin near the intermediate axis: the tennis-racket flip",
+        source: include_str!("../../scenes/tennis-racket.toml"),
+    },
+    Preset {
+        name: "heavy-top",
+        summary: "a heavy symmetric top: precession and nutation",
+        source: include_str!("../../scenes/heavy-top.toml"),
+    },
+];
+
+/// All presets, in a fixed order.
+pub fn presets() -> &'static [Preset] {
+    PRESETS
+}
+
+/// A preset by name, parsed; an error lists the names there are.
+pub fn preset(name: &str) -> Result<Scene, SceneError> {
+    let Some(p) = PRESETS.iter().find(|p| p.name == name) else {
+        let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+        return Err(SceneError {
+            origin: format!("preset:{name}"),
+            position: None,
+            message: format!("no such preset; there are: {}", names.join(", ")),
+        });
+    };
+    Scene::parse(p.source, &format!("preset:{}", p.name), p.name)
+}

@@ -1,0 +1,407 @@
+//! The scene file as written, with the span of every value, and its validation.
+
+use glam::DVec3;
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::{
+    Body, DEFAULT_MAX_FRAMES, MAX_IMAGE_SIDE, MotionSpec, Output, Scene, SceneError, initial_omega,
+    resolve_moments, validate_moments,
+};
+use crate::dynamics::Easing;
+use crate::rotation::{EulerAngles, EulerRates};
+
+type S<T> = Spanned<T>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    name: Option<S<String>>,
+    body: S<RawBody>,
+    motion: S<RawMotion>,
+    output: Option<S<RawOutput>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBody {
+    half_extents: S<[f64; 3]>,
+    mass: S<f64>,
+    inertia: Option<S<[f64; 3]>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotion {
+    #[serde(rename = "type")]
+    kind: S<String>,
+    euler: Option<S<[f64; 3]>>,
+    euler_deg: Option<S<[f64; 3]>>,
+    omega: Option<S<[f64; 3]>>,
+    euler_rates: Option<S<[f64; 3]>>,
+    duration: S<f64>,
+    gravity: Option<S<f64>>,
+    com_distance: Option<S<f64>>,
+    euler_target: Option<S<[f64; 3]>>,
+    euler_deg_target: Option<S<[f64; 3]>>,
+    easing: Option<S<Easing>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOutput {
+    fps: Option<S<f64>>,
+    size: Option<S<[u32; 2]>>,
+    max_frames: Option<S<u64>>,
+}
+
+const MOTION_TYPES: [&str; 4] = ["torque_free", "heavy_top", "euler_sweep", "euler_rates"];
+
+struct Context<'a> {
+    source: &'a str,
+    origin: &'a str,
+}
+
+impl Context<'_> {
+    fn at(&self, offset: usize, message: impl Into<String>) -> SceneError {
+        SceneError {
+            origin: self.origin.into(),
+            position: Some(line_col(self.source, offset)),
+            message: message.into(),
+        }
+    }
+
+    fn spanned<T>(&self, value: &S<T>, message: impl Into<String>) -> SceneError {
+        self.at(value.span().start, message)
+    }
+
+    fn finite<const N: usize>(
+        &self,
+        key: &str,
+        value: &S<[f64; N]>,
+    ) -> Result<[f64; N], SceneError> {
+        for v in value.get_ref() {
+            if !v.is_finite() {
+                return Err(self.spanned(value, format!("`{key}` must be finite, got {v}")));
+            }
+        }
+        Ok(*value.get_ref())
+    }
+
+    fn positive(&self, key: &str, value: &S<f64>) -> Result<f64, SceneError> {
+        let v = *value.get_ref();
+        if !(v.is_finite() && v > 0.0) {
+            return Err(self.spanned(
+                value,
+                format!("`{key}` must be a positive finite number, got {v}"),
+            ));
+        }
+        Ok(v)
+    }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+fn line_col(source: &str, offset: usize) -> (usize, usize) {
+    let before = &source[..offset.min(source.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |s| s.chars().count()) + 1;
+    (line, col)
+}
+
+/// Adds "did you mean" to serde's "unknown field `x`, expected one of `a`, `b`" messages.
+fn suggest(message: &str) -> String {
+    let first_line = message.lines().next().unwrap_or(message).trim();
+    let unknown = first_line
+        .strip_prefix("unknown field `")
+        .or_else(|| first_line.strip_prefix("unknown variant `"))
+        .and_then(|rest| rest.split('`').next());
+    let Some(unknown) = unknown else {
+        return first_line.to_string();
+    };
+    let candidates: Vec<&str> = first_line.split('`').skip(3).step_by(2).collect();
+    let best = candidates
+        .iter()
+        .map(|c| (strsim::jaro_winkler(unknown, c), *c))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        Some((score, name)) if score > 0.7 => format!("{first_line}; did you mean `{name}`?"),
+        _ => first_line.to_string(),
+    }
+}
+
+fn degrees(v: [f64; 3]) -> [f64; 3] {
+    v.map(f64::to_radians)
+}
+
+pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Scene, SceneError> {
+    let cx = Context { source, origin };
+    let raw: RawScene = toml::from_str(source).map_err(|e| {
+        let message = suggest(e.message());
+        match e.span() {
+            Some(span) => cx.at(span.start, message),
+            None => SceneError {
+                origin: origin.into(),
+                position: None,
+                message,
+            },
+        }
+    })?;
+
+    let name = match &raw.name {
+        Some(n) => {
+            let valid = !n.get_ref().is_empty()
+                && n.get_ref()
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+                && !n.get_ref().starts_with('.');
+            if !valid {
+                return Err(cx.spanned(
+                    n,
+                    "`name` names the output folder: use letters, digits, '-', '_' and '.' only",
+                ));
+            }
+            n.get_ref().clone()
+        }
+        None => default_name.to_string(),
+    };
+
+    // [body]
+    let body = raw.body.get_ref();
+    let half_extents = cx.finite("half_extents", &body.half_extents)?;
+    if half_extents.iter().any(|&v| v <= 0.0) {
+        return Err(cx.spanned(
+            &body.half_extents,
+            format!("`half_extents` must all be positive, got {half_extents:?}"),
+        ));
+    }
+    let mass = cx.positive("mass", &body.mass)?;
+    let inertia = match &body.inertia {
+        Some(i) => {
+            let v = DVec3::from_array(cx.finite("inertia", i)?);
+            validate_moments(v).map_err(|m| cx.spanned(i, m))?;
+            Some(v)
+        }
+        None => None,
+    };
+
+    // [motion]
+    let m = raw.motion.get_ref();
+    let kind = m.kind.get_ref().as_str();
+    if !MOTION_TYPES.contains(&kind) {
+        let expected = MOTION_TYPES.map(|t| format!("`{t}`")).join(", ");
+        return Err(cx.spanned(
+            &m.kind,
+            suggest(&format!(
+                "unknown variant `{kind}`, expected one of {expected}"
+            )),
+        ));
+    }
+    let duration = cx.positive("duration", &m.duration)?;
+    let pick_angles =
+        |radians: &Option<S<[f64; 3]>>, deg: &Option<S<[f64; 3]>>, rad_key: &str, deg_key: &str| {
+            match (radians, deg) {
+                (Some(_), Some(d)) => {
+                    Err(cx.spanned(d, format!("give `{rad_key}` or `{deg_key}`, not both")))
+                }
+                (Some(r), None) => cx.finite(rad_key, r).map(Some),
+                (None, Some(d)) => cx.finite(deg_key, d).map(|v| Some(degrees(v))),
+                (None, None) => Ok(None),
+            }
+        };
+    let initial = pick_angles(&m.euler, &m.euler_deg, "euler", "euler_deg")?
+        .map(|[a, b, c]| EulerAngles::new(a, b, c))
+        .unwrap_or(EulerAngles::new(0.0, 0.0, 0.0));
+    if let (Some(_), Some(r)) = (&m.omega, &m.euler_rates) {
+        return Err(cx.spanned(r, "give `omega` or `euler_rates`, not both"));
+    }
+    let omega = m
+        .omega
+        .as_ref()
+        .map(|w| cx.finite("omega", w).map(DVec3::from_array))
+        .transpose()?;
+    let rates = m
+        .euler_rates
+        .as_ref()
+        .map(|r| {
+            cx.finite("euler_rates", r)
+                .map(|[a, b, c]| EulerRates::new(a, b, c))
+        })
+        .transpose()?;
+    // Keys that belong to other motion types are mistakes, not silent no-ops.
+    let not_for = |present: bool, key: &str, span: Option<usize>| -> Result<(), SceneError> {
+        if present {
+            let offset = span.unwrap_or(raw.motion.span().start);
+            return Err(cx.at(
+                offset,
+                format!("`{key}` does not apply to motion type `{kind}`"),
+            ));
+        }
+        Ok(())
+    };
+    let span_of = |v: &Option<S<f64>>| v.as_ref().map(|s| s.span().start);
+    let span3 = |v: &Option<S<[f64; 3]>>| v.as_ref().map(|s| s.span().start);
+    if kind != "heavy_top" {
+        not_for(m.gravity.is_some(), "gravity", span_of(&m.gravity))?;
+        not_for(
+            m.com_distance.is_some(),
+            "com_distance",
+            span_of(&m.com_distance),
+        )?;
+    }
+    if kind != "euler_sweep" {
+        not_for(
+            m.euler_target.is_some(),
+            "euler_target",
+            span3(&m.euler_target),
+        )?;
+        not_for(
+            m.euler_deg_target.is_some(),
+            "euler_deg_target",
+            span3(&m.euler_deg_target),
+        )?;
+        not_for(
+            m.easing.is_some(),
+            "easing",
+            m.easing.as_ref().map(|s| s.span().start),
+        )?;
+    }
+    let motion = match kind {
+        "torque_free" => MotionSpec::TorqueFree {
+            initial,
+            omega: initial_omega(initial, omega, rates),
+        },
+        "heavy_top" => {
+            let gravity = match &m.gravity {
+                Some(g) => {
+                    let v = *g.get_ref();
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(cx.spanned(
+                            g,
+                            format!("`gravity` must be finite and non-negative, got {v}"),
+                        ));
+                    }
+                    v
+                }
+                None => 9.81,
+            };
+            let com_distance = match &m.com_distance {
+                Some(l) => cx.positive("com_distance", l)?,
+                None => return Err(cx.spanned(&raw.motion, "a heavy_top needs `com_distance` (the fixed point to the centre of mass, along body z′)")),
+            };
+            MotionSpec::HeavyTop {
+                initial,
+                omega: initial_omega(initial, omega, rates),
+                gravity,
+                com_distance,
+            }
+        }
+        "euler_sweep" => {
+            not_for(
+                m.euler.is_some() || m.euler_deg.is_some(),
+                "euler (the sweep starts from 0, 0, 0)",
+                span3(&m.euler).or(span3(&m.euler_deg)),
+            )?;
+            not_for(m.omega.is_some(), "omega", span3(&m.omega))?;
+            not_for(
+                m.euler_rates.is_some(),
+                "euler_rates",
+                span3(&m.euler_rates),
+            )?;
+            let target = pick_angles(
+                &m.euler_target,
+                &m.euler_deg_target,
+                "euler_target",
+                "euler_deg_target",
+            )?
+            .ok_or_else(|| {
+                cx.spanned(
+                    &raw.motion,
+                    "an euler_sweep needs `euler_target` or `euler_deg_target`",
+                )
+            })?;
+            let easing = m.easing.as_ref().map(|e| *e.get_ref()).unwrap_or_default();
+            MotionSpec::EulerSweep {
+                target: EulerAngles::new(target[0], target[1], target[2]),
+                easing,
+            }
+        }
+        _ => {
+            not_for(
+                m.omega.is_some(),
+                "omega (euler_rates motion is given by its rates)",
+                span3(&m.omega),
+            )?;
+            let rates = rates.ok_or_else(|| {
+                cx.spanned(
+                    &raw.motion,
+                    "an euler_rates motion needs `euler_rates` = [φ̇, θ̇, ψ̇]",
+                )
+            })?;
+            MotionSpec::EulerRates { initial, rates }
+        }
+    };
+    let com = match &motion {
+        MotionSpec::HeavyTop { com_distance, .. } => Some(*com_distance),
+        _ => None,
+    };
+    let moments = resolve_moments(mass, DVec3::from_array(half_extents), inertia, com);
+
+    // [output]
+    let (fps, size, max_frames) = match &raw.output {
+        Some(o) => {
+            let o = o.get_ref();
+            let fps = o
+                .fps
+                .as_ref()
+                .map(|f| cx.positive("fps", f))
+                .transpose()?
+                .unwrap_or(30.0);
+            let size = match &o.size {
+                Some(s) => {
+                    let [w, h] = *s.get_ref();
+                    if w == 0 || h == 0 || w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
+                        return Err(cx.spanned(s, format!("`size` must be between 1 and {MAX_IMAGE_SIDE} pixels a side, got {w}×{h}")));
+                    }
+                    [w, h]
+                }
+                None => [1280, 720],
+            };
+            (
+                fps,
+                size,
+                o.max_frames
+                    .as_ref()
+                    .map(|m| (*m.get_ref(), m.span().start)),
+            )
+        }
+        None => (30.0, [1280, 720], None),
+    };
+    let frames = (duration * fps).round();
+    let limit = max_frames.map_or(DEFAULT_MAX_FRAMES, |m| m.0);
+    if frames > limit as f64 {
+        let offset = max_frames.map_or(raw.motion.get_ref().duration.span().start, |m| m.1);
+        return Err(cx.at(offset, format!(
+            "duration × fps = {frames} frames exceeds the limit of {limit}; raise `output.max_frames` to ask for it explicitly"
+        )));
+    }
+    if frames < 1.0 {
+        return Err(cx.spanned(
+            &raw.motion.get_ref().duration,
+            format!("duration × fps = {} rounds to no frame", duration * fps),
+        ));
+    }
+    Ok(Scene {
+        name,
+        body: Body {
+            half_extents: DVec3::from_array(half_extents),
+            mass,
+            moments,
+        },
+        motion,
+        duration,
+        output: Output { fps, size },
+        frame_count: frames as u64,
+        source: source.to_string(),
+        origin: origin.to_string(),
+    })
+}

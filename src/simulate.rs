@@ -1,0 +1,142 @@
+//! `rotviz simulate`: the state at every frame time, as CSV or JSON.
+
+use std::f64::consts::{PI, TAU};
+use std::io::{self, Write};
+
+use serde_json::json;
+
+use crate::dynamics::{Motion, State};
+use crate::rotation::rows;
+use crate::scene::{MotionSpec, Scene};
+
+/// The CSV header; a contract with users' scripts.
+pub const CSV_HEADER: &str = "t,phi,theta,psi,omega_x,omega_y,omega_z,L_x,L_y,L_z,energy,a11,a12,a13,a21,a22,a23,a31,a32,a33";
+
+/// Frame states in order, with φ and ψ made continuous in time (no jumps of 2π).
+pub struct FrameStates<'a> {
+    scene: &'a Scene,
+    motion: &'a Motion,
+    next: u64,
+    previous: Option<(f64, f64)>,
+    unwrap: bool,
+}
+
+impl<'a> FrameStates<'a> {
+    pub fn new(scene: &'a Scene, motion: &'a Motion) -> Self {
+        // Prescribed motions carry their own continuous angles.
+        let unwrap = matches!(
+            scene.motion,
+            MotionSpec::TorqueFree { .. } | MotionSpec::HeavyTop { .. }
+        );
+        Self {
+            scene,
+            motion,
+            next: 0,
+            previous: None,
+            unwrap,
+        }
+    }
+}
+
+/// The multiple of 2π that brings `angle` closest to `reference`.
+fn nearest(angle: f64, reference: f64) -> f64 {
+    angle + TAU * ((reference - angle + PI) / TAU).floor()
+}
+
+impl Iterator for FrameStates<'_> {
+    type Item = State;
+
+    fn next(&mut self) -> Option<State> {
+        if self.next >= self.scene.frame_count {
+            return None;
+        }
+        let mut state = self.motion.state(self.scene.frame_time(self.next));
+        self.next += 1;
+        if self.unwrap {
+            if let Some((phi, psi)) = self.previous {
+                state.euler.phi = nearest(state.euler.phi, phi);
+                state.euler.psi = nearest(state.euler.psi, psi);
+            }
+            self.previous = Some((state.euler.phi, state.euler.psi));
+        }
+        Some(state)
+    }
+}
+
+fn fields(s: &State) -> [f64; 20] {
+    let a = rows(s.orientation);
+    let (w, l) = (s.omega, s.angular_momentum);
+    [
+        s.t,
+        s.euler.phi,
+        s.euler.theta,
+        s.euler.psi,
+        w.x,
+        w.y,
+        w.z,
+        l.x,
+        l.y,
+        l.z,
+        s.energy,
+        a[0][0],
+        a[0][1],
+        a[0][2],
+        a[1][0],
+        a[1][1],
+        a[1][2],
+        a[2][0],
+        a[2][1],
+        a[2][2],
+    ]
+}
+
+/// Writes one CSV row per frame (shortest round-trip number formatting).
+pub fn write_csv(scene: &Scene, motion: &Motion, out: &mut dyn Write) -> io::Result<()> {
+    writeln!(out, "{CSV_HEADER}")?;
+    for state in FrameStates::new(scene, motion) {
+        let row: Vec<String> = fields(&state).iter().map(|v| format!("{v:?}")).collect();
+        writeln!(out, "{}", row.join(","))?;
+    }
+    Ok(())
+}
+
+/// Writes one JSON object: a header (principal moments, invariants, period) and the frames.
+pub fn write_json(scene: &Scene, motion: &Motion, out: &mut dyn Write) -> io::Result<()> {
+    let first = motion.state(0.0);
+    let conserved: &[&str] = match scene.motion {
+        MotionSpec::TorqueFree { .. } => &["energy", "angular_momentum"],
+        MotionSpec::HeavyTop { .. } => &["energy", "angular_momentum_z"],
+        _ => &[],
+    };
+    let header = json!({
+        "name": scene.name,
+        "motion": scene.motion.type_name(),
+        "principal_moments": motion.moments().to_array(),
+        "invariants": {
+            "energy": first.energy,
+            "angular_momentum": first.angular_momentum.to_array(),
+            "angular_momentum_magnitude": first.angular_momentum.length(),
+            "conserved": conserved,
+        },
+        "period": motion.period(),
+        "fps": scene.output.fps,
+        "duration": scene.duration,
+        "frame_count": scene.frame_count,
+    });
+    // Streamed frame by frame, so memory does not grow with the run.
+    let header = header.to_string();
+    write!(out, "{{\"header\":{header},\"frames\":[")?;
+    let keys: Vec<&str> = CSV_HEADER.split(',').collect();
+    for (k, state) in FrameStates::new(scene, motion).enumerate() {
+        let object: serde_json::Map<String, serde_json::Value> = keys
+            .iter()
+            .zip(fields(&state))
+            .map(|(key, v)| (key.to_string(), json!(v)))
+            .collect();
+        if k > 0 {
+            out.write_all(b",")?;
+        }
+        serde_json::to_writer(&mut *out, &object)?;
+    }
+    writeln!(out, "]}}")
+}

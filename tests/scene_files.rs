@@ -1,0 +1,247 @@
+//! Scene files: the documented examples parse, and every kind of bad input is an error that
+//! names file:line:col, never a panic.
+
+use rotviz::scene::{MotionSpec, Scene, presets};
+
+const GOOD: &str = r#"
+name = "ex14-symmetric-box"
+[body]
+half_extents = [1.0, 1.0, 0.5]
+mass = 3.0
+[motion]
+type = "torque_free"
+euler = [0.0, 0.3, 0.0]
+omega = [0.6, -0.2, 2.0]
+duration = 10.0
+[output]
+fps = 30.0
+size = [1280, 720]
+"#;
+
+fn parse(src: &str) -> Result<Scene, String> {
+    Scene::parse(src, "test.toml", "test").map_err(|e| e.to_string())
+}
+
+fn error(src: &str) -> String {
+    match parse(src) {
+        Ok(_) => panic!("accepted:\n{src}"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn the_issue_example_parses() {
+    let s = parse(GOOD).unwrap();
+    assert_eq!(s.name, "ex14-symmetric-box");
+    assert_eq!(s.frame_count, 300);
+    assert_eq!(s.output.size, [1280, 720]);
+    assert!((s.body.moments.x - 1.25).abs() < 1e-15 && (s.body.moments.z - 2.0).abs() < 1e-15);
+    assert!(matches!(s.motion, MotionSpec::TorqueFree { .. }));
+    assert_eq!(s.frame_time(3), 0.1);
+}
+
+#[test]
+fn every_preset_and_shipped_scene_parses_and_builds() {
+    for p in presets() {
+        let s = rotviz::scene::preset(p.name).unwrap();
+        s.build_motion().unwrap();
+    }
+    for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes")).unwrap() {
+        let path = entry.unwrap().path();
+        let s = Scene::from_path(&path).unwrap_or_else(|e| panic!("{e}"));
+        s.build_motion().unwrap();
+    }
+}
+
+#[test]
+fn fractional_frame_rates_round_the_frame_count() {
+    let s = parse(&GOOD.replace("fps = 30.0", "fps = 29.97")).unwrap();
+    assert_eq!(s.frame_count, 300); // round(299.7)
+    assert!((s.frame_time(1) - 1.0 / 29.97).abs() < 1e-18);
+}
+
+#[test]
+fn unknown_keys_are_errors_with_a_suggestion_and_position() {
+    let e = error(&GOOD.replace("omega = [", "omgea = ["));
+    assert!(e.starts_with("test.toml:9:"), "{e}");
+    assert!(
+        e.contains("unknown field `omgea`") && e.contains("did you mean `omega`?"),
+        "{e}"
+    );
+    let e = error(&GOOD.replace("mass = 3.0", "mass = 3.0\ndensity = 1.0"));
+    assert!(e.contains("unknown field `density`"), "{e}");
+    let e = error(&GOOD.replace("torque_free", "torque_fre"));
+    assert!(
+        e.contains("did you mean `torque_free`?") && e.starts_with("test.toml:7:"),
+        "{e}"
+    );
+    let e = error(&GOOD.replace("[output]", "[outptu]"));
+    assert!(e.contains("did you mean `output`?"), "{e}");
+}
+
+#[test]
+fn bad_values_name_their_line() {
+    let cases = [
+        (
+            GOOD.replace("mass = 3.0", "mass = -3.0"),
+            "test.toml:5:",
+            "mass",
+        ),
+        (
+            GOOD.replace("mass = 3.0", "mass = nan"),
+            "test.toml:5:",
+            "mass",
+        ),
+        (
+            GOOD.replace("[1.0, 1.0, 0.5]", "[1.0, 0.0, 0.5]"),
+            "test.toml:4:",
+            "half_extents",
+        ),
+        (
+            GOOD.replace("omega = [0.6, -0.2, 2.0]", "omega = [0.6, inf, 2.0]"),
+            "test.toml:9:",
+            "omega",
+        ),
+        (
+            GOOD.replace("fps = 30.0", "fps = 0.0"),
+            "test.toml:12:",
+            "fps",
+        ),
+        (
+            GOOD.replace("size = [1280, 720]", "size = [0, 720]"),
+            "test.toml:13:",
+            "size",
+        ),
+        (
+            GOOD.replace("size = [1280, 720]", "size = [1280, -720]"),
+            "test.toml:13:",
+            "",
+        ),
+        (
+            GOOD.replace("duration = 10.0", "duration = -1.0"),
+            "test.toml:10:",
+            "duration",
+        ),
+        (
+            GOOD.replace("mass = 3.0", "mass = 3.0\ninertia = [1.0, 1.0, 2.5]"),
+            "test.toml:6:",
+            "triangle",
+        ),
+        (
+            GOOD.replace("mass = 3.0", "mass = 3.0\ninertia = [1.0, 0.0, 1.0]"),
+            "test.toml:6:",
+            "positive",
+        ),
+        (
+            GOOD.replace(
+                "euler = [0.0, 0.3, 0.0]",
+                "euler = [0.0, 0.3, 0.0]\neuler_deg = [0, 1, 0]",
+            ),
+            "test.toml:9:",
+            "not both",
+        ),
+        (
+            GOOD.replace(
+                "omega = [0.6, -0.2, 2.0]",
+                "omega = [0.6, -0.2, 2.0]\neuler_rates = [1, 0, 0]",
+            ),
+            "test.toml:10:",
+            "not both",
+        ),
+        (
+            GOOD.replace("duration = 10.0", "duration = 1e6"),
+            "test.toml:10:",
+            "max_frames",
+        ),
+        (
+            GOOD.replace("duration = 10.0", "duration = 10.0\ngravity = 9.81"),
+            "test.toml:11:",
+            "does not apply",
+        ),
+        (
+            GOOD.replace("mass = 3.0", "mass = \"heavy\""),
+            "test.toml:5:",
+            "",
+        ),
+        (
+            GOOD.replace("euler = [0.0, 0.3, 0.0]", "euler = [0.0, 0.3]"),
+            "test.toml:8:",
+            "",
+        ),
+        (
+            GOOD.replace("name = \"ex14-symmetric-box\"", "name = \"../x\""),
+            "test.toml:2:",
+            "name",
+        ),
+        ("[body\n".to_string(), "test.toml:1:", ""),
+    ];
+    for (src, position, needle) in cases {
+        let e = error(&src);
+        assert!(e.starts_with(position), "expected {position}: {e}");
+        assert!(e.contains(needle), "expected {needle:?} in {e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+}
+
+#[test]
+fn long_runs_need_an_explicit_limit() {
+    let long = GOOD.replace("duration = 10.0", "duration = 40000.0");
+    assert!(error(&long).contains("max_frames"));
+    let allowed = long.replace(
+        "size = [1280, 720]",
+        "size = [1280, 720]\nmax_frames = 2000000",
+    );
+    assert_eq!(parse(&allowed).unwrap().frame_count, 1_200_000);
+}
+
+#[test]
+fn motion_types_need_their_keys() {
+    let sweep = "[body]\nhalf_extents = [1, 1, 1]\nmass = 1\n[motion]\ntype = \"euler_sweep\"\nduration = 3\n";
+    assert!(error(sweep).contains("euler_target"));
+    let ok = parse(&format!(
+        "{sweep}euler_deg_target = [60, 40, 75]\neasing = \"cosine\"\n"
+    ))
+    .unwrap();
+    assert!(matches!(ok.motion, MotionSpec::EulerSweep { .. }));
+    let e = error(&format!(
+        "{sweep}euler_deg_target = [60, 40, 75]\neasing = \"bouncy\"\n"
+    ));
+    assert!(e.contains("bouncy"), "{e}");
+    let top = "[body]\nhalf_extents = [1, 1, 1]\nmass = 1\n[motion]\ntype = \"heavy_top\"\nduration = 3\nomega = [0, 0, 10]\n";
+    assert!(error(top).contains("com_distance"));
+    assert!(parse(&format!("{top}com_distance = 0.5\n")).is_ok());
+    let rates = "[body]\nhalf_extents = [1, 1, 1]\nmass = 1\n[motion]\ntype = \"euler_rates\"\nduration = 3\n";
+    assert!(error(rates).contains("euler_rates"));
+    assert!(
+        parse(&format!(
+            "{rates}euler_rates = [0.5, 0, 2]\neuler_deg = [0, 20, 0]\n"
+        ))
+        .is_ok()
+    );
+}
+
+#[test]
+fn a_blown_up_simulation_is_an_error() {
+    // Numbers that overflow: ω of 1e200 rad/s.
+    let src = GOOD.replace("omega = [0.6, -0.2, 2.0]", "omega = [1e200, 1e200, 1e200]");
+    let scene = parse(&src).unwrap();
+    let e = scene.build_motion().unwrap_err().to_string();
+    assert!(e.contains("blew up"), "{e}");
+}
+
+/// The examples in docs/scene-format.md are real scenes.
+#[test]
+fn documented_examples_parse() {
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scene-format.md"))
+        .unwrap();
+    let blocks: Vec<&str> = doc
+        .split("```toml")
+        .skip(1)
+        .map(|b| b.split("```").next().unwrap())
+        .collect();
+    assert!(blocks.len() >= 5);
+    for block in blocks {
+        let scene = parse(block).unwrap_or_else(|e| panic!("{e}\n{block}"));
+        scene.build_motion().unwrap();
+    }
+}

@@ -5,7 +5,10 @@
 
 pub mod convert;
 pub mod dynamics;
+pub mod figure;
+pub mod job;
 pub mod output;
+pub mod render;
 pub mod rotation;
 pub mod scene;
 pub mod simulate;

@@ -25,8 +25,73 @@ enum Command {
     Convert(ConvertArgs),
     /// Simulate a scene and print its state at every frame time (CSV or JSON).
     Simulate(SimulateArgs),
+    /// Render a scene (or a preset) to a PNG sequence with a manifest, or one still.
+    Render(RenderArgs),
     /// List the built-in scenes.
     Presets,
+}
+
+#[derive(Args)]
+#[command(group(clap::ArgGroup::new("scene_source").required(true).args(["scene", "preset"])))]
+#[command(
+    after_help = "Writes DIR/frame_00000.png, frame_00001.png, ... and DIR/manifest.json (scene hash, \
+adapter, each frame's time and SHA-256). Each PNG is written atomically; --resume renders only what is \
+missing or damaged. No GPU is needed: Mesa's llvmpipe (GL) or lavapipe (Vulkan) render on the CPU. \
+ROTVIZ_BACKEND=auto|vulkan|gl picks the API (auto tries Vulkan, then GL).\n\n\
+Examples:\n  rotviz render --preset euler-sweep\n  rotviz render scenes/heavy-top.toml --frames 60 --size 640x360\n  \
+rotviz render --preset euler-sweep --still 4 --out figure.png"
+)]
+struct RenderArgs {
+    /// The scene file (TOML; see docs/scene-format.md)
+    scene: Option<PathBuf>,
+    /// A built-in scene instead of a file (see `rotviz presets`)
+    #[arg(long)]
+    preset: Option<String>,
+    /// Output folder (default out/<scene name>/); with --still, a .png path writes just that file
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Render N frames evenly spanning the scene's duration
+    #[arg(long, value_name = "N")]
+    frames: Option<u64>,
+    /// Image size, e.g. 1280x720
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    size: Option<[u32; 2]>,
+    /// Frames per second (frame k at t = k / fps)
+    #[arg(long, value_name = "F")]
+    fps: Option<f64>,
+    /// Render one frame at time T (seconds) instead of the sequence
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    still: Option<f64>,
+    /// Keep frames of an earlier run with the same settings that are intact
+    #[arg(long)]
+    resume: bool,
+    /// Print nothing but errors
+    #[arg(long)]
+    quiet: bool,
+    /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND
+    #[arg(long)]
+    backend: Option<String>,
+}
+
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let bad = || {
+        format!(
+            "expected WxH with sides 1..{}, e.g. 1280x720, got {s:?}",
+            rotviz::scene::MAX_IMAGE_SIDE
+        )
+    };
+    let (w, h) = s
+        .to_ascii_lowercase()
+        .split_once('x')
+        .map(|(w, h)| (w.trim().to_string(), h.trim().to_string()))
+        .ok_or_else(bad)?;
+    let w: u32 = w.parse().map_err(|_| bad())?;
+    let h: u32 = h.parse().map_err(|_| bad())?;
+    let max = rotviz::scene::MAX_IMAGE_SIDE;
+    if w == 0 || h == 0 || w > max || h > max {
+        return Err(bad());
+    }
+    Ok([w, h])
 }
 
 #[derive(Args)]
@@ -112,6 +177,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Convert(args) => convert(args),
         Command::Simulate(args) => simulate(args),
+        Command::Render(args) => render(args),
         Command::Presets => {
             for p in presets() {
                 println!("{:<20} {}", p.name, p.summary);
@@ -179,4 +245,110 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
             }
         }
     }
+}
+
+fn render(args: RenderArgs) -> Result<(), String> {
+    use rotviz::job::{SequenceOptions, render_image, render_sequence};
+    use rotviz::render::{Backend, Renderer};
+    use std::io::IsTerminal;
+
+    let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
+    let size = args.size.unwrap_or(scene.output.size);
+    let (fps, frame_count) = match (args.frames, args.fps) {
+        (Some(_), Some(_)) => return Err("give --frames or --fps, not both".into()),
+        (Some(0), _) => return Err("--frames must be at least 1".into()),
+        (Some(n), None) => (n as f64 / scene.duration, n),
+        (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
+            return Err(format!("--fps must be a positive number, got {f}"));
+        }
+        (None, Some(f)) => (f, ((scene.duration * f).round() as u64).max(1)),
+        (None, None) => (scene.output.fps, scene.frame_count),
+    };
+    if frame_count > rotviz::scene::DEFAULT_MAX_FRAMES && frame_count > scene.frame_count {
+        return Err(format!(
+            "{frame_count} frames exceeds the limit of {}; raise output.max_frames in the scene",
+            rotviz::scene::DEFAULT_MAX_FRAMES
+        ));
+    }
+    if let Some(t) = args.still
+        && !(t.is_finite() && (0.0..=scene.duration).contains(&t))
+    {
+        return Err(format!(
+            "--still {t}: the time must be within the scene's duration, 0 to {} s",
+            scene.duration
+        ));
+    }
+    let backend = match &args.backend {
+        Some(b) => b
+            .parse()
+            .map_err(|e: rotviz::render::RenderError| e.to_string())?,
+        None => Backend::from_env().map_err(|e| e.to_string())?,
+    };
+    let motion = scene.build_motion().map_err(|e| e.to_string())?;
+    let mut renderer = Renderer::new(backend, scene.figure.msaa).map_err(|e| e.to_string())?;
+    if !args.quiet {
+        eprintln!("rotviz: adapter {}", renderer.adapter_description());
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
+    if let Some(t) = args.still {
+        let image =
+            render_image(&scene, &motion, &mut renderer, t, size).map_err(|e| e.to_string())?;
+        let is_png = out
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        let path = if is_png { out } else { out.join("still.png") };
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent)
+                .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+        }
+        let png = rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
+        rotviz::output::write_atomically(&path, |f| f.write_all(&png))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        if !args.quiet {
+            eprintln!("rotviz: wrote {}", path.display());
+        }
+        return Ok(());
+    }
+    let options = SequenceOptions {
+        out_dir: out.clone(),
+        fps,
+        frame_count,
+        size,
+        resume: args.resume,
+        workers: std::thread::available_parallelism()
+            .map_or(2, |n| n.get())
+            .clamp(1, 8),
+    };
+    let show_progress = !args.quiet && std::io::stderr().is_terminal();
+    let bar = show_progress.then(|| {
+        let bar = indicatif::ProgressBar::new(frame_count);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} frames  {per_sec}  ETA {eta}",
+            )
+            .expect("a valid template"),
+        );
+        bar
+    });
+    let mut progress = |done: u64, _total: u64| {
+        if let Some(bar) = &bar {
+            bar.set_position(done);
+        }
+    };
+    let manifest = render_sequence(&scene, &motion, &mut renderer, &options, &mut progress)
+        .map_err(|e| e.to_string())?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    if !args.quiet {
+        eprintln!(
+            "rotviz: wrote {} frames to {}",
+            manifest.frames.len(),
+            out.display()
+        );
+    }
+    Ok(())
 }

@@ -24,9 +24,9 @@ pub struct FrameStates<'a> {
 impl<'a> FrameStates<'a> {
     pub fn new(scene: &'a Scene, motion: &'a Motion) -> Self {
         // Prescribed motions carry their own continuous angles.
-        let unwrap = matches!(
+        let unwrap = !matches!(
             scene.motion,
-            MotionSpec::TorqueFree { .. } | MotionSpec::HeavyTop { .. }
+            MotionSpec::EulerSweep { .. } | MotionSpec::EulerRates { .. }
         );
         Self {
             scene,

@@ -14,7 +14,7 @@ pub use heavy_top::{BlowUp, HeavyTop, TopParameters};
 pub use inertia::{
     InertiaError, box_moments, check_moments, kinetic_energy, parallel_axis, principal_axes,
 };
-pub use prescribed::{ConstantRates, Easing, EulerSweep};
+pub use prescribed::{ConstantRates, Easing, EulerSweep, EulerTheorem};
 pub use torque_free::TorqueFree;
 
 use crate::rotation::{Convention, EulerAngles, body_omega};
@@ -49,6 +49,10 @@ pub enum Motion {
         rates: ConstantRates,
         moments: DVec3,
     },
+    EulerTheorem {
+        theorem: EulerTheorem,
+        moments: DVec3,
+    },
 }
 
 impl Motion {
@@ -57,7 +61,9 @@ impl Motion {
         match self {
             Motion::TorqueFree(m) => m.moments(),
             Motion::HeavyTop(top) => top.parameters().moments,
-            Motion::EulerSweep { moments, .. } | Motion::EulerRates { moments, .. } => *moments,
+            Motion::EulerSweep { moments, .. }
+            | Motion::EulerRates { moments, .. }
+            | Motion::EulerTheorem { moments, .. } => *moments,
         }
     }
 
@@ -88,6 +94,10 @@ impl Motion {
                     body_omega(angles, rates),
                     0.0,
                 )
+            }
+            Motion::EulerTheorem { theorem, .. } => {
+                let (angles, a, omega) = theorem.state(t);
+                (angles, a, omega, 0.0)
             }
             Motion::EulerRates { rates, .. } => {
                 let angles = rates.angles(t);

@@ -1,6 +1,8 @@
 //! Prescribed motions: the textbook's Euler sweep and constant Euler rates.
 
-use crate::rotation::{EulerAngles, EulerRates};
+use glam::{DMat3, DVec3};
+
+use crate::rotation::{AxisAngle, EulerAngles, EulerRates};
 
 /// How a sweep segment starts and stops.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
@@ -86,5 +88,59 @@ impl ConstantRates {
             a.theta + r.theta_dot * t,
             a.psi + r.psi_dot * t,
         )
+    }
+}
+
+/// Euler's theorem as a motion: the three-step sweep to `target` in the first half of the
+/// duration, then, from the space axes again, the single rotation χ about the Euler axis that
+/// reaches the same orientation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerTheorem {
+    pub sweep: EulerSweep,
+    /// χ about this axis (space coordinates) takes the space axes to `target`.
+    pub axis: AxisAngle,
+}
+
+impl EulerTheorem {
+    pub fn new(target: EulerAngles, duration: f64, easing: Easing) -> Self {
+        let sweep = EulerSweep {
+            target,
+            duration: 0.5 * duration,
+            easing,
+        };
+        Self {
+            sweep,
+            axis: AxisAngle::from_matrix(target.matrix()),
+        }
+    }
+
+    /// Whether t falls in the second half (the single rotation).
+    pub fn single_rotation(&self, t: f64) -> bool {
+        t >= self.sweep.duration
+    }
+
+    /// The passive A and ω in body axes at t; the Euler angles too during the sweep.
+    pub fn state(&self, t: f64) -> (Option<EulerAngles>, DMat3, DVec3) {
+        if !self.single_rotation(t) {
+            let (angles, rates) = self.sweep.angles_rates(t);
+            return (
+                Some(angles),
+                angles.matrix(),
+                crate::rotation::body_omega(angles, rates),
+            );
+        }
+        let half = self.sweep.duration;
+        let (f, df) = self.sweep.easing.eval((t - half) / half);
+        let Some(n) = self.axis.axis else {
+            return (None, DMat3::IDENTITY, DVec3::ZERO);
+        };
+        let a = AxisAngle {
+            axis: Some(n),
+            angle: self.axis.angle * f,
+        }
+        .matrix();
+        // ω along n in space; in body axes A·ω (A·n = n).
+        let omega = a * (n * (self.axis.angle * df / half));
+        (None, a, omega)
     }
 }

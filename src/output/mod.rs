@@ -35,3 +35,5 @@ pub fn write_atomically(
         }
     }
 }
+
+pub mod sequence;

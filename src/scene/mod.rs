@@ -2,6 +2,7 @@
 //! [`Scene`] whose every field is settled. Every error names `file:line:col` where it can.
 //! The format is documented in `docs/scene-format.md`.
 
+mod figure_spec;
 mod presets;
 mod raw;
 
@@ -11,11 +12,12 @@ use std::path::Path;
 use glam::DVec3;
 
 use crate::dynamics::{
-    ConstantRates, Easing, EulerSweep, HeavyTop, Motion, TopParameters, TorqueFree, box_moments,
-    check_moments,
+    ConstantRates, Easing, EulerSweep, EulerTheorem, HeavyTop, Motion, TopParameters, TorqueFree,
+    box_moments, check_moments,
 };
 use crate::rotation::{EulerAngles, EulerRates, body_omega};
 
+pub use figure_spec::{CameraKind, FigureSpec, HiddenStyle};
 pub use presets::{Preset, preset, presets};
 
 /// Runs longer than this many frames need `output.max_frames` raised explicitly.
@@ -76,6 +78,12 @@ pub enum MotionSpec {
         initial: EulerAngles,
         rates: EulerRates,
     },
+    /// The sweep to `target` in the first half, then the single rotation of Euler's theorem
+    /// from the space axes to the same orientation in the second.
+    EulerTheorem {
+        target: EulerAngles,
+        easing: Easing,
+    },
 }
 
 impl MotionSpec {
@@ -86,6 +94,7 @@ impl MotionSpec {
             MotionSpec::HeavyTop { .. } => "heavy_top",
             MotionSpec::EulerSweep { .. } => "euler_sweep",
             MotionSpec::EulerRates { .. } => "euler_rates",
+            MotionSpec::EulerTheorem { .. } => "euler_theorem",
         }
     }
 }
@@ -106,6 +115,7 @@ pub struct Scene {
     /// Seconds.
     pub duration: f64,
     pub output: Output,
+    pub figure: FigureSpec,
     /// `round(duration · fps)`.
     pub frame_count: u64,
     /// The source text, as read (for hashing into manifests).
@@ -171,6 +181,10 @@ impl Scene {
                     duration: self.duration,
                     easing: *easing,
                 },
+                moments,
+            },
+            MotionSpec::EulerTheorem { target, easing } => Motion::EulerTheorem {
+                theorem: EulerTheorem::new(*target, self.duration, *easing),
                 moments,
             },
             MotionSpec::EulerRates { initial, rates } => Motion::EulerRates {

@@ -17,6 +17,11 @@ const PRESETS: &[Preset] = &[
         source: include_str!("../../scenes/euler-sweep.toml"),
     },
     Preset {
+        name: "euler-theorem",
+        summary: "the same orientation by the sweep, then by one rotation χ about the Euler axis",
+        source: include_str!("../../scenes/euler-theorem.toml"),
+    },
+    Preset {
         name: "ex14-symmetric-box",
         summary: "Example 14: torque-free box with edges 2a, 2a, 2b; ω precesses about z′",
         source: include_str!("../../scenes/ex14-symmetric-box.toml"),

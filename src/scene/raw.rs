@@ -4,6 +4,7 @@ use glam::DVec3;
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::figure_spec::{FigureSpec, RawFigure};
 use super::{
     Body, DEFAULT_MAX_FRAMES, MAX_IMAGE_SIDE, MotionSpec, Output, Scene, SceneError, initial_omega,
     resolve_moments, validate_moments,
@@ -20,6 +21,7 @@ struct RawScene {
     body: S<RawBody>,
     motion: S<RawMotion>,
     output: Option<S<RawOutput>>,
+    figure: Option<S<RawFigure>>,
 }
 
 #[derive(Deserialize)]
@@ -55,7 +57,13 @@ struct RawOutput {
     max_frames: Option<S<u64>>,
 }
 
-const MOTION_TYPES: [&str; 4] = ["torque_free", "heavy_top", "euler_sweep", "euler_rates"];
+const MOTION_TYPES: [&str; 5] = [
+    "torque_free",
+    "heavy_top",
+    "euler_sweep",
+    "euler_rates",
+    "euler_theorem",
+];
 
 struct Context<'a> {
     source: &'a str,
@@ -248,7 +256,8 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             span_of(&m.com_distance),
         )?;
     }
-    if kind != "euler_sweep" {
+    let sweeps = matches!(kind, "euler_sweep" | "euler_theorem");
+    if !sweeps {
         not_for(
             m.euler_target.is_some(),
             "euler_target",
@@ -295,7 +304,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                 com_distance,
             }
         }
-        "euler_sweep" => {
+        "euler_sweep" | "euler_theorem" => {
             not_for(
                 m.euler.is_some() || m.euler_deg.is_some(),
                 "euler (the sweep starts from 0, 0, 0)",
@@ -316,13 +325,15 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             .ok_or_else(|| {
                 cx.spanned(
                     &raw.motion,
-                    "an euler_sweep needs `euler_target` or `euler_deg_target`",
+                    format!("an {kind} needs `euler_target` or `euler_deg_target`"),
                 )
             })?;
             let easing = m.easing.as_ref().map(|e| *e.get_ref()).unwrap_or_default();
-            MotionSpec::EulerSweep {
-                target: EulerAngles::new(target[0], target[1], target[2]),
-                easing,
+            let target = EulerAngles::new(target[0], target[1], target[2]);
+            if kind == "euler_sweep" {
+                MotionSpec::EulerSweep { target, easing }
+            } else {
+                MotionSpec::EulerTheorem { target, easing }
             }
         }
         _ => {
@@ -390,8 +401,13 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             format!("duration × fps = {} rounds to no frame", duration * fps),
         ));
     }
+    let figure = match &raw.figure {
+        Some(f) => FigureSpec::resolve(f.get_ref().clone(), kind).map_err(|m| cx.spanned(f, m))?,
+        None => FigureSpec::resolve(RawFigure::default(), kind).map_err(|m| cx.at(0, m))?,
+    };
     Ok(Scene {
         name,
+        figure,
         body: Body {
             half_extents: DVec3::from_array(half_extents),
             mass,

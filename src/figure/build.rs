@@ -1,0 +1,505 @@
+//! Builds the [`Frame`] of one instant.
+
+use std::f64::consts::PI;
+
+use glam::{DMat3, DVec3, Vec3};
+
+use super::frame::*;
+use crate::dynamics::{Motion, State};
+use crate::rotation::{EulerAngles, elementary};
+use crate::scene::{CameraKind, FigureSpec, HiddenStyle, MotionSpec, Scene};
+
+// Okabe–Ito colours (colour-blind safe); each body axis echoes its space axis in hue.
+const X_HUE: [f32; 3] = [0.835, 0.369, 0.0];
+const Y_HUE: [f32; 3] = [0.0, 0.620, 0.451];
+const Z_HUE: [f32; 3] = [0.0, 0.447, 0.698];
+const NODES: [f32; 3] = [0.800, 0.475, 0.655];
+const OMEGA: [f32; 3] = [0.902, 0.624, 0.0];
+const MOMENTUM: [f32; 3] = [0.337, 0.706, 0.914];
+const INK: [f32; 3] = [0.2, 0.2, 0.2];
+
+fn rgb(c: [f32; 3]) -> Color {
+    Color([c[0], c[1], c[2], 1.0])
+}
+
+/// Space axes are a darker shade of the hue, so the two triads read apart.
+fn darker(c: [f32; 3]) -> Color {
+    Color([c[0] * 0.62, c[1] * 0.62, c[2] * 0.62, 1.0])
+}
+
+fn v(d: DVec3) -> Vec3 {
+    d.as_vec3()
+}
+
+/// The figure of a scene: its settled style and the scales that stay fixed over the run.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    spec: FigureSpec,
+    motion_type: MotionSpec,
+    half_extents: DVec3,
+    /// The body's centre in body axes (the heavy top turns about a point below it).
+    body_offset: DVec3,
+    space_axis: f64,
+    body_axis: f64,
+    omega_scale: f64,
+    momentum_scale: f64,
+    duration: f64,
+    aspect: f64,
+}
+
+impl Figure {
+    pub fn new(scene: &Scene, motion: &Motion) -> Self {
+        let body_offset = match scene.motion {
+            MotionSpec::HeavyTop { com_distance, .. } => DVec3::Z * com_distance,
+            _ => DVec3::ZERO,
+        };
+        let h = scene.body.half_extents;
+        let reach = (body_offset.abs() + h).length();
+        let space_axis = 1.55 * reach + 0.25;
+        let body_axis = 1.3 * reach + 0.15;
+        // ω and L arrows are scaled so that their longest over the run is about an axis long.
+        let (mut max_omega, mut max_l) = (0.0f64, 0.0f64);
+        for k in 0..=200 {
+            let s = motion.state(scene.duration * k as f64 / 200.0);
+            max_omega = max_omega.max(s.omega.length());
+            max_l = max_l.max(s.angular_momentum.length());
+        }
+        let scale = |m: f64| if m > 0.0 { 0.95 * space_axis / m } else { 0.0 };
+        Self {
+            spec: scene.figure.clone(),
+            motion_type: scene.motion.clone(),
+            half_extents: h,
+            body_offset,
+            space_axis,
+            body_axis,
+            omega_scale: scale(max_omega),
+            momentum_scale: scale(max_l),
+            duration: scene.duration,
+            aspect: scene.output.size[0] as f64 / scene.output.size[1] as f64,
+        }
+    }
+
+    pub fn spec(&self) -> &FigureSpec {
+        &self.spec
+    }
+
+    fn hidden(&self, opacity: f32) -> Hidden {
+        match self.spec.hidden {
+            HiddenStyle::Dashed => Hidden::Dashed {
+                dash: Dash { on: 6.0, off: 5.0 },
+                opacity,
+            },
+            HiddenStyle::Faded => Hidden::Faded {
+                opacity: 0.3 * opacity,
+            },
+            HiddenStyle::Omitted => Hidden::Omitted,
+            HiddenStyle::Shown => Hidden::Shown,
+        }
+    }
+
+    fn width(&self, w: f32) -> f32 {
+        w * self.spec.line_width as f32
+    }
+
+    fn camera(&self) -> Camera {
+        let s = &self.spec;
+        let target = s
+            .target
+            .map(DVec3::from_array)
+            .unwrap_or(DVec3::Z * (0.18 * self.space_axis));
+        let (az, el) = (s.azimuth_deg.to_radians(), s.elevation_deg.to_radians());
+        let direction = DVec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+        // Fit the space axes: a view about 2.5 axis lengths high (or wide, for tall images).
+        let fit = 2.1 * self.space_axis * (1.0f64).max(1.4 / self.aspect) / s.zoom;
+        let fov = s.fov_deg.to_radians();
+        let distance = s.distance.unwrap_or(0.5 * fit / (0.5 * fov).tan());
+        let eye = s
+            .eye
+            .map(DVec3::from_array)
+            .unwrap_or(target + direction * distance.max(4.0 * self.space_axis));
+        let projection = match s.camera {
+            CameraKind::Orthographic => Projection::Orthographic { height: fit as f32 },
+            CameraKind::Perspective => Projection::Perspective { fov_y: fov as f32 },
+        };
+        let eye = if s.camera == CameraKind::Perspective && s.eye.is_none() {
+            target + direction * distance
+        } else {
+            eye
+        };
+        Camera {
+            eye: v(eye),
+            target: v(target),
+            up: Vec3::Z,
+            projection,
+        }
+    }
+
+    fn arrow_line(
+        &self,
+        from: DVec3,
+        to: DVec3,
+        color: Color,
+        width: f32,
+        hidden_opacity: f32,
+    ) -> Line {
+        Line {
+            points: vec![v(from), v(to)],
+            color,
+            width: self.width(width),
+            dash: None,
+            hidden: self.hidden(hidden_opacity),
+            arrow: Some((
+                12.0 * self.spec.line_width as f32,
+                4.5 * self.spec.line_width as f32,
+            )),
+        }
+    }
+
+    fn label(
+        &self,
+        labels: &mut Vec<Label>,
+        anchor: DVec3,
+        text: &str,
+        color: Color,
+        offset: [f32; 2],
+    ) {
+        if self.spec.labels {
+            labels.push(Label {
+                anchor: v(anchor),
+                text: text.into(),
+                color,
+                size: self.spec.label_size as f32,
+                offset,
+            });
+        }
+    }
+
+    /// An arc of radius r from `from` turning about `axis` by `angle` (both unit), as a polyline.
+    fn arc(&self, axis: DVec3, from: DVec3, angle: f64, r: f64, color: Color) -> Line {
+        let steps = ((angle.abs() / (PI / 90.0)).ceil() as usize).max(2);
+        let points = (0..=steps)
+            .map(|i| {
+                let a = angle * i as f64 / steps as f64;
+                v(rotate(from, axis, a) * r)
+            })
+            .collect();
+        Line {
+            points,
+            color,
+            width: self.width(1.8),
+            dash: None,
+            hidden: self.hidden(0.7),
+            arrow: Some((
+                9.0 * self.spec.line_width as f32,
+                3.6 * self.spec.line_width as f32,
+            )),
+        }
+    }
+
+    /// The frame at time t.
+    pub fn frame(&self, motion: &Motion, t: f64) -> Frame {
+        let state = motion.state(t);
+        let s = &self.spec;
+        let mut lines = Vec::new();
+        let mut labels = Vec::new();
+        let mut meshes = Vec::new();
+        let a = state.orientation;
+        let to_space = a.transpose();
+        let label_offset = [6.0, -6.0];
+
+        if s.show_box {
+            let color = Color::from_hex(&s.box_color)
+                .unwrap_or(Color::WHITE)
+                .with_alpha(s.box_opacity as f32);
+            meshes.push(self.box_mesh(to_space, color));
+        }
+        if s.show_box && s.edges {
+            lines.extend(self.box_edges(to_space));
+        }
+        if s.space_axes {
+            for (i, (hue, name)) in [(X_HUE, "x"), (Y_HUE, "y"), (Z_HUE, "z")]
+                .into_iter()
+                .enumerate()
+            {
+                let tip = DVec3::AXES[i] * self.space_axis;
+                lines.push(self.arrow_line(DVec3::ZERO, tip, darker(hue), 2.2, 0.75));
+                self.label(&mut labels, tip, name, darker(hue), label_offset);
+            }
+        }
+        if s.body_axes {
+            for (i, (hue, name)) in [(X_HUE, "x′"), (Y_HUE, "y′"), (Z_HUE, "z′")]
+                .into_iter()
+                .enumerate()
+            {
+                let tip = to_space * DVec3::AXES[i] * self.body_axis;
+                lines.push(self.arrow_line(DVec3::ZERO, tip, rgb(hue), 3.4, 0.85));
+                self.label(&mut labels, tip, name, rgb(hue), label_offset);
+            }
+        }
+        self.euler_construction(&state, motion, t, &mut lines, &mut labels);
+        if s.omega && self.omega_scale > 0.0 {
+            let w = to_space * state.omega * self.omega_scale;
+            if w.length() > 1e-9 {
+                lines.push(self.arrow_line(DVec3::ZERO, w, rgb(OMEGA), 3.0, 0.8));
+                self.label(&mut labels, w, "ω", rgb(OMEGA), label_offset);
+            }
+        }
+        if s.angular_momentum && self.momentum_scale > 0.0 {
+            let l = state.angular_momentum * self.momentum_scale;
+            if l.length() > 1e-9 {
+                lines.push(self.arrow_line(DVec3::ZERO, l, rgb(MOMENTUM), 3.0, 0.8));
+                self.label(&mut labels, l, "L", rgb(MOMENTUM), label_offset);
+            }
+        }
+        if s.trail && s.trail_duration > 0.0 {
+            // The path of the tip of z′ over the last trail_duration seconds, recomputed from
+            // the motion so that each frame stands alone.
+            let start = (t - s.trail_duration).max(0.0);
+            let samples = (((t - start) * 60.0).ceil() as usize).max(1);
+            let points: Vec<Vec3> = (0..=samples)
+                .map(|i| {
+                    let ti = start + (t - start) * i as f64 / samples as f64;
+                    v(motion.state(ti).orientation.row(2) * self.body_axis)
+                })
+                .collect();
+            if t > start {
+                lines.push(Line {
+                    points,
+                    color: rgb(Z_HUE).with_alpha(0.55),
+                    width: self.width(2.0),
+                    dash: None,
+                    hidden: self.hidden(0.5),
+                    arrow: None,
+                });
+            }
+        }
+        let background = if s.background == "transparent" {
+            Color::TRANSPARENT
+        } else {
+            Color::from_hex(&s.background).unwrap_or(Color::WHITE)
+        };
+        let camera = self.camera();
+        let toward_eye = (camera.eye - camera.target).normalize();
+        let light =
+            (toward_eye + Vec3::Z * 0.9 + toward_eye.cross(Vec3::Z).normalize_or_zero() * 0.6)
+                .normalize();
+        Frame {
+            background,
+            camera,
+            light,
+            meshes,
+            lines,
+            labels,
+        }
+    }
+
+    /// Line of nodes, angle arcs, intermediate axes and Euler's axis, as the motion has them.
+    fn euler_construction(
+        &self,
+        state: &State,
+        motion: &Motion,
+        t: f64,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let s = &self.spec;
+        let ink = rgb(INK);
+        let (angles, single_rotation) = match (&self.motion_type, motion) {
+            (MotionSpec::EulerTheorem { .. }, Motion::EulerTheorem { theorem, .. }) => {
+                let single = theorem.single_rotation(t);
+                (if single { None } else { Some(state.euler) }, single)
+            }
+            _ => (Some(state.euler), false),
+        };
+        let e: EulerAngles = angles.unwrap_or(state.euler);
+        let nodes = e.line_of_nodes();
+        let sweep_started = e.phi.abs() > 1e-9 || e.theta.abs() > 1e-9;
+        if s.line_of_nodes && angles.is_some() && sweep_started {
+            let r = self.space_axis * 1.05;
+            lines.push(Line {
+                points: vec![v(-nodes * r * 0.55), v(nodes * r)],
+                color: rgb(NODES),
+                width: self.width(2.2),
+                dash: Some(Dash { on: 10.0, off: 6.0 }),
+                hidden: self.hidden(0.6),
+                arrow: None,
+            });
+            self.label(labels, nodes * r, "N", rgb(NODES), [6.0, 4.0]);
+        }
+        if s.angle_arcs && angles.is_some() {
+            let min = 0.5f64.to_radians();
+            if e.phi.abs() > min {
+                let r = 0.5 * self.body_axis;
+                lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, ink));
+                let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r * 1.12;
+                self.label(labels, mid, "φ", ink, [-4.0, 18.0]);
+            }
+            if e.theta.abs() > min {
+                let r = 0.62 * self.body_axis;
+                lines.push(self.arc(nodes, DVec3::Z, e.theta, r, ink));
+                let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r * 1.1;
+                self.label(labels, mid, "θ", ink, [6.0, -4.0]);
+            }
+            if e.psi.abs() > min {
+                let z_body = e.matrix().row(2);
+                let r = 0.42 * self.body_axis;
+                lines.push(self.arc(z_body, nodes, e.psi, r, ink));
+                let mid = rotate(nodes, z_body, 0.5 * e.psi) * r * 1.15;
+                self.label(labels, mid, "ψ", ink, [4.0, 4.0]);
+            }
+        }
+        if s.intermediate_axes && angles.is_some() {
+            let faint = Color([0.45, 0.45, 0.45, 0.7]);
+            let first = elementary(2, e.phi);
+            let second = first * elementary(0, e.theta);
+            for (frame, names) in [(first, ["x₁", "y₁", "z₁"]), (second, ["x₂", "y₂", "z₂"])]
+            {
+                for (i, name) in names.iter().enumerate() {
+                    let tip = frame * DVec3::AXES[i] * (0.85 * self.body_axis);
+                    lines.push(Line {
+                        points: vec![Vec3::ZERO, v(tip)],
+                        color: faint,
+                        width: self.width(1.3),
+                        dash: None,
+                        hidden: self.hidden(0.5),
+                        arrow: None,
+                    });
+                    self.label(labels, tip, name, faint, [4.0, -4.0]);
+                }
+            }
+        }
+        if s.euler_axis
+            && let Motion::EulerTheorem { theorem, .. } = motion
+            && let Some(n) = theorem.axis.axis
+        {
+            let r = self.space_axis;
+            lines.push(Line {
+                points: vec![v(-n * r * 0.6), v(n * r)],
+                color: ink,
+                width: self.width(2.2),
+                dash: Some(Dash { on: 14.0, off: 5.0 }),
+                hidden: self.hidden(0.6),
+                arrow: None,
+            });
+            let chi = theorem.axis.angle.to_degrees();
+            self.label(
+                labels,
+                n * r,
+                &format!("n   χ = {chi:.1}°"),
+                ink,
+                [6.0, 4.0],
+            );
+            if single_rotation {
+                // The turn so far, as an arc about n.
+                let (so_far, _) = theorem_progress(motion, t);
+                let perp = any_perpendicular(n);
+                if so_far.abs() > 1e-3 {
+                    lines.push(self.arc(n, perp, so_far, 0.35 * self.body_axis, ink));
+                }
+            }
+        }
+    }
+
+    fn box_mesh(&self, to_space: DMat3, color: Color) -> Mesh {
+        let corners = self.corners(to_space);
+        let mut triangles = Vec::with_capacity(12);
+        let mut normals = Vec::with_capacity(12);
+        for axis in 0..3 {
+            for sign in [-1.0, 1.0] {
+                let normal = to_space * (DVec3::AXES[axis] * sign);
+                let face: Vec<usize> = (0..8)
+                    .filter(|&i| ((i >> axis) & 1 == 1) == (sign > 0.0))
+                    .collect();
+                // Corners of a face, ordered around it: the two other axes' bits in Gray order.
+                let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
+                let pick = |bu: usize, bw: usize| {
+                    face.iter()
+                        .copied()
+                        .find(|&i| (i >> u) & 1 == bu && (i >> w) & 1 == bw)
+                        .unwrap()
+                };
+                let quad = [pick(0, 0), pick(1, 0), pick(1, 1), pick(0, 1)];
+                let [p0, p1, p2, p3] = quad.map(|i| v(corners[i]));
+                let n = v(normal);
+                // Wind counter-clockwise seen from outside.
+                let (p1, p3) = if (p1 - p0).cross(p2 - p0).dot(n) < 0.0 {
+                    (p3, p1)
+                } else {
+                    (p1, p3)
+                };
+                triangles.push([p0, p1, p2]);
+                triangles.push([p0, p2, p3]);
+                normals.push(n);
+                normals.push(n);
+            }
+        }
+        Mesh {
+            triangles,
+            normals,
+            color,
+        }
+    }
+
+    /// The box's corners in space; corner i has bit k set where its k-th coordinate is +.
+    fn corners(&self, to_space: DMat3) -> [DVec3; 8] {
+        let h = self.half_extents;
+        std::array::from_fn(|i| {
+            let sign = |k: usize| if (i >> k) & 1 == 1 { 1.0 } else { -1.0 };
+            to_space * (self.body_offset + DVec3::new(sign(0) * h.x, sign(1) * h.y, sign(2) * h.z))
+        })
+    }
+
+    fn box_edges(&self, to_space: DMat3) -> Vec<Line> {
+        let corners = self.corners(to_space);
+        let mut out = Vec::with_capacity(12);
+        for i in 0..8usize {
+            for k in 0..3 {
+                let j = i | (1 << k);
+                if j != i {
+                    out.push(Line {
+                        points: vec![v(corners[i]), v(corners[j])],
+                        color: Color([0.25, 0.25, 0.25, 1.0]),
+                        width: self.width(1.6),
+                        dash: None,
+                        hidden: match self.spec.hidden {
+                            HiddenStyle::Shown => Hidden::Shown,
+                            HiddenStyle::Omitted => Hidden::Omitted,
+                            HiddenStyle::Faded => Hidden::Faded { opacity: 0.25 },
+                            HiddenStyle::Dashed => Hidden::Dashed {
+                                dash: Dash { on: 5.0, off: 4.0 },
+                                opacity: 0.55,
+                            },
+                        },
+                        arrow: None,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Scene duration (for callers that sample the figure).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+}
+
+fn theorem_progress(motion: &Motion, t: f64) -> (f64, f64) {
+    if let Motion::EulerTheorem { theorem, .. } = motion {
+        let half = theorem.sweep.duration;
+        let (f, _) = theorem.sweep.easing.eval((t - half) / half);
+        return (theorem.axis.angle * f, theorem.axis.angle);
+    }
+    (0.0, 0.0)
+}
+
+fn any_perpendicular(n: DVec3) -> DVec3 {
+    let helper = if n.z.abs() < 0.9 { DVec3::Z } else { DVec3::X };
+    (helper - n * helper.dot(n)).normalize()
+}
+
+/// Active rotation of `p` about the unit `axis` by `angle` (Rodrigues).
+fn rotate(p: DVec3, axis: DVec3, angle: f64) -> DVec3 {
+    let (s, c) = angle.sin_cos();
+    p * c + axis.cross(p) * s + axis * axis.dot(p) * (1.0 - c)
+}

@@ -1,0 +1,132 @@
+//! The resolved picture of one instant: primitives in world space (f32), colours, widths and
+//! styles settled. The renderer draws exactly this and knows nothing of Euler angles.
+
+use glam::Vec3;
+
+/// An sRGB colour with straight alpha, components in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Color(pub [f32; 4]);
+
+impl Color {
+    pub const WHITE: Color = Color([1.0, 1.0, 1.0, 1.0]);
+    pub const TRANSPARENT: Color = Color([0.0, 0.0, 0.0, 0.0]);
+
+    /// From `#rrggbb` or `#rrggbbaa`.
+    pub fn from_hex(hex: &str) -> Option<Color> {
+        let h = hex.strip_prefix('#')?;
+        if !(h.len() == 6 || h.len() == 8) || !h.is_ascii() {
+            return None;
+        }
+        let byte = |i: usize| {
+            u8::from_str_radix(&h[i..i + 2], 16)
+                .ok()
+                .map(|b| b as f32 / 255.0)
+        };
+        let alpha = if h.len() == 8 { byte(6)? } else { 1.0 };
+        Some(Color([byte(0)?, byte(2)?, byte(4)?, alpha]))
+    }
+
+    pub fn with_alpha(self, alpha: f32) -> Color {
+        let [r, g, b, _] = self.0;
+        Color([r, g, b, alpha])
+    }
+
+    /// Linear-light RGB (for shading and blending), straight alpha.
+    pub fn linear(self) -> [f32; 4] {
+        let f = |c: f32| {
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        let [r, g, b, a] = self.0;
+        [f(r), f(g), f(b), a]
+    }
+
+    pub fn to_rgba8(self) -> [u8; 4] {
+        self.0.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+    }
+}
+
+/// How the camera projects.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Projection {
+    /// Vertical field of view in radians.
+    Perspective { fov_y: f32 },
+    /// Height of the view in world units.
+    Orthographic { height: f32 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    pub projection: Projection,
+}
+
+/// Dash pattern in pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dash {
+    pub on: f32,
+    pub off: f32,
+}
+
+/// How the parts of a line hidden behind a surface are drawn (the textbook's hidden lines).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Hidden {
+    /// Dashed, with the line's colour at this opacity.
+    Dashed { dash: Dash, opacity: f32 },
+    /// Solid at this opacity.
+    Faded { opacity: f32 },
+    /// Not drawn.
+    Omitted,
+    /// Drawn as if visible (shows through).
+    Shown,
+}
+
+/// A polyline of constant width.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line {
+    pub points: Vec<Vec3>,
+    pub color: Color,
+    /// Pixels at 720 lines of height (scaled with the image).
+    pub width: f32,
+    pub dash: Option<Dash>,
+    pub hidden: Hidden,
+    /// An arrowhead at the last point: length and half-width in pixels at 720p.
+    pub arrow: Option<(f32, f32)>,
+}
+
+/// A flat-shaded triangle mesh (the body).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    /// Three vertices per triangle, with one normal per triangle.
+    pub triangles: Vec<[Vec3; 3]>,
+    pub normals: Vec<Vec3>,
+    pub color: Color,
+}
+
+/// Text anchored at a point in space, offset in pixels (at 720p) on the screen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Label {
+    pub anchor: Vec3,
+    pub text: String,
+    pub color: Color,
+    /// Font size in pixels at 720p.
+    pub size: f32,
+    pub offset: [f32; 2],
+}
+
+/// Everything to draw for one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub background: Color,
+    pub camera: Camera,
+    /// Direction towards the key light, world space.
+    pub light: Vec3,
+    pub meshes: Vec<Mesh>,
+    pub lines: Vec<Line>,
+    pub labels: Vec<Label>,
+}

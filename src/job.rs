@@ -1,0 +1,132 @@
+//! A render job: a scene's frames through the figure, the renderer and the PNG writer.
+
+use std::collections::BTreeMap;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use crate::dynamics::Motion;
+use crate::figure::Figure;
+use crate::output::sequence::{
+    FrameRecord, Manifest, SequenceWriter, frame_file_name, reusable_frames, sha256_hex,
+};
+use crate::render::{Image, RenderError, Renderer};
+use crate::scene::Scene;
+
+#[derive(Debug, thiserror::Error)]
+pub enum JobError {
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: io::Error },
+}
+
+/// Which frames to make and where.
+#[derive(Debug, Clone)]
+pub struct SequenceOptions {
+    pub out_dir: PathBuf,
+    /// Frame k is at `k / fps`, k = 0 … frame_count − 1.
+    pub fps: f64,
+    pub frame_count: u64,
+    pub size: [u32; 2],
+    /// Keep intact frames of an earlier run with the same settings.
+    pub resume: bool,
+    /// PNG encoding threads.
+    pub workers: usize,
+}
+
+/// Renders one instant to memory.
+pub fn render_image(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    t: f64,
+    size: [u32; 2],
+) -> Result<Image, RenderError> {
+    let mut scene = scene.clone();
+    scene.output.size = size;
+    let figure = Figure::new(&scene, motion);
+    renderer.render(&figure.frame(motion, t), size[0], size[1])
+}
+
+/// Renders a PNG sequence with its manifest. `progress(done, total)` is called as frames finish.
+pub fn render_sequence(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    options: &SequenceOptions,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Manifest, JobError> {
+    let dir = &options.out_dir;
+    let io_error = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| JobError::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io_error(dir))?;
+    let mut sized = scene.clone();
+    sized.output.size = options.size;
+    let figure = Figure::new(&sized, motion);
+    let manifest_path = dir.join("manifest.json");
+    let mut manifest = Manifest {
+        rotviz_version: env!("CARGO_PKG_VERSION").into(),
+        scene: scene.name.clone(),
+        scene_origin: scene.origin.clone(),
+        scene_sha256: sha256_hex(scene.source.as_bytes()),
+        frame_count: options.frame_count,
+        fps: options.fps,
+        size: options.size,
+        msaa: renderer.samples(),
+        adapter: renderer.adapter_description(),
+        backend: renderer.backend_name(),
+        complete: false,
+        frames: Vec::new(),
+    };
+    let mut reused: BTreeMap<String, FrameRecord> = BTreeMap::new();
+    if options.resume
+        && let Some(previous) = Manifest::read(&manifest_path)
+        && previous.same_render(&manifest)
+    {
+        reused = reusable_frames(dir, &previous);
+    }
+    let mut records: BTreeMap<u64, FrameRecord> = BTreeMap::new();
+    let total = options.frame_count;
+    let mut writer = SequenceWriter::new(dir, options.workers);
+    let mut last_flush = Instant::now();
+    let mut done = 0u64;
+    for k in 0..total {
+        let t = k as f64 / options.fps;
+        let file = frame_file_name(k, total);
+        if let Some(record) = reused.get(&file).filter(|r| r.t == t) {
+            records.insert(k, record.clone());
+            done += 1;
+            progress(done, total);
+            continue;
+        }
+        let image = renderer.render(&figure.frame(motion, t), options.size[0], options.size[1])?;
+        writer.push(k, t, file, image).map_err(io_error(dir))?;
+        for (index, record) in writer.finished().map_err(io_error(dir))? {
+            records.insert(index, record);
+            done += 1;
+            progress(done, total);
+        }
+        // The manifest is refreshed now and then, so an interrupted run can resume.
+        if last_flush.elapsed() > Duration::from_secs(2) {
+            manifest.frames = records.values().cloned().collect();
+            manifest
+                .write(&manifest_path)
+                .map_err(io_error(&manifest_path))?;
+            last_flush = Instant::now();
+        }
+    }
+    for (index, record) in writer.finish().map_err(io_error(dir))? {
+        records.insert(index, record);
+        done += 1;
+        progress(done, total);
+    }
+    manifest.frames = records.into_values().collect();
+    manifest.complete = true;
+    manifest
+        .write(&manifest_path)
+        .map_err(io_error(&manifest_path))?;
+    Ok(manifest)
+}

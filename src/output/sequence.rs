@@ -1,0 +1,201 @@
+//! PNG sequences: frames encoded on worker threads while the next frame renders, each written
+//! atomically, and a manifest (`manifest.json`) that records what was made and lets `--resume`
+//! skip what is already there and intact.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::write_atomically;
+use crate::render::Image;
+
+/// One frame as the manifest records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrameRecord {
+    pub file: String,
+    pub t: f64,
+    pub sha256: String,
+}
+
+/// What a render made. Rewritten as frames finish, so an interrupted run can be resumed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub rotviz_version: String,
+    pub scene: String,
+    pub scene_origin: String,
+    pub scene_sha256: String,
+    pub frame_count: u64,
+    pub fps: f64,
+    pub size: [u32; 2],
+    pub msaa: u32,
+    pub adapter: String,
+    pub backend: String,
+    pub complete: bool,
+    pub frames: Vec<FrameRecord>,
+}
+
+impl Manifest {
+    /// Whether `other` describes the same render settings (so its frames can be reused).
+    pub fn same_render(&self, other: &Manifest) -> bool {
+        self.scene_sha256 == other.scene_sha256
+            && self.frame_count == other.frame_count
+            && self.fps == other.fps
+            && self.size == other.size
+            && self.msaa == other.msaa
+            && self.adapter == other.adapter
+    }
+
+    pub fn read(path: &Path) -> Option<Manifest> {
+        serde_json::from_str(&fs::read_to_string(path).ok()?).ok()
+    }
+
+    pub fn write(&self, path: &Path) -> io::Result<()> {
+        let text = serde_json::to_string_pretty(self).map_err(io::Error::other)?;
+        write_atomically(path, |out| {
+            out.write_all(text.as_bytes())
+                .and_then(|()| out.write_all(b"\n"))
+        })
+    }
+}
+
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    let digest = Sha256::digest(bytes);
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Encodes RGBA8 as PNG: fast deflate (frames are mostly flat background, which compresses
+/// well even so), deterministic.
+pub fn encode_png(image: &Image) -> io::Result<Vec<u8>> {
+    use image::ImageEncoder;
+    let mut out = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new_with_quality(
+        &mut out,
+        image::codecs::png::CompressionType::Fast,
+        image::codecs::png::FilterType::Adaptive,
+    );
+    encoder
+        .write_image(
+            &image.pixels,
+            image.width,
+            image.height,
+            image::ExtendedColorType::Rgba8,
+        )
+        .map_err(io::Error::other)?;
+    Ok(out)
+}
+
+/// The file name of frame k in a sequence of `count`.
+pub fn frame_file_name(k: u64, count: u64) -> String {
+    let digits = count.saturating_sub(1).to_string().len().max(5);
+    format!("frame_{k:0digits$}.png")
+}
+
+/// Writes frames handed to it on `workers` threads; collects their records.
+pub struct SequenceWriter {
+    sender: Option<mpsc::SyncSender<(u64, f64, String, Image)>>,
+    results: mpsc::Receiver<io::Result<(u64, FrameRecord)>>,
+    threads: Vec<std::thread::JoinHandle<()>>,
+    dir: PathBuf,
+    pending: usize,
+}
+
+impl SequenceWriter {
+    pub fn new(dir: &Path, workers: usize) -> Self {
+        // A short queue: rendering may run ahead of encoding by a few frames, no more, so memory
+        // does not grow with the frame count.
+        let (sender, receiver) = mpsc::sync_channel::<(u64, f64, String, Image)>(workers * 2);
+        let receiver = std::sync::Arc::new(std::sync::Mutex::new(receiver));
+        let (result_sender, results) = mpsc::channel();
+        let threads = (0..workers.max(1))
+            .map(|_| {
+                let receiver = receiver.clone();
+                let results = result_sender.clone();
+                let dir = dir.to_path_buf();
+                std::thread::spawn(move || {
+                    loop {
+                        let job = receiver.lock().expect("queue lock").recv();
+                        let Ok((k, t, file, image)) = job else { break };
+                        let outcome = encode_png(&image).and_then(|png| {
+                            write_atomically(&dir.join(&file), |out| out.write_all(&png))?;
+                            Ok((
+                                k,
+                                FrameRecord {
+                                    file,
+                                    t,
+                                    sha256: sha256_hex(&png),
+                                },
+                            ))
+                        });
+                        if results.send(outcome).is_err() {
+                            break;
+                        }
+                    }
+                })
+            })
+            .collect();
+        Self {
+            sender: Some(sender),
+            results,
+            threads,
+            dir: dir.to_path_buf(),
+            pending: 0,
+        }
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Queues a frame (blocks while the queue is full).
+    pub fn push(&mut self, k: u64, t: f64, file: String, image: Image) -> io::Result<()> {
+        self.pending += 1;
+        self.sender
+            .as_ref()
+            .expect("writer is open")
+            .send((k, t, file, image))
+            .map_err(|_| io::Error::other("the PNG writer threads stopped"))
+    }
+
+    /// Records of frames finished so far, without waiting.
+    pub fn finished(&mut self) -> io::Result<Vec<(u64, FrameRecord)>> {
+        let mut out = Vec::new();
+        while let Ok(result) = self.results.try_recv() {
+            self.pending -= 1;
+            out.push(result?);
+        }
+        Ok(out)
+    }
+
+    /// Waits for every queued frame.
+    pub fn finish(mut self) -> io::Result<Vec<(u64, FrameRecord)>> {
+        self.sender = None;
+        let mut out = Vec::new();
+        while self.pending > 0 {
+            let result = self
+                .results
+                .recv()
+                .map_err(|_| io::Error::other("the PNG writer threads stopped"))?;
+            self.pending -= 1;
+            out.push(result?);
+        }
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+        Ok(out)
+    }
+}
+
+/// Frames of an earlier manifest whose files are still there and intact.
+pub fn reusable_frames(dir: &Path, previous: &Manifest) -> BTreeMap<String, FrameRecord> {
+    previous
+        .frames
+        .iter()
+        .filter(|r| fs::read(dir.join(&r.file)).is_ok_and(|bytes| sha256_hex(&bytes) == r.sha256))
+        .map(|r| (r.file.clone(), r.clone()))
+        .collect()
+}

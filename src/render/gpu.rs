@@ -1,0 +1,558 @@
+//! The wgpu device, pipelines and targets, reused across frames.
+
+use std::str::FromStr;
+
+use wgpu::util::DeviceExt;
+
+use super::text::Labels;
+use super::{Image, RenderError, SegmentInstance, tessellate_lines, view_projection};
+use crate::figure::Frame;
+
+const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// How far lines are pulled towards the eye (NDC depth), so that edges on a face count as
+/// visible.
+const LINE_DEPTH_BIAS: f32 = 1.5e-3;
+
+/// Which graphics API to use (`ROTVIZ_BACKEND`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Backend {
+    /// Vulkan, then GL.
+    Auto,
+    Vulkan,
+    Gl,
+}
+
+impl FromStr for Backend {
+    type Err = RenderError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "" | "auto" => Ok(Backend::Auto),
+            "vulkan" | "vk" => Ok(Backend::Vulkan),
+            "gl" | "opengl" | "gles" => Ok(Backend::Gl),
+            _ => Err(RenderError::UnknownBackend(s.to_string())),
+        }
+    }
+}
+
+impl Backend {
+    /// From `ROTVIZ_BACKEND`, `auto` when unset.
+    pub fn from_env() -> Result<Self, RenderError> {
+        std::env::var("ROTVIZ_BACKEND").unwrap_or_default().parse()
+    }
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Globals {
+    view_proj: [[f32; 4]; 4],
+    light: [f32; 4],
+    viewport: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    color: [f32; 4],
+}
+
+struct Targets {
+    width: u32,
+    height: u32,
+    multisampled: Option<wgpu::TextureView>,
+    resolve: wgpu::Texture,
+    resolve_view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+/// An offscreen renderer: one device, its pipelines and targets, reused frame after frame.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+    max_side: u32,
+    samples: u32,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    mesh_pipeline: wgpu::RenderPipeline,
+    /// Visible (≤), hidden (>) and always-drawn lines.
+    line_pipelines: [wgpu::RenderPipeline; 3],
+    labels: Labels,
+    targets: Option<Targets>,
+}
+
+fn backends(choice: Backend) -> Vec<wgpu::Backends> {
+    match choice {
+        Backend::Auto => vec![wgpu::Backends::VULKAN, wgpu::Backends::GL],
+        Backend::Vulkan => vec![wgpu::Backends::VULKAN],
+        Backend::Gl => vec![wgpu::Backends::GL],
+    }
+}
+
+impl Renderer {
+    /// Opens an adapter of the chosen backend and builds the pipelines for `samples` (1 or 4).
+    pub fn new(choice: Backend, samples: u32) -> Result<Self, RenderError> {
+        let mut tried = Vec::new();
+        let mut found = None;
+        for backends in backends(choice) {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+            desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            let options = wgpu::RequestAdapterOptions::default();
+            match pollster::block_on(instance.request_adapter(&options)) {
+                Ok(adapter) => {
+                    found = Some(adapter);
+                    break;
+                }
+                Err(e) => tried.push(format!("{backends:?}: {e}")),
+            }
+        }
+        let adapter = found.ok_or_else(|| RenderError::NoAdapter {
+            tried: tried.join("; "),
+        })?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("rotviz"),
+            required_limits: limits.clone(),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(e.to_string()))?;
+
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("rotviz"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
+        });
+        let line_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("line.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/line.wgsl").into()),
+        });
+        let premultiplied = Some(wgpu::ColorTargetState {
+            format: COLOR_FORMAT,
+            blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+        });
+        let multisample = wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        };
+        let mesh_attributes =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("mesh"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &mesh_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &mesh_attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &mesh_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: std::slice::from_ref(&premultiplied),
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let line_attributes = wgpu::vertex_attr_array![
+            0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4
+        ];
+        let line_pipeline = |compare: wgpu::CompareFunction, label: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &line_shader,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<SegmentInstance>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &line_attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                // Depth-tested, never depth-writing: lines do not hide one another.
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(compare),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &line_shader,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: std::slice::from_ref(&premultiplied),
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let line_pipelines = [
+            line_pipeline(wgpu::CompareFunction::LessEqual, "lines visible"),
+            line_pipeline(wgpu::CompareFunction::Greater, "lines hidden"),
+            line_pipeline(wgpu::CompareFunction::Always, "lines always"),
+        ];
+        let labels = Labels::new(&device, &queue, COLOR_FORMAT, DEPTH_FORMAT, samples);
+        Ok(Self {
+            device,
+            queue,
+            max_side: limits.max_texture_dimension_2d,
+            info,
+            samples,
+            globals,
+            bind_group,
+            mesh_pipeline,
+            line_pipelines,
+            labels,
+            targets: None,
+        })
+    }
+
+    /// The adapter, in words: name, backend and driver.
+    pub fn adapter_description(&self) -> String {
+        let i = &self.info;
+        let driver = if i.driver_info.is_empty() {
+            i.driver.clone()
+        } else {
+            format!("{} {}", i.driver, i.driver_info)
+        };
+        format!(
+            "{} ({:?}, {:?}; {})",
+            i.name,
+            i.backend,
+            i.device_type,
+            driver.trim()
+        )
+    }
+
+    /// The backend in use, lower case (`vulkan`, `gl`, …), for file names and manifests.
+    pub fn backend_name(&self) -> String {
+        format!("{:?}", self.info.backend).to_ascii_lowercase()
+    }
+
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    fn ensure_targets(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
+        if width > self.max_side || height > self.max_side {
+            return Err(RenderError::TooLarge {
+                width,
+                height,
+                limit: self.max_side,
+            });
+        }
+        if self
+            .targets
+            .as_ref()
+            .is_some_and(|t| t.width == width && t.height == height)
+        {
+            return Ok(());
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label: &str, format, samples, usage| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let multisampled = (self.samples > 1).then(|| {
+            texture("color msaa", COLOR_FORMAT, self.samples, attachment)
+                .create_view(&Default::default())
+        });
+        let resolve = texture(
+            "color",
+            COLOR_FORMAT,
+            1,
+            attachment | wgpu::TextureUsages::COPY_SRC,
+        );
+        let resolve_view = resolve.create_view(&Default::default());
+        let depth = texture("depth", DEPTH_FORMAT, self.samples, attachment)
+            .create_view(&Default::default());
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        self.targets = Some(Targets {
+            width,
+            height,
+            multisampled,
+            resolve,
+            resolve_view,
+            depth,
+            readback,
+            padded_row,
+        });
+        Ok(())
+    }
+
+    /// Renders a frame to an RGBA8 image in memory.
+    pub fn render(&mut self, frame: &Frame, width: u32, height: u32) -> Result<Image, RenderError> {
+        self.ensure_targets(width, height)?;
+        let radius = frame
+            .meshes
+            .iter()
+            .flat_map(|m| m.triangles.iter().flatten())
+            .chain(frame.lines.iter().flat_map(|l| l.points.iter()))
+            .fold(1.0f32, |r, p| r.max(p.length()))
+            + frame.camera.target.length();
+        let view_proj = view_projection(&frame.camera, width as f32 / height as f32, radius);
+        let globals = Globals {
+            view_proj: view_proj.to_cols_array_2d(),
+            light: frame.light.extend(0.0).into(),
+            viewport: [
+                width as f32,
+                height as f32,
+                height as f32 / 720.0,
+                LINE_DEPTH_BIAS,
+            ],
+        };
+        self.queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+
+        let mut vertices = Vec::new();
+        for mesh in &frame.meshes {
+            let color = mesh.color.linear();
+            for (triangle, normal) in mesh.triangles.iter().zip(&mesh.normals) {
+                for p in triangle {
+                    vertices.push(MeshVertex {
+                        position: (*p).into(),
+                        normal: (*normal).into(),
+                        color,
+                    });
+                }
+            }
+        }
+        let passes = tessellate_lines(frame, view_proj, width, height);
+        let mut instances: Vec<SegmentInstance> = Vec::new();
+        let mut ranges = Vec::new();
+        for list in [&passes.visible, &passes.hidden, &passes.always] {
+            let start = instances.len() as u32;
+            instances.extend_from_slice(list);
+            ranges.push(start..instances.len() as u32);
+        }
+        self.labels
+            .prepare(&self.device, &self.queue, frame, view_proj, width, height)?;
+
+        // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
+        let vertex_buffer = (!vertices.is_empty()).then(|| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("mesh"),
+                    contents: bytemuck::cast_slice(&vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+        });
+        let instance_buffer = (!instances.is_empty()).then(|| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("segments"),
+                    contents: bytemuck::cast_slice(&instances),
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+        });
+
+        let targets = self.targets.as_ref().expect("targets were just made");
+        let [r, g, b, a] = frame.background.linear();
+        let clear = wgpu::Color {
+            r: (r * a) as f64,
+            g: (g * a) as f64,
+            b: (b * a) as f64,
+            a: a as f64,
+        };
+        let (view, resolve_target) = match &targets.multisampled {
+            Some(ms) => (ms, Some(&targets.resolve_view)),
+            None => (&targets.resolve_view, None),
+        };
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            if let Some(buffer) = &vertex_buffer {
+                pass.set_pipeline(&self.mesh_pipeline);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(0..vertices.len() as u32, 0..1);
+            }
+            if let Some(buffer) = &instance_buffer {
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                for (pipeline, range) in self.line_pipelines.iter().zip(ranges) {
+                    if !range.is_empty() {
+                        pass.set_pipeline(pipeline);
+                        pass.draw(0..6, range);
+                    }
+                }
+            }
+            self.labels.render(&mut pass)?;
+        }
+        encoder.copy_texture_to_buffer(
+            targets.resolve.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &targets.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(targets.padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        self.queue.submit(Some(encoder.finish()));
+        let slice = targets.readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            let _ = sender.send(result);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let mut pixels = Vec::with_capacity((width * height * 4) as usize);
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| RenderError::Readback(e.to_string()))?;
+            for row in data
+                .chunks(targets.padded_row as usize)
+                .take(height as usize)
+            {
+                pixels.extend_from_slice(&row[..(width * 4) as usize]);
+            }
+        }
+        targets.readback.unmap();
+        if a < 1.0 {
+            unpremultiply(&mut pixels);
+        }
+        Ok(Image {
+            width,
+            height,
+            pixels,
+        })
+    }
+}
+
+/// Premultiplied to straight alpha, for PNG: the target holds sRGB encodings of premultiplied
+/// linear values, so decode, divide by alpha and encode again.
+fn unpremultiply(pixels: &mut [u8]) {
+    let decode: Vec<f32> = (0..256)
+        .map(|i| crate::figure::Color([i as f32 / 255.0, 0.0, 0.0, 1.0]).linear()[0])
+        .collect();
+    let encode = |l: f32| {
+        let c = if l <= 0.003_130_8 {
+            12.92 * l
+        } else {
+            1.055 * l.powf(1.0 / 2.4) - 0.055
+        };
+        (c.clamp(0.0, 1.0) * 255.0).round() as u8
+    };
+    for px in pixels.chunks_exact_mut(4) {
+        let a = px[3];
+        if a > 0 && a < 255 {
+            let alpha = a as f32 / 255.0;
+            for c in &mut px[..3] {
+                *c = encode(decode[*c as usize] / alpha);
+            }
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! Offscreen rendering of a [`Frame`] with wgpu: the body's faces (lit, depth-writing), then
+//! lines in three passes by depth test — visible (≤), hidden behind the body (>, drawn dashed
+//! or faded) and always-shown — then labels with glyphon, into a multisampled sRGB target that
+//! is resolved and read back as RGBA8.
+
+mod gpu;
+mod text;
+
+use glam::{Mat4, Vec3, Vec4};
+
+pub use gpu::{Backend, Renderer};
+
+use crate::figure::{Camera, Frame, Hidden, Projection};
+
+/// Why rendering cannot go on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    #[error(
+        "no graphics adapter found ({tried}). Without a GPU, install Mesa's software renderers: \
+         `apt-get install -y libegl1 libgl1-mesa-dri` (llvmpipe, GL) or \
+         `apt-get install -y mesa-vulkan-drivers libvulkan1` (lavapipe, Vulkan)"
+    )]
+    NoAdapter { tried: String },
+    #[error("could not open the graphics device: {0}")]
+    Device(String),
+    #[error("{width}×{height} exceeds this adapter's texture limit of {limit} pixels a side")]
+    TooLarge { width: u32, height: u32, limit: u32 },
+    #[error("unknown backend {0:?} (expected auto, vulkan or gl)")]
+    UnknownBackend(String),
+    #[error("reading the image back failed: {0}")]
+    Readback(String),
+    #[error("text layout failed: {0}")]
+    Text(String),
+}
+
+/// An RGBA8 image, rows top to bottom, straight (not premultiplied) alpha.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<u8>,
+}
+
+/// View and projection matrices for a frame at an aspect ratio, with near and far planes that
+/// hold the scene (so that depth precision is spent on it).
+pub fn view_projection(camera: &Camera, aspect: f32, scene_radius: f32) -> Mat4 {
+    let view = glam::camera::rh::view::look_at_mat4(camera.eye, camera.target, camera.up);
+    let distance = (camera.eye - camera.target).length();
+    let near_far = |near: f32| (near.max(1e-3), distance + scene_radius * 2.0 + 1.0);
+    let proj = match camera.projection {
+        Projection::Perspective { fov_y } => {
+            let (near, far) = near_far(distance - scene_radius * 2.0 - 1.0);
+            glam::camera::rh::proj::directx::perspective(fov_y, aspect, near, far)
+        }
+        Projection::Orthographic { height } => {
+            let (near, far) = near_far(distance - scene_radius * 2.0 - 1.0);
+            let half_h = 0.5 * height;
+            let half_w = half_h * aspect;
+            glam::camera::rh::proj::directx::orthographic(
+                -half_w, half_w, -half_h, half_h, near, far,
+            )
+        }
+    };
+    proj * view
+}
+
+/// One line-segment (or arrowhead) instance, as the line shader reads it.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct SegmentInstance {
+    p0: [f32; 3],
+    p1: [f32; 3],
+    color: [f32; 4],
+    style: [f32; 4],
+    shape: [f32; 4],
+}
+
+/// Line instances sorted into the three depth passes.
+#[derive(Default)]
+pub(crate) struct LinePasses {
+    pub visible: Vec<SegmentInstance>,
+    pub hidden: Vec<SegmentInstance>,
+    pub always: Vec<SegmentInstance>,
+}
+
+/// Projects to pixels on the CPU (the same matrix the shader uses) so that dash patterns run on
+/// continuously along polylines and arrowheads can be cut out of the line's end.
+pub(crate) fn tessellate_lines(
+    frame: &Frame,
+    view_proj: Mat4,
+    width: u32,
+    height: u32,
+) -> LinePasses {
+    let scale = height as f32 / 720.0;
+    let to_px = |p: Vec3| {
+        let c = view_proj * Vec4::new(p.x, p.y, p.z, 1.0);
+        let w = if c.w.abs() < 1e-9 { 1e-9 } else { c.w };
+        glam::Vec2::new(
+            (c.x / w * 0.5 + 0.5) * width as f32,
+            (0.5 - c.y / w * 0.5) * height as f32,
+        )
+    };
+    let mut passes = LinePasses::default();
+    for line in &frame.lines {
+        if line.points.len() < 2 {
+            continue;
+        }
+        let mut points = line.points.clone();
+        let half_width = 0.5 * line.width * scale;
+        let arrow = line.arrow.map(|(l, w)| (l * scale, w * scale));
+        // Stop the line short of the arrowhead's tip so its round cap stays inside the head.
+        if let Some((length, _)) = arrow {
+            let n = points.len();
+            let (a, b) = (points[n - 2], points[n - 1]);
+            let pixels = (to_px(b) - to_px(a)).length();
+            if pixels > 1e-3 {
+                let cut = (0.7 * length / pixels).min(1.0);
+                points[n - 1] = b + (a - b) * cut;
+            }
+        }
+        let emit = |style_dash: Option<(f32, f32)>, alpha: f32, out: &mut Vec<SegmentInstance>| {
+            let mut color = line.color.linear();
+            color[3] *= alpha;
+            let mut travelled = 0.0;
+            for pair in points.windows(2) {
+                let (on, off) = style_dash.unwrap_or((0.0, 0.0));
+                out.push(SegmentInstance {
+                    p0: pair[0].into(),
+                    p1: pair[1].into(),
+                    color,
+                    style: [half_width, on, off, travelled],
+                    shape: [0.0; 4],
+                });
+                travelled += (to_px(pair[1]) - to_px(pair[0])).length();
+            }
+            if let Some((length, half)) = arrow {
+                let n = line.points.len();
+                out.push(SegmentInstance {
+                    p0: line.points[n - 2].into(),
+                    p1: line.points[n - 1].into(),
+                    color,
+                    style: [half_width, 0.0, 0.0, 0.0],
+                    shape: [1.0, length, half, 0.0],
+                });
+            }
+        };
+        let own_dash = line.dash.map(|d| (d.on * scale, d.off * scale));
+        match line.hidden {
+            Hidden::Shown => emit(own_dash, 1.0, &mut passes.always),
+            Hidden::Omitted => emit(own_dash, 1.0, &mut passes.visible),
+            Hidden::Faded { opacity } => {
+                emit(own_dash, 1.0, &mut passes.visible);
+                emit(own_dash, opacity, &mut passes.hidden);
+            }
+            Hidden::Dashed { dash, opacity } => {
+                emit(own_dash, 1.0, &mut passes.visible);
+                // A line that is dashed anyway keeps its own pattern when hidden.
+                let hidden_dash = own_dash.or(Some((dash.on * scale, dash.off * scale)));
+                emit(hidden_dash, opacity, &mut passes.hidden);
+            }
+        }
+    }
+    passes
+}

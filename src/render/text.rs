@@ -1,0 +1,133 @@
+//! Labels with glyphon, from DejaVu Sans embedded in the binary (no system font lookup, so the
+//! output is the same everywhere).
+
+use std::collections::HashMap;
+
+use glam::{Mat4, Vec4};
+use glyphon::{
+    Attrs, Buffer, Cache, Color as GlyphColor, Family, FontSystem, Metrics, Resolution, Shaping,
+    SwashCache, TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
+};
+
+use super::RenderError;
+use crate::figure::Frame;
+
+pub(crate) struct Labels {
+    font_system: FontSystem,
+    swash_cache: SwashCache,
+    viewport: Viewport,
+    atlas: TextAtlas,
+    renderer: TextRenderer,
+    /// Shaped text by (string, size in 1/64 px).
+    buffers: HashMap<(String, u32), Buffer>,
+}
+
+impl Labels {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+        depth_format: wgpu::TextureFormat,
+        samples: u32,
+    ) -> Self {
+        let mut db = glyphon::fontdb::Database::new();
+        db.load_font_data(dejavu::sans::regular().to_vec());
+        let font_system = FontSystem::new_with_locale_and_db("en-US".into(), db);
+        let cache = Cache::new(device);
+        let viewport = Viewport::new(device, &cache);
+        let mut atlas = TextAtlas::new(device, queue, &cache, format);
+        let multisample = wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        };
+        // Labels are drawn over everything, in the same pass as the depth-tested geometry.
+        let depth = wgpu::DepthStencilState {
+            format: depth_format,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Always),
+            stencil: Default::default(),
+            bias: Default::default(),
+        };
+        let renderer = TextRenderer::new(&mut atlas, device, multisample, Some(depth));
+        Self {
+            font_system,
+            swash_cache: SwashCache::new(),
+            viewport,
+            atlas,
+            renderer,
+            buffers: HashMap::new(),
+        }
+    }
+
+    /// Lays out the frame's labels for a `width`×`height` image.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &Frame,
+        view_proj: Mat4,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        let scale = height as f32 / 720.0;
+        self.viewport.update(queue, Resolution { width, height });
+        let mut placed = Vec::with_capacity(frame.labels.len());
+        for label in &frame.labels {
+            let size = label.size * scale;
+            let key = (label.text.clone(), (size * 64.0).round() as u32);
+            if !self.buffers.contains_key(&key) {
+                let mut buffer = Buffer::new(&mut self.font_system, Metrics::new(size, size * 1.2));
+                buffer.set_size(Some(size * 40.0), Some(size * 2.0));
+                buffer.set_text(
+                    &label.text,
+                    &Attrs::new().family(Family::Name("DejaVu Sans")),
+                    Shaping::Advanced,
+                    None,
+                );
+                buffer.shape_until_scroll(&mut self.font_system, false);
+                self.buffers.insert(key.clone(), buffer);
+            }
+            let c = view_proj * Vec4::new(label.anchor.x, label.anchor.y, label.anchor.z, 1.0);
+            if c.w <= 0.0 {
+                continue;
+            }
+            let x = (c.x / c.w * 0.5 + 0.5) * width as f32 + label.offset[0] * scale;
+            let y = (0.5 - c.y / c.w * 0.5) * height as f32 + label.offset[1] * scale;
+            // The offset places the text's lower-left corner; glyphon wants its top.
+            placed.push((key, x.round(), (y - size).round(), label.color.to_rgba8()));
+        }
+        let areas = placed
+            .iter()
+            .map(|(key, left, top, [r, g, b, a])| TextArea {
+                buffer: &self.buffers[key],
+                left: *left,
+                top: *top,
+                scale: 1.0,
+                bounds: TextBounds {
+                    left: 0,
+                    top: 0,
+                    right: width as i32,
+                    bottom: height as i32,
+                },
+                default_color: GlyphColor::rgba(*r, *g, *b, *a),
+                custom_glyphs: &[],
+            });
+        self.renderer
+            .prepare(
+                device,
+                queue,
+                &mut self.font_system,
+                &mut self.atlas,
+                &self.viewport,
+                areas,
+                &mut self.swash_cache,
+            )
+            .map_err(|e| RenderError::Text(e.to_string()))
+    }
+
+    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>) -> Result<(), RenderError> {
+        self.renderer
+            .render(&self.atlas, &self.viewport, pass)
+            .map_err(|e| RenderError::Text(e.to_string()))
+    }
+}

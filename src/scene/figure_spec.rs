@@ -1,0 +1,219 @@
+//! The `[figure]` section: what to draw and how, every default settled by motion type.
+
+use serde::Deserialize;
+
+/// How parts of lines hidden behind the box are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HiddenStyle {
+    /// Dashed (the textbook's hidden lines).
+    Dashed,
+    /// Faded.
+    Faded,
+    /// Not drawn.
+    Omitted,
+    /// Drawn through the box as if visible.
+    Shown,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CameraKind {
+    Orthographic,
+    Perspective,
+}
+
+/// The `[figure]` section as written (every key optional).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawFigure {
+    pub camera: Option<CameraKind>,
+    pub azimuth_deg: Option<f64>,
+    pub elevation_deg: Option<f64>,
+    pub distance: Option<f64>,
+    pub fov_deg: Option<f64>,
+    pub eye: Option<[f64; 3]>,
+    pub target: Option<[f64; 3]>,
+    pub zoom: Option<f64>,
+    pub background: Option<String>,
+    pub msaa: Option<u32>,
+    #[serde(rename = "box")]
+    pub show_box: Option<bool>,
+    pub box_color: Option<String>,
+    pub box_opacity: Option<f64>,
+    pub edges: Option<bool>,
+    pub space_axes: Option<bool>,
+    pub body_axes: Option<bool>,
+    pub line_of_nodes: Option<bool>,
+    pub angle_arcs: Option<bool>,
+    pub intermediate_axes: Option<bool>,
+    pub omega: Option<bool>,
+    pub angular_momentum: Option<bool>,
+    pub trail: Option<bool>,
+    pub trail_duration: Option<f64>,
+    pub euler_axis: Option<bool>,
+    pub labels: Option<bool>,
+    pub label_size: Option<f64>,
+    pub line_width: Option<f64>,
+    pub hidden: Option<HiddenStyle>,
+}
+
+/// What to draw, settled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureSpec {
+    pub camera: CameraKind,
+    pub azimuth_deg: f64,
+    pub elevation_deg: f64,
+    /// Perspective camera distance; `None` fits the axes.
+    pub distance: Option<f64>,
+    pub fov_deg: f64,
+    pub eye: Option<[f64; 3]>,
+    pub target: Option<[f64; 3]>,
+    pub zoom: f64,
+    /// `#rrggbb[aa]` or `transparent`.
+    pub background: String,
+    pub msaa: u32,
+    pub show_box: bool,
+    pub box_color: String,
+    pub box_opacity: f64,
+    pub edges: bool,
+    pub space_axes: bool,
+    pub body_axes: bool,
+    pub line_of_nodes: bool,
+    pub angle_arcs: bool,
+    pub intermediate_axes: bool,
+    pub omega: bool,
+    pub angular_momentum: bool,
+    pub trail: bool,
+    pub trail_duration: f64,
+    pub euler_axis: bool,
+    pub labels: bool,
+    pub label_size: f64,
+    pub line_width: f64,
+    pub hidden: HiddenStyle,
+}
+
+impl FigureSpec {
+    /// Fills in defaults: the Euler-angle constructions for prescribed motions, ω, L and the
+    /// z′ trail for dynamic ones.
+    pub(super) fn resolve(raw: RawFigure, motion_type: &str) -> Result<Self, String> {
+        let dynamic = matches!(motion_type, "torque_free" | "heavy_top");
+        let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
+        let spec = FigureSpec {
+            camera: raw.camera.unwrap_or(CameraKind::Orthographic),
+            azimuth_deg: raw.azimuth_deg.unwrap_or(28.0),
+            elevation_deg: raw.elevation_deg.unwrap_or(20.0),
+            distance: raw.distance,
+            fov_deg: raw.fov_deg.unwrap_or(30.0),
+            eye: raw.eye,
+            target: raw.target,
+            zoom: raw.zoom.unwrap_or(1.0),
+            background: raw.background.unwrap_or_else(|| "#ffffff".into()),
+            msaa: raw.msaa.unwrap_or(4),
+            show_box: raw.show_box.unwrap_or(true),
+            box_color: raw.box_color.unwrap_or_else(|| "#e9e4d8".into()),
+            box_opacity: raw.box_opacity.unwrap_or(1.0),
+            edges: raw.edges.unwrap_or(true),
+            space_axes: raw.space_axes.unwrap_or(true),
+            body_axes: raw.body_axes.unwrap_or(true),
+            line_of_nodes: raw.line_of_nodes.unwrap_or(euler_figure),
+            angle_arcs: raw.angle_arcs.unwrap_or(euler_figure),
+            intermediate_axes: raw.intermediate_axes.unwrap_or(false),
+            omega: raw.omega.unwrap_or(dynamic),
+            angular_momentum: raw.angular_momentum.unwrap_or(dynamic),
+            trail: raw.trail.unwrap_or(dynamic),
+            trail_duration: raw.trail_duration.unwrap_or(3.0),
+            euler_axis: raw.euler_axis.unwrap_or(motion_type == "euler_theorem"),
+            labels: raw.labels.unwrap_or(true),
+            label_size: raw.label_size.unwrap_or(22.0),
+            line_width: raw.line_width.unwrap_or(1.0),
+            hidden: raw.hidden.unwrap_or(HiddenStyle::Dashed),
+        };
+        let finite = [
+            ("azimuth_deg", spec.azimuth_deg),
+            ("elevation_deg", spec.elevation_deg),
+            ("fov_deg", spec.fov_deg),
+            ("zoom", spec.zoom),
+            ("box_opacity", spec.box_opacity),
+            ("trail_duration", spec.trail_duration),
+            ("label_size", spec.label_size),
+            ("line_width", spec.line_width),
+        ];
+        for (key, v) in finite {
+            if !v.is_finite() {
+                return Err(format!("`figure.{key}` must be finite, got {v}"));
+            }
+        }
+        if !(spec.fov_deg > 1.0 && spec.fov_deg < 170.0) {
+            return Err(format!(
+                "`figure.fov_deg` must be between 1 and 170, got {}",
+                spec.fov_deg
+            ));
+        }
+        if spec.elevation_deg.abs() >= 90.0 {
+            return Err(format!(
+                "`figure.elevation_deg` must be strictly between −90 and 90, got {}",
+                spec.elevation_deg
+            ));
+        }
+        for (key, v) in [
+            ("zoom", spec.zoom),
+            ("label_size", spec.label_size),
+            ("line_width", spec.line_width),
+        ] {
+            if v <= 0.0 {
+                return Err(format!("`figure.{key}` must be positive, got {v}"));
+            }
+        }
+        if spec.trail_duration < 0.0 {
+            return Err(format!(
+                "`figure.trail_duration` must not be negative, got {}",
+                spec.trail_duration
+            ));
+        }
+        if !(0.0..=1.0).contains(&spec.box_opacity) {
+            return Err(format!(
+                "`figure.box_opacity` must be in [0, 1], got {}",
+                spec.box_opacity
+            ));
+        }
+        if let Some(d) = spec.distance
+            && !(d.is_finite() && d > 0.0)
+        {
+            return Err(format!("`figure.distance` must be positive, got {d}"));
+        }
+        for (key, v) in [("eye", spec.eye), ("target", spec.target)] {
+            if let Some(v) = v
+                && v.iter().any(|c| !c.is_finite())
+            {
+                return Err(format!("`figure.{key}` must be finite, got {v:?}"));
+            }
+        }
+        if let Some(e) = spec.eye
+            && e == spec.target.unwrap_or([0.0; 3])
+        {
+            return Err("`figure.eye` must differ from `figure.target`".into());
+        }
+        if !matches!(spec.msaa, 1 | 4) {
+            return Err(format!(
+                "`figure.msaa` must be 1 or 4 (the sample counts every adapter has), got {}",
+                spec.msaa
+            ));
+        }
+        if spec.background != "transparent"
+            && crate::figure::Color::from_hex(&spec.background).is_none()
+        {
+            return Err(format!(
+                "`figure.background` must be #rrggbb, #rrggbbaa or \"transparent\", got {:?}",
+                spec.background
+            ));
+        }
+        if crate::figure::Color::from_hex(&spec.box_color).is_none() {
+            return Err(format!(
+                "`figure.box_color` must be #rrggbb or #rrggbbaa, got {:?}",
+                spec.box_color
+            ));
+        }
+        Ok(spec)
+    }
+}

@@ -71,6 +71,10 @@ struct RenderArgs {
     /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND
     #[arg(long)]
     backend: Option<String>,
+    /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
+    /// adapter, where lines and text are anti-aliased without it)
+    #[arg(long, value_name = "N")]
+    msaa: Option<u32>,
 }
 
 fn parse_size(s: &str) -> Result<[u32; 2], String> {
@@ -158,6 +162,12 @@ fn parse_convention(s: &str) -> Result<Convention, String> {
 }
 
 fn main() -> ExitCode {
+    // Mesa's Vulkan drivers probe for a Wayland display and complain on stderr when
+    // XDG_RUNTIME_DIR is unset (as in CI); a headless renderer has no use for the message.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // SAFETY: at the very start of main, before any thread is spawned.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
@@ -285,7 +295,13 @@ fn render(args: RenderArgs) -> Result<(), String> {
         None => Backend::from_env().map_err(|e| e.to_string())?,
     };
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
-    let mut renderer = Renderer::new(backend, scene.figure.msaa).map_err(|e| e.to_string())?;
+    if let Some(m) = args.msaa
+        && !matches!(m, 1 | 4)
+    {
+        return Err(format!("--msaa must be 1 or 4, got {m}"));
+    }
+    let samples = args.msaa.or(scene.figure.msaa_request());
+    let mut renderer = Renderer::new(backend, samples).map_err(|e| e.to_string())?;
     if !args.quiet {
         eprintln!("rotviz: adapter {}", renderer.adapter_description());
     }

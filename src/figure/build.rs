@@ -155,6 +155,19 @@ impl Figure {
         }
     }
 
+    /// A label offset (pixels at 720p) that puts the label's centre just past a point in the
+    /// screen direction of `direction` from the origin, clear of the line that ends there.
+    fn beyond(&self, direction: DVec3, gap: f32) -> [f32; 2] {
+        let camera = self.camera();
+        let forward = (camera.target - camera.eye).normalize();
+        let right = forward.cross(Vec3::Z).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        let d = v(direction);
+        let screen = glam::Vec2::new(d.dot(right), -d.dot(up)).normalize_or(glam::Vec2::new(0.0, -1.0));
+        let reach = gap + 0.65 * self.spec.label_size as f32;
+        (screen * reach).into()
+    }
+
     fn label(
         &self,
         labels: &mut Vec<Label>,
@@ -205,7 +218,6 @@ impl Figure {
         let mut meshes = Vec::new();
         let a = state.orientation;
         let to_space = a.transpose();
-        let label_offset = [6.0, -6.0];
 
         if s.show_box {
             let color = Color::from_hex(&s.box_color)
@@ -223,7 +235,7 @@ impl Figure {
             {
                 let tip = DVec3::AXES[i] * self.space_axis;
                 lines.push(self.arrow_line(DVec3::ZERO, tip, darker(hue), 2.2, 0.75));
-                self.label(&mut labels, tip, name, darker(hue), label_offset);
+                self.label(&mut labels, tip, name, darker(hue), self.beyond(tip, 3.0));
             }
         }
         if s.body_axes {
@@ -233,7 +245,7 @@ impl Figure {
             {
                 let tip = to_space * DVec3::AXES[i] * self.body_axis;
                 lines.push(self.arrow_line(DVec3::ZERO, tip, rgb(hue), 3.4, 0.85));
-                self.label(&mut labels, tip, name, rgb(hue), label_offset);
+                self.label(&mut labels, tip, name, rgb(hue), self.beyond(tip, 3.0));
             }
         }
         self.euler_construction(&state, motion, t, &mut lines, &mut labels);
@@ -241,14 +253,14 @@ impl Figure {
             let w = to_space * state.omega * self.omega_scale;
             if w.length() > 1e-9 {
                 lines.push(self.arrow_line(DVec3::ZERO, w, rgb(OMEGA), 3.0, 0.8));
-                self.label(&mut labels, w, "ω", rgb(OMEGA), label_offset);
+                self.label(&mut labels, w, "ω", rgb(OMEGA), self.beyond(w, 3.0));
             }
         }
         if s.angular_momentum && self.momentum_scale > 0.0 {
             let l = state.angular_momentum * self.momentum_scale;
             if l.length() > 1e-9 {
                 lines.push(self.arrow_line(DVec3::ZERO, l, rgb(MOMENTUM), 3.0, 0.8));
-                self.label(&mut labels, l, "L", rgb(MOMENTUM), label_offset);
+                self.label(&mut labels, l, "L", rgb(MOMENTUM), self.beyond(l, 3.0));
             }
         }
         if s.trail && s.trail_duration > 0.0 {
@@ -324,28 +336,28 @@ impl Figure {
                 hidden: self.hidden(0.6),
                 arrow: None,
             });
-            self.label(labels, nodes * r, "N", rgb(NODES), [6.0, 4.0]);
+            self.label(labels, nodes * r, "N", rgb(NODES), self.beyond(nodes, 3.0));
         }
         if s.angle_arcs && angles.is_some() {
             let min = 0.5f64.to_radians();
             if e.phi.abs() > min {
                 let r = 0.5 * self.body_axis;
                 lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, ink));
-                let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r * 1.12;
-                self.label(labels, mid, "φ", ink, [-4.0, 18.0]);
+                let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r;
+                self.label(labels, mid, "φ", ink, self.beyond(mid, 1.0));
             }
             if e.theta.abs() > min {
                 let r = 0.62 * self.body_axis;
                 lines.push(self.arc(nodes, DVec3::Z, e.theta, r, ink));
-                let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r * 1.1;
-                self.label(labels, mid, "θ", ink, [6.0, -4.0]);
+                let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r;
+                self.label(labels, mid, "θ", ink, self.beyond(mid, 1.0));
             }
             if e.psi.abs() > min {
                 let z_body = e.matrix().row(2);
                 let r = 0.42 * self.body_axis;
                 lines.push(self.arc(z_body, nodes, e.psi, r, ink));
-                let mid = rotate(nodes, z_body, 0.5 * e.psi) * r * 1.15;
-                self.label(labels, mid, "ψ", ink, [4.0, 4.0]);
+                let mid = rotate(nodes, z_body, 0.5 * e.psi) * r;
+                self.label(labels, mid, "ψ", ink, self.beyond(mid, 1.0));
             }
         }
         if s.intermediate_axes && angles.is_some() {
@@ -364,7 +376,7 @@ impl Figure {
                         hidden: self.hidden(0.5),
                         arrow: None,
                     });
-                    self.label(labels, tip, name, faint, [4.0, -4.0]);
+                    self.label(labels, tip, name, faint, self.beyond(tip, 2.0));
                 }
             }
         }

@@ -108,7 +108,7 @@ pub struct Mesh {
     pub color: Color,
 }
 
-/// Text anchored at a point in space, offset in pixels (at 720p) on the screen.
+/// Text centred on a point in space, moved by `offset` pixels (at 720p, y down) on the screen.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Label {
     pub anchor: Vec3,

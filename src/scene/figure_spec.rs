@@ -72,7 +72,8 @@ pub struct FigureSpec {
     pub zoom: f64,
     /// `#rrggbb[aa]` or `transparent`.
     pub background: String,
-    pub msaa: u32,
+    /// Samples per pixel, 1 or 4; `None` lets the renderer choose (see [`FigureSpec::msaa_request`]).
+    pub msaa: Option<u32>,
     pub show_box: bool,
     pub box_color: String,
     pub box_opacity: f64,
@@ -94,6 +95,12 @@ pub struct FigureSpec {
 }
 
 impl FigureSpec {
+    /// The sample count to ask the renderer for: the scene's, or 4 where the box is drawn
+    /// without its (anti-aliased) edge lines, or `None` to let the renderer choose.
+    pub fn msaa_request(&self) -> Option<u32> {
+        self.msaa.or((self.show_box && !self.edges).then_some(4))
+    }
+
     /// Fills in defaults: the Euler-angle constructions for prescribed motions, ω, L and the
     /// z′ trail for dynamic ones.
     pub(super) fn resolve(raw: RawFigure, motion_type: &str) -> Result<Self, String> {
@@ -109,7 +116,7 @@ impl FigureSpec {
             target: raw.target,
             zoom: raw.zoom.unwrap_or(1.0),
             background: raw.background.unwrap_or_else(|| "#ffffff".into()),
-            msaa: raw.msaa.unwrap_or(4),
+            msaa: raw.msaa,
             show_box: raw.show_box.unwrap_or(true),
             box_color: raw.box_color.unwrap_or_else(|| "#e9e4d8".into()),
             box_opacity: raw.box_opacity.unwrap_or(1.0),
@@ -194,10 +201,12 @@ impl FigureSpec {
         {
             return Err("`figure.eye` must differ from `figure.target`".into());
         }
-        if !matches!(spec.msaa, 1 | 4) {
+        if let Some(m) = spec.msaa
+            && !matches!(m, 1 | 4)
+        {
             return Err(format!(
                 "`figure.msaa` must be 1 or 4 (the sample counts every adapter has), got {}",
-                spec.msaa
+                m
             ));
         }
         if spec.background != "transparent"

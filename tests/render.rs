@@ -1,0 +1,261 @@
+//! The renderer end to end, on whatever adapter this machine has (llvmpipe or lavapipe without
+//! a GPU). These tests fail, never skip, when no adapter can be found.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use rotviz::job::render_image;
+use rotviz::render::{Backend, Renderer};
+use rotviz::scene::{preset, presets};
+
+fn renderer() -> Renderer {
+    Renderer::new(Backend::from_env().unwrap(), None).unwrap_or_else(|e| panic!("no adapter: {e}"))
+}
+
+fn rotviz(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rotviz-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Share of pixels that differ from the background colour of the corner.
+fn ink(image: &rotviz::render::Image) -> f64 {
+    let bg = &image.pixels[..4];
+    let differing = image.pixels.chunks_exact(4).filter(|p| p != &bg).count();
+    differing as f64 / (image.width * image.height) as f64
+}
+
+#[test]
+fn every_preset_renders_something_and_deterministically() {
+    let mut r = renderer();
+    for p in presets() {
+        let scene = preset(p.name).unwrap();
+        let motion = scene.build_motion().unwrap();
+        for t in [0.0, 0.5 * scene.duration, scene.duration * 0.99] {
+            let a = render_image(&scene, &motion, &mut r, t, [320, 180]).unwrap();
+            let b = render_image(&scene, &motion, &mut r, t, [320, 180]).unwrap();
+            assert_eq!(a, b, "{} at t={t} differs between two renders", p.name);
+            assert_eq!(a.pixels.len(), 320 * 180 * 4);
+            let share = ink(&a);
+            assert!(
+                share > 0.03 && share < 0.6,
+                "{} at t={t}: {share} of the image is drawn",
+                p.name
+            );
+        }
+    }
+}
+
+#[test]
+fn hidden_lines_are_dashed_not_lost() {
+    // With the box drawn, the space axes inside it show as dashes; without hidden lines
+    // ("omitted") those pixels vanish, so the two images differ.
+    let src = include_str!("../scenes/euler-sweep.toml");
+    let mut r = renderer();
+    let render = |extra: &str, r: &mut Renderer| {
+        let scene =
+            rotviz::scene::Scene::parse(&format!("{src}\n[figure]\n{extra}\n"), "t.toml", "t")
+                .unwrap();
+        let motion = scene.build_motion().unwrap();
+        render_image(&scene, &motion, r, 2.0, [480, 270]).unwrap()
+    };
+    let dashed = render("hidden = \"dashed\"", &mut r);
+    let omitted = render("hidden = \"omitted\"", &mut r);
+    let changed = dashed
+        .pixels
+        .chunks_exact(4)
+        .zip(omitted.pixels.chunks_exact(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(changed > 200, "only {changed} pixels differ");
+    let transparent = render("background = \"transparent\"", &mut r);
+    assert_eq!(transparent.pixels[3], 0, "corner should be transparent");
+    assert!(transparent.pixels.chunks_exact(4).any(|p| p[3] == 255));
+}
+
+#[test]
+fn render_writes_frames_and_a_manifest_and_resumes() {
+    let dir = scratch("seq");
+    let out = dir.to_str().unwrap();
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "6",
+        "--size",
+        "160x90",
+        "--out",
+        out,
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.is_empty(), "quiet: {stderr}");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "frame_00000.png",
+            "frame_00001.png",
+            "frame_00002.png",
+            "frame_00003.png",
+            "frame_00004.png",
+            "frame_00005.png",
+            "manifest.json"
+        ]
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["frame_count"], 6);
+    assert_eq!(manifest["complete"], true);
+    assert_eq!(manifest["size"], serde_json::json!([160, 90]));
+    assert!(manifest["adapter"].as_str().unwrap().len() > 3);
+    let frames = manifest["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 6);
+    assert_eq!(frames[3]["t"], 2.0); // 6 frames over 4 s: fps 1.5
+    let first = std::fs::read(dir.join("frame_00002.png")).unwrap();
+    let decoded = image::load_from_memory(&first).unwrap();
+    assert_eq!((decoded.width(), decoded.height()), (160, 90));
+
+    // A damaged frame and a missing one are made again by --resume; the rest are kept.
+    std::fs::write(dir.join("frame_00002.png"), b"broken").unwrap();
+    std::fs::remove_file(dir.join("frame_00004.png")).unwrap();
+    let kept = std::fs::metadata(dir.join("frame_00001.png"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "6",
+        "--size",
+        "160x90",
+        "--out",
+        out,
+        "--quiet",
+        "--resume",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(
+        std::fs::read(dir.join("frame_00002.png")).unwrap(),
+        first,
+        "re-rendered frame is byte-identical"
+    );
+    assert!(dir.join("frame_00004.png").exists());
+    assert_eq!(
+        std::fs::metadata(dir.join("frame_00001.png"))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        kept
+    );
+    // No temporary files are left behind.
+    assert!(
+        std::fs::read_dir(&dir).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .contains("partial"))
+    );
+
+    // Run to run, the same bytes.
+    let again = scratch("seq2");
+    let (code, _, _) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "6",
+        "--size",
+        "160x90",
+        "--out",
+        again.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0);
+    for k in 0..6 {
+        let name = format!("frame_{k:05}.png");
+        assert_eq!(
+            std::fs::read(dir.join(&name)).unwrap(),
+            std::fs::read(again.join(&name)).unwrap(),
+            "{name}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(&again).unwrap();
+}
+
+#[test]
+fn still_writes_one_png() {
+    let dir = scratch("still");
+    let path = dir.join("figure.png");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "heavy-top",
+        "--still",
+        "2.5",
+        "--size",
+        "200x120",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr.contains("adapter"),
+        "the adapter is named once: {stderr}"
+    );
+    let img = image::open(&path).unwrap();
+    assert_eq!((img.width(), img.height()), (200, 120));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_render_options_exit_2() {
+    let cases: &[&[&str]] = &[
+        &["render", "--preset", "euler-sweep", "--size", "0x10"],
+        &["render", "--preset", "euler-sweep", "--size", "big"],
+        &["render", "--preset", "euler-sweep", "--frames", "0"],
+        &["render", "--preset", "euler-sweep", "--fps", "-3"],
+        &["render", "--preset", "euler-sweep", "--still", "99"],
+        &["render", "--preset", "euler-sweep", "--backend", "metal9"],
+        &["render", "--preset", "nope"],
+        &["render", "/nonexistent.toml"],
+    ];
+    for args in cases {
+        let (code, _, stderr) = rotviz(args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(
+            stderr.starts_with("rotviz: ") && !stderr.contains("panicked"),
+            "{args:?}: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn oversized_images_are_a_clear_error() {
+    let mut r = renderer();
+    let scene = preset("euler-sweep").unwrap();
+    let motion = scene.build_motion().unwrap();
+    // Beyond any adapter's limit (the scene format caps sizes at 16384; the library does not).
+    let e = render_image(&scene, &motion, &mut r, 0.0, [100_000, 10]).unwrap_err();
+    assert!(e.to_string().contains("texture limit"), "{e}");
+}

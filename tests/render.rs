@@ -259,3 +259,90 @@ fn oversized_images_are_a_clear_error() {
     let e = render_image(&scene, &motion, &mut r, 0.0, [100_000, 10]).unwrap_err();
     assert!(e.to_string().contains("texture limit"), "{e}");
 }
+
+#[test]
+fn no_adapter_is_exit_2_naming_what_to_install() {
+    let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+        .args([
+            "render",
+            "--preset",
+            "euler-sweep",
+            "--frames",
+            "1",
+            "--backend",
+            "vulkan",
+            "--out",
+        ])
+        .arg(scratch("noadapter"))
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no graphics adapter") && stderr.contains("mesa-vulkan-drivers"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn an_interrupted_render_leaves_only_whole_frames() {
+    let dir = scratch("interrupt");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+        .args([
+            "render",
+            "--preset",
+            "tennis-racket",
+            "--frames",
+            "400",
+            "--size",
+            "320x180",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&dir)
+        .spawn()
+        .unwrap();
+    // Wait until some frames exist, then kill the run mid-flight.
+    let start = std::time::Instant::now();
+    while start.elapsed() < std::time::Duration::from_secs(60) {
+        let count = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
+        if count > 10 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let mut pngs = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if name.ends_with(".png") {
+            pngs += 1;
+            let img = image::open(&path).unwrap_or_else(|e| panic!("{name} is broken: {e}"));
+            assert_eq!((img.width(), img.height()), (320, 180));
+        }
+    }
+    assert!(pngs > 0);
+    // --resume completes the run.
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "tennis-racket",
+        "--frames",
+        "400",
+        "--size",
+        "320x180",
+        "--quiet",
+        "--resume",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["frames"].as_array().unwrap().len(), 400);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -163,7 +163,8 @@ impl Figure {
         let right = forward.cross(Vec3::Z).normalize_or(Vec3::X);
         let up = right.cross(forward);
         let d = v(direction);
-        let screen = glam::Vec2::new(d.dot(right), -d.dot(up)).normalize_or(glam::Vec2::new(0.0, -1.0));
+        let screen =
+            glam::Vec2::new(d.dot(right), -d.dot(up)).normalize_or(glam::Vec2::new(0.0, -1.0));
         let reach = gap + 0.65 * self.spec.label_size as f32;
         (screen * reach).into()
     }

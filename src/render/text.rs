@@ -95,9 +95,17 @@ impl Labels {
             let y = (0.5 - c.y / c.w * 0.5) * height as f32 + label.offset[1] * scale;
             // Centre the text on the point; glyphon wants its top-left corner.
             let buffer = &self.buffers[&key];
-            let text_width = buffer.layout_runs().map(|run| run.line_w).fold(0.0f32, f32::max);
+            let text_width = buffer
+                .layout_runs()
+                .map(|run| run.line_w)
+                .fold(0.0f32, f32::max);
             let line_height = buffer.metrics().line_height;
-            placed.push((key, (x - 0.5 * text_width).round(), (y - 0.5 * line_height).round(), label.color.to_rgba8()));
+            placed.push((
+                key,
+                (x - 0.5 * text_width).round(),
+                (y - 0.5 * line_height).round(),
+                label.color.to_rgba8(),
+            ));
         }
         let areas = placed
             .iter()

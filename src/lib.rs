@@ -4,6 +4,7 @@
 //! follow it; see `docs/architecture.md`.
 
 pub mod convert;
+pub mod diff;
 pub mod dynamics;
 pub mod figure;
 pub mod job;

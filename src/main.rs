@@ -27,8 +27,49 @@ enum Command {
     Simulate(SimulateArgs),
     /// Render a scene (or a preset) to a PNG sequence with a manifest, or one still.
     Render(RenderArgs),
+    /// Compare two PNG files, or two directories of frames; exit 1 when they differ.
+    Diff(DiffArgs),
     /// List the built-in scenes.
     Presets,
+}
+
+#[derive(Args)]
+#[command(
+    after_help = "Exit status: 0 within tolerance, 1 different (a size mismatch or a frame missing on \
+either side counts as different), 2 bad input (unreadable, not a PNG).\n\n\
+Default tolerance: fail when the FLIP mean exceeds 0.02 or more than max(16, 0.05% of the pixels) exceed \
+FLIP 0.3.\n\nExamples:\n  rotviz diff expected.png actual.png --out diff.png\n  \
+rotviz diff tests/golden out/run --report diff-report --json"
+)]
+struct DiffArgs {
+    /// Expected: a PNG file or a directory of PNG frames
+    expected: PathBuf,
+    /// Actual: a PNG file or a directory (frames are paired by file name)
+    actual: PathBuf,
+    /// Fail when the mean FLIP error exceeds this
+    #[arg(long, default_value_t = 0.02, value_name = "X")]
+    flip_mean: f64,
+    /// The FLIP error above which a pixel counts as visibly different
+    #[arg(long, default_value_t = 0.3, value_name = "L")]
+    flip_level: f32,
+    /// Fail when more pixels than this exceed --flip-level (default max(16, 0.05% of pixels))
+    #[arg(long, value_name = "N")]
+    flip_pixels: Option<u64>,
+    /// Per-channel difference (0–255) above which a pixel counts in the channel metrics
+    #[arg(long, default_value_t = 16, value_name = "T")]
+    threshold: u8,
+    /// Fail on any difference at all
+    #[arg(long)]
+    exact: bool,
+    /// Print the metrics as JSON
+    #[arg(long)]
+    json: bool,
+    /// Write a diff image (expected | FLIP heatmap | actual); for files only
+    #[arg(long, value_name = "PATH")]
+    out: Option<PathBuf>,
+    /// Write DIR/index.html: every pair with its metrics, worst first, images embedded
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -188,6 +229,7 @@ fn main() -> ExitCode {
         Command::Convert(args) => convert(args),
         Command::Simulate(args) => simulate(args),
         Command::Render(args) => render(args),
+        Command::Diff(args) => return diff(args),
         Command::Presets => {
             for p in presets() {
                 println!("{:<20} {}", p.name, p.summary);
@@ -367,4 +409,116 @@ fn render(args: RenderArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+fn diff(args: DiffArgs) -> ExitCode {
+    match diff_inner(&args) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(message) => {
+            eprintln!("rotviz: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Ok(true) when within tolerance.
+fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
+    use rotviz::diff::report::{compare_dirs, html_report, read_png};
+    use rotviz::diff::{Tolerance, compare, diff_image};
+
+    if !(args.flip_mean.is_finite() && args.flip_mean >= 0.0)
+        || !(args.flip_level.is_finite() && args.flip_level >= 0.0)
+    {
+        return Err("--flip-mean and --flip-level must be non-negative numbers".into());
+    }
+    let tolerance = Tolerance {
+        flip_mean: args.flip_mean,
+        flip_level: args.flip_level,
+        flip_pixels: args.flip_pixels,
+        channel_threshold: args.threshold,
+        exact: args.exact,
+    };
+    let (a, b) = (&args.expected, &args.actual);
+    for p in [a, b] {
+        if !p.exists() {
+            return Err(format!("{}: no such file or directory", p.display()));
+        }
+    }
+    if a.is_dir() != b.is_dir() {
+        return Err(format!(
+            "{} and {} must both be PNG files or both be directories",
+            a.display(),
+            b.display()
+        ));
+    }
+    if a.is_dir() {
+        if args.out.is_some() {
+            return Err("--out writes one diff image and is for two files; for directories use --report DIR".into());
+        }
+        let results =
+            compare_dirs(a, b, &tolerance, args.report.is_some()).map_err(|e| e.to_string())?;
+        let passed = results.iter().all(|r| r.passed());
+        if let Some(dir) = &args.report {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            let html = html_report(a, b, &results, &tolerance);
+            let path = dir.join("index.html");
+            rotviz::output::write_atomically(&path, |f| f.write_all(html.as_bytes()))
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        }
+        if args.json {
+            let value =
+                serde_json::json!({ "passed": passed, "tolerance": tolerance, "pairs": results });
+            println!("{value}");
+        } else {
+            for r in &results {
+                match (&r.metrics, r.missing) {
+                    (_, Some(side)) => println!("{}: differs (missing in {side})", r.name),
+                    (Some(m), None) if !m.passed => println!(
+                        "{}: differs ({})",
+                        r.name,
+                        m.reason.as_deref().unwrap_or("")
+                    ),
+                    _ => {}
+                }
+            }
+            let failed = results.iter().filter(|r| !r.passed()).count();
+            println!("{} of {} frame pairs differ", failed, results.len());
+        }
+        return Ok(passed);
+    }
+    let expected = read_png(a).map_err(|e| e.to_string())?;
+    let actual = read_png(b).map_err(|e| e.to_string())?;
+    let comparison = compare(&expected, &actual, &tolerance);
+    if let Some(path) = &args.out {
+        let png = rotviz::diff::report::encode(&diff_image(&expected, &actual, &comparison));
+        rotviz::output::write_atomically(path, |f| f.write_all(&png))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    let m = &comparison.metrics;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({ "passed": m.passed, "tolerance": tolerance, "metrics": m })
+        );
+    } else {
+        let verdict = if m.passed {
+            "same within tolerance".to_string()
+        } else {
+            format!("differs: {}", m.reason.as_deref().unwrap_or(""))
+        };
+        println!(
+            "{verdict}\nFLIP mean {:.5}, max {:.4}; {} pixels over FLIP {}; largest channel difference {}; {} pixels ({:.3}%) over {}",
+            m.flip_mean,
+            m.flip_max,
+            m.flip_pixels_over_level,
+            tolerance.flip_level,
+            m.max_channel_difference,
+            m.pixels_over_threshold,
+            100.0 * m.share_over_threshold,
+            tolerance.channel_threshold
+        );
+    }
+    Ok(m.passed)
 }

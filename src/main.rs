@@ -427,9 +427,8 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
     use rotviz::diff::report::{compare_dirs, html_report, read_png};
     use rotviz::diff::{Tolerance, compare, diff_image};
 
-    if !(args.flip_mean.is_finite() && args.flip_mean >= 0.0)
-        || !(args.flip_level.is_finite() && args.flip_level >= 0.0)
-    {
+    let valid = |x: f64| x.is_finite() && x >= 0.0;
+    if !(valid(args.flip_mean) && valid(args.flip_level as f64)) {
         return Err("--flip-mean and --flip-level must be non-negative numbers".into());
     }
     let tolerance = Tolerance {

@@ -37,8 +37,8 @@ enum Command {
 #[command(
     after_help = "Exit status: 0 within tolerance, 1 different (a size mismatch or a frame missing on \
 either side counts as different), 2 bad input (unreadable, not a PNG).\n\n\
-Default tolerance: fail when the FLIP mean exceeds 0.02 or more than max(16, 0.05% of the pixels) exceed \
-FLIP 0.3.\n\nExamples:\n  rotviz diff expected.png actual.png --out diff.png\n  \
+Default tolerance: fail when the FLIP mean exceeds 0.02 or more than max(8, 0.02% of the pixels) exceed \
+FLIP 0.2.\n\nExamples:\n  rotviz diff expected.png actual.png --out diff.png\n  \
 rotviz diff tests/golden out/run --report diff-report --json"
 )]
 struct DiffArgs {
@@ -50,9 +50,9 @@ struct DiffArgs {
     #[arg(long, default_value_t = 0.02, value_name = "X")]
     flip_mean: f64,
     /// The FLIP error above which a pixel counts as visibly different
-    #[arg(long, default_value_t = 0.3, value_name = "L")]
+    #[arg(long, default_value_t = 0.2, value_name = "L")]
     flip_level: f32,
-    /// Fail when more pixels than this exceed --flip-level (default max(16, 0.05% of pixels))
+    /// Fail when more pixels than this exceed --flip-level (default max(8, 0.02% of pixels))
     #[arg(long, value_name = "N")]
     flip_pixels: Option<u64>,
     /// Per-channel difference (0–255) above which a pixel counts in the channel metrics

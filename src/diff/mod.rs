@@ -14,7 +14,7 @@ pub struct Tolerance {
     pub flip_mean: f64,
     /// The FLIP level above which a pixel counts as visibly different.
     pub flip_level: f32,
-    /// Fail when more pixels than this exceed `flip_level`; `None`: max(16, 0.05 % of pixels).
+    /// Fail when more pixels than this exceed `flip_level`; `None`: max(8, 0.02 % of pixels).
     pub flip_pixels: Option<u64>,
     /// A pixel "differs" in the channel metrics when a channel differs by more than this.
     pub channel_threshold: u8,
@@ -26,7 +26,7 @@ impl Default for Tolerance {
     fn default() -> Self {
         Self {
             flip_mean: 0.02,
-            flip_level: 0.3,
+            flip_level: 0.2,
             flip_pixels: None,
             channel_threshold: 16,
             exact: false,
@@ -37,8 +37,7 @@ impl Default for Tolerance {
 impl Tolerance {
     /// The largest number of pixels allowed over `flip_level` in an image of `pixels` pixels.
     pub fn allowed_flip_pixels(&self, pixels: u64) -> u64 {
-        self.flip_pixels
-            .unwrap_or_else(|| 16.max(pixels * 5 / 10_000))
+        self.flip_pixels.unwrap_or_else(|| 8.max(pixels / 5_000))
     }
 }
 

@@ -211,7 +211,7 @@ Tolerance: FLIP mean ≤ {}, pixels over FLIP {} ≤ {}{}.</p>\
         tolerance.flip_level,
         tolerance
             .flip_pixels
-            .map_or("max(16, 0.05 % of pixels)".to_string(), |n| n.to_string()),
+            .map_or("max(8, 0.02 % of pixels)".to_string(), |n| n.to_string()),
         if tolerance.exact { ", exact" } else { "" },
     );
     for r in results {

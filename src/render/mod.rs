@@ -64,6 +64,11 @@ pub fn view_projection(camera: &Camera, aspect: f32, scene_radius: f32) -> Mat4 
     proj * view
 }
 
+/// Narrowest line, shortest dash and gap, in pixels, whatever the image size.
+const MIN_LINE_WIDTH: f32 = 1.0;
+const MIN_DASH: f32 = 3.0;
+const MIN_GAP: f32 = 2.5;
+
 /// One line-segment (or arrowhead) instance, as the line shader reads it.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -106,7 +111,9 @@ pub(crate) fn tessellate_lines(
             continue;
         }
         let mut points = line.points.clone();
-        let half_width = 0.5 * line.width * scale;
+        // Small images scale widths and dashes down, but never below what still reads as a
+        // line or a dash.
+        let half_width = 0.5 * (line.width * scale).max(MIN_LINE_WIDTH);
         let arrow = line.arrow.map(|(l, w)| (l * scale, w * scale));
         // Stop the line short of the arrowhead's tip so its round cap stays inside the head.
         if let Some((length, _)) = arrow {
@@ -144,7 +151,9 @@ pub(crate) fn tessellate_lines(
                 });
             }
         };
-        let own_dash = line.dash.map(|d| (d.on * scale, d.off * scale));
+        let dash_px =
+            |d: crate::figure::Dash| ((d.on * scale).max(MIN_DASH), (d.off * scale).max(MIN_GAP));
+        let own_dash = line.dash.map(dash_px);
         match line.hidden {
             Hidden::Shown => emit(own_dash, 1.0, &mut passes.always),
             Hidden::Omitted => emit(own_dash, 1.0, &mut passes.visible),
@@ -155,7 +164,7 @@ pub(crate) fn tessellate_lines(
             Hidden::Dashed { dash, opacity } => {
                 emit(own_dash, 1.0, &mut passes.visible);
                 // A line that is dashed anyway keeps its own pattern when hidden.
-                let hidden_dash = own_dash.or(Some((dash.on * scale, dash.off * scale)));
+                let hidden_dash = own_dash.or(Some(dash_px(dash)));
                 emit(hidden_dash, opacity, &mut passes.hidden);
             }
         }

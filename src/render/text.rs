@@ -73,7 +73,8 @@ impl Labels {
         self.viewport.update(queue, Resolution { width, height });
         let mut placed = Vec::with_capacity(frame.labels.len());
         for label in &frame.labels {
-            let size = label.size * scale;
+            // Below about 8 px no letter reads; small images keep that much.
+            let size = (label.size * scale).max(8.0);
             let key = (label.text.clone(), (size * 64.0).round() as u32);
             if !self.buffers.contains_key(&key) {
                 let mut buffer = Buffer::new(&mut self.font_system, Metrics::new(size, size * 1.2));

@@ -1,0 +1,340 @@
+//! Golden images: every preset at characteristic frames and focused cases, rendered to memory
+//! and compared with `tests/golden/<case>.png` by the same code as `rotviz diff`.
+//!
+//! On a failure the actual image, the three-panel diff and the metrics go to
+//! `target/golden-diffs/<case>-<backend>-*`. Bless intended changes with
+//! `ROTVIZ_BLESS=1 cargo test --test golden` (rewrites failing references) or
+//! `ROTVIZ_BLESS=force` (all). A missing reference fails; it is made only when blessing, and
+//! never under `CI=true`. Without an adapter the tests fail; they never skip.
+
+use std::path::{Path, PathBuf};
+
+use image::RgbaImage;
+use rotviz::diff::{Tolerance, compare, diff_image};
+use rotviz::dynamics::Motion;
+use rotviz::figure::{Figure, Frame};
+use rotviz::render::{Backend, Renderer};
+use rotviz::scene::{Scene, preset};
+
+const SIZE: [u32; 2] = [320, 180];
+
+const SWEEP: &str = include_str!("../scenes/euler-sweep.toml");
+
+struct Case {
+    name: &'static str,
+    /// A preset name, or scene text.
+    scene: Source,
+    t: f64,
+}
+
+enum Source {
+    Preset(&'static str),
+    /// The Euler sweep with this `[figure]` section.
+    SweepWith(&'static str),
+    Toml(&'static str),
+}
+
+fn cases() -> Vec<Case> {
+    use Source::*;
+    let c = |name, scene, t| Case { name, scene, t };
+    vec![
+        c("euler-sweep-phi", Preset("euler-sweep"), 0.9),
+        c("euler-sweep-theta", Preset("euler-sweep"), 2.0),
+        c("euler-sweep-final", Preset("euler-sweep"), 3.99),
+        c("euler-theorem-sweep", Preset("euler-theorem"), 2.9),
+        c("euler-theorem-single", Preset("euler-theorem"), 4.5),
+        c("ex14-start", Preset("ex14-symmetric-box"), 0.0),
+        c("ex14-later", Preset("ex14-symmetric-box"), 6.0),
+        c("tennis-racket-flip", Preset("tennis-racket"), 5.0),
+        c("heavy-top", Preset("heavy-top"), 4.0),
+        c(
+            "only-space-axes",
+            SweepWith("box = false\nbody_axes = false\nline_of_nodes = false\nangle_arcs = false"),
+            3.99,
+        ),
+        c(
+            "only-body-axes",
+            SweepWith("box = false\nspace_axes = false\nline_of_nodes = false\nangle_arcs = false"),
+            3.99,
+        ),
+        c(
+            "only-box",
+            SweepWith(
+                "space_axes = false\nbody_axes = false\nline_of_nodes = false\nangle_arcs = false",
+            ),
+            3.99,
+        ),
+        c(
+            "line-of-nodes-and-arcs",
+            SweepWith("box = false\nspace_axes = false\nbody_axes = false\nlabel_size = 30.0"),
+            3.99,
+        ),
+        c(
+            "intermediate-axes",
+            SweepWith("intermediate_axes = true\nbox = false"),
+            3.99,
+        ),
+        c("hidden-dashed", SweepWith("hidden = \"dashed\""), 2.0),
+        c("hidden-faded", SweepWith("hidden = \"faded\""), 2.0),
+        c("translucent-box", SweepWith("box_opacity = 0.5"), 2.0),
+        c("perspective", SweepWith("camera = \"perspective\""), 3.99),
+        c(
+            "transparent-background",
+            SweepWith("background = \"transparent\""),
+            3.99,
+        ),
+        c(
+            "greek-labels-large",
+            SweepWith("label_size = 40.0\nbox = false"),
+            3.99,
+        ),
+        c(
+            "gimbal-lock-theta-0",
+            Toml(
+                "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"euler_rates\"\n\
+                 euler_deg = [30.0, 0.0, 40.0]\neuler_rates = [0.0, 0.0, 0.0]\nduration = 1.0\n",
+            ),
+            0.5,
+        ),
+        c(
+            "omega-and-momentum",
+            Toml(
+                "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"torque_free\"\neuler_deg = [0.0, 20.0, 0.0]\nomega = [0.8, 0.3, 2.0]\nduration = 4.0\n[figure]\ntrail = false\n",
+            ),
+            1.5,
+        ),
+    ]
+}
+
+fn scene_of(case: &Case) -> Scene {
+    let scene = match &case.scene {
+        Source::Preset(name) => preset(name),
+        Source::SweepWith(figure) => Scene::parse(
+            &format!("{SWEEP}\n[figure]\n{figure}\n"),
+            case.name,
+            case.name,
+        ),
+        Source::Toml(text) => Scene::parse(text, case.name, case.name),
+    };
+    let mut scene = scene.unwrap_or_else(|e| panic!("{}: {e}", case.name));
+    scene.output.size = SIZE;
+    scene
+}
+
+fn frame_of(case: &Case) -> (Frame, Scene, Motion) {
+    let scene = scene_of(case);
+    let motion = scene.build_motion().unwrap();
+    let frame = Figure::new(&scene, &motion).frame(&motion, case.t);
+    (frame, scene, motion)
+}
+
+fn renderer(backend: Backend) -> Renderer {
+    Renderer::new(backend, None).unwrap_or_else(|e| {
+        panic!("golden tests need a graphics adapter ({backend:?}): {e}. They are never skipped.")
+    })
+}
+
+fn draw(renderer: &mut Renderer, frame: &Frame) -> RgbaImage {
+    let image = renderer.render(frame, SIZE[0], SIZE[1]).unwrap();
+    RgbaImage::from_raw(image.width, image.height, image.pixels).unwrap()
+}
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+fn diffs_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("target/golden-diffs")
+}
+
+#[derive(PartialEq)]
+enum Bless {
+    No,
+    Failing,
+    All,
+}
+
+fn bless_mode() -> Bless {
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
+    let mode = match std::env::var("ROTVIZ_BLESS").unwrap_or_default().as_str() {
+        "force" => Bless::All,
+        "" | "0" => Bless::No,
+        _ => Bless::Failing,
+    };
+    if ci && mode != Bless::No {
+        panic!(
+            "ROTVIZ_BLESS is refused under CI=true: references are blessed by a person, not by CI"
+        );
+    }
+    mode
+}
+
+#[test]
+fn golden_images() {
+    let mode = bless_mode();
+    let mut r = renderer(Backend::from_env().unwrap());
+    let backend = r.backend_name();
+    let mut failures = Vec::new();
+    for case in cases() {
+        let (frame, _, _) = frame_of(&case);
+        let actual = draw(&mut r, &frame);
+        let reference = golden_dir().join(format!("{}.png", case.name));
+        if mode == Bless::All {
+            actual.save(&reference).unwrap();
+            continue;
+        }
+        let expected = match image::open(&reference) {
+            Ok(img) => img.to_rgba8(),
+            Err(_) if mode == Bless::Failing => {
+                actual.save(&reference).unwrap();
+                continue;
+            }
+            Err(e) => {
+                failures.push(format!(
+                    "{}: no reference at {} ({e}); make it with ROTVIZ_BLESS=1 cargo test --test golden, then look at it",
+                    case.name,
+                    reference.display()
+                ));
+                continue;
+            }
+        };
+        let comparison = compare(&expected, &actual, &Tolerance::default());
+        if comparison.metrics.passed {
+            continue;
+        }
+        if mode == Bless::Failing {
+            actual.save(&reference).unwrap();
+            continue;
+        }
+        std::fs::create_dir_all(diffs_dir()).unwrap();
+        let stem = diffs_dir().join(format!("{}-{backend}", case.name));
+        actual.save(stem.with_extension("actual.png")).unwrap();
+        diff_image(&expected, &actual, &comparison)
+            .save(stem.with_extension("diff.png"))
+            .unwrap();
+        let metrics = serde_json::json!({ "case": case.name, "adapter": r.adapter_description(), "metrics": comparison.metrics });
+        std::fs::write(stem.with_extension("json"), metrics.to_string()).unwrap();
+        failures.push(format!(
+            "{}: {} on {}. Inspect {} (expected | FLIP error | actual); if the change is intended, \
+             bless with ROTVIZ_BLESS=1 cargo test --test golden",
+            case.name,
+            comparison.metrics.reason.as_deref().unwrap_or("differs"),
+            r.adapter_description(),
+            stem.with_extension("diff.png").display()
+        ));
+    }
+    assert!(
+        failures.is_empty(),
+        "{} golden image(s) differ:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// The references stay small (they live in the repository).
+#[test]
+fn references_are_small() {
+    let mut total = 0;
+    for case in cases() {
+        let path = golden_dir().join(format!("{}.png", case.name));
+        if let Ok(meta) = std::fs::metadata(&path) {
+            total += meta.len();
+        }
+    }
+    assert!(total < 1024 * 1024, "golden images take {total} bytes");
+}
+
+/// The tolerance must bite: a 1° change of θ, a missing label, a changed colour and a lost dash
+/// all fail the comparison that the golden suite uses.
+#[test]
+fn perturbed_renders_fail_the_comparison() {
+    let mut r = renderer(Backend::from_env().unwrap());
+    let base_case = Case {
+        name: "perturb",
+        scene: Source::Preset("euler-sweep"),
+        t: 3.99,
+    };
+    let (frame, _, _) = frame_of(&base_case);
+    let base = draw(&mut r, &frame);
+    let tolerance = Tolerance::default();
+    // Itself: identical.
+    assert!(
+        compare(&base, &draw(&mut r, &frame), &tolerance)
+            .metrics
+            .passed
+    );
+
+    let mut perturbed: Vec<(&str, Frame)> = Vec::new();
+    // θ one degree more.
+    let tilted = SWEEP.replace("[60.0, 40.0, 75.0]", "[60.0, 41.0, 75.0]");
+    let scene = {
+        let mut s = Scene::parse(&tilted, "t", "t").unwrap();
+        s.output.size = SIZE;
+        s
+    };
+    let motion = scene.build_motion().unwrap();
+    perturbed.push(("θ + 1°", Figure::new(&scene, &motion).frame(&motion, 3.99)));
+    // A label removed.
+    let mut f = frame.clone();
+    let before = f.labels.len();
+    f.labels.retain(|l| l.text != "θ");
+    assert_eq!(f.labels.len(), before - 1);
+    perturbed.push(("label θ removed", f));
+    // A colour changed: the body x′ axis drawn in the y′ hue.
+    let mut f = frame.clone();
+    let x_body = f
+        .lines
+        .iter_mut()
+        .find(|l| l.arrow.is_some() && l.width > 3.0)
+        .unwrap();
+    x_body.color = rotviz::figure::Color([0.0, 0.620, 0.451, 1.0]);
+    perturbed.push(("x′ colour changed", f));
+    // A lost dash: the line of nodes drawn solid.
+    let mut f = frame.clone();
+    let nodes = f.lines.iter_mut().find(|l| l.dash.is_some()).unwrap();
+    nodes.dash = None;
+    perturbed.push(("line of nodes not dashed", f));
+
+    for (what, frame) in perturbed {
+        let m = compare(&base, &draw(&mut r, &frame), &tolerance).metrics;
+        println!(
+            "{what}: FLIP mean {:.5}, max {:.3}, {} px over {}",
+            m.flip_mean, m.flip_max, m.flip_pixels_over_level, tolerance.flip_level
+        );
+
+        assert!(!m.passed, "{what} passed the tolerance: {m:?}");
+    }
+}
+
+/// llvmpipe (GL) and lavapipe (Vulkan) both pass against each other with the default tolerance.
+#[test]
+fn software_backends_agree_within_tolerance() {
+    let mut gl = renderer(Backend::Gl);
+    let mut vk = renderer(Backend::Vulkan);
+    let mut worst = (0.0f64, 0u64, 0u8);
+    for case in cases() {
+        let (frame, _, _) = frame_of(&case);
+        let m = compare(
+            &draw(&mut gl, &frame),
+            &draw(&mut vk, &frame),
+            &Tolerance::default(),
+        )
+        .metrics;
+        worst = (
+            worst.0.max(m.flip_mean),
+            worst.1.max(m.flip_pixels_over_level),
+            worst.2.max(m.max_channel_difference),
+        );
+        assert!(
+            m.passed,
+            "{} differs between {} and {}: {m:?}",
+            case.name,
+            gl.adapter_description(),
+            vk.adapter_description()
+        );
+    }
+    println!(
+        "GL vs Vulkan: worst FLIP mean {:.6}, worst pixels over level {}, largest channel difference {}",
+        worst.0, worst.1, worst.2
+    );
+}

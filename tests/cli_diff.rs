@@ -1,0 +1,179 @@
+//! `rotviz diff` on files and directories: exit codes, JSON, diff images and the HTML report.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use image::{Rgba, RgbaImage};
+
+fn rotviz(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rotviz-diff-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A white image with a dark bar whose position and colour can be changed.
+fn picture(w: u32, h: u32, bar_x: u32, color: [u8; 4]) -> RgbaImage {
+    let mut img = RgbaImage::from_pixel(w, h, Rgba([255, 255, 255, 255]));
+    for y in 10..h - 10 {
+        for x in bar_x..bar_x + 6 {
+            img.put_pixel(x, y, Rgba(color));
+        }
+    }
+    img
+}
+
+fn save(dir: &Path, name: &str, img: &RgbaImage) -> String {
+    let path = dir.join(name);
+    img.save(&path).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn files_same_different_and_mismatched() {
+    let dir = scratch("files");
+    let a = save(&dir, "a.png", &picture(120, 80, 40, [30, 30, 30, 255]));
+    let same = save(&dir, "same.png", &picture(120, 80, 40, [30, 30, 30, 255]));
+    let moved = save(&dir, "moved.png", &picture(120, 80, 46, [30, 30, 30, 255]));
+    let small = save(&dir, "small.png", &picture(100, 80, 40, [30, 30, 30, 255]));
+    let (code, stdout, _) = rotviz(&["diff", &a, &same]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(stdout.contains("same within tolerance"));
+    let diff_png = dir.join("diff.png");
+    let (code, stdout, _) = rotviz(&[
+        "diff",
+        &a,
+        &moved,
+        "--out",
+        diff_png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{stdout}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["passed"], false);
+    assert!(v["metrics"]["flip_pixels_over_level"].as_u64().unwrap() > 100);
+    assert_eq!(v["metrics"]["max_channel_difference"], 225);
+    let three = image::open(&diff_png).unwrap();
+    assert_eq!(
+        (three.width(), three.height()),
+        (360, 80),
+        "expected | heatmap | actual"
+    );
+    let (code, stdout, _) = rotviz(&["diff", &a, &small]);
+    assert_eq!(code, 1);
+    assert!(
+        stdout.contains("sizes differ: expected 120×80, actual 100×80"),
+        "{stdout}"
+    );
+    // Loose enough thresholds let the moved bar pass; --exact fails even 1 LSB.
+    let (code, _, _) = rotviz(&[
+        "diff",
+        &a,
+        &moved,
+        "--flip-mean",
+        "1",
+        "--flip-pixels",
+        "100000",
+    ]);
+    assert_eq!(code, 0);
+    let lsb = save(&dir, "lsb.png", &picture(120, 80, 40, [31, 30, 30, 255]));
+    assert_eq!(rotviz(&["diff", &a, &lsb]).0, 0);
+    assert_eq!(rotviz(&["diff", &a, &lsb, "--exact"]).0, 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_exits_2() {
+    let dir = scratch("bad");
+    let a = save(&dir, "a.png", &picture(50, 40, 10, [0, 0, 0, 255]));
+    std::fs::write(dir.join("text.png"), "not a png").unwrap();
+    let text = dir.join("text.png").to_str().unwrap().to_string();
+    for args in [
+        vec!["diff", a.as_str(), text.as_str()],
+        vec!["diff", a.as_str(), "/nonexistent.png"],
+        vec!["diff", a.as_str(), dir.to_str().unwrap()],
+        vec!["diff", a.as_str()],
+    ] {
+        let (code, _, stderr) = rotviz(&args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(
+            stderr.starts_with("rotviz: ") && !stderr.contains("panicked"),
+            "{stderr}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn directories_pair_frames_and_report_worst_first() {
+    let root = scratch("dirs");
+    let (expected, actual) = (root.join("expected"), root.join("actual"));
+    std::fs::create_dir_all(&expected).unwrap();
+    std::fs::create_dir_all(&actual).unwrap();
+    for k in 0..4 {
+        let name = format!("frame_{k:05}.png");
+        save(&expected, &name, &picture(80, 60, 20, [0, 0, 0, 255]));
+        if k != 3 {
+            // Frame 2 differs; frame 3 is missing in actual.
+            let x = if k == 2 { 40 } else { 20 };
+            save(&actual, &name, &picture(80, 60, x, [0, 0, 0, 255]));
+        }
+    }
+    save(
+        &actual,
+        "frame_00009.png",
+        &picture(80, 60, 20, [0, 0, 0, 255]),
+    );
+    let report = root.join("report");
+    let (code, stdout, stderr) = rotviz(&[
+        "diff",
+        expected.to_str().unwrap(),
+        actual.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let pairs = v["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 5);
+    // Missing frames first, then the differing one, then the equal ones.
+    let order: Vec<&str> = pairs.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        &order[..3],
+        ["frame_00003.png", "frame_00009.png", "frame_00002.png"]
+    );
+    assert_eq!(pairs[0]["missing"], "actual");
+    assert_eq!(pairs[1]["missing"], "expected");
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(html.contains("3 of 5 pairs differ"));
+    assert!(
+        html.contains("data:image/png;base64,"),
+        "images are embedded"
+    );
+    assert!(
+        html.find("frame_00002.png").unwrap() < html.find("frame_00000.png").unwrap(),
+        "worst first"
+    );
+    // The same directories pass against themselves.
+    let (code, stdout, _) = rotviz(&[
+        "diff",
+        expected.to_str().unwrap(),
+        expected.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("0 of 4 frame pairs differ"));
+    std::fs::remove_dir_all(&root).unwrap();
+}

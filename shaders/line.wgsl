@@ -1,14 +1,7 @@
 // Thick anti-aliased lines and arrowheads, one instance per segment, expanded to a screen-space
 // quad here and shaded by distance in pixels (round caps, dashes measured in pixels).
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    light: vec4<f32>,
-    // xy: viewport in pixels; z: pixels per 720p pixel; w: depth bias for lines (NDC z).
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
+// `globals` comes from globals.wgsl, prepended when the shader is loaded.
 
 struct Instance {
     @location(0) p0: vec3<f32>,

@@ -1,14 +1,6 @@
 // The body: flat-shaded triangles with a key light and ambient light, in linear colour.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    // xyz: direction towards the light; w unused.
-    light: vec4<f32>,
-    // xy: viewport in pixels; z: pixels per 720p pixel; w: depth bias for lines.
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
+// `globals` comes from globals.wgsl, prepended when the shader is loaded.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

@@ -1,18 +1,7 @@
 //! `rotviz convert` as a user calls it: the JSON contract, the table, and bad input.
 
-use std::process::Command;
-
-fn rotviz(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+mod common;
+use common::rotviz;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let (code, stdout, stderr) = rotviz(args);

@@ -1,28 +1,11 @@
 //! `rotviz diff` on files and directories: exit codes, JSON, diff images and the HTML report.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{rotviz, scratch};
+
+use std::path::Path;
 
 use image::{Rgba, RgbaImage};
-
-fn rotviz(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rotviz-diff-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// A white image with a dark bar whose position and colour can be changed.
 fn picture(w: u32, h: u32, bar_x: u32, color: [u8; 4]) -> RgbaImage {

@@ -1,7 +1,9 @@
 //! The renderer end to end, on whatever adapter this machine has (llvmpipe or lavapipe without
 //! a GPU). These tests fail, never skip, when no adapter can be found.
 
-use std::path::PathBuf;
+mod common;
+use common::{rotviz, scratch};
+
 use std::process::Command;
 
 use rotviz::job::render_image;
@@ -10,24 +12,6 @@ use rotviz::scene::{preset, presets};
 
 fn renderer() -> Renderer {
     Renderer::new(Backend::from_env().unwrap(), None).unwrap_or_else(|e| panic!("no adapter: {e}"))
-}
-
-fn rotviz(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rotviz-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
 }
 
 /// Share of pixels that differ from the background colour of the corner.

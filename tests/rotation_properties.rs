@@ -147,7 +147,11 @@ fn axis_angle_accuracy_near_zero_and_pi() {
             let t = AxisAngle::from_matrix(m);
             let err = (t.angle - chi).abs() / chi;
             worst_angle = worst_angle.max(err);
-            assert!(err < 4e-16 * 8.0, "χ = {chi:e}: got {}, relative error {err:e}", t.angle);
+            assert!(
+                err < 4e-16 * 8.0,
+                "χ = {chi:e}: got {}, relative error {err:e}",
+                t.angle
+            );
             let n = t.axis.unwrap();
             // At χ = π, ±axis is the same rotation.
             let axis_err = (n - axis).length().min((n + axis).length());
@@ -162,5 +166,7 @@ fn axis_angle_accuracy_near_zero_and_pi() {
         }
     }
     assert!(AxisAngle::from_matrix(DMat3::IDENTITY).axis.is_none());
-    println!("worst relative χ error (|Δχ|/χ) {worst_angle:e}, worst axis error × min(χ, 1) {worst_axis:e}");
+    println!(
+        "worst relative χ error (|Δχ|/χ) {worst_angle:e}, worst axis error × min(χ, 1) {worst_axis:e}"
+    );
 }

@@ -166,11 +166,23 @@ impl Renderer {
         });
         let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("mesh.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../../shaders/globals.wgsl"),
+                    include_str!("../../shaders/mesh.wgsl")
+                )
+                .into(),
+            ),
         });
         let line_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("line.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/line.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../../shaders/globals.wgsl"),
+                    include_str!("../../shaders/line.wgsl")
+                )
+                .into(),
+            ),
         });
         let premultiplied = Some(wgpu::ColorTargetState {
             format: COLOR_FORMAT,

@@ -1,0 +1,12 @@
+// Per-frame values shared by every shader (the Rust side is `Globals` in src/render/gpu.rs).
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    // xyz: direction towards the key light; w unused.
+    light: vec4<f32>,
+    // xy: viewport in pixels; z: pixels per 720p pixel; w: depth bias for lines (NDC z).
+    viewport: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+

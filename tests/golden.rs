@@ -207,20 +207,20 @@ fn golden_images() {
             continue;
         }
         std::fs::create_dir_all(diffs_dir()).unwrap();
-        let stem = diffs_dir().join(format!("{}-{backend}", case.name));
-        actual.save(stem.with_extension("actual.png")).unwrap();
+        let named = |what: &str| diffs_dir().join(format!("{}-{backend}-{what}", case.name));
+        actual.save(named("actual.png")).unwrap();
         diff_image(&expected, &actual, &comparison)
-            .save(stem.with_extension("diff.png"))
+            .save(named("diff.png"))
             .unwrap();
         let metrics = serde_json::json!({ "case": case.name, "adapter": r.adapter_description(), "metrics": comparison.metrics });
-        std::fs::write(stem.with_extension("json"), metrics.to_string()).unwrap();
+        std::fs::write(named("metrics.json"), metrics.to_string()).unwrap();
         failures.push(format!(
             "{}: {} on {}. Inspect {} (expected | FLIP error | actual); if the change is intended, \
              bless with ROTVIZ_BLESS=1 cargo test --test golden",
             case.name,
             comparison.metrics.reason.as_deref().unwrap_or("differs"),
             r.adapter_description(),
-            stem.with_extension("diff.png").display()
+            named("diff.png").display()
         ));
     }
     assert!(

@@ -65,11 +65,6 @@ impl EulerSweep {
             EulerRates::new(rates[0], rates[1], rates[2]),
         )
     }
-
-    /// Which segment is active at t: 0 (φ), 1 (θ) or 2 (ψ).
-    pub fn segment(&self, t: f64) -> usize {
-        ((3.0 * t / self.duration).floor().max(0.0) as usize).min(2)
-    }
 }
 
 /// Constant Euler rates from initial angles.

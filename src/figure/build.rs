@@ -43,7 +43,6 @@ pub struct Figure {
     body_axis: f64,
     omega_scale: f64,
     momentum_scale: f64,
-    duration: f64,
     aspect: f64,
 }
 
@@ -74,7 +73,6 @@ impl Figure {
             body_axis,
             omega_scale: scale(max_omega),
             momentum_scale: scale(max_l),
-            duration: scene.duration,
             aspect: scene.output.size[0] as f64 / scene.output.size[1] as f64,
         }
     }
@@ -395,16 +393,15 @@ impl Figure {
                 arrow: None,
             });
             let chi = theorem.axis.angle.to_degrees();
-            self.label(
-                labels,
-                n * r,
-                &format!("n   χ = {chi:.1}°"),
-                ink,
-                [6.0, 4.0],
-            );
+            let at_tip = self.beyond(n, 3.0);
+            self.label(labels, n * r, "n", ink, at_tip);
+            // χ to the right of n, clear of the axis line.
+            let size = self.spec.label_size as f32;
+            let beside = [at_tip[0] + 3.0 * size, at_tip[1]];
+            self.label(labels, n * r, &format!("χ = {chi:.1}°"), ink, beside);
             if single_rotation {
                 // The turn so far, as an arc about n.
-                let (so_far, _) = theorem_progress(motion, t);
+                let so_far = theorem_progress(motion, t);
                 let perp = any_perpendicular(n);
                 if so_far.abs() > 1e-3 {
                     lines.push(self.arc(n, perp, so_far, 0.35 * self.body_axis, ink));
@@ -490,20 +487,16 @@ impl Figure {
         }
         out
     }
-
-    /// Scene duration (for callers that sample the figure).
-    pub fn duration(&self) -> f64 {
-        self.duration
-    }
 }
 
-fn theorem_progress(motion: &Motion, t: f64) -> (f64, f64) {
+/// How far the single rotation of Euler's theorem has turned at t.
+fn theorem_progress(motion: &Motion, t: f64) -> f64 {
     if let Motion::EulerTheorem { theorem, .. } = motion {
         let half = theorem.sweep.duration;
         let (f, _) = theorem.sweep.easing.eval((t - half) / half);
-        return (theorem.axis.angle * f, theorem.axis.angle);
+        return theorem.axis.angle * f;
     }
-    (0.0, 0.0)
+    0.0
 }
 
 fn any_perpendicular(n: DVec3) -> DVec3 {

@@ -92,8 +92,8 @@ impl Labels {
             if c.w <= 0.0 {
                 continue;
             }
-            let x = (c.x / c.w * 0.5 + 0.5) * width as f32 + label.offset[0] * scale;
-            let y = (0.5 - c.y / c.w * 0.5) * height as f32 + label.offset[1] * scale;
+            let x = (c.x / c.w * 0.5 + 0.5) * width as f32 + label.offset[0] * (size / label.size);
+            let y = (0.5 - c.y / c.w * 0.5) * height as f32 + label.offset[1] * (size / label.size);
             // Centre the text on the point; glyphon wants its top-left corner.
             let buffer = &self.buffers[&key];
             let text_width = buffer

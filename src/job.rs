@@ -63,6 +63,7 @@ pub fn render_sequence(
         move |source| JobError::Io { path, source }
     };
     std::fs::create_dir_all(dir).map_err(io_error(dir))?;
+    remove_partial_files(dir);
     let mut sized = scene.clone();
     sized.output.size = options.size;
     let figure = Figure::new(&sized, motion);
@@ -129,4 +130,17 @@ pub fn render_sequence(
         .write(&manifest_path)
         .map_err(io_error(&manifest_path))?;
     Ok(manifest)
+}
+
+/// Temporary files that an interrupted run left behind (`.NAME.PID.partial`).
+fn remove_partial_files(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name.ends_with(".partial") {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }

@@ -310,7 +310,7 @@ fn an_interrupted_render_leaves_only_whole_frames() {
         }
     }
     assert!(pngs > 0);
-    // --resume completes the run.
+    // --resume completes the run, and clears what the killed run left half-written.
     let (code, _, stderr) = rotviz(&[
         "render",
         "--preset",
@@ -328,5 +328,11 @@ fn an_interrupted_render_leaves_only_whole_frames() {
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["frames"].as_array().unwrap().len(), 400);
+    assert!(std::fs::read_dir(&dir).unwrap().all(|e| {
+        !e.unwrap()
+            .file_name()
+            .to_string_lossy()
+            .ends_with(".partial")
+    }));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -69,11 +69,9 @@ fn hidden_lines_are_dashed_not_lost() {
     assert!(transparent.pixels.chunks_exact(4).any(|p| p[3] == 255));
 }
 
-#[test]
-fn render_writes_frames_and_a_manifest_and_resumes() {
-    let dir = scratch("seq");
-    let out = dir.to_str().unwrap();
-    let (code, _, stderr) = rotviz(&[
+/// Renders six 160×90 frames of the Euler sweep into `out`, quietly.
+fn small_sweep(out: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec![
         "render",
         "--preset",
         "euler-sweep",
@@ -84,7 +82,16 @@ fn render_writes_frames_and_a_manifest_and_resumes() {
         "--out",
         out,
         "--quiet",
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    rotviz(&args)
+}
+
+#[test]
+fn render_writes_frames_and_a_manifest_and_resumes() {
+    let dir = scratch("seq");
+    let out = dir.to_str().unwrap();
+    let (code, _, stderr) = small_sweep(out, &[]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stderr.is_empty(), "quiet: {stderr}");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
@@ -124,19 +131,7 @@ fn render_writes_frames_and_a_manifest_and_resumes() {
         .unwrap()
         .modified()
         .unwrap();
-    let (code, _, stderr) = rotviz(&[
-        "render",
-        "--preset",
-        "euler-sweep",
-        "--frames",
-        "6",
-        "--size",
-        "160x90",
-        "--out",
-        out,
-        "--quiet",
-        "--resume",
-    ]);
+    let (code, _, stderr) = small_sweep(out, &["--resume"]);
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(
         std::fs::read(dir.join("frame_00002.png")).unwrap(),
@@ -162,18 +157,7 @@ fn render_writes_frames_and_a_manifest_and_resumes() {
 
     // Run to run, the same bytes.
     let again = scratch("seq2");
-    let (code, _, _) = rotviz(&[
-        "render",
-        "--preset",
-        "euler-sweep",
-        "--frames",
-        "6",
-        "--size",
-        "160x90",
-        "--out",
-        again.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let (code, _, _) = small_sweep(again.to_str().unwrap(), &[]);
     assert_eq!(code, 0);
     for k in 0..6 {
         let name = format!("frame_{k:05}.png");

@@ -245,3 +245,52 @@ fn documented_examples_parse() {
         scene.build_motion().unwrap();
     }
 }
+
+#[test]
+fn figure_errors_name_the_key_line() {
+    let base = format!("{GOOD}[figure]\nlabels = true\n");
+    let cases = [
+        (
+            format!("{base}zoom = -1.0\n"),
+            "test.toml:16:",
+            "figure.zoom",
+        ),
+        (format!("{base}msaa = 3\n"), "test.toml:16:", "figure.msaa"),
+        (
+            format!("{base}background = \"blue\"\n"),
+            "test.toml:16:",
+            "figure.background",
+        ),
+        (
+            format!("{base}hidden = \"dotted\"\n"),
+            "test.toml:16:",
+            "dotted",
+        ),
+        (
+            format!("{base}camra = \"perspective\"\n"),
+            "test.toml:16:",
+            "did you mean `camera`?",
+        ),
+        (
+            format!("{base}elevation_deg = 90.0\n"),
+            "test.toml:16:",
+            "elevation_deg",
+        ),
+    ];
+    for (src, position, needle) in cases {
+        let e = error(&src);
+        assert!(
+            e.starts_with(position) && e.contains(needle),
+            "expected {position} … {needle}: {e}"
+        );
+    }
+    let ok = parse(&format!(
+        "{base}camera = \"perspective\"\nbackground = \"transparent\"\nmsaa = 4\n"
+    ))
+    .unwrap();
+    assert_eq!(ok.figure.msaa, Some(4));
+    assert!(
+        ok.figure.omega && ok.figure.trail,
+        "dynamic scenes show ω and the trail by default"
+    );
+}

@@ -116,6 +116,25 @@ fn line_col(source: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// The byte offset of `key = …` in the table that starts at `table_start`, if it is written
+/// there on a line of its own.
+fn key_offset(source: &str, table_start: usize, key: &str) -> Option<usize> {
+    let mut offset = table_start;
+    for line in source.get(table_start..)?.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        if offset > table_start && trimmed.starts_with('[') {
+            return None;
+        }
+        if let Some(rest) = trimmed.strip_prefix(key)
+            && rest.trim_start().starts_with('=')
+        {
+            return Some(offset + (line.len() - trimmed.len()));
+        }
+        offset += line.len();
+    }
+    None
+}
+
 /// Adds "did you mean" to serde's "unknown field `x`, expected one of `a`, `b`" messages.
 fn suggest(message: &str) -> String {
     let first_line = message.lines().next().unwrap_or(message).trim();
@@ -402,7 +421,15 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         ));
     }
     let figure = match &raw.figure {
-        Some(f) => FigureSpec::resolve(f.get_ref().clone(), kind).map_err(|m| cx.spanned(f, m))?,
+        Some(f) => FigureSpec::resolve(f.get_ref().clone(), kind).map_err(|m| {
+            // Point at the offending key's line where the message names one.
+            let offset = m
+                .strip_prefix("`figure.")
+                .and_then(|rest| rest.split('`').next())
+                .and_then(|key| key_offset(source, f.span().start, key))
+                .unwrap_or(f.span().start);
+            cx.at(offset, m)
+        })?,
         None => FigureSpec::resolve(RawFigure::default(), kind).map_err(|m| cx.at(0, m))?,
     };
     Ok(Scene {

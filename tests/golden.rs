@@ -307,7 +307,10 @@ fn perturbed_renders_fail_the_comparison() {
 }
 
 /// llvmpipe (GL) and lavapipe (Vulkan) both pass against each other with the default tolerance.
+/// It needs both drivers, which a fresh machine lacks until `.ci/run` installs lavapipe; CI runs
+/// it explicitly (`cargo test --test golden -- --ignored`), and it fails if either is missing.
 #[test]
+#[ignore = "needs both llvmpipe (GL) and lavapipe (Vulkan); .ci/run installs them and runs it"]
 fn software_backends_agree_within_tolerance() {
     let mut gl = renderer(Backend::Gl);
     let mut vk = renderer(Backend::Vulkan);

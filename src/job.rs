@@ -10,7 +10,7 @@ use crate::figure::Figure;
 use crate::output::sequence::{
     FrameRecord, Manifest, SequenceWriter, frame_file_name, reusable_frames, sha256_hex,
 };
-use crate::render::{Image, RenderError, Renderer};
+use crate::render::{Image, PendingImage, RenderError, Renderer};
 use crate::scene::Scene;
 
 #[derive(Debug, thiserror::Error)]
@@ -94,6 +94,7 @@ pub fn render_sequence(
     let mut writer = SequenceWriter::new(dir, options.workers);
     let mut last_flush = Instant::now();
     let mut done = 0u64;
+    let mut in_flight: Option<(u64, f64, String, PendingImage)> = None;
     for k in 0..total {
         let t = k as f64 / options.fps;
         let file = frame_file_name(k, total);
@@ -103,8 +104,14 @@ pub fn render_sequence(
             progress(done, total);
             continue;
         }
-        let image = renderer.render(&figure.frame(motion, t), options.size[0], options.size[1])?;
-        writer.push(k, t, file, image).map_err(io_error(dir))?;
+        // Submit this frame before reading the previous one back, so the device draws while
+        // the CPU reads back, queues and prepares.
+        let submitted =
+            renderer.submit(&figure.frame(motion, t), options.size[0], options.size[1])?;
+        if let Some((pk, pt, pfile, pending)) = in_flight.replace((k, t, file, submitted)) {
+            let image = renderer.collect(pending)?;
+            writer.push(pk, pt, pfile, image).map_err(io_error(dir))?;
+        }
         for (index, record) in writer.finished().map_err(io_error(dir))? {
             records.insert(index, record);
             done += 1;
@@ -118,6 +125,10 @@ pub fn render_sequence(
                 .map_err(io_error(&manifest_path))?;
             last_flush = Instant::now();
         }
+    }
+    if let Some((k, t, file, pending)) = in_flight.take() {
+        let image = renderer.collect(pending)?;
+        writer.push(k, t, file, image).map_err(io_error(dir))?;
     }
     for (index, record) in writer.finish().map_err(io_error(dir))? {
         records.insert(index, record);

@@ -65,8 +65,21 @@ struct Targets {
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
     depth: wgpu::TextureView,
-    readback: wgpu::Buffer,
+    /// Two, so that frame k can be read back while frame k + 1 renders.
+    readback: [wgpu::Buffer; 2],
+    next_readback: usize,
     padded_row: u32,
+}
+
+/// A frame submitted to the device whose pixels are not read back yet.
+pub struct PendingImage {
+    buffer: wgpu::Buffer,
+    padded_row: u32,
+    width: u32,
+    height: u32,
+    transparent: bool,
+    submission: wgpu::SubmissionIndex,
+    mapped: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
 }
 
 /// An offscreen renderer: one device, its pipelines and targets, reused frame after frame.
@@ -361,11 +374,13 @@ impl Renderer {
             .create_view(&Default::default());
         let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: padded_row as u64 * height as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
+        let readback = [0, 1].map(|_| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: padded_row as u64 * height as u64,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
         });
         self.targets = Some(Targets {
             width,
@@ -375,6 +390,7 @@ impl Renderer {
             resolve_view,
             depth,
             readback,
+            next_readback: 0,
             padded_row,
         });
         Ok(())
@@ -382,6 +398,19 @@ impl Renderer {
 
     /// Renders a frame to an RGBA8 image in memory.
     pub fn render(&mut self, frame: &Frame, width: u32, height: u32) -> Result<Image, RenderError> {
+        let pending = self.submit(frame, width, height)?;
+        self.collect(pending)
+    }
+
+    /// Submits a frame and returns without waiting for it: submit frame k + 1, then
+    /// [`collect`](Self::collect) frame k, and the device works while the next frame is prepared.
+    /// At most two frames may be pending at once.
+    pub fn submit(
+        &mut self,
+        frame: &Frame,
+        width: u32,
+        height: u32,
+    ) -> Result<PendingImage, RenderError> {
         self.ensure_targets(width, height)?;
         let radius = frame
             .meshes
@@ -446,6 +475,9 @@ impl Renderer {
                 })
         });
 
+        let targets = self.targets.as_mut().expect("targets were just made");
+        let readback = targets.readback[targets.next_readback].clone();
+        targets.next_readback = 1 - targets.next_readback;
         let targets = self.targets.as_ref().expect("targets were just made");
         let [r, g, b, a] = frame.background.linear();
         let clear = wgpu::Color {
@@ -503,7 +535,7 @@ impl Renderer {
         encoder.copy_texture_to_buffer(
             targets.resolve.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
-                buffer: &targets.readback,
+                buffer: &readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(targets.padded_row),
@@ -516,33 +548,57 @@ impl Renderer {
                 depth_or_array_layers: 1,
             },
         );
-        self.queue.submit(Some(encoder.finish()));
-        let slice = targets.readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            let _ = sender.send(result);
-        });
+        let submission = self.queue.submit(Some(encoder.finish()));
+        let (sender, mapped) = std::sync::mpsc::channel();
+        readback
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |result| {
+                let _ = sender.send(result);
+            });
+        Ok(PendingImage {
+            buffer: readback,
+            padded_row: targets.padded_row,
+            width,
+            height,
+            transparent: a < 1.0,
+            submission,
+            mapped,
+        })
+    }
+
+    /// Waits for a submitted frame and reads its pixels back.
+    pub fn collect(&mut self, pending: PendingImage) -> Result<Image, RenderError> {
+        let PendingImage {
+            buffer,
+            padded_row,
+            width,
+            height,
+            transparent,
+            submission,
+            mapped,
+        } = pending;
         self.device
-            .poll(wgpu::PollType::wait_indefinitely())
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(submission),
+                timeout: None,
+            })
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        receiver
+        mapped
             .recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
         let mut pixels = Vec::with_capacity((width * height * 4) as usize);
         {
-            let data = slice
+            let data = buffer
+                .slice(..)
                 .get_mapped_range()
                 .map_err(|e| RenderError::Readback(e.to_string()))?;
-            for row in data
-                .chunks(targets.padded_row as usize)
-                .take(height as usize)
-            {
+            for row in data.chunks(padded_row as usize).take(height as usize) {
                 pixels.extend_from_slice(&row[..(width * 4) as usize]);
             }
         }
-        targets.readback.unmap();
-        if a < 1.0 {
+        buffer.unmap();
+        if transparent {
             unpremultiply(&mut pixels);
         }
         Ok(Image {

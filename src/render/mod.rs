@@ -8,7 +8,7 @@ mod text;
 
 use glam::{Mat4, Vec3, Vec4};
 
-pub use gpu::{Backend, Renderer};
+pub use gpu::{Backend, PendingImage, Renderer};
 
 use crate::figure::{Camera, Frame, Hidden, Projection};
 

@@ -43,7 +43,8 @@ pub struct Figure {
     body_axis: f64,
     omega_scale: f64,
     momentum_scale: f64,
-    aspect: f64,
+    /// Fixed for the run.
+    camera: Camera,
 }
 
 impl Figure {
@@ -64,6 +65,7 @@ impl Figure {
             max_l = max_l.max(s.angular_momentum.length());
         }
         let scale = |m: f64| if m > 0.0 { 0.95 * space_axis / m } else { 0.0 };
+        let aspect = scene.output.size[0] as f64 / scene.output.size[1] as f64;
         Self {
             spec: scene.figure.clone(),
             motion_type: scene.motion.clone(),
@@ -73,7 +75,7 @@ impl Figure {
             body_axis,
             omega_scale: scale(max_omega),
             momentum_scale: scale(max_l),
-            aspect: scene.output.size[0] as f64 / scene.output.size[1] as f64,
+            camera: camera_for(&scene.figure, space_axis, aspect),
         }
     }
 
@@ -97,39 +99,6 @@ impl Figure {
 
     fn width(&self, w: f32) -> f32 {
         w * self.spec.line_width as f32
-    }
-
-    fn camera(&self) -> Camera {
-        let s = &self.spec;
-        let target = s
-            .target
-            .map(DVec3::from_array)
-            .unwrap_or(DVec3::Z * (0.18 * self.space_axis));
-        let (az, el) = (s.azimuth_deg.to_radians(), s.elevation_deg.to_radians());
-        let direction = DVec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
-        // Fit the space axes: a view about 2.5 axis lengths high (or wide, for tall images).
-        let fit = 2.1 * self.space_axis * (1.0f64).max(1.4 / self.aspect) / s.zoom;
-        let fov = s.fov_deg.to_radians();
-        let distance = s.distance.unwrap_or(0.5 * fit / (0.5 * fov).tan());
-        let eye = s
-            .eye
-            .map(DVec3::from_array)
-            .unwrap_or(target + direction * distance.max(4.0 * self.space_axis));
-        let projection = match s.camera {
-            CameraKind::Orthographic => Projection::Orthographic { height: fit as f32 },
-            CameraKind::Perspective => Projection::Perspective { fov_y: fov as f32 },
-        };
-        let eye = if s.camera == CameraKind::Perspective && s.eye.is_none() {
-            target + direction * distance
-        } else {
-            eye
-        };
-        Camera {
-            eye: v(eye),
-            target: v(target),
-            up: Vec3::Z,
-            projection,
-        }
     }
 
     fn arrow_line(
@@ -156,7 +125,7 @@ impl Figure {
     /// A label offset (pixels at 720p) that puts the label's centre just past a point in the
     /// screen direction of `direction` from the origin, clear of the line that ends there.
     fn beyond(&self, direction: DVec3, gap: f32) -> [f32; 2] {
-        let camera = self.camera();
+        let camera = self.camera;
         let forward = (camera.target - camera.eye).normalize();
         let right = forward.cross(Vec3::Z).normalize_or(Vec3::X);
         let up = right.cross(forward);
@@ -289,7 +258,7 @@ impl Figure {
         } else {
             Color::from_hex(&s.background).unwrap_or(Color::WHITE)
         };
-        let camera = self.camera();
+        let camera = self.camera;
         let toward_eye = (camera.eye - camera.target).normalize();
         let light =
             (toward_eye + Vec3::Z * 0.9 + toward_eye.cross(Vec3::Z).normalize_or_zero() * 0.6)
@@ -508,4 +477,37 @@ fn any_perpendicular(n: DVec3) -> DVec3 {
 fn rotate(p: DVec3, axis: DVec3, angle: f64) -> DVec3 {
     let (s, c) = angle.sin_cos();
     p * c + axis.cross(p) * s + axis * axis.dot(p) * (1.0 - c)
+}
+
+/// The camera of a figure: fixed for the run.
+fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera {
+    let target = s
+        .target
+        .map(DVec3::from_array)
+        .unwrap_or(DVec3::Z * (0.18 * space_axis));
+    let (az, el) = (s.azimuth_deg.to_radians(), s.elevation_deg.to_radians());
+    let direction = DVec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+    // Fit the space axes: a view about 2.1 axis lengths high (wider for tall images).
+    let fit = 2.1 * space_axis * (1.0f64).max(1.4 / aspect) / s.zoom;
+    let fov = s.fov_deg.to_radians();
+    let distance = s.distance.unwrap_or(0.5 * fit / (0.5 * fov).tan());
+    let projection = match s.camera {
+        CameraKind::Orthographic => Projection::Orthographic { height: fit as f32 },
+        CameraKind::Perspective => Projection::Perspective { fov_y: fov as f32 },
+    };
+    // An orthographic view looks the same from any distance; keep the eye well outside.
+    let standoff = match s.camera {
+        CameraKind::Perspective => distance,
+        CameraKind::Orthographic => distance.max(4.0 * space_axis),
+    };
+    let eye = s
+        .eye
+        .map(DVec3::from_array)
+        .unwrap_or(target + direction * standoff);
+    Camera {
+        eye: v(eye),
+        target: v(target),
+        up: Vec3::Z,
+        projection,
+    }
 }

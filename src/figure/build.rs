@@ -43,6 +43,7 @@ pub struct Figure {
     body_axis: f64,
     omega_scale: f64,
     momentum_scale: f64,
+    aspect: f64,
     /// Fixed for the run.
     camera: Camera,
 }
@@ -75,6 +76,7 @@ impl Figure {
             body_axis,
             omega_scale: scale(max_omega),
             momentum_scale: scale(max_l),
+            aspect,
             camera: camera_for(&scene.figure, space_axis, aspect),
         }
     }
@@ -263,14 +265,16 @@ impl Figure {
         let light =
             (toward_eye + Vec3::Z * 0.9 + toward_eye.cross(Vec3::Z).normalize_or_zero() * 0.6)
                 .normalize();
-        Frame {
+        let mut frame = Frame {
             background,
             camera,
             light,
             meshes,
             lines,
             labels,
-        }
+        };
+        frame.separate_labels(self.aspect as f32);
+        frame
     }
 
     /// Line of nodes, angle arcs, intermediate axes and Euler's axis, as the motion has them.

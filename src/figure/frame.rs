@@ -1,7 +1,7 @@
 //! The resolved picture of one instant: primitives in world space (f32), colours, widths and
 //! styles settled. The renderer draws exactly this and knows nothing of Euler angles.
 
-use glam::Vec3;
+use glam::{Mat4, Vec3, Vec4};
 
 /// An sRGB colour with straight alpha, components in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,4 +129,73 @@ pub struct Frame {
     pub meshes: Vec<Mesh>,
     pub lines: Vec<Line>,
     pub labels: Vec<Label>,
+}
+
+impl Camera {
+    /// View and projection matrices at an aspect ratio (width / height), with near and far
+    /// planes that hold a scene of `scene_radius` around the origin, so that depth precision is
+    /// spent on it. Depth runs 0 (near) to 1 (far).
+    pub fn view_projection(&self, aspect: f32, scene_radius: f32) -> Mat4 {
+        let view = glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up);
+        let distance = (self.eye - self.target).length();
+        let near = (distance - scene_radius * 2.0 - 1.0).max(1e-3);
+        let far = distance + scene_radius * 2.0 + 1.0;
+        let proj = match self.projection {
+            Projection::Perspective { fov_y } => {
+                glam::camera::rh::proj::directx::perspective(fov_y, aspect, near, far)
+            }
+            Projection::Orthographic { height } => {
+                let (half_h, half_w) = (0.5 * height, 0.5 * height * aspect);
+                glam::camera::rh::proj::directx::orthographic(
+                    -half_w, half_w, -half_h, half_h, near, far,
+                )
+            }
+        };
+        proj * view
+    }
+}
+
+impl Frame {
+    /// The camera's matrices for this frame's geometry.
+    pub fn view_projection(&self, aspect: f32) -> Mat4 {
+        let radius = self
+            .meshes
+            .iter()
+            .flat_map(|m| m.triangles.iter().flatten())
+            .chain(self.lines.iter().flat_map(|l| l.points.iter()))
+            .fold(1.0f32, |r, p| r.max(p.length()))
+            + self.camera.target.length();
+        self.camera.view_projection(aspect, radius)
+    }
+
+    /// Moves each label that would overlap an earlier one downwards until it is clear
+    /// (estimated boxes, in pixels at 720 lines), so that labels of nearly parallel arrows stay
+    /// apart.
+    pub fn separate_labels(&mut self, aspect: f32) {
+        let view_proj = self.view_projection(aspect);
+        let centre = |l: &Label| {
+            let c = view_proj * Vec4::new(l.anchor.x, l.anchor.y, l.anchor.z, 1.0);
+            let w = if c.w.abs() < 1e-9 { 1e-9 } else { c.w };
+            glam::Vec2::new(
+                c.x / w * 360.0 * aspect + l.offset[0],
+                -c.y / w * 360.0 + l.offset[1],
+            )
+        };
+        let extent =
+            |l: &Label| glam::Vec2::new(0.6 * l.size * l.text.chars().count() as f32, 1.1 * l.size);
+        for i in 1..self.labels.len() {
+            for _attempt in 0..4 {
+                let (p, e) = (centre(&self.labels[i]), extent(&self.labels[i]));
+                let clash = self.labels[..i].iter().find_map(|other| {
+                    let d = centre(other) - p;
+                    let reach = 0.5 * (extent(other) + e);
+                    (d.x.abs() < reach.x && d.y.abs() < reach.y).then_some(reach.y + d.y)
+                });
+                match clash {
+                    Some(shift) => self.labels[i].offset[1] += shift + 1.0,
+                    None => break,
+                }
+            }
+        }
+    }
 }

@@ -5,7 +5,7 @@ use std::str::FromStr;
 use wgpu::util::DeviceExt;
 
 use super::text::Labels;
-use super::{Image, RenderError, SegmentInstance, tessellate_lines, view_projection};
+use super::{Image, RenderError, SegmentInstance, tessellate_lines};
 use crate::figure::Frame;
 
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -412,14 +412,7 @@ impl Renderer {
         height: u32,
     ) -> Result<PendingImage, RenderError> {
         self.ensure_targets(width, height)?;
-        let radius = frame
-            .meshes
-            .iter()
-            .flat_map(|m| m.triangles.iter().flatten())
-            .chain(frame.lines.iter().flat_map(|l| l.points.iter()))
-            .fold(1.0f32, |r, p| r.max(p.length()))
-            + frame.camera.target.length();
-        let view_proj = view_projection(&frame.camera, width as f32 / height as f32, radius);
+        let view_proj = frame.view_projection(width as f32 / height as f32);
         let globals = Globals {
             view_proj: view_proj.to_cols_array_2d(),
             light: frame.light.extend(0.0).into(),

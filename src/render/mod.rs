@@ -10,7 +10,7 @@ use glam::{Mat4, Vec3, Vec4};
 
 pub use gpu::{Backend, PendingImage, Renderer};
 
-use crate::figure::{Camera, Frame, Hidden, Projection};
+use crate::figure::{Frame, Hidden};
 
 /// Why rendering cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -39,29 +39,6 @@ pub struct Image {
     pub width: u32,
     pub height: u32,
     pub pixels: Vec<u8>,
-}
-
-/// View and projection matrices for a frame at an aspect ratio, with near and far planes that
-/// hold the scene (so that depth precision is spent on it).
-pub fn view_projection(camera: &Camera, aspect: f32, scene_radius: f32) -> Mat4 {
-    let view = glam::camera::rh::view::look_at_mat4(camera.eye, camera.target, camera.up);
-    let distance = (camera.eye - camera.target).length();
-    let near_far = |near: f32| (near.max(1e-3), distance + scene_radius * 2.0 + 1.0);
-    let proj = match camera.projection {
-        Projection::Perspective { fov_y } => {
-            let (near, far) = near_far(distance - scene_radius * 2.0 - 1.0);
-            glam::camera::rh::proj::directx::perspective(fov_y, aspect, near, far)
-        }
-        Projection::Orthographic { height } => {
-            let (near, far) = near_far(distance - scene_radius * 2.0 - 1.0);
-            let half_h = 0.5 * height;
-            let half_w = half_h * aspect;
-            glam::camera::rh::proj::directx::orthographic(
-                -half_w, half_w, -half_h, half_h, near, far,
-            )
-        }
-    };
-    proj * view
 }
 
 /// Narrowest line, shortest dash and gap, in pixels, whatever the image size.

@@ -81,10 +81,6 @@ impl Figure {
         }
     }
 
-    pub fn spec(&self) -> &FigureSpec {
-        &self.spec
-    }
-
     fn hidden(&self, opacity: f32) -> Hidden {
         match self.spec.hidden {
             HiddenStyle::Dashed => Hidden::Dashed {

@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::fs;
 use std::io;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::mpsc;
 
 use serde::{Deserialize, Serialize};
@@ -100,7 +100,6 @@ pub struct SequenceWriter {
     sender: Option<mpsc::SyncSender<(u64, f64, String, Image)>>,
     results: mpsc::Receiver<io::Result<(u64, FrameRecord)>>,
     threads: Vec<std::thread::JoinHandle<()>>,
-    dir: PathBuf,
     pending: usize,
 }
 
@@ -142,13 +141,9 @@ impl SequenceWriter {
             sender: Some(sender),
             results,
             threads,
-            dir: dir.to_path_buf(),
+
             pending: 0,
         }
-    }
-
-    pub fn dir(&self) -> &Path {
-        &self.dir
     }
 
     /// Queues a frame (blocks while the queue is full).

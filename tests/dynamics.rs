@@ -344,3 +344,21 @@ fn symmetric_top_stays_between_turning_points() {
     assert!((seen_max - u0).abs() < 1e-6, "{seen_max} vs {u0}");
     assert!((seen_min - u_low).abs() < 1e-4, "{seen_min} vs {u_low}");
 }
+
+/// `Motion::orientation` is the orientation of `Motion::state`, for every motion type.
+#[test]
+fn orientation_alone_matches_the_full_state() {
+    for p in rotviz::scene::presets() {
+        let scene = rotviz::scene::preset(p.name).unwrap();
+        let motion = scene.build_motion().unwrap();
+        for k in 0..20 {
+            let t = scene.duration * k as f64 / 20.0;
+            assert_eq!(
+                motion.orientation(t),
+                motion.state(t).orientation,
+                "{} at {t}",
+                p.name
+            );
+        }
+    }
+}

@@ -75,6 +75,18 @@ impl Motion {
         }
     }
 
+    /// The passive A at time t alone, without the derived quantities of [`Motion::state`]
+    /// (for trails, which sample many times per frame).
+    pub fn orientation(&self, t: f64) -> DMat3 {
+        match self {
+            Motion::TorqueFree(m) => m.orientation(t),
+            Motion::HeavyTop(top) => top.omega_orientation(t).1,
+            Motion::EulerSweep { sweep, .. } => sweep.angles_rates(t).0.matrix(),
+            Motion::EulerRates { rates, .. } => rates.angles(t).matrix(),
+            Motion::EulerTheorem { theorem, .. } => theorem.state(t).1,
+        }
+    }
+
     pub fn state(&self, t: f64) -> State {
         let moments = self.moments();
         let (euler, orientation, omega, potential) = match self {

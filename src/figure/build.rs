@@ -237,7 +237,7 @@ impl Figure {
             let points: Vec<Vec3> = (0..=samples)
                 .map(|i| {
                     let ti = start + (t - start) * i as f64 / samples as f64;
-                    v(motion.state(ti).orientation.row(2) * self.body_axis)
+                    v(motion.orientation(ti).row(2) * self.body_axis)
                 })
                 .collect();
             if t > start {

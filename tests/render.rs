@@ -257,19 +257,21 @@ fn no_adapter_is_exit_2_naming_what_to_install() {
 #[test]
 fn an_interrupted_render_leaves_only_whole_frames() {
     let dir = scratch("interrupt");
+    let out = dir.to_str().unwrap();
+    let run = [
+        "render",
+        "--preset",
+        "tennis-racket",
+        "--frames",
+        "400",
+        "--size",
+        "320x180",
+        "--quiet",
+        "--out",
+        out,
+    ];
     let mut child = Command::new(env!("CARGO_BIN_EXE_rotviz"))
-        .args([
-            "render",
-            "--preset",
-            "tennis-racket",
-            "--frames",
-            "400",
-            "--size",
-            "320x180",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&dir)
+        .args(run)
         .spawn()
         .unwrap();
     // Wait until some frames exist, then kill the run mid-flight.
@@ -295,19 +297,7 @@ fn an_interrupted_render_leaves_only_whole_frames() {
     }
     assert!(pngs > 0);
     // --resume completes the run, and clears what the killed run left half-written.
-    let (code, _, stderr) = rotviz(&[
-        "render",
-        "--preset",
-        "tennis-racket",
-        "--frames",
-        "400",
-        "--size",
-        "320x180",
-        "--quiet",
-        "--resume",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+    let (code, _, stderr) = rotviz(&[&run[..], &["--resume"]].concat());
     assert_eq!(code, 0, "{stderr}");
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();

@@ -8,8 +8,10 @@ use std::time::{Duration, Instant};
 use crate::dynamics::Motion;
 use crate::figure::Figure;
 use crate::output::sequence::{
-    FrameRecord, Manifest, SequenceWriter, frame_file_name, reusable_frames, sha256_hex,
+    FrameRecord, Manifest, SequenceWriter, frame_file_name, frame_index, reusable_frames,
+    sha256_hex,
 };
+use crate::output::{DirLock, LockError, remove_stale_temporaries};
 use crate::render::{Image, PendingImage, RenderError, Renderer};
 use crate::scene::Scene;
 
@@ -19,6 +21,11 @@ pub enum JobError {
     Render(#[from] RenderError),
     #[error("{}: {source}", path.display())]
     Io { path: PathBuf, source: io::Error },
+    #[error(transparent)]
+    Locked(#[from] LockError),
+    /// The camera would show an empty frame.
+    #[error("{0}")]
+    EmptyView(String),
 }
 
 /// Which frames to make and where.
@@ -42,11 +49,20 @@ pub fn render_image(
     renderer: &mut Renderer,
     t: f64,
     size: [u32; 2],
-) -> Result<Image, RenderError> {
-    let mut scene = scene.clone();
-    scene.output.size = size;
-    let figure = Figure::new(&scene, motion);
-    renderer.render(&figure.frame(motion, t), size[0], size[1])
+) -> Result<Image, JobError> {
+    let figure = sized_figure(scene, motion, size)?;
+    Ok(renderer.render(&figure.frame(motion, t), size[0], size[1])?)
+}
+
+/// The figure of a scene drawn at `size`, unless its camera would show nothing.
+fn sized_figure(scene: &Scene, motion: &Motion, size: [u32; 2]) -> Result<Figure, JobError> {
+    let mut sized = scene.clone();
+    sized.output.size = size;
+    let figure = Figure::new(&sized, motion);
+    match figure.empty_view() {
+        Some(problem) => Err(JobError::EmptyView(format!("{}: {problem}", scene.origin))),
+        None => Ok(figure),
+    }
 }
 
 /// Renders a PNG sequence with its manifest. `progress(done, total)` is called as frames finish.
@@ -62,11 +78,15 @@ pub fn render_sequence(
         let path = path.to_path_buf();
         move |source| JobError::Io { path, source }
     };
+    if dir.exists() && !dir.is_dir() {
+        let message = "exists and is not a folder; a PNG sequence is written into a folder";
+        return Err(io_error(dir)(io::Error::new(io::ErrorKind::AlreadyExists, message)));
+    }
+    let figure = sized_figure(scene, motion, options.size)?;
     std::fs::create_dir_all(dir).map_err(io_error(dir))?;
-    remove_partial_files(dir);
-    let mut sized = scene.clone();
-    sized.output.size = options.size;
-    let figure = Figure::new(&sized, motion);
+    // One run at a time per folder; the lock lives until this function returns.
+    let _lock = DirLock::try_acquire(dir)?;
+    remove_stale_temporaries(dir);
     let manifest_path = dir.join("manifest.json");
     let mut manifest = Manifest {
         rotviz_version: env!("CARGO_PKG_VERSION").into(),
@@ -82,13 +102,32 @@ pub fn render_sequence(
         complete: false,
         frames: Vec::new(),
     };
-    let mut reused: BTreeMap<String, FrameRecord> = BTreeMap::new();
-    if options.resume
-        && let Some(previous) = Manifest::read(&manifest_path)
-        && previous.same_render(&manifest)
-    {
-        reused = reusable_frames(dir, &previous);
-    }
+    let previous = Manifest::read(&manifest_path);
+    let resumable = options.resume
+        && previous
+            .as_ref()
+            .is_some_and(|previous| previous.same_render(&manifest));
+    let reused: BTreeMap<String, FrameRecord> = match &previous {
+        Some(previous) if resumable => {
+            let reused = reusable_frames(dir, previous, options.frame_count, options.fps);
+            // A resumed run that finds everything in place changes nothing (so an intact run
+            // in a read-only folder can be checked).
+            if previous.complete && reused.len() as u64 == options.frame_count {
+                progress(options.frame_count, options.frame_count);
+                return Ok(previous.clone());
+            }
+            reused
+        }
+        _ => BTreeMap::new(),
+    };
+    // The folder holds the frames of one run: those of earlier, different runs go (a shorter
+    // re-render would otherwise leave frames beyond its end that a later diff trips over).
+    remove_other_frames(dir, &reused).map_err(io_error(dir))?;
+    // Written before the first frame, so a run killed at once can still be resumed.
+    manifest.frames = reused.values().cloned().collect();
+    manifest
+        .write(&manifest_path)
+        .map_err(io_error(&manifest_path))?;
     let mut records: BTreeMap<u64, FrameRecord> = BTreeMap::new();
     let total = options.frame_count;
     let mut writer = SequenceWriter::new(dir, options.workers);
@@ -143,15 +182,18 @@ pub fn render_sequence(
     Ok(manifest)
 }
 
-/// Temporary files that an interrupted run left behind (`.NAME.PID.partial`).
-fn remove_partial_files(dir: &Path) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries.flatten() {
+/// Removes sequence frames (`frame_<digits>.png`) other than those this run keeps: frames of
+/// earlier, different runs, frames beyond this run's count, damaged ones about to be redrawn.
+fn remove_other_frames(
+    dir: &Path,
+    keep: &BTreeMap<String, FrameRecord>,
+) -> io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let entry = entry?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && name.ends_with(".partial") {
-            let _ = std::fs::remove_file(entry.path());
+        if frame_index(&name).is_some() && !keep.contains_key(&name) {
+            std::fs::remove_file(entry.path())?;
         }
     }
+    Ok(())
 }

@@ -101,7 +101,7 @@ struct RenderArgs {
     #[arg(long, value_name = "F")]
     fps: Option<f64>,
     /// Render one frame at time T (seconds) instead of the sequence
-    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     still: Option<f64>,
     /// Keep frames of an earlier run with the same settings that are intact
     #[arg(long)]
@@ -178,13 +178,13 @@ rotviz convert --matrix 1 0 0 0 0.5 0.8660254037844386 0 -0.8660254037844386 0.5
 )]
 struct ConvertArgs {
     /// Euler angles φ θ ψ (radians unless --degrees)
-    #[arg(long, num_args = 3, value_names = ["PHI", "THETA", "PSI"], allow_negative_numbers = true)]
+    #[arg(long, num_args = 3, value_names = ["PHI", "THETA", "PSI"], allow_hyphen_values = true)]
     euler: Option<Vec<f64>>,
     /// The passive matrix A, row by row (orthogonal within 1e-9, det +1)
-    #[arg(long, num_args = 9, value_names = ["A11", "A12", "A13", "A21", "A22", "A23", "A31", "A32", "A33"], allow_negative_numbers = true)]
+    #[arg(long, num_args = 9, value_names = ["A11", "A12", "A13", "A21", "A22", "A23", "A31", "A32", "A33"], allow_hyphen_values = true)]
     matrix: Option<Vec<f64>>,
     /// Euler parameters e0 e1 e2 e3 (unit norm within 1e-9)
-    #[arg(long, num_args = 4, value_names = ["E0", "E1", "E2", "E3"], allow_negative_numbers = true)]
+    #[arg(long, num_args = 4, value_names = ["E0", "E1", "E2", "E3"], allow_hyphen_values = true)]
     quaternion: Option<Vec<f64>>,
     /// Read --euler in degrees
     #[arg(long)]
@@ -200,6 +200,15 @@ struct ConvertArgs {
 fn parse_convention(s: &str) -> Result<Convention, String> {
     s.parse()
         .map_err(|e: rotviz::rotation::RotationError| e.to_string())
+}
+
+/// A line on standard error. Where even that cannot be written there is no one left to tell,
+/// so a failure is ignored rather than turned into a panic (as `eprintln!` would).
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
 }
 
 fn main() -> ExitCode {
@@ -221,7 +230,7 @@ fn main() -> ExitCode {
             let rendered = e.render().to_string();
             let first = rendered.lines().next().unwrap_or("invalid arguments");
             let first = first.strip_prefix("error: ").unwrap_or(first);
-            eprintln!("rotviz: {first} (see --help)");
+            note!("rotviz: {first} (see --help)");
             return ExitCode::from(2);
         }
     };
@@ -231,19 +240,35 @@ fn main() -> ExitCode {
         Command::Render(args) => render(args),
         Command::Diff(args) => return diff(args),
         Command::Presets => {
-            for p in presets() {
-                println!("{:<20} {}", p.name, p.summary);
-            }
-            Ok(())
+            let list: String = presets()
+                .iter()
+                .map(|p| format!("{:<20} {}\n", p.name, p.summary))
+                .collect();
+            emit(&list)
         }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
-            eprintln!("rotviz: {message}");
+            note!("rotviz: {message}");
             ExitCode::from(2)
         }
     }
+}
+
+/// Writes to standard output. A closed pipe (`| head`) is the reader's choice and ends the
+/// output quietly; any other failure (a full disk, /dev/full) is an error, never a panic.
+fn emit(text: &str) -> Result<(), String> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other.map_err(|e| format!("cannot write to standard output: {e}")),
+    }
+}
+
+/// `emit` with a newline.
+fn emit_line(text: &str) -> Result<(), String> {
+    emit(&format!("{text}\n"))
 }
 
 fn convert(args: ConvertArgs) -> Result<(), String> {
@@ -262,11 +287,10 @@ fn convert(args: ConvertArgs) -> Result<(), String> {
     }
     let summary = summarize(input, args.convention).map_err(|e| e.to_string())?;
     if args.json {
-        println!("{}", summary.to_json());
+        emit_line(&summary.to_json())
     } else {
-        print!("{}", summary.table());
+        emit(&summary.table())
     }
-    Ok(())
 }
 
 fn load_scene(file: Option<&Path>, preset_name: Option<&str>) -> Result<Scene, String> {
@@ -277,6 +301,17 @@ fn load_scene(file: Option<&Path>, preset_name: Option<&str>) -> Result<Scene, S
     }
 }
 
+/// An output that would replace the scene it is made from is a typo, not a request.
+fn refuse_overwriting_input(out: &Path, input: &Path) -> Result<(), String> {
+    if rotviz::output::same_file(out, input) {
+        return Err(format!(
+            "--out {} is the scene file itself; refusing to overwrite the input",
+            out.display()
+        ));
+    }
+    Ok(())
+}
+
 fn simulate(args: SimulateArgs) -> Result<(), String> {
     let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
@@ -284,6 +319,9 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
         Format::Csv => rotviz::simulate::write_csv(&scene, &motion, out),
         Format::Json => rotviz::simulate::write_json(&scene, &motion, out),
     };
+    if let (Some(out), Some(input)) = (&args.out, &args.scene) {
+        refuse_overwriting_input(out, input)?;
+    }
     match &args.out {
         Some(path) => rotviz::output::write_atomically(path, |file| write(file))
             .map_err(|e| format!("cannot write {}: {e}", path.display())),
@@ -316,12 +354,10 @@ fn render(args: RenderArgs) -> Result<(), String> {
         (None, Some(f)) => (f, ((scene.duration * f).round() as u64).max(1)),
         (None, None) => (scene.output.fps, scene.frame_count),
     };
-    if frame_count > rotviz::scene::DEFAULT_MAX_FRAMES && frame_count > scene.frame_count {
-        return Err(format!(
-            "{frame_count} frames exceeds the limit of {}; raise output.max_frames in the scene",
-            rotviz::scene::DEFAULT_MAX_FRAMES
-        ));
-    }
+    let run_frames = if args.still.is_some() { 1 } else { frame_count };
+    scene
+        .check_run(run_frames, size)
+        .map_err(|over| format!("{}: {}", scene.origin, over.message))?;
     if let Some(t) = args.still
         && !(t.is_finite() && (0.0..=scene.duration).contains(&t))
     {
@@ -345,7 +381,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
     let samples = args.msaa.or(scene.figure.msaa_request());
     let mut renderer = Renderer::new(backend, samples).map_err(|e| e.to_string())?;
     if !args.quiet {
-        eprintln!("rotviz: adapter {}", renderer.adapter_description());
+        note!("rotviz: adapter {}", renderer.adapter_description());
     }
     let out = args
         .out
@@ -358,6 +394,9 @@ fn render(args: RenderArgs) -> Result<(), String> {
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("png"));
         let path = if is_png { out } else { out.join("still.png") };
+        if let Some(input) = &args.scene {
+            refuse_overwriting_input(&path, input)?;
+        }
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent)
                 .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
@@ -366,7 +405,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
         rotviz::output::write_atomically(&path, |f| f.write_all(&png))
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         if !args.quiet {
-            eprintln!("rotviz: wrote {}", path.display());
+            note!("rotviz: wrote {}", path.display());
         }
         return Ok(());
     }
@@ -402,7 +441,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
         bar.finish_and_clear();
     }
     if !args.quiet {
-        eprintln!(
+        note!(
             "rotviz: wrote {} frames to {}",
             manifest.frames.len(),
             out.display()
@@ -416,7 +455,7 @@ fn diff(args: DiffArgs) -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(message) => {
-            eprintln!("rotviz: {message}");
+            note!("rotviz: {message}");
             ExitCode::from(2)
         }
     }
@@ -469,21 +508,27 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
         if args.json {
             let value =
                 serde_json::json!({ "passed": passed, "tolerance": tolerance, "pairs": results });
-            println!("{value}");
+            emit_line(&value.to_string())?;
         } else {
+            let mut text = String::new();
             for r in &results {
                 match (&r.metrics, r.missing) {
-                    (_, Some(side)) => println!("{}: differs (missing in {side})", r.name),
-                    (Some(m), None) if !m.passed => println!(
-                        "{}: differs ({})",
-                        r.name,
-                        m.reason.as_deref().unwrap_or("")
-                    ),
+                    (_, Some(side)) => {
+                        text += &format!("{}: differs (missing in {side})\n", r.name)
+                    }
+                    (Some(m), None) if !m.passed => {
+                        text += &format!(
+                            "{}: differs ({})\n",
+                            r.name,
+                            m.reason.as_deref().unwrap_or("")
+                        )
+                    }
                     _ => {}
                 }
             }
             let failed = results.iter().filter(|r| !r.passed()).count();
-            println!("{} of {} frame pairs differ", failed, results.len());
+            text += &format!("{} of {} frame pairs differ\n", failed, results.len());
+            emit(&text)?;
         }
         return Ok(passed);
     }
@@ -497,17 +542,15 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
     }
     let m = &comparison.metrics;
     if args.json {
-        println!(
-            "{}",
-            serde_json::json!({ "passed": m.passed, "tolerance": tolerance, "metrics": m })
-        );
+        let value = serde_json::json!({ "passed": m.passed, "tolerance": tolerance, "metrics": m });
+        emit_line(&value.to_string())?;
     } else {
         let verdict = if m.passed {
             "same within tolerance".to_string()
         } else {
             format!("differs: {}", m.reason.as_deref().unwrap_or(""))
         };
-        println!(
+        emit_line(&format!(
             "{verdict}\nFLIP mean {:.5}, max {:.4}; {} pixels over FLIP {}; largest channel difference {}; {} pixels ({:.3}%) over {}",
             m.flip_mean,
             m.flip_max,
@@ -517,7 +560,7 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
             m.pixels_over_threshold,
             100.0 * m.share_over_threshold,
             tolerance.channel_threshold
-        );
+        ))?;
     }
     Ok(m.passed)
 }

@@ -52,22 +52,16 @@ impl HeavyTop {
         omega0: DVec3,
         duration: f64,
     ) -> Result<Self, BlowUp> {
-        // A step of 1/500 of the fastest time scale keeps RK4's energy drift below 1e-10 over
-        // thousands of turns.
-        let i_min = params.moments.min_element();
-        let gravity_rate =
-            (params.mass * params.gravity * params.com_distance.abs() / i_min).sqrt();
-        let l = (params.moments * omega0).length();
-        let rate = omega0.length().max(gravity_rate).max(l / i_min).max(1e-3);
-        let step = (0.002 / rate).min(1e-3);
+        let step = Self::step_for(&params, omega0);
         let q0 = EulerParameters::from_matrix(initial).quat();
         let mut state = TopState {
             omega: omega0,
             q: q0,
         };
-        let total_steps = (duration.max(0.0) / step).ceil() as usize + 1;
-        let mut checkpoints = Vec::with_capacity(total_steps / CHECKPOINT_EVERY + 2);
-        checkpoints.push(state);
+        let total_steps = Self::steps_for(&params, omega0, duration) as usize;
+        // Grown as it goes (not reserved from the user's numbers): a scene's work budget is
+        // checked before this, and an absurd request must fail by that check, not an abort.
+        let mut checkpoints = vec![state];
         let top = Self {
             params,
             step,
@@ -85,6 +79,24 @@ impl HeavyTop {
             checkpoints.push(state);
         }
         Ok(Self { checkpoints, ..top })
+    }
+
+    /// The fixed step for these parameters and initial ω: 1/500 of the fastest time scale,
+    /// which keeps RK4's energy drift below 1e-10 over thousands of turns.
+    pub fn step_for(params: &TopParameters, omega0: DVec3) -> f64 {
+        let i_min = params.moments.min_element();
+        let gravity_rate =
+            (params.mass * params.gravity * params.com_distance.abs() / i_min).sqrt();
+        let l = (params.moments * omega0).length();
+        let rate = omega0.length().max(gravity_rate).max(l / i_min).max(1e-3);
+        (0.002 / rate).min(1e-3)
+    }
+
+    /// How many integration steps [`HeavyTop::new`] takes to reach `duration` (saturating, so
+    /// that an absurd request reads as a huge number rather than wrapping).
+    pub fn steps_for(params: &TopParameters, omega0: DVec3, duration: f64) -> u64 {
+        let steps = (duration.max(0.0) / Self::step_for(params, omega0)).ceil() + 1.0;
+        if steps.is_finite() { steps as u64 } else { u64::MAX }
     }
 
     pub fn parameters(&self) -> TopParameters {

@@ -81,6 +81,47 @@ impl Figure {
         }
     }
 
+    /// Why every frame from this camera would show nothing, if it would: the figure (within a
+    /// sphere of the space axes' length about the origin) out of view, or under a pixel.
+    pub fn empty_view(&self) -> Option<String> {
+        let r = self.space_axis as f32;
+        let camera = self.camera;
+        let aspect = self.aspect as f32;
+        let clip = camera.view_projection(aspect, r + camera.target.length())
+            * glam::Vec4::new(0.0, 0.0, 0.0, 1.0);
+        let (centre, radius) = match camera.projection {
+            Projection::Orthographic { height } => (clip.truncate().truncate(), 2.0 * r / height),
+            Projection::Perspective { fov_y } => {
+                let depth = clip.w;
+                if camera.eye.length() <= r {
+                    return None;
+                }
+                if depth <= 0.0 {
+                    return Some(
+                        "the camera looks away from the figure; check `figure.eye` and `figure.target`"
+                            .into(),
+                    );
+                }
+                (
+                    clip.truncate().truncate() / depth,
+                    r / (depth * (0.5 * fov_y).tan()),
+                )
+            }
+        };
+        if !(centre.is_finite() && radius.is_finite()) || radius * 360.0 < 0.5 {
+            return Some(
+                "the figure would be smaller than a pixel; check `figure.zoom`, `figure.distance` and `figure.eye`"
+                    .into(),
+            );
+        }
+        if centre.x.abs() > 1.0 + radius / aspect || centre.y.abs() > 1.0 + radius {
+            return Some(
+                "the figure is outside the view; check `figure.target` and `figure.eye`".into(),
+            );
+        }
+        None
+    }
+
     fn hidden(&self, opacity: f32) -> Hidden {
         match self.spec.hidden {
             HiddenStyle::Dashed => Hidden::Dashed {
@@ -125,7 +166,7 @@ impl Figure {
     fn beyond(&self, direction: DVec3, gap: f32) -> [f32; 2] {
         let camera = self.camera;
         let forward = (camera.target - camera.eye).normalize();
-        let right = forward.cross(Vec3::Z).normalize_or(Vec3::X);
+        let right = forward.cross(camera.up).normalize_or(Vec3::X);
         let up = right.cross(forward);
         let d = v(direction);
         let screen =
@@ -154,7 +195,15 @@ impl Figure {
     }
 
     /// An arc of radius r from `from` turning about `axis` by `angle` (both unit), as a polyline.
+    /// An angle of more than a turn is drawn as its last turn, ending where it ends: more
+    /// windings look the same, and their segments would grow without bound with the angle.
     fn arc(&self, axis: DVec3, from: DVec3, angle: f64, r: f64, color: Color) -> Line {
+        let (from, angle) = if angle.abs() > 2.0 * PI {
+            let start = angle - 2.0 * PI * angle.signum();
+            (rotate(from, axis, start), 2.0 * PI * angle.signum())
+        } else {
+            (from, angle)
+        };
         let steps = ((angle.abs() / (PI / 90.0)).ceil() as usize).max(2);
         let points = (0..=steps)
             .map(|i| {
@@ -233,7 +282,8 @@ impl Figure {
             // The path of the tip of z′ over the last trail_duration seconds, recomputed from
             // the motion so that each frame stands alone.
             let start = (t - s.trail_duration).max(0.0);
-            let samples = (((t - start) * 60.0).ceil() as usize).max(1);
+            let samples =
+                (((t - start) * crate::scene::TRAIL_SAMPLES_PER_SECOND).ceil() as usize).max(1);
             let points: Vec<Vec3> = (0..=samples)
                 .map(|i| {
                     let ti = start + (t - start) * i as f64 / samples as f64;
@@ -507,7 +557,18 @@ fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera {
     Camera {
         eye: v(eye),
         target: v(target),
-        up: Vec3::Z,
+        up: up_for(eye - target),
         projection,
+    }
+}
+
+/// Space z up on the screen, unless the view looks (nearly) along z: then space y, so that a
+/// view from straight above shows x to the right and y up, as on a page.
+fn up_for(toward_eye: DVec3) -> Vec3 {
+    let d = toward_eye.normalize();
+    if d.cross(DVec3::Z).length() < 1e-6 {
+        Vec3::Y
+    } else {
+        Vec3::Z
     }
 }

@@ -185,12 +185,57 @@ impl SequenceWriter {
     }
 }
 
-/// Frames of an earlier manifest whose files are still there and intact.
-pub fn reusable_frames(dir: &Path, previous: &Manifest) -> BTreeMap<String, FrameRecord> {
-    previous
+/// The index k of a sequence frame's file name `frame_<digits>.png`.
+pub fn frame_index(name: &str) -> Option<u64> {
+    let digits = name.strip_prefix("frame_")?.strip_suffix(".png")?;
+    if digits.len() < 5 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    digits.parse().ok()
+}
+
+/// Frames of an earlier run with the same settings that can be kept: those its manifest lists
+/// whose SHA-256 still matches, and those it wrote after its last manifest update (a run
+/// writes its manifest before its first frame and a folder holds one run's frames, so a
+/// whole frame file under this run's name is this run's) that decode at the right size.
+pub fn reusable_frames(
+    dir: &Path,
+    previous: &Manifest,
+    count: u64,
+    fps: f64,
+) -> BTreeMap<String, FrameRecord> {
+    let mut out: BTreeMap<String, FrameRecord> = previous
         .frames
         .iter()
         .filter(|r| fs::read(dir.join(&r.file)).is_ok_and(|bytes| sha256_hex(&bytes) == r.sha256))
         .map(|r| (r.file.clone(), r.clone()))
-        .collect()
+        .collect();
+    let listed: std::collections::BTreeSet<&str> =
+        previous.frames.iter().map(|r| r.file.as_str()).collect();
+    let Ok(entries) = fs::read_dir(dir) else {
+        return out;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(k) = frame_index(&name) else {
+            continue;
+        };
+        if k >= count || frame_file_name(k, count) != name || listed.contains(name.as_str()) {
+            continue;
+        }
+        let Ok(bytes) = fs::read(entry.path()) else {
+            continue;
+        };
+        let whole = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .is_ok_and(|img| [img.width(), img.height()] == previous.size);
+        if whole {
+            let record = FrameRecord {
+                file: name.clone(),
+                t: k as f64 / fps,
+                sha256: sha256_hex(&bytes),
+            };
+            out.insert(name, record);
+        }
+    }
+    out
 }

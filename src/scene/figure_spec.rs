@@ -2,6 +2,12 @@
 
 use serde::Deserialize;
 
+use super::MAX_LENGTH;
+use super::raw::Array;
+
+/// Zoom factors beyond these draw nothing useful (a speck, or the inside of one edge).
+const ZOOM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e3;
+
 /// How parts of lines hidden behind the box are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -32,8 +38,8 @@ pub(super) struct RawFigure {
     pub elevation_deg: Option<f64>,
     pub distance: Option<f64>,
     pub fov_deg: Option<f64>,
-    pub eye: Option<[f64; 3]>,
-    pub target: Option<[f64; 3]>,
+    pub eye: Option<Array<f64, 3>>,
+    pub target: Option<Array<f64, 3>>,
     pub zoom: Option<f64>,
     pub background: Option<String>,
     pub msaa: Option<u32>,
@@ -112,8 +118,8 @@ impl FigureSpec {
             elevation_deg: raw.elevation_deg.unwrap_or(20.0),
             distance: raw.distance,
             fov_deg: raw.fov_deg.unwrap_or(30.0),
-            eye: raw.eye,
-            target: raw.target,
+            eye: raw.eye.map(|a| a.0),
+            target: raw.target.map(|a| a.0),
             zoom: raw.zoom.unwrap_or(1.0),
             background: raw.background.unwrap_or_else(|| "#ffffff".into()),
             msaa: raw.msaa,
@@ -148,7 +154,7 @@ impl FigureSpec {
         ];
         for (key, v) in finite {
             if !v.is_finite() {
-                return Err(format!("`figure.{key}` must be finite, got {v}"));
+                return Err(format!("`figure.{key}` must be finite, got {v:?}"));
             }
         }
         if !(spec.fov_deg > 1.0 && spec.fov_deg < 170.0) {
@@ -172,6 +178,14 @@ impl FigureSpec {
                 return Err(format!("`figure.{key}` must be positive, got {v}"));
             }
         }
+        if !ZOOM_RANGE.contains(&spec.zoom) {
+            return Err(format!(
+                "`figure.zoom` must be between {} and {}, got {:?}",
+                ZOOM_RANGE.start(),
+                ZOOM_RANGE.end(),
+                spec.zoom
+            ));
+        }
         if spec.trail_duration < 0.0 {
             return Err(format!(
                 "`figure.trail_duration` must not be negative, got {}",
@@ -185,15 +199,19 @@ impl FigureSpec {
             ));
         }
         if let Some(d) = spec.distance
-            && !(d.is_finite() && d > 0.0)
+            && !(d.is_finite() && d > 0.0 && d <= MAX_LENGTH)
         {
-            return Err(format!("`figure.distance` must be positive, got {d}"));
+            return Err(format!(
+                "`figure.distance` must be positive and at most {MAX_LENGTH:e}, got {d}"
+            ));
         }
         for (key, v) in [("eye", spec.eye), ("target", spec.target)] {
             if let Some(v) = v
-                && v.iter().any(|c| !c.is_finite())
+                && v.iter().any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH))
             {
-                return Err(format!("`figure.{key}` must be finite, got {v:?}"));
+                return Err(format!(
+                    "`figure.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"
+                ));
             }
         }
         if let Some(e) = spec.eye

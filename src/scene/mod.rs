@@ -22,6 +22,51 @@ pub use presets::{Preset, preset, presets};
 
 /// Runs longer than this many frames need `output.max_frames` raised explicitly.
 pub const DEFAULT_MAX_FRAMES: u64 = 1_000_000;
+/// Pixels of a whole run (width × height × frames): about 100 000 frames at 1280×720, an
+/// hour of 720p video at 30 fps. Raised with `output.max_pixels`.
+pub const DEFAULT_MAX_PIXELS: u64 = 100_000_000_000;
+/// Heavy-top integration steps (each checkpointed state is kept: 10⁷ steps hold 70 MB and
+/// take a few seconds). Raised with `output.max_steps`.
+pub const DEFAULT_MAX_STEPS: u64 = 10_000_000;
+/// Samples of the trail drawn in one frame (60 a second of trail). Raised with
+/// `output.max_trail_samples`.
+pub const DEFAULT_MAX_TRAIL_SAMPLES: u64 = 20_000;
+/// Largest scene file read; a scene is a few hundred bytes, and reading must not run away on
+/// /dev/zero.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+/// Largest length (half extents, distances, camera positions), so that everything the GPU
+/// gets, squared lengths included, stays well inside f32.
+pub const MAX_LENGTH: f64 = 1e6;
+/// Smallest half extent: smaller boxes vanish in f32 beside axes of unit length.
+pub const MIN_LENGTH: f64 = 1e-6;
+
+/// The work a scene may ask for. Each limit is a key of `[output]`, so a scene that really
+/// needs more says so explicitly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    pub max_frames: u64,
+    pub max_pixels: u64,
+    pub max_steps: u64,
+    pub max_trail_samples: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_frames: DEFAULT_MAX_FRAMES,
+            max_pixels: DEFAULT_MAX_PIXELS,
+            max_steps: DEFAULT_MAX_STEPS,
+            max_trail_samples: DEFAULT_MAX_TRAIL_SAMPLES,
+        }
+    }
+}
+
+/// A work limit that a run would exceed: the `[output]` key to raise, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverBudget {
+    pub key: &'static str,
+    pub message: String,
+}
 /// Largest image side accepted in a scene (the renderer may have a smaller limit).
 pub const MAX_IMAGE_SIDE: u32 = 16_384;
 
@@ -118,6 +163,7 @@ pub struct Scene {
     pub figure: FigureSpec,
     /// `round(duration · fps)`.
     pub frame_count: u64,
+    pub limits: Limits,
     /// The source text, as read (for hashing into manifests).
     pub source: String,
     /// Where it came from: a path or `preset:NAME`.
@@ -127,23 +173,111 @@ pub struct Scene {
 impl Scene {
     /// Reads and validates a scene file.
     pub fn from_path(path: &Path) -> Result<Self, SceneError> {
+        use std::io::Read;
         let origin = path.display().to_string();
-        let source = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let fail = |message: String| SceneError {
             origin: origin.clone(),
             position: None,
-            message: format!("cannot read the scene file: {e}"),
-        })?;
-        let default_name = path
+            message,
+        };
+        let file = std::fs::File::open(path)
+            .map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
+        // Read one byte past the limit, to tell a file at the limit from a longer one.
+        let mut bytes = Vec::new();
+        file.take(MAX_SCENE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
+        if bytes.len() as u64 > MAX_SCENE_BYTES {
+            return Err(fail(format!(
+                "larger than {} KiB; a scene file is a short TOML text",
+                MAX_SCENE_BYTES / 1024
+            )));
+        }
+        let source = String::from_utf8(bytes)
+            .map_err(|e| fail(format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))?;
+        let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        Self::parse(&source, &origin, &default_name)
+        Self::parse(&source, &origin, &folder_name(&stem))
     }
 
     /// Parses scene text; `origin` names it in errors, `default_name` is used when the file has
     /// no `name`.
     pub fn parse(source: &str, origin: &str, default_name: &str) -> Result<Self, SceneError> {
         raw::parse(source, origin, default_name)
+    }
+
+    /// Checks a run of `frames` frames of `size` against the scene's limits (the CLI's
+    /// `--frames`/`--fps`/`--size` can ask for more than the scene's own settings).
+    pub fn check_run(&self, frames: u64, size: [u32; 2]) -> Result<(), OverBudget> {
+        let l = &self.limits;
+        if frames > l.max_frames {
+            return Err(OverBudget {
+                key: "max_frames",
+                message: format!(
+                    "{frames} frames exceeds the limit of {}; raise `output.max_frames` to ask for it explicitly",
+                    l.max_frames
+                ),
+            });
+        }
+        let pixels = frames as u128 * size[0] as u128 * size[1] as u128;
+        if pixels > l.max_pixels as u128 {
+            return Err(OverBudget {
+                key: "max_pixels",
+                message: format!(
+                    "{frames} frames of {}×{} are {pixels} pixels, over the limit of {}; raise `output.max_pixels` to ask for it explicitly",
+                    size[0], size[1], l.max_pixels
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks the work of building the motion and its figures against the scene's limits.
+    pub fn check_work(&self) -> Result<(), OverBudget> {
+        let l = &self.limits;
+        if let MotionSpec::HeavyTop {
+            omega,
+            gravity,
+            com_distance,
+            ..
+        } = &self.motion
+        {
+            let params = TopParameters {
+                moments: self.body.moments,
+                mass: self.body.mass,
+                gravity: *gravity,
+                com_distance: *com_distance,
+            };
+            let steps = HeavyTop::steps_for(&params, *omega, self.duration);
+            if steps > l.max_steps {
+                return Err(OverBudget {
+                    key: "max_steps",
+                    message: format!(
+                        "the heavy top needs {steps} integration steps of {:.3e} s for {} s, over the limit of {}; shorten `duration`, or raise `output.max_steps` to ask for it explicitly",
+                        HeavyTop::step_for(&params, *omega),
+                        self.duration,
+                        l.max_steps
+                    ),
+                });
+            }
+        }
+        let f = &self.figure;
+        if f.trail && f.trail_duration > 0.0 {
+            let samples = (f.trail_duration.min(self.duration) * TRAIL_SAMPLES_PER_SECOND).ceil();
+            if samples > l.max_trail_samples as f64 {
+                return Err(OverBudget {
+                    key: "max_trail_samples",
+                    message: format!(
+                        "a trail of {} s is {samples} samples a frame, over the limit of {}; shorten `figure.trail_duration`, or raise `output.max_trail_samples`",
+                        f.trail_duration.min(self.duration),
+                        l.max_trail_samples
+                    ),
+                });
+            }
+        }
+        self.check_run(self.frame_count, self.output.size)
     }
 
     /// Time of frame k: `k / fps`.
@@ -214,6 +348,40 @@ impl Scene {
             position: None,
             message,
         }
+    }
+}
+
+/// Samples a second of a trail (the figure draws the trail as a polyline of these).
+pub const TRAIL_SAMPLES_PER_SECOND: f64 = 60.0;
+
+/// Whether `name` can name an output folder: letters, digits, `-`, `_`, `.`, not starting with
+/// a dot (so never `.` or `..`).
+pub(crate) fn is_folder_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        && !name.starts_with('.')
+}
+
+/// A scene's default name from its file's stem, made safe as a folder name (`...toml` has the
+/// stem `..`, which would put its frames in the folder above).
+fn folder_name(stem: &str) -> String {
+    let cleaned: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let cleaned = cleaned.trim_start_matches('.');
+    if cleaned.is_empty() {
+        "scene".into()
+    } else {
+        cleaned.into()
     }
 }
 

@@ -6,13 +6,35 @@ use toml::Spanned;
 
 use super::figure_spec::{FigureSpec, RawFigure};
 use super::{
-    Body, DEFAULT_MAX_FRAMES, MAX_IMAGE_SIDE, MotionSpec, Output, Scene, SceneError, initial_omega,
-    resolve_moments, validate_moments,
+    Body, Limits, MAX_IMAGE_SIDE, MAX_LENGTH, MIN_LENGTH, MotionSpec, Output, Scene, SceneError,
+    initial_omega, is_folder_name, resolve_moments, validate_moments,
 };
 use crate::dynamics::Easing;
 use crate::rotation::{EulerAngles, EulerRates};
 
 type S<T> = Spanned<T>;
+
+/// `N` values, exactly: serde's arrays from `toml` drop extra elements silently, so
+/// `half_extents = [1, 1, 1, 4]` would lose its 4th value without a word.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Array<T, const N: usize>(pub [T; N]);
+
+impl<'de, T: Deserialize<'de> + Copy + Default, const N: usize> Deserialize<'de> for Array<T, N> {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let values = Vec::<T>::deserialize(deserializer)?;
+        if values.len() != N {
+            return Err(serde::de::Error::custom(format!(
+                "expected an array of {N} numbers, got {}",
+                values.len()
+            )));
+        }
+        let mut out = [T::default(); N];
+        out.copy_from_slice(&values);
+        Ok(Array(out))
+    }
+}
+
+type F3 = Array<f64, 3>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -27,9 +49,9 @@ struct RawScene {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawBody {
-    half_extents: S<[f64; 3]>,
+    half_extents: S<F3>,
     mass: S<f64>,
-    inertia: Option<S<[f64; 3]>>,
+    inertia: Option<S<F3>>,
 }
 
 #[derive(Deserialize)]
@@ -37,15 +59,15 @@ struct RawBody {
 struct RawMotion {
     #[serde(rename = "type")]
     kind: S<String>,
-    euler: Option<S<[f64; 3]>>,
-    euler_deg: Option<S<[f64; 3]>>,
-    omega: Option<S<[f64; 3]>>,
-    euler_rates: Option<S<[f64; 3]>>,
+    euler: Option<S<F3>>,
+    euler_deg: Option<S<F3>>,
+    omega: Option<S<F3>>,
+    euler_rates: Option<S<F3>>,
     duration: S<f64>,
     gravity: Option<S<f64>>,
     com_distance: Option<S<f64>>,
-    euler_target: Option<S<[f64; 3]>>,
-    euler_deg_target: Option<S<[f64; 3]>>,
+    euler_target: Option<S<F3>>,
+    euler_deg_target: Option<S<F3>>,
     easing: Option<S<Easing>>,
 }
 
@@ -53,8 +75,11 @@ struct RawMotion {
 #[serde(deny_unknown_fields)]
 struct RawOutput {
     fps: Option<S<f64>>,
-    size: Option<S<[u32; 2]>>,
+    size: Option<S<Array<u32, 2>>>,
     max_frames: Option<S<u64>>,
+    max_pixels: Option<S<u64>>,
+    max_steps: Option<S<u64>>,
+    max_trail_samples: Option<S<u64>>,
 }
 
 const MOTION_TYPES: [&str; 5] = [
@@ -70,12 +95,24 @@ struct Context<'a> {
     origin: &'a str,
 }
 
+/// Longest message kept whole: a 50 MB string value must not be echoed back in full.
+const MAX_MESSAGE_CHARS: usize = 300;
+
+/// `message`, cut short (on a character boundary) if it is very long.
+pub(super) fn clip(message: String) -> String {
+    if message.chars().count() <= MAX_MESSAGE_CHARS {
+        return message;
+    }
+    let kept: String = message.chars().take(MAX_MESSAGE_CHARS).collect();
+    format!("{kept}… ({} bytes in all)", message.len())
+}
+
 impl Context<'_> {
     fn at(&self, offset: usize, message: impl Into<String>) -> SceneError {
         SceneError {
             origin: self.origin.into(),
             position: Some(line_col(self.source, offset)),
-            message: message.into(),
+            message: clip(message.into()),
         }
     }
 
@@ -86,14 +123,14 @@ impl Context<'_> {
     fn finite<const N: usize>(
         &self,
         key: &str,
-        value: &S<[f64; N]>,
+        value: &S<Array<f64, N>>,
     ) -> Result<[f64; N], SceneError> {
-        for v in value.get_ref() {
+        for v in &value.get_ref().0 {
             if !v.is_finite() {
                 return Err(self.spanned(value, format!("`{key}` must be finite, got {v}")));
             }
         }
-        Ok(*value.get_ref())
+        Ok(value.get_ref().0)
     }
 
     fn positive(&self, key: &str, value: &S<f64>) -> Result<f64, SceneError> {
@@ -101,7 +138,7 @@ impl Context<'_> {
         if !(v.is_finite() && v > 0.0) {
             return Err(self.spanned(
                 value,
-                format!("`{key}` must be a positive finite number, got {v}"),
+                format!("`{key}` must be a positive finite number, got {v:?}"),
             ));
         }
         Ok(v)
@@ -169,19 +206,14 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             None => SceneError {
                 origin: origin.into(),
                 position: None,
-                message,
+                message: clip(message),
             },
         }
     })?;
 
     let name = match &raw.name {
         Some(n) => {
-            let valid = !n.get_ref().is_empty()
-                && n.get_ref()
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-                && !n.get_ref().starts_with('.');
-            if !valid {
+            if !is_folder_name(n.get_ref()) {
                 return Err(cx.spanned(
                     n,
                     "`name` names the output folder: use letters, digits, '-', '_' and '.' only",
@@ -199,6 +231,15 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         return Err(cx.spanned(
             &body.half_extents,
             format!("`half_extents` must all be positive, got {half_extents:?}"),
+        ));
+    }
+    if half_extents
+        .iter()
+        .any(|&v| !(MIN_LENGTH..=MAX_LENGTH).contains(&v))
+    {
+        return Err(cx.spanned(
+            &body.half_extents,
+            format!("`half_extents` must be between {MIN_LENGTH:e} and {MAX_LENGTH:e}, got {half_extents:?}"),
         ));
     }
     let mass = cx.positive("mass", &body.mass)?;
@@ -225,7 +266,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
     }
     let duration = cx.positive("duration", &m.duration)?;
     let pick_angles =
-        |radians: &Option<S<[f64; 3]>>, deg: &Option<S<[f64; 3]>>, rad_key: &str, deg_key: &str| {
+        |radians: &Option<S<F3>>, deg: &Option<S<F3>>, rad_key: &str, deg_key: &str| {
             match (radians, deg) {
                 (Some(_), Some(d)) => {
                     Err(cx.spanned(d, format!("give `{rad_key}` or `{deg_key}`, not both")))
@@ -266,7 +307,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         Ok(())
     };
     let span_of = |v: &Option<S<f64>>| v.as_ref().map(|s| s.span().start);
-    let span3 = |v: &Option<S<[f64; 3]>>| v.as_ref().map(|s| s.span().start);
+    let span3 = |v: &Option<S<F3>>| v.as_ref().map(|s| s.span().start);
     if kind != "heavy_top" {
         not_for(m.gravity.is_some(), "gravity", span_of(&m.gravity))?;
         not_for(
@@ -313,7 +354,16 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                 None => 9.81,
             };
             let com_distance = match &m.com_distance {
-                Some(l) => cx.positive("com_distance", l)?,
+                Some(l) => {
+                    let v = cx.positive("com_distance", l)?;
+                    if v > MAX_LENGTH {
+                        return Err(cx.spanned(
+                            l,
+                            format!("`com_distance` must be at most {MAX_LENGTH:e}, got {v}"),
+                        ));
+                    }
+                    v
+                }
                 None => return Err(cx.spanned(&raw.motion, "a heavy_top needs `com_distance` (the fixed point to the centre of mass, along body z′)")),
             };
             MotionSpec::HeavyTop {
@@ -377,7 +427,10 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
     let moments = resolve_moments(mass, DVec3::from_array(half_extents), inertia, com);
 
     // [output]
-    let (fps, size, max_frames) = match &raw.output {
+    let mut limits = Limits::default();
+    // Where each limit's key is written, for errors about it.
+    let mut limit_offsets: Vec<(&str, usize)> = Vec::new();
+    let (fps, size) = match &raw.output {
         Some(o) => {
             let o = o.get_ref();
             let fps = o
@@ -388,7 +441,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                 .unwrap_or(30.0);
             let size = match &o.size {
                 Some(s) => {
-                    let [w, h] = *s.get_ref();
+                    let [w, h] = s.get_ref().0;
                     if w == 0 || h == 0 || w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
                         return Err(cx.spanned(s, format!("`size` must be between 1 and {MAX_IMAGE_SIDE} pixels a side, got {w}×{h}")));
                     }
@@ -396,27 +449,30 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                 }
                 None => [1280, 720],
             };
-            (
-                fps,
-                size,
-                o.max_frames
-                    .as_ref()
-                    .map(|m| (*m.get_ref(), m.span().start)),
-            )
+            for (key, value, slot) in [
+                ("max_frames", &o.max_frames, &mut limits.max_frames),
+                ("max_pixels", &o.max_pixels, &mut limits.max_pixels),
+                ("max_steps", &o.max_steps, &mut limits.max_steps),
+                (
+                    "max_trail_samples",
+                    &o.max_trail_samples,
+                    &mut limits.max_trail_samples,
+                ),
+            ] {
+                if let Some(v) = value {
+                    *slot = *v.get_ref();
+                    limit_offsets.push((key, v.span().start));
+                }
+            }
+            (fps, size)
         }
-        None => (30.0, [1280, 720], None),
+        None => (30.0, [1280, 720]),
     };
+    let duration_offset = raw.motion.get_ref().duration.span().start;
     let frames = (duration * fps).round();
-    let limit = max_frames.map_or(DEFAULT_MAX_FRAMES, |m| m.0);
-    if frames > limit as f64 {
-        let offset = max_frames.map_or(raw.motion.get_ref().duration.span().start, |m| m.1);
-        return Err(cx.at(offset, format!(
-            "duration × fps = {frames} frames exceeds the limit of {limit}; raise `output.max_frames` to ask for it explicitly"
-        )));
-    }
     if frames < 1.0 {
-        return Err(cx.spanned(
-            &raw.motion.get_ref().duration,
+        return Err(cx.at(
+            duration_offset,
             format!("duration × fps = {} rounds to no frame", duration * fps),
         ));
     }
@@ -432,7 +488,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         })?,
         None => FigureSpec::resolve(RawFigure::default(), kind).map_err(|m| cx.at(0, m))?,
     };
-    Ok(Scene {
+    let scene = Scene {
         name,
         figure,
         body: Body {
@@ -443,8 +499,26 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         motion,
         duration,
         output: Output { fps, size },
+        // Saturates for absurd durations, which the frame limit then rejects.
         frame_count: frames as u64,
+        limits,
         source: source.to_string(),
         origin: origin.to_string(),
-    })
+    };
+    // The work the scene asks for, before any of it is done or allocated.
+    scene.check_work().map_err(|over| {
+        // At the limit's key if the scene sets it, else at what asks for the work.
+        let asker = match (over.key, &raw.figure) {
+            ("max_trail_samples", Some(f)) => key_offset(source, f.span().start, "trail_duration"),
+            _ => None,
+        };
+        let offset = limit_offsets
+            .iter()
+            .find(|(key, _)| *key == over.key)
+            .map(|(_, offset)| *offset)
+            .or(asker)
+            .unwrap_or(duration_offset);
+        cx.at(offset, over.message)
+    })?;
+    Ok(scene)
 }

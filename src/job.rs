@@ -54,6 +54,11 @@ pub fn render_image(
     Ok(renderer.render(&figure.frame(motion, t), size[0], size[1])?)
 }
 
+/// Checks that the scene's camera shows something at `size`, before any adapter is opened.
+pub fn check_view(scene: &Scene, motion: &Motion, size: [u32; 2]) -> Result<(), JobError> {
+    sized_figure(scene, motion, size).map(|_| ())
+}
+
 /// The figure of a scene drawn at `size`, unless its camera would show nothing.
 fn sized_figure(scene: &Scene, motion: &Motion, size: [u32; 2]) -> Result<Figure, JobError> {
     let mut sized = scene.clone();

@@ -67,9 +67,13 @@ struct DiffArgs {
     /// Write a diff image (expected | FLIP heatmap | actual); for files only
     #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
-    /// Write DIR/index.html: every pair with its metrics, worst first, images embedded
+    /// Write DIR/index.html: every pair with its metrics, worst first, images embedded; for
+    /// directories only
     #[arg(long, value_name = "DIR")]
     report: Option<PathBuf>,
+    /// Refuse images of more pixels than this (checked from the PNG header, before decoding)
+    #[arg(long, value_name = "N", default_value_t = rotviz::diff::report::DEFAULT_MAX_PIXELS)]
+    max_pixels: u64,
 }
 
 #[derive(Args)]
@@ -338,7 +342,7 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {
-    use rotviz::job::{SequenceOptions, render_image, render_sequence};
+    use rotviz::job::{SequenceOptions, check_view, render_image, render_sequence};
     use rotviz::render::{Backend, Renderer};
     use std::io::IsTerminal;
 
@@ -373,6 +377,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
         None => Backend::from_env().map_err(|e| e.to_string())?,
     };
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
+    check_view(&scene, &motion, size).map_err(|e| e.to_string())?;
     if let Some(m) = args.msaa
         && !matches!(m, 1 | 4)
     {
@@ -463,8 +468,8 @@ fn diff(args: DiffArgs) -> ExitCode {
 
 /// Ok(true) when within tolerance.
 fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
-    use rotviz::diff::report::{compare_dirs, html_report, read_png};
-    use rotviz::diff::{Tolerance, compare, diff_image};
+    use rotviz::diff::report::{compare_decoded, compare_dirs, html_report, read_png};
+    use rotviz::diff::{Tolerance, diff_image};
 
     let valid = |x: f64| x.is_finite() && x >= 0.0;
     if !(valid(args.flip_mean) && valid(args.flip_level as f64)) {
@@ -494,8 +499,8 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
         if args.out.is_some() {
             return Err("--out writes one diff image and is for two files; for directories use --report DIR".into());
         }
-        let results =
-            compare_dirs(a, b, &tolerance, args.report.is_some()).map_err(|e| e.to_string())?;
+        let results = compare_dirs(a, b, &tolerance, args.report.is_some(), args.max_pixels)
+            .map_err(|e| e.to_string())?;
         let passed = results.iter().all(|r| r.passed());
         if let Some(dir) = &args.report {
             std::fs::create_dir_all(dir)
@@ -532,11 +537,20 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
         }
         return Ok(passed);
     }
-    let expected = read_png(a).map_err(|e| e.to_string())?;
-    let actual = read_png(b).map_err(|e| e.to_string())?;
-    let comparison = compare(&expected, &actual, &tolerance);
+    if args.report.is_some() {
+        return Err(
+            "--report writes a page for two directories; for two files use --out diff.png".into(),
+        );
+    }
+    let expected = read_png(a, args.max_pixels).map_err(|e| e.to_string())?;
+    let actual = read_png(b, args.max_pixels).map_err(|e| e.to_string())?;
+    let comparison = compare_decoded(&expected, &actual, &tolerance);
     if let Some(path) = &args.out {
-        let png = rotviz::diff::report::encode(&diff_image(&expected, &actual, &comparison));
+        let png = rotviz::diff::report::encode(&diff_image(
+            &expected.image,
+            &actual.image,
+            &comparison,
+        ));
         rotviz::output::write_atomically(path, |f| f.write_all(&png))
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }

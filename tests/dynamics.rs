@@ -269,6 +269,9 @@ fn heavy_top_conserves_energy_and_vertical_momentum() {
     }
 }
 
+/// The state at a time does not depend on how far the top was integrated: a run of 1.5 s and
+/// one of 4 s (different checkpoint tables) agree bit for bit where both reach, which is what
+/// lets a sharded or resumed render start anywhere.
 #[test]
 fn heavy_top_state_is_the_same_however_reached() {
     let params = TopParameters {
@@ -277,19 +280,17 @@ fn heavy_top_state_is_the_same_however_reached() {
         gravity: 9.81,
         com_distance: 0.5,
     };
-    let top = HeavyTop::new(
-        params,
-        EulerAngles::new(0.0, 0.4, 0.0).matrix(),
-        DVec3::new(0.0, 0.0, 8.0),
-        4.0,
-    )
-    .unwrap();
-    let forward: Vec<_> = (0..120)
-        .map(|k| top.omega_orientation(k as f64 / 30.0))
-        .collect();
-    for k in (0..120).rev() {
-        assert_eq!(top.omega_orientation(k as f64 / 30.0), forward[k]);
+    let a0 = EulerAngles::new(0.0, 0.4, 0.0).matrix();
+    let w0 = DVec3::new(0.0, 0.0, 8.0);
+    let long = HeavyTop::new(params, a0, w0, 4.0).unwrap();
+    let short = HeavyTop::new(params, a0, w0, 1.5).unwrap();
+    assert_eq!(long.step(), short.step());
+    for k in 0..=45 {
+        let t = k as f64 / 30.0;
+        assert_eq!(long.omega_orientation(t), short.omega_orientation(t), "t = {t}");
     }
+    // And it has moved: the comparison is not between two constant states.
+    assert_ne!(long.omega_orientation(1.5), long.omega_orientation(0.0));
 }
 
 /// A symmetric top's θ stays between the turning points of the cubic
@@ -345,20 +346,38 @@ fn symmetric_top_stays_between_turning_points() {
     assert!((seen_min - u_low).abs() < 1e-4, "{seen_min} vs {u_low}");
 }
 
-/// `Motion::orientation` is the orientation of `Motion::state`, for every motion type.
+/// `Motion::orientation` (used alone for trails) turns as the ω of `Motion::state` says: for
+/// the passive A and body ω, dA/dt = −[ω]× A (body coordinates of a fixed space vector turn
+/// by −ω). Checked by central differences for every preset, away from the switch of the
+/// euler-theorem motion.
 #[test]
 fn orientation_alone_matches_the_full_state() {
+    let skew = |w: DVec3| {
+        DMat3::from_cols(
+            DVec3::new(0.0, w.z, -w.y),
+            DVec3::new(-w.z, 0.0, w.x),
+            DVec3::new(w.y, -w.x, 0.0),
+        )
+    };
     for p in rotviz::scene::presets() {
         let scene = rotviz::scene::preset(p.name).unwrap();
         let motion = scene.build_motion().unwrap();
-        for k in 0..20 {
-            let t = scene.duration * k as f64 / 20.0;
-            assert_eq!(
-                motion.orientation(t),
-                motion.state(t).orientation,
-                "{} at {t}",
-                p.name
-            );
+        let h = 1e-5;
+        let mut moved = 0.0f64;
+        for k in 1..20 {
+            let t = scene.duration * (k as f64 + 0.37) / 20.0;
+            if p.name == "euler-theorem" && (t - 0.5 * scene.duration).abs() < 0.1 {
+                continue;
+            }
+            let a = motion.orientation(t);
+            let derivative = (motion.orientation(t + h) - motion.orientation(t - h)) * (0.5 / h);
+            let omega = motion.state(t).omega;
+            let expected = -(skew(omega) * a);
+            let scale = omega.length().max(1.0);
+            let error = max_abs(derivative - expected) / scale;
+            assert!(error < 1e-6, "{} at t = {t}: dA/dt off by {error:e}", p.name);
+            moved = moved.max(omega.length());
         }
+        assert!(moved > 0.1, "{} does not move", p.name);
     }
 }

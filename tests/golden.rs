@@ -156,17 +156,34 @@ enum Bless {
 
 fn bless_mode() -> Bless {
     let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
-    let mode = match std::env::var("ROTVIZ_BLESS").unwrap_or_default().as_str() {
-        "force" => Bless::All,
-        "" | "0" => Bless::No,
-        _ => Bless::Failing,
-    };
+    let mode = parse_bless(&std::env::var("ROTVIZ_BLESS").unwrap_or_default());
     if ci && mode != Bless::No {
         panic!(
             "ROTVIZ_BLESS is refused under CI=true: references are blessed by a person, not by CI"
         );
     }
     mode
+}
+
+/// `1`/`true`/`yes` bless failing references, `force` all of them, empty/`0`/`false`/`no` none;
+/// anything else is a mistake to be told about, not a reason to bless.
+fn parse_bless(value: &str) -> Bless {
+    match value.to_ascii_lowercase().as_str() {
+        "force" => Bless::All,
+        "1" | "true" | "yes" => Bless::Failing,
+        "" | "0" | "false" | "no" => Bless::No,
+        other => panic!("ROTVIZ_BLESS={other:?}: use 1 (bless failing references), force, or 0"),
+    }
+}
+
+#[test]
+fn bless_switch_says_no_when_it_means_no() {
+    assert!(parse_bless("false") == Bless::No);
+    assert!(parse_bless("0") == Bless::No);
+    assert!(parse_bless("") == Bless::No);
+    assert!(parse_bless("TRUE") == Bless::Failing);
+    assert!(parse_bless("force") == Bless::All);
+    assert!(std::panic::catch_unwind(|| parse_bless("maybe")).is_err());
 }
 
 #[test]
@@ -237,9 +254,10 @@ fn references_are_small() {
     let mut total = 0;
     for case in cases() {
         let path = golden_dir().join(format!("{}.png", case.name));
-        if let Ok(meta) = std::fs::metadata(&path) {
-            total += meta.len();
-        }
+        let meta = std::fs::metadata(&path)
+            .unwrap_or_else(|e| panic!("{}: no reference ({e})", path.display()));
+        assert!(meta.len() > 1000, "{} is too small to be a figure", path.display());
+        total += meta.len();
     }
     assert!(total < 1024 * 1024, "golden images take {total} bytes");
 }

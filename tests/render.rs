@@ -283,6 +283,11 @@ fn an_interrupted_render_leaves_only_whole_frames() {
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
+    // The kill must land mid-run, or this test proves nothing about interrupted runs.
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run finished before it could be interrupted"
+    );
     child.kill().unwrap();
     child.wait().unwrap();
     let mut pngs = 0;
@@ -295,7 +300,7 @@ fn an_interrupted_render_leaves_only_whole_frames() {
             assert_eq!((img.width(), img.height()), (320, 180));
         }
     }
-    assert!(pngs > 0);
+    assert!(pngs > 0 && pngs < 400, "{pngs} frames at the kill");
     // --resume completes the run, and clears what the killed run left half-written.
     let (code, _, stderr) = rotviz(&[&run[..], &["--resume"]].concat());
     assert_eq!(code, 0, "{stderr}");

@@ -170,3 +170,77 @@ fn axis_angle_accuracy_near_zero_and_pi() {
         "worst relative χ error (|Δχ|/χ) {worst_angle:e}, worst axis error × min(χ, 1) {worst_axis:e}"
     );
 }
+
+/// glam's Euler angles (Shoemake's code, all 24 sequences) as an independent reference for the
+/// 47 conventions besides the book's, which the other tests only round-trip through rotviz.
+/// rotviz's intrinsic i-j-k is glam's `IJK` (M = R_i(φ)R_j(θ)R_k(ψ)), its extrinsic i-j-k
+/// glam's `IJKEx` (M = R_k(ψ)R_j(θ)R_i(φ)); passive A = Mᵀ, active A = M.
+fn glam_rot(c: Convention) -> glam::EulerRot {
+    use glam::EulerRot::*;
+    let name = c.to_string();
+    let axes = &name[..3];
+    let extrinsic = c.frame == Frame::Extrinsic;
+    let table = [
+        ("xyz", XYZ, XYZEx),
+        ("xzy", XZY, XZYEx),
+        ("yxz", YXZ, YXZEx),
+        ("yzx", YZX, YZXEx),
+        ("zxy", ZXY, ZXYEx),
+        ("zyx", ZYX, ZYXEx),
+        ("xyx", XYX, XYXEx),
+        ("xzx", XZX, XZXEx),
+        ("yxy", YXY, YXYEx),
+        ("yzy", YZY, YZYEx),
+        ("zxz", ZXZ, ZXZEx),
+        ("zyz", ZYZ, ZYZEx),
+    ];
+    let (_, intrinsic_rot, extrinsic_rot) = table
+        .into_iter()
+        .find(|(n, _, _)| *n == axes)
+        .unwrap_or_else(|| panic!("no glam sequence for {name}"));
+    if extrinsic {
+        extrinsic_rot
+    } else {
+        intrinsic_rot
+    }
+}
+
+fn glam_passive(c: Convention, a: EulerAngles) -> DMat3 {
+    let m = DMat3::from_euler(glam_rot(c), a.phi, a.theta, a.psi);
+    match c.sense {
+        Sense::Passive => m.transpose(),
+        Sense::Active => m,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn every_convention_agrees_with_glam(a in angles(), c in convention()) {
+        let ours = c.matrix(a);
+        let theirs = glam_passive(c, a);
+        prop_assert!(max_abs_diff(ours, theirs) < 1e-12, "{c}: {ours} vs {theirs}");
+        // rotviz's decomposition, rebuilt by glam, is the same matrix.
+        let back = c.decompose(ours).angles;
+        prop_assert!(max_abs_diff(glam_passive(c, back), ours) < 1e-9, "{c}: decomposition {back:?}");
+        // glam's decomposition, rebuilt by rotviz, is the same matrix.
+        let m = match c.sense { Sense::Passive => ours.transpose(), Sense::Active => ours };
+        let (p, t, s) = m.to_euler(glam_rot(c));
+        prop_assert!(max_abs_diff(c.matrix(EulerAngles::new(p, t, s)), ours) < 1e-9, "{c}: glam's angles");
+    }
+}
+
+#[test]
+fn glam_reference_covers_all_48_conventions() {
+    let all = Convention::all();
+    assert_eq!(all.len(), 48);
+    // Distinct conventions give distinct matrices for generic angles, so a wrong mapping to
+    // glam's sequences could not pass the property above by accident.
+    let a = EulerAngles::new(0.3, 0.7, 1.1);
+    for (i, c) in all.iter().enumerate() {
+        for d in &all[i + 1..] {
+            assert!(max_abs_diff(c.matrix(a), d.matrix(a)) > 1e-3, "{c} and {d} coincide");
+        }
+    }
+}

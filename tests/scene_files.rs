@@ -115,7 +115,7 @@ fn bad_values_name_their_line() {
         (
             GOOD.replace("size = [1280, 720]", "size = [1280, -720]"),
             "test.toml:13:",
-            "",
+            "expected u32",
         ),
         (
             GOOD.replace("duration = 10.0", "duration = -1.0"),
@@ -161,21 +161,22 @@ fn bad_values_name_their_line() {
         (
             GOOD.replace("mass = 3.0", "mass = \"heavy\""),
             "test.toml:5:",
-            "",
+            "expected f64",
         ),
         (
             GOOD.replace("euler = [0.0, 0.3, 0.0]", "euler = [0.0, 0.3]"),
             "test.toml:8:",
-            "",
+            "expected an array of 3 numbers, got 2",
         ),
         (
             GOOD.replace("name = \"ex14-symmetric-box\"", "name = \"../x\""),
             "test.toml:2:",
             "name",
         ),
-        ("[body\n".to_string(), "test.toml:1:", ""),
+        ("[body\n".to_string(), "test.toml:1:", "invalid table header"),
     ];
     for (src, position, needle) in cases {
+        assert!(!needle.is_empty(), "every case names what its message must say");
         let e = error(&src);
         assert!(e.starts_with(position), "expected {position}: {e}");
         assert!(e.contains(needle), "expected {needle:?} in {e}");
@@ -187,9 +188,19 @@ fn bad_values_name_their_line() {
 fn long_runs_need_an_explicit_limit() {
     let long = GOOD.replace("duration = 10.0", "duration = 40000.0");
     assert!(error(&long).contains("max_frames"));
-    let allowed = long.replace(
+    let more_frames = long.replace(
         "size = [1280, 720]",
         "size = [1280, 720]\nmax_frames = 2000000",
+    );
+    // 1.2 million 720p frames are also over the pixel budget, which has its own key.
+    let e = error(&more_frames);
+    assert!(
+        e.starts_with("test.toml:10:") && e.contains("output.max_pixels"),
+        "{e}"
+    );
+    let allowed = more_frames.replace(
+        "max_frames = 2000000",
+        "max_frames = 2000000\nmax_pixels = 2000000000000",
     );
     assert_eq!(parse(&allowed).unwrap().frame_count, 1_200_000);
 }

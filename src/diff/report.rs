@@ -48,27 +48,97 @@ pub enum InputError {
     Unreadable { path: PathBuf, message: String },
     #[error("{} and {} must both be PNG files or both be directories", .0.display(), .1.display())]
     Mixed(PathBuf, PathBuf),
+    #[error(
+        "{}: no PNG files to compare (an empty side is an error, so that a broken render step cannot pass)",
+        .0.display()
+    )]
+    Empty(PathBuf),
 }
 
-/// Reads a PNG as RGBA8.
-pub fn read_png(path: &Path) -> Result<RgbaImage, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| InputError::Unreadable {
+/// Largest image `rotviz diff` decodes by default: 8K UHD (7680×4320) fits, with room. A
+/// comparison holds both images and FLIP's working images, some 60 bytes a pixel.
+pub const DEFAULT_MAX_PIXELS: u64 = 40_000_000;
+
+/// A decoded PNG: RGBA8 for the metrics, and its 16-bit samples when it has them (so that an
+/// exact comparison is exact at the file's own depth).
+#[derive(Debug, Clone)]
+pub struct DecodedPng {
+    pub image: RgbaImage,
+    pub wide: Option<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>>,
+}
+
+/// Reads a PNG as RGBA8, refusing one of more than `max_pixels` before decoding it (its
+/// header says its size; a 20000×20000 PNG can be a few hundred kilobytes).
+pub fn read_png(path: &Path, max_pixels: u64) -> Result<DecodedPng, InputError> {
+    let unreadable = |message: String| InputError::Unreadable {
         path: path.into(),
-        message: e.to_string(),
-    })?;
+        message,
+    };
+    let bytes = std::fs::read(path).map_err(|e| unreadable(e.to_string()))?;
     let format = image::guess_format(&bytes).ok();
     if format != Some(image::ImageFormat::Png) {
-        return Err(InputError::Unreadable {
-            path: path.into(),
-            message: "not a PNG file".into(),
-        });
+        return Err(unreadable("not a PNG file".into()));
     }
-    image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
-        .map(|i| i.to_rgba8())
-        .map_err(|e| InputError::Unreadable {
-            path: path.into(),
-            message: format!("not a readable PNG: {e}"),
-        })
+    let mut reader = image::ImageReader::with_format(
+        std::io::Cursor::new(&bytes),
+        image::ImageFormat::Png,
+    );
+    let (w, h) = reader
+        .into_dimensions()
+        .map_err(|e| unreadable(format!("not a readable PNG: {e}")))?;
+    if w as u64 * h as u64 > max_pixels {
+        return Err(unreadable(format!(
+            "{w}×{h} is {} pixels, over the limit of {max_pixels}; raise --max-pixels to compare it",
+            w as u64 * h as u64
+        )));
+    }
+    reader = image::ImageReader::with_format(std::io::Cursor::new(&bytes), image::ImageFormat::Png);
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(w);
+    limits.max_image_height = Some(h);
+    limits.max_alloc = Some(max_pixels.saturating_mul(16));
+    reader.limits(limits);
+    let decoded = reader
+        .decode()
+        .map_err(|e| unreadable(format!("not a readable PNG: {e}")))?;
+    let sixteen_bit = decoded.color().bytes_per_pixel() / decoded.color().channel_count() > 1;
+    Ok(DecodedPng {
+        wide: sixteen_bit.then(|| decoded.to_rgba16()),
+        image: decoded.to_rgba8(),
+    })
+}
+
+/// Compares two decoded PNGs: [`compare`], and for an exact comparison of 16-bit images, the
+/// 16-bit samples too (8-bit values count as v·257, as PNG widens them).
+pub fn compare_decoded(
+    expected: &DecodedPng,
+    actual: &DecodedPng,
+    tolerance: &Tolerance,
+) -> super::Comparison {
+    let mut comparison = compare(&expected.image, &actual.image, tolerance);
+    let m = &mut comparison.metrics;
+    if tolerance.exact && m.passed && (expected.wide.is_some() || actual.wide.is_some()) {
+        let widen = |p: &DecodedPng| {
+            p.wide
+                .clone()
+                .unwrap_or_else(|| image::DynamicImage::ImageRgba8(p.image.clone()).to_rgba16())
+        };
+        let (a, b) = (widen(expected), widen(actual));
+        let largest = a
+            .as_raw()
+            .iter()
+            .zip(b.as_raw())
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0);
+        if largest > 0 {
+            m.passed = false;
+            m.reason = Some(format!(
+                "not identical at 16 bits (exact): largest sample difference {largest} of 65535"
+            ));
+        }
+    }
+    comparison
 }
 
 fn png_names(dir: &Path) -> Result<BTreeSet<String>, InputError> {
@@ -98,65 +168,67 @@ pub fn encode(image: &RgbaImage) -> Vec<u8> {
     out.into_inner()
 }
 
-/// Compares two directories of frames, paired by file name. With `keep_images`, each pair
-/// keeps its PNGs and diff image (for the HTML report).
+/// Compares two directories of frames, paired by file name, pairs in parallel. With
+/// `keep_images`, each pair keeps its PNGs and diff image (for the HTML report).
 pub fn compare_dirs(
     expected: &Path,
     actual: &Path,
     tolerance: &Tolerance,
     keep_images: bool,
+    max_pixels: u64,
 ) -> Result<Vec<PairResult>, InputError> {
+    use rayon::prelude::*;
     let (left, right) = (png_names(expected)?, png_names(actual)?);
-    let mut results = Vec::new();
-    for name in left.union(&right) {
-        let missing = match (left.contains(name), right.contains(name)) {
-            (true, false) => Some("actual"),
-            (false, true) => Some("expected"),
-            _ => None,
-        };
-        if missing.is_some() {
-            let present = if left.contains(name) {
-                expected.join(name)
+    for (names, dir) in [(&left, expected), (&right, actual)] {
+        if names.is_empty() {
+            return Err(InputError::Empty(dir.into()));
+        }
+    }
+    let names: Vec<&String> = left.union(&right).collect();
+    let mut results = names
+        .par_iter()
+        .map(|name| -> Result<PairResult, InputError> {
+            let name = (*name).clone();
+            let (in_left, in_right) = (left.contains(&name), right.contains(&name));
+            if !(in_left && in_right) {
+                let present = if in_left {
+                    expected.join(&name)
+                } else {
+                    actual.join(&name)
+                };
+                let png = keep_images.then(|| std::fs::read(&present).ok()).flatten();
+                let (expected_png, actual_png) = if in_left { (png, None) } else { (None, png) };
+                return Ok(PairResult {
+                    name,
+                    metrics: None,
+                    missing: Some(if in_left { "actual" } else { "expected" }),
+                    diff_png: None,
+                    expected_png,
+                    actual_png,
+                });
+            }
+            let a = read_png(&expected.join(&name), max_pixels)?;
+            let b = read_png(&actual.join(&name), max_pixels)?;
+            let comparison = compare_decoded(&a, &b, tolerance);
+            let (diff_png, expected_png, actual_png) = if keep_images {
+                (
+                    Some(encode(&diff_image(&a.image, &b.image, &comparison))),
+                    Some(encode(&a.image)),
+                    Some(encode(&b.image)),
+                )
             } else {
-                actual.join(name)
+                (None, None, None)
             };
-            let png = keep_images.then(|| std::fs::read(&present).ok()).flatten();
-            let (expected_png, actual_png) = if left.contains(name) {
-                (png, None)
-            } else {
-                (None, png)
-            };
-            results.push(PairResult {
-                name: name.clone(),
-                metrics: None,
-                missing,
-                diff_png: None,
+            Ok(PairResult {
+                name,
+                metrics: Some(comparison.metrics),
+                missing: None,
+                diff_png,
                 expected_png,
                 actual_png,
-            });
-            continue;
-        }
-        let a = read_png(&expected.join(name))?;
-        let b = read_png(&actual.join(name))?;
-        let comparison = compare(&a, &b, tolerance);
-        let (diff_png, expected_png, actual_png) = if keep_images {
-            (
-                Some(encode(&diff_image(&a, &b, &comparison))),
-                Some(encode(&a)),
-                Some(encode(&b)),
-            )
-        } else {
-            (None, None, None)
-        };
-        results.push(PairResult {
-            name: name.clone(),
-            metrics: Some(comparison.metrics),
-            missing: None,
-            diff_png,
-            expected_png,
-            actual_png,
-        });
-    }
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     results.sort_by(|a, b| {
         b.badness()
             .total_cmp(&a.badness())

@@ -96,7 +96,7 @@ struct Context<'a> {
 }
 
 /// Longest message kept whole: a 50 MB string value must not be echoed back in full.
-const MAX_MESSAGE_CHARS: usize = 300;
+const MAX_MESSAGE_CHARS: usize = 2000;
 
 /// `message`, cut short (on a character boundary) if it is very long.
 pub(super) fn clip(message: String) -> String {

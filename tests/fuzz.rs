@@ -70,20 +70,43 @@ fn scene_text() -> impl Strategy<Value = String> {
         table("figure", FIGURE_KEYS),
         any::<bool>(),
         (0.01..5.0f64),
+        (0..3usize, value()),
     )
-        .prop_map(|(body, motion, kind, output, figure, plausible, duration)| {
+        .prop_map(|(body, motion, kind, output, figure, plausible, duration, (extras, target))| {
             if plausible {
-                // Keys of the random tables come first so that duplicates are theirs.
+                // The keys each motion type needs, then at most one random motion key and two
+                // random figure keys (not repeating a core key, which TOML rejects).
+                let core = match kind {
+                    "\"heavy_top\"" => "com_distance = 0.5\n".to_string(),
+                    "\"euler_sweep\"" | "\"euler_theorem\"" if extras == 2 => {
+                        format!("euler_target = {target}\n")
+                    }
+                    "\"euler_sweep\"" | "\"euler_theorem\"" => {
+                        "euler_deg_target = [60, 40, 75]\n".to_string()
+                    }
+                    "\"euler_rates\"" => "euler_rates = [1.0, 0.5, 0.2]\n".to_string(),
+                    _ => String::new(),
+                };
+                let core_key = core.split(' ').next().unwrap_or("");
                 let motion_extra: String = motion
                     .lines()
                     .skip(1)
-                    .filter(|l| !l.starts_with("type") && !l.starts_with("duration"))
+                    .filter(|l| {
+                        let key = l.split(' ').next().unwrap_or("");
+                        !matches!(key, "type" | "duration") && key != core_key
+                    })
+                    .take(extras.min(1))
                     .map(|l| format!("{l}\n"))
                     .collect();
-                let figure_extra: String = figure.lines().skip(1).map(|l| format!("{l}\n")).collect();
+                let figure_extra: String = figure
+                    .lines()
+                    .skip(1)
+                    .take(extras)
+                    .map(|l| format!("{l}\n"))
+                    .collect();
                 format!(
                     "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n\
-                     [motion]\ntype = {kind}\nduration = {duration}\n{motion_extra}\
+                     [motion]\ntype = {kind}\nduration = {duration}\n{core}{motion_extra}\
                      [output]\nfps = 10.0\nsize = [64, 36]\nmax_steps = 20000\n\
                      [figure]\n{figure_extra}"
                 )
@@ -120,6 +143,37 @@ fn mutated_preset() -> impl Strategy<Value = String> {
         })
 }
 
+/// 10⁴ random scenes: none panics, and enough of them pass the parser (and are drawn) that
+/// validation, motion and figure are really exercised.
+#[test]
+fn random_scenes_never_panic() {
+    use proptest::test_runner::{Config, TestRunner};
+    let mut runner = TestRunner::new(Config {
+        cases: 10_000,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let accepted = std::cell::Cell::new(0u32);
+    let drawn = std::cell::Cell::new(0u32);
+    runner
+        .run(&scene_text(), |text| {
+            if let Ok(scene) = Scene::parse(&text, "fuzz.toml", "fuzz") {
+                accepted.set(accepted.get() + 1);
+                // Cheap scenes only here (parsing is the target); a smaller run draws tops.
+                let top = matches!(scene.motion, rotviz::scene::MotionSpec::HeavyTop { .. });
+                if scene.duration <= 5.0 && !top {
+                    exercise(&scene);
+                    drawn.set(drawn.get() + 1);
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    println!("{} of 10000 accepted, {} drawn", accepted.get(), drawn.get());
+    assert!(accepted.get() > 500, "only {} accepted", accepted.get());
+    assert!(drawn.get() > 300, "only {} drawn", drawn.get());
+}
+
 /// What an accepted scene must survive: its motion and its first and last frames.
 fn exercise(scene: &Scene) {
     let Ok(motion) = scene.build_motion() else {
@@ -135,16 +189,6 @@ fn exercise(scene: &Scene) {
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 10_000, failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn random_scenes_never_panic(text in scene_text()) {
-        if let Ok(scene) = Scene::parse(&text, "fuzz.toml", "fuzz") {
-            // Cheap scenes only here (parsing is the target); the smaller run below draws.
-            if scene.duration <= 5.0 && !matches!(scene.motion, rotviz::scene::MotionSpec::HeavyTop { .. }) {
-                exercise(&scene);
-            }
-        }
-    }
 
     #[test]
     fn damaged_presets_never_panic(text in mutated_preset()) {

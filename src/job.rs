@@ -85,7 +85,10 @@ pub fn render_sequence(
     };
     if dir.exists() && !dir.is_dir() {
         let message = "exists and is not a folder; a PNG sequence is written into a folder";
-        return Err(io_error(dir)(io::Error::new(io::ErrorKind::AlreadyExists, message)));
+        return Err(io_error(dir)(io::Error::new(
+            io::ErrorKind::AlreadyExists,
+            message,
+        )));
     }
     let figure = sized_figure(scene, motion, options.size)?;
     std::fs::create_dir_all(dir).map_err(io_error(dir))?;
@@ -189,10 +192,7 @@ pub fn render_sequence(
 
 /// Removes sequence frames (`frame_<digits>.png`) other than those this run keeps: frames of
 /// earlier, different runs, frames beyond this run's count, damaged ones about to be redrawn.
-fn remove_other_frames(
-    dir: &Path,
-    keep: &BTreeMap<String, FrameRecord>,
-) -> io::Result<()> {
+fn remove_other_frames(dir: &Path, keep: &BTreeMap<String, FrameRecord>) -> io::Result<()> {
     for entry in std::fs::read_dir(dir)? {
         let entry = entry?;
         let name = entry.file_name().to_string_lossy().into_owned();

@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use rotviz::convert::{RotationInput, summarize};
 use rotviz::rotation::{Convention, EulerAngles};
@@ -31,6 +31,17 @@ enum Command {
     Diff(DiffArgs),
     /// List the built-in scenes.
     Presets,
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    #[command(
+        after_help = "Examples:\n  rotviz completions bash > /etc/bash_completion.d/rotviz\n  \
+rotviz completions zsh > \"${fpath[1]}/_rotviz\"\n  rotviz completions fish > ~/.config/fish/completions/rotviz.fish"
+    )]
+    Completions {
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff), e.g. `rotviz man > rotviz.1 && man ./rotviz.1`.
+    Man,
 }
 
 #[derive(Args)]
@@ -243,6 +254,18 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate(args),
         Command::Render(args) => render(args),
         Command::Diff(args) => return diff(args),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "rotviz", &mut script);
+            emit(&String::from_utf8_lossy(&script))
+        }
+        Command::Man => {
+            let mut page = Vec::new();
+            clap_mangen::Man::new(Cli::command())
+                .render(&mut page)
+                .map_err(|e| e.to_string())
+                .and_then(|()| emit(&String::from_utf8_lossy(&page)))
+        }
         Command::Presets => {
             let list: String = presets()
                 .iter()
@@ -546,11 +569,8 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
     let actual = read_png(b, args.max_pixels).map_err(|e| e.to_string())?;
     let comparison = compare_decoded(&expected, &actual, &tolerance);
     if let Some(path) = &args.out {
-        let png = rotviz::diff::report::encode(&diff_image(
-            &expected.image,
-            &actual.image,
-            &comparison,
-        ));
+        let png =
+            rotviz::diff::report::encode(&diff_image(&expected.image, &actual.image, &comparison));
         rotviz::output::write_atomically(path, |f| f.write_all(&png))
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }

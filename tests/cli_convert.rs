@@ -160,3 +160,61 @@ fn bad_input_exits_2_with_one_line() {
     ]);
     assert!(stderr.contains("not orthogonal"), "{stderr}");
 }
+
+/// numpy and rotviz's own JSON print small negatives with exponents; they must read back.
+#[test]
+fn negative_numbers_with_exponents_are_accepted() {
+    let (code, stdout, stderr) = rotviz(&[
+        "convert",
+        "--euler",
+        "-1.98e-10",
+        "-3e-07",
+        "-1.0e+7",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    // Feed the matrix that was printed back in, exponents and all.
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let numbers: Vec<String> = v["matrix"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|row| row.as_array().unwrap().iter().map(|x| x.to_string()))
+        .collect();
+    assert!(numbers.iter().any(|n| n.contains('e')), "{numbers:?}");
+    let mut args = vec!["convert", "--matrix"];
+    args.extend(numbers.iter().map(String::as_str));
+    args.push("--json");
+    let (code, back, stderr) = rotviz(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let w: serde_json::Value = serde_json::from_str(&back).unwrap();
+    assert_eq!(w["matrix"], v["matrix"]);
+    // A flag where a number belongs is still an error, naming it.
+    let (code, _, stderr) = rotviz(&["convert", "--euler", "1", "2", "--json"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("'--json'"), "{stderr}");
+}
+
+#[test]
+fn completions_and_manual_page() {
+    let (code, bash, _) = rotviz(&["completions", "bash"]);
+    assert_eq!(code, 0);
+    assert!(
+        bash.contains("_rotviz()") && bash.contains("--preset"),
+        "{bash}"
+    );
+    let (code, zsh, _) = rotviz(&["completions", "zsh"]);
+    assert_eq!(code, 0);
+    assert!(zsh.starts_with("#compdef rotviz"));
+    let (code, fish, _) = rotviz(&["completions", "fish"]);
+    assert_eq!(code, 0);
+    assert!(fish.contains("complete -c rotviz"));
+    let (code, man, _) = rotviz(&["man"]);
+    assert_eq!(code, 0);
+    assert!(
+        man.contains(".TH rotviz 1") && man.contains("render"),
+        "{man}"
+    );
+    let (code, _, stderr) = rotviz(&["completions", "tcsh"]);
+    assert_eq!(code, 2, "{stderr}");
+}

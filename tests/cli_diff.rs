@@ -160,3 +160,113 @@ fn directories_pair_frames_and_report_worst_first() {
     assert!(stdout.contains("0 of 4 frame pairs differ"));
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+#[test]
+fn empty_sides_and_misplaced_options_are_errors() {
+    let dir = scratch("empty-sides");
+    let (left, right) = (dir.join("left"), dir.join("right"));
+    std::fs::create_dir_all(&left).unwrap();
+    std::fs::create_dir_all(&right).unwrap();
+    let (l, r) = (left.to_str().unwrap(), right.to_str().unwrap());
+    // Two empty folders: a broken render step must not pass as "0 of 0 differ".
+    let (code, stdout, stderr) = rotviz(&["diff", l, r]);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(stderr.contains("no PNG files"), "{stderr}");
+    // One empty side.
+    save(
+        &left,
+        "frame_00000.png",
+        &picture(60, 40, 20, [0, 0, 0, 255]),
+    );
+    let (code, _, stderr) = rotviz(&["diff", l, r]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains(r), "{stderr}");
+    // --report is for folders.
+    let a = save(&dir, "a.png", &picture(60, 40, 20, [0, 0, 0, 255]));
+    let report = dir.join("report");
+    let (code, _, stderr) = rotviz(&["diff", &a, &a, "--report", report.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--report"), "{stderr}");
+    assert!(!report.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn exact_compares_16_bit_images_at_16_bits() {
+    let dir = scratch("sixteen");
+    let make = |value: u16| {
+        let img: image::ImageBuffer<image::Rgba<u16>, Vec<u16>> =
+            image::ImageBuffer::from_pixel(32, 16, image::Rgba([value, 20_000, 40_000, 65_535]));
+        img
+    };
+    // 1000 and 1001 are the same at 8 bits (both 4), not at 16.
+    let (a, b) = (dir.join("a.png"), dir.join("b.png"));
+    make(1000).save(&a).unwrap();
+    make(1001).save(&b).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let (code, stdout, _) = rotviz(&["diff", a, b]);
+    assert_eq!(code, 0, "within tolerance: {stdout}");
+    let (code, stdout, _) = rotviz(&["diff", a, b, "--exact"]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("16 bits"), "{stdout}");
+    let (code, stdout, _) = rotviz(&["diff", a, a, "--exact"]);
+    assert_eq!(code, 0, "{stdout}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A PNG whose header claims 20000×20000 (a few bytes on disk; 1.6 GB decoded).
+fn huge_png_header() -> Vec<u8> {
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut crc = 0xffff_ffffu32;
+        for &b in bytes {
+            crc ^= b as u32;
+            for _ in 0..8 {
+                crc = if crc & 1 == 1 {
+                    (crc >> 1) ^ 0xedb8_8320
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut chunk = |kind: &[u8], data: &[u8]| {
+        png.extend_from_slice(&(data.len() as u32).to_be_bytes());
+        let mut body = kind.to_vec();
+        body.extend_from_slice(data);
+        png.extend_from_slice(&body);
+        png.extend_from_slice(&crc32(&body).to_be_bytes());
+    };
+    let mut ihdr = Vec::new();
+    ihdr.extend_from_slice(&20_000u32.to_be_bytes());
+    ihdr.extend_from_slice(&20_000u32.to_be_bytes());
+    ihdr.extend_from_slice(&[8, 6, 0, 0, 0]);
+    chunk(b"IHDR", &ihdr);
+    // A zlib stream of nothing much: the decoder must never get this far.
+    chunk(b"IDAT", &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01]);
+    chunk(b"IEND", &[]);
+    png
+}
+
+#[test]
+fn huge_images_are_refused_before_decoding() {
+    let dir = scratch("huge");
+    let path = dir.join("huge.png");
+    std::fs::write(&path, huge_png_header()).unwrap();
+    let p = path.to_str().unwrap();
+    let out = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 204800; exec \"$0\" diff \"$1\" \"$1\"")
+        .arg(env!("CARGO_BIN_EXE_rotviz"))
+        .arg(p)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("20000×20000") && stderr.contains("--max-pixels"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -287,7 +287,11 @@ fn heavy_top_state_is_the_same_however_reached() {
     assert_eq!(long.step(), short.step());
     for k in 0..=45 {
         let t = k as f64 / 30.0;
-        assert_eq!(long.omega_orientation(t), short.omega_orientation(t), "t = {t}");
+        assert_eq!(
+            long.omega_orientation(t),
+            short.omega_orientation(t),
+            "t = {t}"
+        );
     }
     // And it has moved: the comparison is not between two constant states.
     assert_ne!(long.omega_orientation(1.5), long.omega_orientation(0.0));
@@ -375,7 +379,11 @@ fn orientation_alone_matches_the_full_state() {
             let expected = -(skew(omega) * a);
             let scale = omega.length().max(1.0);
             let error = max_abs(derivative - expected) / scale;
-            assert!(error < 1e-6, "{} at t = {t}: dA/dt off by {error:e}", p.name);
+            assert!(
+                error < 1e-6,
+                "{} at t = {t}: dA/dt off by {error:e}",
+                p.name
+            );
             moved = moved.max(omega.length());
         }
         assert!(moved > 0.1, "{} does not move", p.name);

@@ -12,11 +12,43 @@ use rotviz::scene::Scene;
 /// Values a careless or hostile user writes.
 fn value() -> impl Strategy<Value = String> {
     let tokens = prop::sample::select(vec![
-        "0", "-0.0", "1", "-1", "2.5", "1e308", "-1e308", "1e-308", "5e-324", "nan", "inf",
-        "-inf", "1e20", "1e12", "1e6", "1e-7", "123456789012", "-9999999999", "true", "\"\"",
-        "\"x\"", "\"#ffffff\"", "\"transparent\"", "\"perspective\"", "\"dashed\"",
-        "\"smoothstep\"", "[]", "{}", "[1, 2]", "[1, 2, 3]", "[1, 2, 3, 4]", "[0, 0, 10]",
-        "[1e39, 1, 1]", "[\"a\", 1, 2]", "[[1], 2, 3]", "18446744073709551615", "4294967296",
+        "0",
+        "-0.0",
+        "1",
+        "-1",
+        "2.5",
+        "1e308",
+        "-1e308",
+        "1e-308",
+        "5e-324",
+        "nan",
+        "inf",
+        "-inf",
+        "1e20",
+        "1e12",
+        "1e6",
+        "1e-7",
+        "123456789012",
+        "-9999999999",
+        "true",
+        "\"\"",
+        "\"x\"",
+        "\"#ffffff\"",
+        "\"transparent\"",
+        "\"perspective\"",
+        "\"dashed\"",
+        "\"smoothstep\"",
+        "[]",
+        "{}",
+        "[1, 2]",
+        "[1, 2, 3]",
+        "[1, 2, 3, 4]",
+        "[0, 0, 10]",
+        "[1e39, 1, 1]",
+        "[\"a\", 1, 2]",
+        "[[1], 2, 3]",
+        "18446744073709551615",
+        "4294967296",
     ]);
     prop_oneof![
         4 => tokens.prop_map(String::from),
@@ -30,19 +62,50 @@ fn value() -> impl Strategy<Value = String> {
 
 const BODY_KEYS: &[&str] = &["half_extents", "mass", "inertia", "density"];
 const MOTION_KEYS: &[&str] = &[
-    "type", "euler", "euler_deg", "omega", "euler_rates", "duration", "gravity",
-    "com_distance", "euler_target", "euler_deg_target", "easing",
+    "type",
+    "euler",
+    "euler_deg",
+    "omega",
+    "euler_rates",
+    "duration",
+    "gravity",
+    "com_distance",
+    "euler_target",
+    "euler_deg_target",
+    "easing",
 ];
 const OUTPUT_KEYS: &[&str] = &["fps", "size", "max_frames", "max_pixels", "max_steps"];
 const FIGURE_KEYS: &[&str] = &[
-    "camera", "azimuth_deg", "elevation_deg", "distance", "fov_deg", "eye", "target", "zoom",
-    "background", "msaa", "box", "box_color", "box_opacity", "edges", "trail",
-    "trail_duration", "labels", "label_size", "line_width", "hidden", "angle_arcs",
+    "camera",
+    "azimuth_deg",
+    "elevation_deg",
+    "distance",
+    "fov_deg",
+    "eye",
+    "target",
+    "zoom",
+    "background",
+    "msaa",
+    "box",
+    "box_color",
+    "box_opacity",
+    "edges",
+    "trail",
+    "trail_duration",
+    "labels",
+    "label_size",
+    "line_width",
+    "hidden",
+    "angle_arcs",
     "euler_axis",
 ];
 const TYPES: &[&str] = &[
-    "\"torque_free\"", "\"heavy_top\"", "\"euler_sweep\"", "\"euler_rates\"",
-    "\"euler_theorem\"", "\"bouncy\"",
+    "\"torque_free\"",
+    "\"heavy_top\"",
+    "\"euler_sweep\"",
+    "\"euler_rates\"",
+    "\"euler_theorem\"",
+    "\"bouncy\"",
 ];
 
 fn table(name: &'static str, keys: &'static [&'static str]) -> impl Strategy<Value = String> {
@@ -72,48 +135,50 @@ fn scene_text() -> impl Strategy<Value = String> {
         (0.01..5.0f64),
         (0..3usize, value()),
     )
-        .prop_map(|(body, motion, kind, output, figure, plausible, duration, (extras, target))| {
-            if plausible {
-                // The keys each motion type needs, then at most one random motion key and two
-                // random figure keys (not repeating a core key, which TOML rejects).
-                let core = match kind {
-                    "\"heavy_top\"" => "com_distance = 0.5\n".to_string(),
-                    "\"euler_sweep\"" | "\"euler_theorem\"" if extras == 2 => {
-                        format!("euler_target = {target}\n")
-                    }
-                    "\"euler_sweep\"" | "\"euler_theorem\"" => {
-                        "euler_deg_target = [60, 40, 75]\n".to_string()
-                    }
-                    "\"euler_rates\"" => "euler_rates = [1.0, 0.5, 0.2]\n".to_string(),
-                    _ => String::new(),
-                };
-                let core_key = core.split(' ').next().unwrap_or("");
-                let motion_extra: String = motion
-                    .lines()
-                    .skip(1)
-                    .filter(|l| {
-                        let key = l.split(' ').next().unwrap_or("");
-                        !matches!(key, "type" | "duration") && key != core_key
-                    })
-                    .take(extras.min(1))
-                    .map(|l| format!("{l}\n"))
-                    .collect();
-                let figure_extra: String = figure
-                    .lines()
-                    .skip(1)
-                    .take(extras)
-                    .map(|l| format!("{l}\n"))
-                    .collect();
-                format!(
-                    "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n\
+        .prop_map(
+            |(body, motion, kind, output, figure, plausible, duration, (extras, target))| {
+                if plausible {
+                    // The keys each motion type needs, then at most one random motion key and two
+                    // random figure keys (not repeating a core key, which TOML rejects).
+                    let core = match kind {
+                        "\"heavy_top\"" => "com_distance = 0.5\n".to_string(),
+                        "\"euler_sweep\"" | "\"euler_theorem\"" if extras == 2 => {
+                            format!("euler_target = {target}\n")
+                        }
+                        "\"euler_sweep\"" | "\"euler_theorem\"" => {
+                            "euler_deg_target = [60, 40, 75]\n".to_string()
+                        }
+                        "\"euler_rates\"" => "euler_rates = [1.0, 0.5, 0.2]\n".to_string(),
+                        _ => String::new(),
+                    };
+                    let core_key = core.split(' ').next().unwrap_or("");
+                    let motion_extra: String = motion
+                        .lines()
+                        .skip(1)
+                        .filter(|l| {
+                            let key = l.split(' ').next().unwrap_or("");
+                            !matches!(key, "type" | "duration") && key != core_key
+                        })
+                        .take(extras.min(1))
+                        .map(|l| format!("{l}\n"))
+                        .collect();
+                    let figure_extra: String = figure
+                        .lines()
+                        .skip(1)
+                        .take(extras)
+                        .map(|l| format!("{l}\n"))
+                        .collect();
+                    format!(
+                        "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n\
                      [motion]\ntype = {kind}\nduration = {duration}\n{core}{motion_extra}\
                      [output]\nfps = 10.0\nsize = [64, 36]\nmax_steps = 20000\n\
                      [figure]\n{figure_extra}"
-                )
-            } else {
-                format!("{body}{motion}{output}{figure}")
-            }
-        })
+                    )
+                } else {
+                    format!("{body}{motion}{output}{figure}")
+                }
+            },
+        )
 }
 
 /// Byte-level damage to a preset: replaced, inserted and deleted bytes.
@@ -169,7 +234,11 @@ fn random_scenes_never_panic() {
             Ok(())
         })
         .unwrap();
-    println!("{} of 10000 accepted, {} drawn", accepted.get(), drawn.get());
+    println!(
+        "{} of 10000 accepted, {} drawn",
+        accepted.get(),
+        drawn.get()
+    );
     assert!(accepted.get() > 500, "only {} accepted", accepted.get());
     assert!(drawn.get() > 300, "only {} drawn", drawn.get());
 }

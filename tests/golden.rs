@@ -256,7 +256,11 @@ fn references_are_small() {
         let path = golden_dir().join(format!("{}.png", case.name));
         let meta = std::fs::metadata(&path)
             .unwrap_or_else(|e| panic!("{}: no reference ({e})", path.display()));
-        assert!(meta.len() > 1000, "{} is too small to be a figure", path.display());
+        assert!(
+            meta.len() > 1000,
+            "{} is too small to be a figure",
+            path.display()
+        );
         total += meta.len();
     }
     assert!(total < 1024 * 1024, "golden images take {total} bytes");

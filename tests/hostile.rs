@@ -90,7 +90,9 @@ fn hostile_scenes_are_rejected_cheaply_or_render() {
             assert!(frames > 0, "{stem}: no frames");
             // Not a blank frame: the box, axes and labels make many pixels differ from the
             // background.
-            let first = image::open(target.join("frame_00000.png")).unwrap().to_rgba8();
+            let first = image::open(target.join("frame_00000.png"))
+                .unwrap()
+                .to_rgba8();
             let background = *first.get_pixel(0, 0);
             let drawn = first.pixels().filter(|p| **p != background).count();
             assert!(drawn > 500, "{stem}: only {drawn} pixels drawn");

@@ -67,7 +67,10 @@ fn a_render_removes_only_its_own_dead_temporaries() {
     assert_eq!(code, 0, "{stderr}");
     assert!(users.exists(), "a user's .partial file was deleted");
     assert!(live.exists(), "a live process's temporary was deleted");
-    assert!(old_style.exists(), "a file without rotviz's prefix was deleted");
+    assert!(
+        old_style.exists(),
+        "a file without rotviz's prefix was deleted"
+    );
     assert!(!dead.exists(), "a dead run's temporary was left");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -171,7 +174,11 @@ fn frames_written_after_the_last_manifest_update_are_kept_on_resume() {
     let kept = inode(&dir.join("frame_00002.png"));
     let resume = [&args[..], &["--resume".to_string()]].concat();
     assert_eq!(run(&resume).0, 0);
-    assert_eq!(inode(&dir.join("frame_00002.png")), kept, "frame 2 was redrawn");
+    assert_eq!(
+        inode(&dir.join("frame_00002.png")),
+        kept,
+        "frame 2 was redrawn"
+    );
     let resumed = manifest(&dir);
     assert_eq!(resumed["frames"], full["frames"]);
     assert_eq!(resumed["complete"], true);
@@ -183,7 +190,13 @@ fn frames_written_after_the_last_manifest_update_are_kept_on_resume() {
 fn special_files_and_the_input_are_never_replaced() {
     let dir = scratch("special");
     let fifo = dir.join("fifo.png");
-    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
     let (code, _, stderr) = rotviz(&[
         "render",
         "--preset",
@@ -199,7 +212,12 @@ fn special_files_and_the_input_are_never_replaced() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("not a regular file"), "{stderr}");
     use std::os::unix::fs::FileTypeExt;
-    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
     // A copy of /dev/full made with mknod (root only, as in CI).
     let full = dir.join("full");
     let made = Command::new("mknod")

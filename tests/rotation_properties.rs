@@ -240,7 +240,10 @@ fn glam_reference_covers_all_48_conventions() {
     let a = EulerAngles::new(0.3, 0.7, 1.1);
     for (i, c) in all.iter().enumerate() {
         for d in &all[i + 1..] {
-            assert!(max_abs_diff(c.matrix(a), d.matrix(a)) > 1e-3, "{c} and {d} coincide");
+            assert!(
+                max_abs_diff(c.matrix(a), d.matrix(a)) > 1e-3,
+                "{c} and {d} coincide"
+            );
         }
     }
 }

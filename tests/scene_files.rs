@@ -173,10 +173,17 @@ fn bad_values_name_their_line() {
             "test.toml:2:",
             "name",
         ),
-        ("[body\n".to_string(), "test.toml:1:", "invalid table header"),
+        (
+            "[body\n".to_string(),
+            "test.toml:1:",
+            "invalid table header",
+        ),
     ];
     for (src, position, needle) in cases {
-        assert!(!needle.is_empty(), "every case names what its message must say");
+        assert!(
+            !needle.is_empty(),
+            "every case names what its message must say"
+        );
         let e = error(&src);
         assert!(e.starts_with(position), "expected {position}: {e}");
         assert!(e.contains(needle), "expected {needle:?} in {e}");

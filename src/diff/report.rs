@@ -79,10 +79,8 @@ pub fn read_png(path: &Path, max_pixels: u64) -> Result<DecodedPng, InputError> 
     if format != Some(image::ImageFormat::Png) {
         return Err(unreadable("not a PNG file".into()));
     }
-    let mut reader = image::ImageReader::with_format(
-        std::io::Cursor::new(&bytes),
-        image::ImageFormat::Png,
-    );
+    let mut reader =
+        image::ImageReader::with_format(std::io::Cursor::new(&bytes), image::ImageFormat::Png);
     let (w, h) = reader
         .into_dimensions()
         .map_err(|e| unreadable(format!("not a readable PNG: {e}")))?;

@@ -96,7 +96,11 @@ impl HeavyTop {
     /// that an absurd request reads as a huge number rather than wrapping).
     pub fn steps_for(params: &TopParameters, omega0: DVec3, duration: f64) -> u64 {
         let steps = (duration.max(0.0) / Self::step_for(params, omega0)).ceil() + 1.0;
-        if steps.is_finite() { steps as u64 } else { u64::MAX }
+        if steps.is_finite() {
+            steps as u64
+        } else {
+            u64::MAX
+        }
     }
 
     pub fn parameters(&self) -> TopParameters {

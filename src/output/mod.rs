@@ -224,7 +224,11 @@ mod tests {
             let plain = dir.join("plain.txt");
             File::create(&plain).unwrap();
             let mode = |p: &Path| fs::metadata(p).unwrap().permissions().mode();
-            assert_eq!(mode(&path), mode(&plain), "outputs get the umask's permissions");
+            assert_eq!(
+                mode(&path),
+                mode(&plain),
+                "outputs get the umask's permissions"
+            );
             fs::remove_file(&plain).unwrap();
         }
         // A failing writer leaves the old file and no temporary.
@@ -249,7 +253,10 @@ mod tests {
     fn a_locked_folder_is_busy() {
         let dir = scratch("lock");
         let held = DirLock::try_acquire(&dir).unwrap();
-        assert!(matches!(DirLock::try_acquire(&dir), Err(LockError::Busy(_))));
+        assert!(matches!(
+            DirLock::try_acquire(&dir),
+            Err(LockError::Busy(_))
+        ));
         drop(held);
         DirLock::try_acquire(&dir).unwrap();
         fs::remove_dir_all(&dir).unwrap();

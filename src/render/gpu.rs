@@ -1,6 +1,7 @@
 //! The wgpu device, pipelines and targets, reused across frames.
 
 use std::str::FromStr;
+use std::sync::{Arc, Mutex};
 
 use wgpu::util::DeviceExt;
 
@@ -96,6 +97,9 @@ pub struct Renderer {
     line_pipelines: [wgpu::RenderPipeline; 3],
     labels: Labels,
     targets: Option<Targets>,
+    /// The first device error wgpu reported outside any error scope (by default it would
+    /// panic, or log and draw nothing); collected frames check it.
+    device_error: Arc<Mutex<Option<String>>>,
 }
 
 fn backends(choice: Backend) -> Vec<wgpu::Backends> {
@@ -144,6 +148,12 @@ impl Renderer {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
+        let device_error: Arc<Mutex<Option<String>>> = Arc::default();
+        let slot = device_error.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            let mut slot = slot.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            slot.get_or_insert_with(|| e.to_string());
+        }));
 
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
@@ -297,7 +307,20 @@ impl Renderer {
             line_pipelines,
             labels,
             targets: None,
+            device_error,
         })
+    }
+
+    /// The device error reported since the renderer was made, if any, as a `RenderError`.
+    fn check_device(&self) -> Result<(), RenderError> {
+        let slot = self
+            .device_error
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        match slot.as_ref() {
+            Some(message) => Err(RenderError::Device(message.clone())),
+            None => Ok(()),
+        }
     }
 
     /// The adapter, in words: name, backend and driver.
@@ -591,6 +614,8 @@ impl Renderer {
             }
         }
         buffer.unmap();
+        // A frame drawn after a validation error may be empty or partial: never hand it on.
+        self.check_device()?;
         if transparent {
             unpremultiply(&mut pixels);
         }
@@ -624,5 +649,28 @@ fn unpremultiply(pixels: &mut [u8]) {
                 *c = encode(decode[*c as usize] / alpha);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A validation error outside any error scope becomes a `RenderError`, not a panic or a
+    /// silently empty frame.
+    #[test]
+    fn device_errors_become_render_errors() {
+        let renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        assert!(renderer.check_device().is_ok());
+        // MAP_READ may only be combined with COPY_DST: a validation error.
+        let _bad = renderer.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("invalid on purpose"),
+            size: 16,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::VERTEX,
+            mapped_at_creation: false,
+        });
+        let e = renderer.check_device().unwrap_err();
+        assert!(matches!(e, RenderError::Device(_)), "{e}");
+        assert!(e.to_string().contains("invalid on purpose"), "{e}");
     }
 }

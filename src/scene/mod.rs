@@ -193,8 +193,12 @@ impl Scene {
                 MAX_SCENE_BYTES / 1024
             )));
         }
-        let source = String::from_utf8(bytes)
-            .map_err(|e| fail(format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))?;
+        let source = String::from_utf8(bytes).map_err(|e| {
+            fail(format!(
+                "not UTF-8 text (byte {})",
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

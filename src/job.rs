@@ -64,7 +64,16 @@ fn sized_figure(scene: &Scene, motion: &Motion, size: [u32; 2]) -> Result<Figure
     let mut sized = scene.clone();
     sized.output.size = size;
     let figure = Figure::new(&sized, motion);
-    match figure.empty_view() {
+    let first = figure.frame(motion, 0.0);
+    let problem = if first.meshes.is_empty() && first.lines.is_empty() && first.labels.is_empty() {
+        Some(
+            "nothing to draw: the box, the axes and every overlay are turned off in [figure]"
+                .into(),
+        )
+    } else {
+        figure.empty_view()
+    };
+    match problem {
         Some(problem) => Err(JobError::EmptyView(format!("{}: {problem}", scene.origin))),
         None => Ok(figure),
     }

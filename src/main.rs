@@ -510,6 +510,14 @@ fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
         if !p.exists() {
             return Err(format!("{}: no such file or directory", p.display()));
         }
+        if let Some(out) = &args.out
+            && rotviz::output::same_file(out, p)
+        {
+            return Err(format!(
+                "--out {} is one of the images compared; refusing to overwrite it",
+                out.display()
+            ));
+        }
     }
     if a.is_dir() != b.is_dir() {
         return Err(format!(

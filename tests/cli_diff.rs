@@ -188,6 +188,11 @@ fn empty_sides_and_misplaced_options_are_errors() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("--report"), "{stderr}");
     assert!(!report.exists());
+    // --out over an input would destroy the reference.
+    let before = std::fs::read(&a).unwrap();
+    let (code, _, stderr) = rotviz(&["diff", &a, &a, "--out", &a]);
+    assert_eq!(code, 2, "{stderr}");
+    assert_eq!(std::fs::read(&a).unwrap(), before);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -265,17 +265,17 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         ));
     }
     let duration = cx.positive("duration", &m.duration)?;
-    let pick_angles =
-        |radians: &Option<S<F3>>, deg: &Option<S<F3>>, rad_key: &str, deg_key: &str| match (
-            radians, deg,
-        ) {
-            (Some(_), Some(d)) => {
-                Err(cx.spanned(d, format!("give `{rad_key}` or `{deg_key}`, not both")))
-            }
-            (Some(r), None) => cx.finite(rad_key, r).map(Some),
-            (None, Some(d)) => cx.finite(deg_key, d).map(|v| Some(degrees(v))),
-            (None, None) => Ok(None),
-        };
+    let pick_angles = |radians: &Option<S<F3>>,
+                       deg: &Option<S<F3>>,
+                       rad_key: &str,
+                       deg_key: &str| match (radians, deg) {
+        (Some(_), Some(d)) => {
+            Err(cx.spanned(d, format!("give `{rad_key}` or `{deg_key}`, not both")))
+        }
+        (Some(r), None) => cx.finite(rad_key, r).map(Some),
+        (None, Some(d)) => cx.finite(deg_key, d).map(|v| Some(degrees(v))),
+        (None, None) => Ok(None),
+    };
     let initial = pick_angles(&m.euler, &m.euler_deg, "euler", "euler_deg")?
         .map(|[a, b, c]| EulerAngles::new(a, b, c))
         .unwrap_or(EulerAngles::new(0.0, 0.0, 0.0));

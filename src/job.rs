@@ -13,7 +13,7 @@ use crate::output::sequence::{
 };
 use crate::output::{DirLock, LockError, remove_stale_temporaries};
 use crate::render::{Image, PendingImage, RenderError, Renderer};
-use crate::scene::Scene;
+use crate::scene::{FrameTimes, Scene};
 
 #[derive(Debug, thiserror::Error)]
 pub enum JobError {
@@ -32,9 +32,8 @@ pub enum JobError {
 #[derive(Debug, Clone)]
 pub struct SequenceOptions {
     pub out_dir: PathBuf,
-    /// Frame k is at `k / fps`, k = 0 … frame_count − 1.
-    pub fps: f64,
-    pub frame_count: u64,
+    /// Which frames: t_k for k = 0 … count − 1.
+    pub times: FrameTimes,
     pub size: [u32; 2],
     /// Keep intact frames of an earlier run with the same settings.
     pub resume: bool,
@@ -110,8 +109,8 @@ pub fn render_sequence(
         scene: scene.name.clone(),
         scene_origin: scene.origin.clone(),
         scene_sha256: sha256_hex(scene.source.as_bytes()),
-        frame_count: options.frame_count,
-        fps: options.fps,
+        frame_count: options.times.count,
+        fps: options.times.fps,
         size: options.size,
         msaa: renderer.samples(),
         adapter: renderer.adapter_description(),
@@ -126,11 +125,12 @@ pub fn render_sequence(
             .is_some_and(|previous| previous.same_render(&manifest));
     let reused: BTreeMap<String, FrameRecord> = match &previous {
         Some(previous) if resumable => {
-            let reused = reusable_frames(dir, previous, options.frame_count, options.fps);
+            let reused = reusable_frames(dir, previous, &options.times);
             // A resumed run that finds everything in place changes nothing (so an intact run
             // in a read-only folder can be checked).
-            if previous.complete && reused.len() as u64 == options.frame_count {
-                progress(options.frame_count, options.frame_count);
+            let count = options.times.count;
+            if previous.complete && reused.len() as u64 == count {
+                progress(count, count);
                 return Ok(previous.clone());
             }
             reused
@@ -146,13 +146,13 @@ pub fn render_sequence(
         .write(&manifest_path)
         .map_err(io_error(&manifest_path))?;
     let mut records: BTreeMap<u64, FrameRecord> = BTreeMap::new();
-    let total = options.frame_count;
+    let total = options.times.count;
     let mut writer = SequenceWriter::new(dir, options.workers);
     let mut last_flush = Instant::now();
     let mut done = 0u64;
     let mut in_flight: Option<(u64, f64, String, PendingImage)> = None;
     for k in 0..total {
-        let t = k as f64 / options.fps;
+        let t = options.times.time(k);
         let file = frame_file_name(k, total);
         if let Some(record) = reused.get(&file).filter(|r| r.t == t) {
             records.insert(k, record.clone());

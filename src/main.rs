@@ -9,7 +9,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use rotviz::convert::{RotationInput, summarize};
 use rotviz::rotation::{Convention, EulerAngles};
-use rotviz::scene::{Scene, preset, presets};
+use rotviz::scene::{FrameTimes, Scene, preset, presets};
 
 #[derive(Parser)]
 #[command(name = "rotviz", version, about = "Headless renderer of rigid-body rotation", long_about = None)]
@@ -371,16 +371,17 @@ fn render(args: RenderArgs) -> Result<(), String> {
 
     let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
     let size = args.size.unwrap_or(scene.output.size);
-    let (fps, frame_count) = match (args.frames, args.fps) {
+    let times = match (args.frames, args.fps) {
         (Some(_), Some(_)) => return Err("give --frames or --fps, not both".into()),
         (Some(0), _) => return Err("--frames must be at least 1".into()),
-        (Some(n), None) => (n as f64 / scene.duration, n),
+        (Some(n), None) => FrameTimes::spanning(scene.duration, n, scene.output.fps),
         (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
             return Err(format!("--fps must be a positive number, got {f}"));
         }
-        (None, Some(f)) => (f, ((scene.duration * f).round() as u64).max(1)),
-        (None, None) => (scene.output.fps, scene.frame_count),
+        (None, Some(f)) => FrameTimes::at_fps(scene.duration, f),
+        (None, None) => scene.frame_times(),
     };
+    let frame_count = times.count;
     let run_frames = if args.still.is_some() { 1 } else { frame_count };
     scene
         .check_run(run_frames, size)
@@ -439,8 +440,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
     }
     let options = SequenceOptions {
         out_dir: out.clone(),
-        fps,
-        frame_count,
+        times,
         size,
         resume: args.resume,
         workers: std::thread::available_parallelism()

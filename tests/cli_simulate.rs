@@ -20,7 +20,8 @@ fn csv_has_the_contract_header_and_one_row_per_frame() {
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    assert_eq!(rows.len(), 300);
+    assert_eq!(rows.len(), 301, "0 to 10 s at 30 fps, both ends");
+    assert_eq!(rows[300][0], 10.0);
     assert!(rows.iter().all(|r| r.len() == 20));
     // Frame k at k / fps; ω_z′ = n constant (Example 14); energy constant; θ in [0, π].
     for (k, r) in rows.iter().enumerate() {
@@ -35,6 +36,23 @@ fn csv_has_the_contract_header_and_one_row_per_frame() {
     }
     // Full precision: values round-trip (the shortest representation is printed).
     assert!(stdout.contains("0.03333333333333333,"));
+}
+
+/// The sweep's last sample is the end of the motion: ψ = 75°, not 74.4°.
+#[test]
+fn the_last_frame_is_the_end_of_the_motion() {
+    let (code, stdout, stderr) = rotviz(&["simulate", "--preset", "euler-sweep"]);
+    assert_eq!(code, 0, "{stderr}");
+    let last: Vec<f64> = stdout
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(last[0], 4.0);
+    assert!((last[3].to_degrees() - 75.0).abs() < 1e-9, "ψ = {}", last[3].to_degrees());
+    assert!((last[2].to_degrees() - 40.0).abs() < 1e-9);
 }
 
 #[test]

@@ -119,7 +119,10 @@ fn render_writes_frames_and_a_manifest_and_resumes() {
     assert!(manifest["adapter"].as_str().unwrap().len() > 3);
     let frames = manifest["frames"].as_array().unwrap();
     assert_eq!(frames.len(), 6);
-    assert_eq!(frames[3]["t"], 2.0); // 6 frames over 4 s: fps 1.5
+    // 6 frames spanning 4 s, both ends: every 0.8 s, the last at the end of the motion.
+    assert_eq!(frames[3]["t"], 3.0 / 1.25);
+    assert_eq!(frames[5]["t"], 4.0);
+    assert_eq!(manifest["fps"], 1.25);
     let first = std::fs::read(dir.join("frame_00002.png")).unwrap();
     let decoded = image::load_from_memory(&first).unwrap();
     assert_eq!((decoded.width(), decoded.height()), (160, 90));

@@ -33,7 +33,7 @@ fn error(src: &str) -> String {
 fn the_issue_example_parses() {
     let s = parse(GOOD).unwrap();
     assert_eq!(s.name, "ex14-symmetric-box");
-    assert_eq!(s.frame_count, 300);
+    assert_eq!(s.frame_count, 301); // 0, 1/30, … 10 s: both ends
     assert_eq!(s.output.size, [1280, 720]);
     assert!((s.body.moments.x - 1.25).abs() < 1e-15 && (s.body.moments.z - 2.0).abs() < 1e-15);
     assert!(matches!(s.motion, MotionSpec::TorqueFree { .. }));
@@ -56,8 +56,10 @@ fn every_preset_and_shipped_scene_parses_and_builds() {
 #[test]
 fn fractional_frame_rates_round_the_frame_count() {
     let s = parse(&GOOD.replace("fps = 30.0", "fps = 29.97")).unwrap();
-    assert_eq!(s.frame_count, 300); // round(299.7)
+    assert_eq!(s.frame_count, 301); // round(299.7) + 1
     assert!((s.frame_time(1) - 1.0 / 29.97).abs() < 1e-18);
+    // 300 / 29.97 s is past the end: the last frame is the end of the motion.
+    assert_eq!(s.frame_time(300), 10.0);
 }
 
 #[test]
@@ -209,7 +211,7 @@ fn long_runs_need_an_explicit_limit() {
         "max_frames = 2000000",
         "max_frames = 2000000\nmax_pixels = 2000000000000",
     );
-    assert_eq!(parse(&allowed).unwrap().frame_count, 1_200_000);
+    assert_eq!(parse(&allowed).unwrap().frame_count, 1_200_001);
 }
 
 #[test]

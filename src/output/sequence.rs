@@ -201,9 +201,9 @@ pub fn frame_index(name: &str) -> Option<u64> {
 pub fn reusable_frames(
     dir: &Path,
     previous: &Manifest,
-    count: u64,
-    fps: f64,
+    times: &crate::scene::FrameTimes,
 ) -> BTreeMap<String, FrameRecord> {
+    let count = times.count;
     let mut out: BTreeMap<String, FrameRecord> = previous
         .frames
         .iter()
@@ -231,7 +231,7 @@ pub fn reusable_frames(
         if whole {
             let record = FrameRecord {
                 file: name.clone(),
-                t: k as f64 / fps,
+                t: times.time(k),
                 sha256: sha256_hex(&bytes),
             };
             out.insert(name, record);

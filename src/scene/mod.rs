@@ -61,6 +61,57 @@ impl Default for Limits {
     }
 }
 
+/// The frame times of a run: t_k = k / fps for k = 0 … count − 1, the last one at the end of
+/// the motion. A scene of duration T at fps has round(T·fps) + 1 frames (so the sweep shows
+/// ψ = 75°, not 74.4°); `--frames N` spans [0, T] with N frames.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameTimes {
+    pub count: u64,
+    /// Frames per second of the run (the spacing of its frames).
+    pub fps: f64,
+    /// The motion's duration: no frame is later.
+    pub duration: f64,
+}
+
+impl FrameTimes {
+    /// Frames at `fps` from 0 to `duration`: round(duration · fps) + 1 of them.
+    pub fn at_fps(duration: f64, fps: f64) -> Self {
+        let frames = (duration * fps).round() + 1.0;
+        Self {
+            // Saturates for absurd durations, which the frame limit then rejects.
+            count: if frames.is_finite() { frames as u64 } else { u64::MAX },
+            fps,
+            duration,
+        }
+    }
+
+    /// `count` frames spanning [0, duration], both ends included (one frame: t = 0, at
+    /// `fallback_fps` for the record).
+    pub fn spanning(duration: f64, count: u64, fallback_fps: f64) -> Self {
+        let fps = if count > 1 {
+            (count - 1) as f64 / duration
+        } else {
+            fallback_fps
+        };
+        Self {
+            count,
+            fps,
+            duration,
+        }
+    }
+
+    /// The time of frame k: k / fps, never past the end, and the last frame exactly at the end
+    /// when k / fps rounds to it.
+    pub fn time(&self, k: u64) -> f64 {
+        let t = (k as f64 / self.fps).min(self.duration);
+        if k + 1 == self.count && (self.duration - t).abs() <= 1e-9 * self.duration {
+            self.duration
+        } else {
+            t
+        }
+    }
+}
+
 /// A work limit that a run would exceed: the `[output]` key to raise, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OverBudget {
@@ -161,7 +212,7 @@ pub struct Scene {
     pub duration: f64,
     pub output: Output,
     pub figure: FigureSpec,
-    /// `round(duration · fps)`.
+    /// `round(duration · fps) + 1`: frame k at k / fps, the last at the end.
     pub frame_count: u64,
     pub limits: Limits,
     /// The source text, as read (for hashing into manifests).
@@ -284,9 +335,14 @@ impl Scene {
         self.check_run(self.frame_count, self.output.size)
     }
 
-    /// Time of frame k: `k / fps`.
+    /// The scene's own frame times (its fps over its duration).
+    pub fn frame_times(&self) -> FrameTimes {
+        FrameTimes::at_fps(self.duration, self.output.fps)
+    }
+
+    /// Time of frame k of the scene's own frames.
     pub fn frame_time(&self, k: u64) -> f64 {
-        k as f64 / self.output.fps
+        self.frame_times().time(k)
     }
 
     /// Builds the motion (integrating the heavy top over the duration). Fails if the

@@ -469,13 +469,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         None => (30.0, [1280, 720]),
     };
     let duration_offset = raw.motion.get_ref().duration.span().start;
-    let frames = (duration * fps).round();
-    if frames < 1.0 {
-        return Err(cx.at(
-            duration_offset,
-            format!("duration × fps = {} rounds to no frame", duration * fps),
-        ));
-    }
+    let frames = super::FrameTimes::at_fps(duration, fps).count;
     let figure = match &raw.figure {
         Some(f) => FigureSpec::resolve(f.get_ref().clone(), kind).map_err(|m| {
             // Point at the offending key's line where the message names one.
@@ -499,8 +493,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         motion,
         duration,
         output: Output { fps, size },
-        // Saturates for absurd durations, which the frame limit then rejects.
-        frame_count: frames as u64,
+        frame_count: frames,
         limits,
         source: source.to_string(),
         origin: origin.to_string(),

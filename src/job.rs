@@ -1,12 +1,13 @@
 //! A render job: a scene's frames through the figure, the renderer and the PNG writer.
 
 use std::collections::BTreeMap;
-use std::io;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use crate::dynamics::Motion;
 use crate::figure::Figure;
+use crate::output::animation::{FileManifest, Format, Playback, animation_writer};
 use crate::output::sequence::{
     FrameRecord, Manifest, SequenceWriter, frame_file_name, frame_index, reusable_frames,
     sha256_hex,
@@ -23,6 +24,11 @@ pub enum JobError {
     Io { path: PathBuf, source: io::Error },
     #[error(transparent)]
     Locked(#[from] LockError),
+    #[error("writing the {format}: {source}")]
+    Encode {
+        format: &'static str,
+        source: io::Error,
+    },
     /// The camera would show an empty frame.
     #[error("{0}")]
     EmptyView(String),
@@ -51,6 +57,169 @@ pub fn render_image(
 ) -> Result<Image, JobError> {
     let figure = sized_figure(scene, motion, size)?;
     Ok(renderer.render(&figure.frame(motion, t), size[0], size[1])?)
+}
+
+/// Draws frames `ks` in order and hands each image to `each`. Frame k + 1 is submitted before
+/// frame k is read back, so the device draws while the CPU reads back and encodes.
+fn draw_frames(
+    renderer: &mut Renderer,
+    figure: &Figure,
+    motion: &Motion,
+    times: &FrameTimes,
+    size: [u32; 2],
+    ks: impl IntoIterator<Item = u64>,
+    each: &mut dyn FnMut(u64, f64, Image) -> Result<(), JobError>,
+) -> Result<(), JobError> {
+    let mut in_flight: Option<(u64, f64, PendingImage)> = None;
+    for k in ks {
+        let t = times.time(k);
+        let submitted = renderer.submit(&figure.frame(motion, t), size[0], size[1])?;
+        if let Some((pk, pt, pending)) = in_flight.replace((k, t, submitted)) {
+            let image = renderer.collect(pending)?;
+            each(pk, pt, image)?;
+        }
+    }
+    if let Some((k, t, pending)) = in_flight.take() {
+        let image = renderer.collect(pending)?;
+        each(k, t, image)?;
+    }
+    Ok(())
+}
+
+/// What an animation is made of.
+#[derive(Debug, Clone)]
+pub struct AnimationOptions {
+    pub times: FrameTimes,
+    pub size: [u32; 2],
+    pub format: Format,
+    /// Seconds the last frame is held before the loop restarts.
+    pub hold: f64,
+    /// Plays before stopping; `None` loops forever.
+    pub loops: Option<u16>,
+    /// Video quality 0–100 (MP4, WebM, MOV).
+    pub quality: u8,
+}
+
+/// The hold a motion's animations get by default: a second on the final frame of a sweep (it
+/// ends somewhere worth seeing); none for motions that go on.
+pub fn default_hold(scene: &Scene) -> f64 {
+    use crate::scene::MotionSpec;
+    match scene.motion {
+        MotionSpec::EulerSweep { .. } | MotionSpec::EulerTheorem { .. } => 1.0,
+        _ => 0.0,
+    }
+}
+
+/// Renders an animation into `out` (a file being written atomically, or standard output),
+/// streaming: each frame is encoded as it is read back. Returns what the sidecar records.
+pub fn render_animation(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    options: &AnimationOptions,
+    out: &mut dyn Write,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<FileManifest, JobError> {
+    let figure = sized_figure(scene, motion, options.size)?;
+    let first = figure.frame(motion, 0.0);
+    let playback = Playback {
+        width: options.size[0],
+        height: options.size[1],
+        fps: options.times.fps,
+        frame_count: options.times.count,
+        hold: options.hold,
+        loops: options.loops,
+        quality: options.quality,
+        transparent: first.background.0[3] < 1.0,
+    };
+    let mut counted = HashingWriter::new(out);
+    let encode_error = |source: io::Error| JobError::Encode {
+        format: options.format.name(),
+        source,
+    };
+    {
+        let mut writer = animation_writer(options.format, playback, Box::new(&mut counted))
+            .map_err(encode_error)?;
+        let total = options.times.count;
+        let mut done = 0;
+        let mut each = |_k: u64, _t: f64, image: Image| -> Result<(), JobError> {
+            writer.push(&image).map_err(encode_error)?;
+            done += 1;
+            progress(done, total);
+            Ok(())
+        };
+        draw_frames(
+            renderer,
+            &figure,
+            motion,
+            &options.times,
+            options.size,
+            0..total,
+            &mut each,
+        )?;
+        writer.finish().map_err(encode_error)?;
+    }
+    let (bytes, sha256) = counted.finish();
+    Ok(FileManifest {
+        rotviz_version: env!("CARGO_PKG_VERSION").into(),
+        format: options.format.name().into(),
+        content_type: options.format.content_type().into(),
+        scene: scene.name.clone(),
+        scene_origin: scene.origin.clone(),
+        scene_sha256: sha256_hex(scene.source.as_bytes()),
+        adapter: renderer.adapter_description(),
+        backend: renderer.backend_name(),
+        size: options.size,
+        fps: options.times.fps,
+        frame_count: options.times.count,
+        hold: options.hold,
+        frame_times: (0..options.times.count)
+            .map(|k| options.times.time(k))
+            .collect(),
+        bytes,
+        sha256,
+    })
+}
+
+/// Passes bytes on, counting them and hashing them (the sidecar's SHA-256 without reading
+/// the file back).
+struct HashingWriter<'a> {
+    inner: &'a mut dyn Write,
+    bytes: u64,
+    hash: sha2::Sha256,
+}
+
+impl<'a> HashingWriter<'a> {
+    fn new(inner: &'a mut dyn Write) -> Self {
+        Self {
+            inner,
+            bytes: 0,
+            hash: sha2::Sha256::default(),
+        }
+    }
+
+    fn finish(self) -> (u64, String) {
+        use sha2::Digest;
+        let digest = self.hash.finalize();
+        (
+            self.bytes,
+            digest.iter().map(|b| format!("{b:02x}")).collect(),
+        )
+    }
+}
+
+impl Write for HashingWriter<'_> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        use sha2::Digest;
+        let n = self.inner.write(buf)?;
+        self.hash.update(&buf[..n]);
+        self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.inner.flush()
+    }
 }
 
 /// Checks that the scene's camera shows something at `size`, before any adapter is opened.
@@ -150,24 +319,22 @@ pub fn render_sequence(
     let mut writer = SequenceWriter::new(dir, options.workers);
     let mut last_flush = Instant::now();
     let mut done = 0u64;
-    let mut in_flight: Option<(u64, f64, String, PendingImage)> = None;
+    let mut to_draw = Vec::new();
     for k in 0..total {
         let t = options.times.time(k);
-        let file = frame_file_name(k, total);
-        if let Some(record) = reused.get(&file).filter(|r| r.t == t) {
-            records.insert(k, record.clone());
-            done += 1;
-            progress(done, total);
-            continue;
+        match reused.get(&frame_file_name(k, total)).filter(|r| r.t == t) {
+            Some(record) => {
+                records.insert(k, record.clone());
+                done += 1;
+                progress(done, total);
+            }
+            None => to_draw.push(k),
         }
-        // Submit this frame before reading the previous one back, so the device draws while
-        // the CPU reads back, queues and prepares.
-        let submitted =
-            renderer.submit(&figure.frame(motion, t), options.size[0], options.size[1])?;
-        if let Some((pk, pt, pfile, pending)) = in_flight.replace((k, t, file, submitted)) {
-            let image = renderer.collect(pending)?;
-            writer.push(pk, pt, pfile, image).map_err(io_error(dir))?;
-        }
+    }
+    let mut each = |k: u64, t: f64, image: Image| -> Result<(), JobError> {
+        writer
+            .push(k, t, frame_file_name(k, total), image)
+            .map_err(io_error(dir))?;
         for (index, record) in writer.finished().map_err(io_error(dir))? {
             records.insert(index, record);
             done += 1;
@@ -181,11 +348,17 @@ pub fn render_sequence(
                 .map_err(io_error(&manifest_path))?;
             last_flush = Instant::now();
         }
-    }
-    if let Some((k, t, file, pending)) = in_flight.take() {
-        let image = renderer.collect(pending)?;
-        writer.push(k, t, file, image).map_err(io_error(dir))?;
-    }
+        Ok(())
+    };
+    draw_frames(
+        renderer,
+        &figure,
+        motion,
+        &options.times,
+        options.size,
+        to_draw,
+        &mut each,
+    )?;
     for (index, record) in writer.finish().map_err(io_error(dir))? {
         records.insert(index, record);
         done += 1;

@@ -91,11 +91,14 @@ struct DiffArgs {
 #[command(group(clap::ArgGroup::new("scene_source").required(true).args(["scene", "preset"])))]
 #[command(
     after_help = "Writes DIR/frame_00000.png, frame_00001.png, ... and DIR/manifest.json (scene hash, \
-adapter, each frame's time and SHA-256). Each PNG is written atomically; --resume renders only what is \
+adapter, each frame's time and SHA-256), or one file chosen by --out's extension: .apng .gif .mp4 \
+(no ffmpeg needed) .webm .mov (through ffmpeg on PATH), with FILE.json beside it; --out - writes \
+to standard output. Frames run from t = 0 to the end of the motion at the scene's fps. Each PNG is written atomically; --resume renders only what is \
 missing or damaged. No GPU is needed: Mesa's llvmpipe (GL) or lavapipe (Vulkan) render on the CPU. \
 ROTVIZ_BACKEND=auto|vulkan|gl picks the API (auto tries Vulkan, then GL).\n\n\
 Examples:\n  rotviz render --preset euler-sweep\n  rotviz render scenes/heavy-top.toml --frames 60 --size 640x360\n  \
-rotviz render --preset euler-sweep --still 4 --out figure.png"
+rotviz render --preset euler-sweep --still 4 --out figure.png\n  \
+rotviz render --preset euler-sweep --out sweep.mp4\n  rotviz render --preset heavy-top --out top.gif --size 480x270"
 )]
 struct RenderArgs {
     /// The scene file (TOML; see docs/scene-format.md)
@@ -103,10 +106,26 @@ struct RenderArgs {
     /// A built-in scene instead of a file (see `rotviz presets`)
     #[arg(long)]
     preset: Option<String>,
-    /// Output folder (default out/<scene name>/); with --still, a .png path writes just that file
-    #[arg(long, value_name = "DIR")]
+    /// Where to write: a folder (PNG frames and manifest; default out/<scene name>/), or a
+    /// file whose extension picks the format (.apng .gif .mp4 .webm .mov; .png with --still),
+    /// or - for standard output
+    #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
-    /// Render N frames evenly spanning the scene's duration
+    /// The format, whatever the extension: png, apng, gif, mp4, webm, mov
+    #[arg(long, value_name = "FORMAT")]
+    format: Option<String>,
+    /// Seconds the last frame of an animation is held before it loops (default 1 for sweeps,
+    /// 0 otherwise)
+    #[arg(long, value_name = "S")]
+    hold: Option<f64>,
+    /// Plays of an APNG or GIF before it stops (default 0: forever)
+    #[arg(long = "loop", value_name = "N")]
+    r#loop: Option<u16>,
+    /// Video quality for .mp4/.webm/.mov, 0 (smallest) to 100 (near lossless)
+    #[arg(long, value_name = "Q", default_value_t = rotviz::output::animation::DEFAULT_QUALITY,
+          value_parser = clap::value_parser!(u8).range(0..=100))]
+    quality: u8,
+    /// Render N frames spanning the scene's duration, first and last frame included
     #[arg(long, value_name = "N")]
     frames: Option<u64>,
     /// Image size, e.g. 1280x720
@@ -365,24 +384,29 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {
-    use rotviz::job::{SequenceOptions, check_view, render_image, render_sequence};
+    use rotviz::job::{
+        AnimationOptions, SequenceOptions, check_view, default_hold, render_animation,
+        render_image, render_sequence,
+    };
+    use rotviz::output::animation::{Destination, Format, destination, sidecar_path};
     use rotviz::render::{Backend, Renderer};
-    use std::io::IsTerminal;
 
     let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
     let size = args.size.unwrap_or(scene.output.size);
-    let times = match (args.frames, args.fps) {
-        (Some(_), Some(_)) => return Err("give --frames or --fps, not both".into()),
-        (Some(0), _) => return Err("--frames must be at least 1".into()),
-        (Some(n), None) => FrameTimes::spanning(scene.duration, n, scene.output.fps),
-        (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
-            return Err(format!("--fps must be a positive number, got {f}"));
-        }
-        (None, Some(f)) => FrameTimes::at_fps(scene.duration, f),
-        (None, None) => scene.frame_times(),
-    };
-    let frame_count = times.count;
-    let run_frames = if args.still.is_some() { 1 } else { frame_count };
+    let times = FrameTimes::for_run(&scene, args.frames, args.fps)?;
+    let format = args
+        .format
+        .as_deref()
+        .map(str::parse::<Format>)
+        .transpose()?;
+    let default_dir = PathBuf::from("out").join(&scene.name);
+    let target = destination(
+        args.out.as_deref(),
+        format,
+        args.still.is_some(),
+        default_dir,
+    )?;
+    let run_frames = if args.still.is_some() { 1 } else { times.count };
     scene
         .check_run(run_frames, size)
         .map_err(|over| format!("{}: {}", scene.origin, over.message))?;
@@ -393,6 +417,18 @@ fn render(args: RenderArgs) -> Result<(), String> {
             "--still {t}: the time must be within the scene's duration, 0 to {} s",
             scene.duration
         ));
+    }
+    if let Some(h) = args.hold
+        && !(h.is_finite() && (0.0..=3600.0).contains(&h))
+    {
+        return Err(format!(
+            "--hold must be between 0 and 3600 seconds, got {h}"
+        ));
+    }
+    if let (Some(input), Destination::File { path, .. } | Destination::Sequence(path)) =
+        (&args.scene, &target)
+    {
+        refuse_overwriting_input(path, input)?;
     }
     let backend = match &args.backend {
         Some(b) => b
@@ -412,44 +448,110 @@ fn render(args: RenderArgs) -> Result<(), String> {
     if !args.quiet {
         note!("rotviz: adapter {}", renderer.adapter_description());
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
-    if let Some(t) = args.still {
-        let image =
-            render_image(&scene, &motion, &mut renderer, t, size).map_err(|e| e.to_string())?;
-        let is_png = out
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-        let path = if is_png { out } else { out.join("still.png") };
-        if let Some(input) = &args.scene {
-            refuse_overwriting_input(&path, input)?;
+    let bar = progress_bar(times.count, args.quiet);
+    let mut progress = |done: u64, _total: u64| {
+        if let Some(bar) = &bar {
+            bar.set_position(done);
         }
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent)
-                .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
-        }
-        let png = rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
-        rotviz::output::write_atomically(&path, |f| f.write_all(&png))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        if !args.quiet {
-            note!("rotviz: wrote {}", path.display());
-        }
-        return Ok(());
-    }
-    let options = SequenceOptions {
-        out_dir: out.clone(),
+    };
+    let options = AnimationOptions {
         times,
         size,
-        resume: args.resume,
-        workers: std::thread::available_parallelism()
-            .map_or(2, |n| n.get())
-            .clamp(1, 8),
+        format: format.unwrap_or(Format::Png),
+        hold: args.hold.unwrap_or_else(|| default_hold(&scene)),
+        loops: args.r#loop.filter(|&n| n > 0),
+        quality: args.quality,
     };
-    let show_progress = !args.quiet && std::io::stderr().is_terminal();
-    let bar = show_progress.then(|| {
-        let bar = indicatif::ProgressBar::new(frame_count);
+    let wrote = match target {
+        Destination::Sequence(dir) => {
+            let options = SequenceOptions {
+                out_dir: dir.clone(),
+                times,
+                size,
+                resume: args.resume,
+                workers: std::thread::available_parallelism()
+                    .map_or(2, |n| n.get())
+                    .clamp(1, 8),
+            };
+            let manifest = render_sequence(&scene, &motion, &mut renderer, &options, &mut progress)
+                .map_err(|e| e.to_string())?;
+            format!("{} frames to {}", manifest.frames.len(), dir.display())
+        }
+        Destination::File { path, format } => {
+            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+                std::fs::create_dir_all(parent)
+                    .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+            }
+            let cannot = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+            let mut file = rotviz::output::AtomicFile::create(&path).map_err(cannot)?;
+            if let Some(t) = args.still {
+                let image = render_image(&scene, &motion, &mut renderer, t, size)
+                    .map_err(|e| e.to_string())?;
+                let png =
+                    rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
+                file.write_all(&png).map_err(cannot)?;
+                file.commit().map_err(cannot)?;
+            } else {
+                let options = AnimationOptions { format, ..options };
+                let manifest = render_animation(
+                    &scene,
+                    &motion,
+                    &mut renderer,
+                    &options,
+                    &mut file,
+                    &mut progress,
+                )
+                .map_err(|e| e.to_string())?;
+                file.commit().map_err(cannot)?;
+                let sidecar = sidecar_path(&path);
+                let text = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())?;
+                rotviz::output::write_atomically(&sidecar, |f| f.write_all(text.as_bytes()))
+                    .map_err(|e| format!("cannot write {}: {e}", sidecar.display()))?;
+            }
+            path.display().to_string()
+        }
+        Destination::Stdout(format) => {
+            let stdout = std::io::stdout();
+            let mut out = std::io::BufWriter::new(stdout.lock());
+            let result = if let Some(t) = args.still {
+                let image = render_image(&scene, &motion, &mut renderer, t, size)
+                    .map_err(|e| e.to_string())?;
+                let png =
+                    rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
+                out.write_all(&png).map_err(|e| e.to_string())
+            } else {
+                let options = AnimationOptions { format, ..options };
+                render_animation(
+                    &scene,
+                    &motion,
+                    &mut renderer,
+                    &options,
+                    &mut out,
+                    &mut progress,
+                )
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+            };
+            result
+                .and_then(|()| out.flush().map_err(|e| e.to_string()))
+                .map_err(|e| format!("cannot write to standard output: {e}"))?;
+            "standard output".into()
+        }
+    };
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    if !args.quiet {
+        note!("rotviz: wrote {wrote}");
+    }
+    Ok(())
+}
+
+/// A progress bar on a terminal (not in CI logs, nor with --quiet).
+fn progress_bar(total: u64, quiet: bool) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    (!quiet && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(total);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{bar:40} {pos}/{len} frames  {per_sec}  ETA {eta}",
@@ -457,25 +559,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
             .expect("a valid template"),
         );
         bar
-    });
-    let mut progress = |done: u64, _total: u64| {
-        if let Some(bar) = &bar {
-            bar.set_position(done);
-        }
-    };
-    let manifest = render_sequence(&scene, &motion, &mut renderer, &options, &mut progress)
-        .map_err(|e| e.to_string())?;
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
-    if !args.quiet {
-        note!(
-            "rotviz: wrote {} frames to {}",
-            manifest.frames.len(),
-            out.display()
-        );
-    }
-    Ok(())
+    })
 }
 
 fn diff(args: DiffArgs) -> ExitCode {

@@ -51,7 +51,11 @@ fn the_last_frame_is_the_end_of_the_motion() {
         .map(|v| v.parse().unwrap())
         .collect();
     assert_eq!(last[0], 4.0);
-    assert!((last[3].to_degrees() - 75.0).abs() < 1e-9, "ψ = {}", last[3].to_degrees());
+    assert!(
+        (last[3].to_degrees() - 75.0).abs() < 1e-9,
+        "ψ = {}",
+        last[3].to_degrees()
+    );
     assert!((last[2].to_degrees() - 40.0).abs() < 1e-9);
 }
 

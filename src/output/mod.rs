@@ -9,7 +9,9 @@ use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+pub mod animation;
 pub mod sequence;
+pub(crate) mod video;
 
 /// The prefix of every temporary file rotviz writes.
 const TEMPORARY_PREFIX: &str = ".rotviz-";
@@ -24,27 +26,60 @@ pub fn write_atomically(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> io::Result<()> {
-    check_replaceable(path)?;
-    let dir = parent_dir(path);
-    let prefix = format!("{TEMPORARY_PREFIX}{}-", std::process::id());
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(TEMPORARY_SUFFIX);
-    // Outputs are ordinary files: readable as the umask allows, as `File::create` makes them
-    // (tempfile's own default, 0600, is for secrets).
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(fs::Permissions::from_mode(0o666));
+    let mut file = AtomicFile::create(path)?;
+    fill(&mut file)?;
+    file.commit()
+}
+
+/// A file being written atomically: a temporary beside its final path until [`commit`];
+/// dropped uncommitted, it leaves nothing behind.
+///
+/// [`commit`]: AtomicFile::commit
+pub struct AtomicFile {
+    path: PathBuf,
+    out: BufWriter<tempfile::NamedTempFile>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path` (refusing to replace anything but a regular file).
+    pub fn create(path: &Path) -> io::Result<Self> {
+        check_replaceable(path)?;
+        let prefix = format!("{TEMPORARY_PREFIX}{}-", std::process::id());
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(TEMPORARY_SUFFIX);
+        // Outputs are ordinary files: readable as the umask allows, as `File::create` makes
+        // them (tempfile's own default, 0600, is for secrets).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(fs::Permissions::from_mode(0o666));
+        }
+        let temporary = builder.tempfile_in(parent_dir(path))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            out: BufWriter::new(temporary),
+        })
     }
-    let temporary = builder.tempfile_in(dir)?;
-    let mut out = BufWriter::new(temporary);
-    fill(&mut out)?;
-    let temporary = out.into_inner().map_err(|e| e.into_error())?;
-    temporary.as_file().sync_all()?;
-    // A dropped NamedTempFile removes itself, so an error on the way leaves nothing behind.
-    temporary.persist(path).map_err(|e| e.error)?;
-    sync_dir(dir);
-    Ok(())
+
+    /// Flushes to disk and renames into place.
+    pub fn commit(self) -> io::Result<()> {
+        let temporary = self.out.into_inner().map_err(|e| e.into_error())?;
+        temporary.as_file().sync_all()?;
+        // A dropped NamedTempFile removes itself, so an error on the way leaves nothing.
+        temporary.persist(&self.path).map_err(|e| e.error)?;
+        sync_dir(parent_dir(&self.path));
+        Ok(())
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.out.write(buf)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
 }
 
 /// The folder a path is in (`.` for a bare file name).

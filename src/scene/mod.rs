@@ -79,7 +79,11 @@ impl FrameTimes {
         let frames = (duration * fps).round() + 1.0;
         Self {
             // Saturates for absurd durations, which the frame limit then rejects.
-            count: if frames.is_finite() { frames as u64 } else { u64::MAX },
+            count: if frames.is_finite() {
+                frames as u64
+            } else {
+                u64::MAX
+            },
             fps,
             duration,
         }
@@ -97,6 +101,21 @@ impl FrameTimes {
             count,
             fps,
             duration,
+        }
+    }
+
+    /// The frames of a run of `scene`: its own, or `frames` spanning its duration, or its
+    /// duration at `fps` (the command line's `--frames` and `--fps`).
+    pub fn for_run(scene: &Scene, frames: Option<u64>, fps: Option<f64>) -> Result<Self, String> {
+        match (frames, fps) {
+            (Some(_), Some(_)) => Err("give --frames or --fps, not both".into()),
+            (Some(0), _) => Err("--frames must be at least 1".into()),
+            (Some(n), None) => Ok(Self::spanning(scene.duration, n, scene.output.fps)),
+            (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
+                Err(format!("--fps must be a positive number, got {f}"))
+            }
+            (None, Some(f)) => Ok(Self::at_fps(scene.duration, f)),
+            (None, None) => Ok(scene.frame_times()),
         }
     }
 

@@ -1,0 +1,434 @@
+//! Animations people embed, decoded after they are written: APNG and GIF (frame counts,
+//! delays, loops, transparency), MP4 (parsed, its H.264 decoded, with ffmpeg absent from
+//! PATH), WebM and MOV through ffmpeg where it is installed; routing by extension; standard
+//! output; sidecars; byte-identical reruns.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{rotviz, scratch};
+
+/// Runs rotviz with a PATH that has no ffmpeg (the adapters need nothing from PATH).
+fn rotviz_without_ffmpeg(args: &[&str]) -> (i32, Vec<u8>, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+        .args(args)
+        .env("PATH", "/nonexistent")
+        .env_remove("ROTVIZ_FFMPEG")
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        out.stdout,
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The Euler sweep, small and short: 4 s at 5 fps = 21 frames, held 1 s at the end.
+fn sweep(out: &Path, extra: &[&str]) -> (i32, String) {
+    let mut args = vec![
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--fps",
+        "5",
+        "--size",
+        "160x90",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let (code, _, stderr) = rotviz_without_ffmpeg(&args);
+    (code, stderr)
+}
+
+fn sidecar(path: &Path) -> serde_json::Value {
+    let mut name = path.file_name().unwrap().to_os_string();
+    name.push(".json");
+    serde_json::from_str(&std::fs::read_to_string(path.with_file_name(name)).unwrap()).unwrap()
+}
+
+fn still(dir: &Path, t: &str) -> image::RgbaImage {
+    let path = dir.join(format!("still-{t}.png"));
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--still",
+        t,
+        "--size",
+        "160x90",
+        "--quiet",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    image::open(&path).unwrap().to_rgba8()
+}
+
+#[test]
+fn apng_has_every_frame_with_exact_delays() {
+    let dir = scratch("apng");
+    let path = dir.join("sweep.apng");
+    let (code, stderr) = sweep(&path, &[]);
+    assert_eq!(code, 0, "{stderr}");
+    let bytes = std::fs::read(&path).unwrap();
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(&bytes))
+        .read_info()
+        .unwrap();
+    let animation = decoder.info().animation_control.unwrap();
+    assert_eq!(animation.num_frames, 21, "0 to 4 s at 5 fps, both ends");
+    assert_eq!(animation.num_plays, 0, "loops forever");
+    let mut buffer = vec![0; decoder.output_buffer_size().unwrap()];
+    let mut delays = Vec::new();
+    let mut first = None;
+    let mut last = None;
+    for k in 0..21 {
+        decoder.next_frame(&mut buffer).unwrap();
+        let control = decoder.info().frame_control.unwrap();
+        delays.push((control.delay_num, control.delay_den));
+        let frame = image::RgbaImage::from_raw(160, 90, buffer.clone()).unwrap();
+        if k == 0 {
+            first = Some(frame);
+        } else if k == 20 {
+            last = Some(frame);
+        }
+    }
+    assert!(delays[..20].iter().all(|&d| d == (1, 5)), "{delays:?}");
+    assert_eq!(
+        delays[20],
+        (6, 5),
+        "the last frame shows 1/5 s + the 1 s hold"
+    );
+    // Lossless: the frames are the stills at t = 0 and at the end, pixel for pixel.
+    assert!(first.unwrap() == still(&dir, "0"));
+    assert!(last.unwrap() == still(&dir, "4"));
+    let side = sidecar(&path);
+    assert_eq!(side["format"], "apng");
+    assert_eq!(side["frame_count"], 21);
+    assert_eq!(side["frame_times"][20], 4.0);
+    assert_eq!(side["bytes"], bytes.len());
+    assert_eq!(
+        side["sha256"],
+        rotviz::output::sequence::sha256_hex(&bytes).as_str()
+    );
+    // A rerun is byte-identical; --loop and --hold are honoured.
+    let again = dir.join("again.apng");
+    assert_eq!(sweep(&again, &[]).0, 0);
+    assert!(std::fs::read(&again).unwrap() == bytes);
+    let twice = dir.join("twice.apng");
+    assert_eq!(sweep(&twice, &["--loop", "2", "--hold", "0"]).0, 0);
+    let decoder = png::Decoder::new(std::io::Cursor::new(std::fs::read(&twice).unwrap()))
+        .read_info()
+        .unwrap();
+    assert_eq!(decoder.info().animation_control.unwrap().num_plays, 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn gif_has_every_frame_its_timing_and_transparency() {
+    let dir = scratch("gif");
+    let path = dir.join("sweep.gif");
+    let (code, stderr) = sweep(&path, &[]);
+    assert_eq!(code, 0, "{stderr}");
+    let bytes = std::fs::read(&path).unwrap();
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options.read_info(std::io::Cursor::new(&bytes)).unwrap();
+    assert_eq!(decoder.repeat(), gif::Repeat::Infinite);
+    let mut delays = Vec::new();
+    let mut frames = Vec::new();
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        delays.push(frame.delay);
+        frames.push(frame.buffer.to_vec());
+    }
+    assert_eq!(frames.len(), 21);
+    // 20 cs a frame (5 fps), the last 20 + 100 (hold): 5 s in all, to the hundredth.
+    assert!(delays[..20].iter().all(|&d| d == 20), "{delays:?}");
+    assert_eq!(delays[20], 120);
+    // The palette keeps the figure: the first frame is close to the still.
+    let first = image::RgbaImage::from_raw(160, 90, frames[0].clone()).unwrap();
+    let comparison = rotviz::diff::compare(
+        &still(&dir, "0"),
+        &first,
+        &rotviz::diff::Tolerance::default(),
+    );
+    assert!(
+        comparison.metrics.flip_mean < 0.05,
+        "FLIP mean {}",
+        comparison.metrics.flip_mean
+    );
+    assert_eq!(sweep(&dir.join("again.gif"), &[]).0, 0);
+    assert!(std::fs::read(dir.join("again.gif")).unwrap() == bytes);
+    // A transparent background stays transparent.
+    let scene = dir.join("clear.toml");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/euler-sweep.toml"),
+    )
+    .unwrap();
+    std::fs::write(
+        &scene,
+        format!("{text}\n[figure]\nbackground = \"transparent\"\n"),
+    )
+    .unwrap();
+    let clear = dir.join("clear.gif");
+    let (code, _, stderr) = rotviz_without_ffmpeg(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--frames",
+        "3",
+        "--size",
+        "160x90",
+        "--loop",
+        "3",
+        "--quiet",
+        "--out",
+        clear.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options
+        .read_info(std::fs::File::open(&clear).unwrap())
+        .unwrap();
+    assert_eq!(decoder.repeat(), gif::Repeat::Finite(2), "3 plays");
+    let frame = decoder.read_next_frame().unwrap().unwrap();
+    assert!(frame.transparent.is_some());
+    assert_eq!(frame.buffer[3], 0, "the corner is transparent");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Top-level MP4 boxes in order.
+fn top_level_boxes(bytes: &[u8]) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut at = 0usize;
+    while at + 8 <= bytes.len() {
+        let size = u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+        names.push(String::from_utf8_lossy(&bytes[at + 4..at + 8]).into_owned());
+        if size < 8 {
+            break;
+        }
+        at += size;
+    }
+    names
+}
+
+#[cfg(feature = "mp4")]
+#[test]
+fn mp4_is_fast_start_h264_that_decodes_without_ffmpeg() {
+    let dir = scratch("mp4");
+    let path = dir.join("sweep.mp4");
+    let (code, stderr) = sweep(&path, &[]);
+    assert_eq!(code, 0, "{stderr}");
+    let bytes = std::fs::read(&path).unwrap();
+    let boxes = top_level_boxes(&bytes);
+    let moov = boxes.iter().position(|b| b == "moov").unwrap();
+    let mdat = boxes.iter().position(|b| b == "mdat").unwrap();
+    assert_eq!(boxes[0], "ftyp");
+    assert!(moov < mdat, "fast start: moov before mdat ({boxes:?})");
+    let size = bytes.len() as u64;
+    let mut reader =
+        mp4::Mp4Reader::read_header(std::io::Cursor::new(bytes.clone()), size).unwrap();
+    let (&id, track) = reader.tracks().iter().next().unwrap();
+    assert_eq!(track.media_type().unwrap(), mp4::MediaType::H264);
+    assert_eq!((track.width(), track.height()), (160, 90));
+    // 21 frames and the 1 s hold at 5 fps: 26 samples, 5.2 s.
+    let samples = track.sample_count();
+    assert_eq!(samples, 26);
+    let sps = track.sequence_parameter_set().unwrap().to_vec();
+    let pps = track.picture_parameter_set().unwrap().to_vec();
+    // Decode every sample: AVCC length prefixes to Annex B start codes.
+    let mut decoder = openh264::decoder::Decoder::new().unwrap();
+    let annex_b = |nal: &[u8], out: &mut Vec<u8>| {
+        out.extend_from_slice(&[0, 0, 0, 1]);
+        out.extend_from_slice(nal);
+    };
+    let mut header = Vec::new();
+    annex_b(&sps, &mut header);
+    annex_b(&pps, &mut header);
+    let mut decoded = Vec::new();
+    for sample_id in 1..=samples {
+        let sample = reader.read_sample(id, sample_id).unwrap().unwrap();
+        let mut packet = if sample_id == 1 {
+            header.clone()
+        } else {
+            Vec::new()
+        };
+        let data = &sample.bytes[..];
+        let mut at = 0;
+        while at + 4 <= data.len() {
+            let n = u32::from_be_bytes(data[at..at + 4].try_into().unwrap()) as usize;
+            annex_b(&data[at + 4..at + 4 + n], &mut packet);
+            at += 4 + n;
+        }
+        if let Some(yuv) = decoder.decode(&packet).unwrap() {
+            use openh264::formats::YUVSource;
+            let (w, h) = yuv.dimensions();
+            let mut rgb = vec![0; w * h * 3];
+            yuv.write_rgb8(&mut rgb);
+            decoded.push((w, h, rgb));
+        }
+    }
+    assert_eq!(decoded.len(), 26, "every sample decodes to a picture");
+    let (w, h, rgb) = &decoded[0];
+    assert_eq!((*w, *h), (160, 90));
+    let first = image::RgbaImage::from_fn(160, 90, |x, y| {
+        let i = (y as usize * 160 + x as usize) * 3;
+        image::Rgba([rgb[i], rgb[i + 1], rgb[i + 2], 255])
+    });
+    let comparison = rotviz::diff::compare(
+        &still(&dir, "0"),
+        &first,
+        &rotviz::diff::Tolerance::default(),
+    );
+    assert!(
+        comparison.metrics.flip_mean < 0.06,
+        "FLIP mean {}",
+        comparison.metrics.flip_mean
+    );
+    // Deterministic, and the sidecar's hash is the file's.
+    assert_eq!(sweep(&dir.join("again.mp4"), &[]).0, 0);
+    assert!(std::fs::read(dir.join("again.mp4")).unwrap() == bytes);
+    assert_eq!(
+        sidecar(&path)["sha256"],
+        rotviz::output::sequence::sha256_hex(&bytes).as_str()
+    );
+    // Odd sides are padded to even for 4:2:0.
+    let odd = dir.join("odd.mp4");
+    let (code, _, stderr) = rotviz_without_ffmpeg(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "2",
+        "--size",
+        "161x91",
+        "--quiet",
+        "--out",
+        odd.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let bytes = std::fs::read(&odd).unwrap();
+    let reader =
+        mp4::Mp4Reader::read_header(std::io::Cursor::new(bytes.clone()), bytes.len() as u64)
+            .unwrap();
+    let track = reader.tracks().values().next().unwrap();
+    assert_eq!((track.width(), track.height()), (162, 92));
+    // ffprobe, where it is installed, agrees.
+    if which("ffprobe").is_some() {
+        let out = Command::new("ffprobe")
+            .args(["-v", "error", "-show_streams", "-count_frames"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains("codec_name=h264"), "{text}");
+        assert!(text.contains("pix_fmt=yuv420p"), "{text}");
+        assert!(text.contains("nb_read_frames=26"), "{text}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn which(name: &str) -> Option<PathBuf> {
+    std::env::split_paths(&std::env::var_os("PATH")?)
+        .map(|d| d.join(name))
+        .find(|p| p.is_file())
+}
+
+/// WebM and MOV need ffmpeg: where it is installed (CI installs it), they are written and
+/// probed; without it, the error says what to install. Either way something is checked.
+#[test]
+fn webm_and_mov_go_through_ffmpeg_or_say_how_to_get_it() {
+    let dir = scratch("ffmpeg");
+    for extension in ["webm", "mov"] {
+        let path = dir.join(format!("sweep.{extension}"));
+        let (code, stderr) = sweep(&path, &[]);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(stderr.contains("apt-get install -y ffmpeg"), "{stderr}");
+        assert!(!path.exists());
+        if which("ffmpeg").is_none() {
+            println!("ffmpeg is not installed: checked only the message for .{extension}");
+            continue;
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+            .args([
+                "render",
+                "--preset",
+                "euler-sweep",
+                "--fps",
+                "5",
+                "--size",
+                "160x90",
+                "--quiet",
+                "--out",
+            ])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let probe = Command::new("ffprobe")
+            .args(["-v", "error", "-show_streams", "-count_frames"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&probe.stdout);
+        let codec = if extension == "webm" { "vp9" } else { "h264" };
+        assert!(text.contains(&format!("codec_name={codec}")), "{text}");
+        assert!(text.contains("nb_read_frames=26"), "{text}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_extension_chooses_and_mistakes_are_clear() {
+    let dir = scratch("routing");
+    let cases: [(&str, &[&str], &str); 5] = [
+        ("sweep.xyz", &[], "unknown extension .xyz"),
+        ("figure.png", &[], "--still"),
+        ("figure.svg", &["--still", "1"], "not available yet"),
+        ("clip.gif", &["--still", "1"], ".png"),
+        ("-", &[], "--format"),
+    ];
+    for (out, extra, needle) in cases {
+        let target = dir.join(out);
+        let target = if out == "-" {
+            PathBuf::from("-")
+        } else {
+            target
+        };
+        let (code, stderr) = sweep(&target, extra);
+        assert_eq!(code, 2, "{out}: {stderr}");
+        assert!(stderr.contains(needle), "{out}: {stderr}");
+        assert!(!dir.join(out).exists(), "{out} was created");
+    }
+    // Standard output carries the same bytes as the file.
+    let file = dir.join("sweep.gif");
+    assert_eq!(sweep(&file, &[]).0, 0);
+    let (code, stdout, stderr) = rotviz_without_ffmpeg(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--fps",
+        "5",
+        "--size",
+        "160x90",
+        "--quiet",
+        "--out",
+        "-",
+        "--format",
+        "gif",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout == std::fs::read(&file).unwrap());
+    // --format overrides the extension.
+    let odd = dir.join("clip.bin");
+    assert_eq!(sweep(&odd, &["--format", "apng"]).0, 0);
+    assert!(std::fs::read(&odd).unwrap().starts_with(b"\x89PNG"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

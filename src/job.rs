@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use crate::dynamics::Motion;
-use crate::figure::Figure;
+use crate::figure::{Figure, Frame};
 use crate::output::animation::{FileManifest, Format, Playback, animation_writer};
 use crate::output::sequence::{
     FrameRecord, Manifest, SequenceWriter, frame_file_name, frame_index, reusable_frames,
@@ -63,8 +63,7 @@ pub fn render_image(
 /// frame k is read back, so the device draws while the CPU reads back and encodes.
 fn draw_frames(
     renderer: &mut Renderer,
-    figure: &Figure,
-    motion: &Motion,
+    frame_at: &dyn Fn(f64) -> Frame,
     times: &FrameTimes,
     size: [u32; 2],
     ks: impl IntoIterator<Item = u64>,
@@ -73,7 +72,7 @@ fn draw_frames(
     let mut in_flight: Option<(u64, f64, PendingImage)> = None;
     for k in ks {
         let t = times.time(k);
-        let submitted = renderer.submit(&figure.frame(motion, t), size[0], size[1])?;
+        let submitted = renderer.submit(&frame_at(t), size[0], size[1])?;
         if let Some((pk, pt, pending)) = in_flight.replace((k, t, submitted)) {
             let image = renderer.collect(pending)?;
             each(pk, pt, image)?;
@@ -150,8 +149,7 @@ pub fn render_animation(
         };
         draw_frames(
             renderer,
-            &figure,
-            motion,
+            &|t| figure.frame(motion, t),
             &options.times,
             options.size,
             0..total,
@@ -221,6 +219,58 @@ impl Write for HashingWriter<'_> {
         self.inner.flush()
     }
 }
+
+/// A contact sheet: `cols`×`rows` frames evenly spanning the motion (first and last
+/// included), each `tile` pixels, row by row, each captioned with its time (and, for motions
+/// given by Euler angles, φ θ ψ), with a thin gutter between tiles.
+pub fn render_sheet(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    grid: [u32; 2],
+    tile: [u32; 2],
+) -> Result<Image, JobError> {
+    use crate::figure::{Caption, Color};
+    let [cols, rows] = grid;
+    let figure = sized_figure(scene, motion, tile)?;
+    let count = cols as u64 * rows as u64;
+    let times = FrameTimes::spanning(scene.duration, count, scene.output.fps);
+    let gutter = SHEET_GUTTER;
+    let width = cols * tile[0] + (cols - 1) * gutter;
+    let height = rows * tile[1] + (rows - 1) * gutter;
+    let mut sheet = Image {
+        width,
+        height,
+        pixels: [0xd0, 0xd0, 0xd0, 0xff].repeat(width as usize * height as usize),
+    };
+    let mut each = |k: u64, _t: f64, image: Image| -> Result<(), JobError> {
+        let (col, row) = ((k % cols as u64) as u32, (k / cols as u64) as u32);
+        let (x0, y0) = (col * (tile[0] + gutter), row * (tile[1] + gutter));
+        let row_bytes = tile[0] as usize * 4;
+        for y in 0..tile[1] as usize {
+            let from = &image.pixels[y * row_bytes..][..row_bytes];
+            let at = ((y0 as usize + y) * width as usize + x0 as usize) * 4;
+            sheet.pixels[at..at + row_bytes].copy_from_slice(from);
+        }
+        Ok(())
+    };
+    // Each tile is its own frame with its caption, drawn like any other.
+    let frame_at = |t: f64| {
+        let mut frame = figure.frame(motion, t);
+        frame.captions.push(Caption {
+            text: figure.instant_caption(motion, t),
+            position: [14.0, 10.0],
+            color: Color([0.2, 0.2, 0.2, 1.0]),
+            size: 26.0,
+        });
+        frame
+    };
+    draw_frames(renderer, &frame_at, &times, tile, 0..count, &mut each)?;
+    Ok(sheet)
+}
+
+/// Pixels between the tiles of a contact sheet.
+pub const SHEET_GUTTER: u32 = 4;
 
 /// Checks that the scene's camera shows something at `size`, before any adapter is opened.
 pub fn check_view(scene: &Scene, motion: &Motion, size: [u32; 2]) -> Result<(), JobError> {
@@ -352,8 +402,7 @@ pub fn render_sequence(
     };
     draw_frames(
         renderer,
-        &figure,
-        motion,
+        &|t| figure.frame(motion, t),
         &options.times,
         options.size,
         to_draw,

@@ -137,6 +137,14 @@ struct RenderArgs {
     /// Render one frame at time T (seconds) instead of the sequence
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     still: Option<f64>,
+    /// A contact sheet instead: COLSxROWS frames evenly spanning the motion in one PNG, each
+    /// tile --size (default 640 pixels wide) and captioned with its time (and φ θ ψ)
+    #[arg(long, value_name = "CxR", value_parser = parse_grid, conflicts_with = "still")]
+    sheet: Option<[u32; 2]>,
+    /// Multiply the image size, keeping the figure: line widths and text scale with it (a
+    /// device-pixel ratio; --size 1920x1080 --scale 2 is the 1080p figure at 4K)
+    #[arg(long, value_name = "S")]
+    scale: Option<f64>,
     /// Keep frames of an earlier run with the same settings that are intact
     #[arg(long)]
     resume: bool,
@@ -171,6 +179,19 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
         return Err(bad());
     }
     Ok([w, h])
+}
+
+fn parse_grid(s: &str) -> Result<[u32; 2], String> {
+    let bad = || format!("expected COLSxROWS with 1 to 32 of each, e.g. 4x3, got {s:?}");
+    let (c, r) = s
+        .to_ascii_lowercase()
+        .split_once('x')
+        .map(|(c, r)| (c.trim().parse::<u32>(), r.trim().parse::<u32>()))
+        .ok_or_else(bad)?;
+    match (c, r) {
+        (Ok(c), Ok(r)) if (1..=32).contains(&c) && (1..=32).contains(&r) => Ok([c, r]),
+        _ => Err(bad()),
+    }
 }
 
 #[derive(Args)]
@@ -386,13 +407,22 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
 fn render(args: RenderArgs) -> Result<(), String> {
     use rotviz::job::{
         AnimationOptions, SequenceOptions, check_view, default_hold, render_animation,
-        render_image, render_sequence,
+        render_image, render_sequence, render_sheet,
     };
     use rotviz::output::animation::{Destination, Format, destination, sidecar_path};
     use rotviz::render::{Backend, Renderer};
 
     let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
-    let size = args.size.unwrap_or(scene.output.size);
+    let base = match (args.size, args.sheet) {
+        (Some(size), _) => size,
+        // A sheet's tiles default to 640 pixels wide, in the scene's aspect.
+        (None, Some(_)) => {
+            let [w, h] = scene.output.size;
+            [640, ((640.0 * h as f64 / w as f64).round() as u32).max(1)]
+        }
+        (None, None) => scene.output.size,
+    };
+    let size = scaled_size(base, args.scale)?;
     let times = FrameTimes::for_run(&scene, args.frames, args.fps)?;
     let format = args
         .format
@@ -400,13 +430,24 @@ fn render(args: RenderArgs) -> Result<(), String> {
         .map(str::parse::<Format>)
         .transpose()?;
     let default_dir = PathBuf::from("out").join(&scene.name);
-    let target = destination(
-        args.out.as_deref(),
-        format,
-        args.still.is_some(),
-        default_dir,
-    )?;
-    let run_frames = if args.still.is_some() { 1 } else { times.count };
+    let one_image = args.still.is_some() || args.sheet.is_some();
+    let target = destination(args.out.as_deref(), format, one_image, default_dir)?;
+    let run_frames = match (args.still, args.sheet) {
+        (Some(_), _) => 1,
+        (None, Some([c, r])) => {
+            let side = |n: u32, tile: u32| n * tile + (n - 1) * rotviz::job::SHEET_GUTTER;
+            let (w, h) = (side(c, size[0]), side(r, size[1]));
+            let max = rotviz::scene::MAX_IMAGE_SIDE;
+            if w > max || h > max {
+                return Err(format!(
+                    "a {c}x{r} sheet of {}×{} tiles is {w}×{h}, over {max} pixels a side; use a smaller --size",
+                    size[0], size[1]
+                ));
+            }
+            c as u64 * r as u64
+        }
+        (None, None) => times.count,
+    };
     scene
         .check_run(run_frames, size)
         .map_err(|over| format!("{}: {}", scene.origin, over.message))?;
@@ -484,7 +525,14 @@ fn render(args: RenderArgs) -> Result<(), String> {
             }
             let cannot = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
             let mut file = rotviz::output::AtomicFile::create(&path).map_err(cannot)?;
-            if let Some(t) = args.still {
+            if let Some(grid) = args.sheet {
+                let image = render_sheet(&scene, &motion, &mut renderer, grid, size)
+                    .map_err(|e| e.to_string())?;
+                let png =
+                    rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
+                file.write_all(&png).map_err(cannot)?;
+                file.commit().map_err(cannot)?;
+            } else if let Some(t) = args.still {
                 let image = render_image(&scene, &motion, &mut renderer, t, size)
                     .map_err(|e| e.to_string())?;
                 let png =
@@ -513,9 +561,13 @@ fn render(args: RenderArgs) -> Result<(), String> {
         Destination::Stdout(format) => {
             let stdout = std::io::stdout();
             let mut out = std::io::BufWriter::new(stdout.lock());
-            let result = if let Some(t) = args.still {
-                let image = render_image(&scene, &motion, &mut renderer, t, size)
-                    .map_err(|e| e.to_string())?;
+            let one = match (args.sheet, args.still) {
+                (Some(grid), _) => Some(render_sheet(&scene, &motion, &mut renderer, grid, size)),
+                (None, Some(t)) => Some(render_image(&scene, &motion, &mut renderer, t, size)),
+                (None, None) => None,
+            };
+            let result = if let Some(image) = one {
+                let image = image.map_err(|e| e.to_string())?;
                 let png =
                     rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
                 out.write_all(&png).map_err(|e| e.to_string())
@@ -545,6 +597,25 @@ fn render(args: RenderArgs) -> Result<(), String> {
         note!("rotviz: wrote {wrote}");
     }
     Ok(())
+}
+
+/// `size` times `--scale`, each side at least 1 and at most the largest side allowed.
+fn scaled_size(size: [u32; 2], scale: Option<f64>) -> Result<[u32; 2], String> {
+    let Some(s) = scale else {
+        return Ok(size);
+    };
+    let max = rotviz::scene::MAX_IMAGE_SIDE;
+    if !(s.is_finite() && s > 0.0 && s <= 8.0) {
+        return Err(format!("--scale must be above 0 and at most 8, got {s}"));
+    }
+    let side = |v: u32| (v as f64 * s).round().max(1.0);
+    let (w, h) = (side(size[0]), side(size[1]));
+    if w > max as f64 || h > max as f64 {
+        return Err(format!(
+            "--scale {s} makes {w}×{h}, over {max} pixels a side; use a smaller --size or --scale"
+        ));
+    }
+    Ok([w as u32, h as u32])
 }
 
 /// A progress bar on a terminal (not in CI logs, nor with --quiet).

@@ -201,6 +201,7 @@ fn gif_has_every_frame_its_timing_and_transparency() {
 }
 
 /// Top-level MP4 boxes in order.
+#[cfg(feature = "mp4")]
 fn top_level_boxes(bytes: &[u8]) -> Vec<String> {
     let mut names = Vec::new();
     let mut at = 0usize;
@@ -430,5 +431,170 @@ fn the_extension_chooses_and_mistakes_are_clear() {
     let odd = dir.join("clip.bin");
     assert_eq!(sweep(&odd, &["--format", "apng"]).0, 0);
     assert!(std::fs::read(&odd).unwrap().starts_with(b"\x89PNG"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Averages 2×2 blocks (a 4K image seen at 1080p).
+fn half(image: &image::RgbaImage) -> image::RgbaImage {
+    let (w, h) = (image.width() / 2, image.height() / 2);
+    image::RgbaImage::from_fn(w, h, |x, y| {
+        let mut sum = [0u32; 4];
+        for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+            let p = image.get_pixel(2 * x + dx, 2 * y + dy);
+            for c in 0..4 {
+                sum[c] += p[c] as u32;
+            }
+        }
+        image::Rgba(sum.map(|s| ((s + 2) / 4) as u8))
+    })
+}
+
+/// --scale 2 is the same figure at twice the pixels: lines and text grow with it, so the
+/// large image, averaged down, looks like the small one. A figure whose lines and text kept
+/// their pixel sizes (hairlines at 4K) fails the same comparison.
+#[test]
+fn scale_keeps_the_figure_in_proportion() {
+    let dir = scratch("scale");
+    let sweep_text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/euler-sweep.toml"),
+    )
+    .unwrap();
+    let hairlines = dir.join("hairlines.toml");
+    std::fs::write(
+        &hairlines,
+        format!("{sweep_text}\n[figure]\nline_width = 0.5\nlabel_size = 11.0\n"),
+    )
+    .unwrap();
+    let render = |name: &str, scene: &[&str], extra: &[&str]| {
+        let path = dir.join(name);
+        let mut args = vec!["render"];
+        args.extend_from_slice(scene);
+        args.extend_from_slice(&[
+            "--still",
+            "2.5",
+            "--size",
+            "640x360",
+            "--quiet",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        args.extend_from_slice(extra);
+        let (code, _, stderr) = rotviz(&args);
+        assert_eq!(code, 0, "{stderr}");
+        image::open(&path).unwrap().to_rgba8()
+    };
+    let preset = ["--preset", "euler-sweep"];
+    let small = render("small.png", &preset, &[]);
+    let large = render("large.png", &preset, &["--scale", "2"]);
+    assert_eq!(large.dimensions(), (1280, 720));
+    let thin = render(
+        "thin.png",
+        &[hairlines.to_str().unwrap()],
+        &["--scale", "2"],
+    );
+    let tolerance = rotviz::diff::Tolerance::default();
+    let same = rotviz::diff::compare(&small, &half(&large), &tolerance).metrics;
+    let hair = rotviz::diff::compare(&small, &half(&thin), &tolerance).metrics;
+    println!(
+        "FLIP mean, 640×360 against 1280×720 averaged down: {:.4} (hairlines: {:.4})",
+        same.flip_mean, hair.flip_mean
+    );
+    assert!(same.flip_mean < 0.02, "{same:?}");
+    assert!(hair.flip_mean > 2.0 * same.flip_mean, "{hair:?}");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--still",
+        "1",
+        "--scale",
+        "0",
+        "--out",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn contact_sheets_tile_the_motion_with_captions() {
+    let dir = scratch("sheet");
+    let path = dir.join("sheet.png");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--sheet",
+        "3x2",
+        "--size",
+        "320x180",
+        "--quiet",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let sheet = image::open(&path).unwrap().to_rgba8();
+    let gutter = rotviz::job::SHEET_GUTTER;
+    assert_eq!(sheet.dimensions(), (3 * 320 + 2 * gutter, 2 * 180 + gutter));
+    let tile = |col: u32, row: u32| {
+        image::imageops::crop_imm(&sheet, col * (320 + gutter), row * (180 + gutter), 320, 180)
+            .to_image()
+    };
+    // The last tile is the end of the motion: the still at t = 4 under its caption.
+    let end = still_at(&dir, "4", "320x180");
+    let last = tile(2, 1);
+    let below_caption =
+        |img: &image::RgbaImage| image::imageops::crop_imm(img, 0, 40, 320, 140).to_image();
+    assert!(below_caption(&last) == below_caption(&end));
+    // The caption is drawn: the tile's top-left differs from the plain still there.
+    let corner = |img: &image::RgbaImage| image::imageops::crop_imm(img, 0, 0, 160, 16).to_image();
+    assert!(corner(&last) != corner(&end));
+    // Six different instants.
+    for i in 0..6 {
+        for j in i + 1..6 {
+            assert!(
+                tile(i % 3, i / 3) != tile(j % 3, j / 3),
+                "tiles {i} and {j} are the same"
+            );
+        }
+    }
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--sheet",
+        "40x2",
+        "--out",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn still_at(dir: &Path, t: &str, size: &str) -> image::RgbaImage {
+    let path = dir.join(format!("still-{t}-{size}.png"));
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--still",
+        t,
+        "--size",
+        size,
+        "--quiet",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    image::open(&path).unwrap().to_rgba8()
+}
+
+#[cfg(not(feature = "mp4"))]
+#[test]
+fn mp4_without_the_feature_says_how_to_get_it() {
+    let dir = scratch("no-mp4");
+    let (code, stderr) = sweep(&dir.join("x.mp4"), &[]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("`mp4` cargo feature"), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

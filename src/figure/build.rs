@@ -81,6 +81,24 @@ impl Figure {
         }
     }
 
+    /// A line that says which instant a frame shows: its time and, for motions given by Euler
+    /// angles, the angles (for contact sheets).
+    pub fn instant_caption(&self, motion: &Motion, t: f64) -> String {
+        let time = format!("t = {t:.2} s");
+        match self.motion_type {
+            MotionSpec::EulerSweep { .. } | MotionSpec::EulerRates { .. } => {
+                let e = motion.state(t).euler;
+                format!(
+                    "{time}   φ {:.1}°  θ {:.1}°  ψ {:.1}°",
+                    e.phi.to_degrees(),
+                    e.theta.to_degrees(),
+                    e.psi.to_degrees()
+                )
+            }
+            _ => time,
+        }
+    }
+
     /// Why every frame from this camera would show nothing, if it would: the figure (within a
     /// sphere of the space axes' length about the origin) out of view, or under a pixel.
     pub fn empty_view(&self) -> Option<String> {
@@ -318,6 +336,7 @@ impl Figure {
             meshes,
             lines,
             labels,
+            captions: Vec::new(),
         };
         frame.separate_labels(self.aspect as f32);
         frame

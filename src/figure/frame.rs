@@ -119,6 +119,17 @@ pub struct Label {
     pub offset: [f32; 2],
 }
 
+/// Text placed on the screen rather than in space: its top-left corner at `position` pixels
+/// (at 720p, from the image's top-left, scaled with the image), e.g. a contact sheet's time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Caption {
+    pub text: String,
+    pub position: [f32; 2],
+    pub color: Color,
+    /// Font size in pixels at 720p.
+    pub size: f32,
+}
+
 /// Everything to draw for one frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
@@ -129,6 +140,7 @@ pub struct Frame {
     pub meshes: Vec<Mesh>,
     pub lines: Vec<Line>,
     pub labels: Vec<Label>,
+    pub captions: Vec<Caption>,
 }
 
 impl Camera {

@@ -3,7 +3,7 @@
 
 mod frame;
 
-pub use frame::{Camera, Color, Dash, Frame, Hidden, Label, Line, Mesh, Projection};
+pub use frame::{Camera, Caption, Color, Dash, Frame, Hidden, Label, Line, Mesh, Projection};
 mod build;
 
 pub use build::Figure;

@@ -71,23 +71,26 @@ impl Labels {
     ) -> Result<(), RenderError> {
         let scale = height as f32 / 720.0;
         self.viewport.update(queue, Resolution { width, height });
-        let mut placed = Vec::with_capacity(frame.labels.len());
+        // Shaped text is kept between frames; text that changes every frame (captions) must
+        // not grow the cache without bound.
+        if self.buffers.len() > 512 {
+            self.buffers.clear();
+        }
+        let mut placed = Vec::with_capacity(frame.labels.len() + frame.captions.len());
+        for caption in &frame.captions {
+            let size = (caption.size * scale).max(8.0);
+            let key = self.shape(&caption.text, size);
+            placed.push((
+                key,
+                (caption.position[0] * scale).round(),
+                (caption.position[1] * scale).round(),
+                caption.color.to_rgba8(),
+            ));
+        }
         for label in &frame.labels {
             // Below about 8 px no letter reads; small images keep that much.
             let size = (label.size * scale).max(8.0);
-            let key = (label.text.clone(), (size * 64.0).round() as u32);
-            if !self.buffers.contains_key(&key) {
-                let mut buffer = Buffer::new(&mut self.font_system, Metrics::new(size, size * 1.2));
-                buffer.set_size(Some(size * 40.0), Some(size * 2.0));
-                buffer.set_text(
-                    &label.text,
-                    &Attrs::new().family(Family::Name("DejaVu Sans")),
-                    Shaping::Advanced,
-                    None,
-                );
-                buffer.shape_until_scroll(&mut self.font_system, false);
-                self.buffers.insert(key.clone(), buffer);
-            }
+            let key = self.shape(&label.text, size);
             let c = view_proj * Vec4::new(label.anchor.x, label.anchor.y, label.anchor.z, 1.0);
             if c.w <= 0.0 {
                 continue;
@@ -135,6 +138,24 @@ impl Labels {
                 &mut self.swash_cache,
             )
             .map_err(|e| RenderError::Text(e.to_string()))
+    }
+
+    /// Shapes `text` at `size` pixels (once; kept for later frames) and returns its key.
+    fn shape(&mut self, text: &str, size: f32) -> (String, u32) {
+        let key = (text.to_string(), (size * 64.0).round() as u32);
+        if !self.buffers.contains_key(&key) {
+            let mut buffer = Buffer::new(&mut self.font_system, Metrics::new(size, size * 1.2));
+            buffer.set_size(Some(size * 40.0), Some(size * 2.0));
+            buffer.set_text(
+                text,
+                &Attrs::new().family(Family::Name("DejaVu Sans")),
+                Shaping::Advanced,
+                None,
+            );
+            buffer.shape_until_scroll(&mut self.font_system, false);
+            self.buffers.insert(key.clone(), buffer);
+        }
+        key
     }
 
     pub fn render(&self, pass: &mut wgpu::RenderPass<'_>) -> Result<(), RenderError> {

@@ -598,3 +598,43 @@ fn mp4_without_the_feature_says_how_to_get_it() {
     assert!(stderr.contains("`mp4` cargo feature"), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Every preset in every format this machine can write (WebM and MOV where ffmpeg is).
+#[test]
+fn every_preset_renders_in_every_format() {
+    let dir = scratch("matrix");
+    let mut formats = vec!["apng", "gif"];
+    if cfg!(feature = "mp4") {
+        formats.push("mp4");
+    }
+    if which("ffmpeg").is_some() {
+        formats.extend(["webm", "mov"]);
+    }
+    let magic = |format: &str, bytes: &[u8]| match format {
+        "apng" => bytes.starts_with(b"\x89PNG") && bytes.windows(4).any(|w| w == b"acTL"),
+        "gif" => bytes.starts_with(b"GIF89a"),
+        "mp4" | "mov" => &bytes[4..8] == b"ftyp",
+        _ => bytes.starts_with(&[0x1a, 0x45, 0xdf, 0xa3]),
+    };
+    for p in rotviz::scene::presets() {
+        for format in &formats {
+            let path = dir.join(format!("{}.{format}", p.name));
+            let (code, _, stderr) = rotviz(&[
+                "render",
+                "--preset",
+                p.name,
+                "--frames",
+                "4",
+                "--size",
+                "96x54",
+                "--quiet",
+                "--out",
+                path.to_str().unwrap(),
+            ]);
+            assert_eq!(code, 0, "{} as {format}: {stderr}", p.name);
+            let bytes = std::fs::read(&path).unwrap();
+            assert!(magic(format, &bytes), "{} as {format}", p.name);
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,4 +1,5 @@
-//! A render job: a scene's frames through the figure, the renderer and the PNG writer.
+//! A render job: a scene's frames through the figure and the renderer into an output: a PNG
+//! sequence, a still, a contact sheet or an animation file.
 
 use std::collections::BTreeMap;
 use std::io::{self, Write};
@@ -7,12 +8,14 @@ use std::time::{Duration, Instant};
 
 use crate::dynamics::Motion;
 use crate::figure::{Figure, Frame};
-use crate::output::animation::{FileManifest, Format, Playback, animation_writer};
-use crate::output::sequence::{
-    FrameRecord, Manifest, SequenceWriter, frame_file_name, frame_index, reusable_frames,
-    sha256_hex,
+use crate::output::animation::{
+    Destination, FileManifest, Format, Playback, animation_writer, sidecar_path,
 };
-use crate::output::{DirLock, LockError, remove_stale_temporaries};
+use crate::output::sequence::{
+    FrameRecord, Manifest, SequenceWriter, encode_png, frame_file_name, frame_index,
+    reusable_frames, sha256_hex,
+};
+use crate::output::{AtomicFile, DirLock, LockError, remove_stale_temporaries};
 use crate::render::{Image, PendingImage, RenderError, Renderer};
 use crate::scene::{FrameTimes, Scene};
 
@@ -57,6 +60,122 @@ pub fn render_image(
 ) -> Result<Image, JobError> {
     let figure = sized_figure(scene, motion, size)?;
     Ok(renderer.render(&figure.frame(motion, t), size[0], size[1])?)
+}
+
+/// What one render makes.
+#[derive(Debug, Clone)]
+pub enum Product {
+    /// One frame at time t.
+    Still(f64),
+    /// A contact sheet of COLS×ROWS tiles.
+    Sheet([u32; 2]),
+    /// Every frame: a PNG sequence (resumable) or an animation file, as the destination says.
+    Frames {
+        resume: bool,
+        animation: AnimationOptions,
+    },
+}
+
+/// Renders `product` at `size` to `target` (a folder, a file written atomically with its
+/// sidecar, or standard output) and says what was written.
+pub fn render_to(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    product: &Product,
+    size: [u32; 2],
+    target: &Destination,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<String, JobError> {
+    let io_error = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| JobError::Io { path, source }
+    };
+    let picture = |renderer: &mut Renderer| -> Result<Option<Vec<u8>>, JobError> {
+        let image = match product {
+            Product::Still(t) => render_image(scene, motion, renderer, *t, size)?,
+            Product::Sheet(grid) => render_sheet(scene, motion, renderer, *grid, size)?,
+            Product::Frames { .. } => return Ok(None),
+        };
+        let png = encode_png(&image).map_err(|source| JobError::Encode {
+            format: "png",
+            source,
+        })?;
+        Ok(Some(png))
+    };
+    let animation = |format: Format| match product {
+        Product::Frames { animation, .. } => AnimationOptions {
+            format,
+            ..animation.clone()
+        },
+        _ => unreachable!("pictures are handled first"),
+    };
+    match target {
+        Destination::Sequence(dir) => {
+            let Product::Frames { resume, animation } = product else {
+                unreachable!("a destination for one image is a file")
+            };
+            let options = SequenceOptions {
+                out_dir: dir.clone(),
+                times: animation.times,
+                size,
+                resume: *resume,
+                workers: std::thread::available_parallelism()
+                    .map_or(2, |n| n.get())
+                    .clamp(1, 8),
+            };
+            let manifest = render_sequence(scene, motion, renderer, &options, progress)?;
+            Ok(format!(
+                "{} frames to {}",
+                manifest.frames.len(),
+                dir.display()
+            ))
+        }
+        Destination::File { path, format } => {
+            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+                std::fs::create_dir_all(parent).map_err(io_error(parent))?;
+            }
+            let mut file = AtomicFile::create(path).map_err(io_error(path))?;
+            if let Some(png) = picture(renderer)? {
+                file.write_all(&png).map_err(io_error(path))?;
+                file.commit().map_err(io_error(path))?;
+            } else {
+                let options = animation(*format);
+                let manifest =
+                    render_animation(scene, motion, renderer, &options, &mut file, progress)?;
+                file.commit().map_err(io_error(path))?;
+                let sidecar = sidecar_path(path);
+                let text = serde_json::to_string_pretty(&manifest).map_err(io::Error::other);
+                text.and_then(|text| {
+                    crate::output::write_atomically(&sidecar, |f| f.write_all(text.as_bytes()))
+                })
+                .map_err(io_error(&sidecar))?;
+            }
+            Ok(path.display().to_string())
+        }
+        Destination::Stdout(format) => {
+            let stdout = std::io::stdout();
+            let mut out = io::BufWriter::new(stdout.lock());
+            let stdout_error = |source| JobError::Io {
+                path: PathBuf::from("standard output"),
+                source,
+            };
+            if let Some(png) = picture(renderer)? {
+                out.write_all(&png).map_err(stdout_error)?;
+            } else {
+                render_animation(
+                    scene,
+                    motion,
+                    renderer,
+                    &animation(*format),
+                    &mut out,
+                    progress,
+                )?;
+            }
+            out.flush().map_err(stdout_error)?;
+            Ok("standard output".into())
+        }
+    }
 }
 
 /// Draws frames `ks` in order and hands each image to `each`. Frame k + 1 is submitted before

@@ -405,11 +405,8 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {
-    use rotviz::job::{
-        AnimationOptions, SequenceOptions, check_view, default_hold, render_animation,
-        render_image, render_sequence, render_sheet,
-    };
-    use rotviz::output::animation::{Destination, Format, destination, sidecar_path};
+    use rotviz::job::{AnimationOptions, Product, check_view, default_hold, render_to};
+    use rotviz::output::animation::{Destination, Format, destination};
     use rotviz::render::{Backend, Renderer};
 
     let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
@@ -495,101 +492,31 @@ fn render(args: RenderArgs) -> Result<(), String> {
             bar.set_position(done);
         }
     };
-    let options = AnimationOptions {
-        times,
-        size,
-        format: format.unwrap_or(Format::Png),
-        hold: args.hold.unwrap_or_else(|| default_hold(&scene)),
-        loops: args.r#loop.filter(|&n| n > 0),
-        quality: args.quality,
-    };
-    let wrote = match target {
-        Destination::Sequence(dir) => {
-            let options = SequenceOptions {
-                out_dir: dir.clone(),
+    let product = match (args.still, args.sheet) {
+        (Some(t), _) => Product::Still(t),
+        (None, Some(grid)) => Product::Sheet(grid),
+        (None, None) => Product::Frames {
+            resume: args.resume,
+            animation: AnimationOptions {
                 times,
                 size,
-                resume: args.resume,
-                workers: std::thread::available_parallelism()
-                    .map_or(2, |n| n.get())
-                    .clamp(1, 8),
-            };
-            let manifest = render_sequence(&scene, &motion, &mut renderer, &options, &mut progress)
-                .map_err(|e| e.to_string())?;
-            format!("{} frames to {}", manifest.frames.len(), dir.display())
-        }
-        Destination::File { path, format } => {
-            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-                std::fs::create_dir_all(parent)
-                    .map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
-            }
-            let cannot = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-            let mut file = rotviz::output::AtomicFile::create(&path).map_err(cannot)?;
-            if let Some(grid) = args.sheet {
-                let image = render_sheet(&scene, &motion, &mut renderer, grid, size)
-                    .map_err(|e| e.to_string())?;
-                let png =
-                    rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
-                file.write_all(&png).map_err(cannot)?;
-                file.commit().map_err(cannot)?;
-            } else if let Some(t) = args.still {
-                let image = render_image(&scene, &motion, &mut renderer, t, size)
-                    .map_err(|e| e.to_string())?;
-                let png =
-                    rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
-                file.write_all(&png).map_err(cannot)?;
-                file.commit().map_err(cannot)?;
-            } else {
-                let options = AnimationOptions { format, ..options };
-                let manifest = render_animation(
-                    &scene,
-                    &motion,
-                    &mut renderer,
-                    &options,
-                    &mut file,
-                    &mut progress,
-                )
-                .map_err(|e| e.to_string())?;
-                file.commit().map_err(cannot)?;
-                let sidecar = sidecar_path(&path);
-                let text = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())?;
-                rotviz::output::write_atomically(&sidecar, |f| f.write_all(text.as_bytes()))
-                    .map_err(|e| format!("cannot write {}: {e}", sidecar.display()))?;
-            }
-            path.display().to_string()
-        }
-        Destination::Stdout(format) => {
-            let stdout = std::io::stdout();
-            let mut out = std::io::BufWriter::new(stdout.lock());
-            let one = match (args.sheet, args.still) {
-                (Some(grid), _) => Some(render_sheet(&scene, &motion, &mut renderer, grid, size)),
-                (None, Some(t)) => Some(render_image(&scene, &motion, &mut renderer, t, size)),
-                (None, None) => None,
-            };
-            let result = if let Some(image) = one {
-                let image = image.map_err(|e| e.to_string())?;
-                let png =
-                    rotviz::output::sequence::encode_png(&image).map_err(|e| e.to_string())?;
-                out.write_all(&png).map_err(|e| e.to_string())
-            } else {
-                let options = AnimationOptions { format, ..options };
-                render_animation(
-                    &scene,
-                    &motion,
-                    &mut renderer,
-                    &options,
-                    &mut out,
-                    &mut progress,
-                )
-                .map(|_| ())
-                .map_err(|e| e.to_string())
-            };
-            result
-                .and_then(|()| out.flush().map_err(|e| e.to_string()))
-                .map_err(|e| format!("cannot write to standard output: {e}"))?;
-            "standard output".into()
-        }
+                format: format.unwrap_or(Format::Png),
+                hold: args.hold.unwrap_or_else(|| default_hold(&scene)),
+                loops: args.r#loop.filter(|&n| n > 0),
+                quality: args.quality,
+            },
+        },
     };
+    let wrote = render_to(
+        &scene,
+        &motion,
+        &mut renderer,
+        &product,
+        size,
+        &target,
+        &mut progress,
+    )
+    .map_err(|e| e.to_string())?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }

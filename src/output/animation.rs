@@ -343,14 +343,25 @@ impl AnimationWriter for ApngWriter<'_> {
 
 /// GIF: a palette per frame by NeuQuant (the `gif` crate's quantiser), transparency kept as
 /// GIF transparency, delays in GIF's hundredths of a second, accumulated so that they do not
-/// drift from the frame times.
+/// drift from the frame times. Quantising is most of the work, so frames are quantised on
+/// worker threads and written in order.
 struct GifWriter<'a> {
     encoder: gif::Encoder<Box<dyn Write + 'a>>,
     playback: Playback,
+    /// Frames handed to the workers, and quantised frames waiting for their turn.
+    sent: u64,
     written: u64,
+    waiting: std::collections::BTreeMap<u64, gif::Frame<'static>>,
+    jobs: Option<std::sync::mpsc::SyncSender<(u64, Image)>>,
+    done: std::sync::mpsc::Receiver<(u64, gif::Frame<'static>)>,
+    workers: Vec<std::thread::JoinHandle<()>>,
     /// Hundredths of a second already given out.
     elapsed_cs: u64,
 }
+
+/// NeuQuant's sampling: 20 looks like the usual 10 on these figures (flat colours, thin
+/// anti-aliased lines) in half the time.
+const GIF_QUANTISER_SPEED: i32 = 20;
 
 fn gif_error(e: gif::EncodingError) -> io::Error {
     match e {
@@ -364,45 +375,104 @@ impl<'a> GifWriter<'a> {
         let side = |v: u32| {
             u16::try_from(v).map_err(|_| io::Error::other("a GIF is at most 65535 pixels a side"))
         };
-        let mut encoder =
-            gif::Encoder::new(out, side(playback.width)?, side(playback.height)?, &[])
-                .map_err(gif_error)?;
+        let (w, h) = (side(playback.width)?, side(playback.height)?);
+        let mut encoder = gif::Encoder::new(out, w, h, &[]).map_err(gif_error)?;
         let repeat = match playback.loops {
             None => gif::Repeat::Infinite,
             Some(n) => gif::Repeat::Finite(n.saturating_sub(1)),
         };
         encoder.set_repeat(repeat).map_err(gif_error)?;
+        let threads = std::thread::available_parallelism().map_or(2, |n| n.get().min(8));
+        // A short queue: memory stays flat in the frame count.
+        let (jobs, queue) = std::sync::mpsc::sync_channel::<(u64, Image)>(threads);
+        let queue = std::sync::Arc::new(std::sync::Mutex::new(queue));
+        let (finished, done) = std::sync::mpsc::channel();
+        let workers = (0..threads)
+            .map(|_| {
+                let queue = queue.clone();
+                let finished = finished.clone();
+                std::thread::spawn(move || {
+                    loop {
+                        let job = queue.lock().expect("queue lock").recv();
+                        let Ok((k, mut image)) = job else { break };
+                        let frame = gif::Frame::from_rgba_speed(
+                            image.width as u16,
+                            image.height as u16,
+                            &mut image.pixels,
+                            GIF_QUANTISER_SPEED,
+                        );
+                        if finished.send((k, frame)).is_err() {
+                            break;
+                        }
+                    }
+                })
+            })
+            .collect();
         Ok(Self {
             encoder,
             playback,
+            sent: 0,
             written: 0,
+            waiting: Default::default(),
+            jobs: Some(jobs),
+            done,
+            workers,
             elapsed_cs: 0,
         })
+    }
+
+    /// Writes the quantised frames that are next in order.
+    fn write_ready(&mut self) -> io::Result<()> {
+        while let Some(mut frame) = self.waiting.remove(&self.written) {
+            let p = self.playback;
+            self.written += 1;
+            let mut end = self.written as f64 / p.fps;
+            if self.written == p.frame_count {
+                end += p.hold;
+            }
+            let end_cs = (end * 100.0).round() as u64;
+            // At least 2 cs: browsers show shorter delays as 10 cs.
+            let delay = end_cs.saturating_sub(self.elapsed_cs).max(2);
+            self.elapsed_cs += delay;
+            frame.delay = delay.min(u16::MAX as u64) as u16;
+            frame.dispose = gif::DisposalMethod::Background;
+            self.encoder.write_frame(&frame).map_err(gif_error)?;
+        }
+        Ok(())
+    }
+
+    fn receive(&mut self, wait: bool) -> io::Result<()> {
+        let stopped = || io::Error::other("the GIF quantiser threads stopped");
+        if wait {
+            let (k, frame) = self.done.recv().map_err(|_| stopped())?;
+            self.waiting.insert(k, frame);
+        }
+        while let Ok((k, frame)) = self.done.try_recv() {
+            self.waiting.insert(k, frame);
+        }
+        self.write_ready()
     }
 }
 
 impl AnimationWriter for GifWriter<'_> {
     fn push(&mut self, image: &Image) -> io::Result<()> {
-        let p = self.playback;
-        self.written += 1;
-        let mut end = self.written as f64 / p.fps;
-        if self.written == p.frame_count {
-            end += p.hold;
-        }
-        let end_cs = (end * 100.0).round() as u64;
-        // At least 2 cs: browsers show shorter delays as 10 cs.
-        let delay = end_cs.saturating_sub(self.elapsed_cs).max(2);
-        self.elapsed_cs += delay;
-        let mut pixels = image.pixels.clone();
-        // Speed 10: NeuQuant's usual trade-off; figures are flat colours and anti-aliased lines.
-        let mut frame =
-            gif::Frame::from_rgba_speed(image.width as u16, image.height as u16, &mut pixels, 10);
-        frame.delay = delay.min(u16::MAX as u64) as u16;
-        frame.dispose = gif::DisposalMethod::Background;
-        self.encoder.write_frame(&frame).map_err(gif_error)
+        self.jobs
+            .as_ref()
+            .expect("writer is open")
+            .send((self.sent, image.clone()))
+            .map_err(|_| io::Error::other("the GIF quantiser threads stopped"))?;
+        self.sent += 1;
+        self.receive(false)
     }
 
-    fn finish(self: Box<Self>) -> io::Result<()> {
+    fn finish(mut self: Box<Self>) -> io::Result<()> {
+        self.jobs = None;
+        while self.written < self.sent {
+            self.receive(true)?;
+        }
+        for worker in self.workers.drain(..) {
+            let _ = worker.join();
+        }
         let mut out = self.encoder.into_inner().map_err(gif_error)?;
         out.flush()
     }

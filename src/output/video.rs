@@ -90,7 +90,7 @@ impl<'a> Mp4Writer<'a> {
     fn encode(&mut self, rgb: &[u8]) -> io::Result<()> {
         use openh264::encoder::FrameType;
         use openh264::formats::{RgbSliceU8, YUVBuffer};
-        let yuv = YUVBuffer::from_rgb_source(RgbSliceU8::new(rgb, self.size));
+        let yuv = YUVBuffer::from_rgb8_source(RgbSliceU8::new(rgb, self.size));
         let stream = self
             .encoder
             .encode(&yuv)

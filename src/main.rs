@@ -62,7 +62,7 @@ struct DiffArgs {
     flip_mean: f64,
     /// The FLIP error above which a pixel counts as visibly different
     #[arg(long, default_value_t = 0.2, value_name = "L")]
-    flip_level: f32,
+    flip_level: f64,
     /// Fail when more pixels than this exceed --flip-level (default max(8, 0.02% of pixels))
     #[arg(long, value_name = "N")]
     flip_pixels: Option<u64>,
@@ -78,10 +78,33 @@ struct DiffArgs {
     /// Write a diff image (expected | FLIP heatmap | actual); for files only
     #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
-    /// Write DIR/index.html: every pair with its metrics, worst first, images embedded; for
-    /// directories only
+    /// Write DIR/index.html (directories): failures first with a slider, blink, heatmap and
+    /// zoom; passing pairs one line each; images in DIR/img/
     #[arg(long, value_name = "DIR")]
     report: Option<PathBuf>,
+    /// With --report: thumbnails of the passing pairs too
+    #[arg(long, requires = "report")]
+    report_all: bool,
+    /// With --report: embed the images in index.html (one file to pass around)
+    #[arg(long, requires = "report")]
+    self_contained: bool,
+    /// Write JUnit XML: one test case per frame pair (GitLab, Jenkins, GitHub reporters)
+    #[arg(long, value_name = "FILE")]
+    junit: Option<PathBuf>,
+    /// Write a Markdown summary (e.g. to $GITHUB_STEP_SUMMARY): the worst ten, linked into
+    /// the report
+    #[arg(long, value_name = "FILE")]
+    summary: Option<PathBuf>,
+    /// Masks and per-file tolerances (default: EXPECTED/diff.toml when it exists)
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Copy the differing (and new) actual frames over the expected ones, saying each;
+    /// refused under CI=true without --force
+    #[arg(long)]
+    accept: bool,
+    /// Let --accept run under CI=true
+    #[arg(long, requires = "accept")]
+    force: bool,
     /// Refuse images of more pixels than this (checked from the PNG header, before decoding)
     #[arg(long, value_name = "N", default_value_t = rotviz::diff::report::DEFAULT_MAX_PIXELS)]
     max_pixels: u64,
@@ -561,7 +584,36 @@ fn progress_bar(total: u64, quiet: bool) -> Option<indicatif::ProgressBar> {
 }
 
 fn diff(args: DiffArgs) -> ExitCode {
-    match diff_inner(&args) {
+    let request = rotviz::diff::run::DiffRequest {
+        expected: args.expected,
+        actual: args.actual,
+        tolerance: rotviz::diff::Tolerance {
+            flip_mean: args.flip_mean,
+            flip_level: args.flip_level,
+            flip_pixels: args.flip_pixels,
+            channel_threshold: args.threshold,
+            exact: args.exact,
+        },
+        max_pixels: args.max_pixels,
+        json: args.json,
+        out: args.out,
+        report: args.report,
+        report_all: args.report_all,
+        self_contained: args.self_contained,
+        junit: args.junit,
+        summary: args.summary,
+        config: args.config,
+        accept: args.accept,
+        force: args.force,
+        in_ci: std::env::var("CI").is_ok_and(|v| v == "true" || v == "1"),
+    };
+    let outcome = rotviz::diff::run::run(&request).and_then(|outcome| {
+        for line in &outcome.notes {
+            note!("rotviz: {line}");
+        }
+        emit(&outcome.stdout).map(|()| outcome.passed)
+    });
+    match outcome {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(message) => {
@@ -569,122 +621,4 @@ fn diff(args: DiffArgs) -> ExitCode {
             ExitCode::from(2)
         }
     }
-}
-
-/// Ok(true) when within tolerance.
-fn diff_inner(args: &DiffArgs) -> Result<bool, String> {
-    use rotviz::diff::report::{compare_decoded, compare_dirs, html_report, read_png};
-    use rotviz::diff::{Tolerance, diff_image};
-
-    let valid = |x: f64| x.is_finite() && x >= 0.0;
-    if !(valid(args.flip_mean) && valid(args.flip_level as f64)) {
-        return Err("--flip-mean and --flip-level must be non-negative numbers".into());
-    }
-    let tolerance = Tolerance {
-        flip_mean: args.flip_mean,
-        flip_level: args.flip_level,
-        flip_pixels: args.flip_pixels,
-        channel_threshold: args.threshold,
-        exact: args.exact,
-    };
-    let (a, b) = (&args.expected, &args.actual);
-    for p in [a, b] {
-        if !p.exists() {
-            return Err(format!("{}: no such file or directory", p.display()));
-        }
-        if let Some(out) = &args.out
-            && rotviz::output::same_file(out, p)
-        {
-            return Err(format!(
-                "--out {} is one of the images compared; refusing to overwrite it",
-                out.display()
-            ));
-        }
-    }
-    if a.is_dir() != b.is_dir() {
-        return Err(format!(
-            "{} and {} must both be PNG files or both be directories",
-            a.display(),
-            b.display()
-        ));
-    }
-    if a.is_dir() {
-        if args.out.is_some() {
-            return Err("--out writes one diff image and is for two files; for directories use --report DIR".into());
-        }
-        let results = compare_dirs(a, b, &tolerance, args.report.is_some(), args.max_pixels)
-            .map_err(|e| e.to_string())?;
-        let passed = results.iter().all(|r| r.passed());
-        if let Some(dir) = &args.report {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-            let html = html_report(a, b, &results, &tolerance);
-            let path = dir.join("index.html");
-            rotviz::output::write_atomically(&path, |f| f.write_all(html.as_bytes()))
-                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        }
-        if args.json {
-            let value =
-                serde_json::json!({ "passed": passed, "tolerance": tolerance, "pairs": results });
-            emit_line(&value.to_string())?;
-        } else {
-            let mut text = String::new();
-            for r in &results {
-                match (&r.metrics, r.missing) {
-                    (_, Some(side)) => {
-                        text += &format!("{}: differs (missing in {side})\n", r.name)
-                    }
-                    (Some(m), None) if !m.passed => {
-                        text += &format!(
-                            "{}: differs ({})\n",
-                            r.name,
-                            m.reason.as_deref().unwrap_or("")
-                        )
-                    }
-                    _ => {}
-                }
-            }
-            let failed = results.iter().filter(|r| !r.passed()).count();
-            text += &format!("{} of {} frame pairs differ\n", failed, results.len());
-            emit(&text)?;
-        }
-        return Ok(passed);
-    }
-    if args.report.is_some() {
-        return Err(
-            "--report writes a page for two directories; for two files use --out diff.png".into(),
-        );
-    }
-    let expected = read_png(a, args.max_pixels).map_err(|e| e.to_string())?;
-    let actual = read_png(b, args.max_pixels).map_err(|e| e.to_string())?;
-    let comparison = compare_decoded(&expected, &actual, &tolerance);
-    if let Some(path) = &args.out {
-        let png =
-            rotviz::diff::report::encode(&diff_image(&expected.image, &actual.image, &comparison));
-        rotviz::output::write_atomically(path, |f| f.write_all(&png))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    }
-    let m = &comparison.metrics;
-    if args.json {
-        let value = serde_json::json!({ "passed": m.passed, "tolerance": tolerance, "metrics": m });
-        emit_line(&value.to_string())?;
-    } else {
-        let verdict = if m.passed {
-            "same within tolerance".to_string()
-        } else {
-            format!("differs: {}", m.reason.as_deref().unwrap_or(""))
-        };
-        emit_line(&format!(
-            "{verdict}\nFLIP mean {:.5}, max {:.4}; {} pixels over FLIP {}; largest channel difference {}; {} pixels ({:.3}%) over {}",
-            m.flip_mean,
-            m.flip_max,
-            m.flip_pixels_over_level,
-            tolerance.flip_level,
-            m.max_channel_difference,
-            m.pixels_over_threshold,
-            100.0 * m.share_over_threshold,
-            tolerance.channel_threshold
-        ))?;
-    }
-    Ok(m.passed)
 }

@@ -143,9 +143,10 @@ fn directories_pair_frames_and_report_worst_first() {
     let html = std::fs::read_to_string(report.join("index.html")).unwrap();
     assert!(html.contains("3 of 5 pairs differ"));
     assert!(
-        html.contains("data:image/png;base64,"),
-        "images are embedded"
+        !html.contains("data:image/png;base64,"),
+        "images are files beside the page by default"
     );
+    assert!(report.join("img").read_dir().unwrap().count() > 0);
     assert!(
         html.find("frame_00002.png").unwrap() < html.find("frame_00000.png").unwrap(),
         "worst first"
@@ -274,4 +275,338 @@ fn huge_images_are_refused_before_decoding() {
         "{stderr}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The report, JUnit and Markdown of a run with two failures of different size, one pass, a
+/// new and a missing frame: parsed, not grepped.
+#[test]
+fn report_junit_and_summary_parse_and_agree() {
+    let root = scratch("formats");
+    let (expected, actual) = (root.join("expected"), root.join("actual"));
+    std::fs::create_dir_all(&expected).unwrap();
+    std::fs::create_dir_all(&actual).unwrap();
+    let bar = [0, 0, 0, 255];
+    for (name, x) in [
+        ("a.png", 20),
+        ("big.png", 20),
+        ("small.png", 20),
+        ("gone.png", 20),
+    ] {
+        save(&expected, name, &picture(80, 60, x, bar));
+    }
+    save(&actual, "a.png", &picture(80, 60, 20, bar));
+    // "small" moves the bar a little, "big" a lot: big has more pixels over the level.
+    save(&actual, "small.png", &picture(80, 60, 23, bar));
+    save(&actual, "big.png", &picture(80, 60, 50, bar));
+    save(&actual, "new.png", &picture(80, 60, 20, bar));
+    let (report, junit, summary) = (
+        root.join("report"),
+        root.join("report/junit.xml"),
+        root.join("report/summary.md"),
+    );
+    let (code, stdout, stderr) = rotviz(&[
+        "diff",
+        expected.to_str().unwrap(),
+        actual.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "--junit",
+        junit.to_str().unwrap(),
+        "--summary",
+        summary.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    // Text: each failure once, worst first within its kind, then the count.
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 5, "{stdout}");
+    assert!(lines[0].starts_with("gone.png") || lines[0].starts_with("new.png"));
+    let big = lines.iter().position(|l| l.starts_with("big.png")).unwrap();
+    let small = lines
+        .iter()
+        .position(|l| l.starts_with("small.png"))
+        .unwrap();
+    assert!(big < small, "more pixels over the level first: {stdout}");
+    assert_eq!(lines[4], "4 of 5 frame pairs differ");
+
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    let doc = roxmltree::Document::parse_with_options(
+        &html,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
+    )
+    .expect("the report is well-formed");
+    let with_class = |class: &str| {
+        doc.descendants()
+            .filter(|n| {
+                n.attribute("class")
+                    .is_some_and(|c| c.split(' ').any(|c| c == class))
+            })
+            .collect::<Vec<_>>()
+    };
+    let pairs = with_class("pair");
+    assert_eq!(pairs.len(), 4, "one article per failing pair");
+    let ids: Vec<&str> = pairs.iter().map(|n| n.attribute("id").unwrap()).collect();
+    assert!(
+        ids.iter().position(|i| *i == "pair-big.png")
+            < ids.iter().position(|i| *i == "pair-small.png")
+    );
+    // Every image of the page is a file beside it, lazy-loaded.
+    let images: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("img"))
+        .collect();
+    assert!(images.len() >= 8);
+    for img in &images {
+        let src = img.attribute("src").unwrap();
+        assert!(report.join(src).is_file(), "{src}");
+        assert_eq!(img.attribute("loading"), Some("lazy"));
+    }
+    // The big and small pairs have slider, blink, zoom, heatmap and boost.
+    let big_pair = pairs
+        .iter()
+        .find(|n| n.attribute("id") == Some("pair-big.png"))
+        .unwrap();
+    let modes: Vec<&str> = big_pair
+        .descendants()
+        .filter(|n| n.has_tag_name("option"))
+        .filter_map(|n| n.attribute("value"))
+        .collect();
+    for wanted in ["side", "slider", "blink", "heat", "1", "8"] {
+        assert!(modes.contains(&wanted), "{wanted} in {modes:?}");
+    }
+    assert!(
+        big_pair
+            .descendants()
+            .any(|n| n.attribute("class") == Some("heat"))
+    );
+    assert!(
+        big_pair
+            .descendants()
+            .any(|n| n.attribute("class") == Some("boost"))
+    );
+    assert_eq!(with_class("legend").len(), 2);
+    // Passing pairs: one line each, no picture.
+    let passing = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("passing"))
+        .unwrap();
+    assert_eq!(
+        passing
+            .descendants()
+            .filter(|n| n.has_tag_name("li"))
+            .count(),
+        1
+    );
+    assert!(!passing.descendants().any(|n| n.has_tag_name("img")));
+
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    let junit_doc = roxmltree::Document::parse(&xml).expect("JUnit XML parses");
+    let suite = junit_doc
+        .descendants()
+        .find(|n| n.has_tag_name("testsuite"))
+        .unwrap();
+    assert_eq!(suite.attribute("tests"), Some("5"));
+    assert_eq!(suite.attribute("failures"), Some("4"));
+    let cases: Vec<_> = suite
+        .children()
+        .filter(|n| n.has_tag_name("testcase"))
+        .collect();
+    assert_eq!(cases.len(), 5);
+    let failure = |name: &str| {
+        cases
+            .iter()
+            .find(|c| c.attribute("name") == Some(name))
+            .unwrap()
+            .children()
+            .find(|n| n.has_tag_name("failure"))
+    };
+    assert!(failure("a.png").is_none());
+    let f = failure("big.png").unwrap();
+    assert_eq!(f.attribute("type"), Some("flip_pixels"));
+    assert!(f.text().unwrap().contains("allowed"));
+    assert_eq!(
+        failure("gone.png").unwrap().attribute("type"),
+        Some("missing")
+    );
+
+    let md = std::fs::read_to_string(&summary).unwrap();
+    assert!(md.starts_with("### ❌ rotviz diff: 4 of 5 frame pairs differ"));
+    let rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| [`")).collect();
+    assert_eq!(rows.len(), 4, "{md}");
+    // Its links point at the report's anchors.
+    for row in rows {
+        let anchor = row
+            .split("index.html#")
+            .nth(1)
+            .unwrap()
+            .split(')')
+            .next()
+            .unwrap();
+        assert!(ids.contains(&anchor), "{anchor}");
+    }
+
+    // --self-contained: one file, no img/ beside it.
+    let alone = root.join("alone");
+    let (code, _, _) = rotviz(&[
+        "diff",
+        expected.to_str().unwrap(),
+        actual.to_str().unwrap(),
+        "--report",
+        alone.to_str().unwrap(),
+        "--self-contained",
+    ]);
+    assert_eq!(code, 1);
+    let page = std::fs::read_to_string(alone.join("index.html")).unwrap();
+    assert!(page.contains("data:image/png;base64,"));
+    assert!(!alone.join("img").exists());
+    // --report-all shows the passing pair's thumbnail.
+    let all = root.join("all");
+    rotviz(&[
+        "diff",
+        expected.to_str().unwrap(),
+        actual.to_str().unwrap(),
+        "--report",
+        all.to_str().unwrap(),
+        "--report-all",
+    ]);
+    assert!(
+        std::fs::read_to_string(all.join("index.html"))
+            .unwrap()
+            .contains("class=\"thumb\"")
+    );
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn json_echoes_the_tolerance_applied() {
+    let dir = scratch("echo");
+    let a = save(&dir, "a.png", &picture(80, 60, 20, [0, 0, 0, 255]));
+    let b = save(&dir, "b.png", &picture(80, 60, 26, [0, 0, 0, 255]));
+    let (_, stdout, _) = rotviz(&["diff", &a, &b, "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["tolerance"]["flip_level"], serde_json::json!(0.2));
+    assert_eq!(v["tolerance"]["flip_pixels"], serde_json::Value::Null);
+    assert_eq!(
+        v["metrics"]["flip_pixels_allowed"], 8,
+        "max(8, 0.02 % of 4800)"
+    );
+    assert_eq!(v["metrics"]["failed"], "flip_pixels");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn accept_replaces_differing_references_and_never_silently_in_ci() {
+    let root = scratch("accept");
+    let (expected, actual) = (root.join("expected"), root.join("actual"));
+    std::fs::create_dir_all(&expected).unwrap();
+    std::fs::create_dir_all(&actual).unwrap();
+    let bar = [0, 0, 0, 255];
+    save(&expected, "same.png", &picture(80, 60, 20, bar));
+    save(&actual, "same.png", &picture(80, 60, 20, bar));
+    save(&expected, "moved.png", &picture(80, 60, 20, bar));
+    save(&actual, "moved.png", &picture(80, 60, 40, bar));
+    save(&actual, "new.png", &picture(80, 60, 30, bar));
+    save(&expected, "old.png", &picture(80, 60, 30, bar));
+    let (e, a) = (expected.to_str().unwrap(), actual.to_str().unwrap());
+    let ci = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rotviz"))
+            .args(args)
+            .env("CI", "true")
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, stderr) = ci(&["diff", e, a, "--accept"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--force"), "{stderr}");
+    let before = std::fs::read(expected.join("moved.png")).unwrap();
+    assert_eq!(std::fs::read(expected.join("moved.png")).unwrap(), before);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rotviz"))
+        .args(["diff", e, a, "--accept"])
+        .env_remove("CI")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "the run itself still differed");
+    assert!(
+        stderr.contains("replaced") && stderr.contains("moved.png"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("added") && stderr.contains("new.png"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read(expected.join("moved.png")).unwrap(),
+        std::fs::read(actual.join("moved.png")).unwrap()
+    );
+    assert!(
+        expected.join("old.png").exists(),
+        "accepting never deletes a reference"
+    );
+    // Now only old.png (missing in actual) differs.
+    let (code, stdout, _) = rotviz(&["diff", e, a]);
+    assert_eq!(code, 1);
+    assert!(stdout.contains("1 of 4 frame pairs differ"), "{stdout}");
+    // Forced under CI.
+    std::fs::remove_file(expected.join("old.png")).unwrap();
+    save(&actual, "moved.png", &picture(80, 60, 50, bar));
+    let (code, stderr) = ci(&["diff", e, a, "--accept", "--force"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert_eq!(rotviz(&["diff", e, a]).0, 0);
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn masks_and_per_file_tolerances_from_diff_toml() {
+    let root = scratch("masks");
+    let (expected, actual) = (root.join("expected"), root.join("actual"));
+    std::fs::create_dir_all(&expected).unwrap();
+    std::fs::create_dir_all(&actual).unwrap();
+    let bar = [0, 0, 0, 255];
+    // The bar moves in "clock.png" (masked) and in "loose.png" (a looser tolerance).
+    save(&expected, "clock.png", &picture(80, 60, 20, bar));
+    save(&actual, "clock.png", &picture(80, 60, 40, bar));
+    save(&expected, "loose.png", &picture(80, 60, 20, bar));
+    save(&actual, "loose.png", &picture(80, 60, 22, bar));
+    let (e, a) = (expected.to_str().unwrap(), actual.to_str().unwrap());
+    let (code, _, _) = rotviz(&["diff", e, a]);
+    assert_eq!(code, 1, "both differ without a diff.toml");
+    std::fs::write(
+        expected.join("diff.toml"),
+        "[[mask]]\nfiles = \"clock*\"\nrect = [15, 0, 35, 60]\n\n\
+         [[tolerance]]\nfiles = \"loose.png\"\nflip_pixels = 1000\nflip_mean = 0.5\n",
+    )
+    .unwrap();
+    let (code, stdout, stderr) = rotviz(&["diff", e, a, "--json"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let pair = |name: &str| {
+        v["pairs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == name)
+            .unwrap()
+            .clone()
+    };
+    assert_eq!(pair("clock.png")["metrics"]["masked_pixels"], 35 * 60);
+    assert_eq!(pair("loose.png")["tolerance"]["flip_pixels"], 1000);
+    // A mask that misses the change does not hide it; a bad diff.toml is an error.
+    std::fs::write(
+        expected.join("diff.toml"),
+        "[[mask]]\nrect = [0, 0, 5, 5]\n",
+    )
+    .unwrap();
+    assert_eq!(rotviz(&["diff", e, a]).0, 1);
+    std::fs::write(expected.join("diff.toml"), "[[mask]]\nrect = [0, 0]\n").unwrap();
+    let (code, _, stderr) = rotviz(&["diff", e, a]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("diff.toml"), "{stderr}");
+    std::fs::remove_dir_all(&root).unwrap();
 }

@@ -2,7 +2,11 @@
 //! implementation, through `nv-flip`), a tolerance that decides pass or fail, and the
 //! three-panel diff image (expected | FLIP heatmap | actual).
 
+pub mod config;
+pub mod formats;
+pub mod html;
 pub mod report;
+pub mod run;
 
 use image::RgbaImage;
 use serde::Serialize;
@@ -13,7 +17,7 @@ pub struct Tolerance {
     /// Fail when the mean FLIP error exceeds this.
     pub flip_mean: f64,
     /// The FLIP level above which a pixel counts as visibly different.
-    pub flip_level: f32,
+    pub flip_level: f64,
     /// Fail when more pixels than this exceed `flip_level`; `None`: max(8, 0.02 % of pixels).
     pub flip_pixels: Option<u64>,
     /// A pixel "differs" in the channel metrics when a channel differs by more than this.
@@ -41,6 +45,39 @@ impl Tolerance {
     }
 }
 
+/// Which test a pair failed, in the order a reviewer wants to see them: what is missing or
+/// misshapen first, then visible differences, then differences only an exact test sees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Criterion {
+    /// A frame on one side only.
+    Missing,
+    /// The images' sizes differ.
+    Size,
+    /// More pixels than allowed exceed the FLIP level.
+    FlipPixels,
+    /// The mean FLIP error exceeds its limit.
+    FlipMean,
+    /// Not identical, with `--exact`.
+    Exact,
+}
+
+impl Criterion {
+    /// The name JSON and JUnit use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Criterion::Missing => "missing",
+            Criterion::Size => "size",
+            Criterion::FlipPixels => "flip_pixels",
+            Criterion::FlipMean => "flip_mean",
+            Criterion::Exact => "exact",
+        }
+    }
+}
+
+/// A rectangle of pixels: x, y, width, height.
+pub type Rect = [u32; 4];
+
 /// What a comparison measured, and its verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
@@ -53,9 +90,14 @@ pub struct Metrics {
     pub share_over_threshold: f64,
     pub flip_mean: f64,
     pub flip_max: f64,
-    /// Pixels whose FLIP error exceeds the tolerance's level.
+    /// Pixels whose FLIP error exceeds the tolerance's level, and how many were allowed.
     pub flip_pixels_over_level: u64,
+    pub flip_pixels_allowed: u64,
+    /// Pixels left out of the comparison by masks.
+    pub masked_pixels: u64,
     pub passed: bool,
+    /// The test that failed (`None` when passed).
+    pub failed: Option<Criterion>,
     /// Why it failed, in words.
     pub reason: Option<String>,
 }
@@ -80,10 +122,58 @@ fn rgb_over_white(image: &RgbaImage) -> Vec<u8> {
     out
 }
 
+impl Metrics {
+    /// How far past its limit the failed test is (1 = at the limit); 0 when passed.
+    pub fn severity(&self) -> f64 {
+        match self.failed {
+            None => 0.0,
+            Some(Criterion::Missing | Criterion::Size) => f64::INFINITY,
+            Some(Criterion::FlipPixels) => {
+                self.flip_pixels_over_level as f64 / self.flip_pixels_allowed.max(1) as f64
+            }
+            Some(Criterion::FlipMean) => self.flip_mean,
+            Some(Criterion::Exact) => self.max_channel_difference as f64,
+        }
+    }
+}
+
 /// Compares `actual` with `expected`. Images of different sizes are a difference (a failed
 /// comparison with a reason), not an error.
 pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tolerance: &Tolerance) -> Comparison {
+    compare_masked(expected, actual, tolerance, &[])
+}
+
+/// [`compare`], leaving the pixels inside `mask` out: they are taken from `expected` on both
+/// sides, so they neither differ nor count.
+pub fn compare_masked(
+    expected: &RgbaImage,
+    actual: &RgbaImage,
+    tolerance: &Tolerance,
+    mask: &[Rect],
+) -> Comparison {
     let (w, h) = expected.dimensions();
+    let mut masked = 0u64;
+    let masked_actual;
+    let actual = if mask.is_empty() || actual.dimensions() != (w, h) {
+        actual
+    } else {
+        let mut copy = actual.clone();
+        let mut inside = vec![false; w as usize * h as usize];
+        for &[x, y, rw, rh] in mask {
+            for yy in y.min(h)..y.saturating_add(rh).min(h) {
+                for xx in x.min(w)..x.saturating_add(rw).min(w) {
+                    let i = yy as usize * w as usize + xx as usize;
+                    if !inside[i] {
+                        inside[i] = true;
+                        masked += 1;
+                        copy.put_pixel(xx, yy, *expected.get_pixel(xx, yy));
+                    }
+                }
+            }
+        }
+        masked_actual = copy;
+        &masked_actual
+    };
     if actual.dimensions() != (w, h) {
         let (aw, ah) = actual.dimensions();
         return Comparison {
@@ -96,7 +186,10 @@ pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tolerance: &Tolerance) 
                 flip_mean: 1.0,
                 flip_max: 1.0,
                 flip_pixels_over_level: w as u64 * h as u64,
+                flip_pixels_allowed: tolerance.allowed_flip_pixels(w as u64 * h as u64),
+                masked_pixels: 0,
                 passed: false,
+                failed: Some(Criterion::Size),
                 reason: Some(format!("sizes differ: expected {w}×{h}, actual {aw}×{ah}")),
             },
             flip_map: Vec::new(),
@@ -119,29 +212,40 @@ pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tolerance: &Tolerance) 
         let test = nv_flip::FlipImageRgb8::with_data(w, h, &rgb_over_white(actual));
         nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec()
     };
-    let flip_mean = flip_map.iter().map(|&v| v as f64).sum::<f64>() / pixels.max(1) as f64;
+    // Masked pixels are the same on both sides; the mean is over the pixels compared.
+    let compared = (pixels - masked).max(1);
+    let flip_mean = flip_map.iter().map(|&v| v as f64).sum::<f64>() / compared as f64;
     let flip_max = flip_map.iter().fold(0.0f32, |m, &v| m.max(v)) as f64;
     let flip_over = flip_map
         .iter()
-        .filter(|&&v| v > tolerance.flip_level)
+        .filter(|&&v| v as f64 > tolerance.flip_level)
         .count() as u64;
     let allowed = tolerance.allowed_flip_pixels(pixels);
-    let reason = if tolerance.exact && max_channel > 0 {
-        Some(format!(
-            "not identical (exact): largest channel difference {max_channel}"
-        ))
+    let (failed, reason) = if flip_over > allowed {
+        (
+            Some(Criterion::FlipPixels),
+            Some(format!(
+                "{flip_over} pixels exceed FLIP {} (at most {allowed} allowed)",
+                tolerance.flip_level
+            )),
+        )
     } else if flip_mean > tolerance.flip_mean {
-        Some(format!(
-            "FLIP mean {flip_mean:.4} exceeds {}",
-            tolerance.flip_mean
-        ))
-    } else if flip_over > allowed {
-        Some(format!(
-            "{flip_over} pixels exceed FLIP {} (at most {allowed} allowed)",
-            tolerance.flip_level
-        ))
+        (
+            Some(Criterion::FlipMean),
+            Some(format!(
+                "FLIP mean {flip_mean:.4} exceeds {}",
+                tolerance.flip_mean
+            )),
+        )
+    } else if tolerance.exact && max_channel > 0 {
+        (
+            Some(Criterion::Exact),
+            Some(format!(
+                "not identical (exact): largest channel difference {max_channel}"
+            )),
+        )
     } else {
-        None
+        (None, None)
     };
     Comparison {
         metrics: Metrics {
@@ -153,11 +257,23 @@ pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tolerance: &Tolerance) 
             flip_mean,
             flip_max,
             flip_pixels_over_level: flip_over,
-            passed: reason.is_none(),
+            flip_pixels_allowed: allowed,
+            masked_pixels: masked,
+            passed: failed.is_none(),
+            failed,
             reason,
         },
         flip_map,
     }
+}
+
+/// The FLIP error as a magma heatmap, where the comparison has one (same sizes).
+pub fn heatmap(comparison: &Comparison, width: u32, height: u32) -> Option<RgbaImage> {
+    (comparison.flip_map.len() == width as usize * height as usize).then(|| {
+        RgbaImage::from_fn(width, height, |x, y| {
+            image::Rgba(magma(comparison.flip_map[(y * width + x) as usize]))
+        })
+    })
 }
 
 /// Expected | FLIP heatmap (magma) | actual, side by side. For a size mismatch, the two images
@@ -178,7 +294,7 @@ pub fn diff_image(expected: &RgbaImage, actual: &RgbaImage, comparison: &Compari
 }
 
 /// A compact magma colour map (black → purple → orange → pale yellow), for error 0 → 1.
-fn magma(value: f32) -> [u8; 4] {
+pub(crate) fn magma(value: f32) -> [u8; 4] {
     const STOPS: [[f32; 3]; 5] = [
         [0.0, 0.0, 0.016],
         [0.317, 0.071, 0.486],

@@ -1,16 +1,17 @@
-//! Directory comparisons and their self-contained HTML report.
+//! Comparisons of two files or two directories of frames, pair by pair, in parallel; the
+//! images a report shows are written as each pair is compared, so memory stays flat however
+//! many frames there are.
 
 use std::collections::BTreeSet;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use base64::Engine as _;
 use image::RgbaImage;
 use serde::Serialize;
 
-use super::{Metrics, Tolerance, compare, diff_image};
+use super::config::DiffConfig;
+use super::{Criterion, Metrics, Tolerance, compare_masked, heatmap};
 
-/// One frame pair of a directory comparison.
+/// One frame pair of a comparison.
 #[derive(Debug, Clone, Serialize)]
 pub struct PairResult {
     pub name: String,
@@ -18,12 +19,20 @@ pub struct PairResult {
     pub metrics: Option<Metrics>,
     /// "expected" or "actual": the side the file is missing from.
     pub missing: Option<&'static str>,
+    /// The tolerance applied to this pair (`diff.toml` can change it per file).
+    pub tolerance: Tolerance,
+    /// The report's images of this pair, relative to the report folder.
     #[serde(skip)]
-    pub diff_png: Option<Vec<u8>>,
-    #[serde(skip)]
-    pub expected_png: Option<Vec<u8>>,
-    #[serde(skip)]
-    pub actual_png: Option<Vec<u8>>,
+    pub images: PairImages,
+}
+
+/// Report images of a pair (paths relative to the report folder), where written.
+#[derive(Debug, Clone, Default)]
+pub struct PairImages {
+    pub expected: Option<String>,
+    pub actual: Option<String>,
+    /// The FLIP error as a heatmap.
+    pub heat: Option<String>,
 }
 
 impl PairResult {
@@ -31,14 +40,39 @@ impl PairResult {
         self.missing.is_none() && self.metrics.as_ref().is_some_and(|m| m.passed)
     }
 
-    /// Worst first: missing, then by FLIP mean.
-    fn badness(&self) -> f64 {
+    /// The test this pair failed, if any.
+    pub fn failed(&self) -> Option<Criterion> {
         match (&self.missing, &self.metrics) {
-            (Some(_), _) => f64::INFINITY,
-            (None, Some(m)) => m.flip_mean + if m.passed { 0.0 } else { 1.0 },
-            (None, None) => f64::INFINITY,
+            (Some(_), _) | (None, None) => Some(Criterion::Missing),
+            (None, Some(m)) => m.failed,
         }
     }
+
+    /// Why it failed, in words.
+    pub fn reason(&self) -> Option<String> {
+        match (&self.missing, &self.metrics) {
+            (Some(side), _) => Some(format!("missing in {side}")),
+            (None, Some(m)) => m.reason.clone(),
+            (None, None) => Some("not compared".into()),
+        }
+    }
+}
+
+/// Failures first, by the test that failed (missing, size, pixels over the FLIP level, FLIP
+/// mean, exact), then the worst against its limit first; passing pairs after, by name.
+pub fn sort_for_review(results: &mut [PairResult]) {
+    results.sort_by(|a, b| match (a.failed(), b.failed()) {
+        (Some(x), Some(y)) => x.cmp(&y).then_with(|| {
+            let severity =
+                |r: &PairResult| r.metrics.as_ref().map_or(f64::INFINITY, |m| m.severity());
+            severity(b)
+                .total_cmp(&severity(a))
+                .then_with(|| a.name.cmp(&b.name))
+        }),
+        (Some(_), None) => std::cmp::Ordering::Less,
+        (None, Some(_)) => std::cmp::Ordering::Greater,
+        (None, None) => a.name.cmp(&b.name),
+    });
 }
 
 /// Why two inputs could not be compared at all.
@@ -112,8 +146,9 @@ pub fn compare_decoded(
     expected: &DecodedPng,
     actual: &DecodedPng,
     tolerance: &Tolerance,
+    mask: &[super::Rect],
 ) -> super::Comparison {
-    let mut comparison = compare(&expected.image, &actual.image, tolerance);
+    let mut comparison = compare_masked(&expected.image, &actual.image, tolerance, mask);
     let m = &mut comparison.metrics;
     if tolerance.exact && m.passed && (expected.wide.is_some() || actual.wide.is_some()) {
         let widen = |p: &DecodedPng| {
@@ -131,6 +166,7 @@ pub fn compare_decoded(
             .unwrap_or(0);
         if largest > 0 {
             m.passed = false;
+            m.failed = Some(super::Criterion::Exact);
             m.reason = Some(format!(
                 "not identical at 16 bits (exact): largest sample difference {largest} of 65535"
             ));
@@ -166,13 +202,156 @@ pub fn encode(image: &RgbaImage) -> Vec<u8> {
     out.into_inner()
 }
 
-/// Compares two directories of frames, paired by file name, pairs in parallel. With
-/// `keep_images`, each pair keeps its PNGs and diff image (for the HTML report).
+/// Where and what a comparison writes for a report.
+#[derive(Debug, Clone, Copy)]
+pub struct ReportImages<'a> {
+    /// The report folder; images go into its `img/`.
+    pub dir: &'a Path,
+    /// Images of passing pairs too (thumbnails), not only of failures.
+    pub all: bool,
+}
+
+/// A name safe in a file name and a URL: letters, digits, `-`, `_`, `.`; anything else `_`.
+fn file_stem_for(name: &str) -> String {
+    let stem = name.strip_suffix(".png").unwrap_or(name);
+    stem.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// What every pair of a directory comparison shares.
+#[derive(Clone, Copy)]
+struct PairContext<'a> {
+    tolerance: &'a Tolerance,
+    config: &'a DiffConfig,
+    report: Option<ReportImages<'a>>,
+    max_pixels: u64,
+}
+
+/// Compares one pair (or one present file), writing its report images.
+fn compare_pair(
+    cx: PairContext<'_>,
+    index: usize,
+    name: &str,
+    expected: Option<&Path>,
+    actual: Option<&Path>,
+) -> Result<PairResult, InputError> {
+    let PairContext {
+        tolerance,
+        config,
+        report,
+        max_pixels,
+    } = cx;
+    let stem = format!("{index:05}-{}", file_stem_for(name));
+    let tolerance = config.tolerance_for(name, tolerance);
+    let write = |what: &str, image: &RgbaImage| -> Result<String, InputError> {
+        let dir = report.expect("a report").dir.join("img");
+        let file = format!("{stem}.{what}.png");
+        let path = dir.join(&file);
+        image.save(&path).map_err(|e| InputError::Unreadable {
+            path: path.clone(),
+            message: format!("cannot write the report image: {e}"),
+        })?;
+        Ok(format!("img/{file}"))
+    };
+    let (Some(e), Some(a)) = (expected, actual) else {
+        let (present, missing) = match (expected, actual) {
+            (Some(p), _) => (p, "actual"),
+            (_, Some(p)) => (p, "expected"),
+            _ => unreachable!("a name comes from one side at least"),
+        };
+        let mut images = PairImages::default();
+        if report.is_some() {
+            let image = read_png(present, max_pixels)?.image;
+            let rel = write(
+                if missing == "actual" {
+                    "expected"
+                } else {
+                    "actual"
+                },
+                &image,
+            )?;
+            if missing == "actual" {
+                images.expected = Some(rel);
+            } else {
+                images.actual = Some(rel);
+            }
+        }
+        return Ok(PairResult {
+            name: name.into(),
+            metrics: None,
+            missing: Some(missing),
+            tolerance,
+            images,
+        });
+    };
+    let a_png = read_png(e, max_pixels)?;
+    let b_png = read_png(a, max_pixels)?;
+    let mask = config.mask_for(name, a_png.image.dimensions());
+    let comparison = compare_decoded(&a_png, &b_png, &tolerance, &mask);
+    let mut images = PairImages::default();
+    if let Some(r) = report {
+        if !comparison.metrics.passed {
+            images.expected = Some(write("expected", &a_png.image)?);
+            images.actual = Some(write("actual", &b_png.image)?);
+            if let Some(heat) = heatmap(&comparison, a_png.image.width(), a_png.image.height()) {
+                images.heat = Some(write("heat", &heat)?);
+            }
+        } else if r.all {
+            images.actual = Some(write("actual", &b_png.image)?);
+        }
+    }
+    Ok(PairResult {
+        name: name.into(),
+        metrics: Some(comparison.metrics),
+        missing: None,
+        tolerance,
+        images,
+    })
+}
+
+/// Compares two PNG files as one pair named after the actual file.
+pub fn compare_files(
+    expected: &Path,
+    actual: &Path,
+    tolerance: &Tolerance,
+    config: &DiffConfig,
+    max_pixels: u64,
+) -> Result<(PairResult, super::Comparison, DecodedPng, DecodedPng), InputError> {
+    let a = read_png(expected, max_pixels)?;
+    let b = read_png(actual, max_pixels)?;
+    let name = actual
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tolerance = config.tolerance_for(&name, tolerance);
+    let mask = config.mask_for(&name, a.image.dimensions());
+    let comparison = compare_decoded(&a, &b, &tolerance, &mask);
+    let result = PairResult {
+        name,
+        metrics: Some(comparison.metrics.clone()),
+        missing: None,
+        tolerance,
+        images: PairImages::default(),
+    };
+    Ok((result, comparison, a, b))
+}
+
+/// Compares two directories of frames, paired by file name, pairs in parallel, sorted for
+/// review. With `report`, each failing pair's images (every pair's with `all`) are written to
+/// the report's `img/` as it is compared.
 pub fn compare_dirs(
     expected: &Path,
     actual: &Path,
     tolerance: &Tolerance,
-    keep_images: bool,
+    config: &DiffConfig,
+    report: Option<ReportImages<'_>>,
     max_pixels: u64,
 ) -> Result<Vec<PairResult>, InputError> {
     use rayon::prelude::*;
@@ -182,143 +361,56 @@ pub fn compare_dirs(
             return Err(InputError::Empty(dir.into()));
         }
     }
+    if let Some(r) = report {
+        let img = r.dir.join("img");
+        std::fs::create_dir_all(&img).map_err(|e| InputError::Unreadable {
+            path: img,
+            message: e.to_string(),
+        })?;
+    }
     let names: Vec<&String> = left.union(&right).collect();
+    let cx = PairContext {
+        tolerance,
+        config,
+        report,
+        max_pixels,
+    };
     let mut results = names
         .par_iter()
-        .map(|name| -> Result<PairResult, InputError> {
-            let name = (*name).clone();
-            let (in_left, in_right) = (left.contains(&name), right.contains(&name));
-            if !(in_left && in_right) {
-                let present = if in_left {
-                    expected.join(&name)
-                } else {
-                    actual.join(&name)
-                };
-                let png = keep_images.then(|| std::fs::read(&present).ok()).flatten();
-                let (expected_png, actual_png) = if in_left { (png, None) } else { (None, png) };
-                return Ok(PairResult {
-                    name,
-                    metrics: None,
-                    missing: Some(if in_left { "actual" } else { "expected" }),
-                    diff_png: None,
-                    expected_png,
-                    actual_png,
-                });
-            }
-            let a = read_png(&expected.join(&name), max_pixels)?;
-            let b = read_png(&actual.join(&name), max_pixels)?;
-            let comparison = compare_decoded(&a, &b, tolerance);
-            let (diff_png, expected_png, actual_png) = if keep_images {
-                (
-                    Some(encode(&diff_image(&a.image, &b.image, &comparison))),
-                    Some(encode(&a.image)),
-                    Some(encode(&b.image)),
-                )
-            } else {
-                (None, None, None)
-            };
-            Ok(PairResult {
-                name,
-                metrics: Some(comparison.metrics),
-                missing: None,
-                diff_png,
-                expected_png,
-                actual_png,
-            })
+        .enumerate()
+        .map(|(i, name)| {
+            let e = left.contains(*name).then(|| expected.join(name));
+            let a = right.contains(*name).then(|| actual.join(name));
+            compare_pair(cx, i, name, e.as_deref(), a.as_deref())
         })
         .collect::<Result<Vec<_>, _>>()?;
-    results.sort_by(|a, b| {
-        b.badness()
-            .total_cmp(&a.badness())
-            .then_with(|| a.name.cmp(&b.name))
-    });
+    sort_for_review(&mut results);
     Ok(results)
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-fn img_tag(png: &Option<Vec<u8>>, alt: &str) -> String {
-    match png {
-        Some(bytes) => format!(
-            "<img alt=\"{}\" src=\"data:image/png;base64,{}\">",
-            escape(alt),
-            base64::engine::general_purpose::STANDARD.encode(bytes)
-        ),
-        None => "<span class=missing>missing</span>".into(),
-    }
-}
-
-/// One self-contained HTML page (images embedded), every pair with its metrics, worst first.
-pub fn html_report(
+/// Copies the actual frames that differ (or are new) over the expected ones, atomically, and
+/// returns what it replaced or added. Frames missing from the actual side are left alone (a
+/// reference is never deleted by accepting).
+pub fn accept(
     expected: &Path,
     actual: &Path,
     results: &[PairResult],
-    tolerance: &Tolerance,
-) -> String {
-    let failed = results.iter().filter(|r| !r.passed()).count();
-    let mut html = String::new();
-    let _ = write!(
-        html,
-        "<!doctype html><meta charset=utf-8><title>rotviz diff: {failed} of {} differ</title>\
-<style>body{{font:14px system-ui,sans-serif;margin:1.5em}}table{{border-collapse:collapse}}\
-td,th{{border-bottom:1px solid #ddd;padding:6px;vertical-align:top;text-align:left}}\
-img{{max-width:100%;image-rendering:pixelated}}.fail{{color:#b00}}.pass{{color:#070}}\
-.missing{{color:#b00;font-style:italic}}</style>\
-<h1>rotviz diff</h1><p>expected <code>{}</code>, actual <code>{}</code>: <b class={}>{failed} of {} pairs differ</b>. \
-Tolerance: FLIP mean ≤ {}, pixels over FLIP {} ≤ {}{}.</p>\
-<table><tr><th>frame</th><th>verdict and metrics</th><th>expected | FLIP error | actual</th></tr>",
-        results.len(),
-        escape(&expected.display().to_string()),
-        escape(&actual.display().to_string()),
-        if failed > 0 { "fail" } else { "pass" },
-        results.len(),
-        tolerance.flip_mean,
-        tolerance.flip_level,
-        tolerance
-            .flip_pixels
-            .map_or("max(8, 0.02 % of pixels)".to_string(), |n| n.to_string()),
-        if tolerance.exact { ", exact" } else { "" },
-    );
-    for r in results {
-        let verdict = if r.passed() {
-            "<b class=pass>same</b>".to_string()
+) -> std::io::Result<Vec<String>> {
+    let mut done = Vec::new();
+    for r in results.iter().filter(|r| !r.passed()) {
+        if r.missing == Some("actual") {
+            continue;
+        }
+        let bytes = std::fs::read(actual.join(&r.name))?;
+        crate::output::write_atomically(&expected.join(&r.name), |out| {
+            std::io::Write::write_all(out, &bytes)
+        })?;
+        let what = if r.missing.is_some() {
+            "added"
         } else {
-            "<b class=fail>differs</b>".to_string()
+            "replaced"
         };
-        let details = match (&r.metrics, r.missing) {
-            (_, Some(side)) => format!("missing in {side}"),
-            (Some(m), None) => format!(
-                "{}<br>FLIP mean {:.4}, max {:.3}<br>{} px over FLIP level<br>max channel Δ {}<br>{} px ({:.3} %) over channel threshold",
-                m.reason.as_deref().map(escape).unwrap_or_default(),
-                m.flip_mean,
-                m.flip_max,
-                m.flip_pixels_over_level,
-                m.max_channel_difference,
-                m.pixels_over_threshold,
-                100.0 * m.share_over_threshold
-            ),
-            (None, None) => String::new(),
-        };
-        let picture = if r.missing.is_some() {
-            format!(
-                "{} {}",
-                img_tag(&r.expected_png, "expected"),
-                img_tag(&r.actual_png, "actual")
-            )
-        } else {
-            img_tag(&r.diff_png, "expected | FLIP | actual")
-        };
-        let _ = write!(
-            html,
-            "<tr><td><code>{}</code></td><td>{verdict}<br>{details}</td><td>{picture}</td></tr>",
-            escape(&r.name)
-        );
+        done.push(format!("{what} {}", expected.join(&r.name).display()));
     }
-    html.push_str("</table>\n");
-    html
+    Ok(done)
 }

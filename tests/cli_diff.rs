@@ -610,3 +610,75 @@ fn masks_and_per_file_tolerances_from_diff_toml() {
     assert!(stderr.contains("diff.toml"), "{stderr}");
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+/// The report in a real browser: the page's script runs (it sizes every image for the zoom)
+/// and a screenshot shows the boosted heatmap. Needs `chromium` (`apt-get install chromium`);
+/// run with `cargo test --test cli_diff -- --ignored`.
+#[test]
+#[ignore = "needs chromium, which a fresh machine and CI do not have"]
+fn the_report_works_in_a_browser() {
+    let root = scratch("browser");
+    let (expected, actual) = (root.join("expected"), root.join("actual"));
+    std::fs::create_dir_all(&expected).unwrap();
+    std::fs::create_dir_all(&actual).unwrap();
+    save(&expected, "f.png", &picture(200, 120, 40, [0, 0, 0, 255]));
+    save(&actual, "f.png", &picture(200, 120, 48, [0, 0, 0, 255]));
+    let report = root.join("report");
+    rotviz(&[
+        "diff",
+        expected.to_str().unwrap(),
+        actual.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let page = format!("file://{}", report.join("index.html").display());
+    let chromium = |extra: &[&str]| {
+        std::process::Command::new("chromium")
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+            ])
+            .arg(format!(
+                "--user-data-dir={}",
+                root.join("profile").display()
+            ))
+            .args(extra)
+            .arg(&page)
+            .output()
+            .expect("chromium runs")
+    };
+    let dom = String::from_utf8_lossy(&chromium(&["--dump-dom"]).stdout).into_owned();
+    // 200 px wide frames start at 2× zoom: the script set every image to 400 px.
+    assert!(
+        dom.contains("width: 400px"),
+        "the script did not run: {dom}"
+    );
+    let shot = root.join("shot.png");
+    chromium(&[
+        "--window-size=1400,900",
+        &format!("--screenshot={}", shot.display()),
+    ]);
+    let image = image::open(&shot).unwrap().to_rgba8();
+    // The heatmap is shown at 2× (400 × 240 px, nearly all of it magma's near-black), and the
+    // moved bar glows in it (magenta edges around the boosted-to-white bars).
+    let dark = image
+        .pixels()
+        .filter(|p| p[0] < 12 && p[1] < 12 && (4..24).contains(&p[2]))
+        .count();
+    let glow = image
+        .pixels()
+        .filter(|p| p[0] > 180 && p[2] > 180 && p[1] < 140)
+        .count();
+    assert!(dark > 60_000, "the heatmap is not shown large ({dark} px)");
+    assert!(
+        glow > 100,
+        "the heatmap does not show the change ({glow} px)"
+    );
+    std::fs::remove_dir_all(&root).unwrap();
+}

@@ -77,7 +77,7 @@ code{font:13px ui-monospace,monospace}\
 .controls{display:flex;gap:1.2em;align-items:center;flex-wrap:wrap;margin-bottom:8px}\
 .stage{overflow:auto;max-width:100%;max-height:85vh;background:#f4f4f4;border:1px solid #ccc}\
 .frame{position:relative;display:inline-block;line-height:0}\
-.frame img{image-rendering:pixelated;display:block}\
+.frame img{image-rendering:pixelated;display:block;height:auto}\
 .frame img.actual,.frame img.heat{position:absolute;left:0;top:0}\
 .frame img.heat{display:none}\
 .pair.heat .frame img.heat{display:block}.pair.heat .frame img.actual{display:none}\

@@ -144,10 +144,9 @@ struct RenderArgs {
     /// Plays of an APNG or GIF before it stops (default 0: forever)
     #[arg(long = "loop", value_name = "N")]
     r#loop: Option<u16>,
-    /// Video quality for .mp4/.webm/.mov, 0 (smallest) to 100 (near lossless)
-    #[arg(long, value_name = "Q", default_value_t = rotviz::output::animation::DEFAULT_QUALITY,
-          value_parser = clap::value_parser!(u8).range(0..=100))]
-    quality: u8,
+    /// Video quality for .mp4/.webm/.mov, 0 (smallest) to 100 (near lossless); default 65
+    #[arg(long, value_name = "Q", value_parser = clap::value_parser!(u8).range(0..=100))]
+    quality: Option<u8>,
     /// Render N frames spanning the scene's duration, first and last frame included
     #[arg(long, value_name = "N")]
     frames: Option<u64>,
@@ -452,6 +451,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
     let default_dir = PathBuf::from("out").join(&scene.name);
     let one_image = args.still.is_some() || args.sheet.is_some();
     let target = destination(args.out.as_deref(), format, one_image, default_dir)?;
+    check_options_apply(&args, &target)?;
     let run_frames = match (args.still, args.sheet) {
         (Some(_), _) => 1,
         (None, Some([c, r])) => {
@@ -526,7 +526,9 @@ fn render(args: RenderArgs) -> Result<(), String> {
                 format: format.unwrap_or(Format::Png),
                 hold: args.hold.unwrap_or_else(|| default_hold(&scene)),
                 loops: args.r#loop.filter(|&n| n > 0),
-                quality: args.quality,
+                quality: args
+                    .quality
+                    .unwrap_or(rotviz::output::animation::DEFAULT_QUALITY),
             },
         },
     };
@@ -545,6 +547,56 @@ fn render(args: RenderArgs) -> Result<(), String> {
     }
     if !args.quiet {
         note!("rotviz: wrote {wrote}");
+    }
+    Ok(())
+}
+
+/// Options that would change nothing for this output are mistakes worth saying.
+fn check_options_apply(
+    args: &RenderArgs,
+    target: &rotviz::output::animation::Destination,
+) -> Result<(), String> {
+    use rotviz::output::animation::{Destination, Format};
+    let format = match target {
+        Destination::File { format, .. } | Destination::Stdout(format) => Some(*format),
+        Destination::Sequence(_) => None,
+    };
+    let animation = format.is_some_and(Format::is_animation);
+    let video = matches!(format, Some(Format::Mp4 | Format::Webm | Format::Mov));
+    let misplaced = [
+        (
+            args.hold.is_some() && !animation,
+            "--hold",
+            "animation files (.apng .gif .mp4 .webm .mov)",
+        ),
+        (
+            args.r#loop.is_some() && !matches!(format, Some(Format::Apng | Format::Gif)),
+            "--loop",
+            ".apng and .gif (video players loop on their own)",
+        ),
+        (
+            args.quality.is_some() && !video,
+            "--quality",
+            ".mp4, .webm and .mov",
+        ),
+        (
+            args.resume && format.is_some(),
+            "--resume",
+            "PNG sequences (a folder)",
+        ),
+        (
+            (args.still.is_some() || args.sheet.is_some())
+                && (args.frames.is_some() || args.fps.is_some()),
+            "--frames and --fps",
+            "sequences and animations, not --still or --sheet",
+        ),
+    ];
+    for (wrong, flag, applies) in misplaced {
+        if wrong {
+            return Err(format!(
+                "{flag} is for {applies}; here it would change nothing"
+            ));
+        }
     }
     Ok(())
 }

@@ -389,8 +389,12 @@ fn webm_and_mov_go_through_ffmpeg_or_say_how_to_get_it() {
 #[test]
 fn the_extension_chooses_and_mistakes_are_clear() {
     let dir = scratch("routing");
-    let cases: [(&str, &[&str], &str); 5] = [
+    let cases: [(&str, &[&str], &str); 9] = [
         ("sweep.xyz", &[], "unknown extension .xyz"),
+        ("frames", &["--hold", "2"], "--hold is for animation files"),
+        ("clip.mp4", &["--loop", "2"], "--loop is for .apng and .gif"),
+        ("clip.gif", &["--quality", "80"], "--quality is for .mp4"),
+        ("clip.apng", &["--resume"], "--resume is for PNG sequences"),
         ("figure.png", &[], "--still"),
         ("figure.svg", &["--still", "1"], "not available yet"),
         ("clip.gif", &["--still", "1"], ".png"),

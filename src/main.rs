@@ -25,7 +25,8 @@ enum Command {
     Convert(ConvertArgs),
     /// Simulate a scene and print its state at every frame time (CSV or JSON).
     Simulate(SimulateArgs),
-    /// Render a scene (or a preset) to a PNG sequence with a manifest, or one still.
+    /// Render a scene (or a preset): a PNG sequence with a manifest, a still, a contact sheet,
+    /// or an animation (APNG, GIF, MP4, WebM, MOV).
     Render(RenderArgs),
     /// Compare two PNG files, or two directories of frames; exit 1 when they differ.
     Diff(DiffArgs),
@@ -48,9 +49,11 @@ rotviz completions zsh > \"${fpath[1]}/_rotviz\"\n  rotviz completions fish > ~/
 #[command(
     after_help = "Exit status: 0 within tolerance, 1 different (a size mismatch or a frame missing on \
 either side counts as different), 2 bad input (unreadable, not a PNG).\n\n\
-Default tolerance: fail when the FLIP mean exceeds 0.02 or more than max(8, 0.02% of the pixels) exceed \
-FLIP 0.2.\n\nExamples:\n  rotviz diff expected.png actual.png --out diff.png\n  \
-rotviz diff tests/golden out/run --report diff-report --json"
+Default tolerance: fail when more than max(8, 0.02% of the pixels) exceed FLIP 0.2, or the FLIP mean \
+exceeds 0.02. EXPECTED/diff.toml (or --config) can mask regions and set tolerances per file name.\n\n\
+Examples:\n  rotviz diff expected.png actual.png --out diff.png\n  \
+rotviz diff tests/golden out/run --report diff-report --junit diff-report/junit.xml\n  \
+rotviz diff tests/reference-frames out/ci --accept"
 )]
 struct DiffArgs {
     /// Expected: a PNG file or a directory of PNG frames

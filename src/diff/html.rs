@@ -54,17 +54,7 @@ pub fn escape(s: &str) -> String {
 
 /// An `id` for a pair: its name with anything outside `[A-Za-z0-9._-]` as `_`.
 pub fn anchor(name: &str) -> String {
-    let safe: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    format!("pair-{safe}")
+    format!("pair-{}", crate::output::safe_chars(name))
 }
 
 const STYLE: &str = "\

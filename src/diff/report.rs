@@ -211,18 +211,9 @@ pub struct ReportImages<'a> {
     pub all: bool,
 }
 
-/// A name safe in a file name and a URL: letters, digits, `-`, `_`, `.`; anything else `_`.
+/// A name safe in a file name and a URL, without its `.png`.
 fn file_stem_for(name: &str) -> String {
-    let stem = name.strip_suffix(".png").unwrap_or(name);
-    stem.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
+    crate::output::safe_chars(name.strip_suffix(".png").unwrap_or(name))
 }
 
 /// What every pair of a directory comparison shares.

@@ -82,6 +82,20 @@ impl Write for AtomicFile {
     }
 }
 
+/// `name` with every character but ASCII letters, digits, `-`, `_` and `.` replaced by `_`:
+/// safe in a file name, a URL and an HTML id.
+pub fn safe_chars(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 /// The folder a path is in (`.` for a bare file name).
 fn parent_dir(path: &Path) -> &Path {
     path.parent()

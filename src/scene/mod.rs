@@ -446,16 +446,7 @@ pub(crate) fn is_folder_name(name: &str) -> bool {
 /// A scene's default name from its file's stem, made safe as a folder name (`...toml` has the
 /// stem `..`, which would put its frames in the folder above).
 fn folder_name(stem: &str) -> String {
-    let cleaned: String = stem
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
+    let cleaned = crate::output::safe_chars(stem);
     let cleaned = cleaned.trim_start_matches('.');
     if cleaned.is_empty() {
         "scene".into()

@@ -1,0 +1,342 @@
+//! `rotviz._rotviz`: the rotviz library in-process, for the Python package `rotviz` (whose
+//! `__init__.py` turns these bytes and strings into numpy arrays, dicts and exceptions).
+//! Rendering releases the GIL; one renderer (adapter) per sample count serves the process.
+
+use std::sync::{Mutex, OnceLock};
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBytes;
+
+use rotviz::convert::{RotationInput, summarize};
+use rotviz::dynamics::Motion;
+use rotviz::job::{AnimationOptions, default_hold, render_animation, render_image};
+use rotviz::output::animation::Format;
+use rotviz::render::{Backend, Renderer};
+use rotviz::rotation::{Convention, EulerAngles};
+use rotviz::scene::{FrameTimes, Scene};
+
+pyo3::create_exception!(
+    _rotviz,
+    SceneError,
+    PyValueError,
+    "A scene that cannot be used; args are (message, line, column, origin)."
+);
+
+fn scene_error(e: rotviz::scene::SceneError) -> PyErr {
+    let (line, column) = e.position.unzip();
+    SceneError::new_err((e.to_string(), line, column, e.origin))
+}
+
+fn runtime(e: impl std::fmt::Display) -> PyErr {
+    PyRuntimeError::new_err(e.to_string())
+}
+
+/// Renderers by sample count, made on first use and kept for the process.
+static RENDERERS: Mutex<Vec<(Option<u32>, Renderer)>> = Mutex::new(Vec::new());
+
+fn with_renderer<T>(
+    samples: Option<u32>,
+    f: impl FnOnce(&mut Renderer) -> Result<T, String>,
+) -> Result<T, String> {
+    let mut all = RENDERERS.lock().unwrap_or_else(|p| p.into_inner());
+    let index = match all.iter().position(|(s, _)| *s == samples) {
+        Some(i) => i,
+        None => {
+            let backend = Backend::from_env().map_err(|e| e.to_string())?;
+            let renderer = Renderer::new(backend, samples).map_err(|e| e.to_string())?;
+            all.push((samples, renderer));
+            all.len() - 1
+        }
+    };
+    f(&mut all[index].1)
+}
+
+/// The JSON of `rotviz convert --json` for one rotation: `kind` is "euler", "matrix" or
+/// "quaternion".
+#[pyfunction]
+#[pyo3(signature = (kind, values, convention = "zxz-passive", degrees = false))]
+fn convert_json(kind: &str, values: Vec<f64>, convention: &str, degrees: bool) -> PyResult<String> {
+    let convention: Convention = convention
+        .parse()
+        .map_err(|e: rotviz::rotation::RotationError| PyValueError::new_err(e.to_string()))?;
+    let want = |n: usize| {
+        if values.len() == n {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!(
+                "{kind} needs {n} numbers, got {}",
+                values.len()
+            )))
+        }
+    };
+    if degrees && kind != "euler" {
+        return Err(PyValueError::new_err("degrees applies to euler only"));
+    }
+    let input = match kind {
+        "euler" => {
+            want(3)?;
+            let unit = |x: f64| if degrees { x.to_radians() } else { x };
+            RotationInput::Euler(EulerAngles::new(
+                unit(values[0]),
+                unit(values[1]),
+                unit(values[2]),
+            ))
+        }
+        "matrix" => {
+            want(9)?;
+            let v = &values;
+            RotationInput::Matrix([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]])
+        }
+        "quaternion" => {
+            want(4)?;
+            RotationInput::EulerParameters([values[0], values[1], values[2], values[3]])
+        }
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "unknown input {other:?}: euler, matrix or quaternion"
+            )));
+        }
+    };
+    summarize(input, convention)
+        .map(|s| s.to_json())
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// A validated scene, its motion built on first use.
+#[pyclass(name = "SceneCore", frozen)]
+struct SceneCore {
+    scene: Scene,
+    motion: OnceLock<Result<Motion, String>>,
+}
+
+impl SceneCore {
+    fn new(scene: Scene) -> Self {
+        Self {
+            scene,
+            motion: OnceLock::new(),
+        }
+    }
+
+    fn motion(&self) -> PyResult<&Motion> {
+        self.motion
+            .get_or_init(|| self.scene.build_motion().map_err(|e| e.to_string()))
+            .as_ref()
+            .map_err(|e| {
+                SceneError::new_err((
+                    e.clone(),
+                    None::<usize>,
+                    None::<usize>,
+                    self.scene.origin.clone(),
+                ))
+            })
+    }
+
+    fn size(&self, width: Option<u32>, height: Option<u32>) -> PyResult<[u32; 2]> {
+        let [w, h] = self.scene.output.size;
+        let size = [width.unwrap_or(w), height.unwrap_or(h)];
+        let max = rotviz::scene::MAX_IMAGE_SIDE;
+        if size.iter().any(|&s| s == 0 || s > max) {
+            return Err(PyValueError::new_err(format!(
+                "width and height must be 1 to {max}, got {}×{}",
+                size[0], size[1]
+            )));
+        }
+        Ok(size)
+    }
+}
+
+#[pymethods]
+impl SceneCore {
+    /// Scene text; `origin` names it in errors, and the scene is called "scene" unless its
+    /// `name` key says otherwise.
+    #[staticmethod]
+    #[pyo3(signature = (text, origin = "<string>"))]
+    fn from_toml(text: &str, origin: &str) -> PyResult<Self> {
+        Scene::parse(text, origin, "scene")
+            .map(Self::new)
+            .map_err(scene_error)
+    }
+
+    #[staticmethod]
+    fn from_file(path: std::path::PathBuf) -> PyResult<Self> {
+        Scene::from_path(&path).map(Self::new).map_err(scene_error)
+    }
+
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        rotviz::scene::preset(name)
+            .map(Self::new)
+            .map_err(scene_error)
+    }
+
+    #[staticmethod]
+    fn presets() -> Vec<(String, String)> {
+        rotviz::scene::presets()
+            .iter()
+            .map(|p| (p.name.to_string(), p.summary.to_string()))
+            .collect()
+    }
+
+    #[getter]
+    fn name(&self) -> &str {
+        &self.scene.name
+    }
+
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.scene.duration
+    }
+
+    #[getter]
+    fn fps(&self) -> f64 {
+        self.scene.output.fps
+    }
+
+    #[getter]
+    fn size_default(&self) -> (u32, u32) {
+        (self.scene.output.size[0], self.scene.output.size[1])
+    }
+
+    #[getter]
+    fn frame_count(&self) -> u64 {
+        self.scene.frame_count
+    }
+
+    #[getter]
+    fn source(&self) -> &str {
+        &self.scene.source
+    }
+
+    /// The `rotviz simulate` CSV of the scene's frame times.
+    fn simulate_csv(&self, py: Python<'_>) -> PyResult<String> {
+        let motion = self.motion()?;
+        let scene = &self.scene;
+        py.detach(|| {
+            let mut out = Vec::new();
+            rotviz::simulate::write_csv(scene, motion, &mut out)
+                .map_err(|e| e.to_string())
+                .and_then(|()| String::from_utf8(out).map_err(|e| e.to_string()))
+        })
+        .map_err(runtime)
+    }
+
+    /// Frame k of n spanning the duration (n = None: the scene's own frame times): its time.
+    #[pyo3(signature = (k, n = None))]
+    fn frame_time(&self, k: u64, n: Option<u64>) -> PyResult<f64> {
+        let times = FrameTimes::for_run(&self.scene, n, None).map_err(PyValueError::new_err)?;
+        if k >= times.count {
+            return Err(PyValueError::new_err(format!(
+                "frame {k} of {}",
+                times.count
+            )));
+        }
+        Ok(times.time(k))
+    }
+
+    /// RGBA8 pixels of the instant t: (bytes, width, height).
+    #[pyo3(signature = (t, width = None, height = None))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        width: Option<u32>,
+        height: Option<u32>,
+    ) -> PyResult<(Bound<'py, PyBytes>, u32, u32)> {
+        if !(t.is_finite() && (0.0..=self.scene.duration).contains(&t)) {
+            return Err(PyValueError::new_err(format!(
+                "t = {t}: the time must be within the scene's duration, 0 to {} s",
+                self.scene.duration
+            )));
+        }
+        let size = self.size(width, height)?;
+        let motion = self.motion()?;
+        let scene = &self.scene;
+        let image = py
+            .detach(|| {
+                with_renderer(scene.figure.msaa_request(), |r| {
+                    render_image(scene, motion, r, t, size).map_err(|e| e.to_string())
+                })
+            })
+            .map_err(runtime)?;
+        Ok((PyBytes::new(py, &image.pixels), image.width, image.height))
+    }
+
+    /// The still at t as PNG bytes, exactly as `rotviz render --still` writes it.
+    #[pyo3(signature = (t, width = None, height = None))]
+    fn still_png<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        width: Option<u32>,
+        height: Option<u32>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
+        let (pixels, w, h) = self.render(py, t, width, height)?;
+        let image = rotviz::render::Image {
+            width: w,
+            height: h,
+            pixels: pixels.as_bytes().to_vec(),
+        };
+        let png = rotviz::output::sequence::encode_png(&image).map_err(runtime)?;
+        Ok(PyBytes::new(py, &png))
+    }
+
+    /// An animation file's bytes: format "mp4", "apng", "gif" (or "webm", "mov" with ffmpeg).
+    #[pyo3(signature = (format = "mp4", width = None, height = None, frames = None, fps = None, hold = None, loops = None, quality = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn animate<'py>(
+        &self,
+        py: Python<'py>,
+        format: &str,
+        width: Option<u32>,
+        height: Option<u32>,
+        frames: Option<u64>,
+        fps: Option<f64>,
+        hold: Option<f64>,
+        loops: Option<u16>,
+        quality: Option<u8>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
+        let format: Format = format.parse().map_err(PyValueError::new_err)?;
+        if !format.is_animation() {
+            return Err(PyValueError::new_err(
+                "png holds one frame: use still(t, path) or render(t)",
+            ));
+        }
+        format.availability().map_err(PyValueError::new_err)?;
+        let size = self.size(width, height)?;
+        let scene = &self.scene;
+        let times = FrameTimes::for_run(scene, frames, fps).map_err(PyValueError::new_err)?;
+        scene
+            .check_run(times.count, size)
+            .map_err(|over| PyValueError::new_err(over.message))?;
+        let options = AnimationOptions {
+            times,
+            size,
+            format,
+            hold: hold.unwrap_or_else(|| default_hold(scene)),
+            loops: loops.filter(|&n| n > 0),
+            quality: quality.unwrap_or(rotviz::output::animation::DEFAULT_QUALITY),
+        };
+        let motion = self.motion()?;
+        let bytes = py
+            .detach(|| {
+                with_renderer(scene.figure.msaa_request(), |r| {
+                    let mut out = Vec::new();
+                    render_animation(scene, motion, r, &options, &mut out, &mut |_, _| {})
+                        .map(|_| out)
+                        .map_err(|e| e.to_string())
+                })
+            })
+            .map_err(runtime)?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+}
+
+#[pymodule]
+fn _rotviz(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(convert_json, m)?)?;
+    m.add_class::<SceneCore>()?;
+    m.add("SceneError", m.py().get_type::<SceneError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,213 @@
+"""The Python package against the command line: the same conversions, the same simulation,
+the same pixels, the same errors; animations that decode. ROTVIZ_BIN names the `rotviz`
+binary to compare with (.ci/run sets it)."""
+
+import base64
+import json
+import os
+import re
+import struct
+import subprocess
+import sys
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rotviz
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = os.environ.get("ROTVIZ_BIN", str(ROOT / "target" / "debug" / "rotviz"))
+
+
+def cli(*args: str) -> bytes:
+    assert Path(BIN).is_file(), f"no rotviz binary at {BIN}; build it or set ROTVIZ_BIN"
+    return subprocess.run([BIN, *args], check=True, capture_output=True).stdout
+
+
+def decode_png(data: bytes) -> np.ndarray:
+    """An 8-bit RGBA PNG's pixels, by the book (no image library in the test)."""
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    at, idat, width, height = 8, b"", 0, 0
+    while at < len(data):
+        (length,) = struct.unpack(">I", data[at : at + 4])
+        kind, body = data[at + 4 : at + 8], data[at + 8 : at + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert (depth, colour) == (8, 6), "RGBA8"
+        elif kind == b"IDAT":
+            idat += body
+        at += 12 + length
+    raw = zlib.decompress(idat)
+    stride, bpp = width * 4, 4
+    out = np.zeros((height, stride), dtype=np.uint8)
+    prev = np.zeros(stride, dtype=np.int32)
+    for y in range(height):
+        f = raw[y * (stride + 1)]
+        line = np.frombuffer(raw[y * (stride + 1) + 1 : (y + 1) * (stride + 1)], dtype=np.uint8).astype(np.int32)
+        cur = np.zeros(stride, dtype=np.int32)
+        for x in range(stride):
+            a = cur[x - bpp] if x >= bpp else 0
+            b = prev[x]
+            c = prev[x - bpp] if x >= bpp else 0
+            if f == 0:
+                p = 0
+            elif f == 1:
+                p = a
+            elif f == 2:
+                p = b
+            elif f == 3:
+                p = (a + b) // 2
+            else:
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                p = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+            cur[x] = (line[x] + p) & 0xFF
+        out[y] = cur
+        prev = cur
+    return out.reshape(height, width, 4)
+
+
+def test_convert_agrees_with_the_command_line():
+    ours = rotviz.convert(euler=(60, 40, 75), degrees=True)
+    theirs = json.loads(cli("convert", "--euler", "60", "40", "75", "--degrees", "--json"))
+    assert set(ours) == set(theirs)
+    assert isinstance(ours["matrix"], np.ndarray) and ours["matrix"].shape == (3, 3)
+    assert np.array_equal(ours["matrix"], np.array(theirs["matrix"]))
+    assert ours["angle"] == theirs["angle"]
+    assert ours["cayley_klein"]["alpha"] == complex(*theirs["cayley_klein"]["alpha"])
+    # Other inputs and conventions, and a matrix round trip.
+    back = rotviz.convert(matrix=ours["matrix"])
+    assert np.allclose(back["matrix"], ours["matrix"], atol=1e-15)
+    zyx = rotviz.convert(quaternion=(1, 0, 0, 0), convention="zyx-active")
+    assert np.array_equal(zyx["matrix"], np.eye(3))
+    with pytest.raises(ValueError):
+        rotviz.convert(euler=(1, 2))
+    with pytest.raises(ValueError):
+        rotviz.convert(euler=(1, 2, 3), convention="abc")
+
+
+def test_simulate_matches_the_csv():
+    ours = rotviz.Scene.preset("ex14-symmetric-box").simulate()
+    csv = cli("simulate", "--preset", "ex14-symmetric-box").decode()
+    header, *rows = csv.strip().split("\n")
+    names = header.split(",")
+    table = np.array([[float(v) for v in r.split(",")] for r in rows])
+    for i, name in enumerate(names):
+        assert np.array_equal(ours[name], table[:, i]), name
+    assert ours["A"].shape == (len(rows), 3, 3)
+    assert np.array_equal(ours["A"][7], table[7, names.index("a11") :].reshape(3, 3))
+    assert np.array_equal(ours["omega"][:, 2], table[:, names.index("omega_z")])
+    assert ours["t"][-1] == 10.0
+
+
+def test_render_is_the_still_of_the_command_line(tmp_path):
+    scene = rotviz.Scene.preset("euler-sweep")
+    pixels = scene.render(2.5, 320, 180)
+    assert pixels.shape == (180, 320, 4) and pixels.dtype == np.uint8
+    path = tmp_path / "cli.png"
+    cli("render", "--preset", "euler-sweep", "--still", "2.5", "--size", "320x180", "--quiet", "--out", str(path))
+    theirs = path.read_bytes()
+    ours = tmp_path / "ours.png"
+    scene.still(2.5, str(ours), 320, 180)
+    assert ours.read_bytes() == theirs, "the same PNG, byte for byte"
+    assert np.array_equal(decode_png(theirs), pixels), "the array is the PNG's pixels"
+    # Frames: the scene's own times, or n spanning the duration.
+    frames = list(scene.frames(3, 64, 36))
+    assert len(frames) == 3 and not np.array_equal(frames[0], frames[2])
+    assert np.array_equal(frames[2], scene.render(4.0, 64, 36))
+    with pytest.raises(ValueError):
+        scene.render(99.0)
+    with pytest.raises(ValueError):
+        scene.still(1.0, str(tmp_path / "fig.svg"))
+
+
+def test_scene_errors_carry_line_and_column():
+    text = "[body]\nhalf_extents = [1, 1, 1, 4]\nmass = 1\n[motion]\ntype = \"torque_free\"\nduration = 1\n"
+    with pytest.raises(rotviz.SceneError) as info:
+        rotviz.Scene.from_toml(text, "bad.toml")
+    e = info.value
+    assert (e.line, e.column) == (2, 16)
+    assert "expected an array of 3 numbers, got 4" in str(e)
+    assert str(e).startswith("bad.toml:2:16:")
+    # The same message as the command line's.
+    bad = Path(os.environ.get("TMPDIR", "/tmp")) / f"rotviz-py-bad-{os.getpid()}.toml"
+    bad.write_text(text)
+    try:
+        out = subprocess.run([BIN, "simulate", str(bad)], capture_output=True, text=True)
+        assert out.returncode == 2
+        with pytest.raises(rotviz.SceneError) as again:
+            rotviz.Scene.from_file(str(bad))
+        assert out.stderr.strip() == f"rotviz: {again.value}"
+    finally:
+        bad.unlink()
+    with pytest.raises(rotviz.SceneError):
+        rotviz.Scene.preset("no-such-preset")
+    with pytest.raises(rotviz.SceneError):
+        rotviz.Scene(body={"half_extents": [1, 1, 1], "mass": -1}, motion={"type": "torque_free", "duration": 1})
+
+
+def test_keyword_scenes_mirror_the_tables():
+    scene = rotviz.Scene(
+        body={"half_extents": [1.0, 1.0, 0.5], "mass": 3.0},
+        motion={"type": "torque_free", "euler": [0.0, 0.3, 0.0], "omega": [0.6, -0.2, 2.0], "duration": 10.0},
+        output={"fps": 30.0, "size": [1280, 720]},
+        name="ex14-symmetric-box",
+    )
+    preset = rotviz.Scene.preset("ex14-symmetric-box")
+    assert scene.name == "ex14-symmetric-box"
+    a, b = scene.simulate(), preset.simulate()
+    assert np.array_equal(a["A"], b["A"])
+
+
+def _html_payload(html: str) -> tuple:
+    m = re.search(r'src="data:([^;]+);base64,([^"]+)"', html)
+    assert m, html[:200]
+    return m.group(1), base64.b64decode(m.group(2))
+
+
+def test_inline_animations_hold_decodable_files(tmp_path):
+    scene = rotviz.Scene.preset("euler-sweep")
+    apng = scene.animate("apng", 96, 54, frames=6)
+    kind, data = _html_payload(apng._repr_html_())
+    assert kind == "image/apng" and apng._repr_html_().startswith("<img")
+    actl = data.index(b"acTL")
+    (num_frames, plays) = struct.unpack(">II", data[actl + 4 : actl + 12])
+    assert (num_frames, plays) == (6, 0)
+    # The first frame is the still at t = 0.
+    first = decode_png(data)
+    assert np.array_equal(first, scene.render(0.0, 96, 54))
+    gif = scene.animate("gif", 96, 54, frames=4)
+    kind, data = _html_payload(gif._repr_html_())
+    assert kind == "image/gif" and data[:6] == b"GIF89a"
+    mp4 = scene.animate("mp4", 96, 54, frames=4)
+    html = mp4._repr_html_()
+    assert html.startswith("<video")
+    kind, data = _html_payload(html)
+    assert kind == "video/mp4" and data[4:8] == b"ftyp"
+    assert data.index(b"moov") < data.index(b"mdat"), "fast start"
+    mp4.save(str(tmp_path / "sweep.mp4"))
+    assert (tmp_path / "sweep.mp4").read_bytes() == mp4.data
+    # The same bytes as the command line writes.
+    path = tmp_path / "cli.gif"
+    cli("render", "--preset", "euler-sweep", "--frames", "4", "--size", "96x54", "--quiet", "--out", str(path))
+    assert path.read_bytes() == gif.data
+    with pytest.raises(ValueError):
+        scene.animate("png")
+
+
+def test_the_lecture_example_runs(tmp_path):
+    import matplotlib  # noqa: F401  (the example plots with it; .ci/run installs it)
+
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "lecture.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    html = (tmp_path / "sweep.html").read_text()
+    kind, data = _html_payload(html)
+    assert kind == "video/mp4" and data[4:8] == b"ftyp"
+    assert (tmp_path / "omega.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    box = (tmp_path / "box.png").read_bytes()
+    assert struct.unpack(">II", box[16:24]) == (640, 360)

@@ -211,3 +211,25 @@ def test_the_lecture_example_runs(tmp_path):
     assert (tmp_path / "omega.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     box = (tmp_path / "box.png").read_bytes()
     assert struct.unpack(">II", box[16:24]) == (640, 360)
+
+
+def test_rendering_releases_the_gil():
+    import threading
+    import time
+
+    scene = rotviz.Scene.preset("tennis-racket")
+    done = threading.Event()
+    ticks = 0
+
+    def work():
+        scene.animate("apng", 320, 180, frames=40)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    # While the animation renders, this thread keeps running Python code.
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    assert ticks > 20, f"the main thread ran {ticks} times while rendering"

@@ -68,6 +68,13 @@ fn still(dir: &Path, t: &str) -> image::RgbaImage {
     image::open(&path).unwrap().to_rgba8()
 }
 
+/// A lossy frame (palette, H.264) looks like the still at t = 0: FLIP mean under `limit`.
+fn assert_near_still(dir: &Path, frame: &image::RgbaImage, limit: f64) {
+    let tolerance = rotviz::diff::Tolerance::default();
+    let m = rotviz::diff::compare(&still(dir, "0"), frame, &tolerance).metrics;
+    assert!(m.flip_mean < limit, "FLIP mean {}", m.flip_mean);
+}
+
 #[test]
 fn apng_has_every_frame_with_exact_delays() {
     let dir = scratch("apng");
@@ -150,16 +157,7 @@ fn gif_has_every_frame_its_timing_and_transparency() {
     assert_eq!(delays[20], 120);
     // The palette keeps the figure: the first frame is close to the still.
     let first = image::RgbaImage::from_raw(160, 90, frames[0].clone()).unwrap();
-    let comparison = rotviz::diff::compare(
-        &still(&dir, "0"),
-        &first,
-        &rotviz::diff::Tolerance::default(),
-    );
-    assert!(
-        comparison.metrics.flip_mean < 0.05,
-        "FLIP mean {}",
-        comparison.metrics.flip_mean
-    );
+    assert_near_still(&dir, &first, 0.05);
     assert_eq!(sweep(&dir.join("again.gif"), &[]).0, 0);
     assert!(std::fs::read(dir.join("again.gif")).unwrap() == bytes);
     // A transparent background stays transparent.
@@ -279,16 +277,7 @@ fn mp4_is_fast_start_h264_that_decodes_without_ffmpeg() {
         let i = (y as usize * 160 + x as usize) * 3;
         image::Rgba([rgb[i], rgb[i + 1], rgb[i + 2], 255])
     });
-    let comparison = rotviz::diff::compare(
-        &still(&dir, "0"),
-        &first,
-        &rotviz::diff::Tolerance::default(),
-    );
-    assert!(
-        comparison.metrics.flip_mean < 0.06,
-        "FLIP mean {}",
-        comparison.metrics.flip_mean
-    );
+    assert_near_still(&dir, &first, 0.06);
     // Deterministic, and the sidecar's hash is the file's.
     assert_eq!(sweep(&dir.join("again.mp4"), &[]).0, 0);
     assert!(std::fs::read(dir.join("again.mp4")).unwrap() == bytes);

@@ -18,6 +18,15 @@ fn picture(w: u32, h: u32, bar_x: u32, color: [u8; 4]) -> RgbaImage {
     img
 }
 
+/// A scratch folder with empty `expected/` and `actual/` inside.
+fn two_dirs(name: &str) -> (std::path::PathBuf, std::path::PathBuf, std::path::PathBuf) {
+    let root = scratch(name);
+    let (expected, actual) = (root.join("expected"), root.join("actual"));
+    std::fs::create_dir_all(&expected).unwrap();
+    std::fs::create_dir_all(&actual).unwrap();
+    (root, expected, actual)
+}
+
 fn save(dir: &Path, name: &str, img: &RgbaImage) -> String {
     let path = dir.join(name);
     img.save(&path).unwrap();
@@ -101,10 +110,7 @@ fn bad_input_exits_2() {
 
 #[test]
 fn directories_pair_frames_and_report_worst_first() {
-    let root = scratch("dirs");
-    let (expected, actual) = (root.join("expected"), root.join("actual"));
-    std::fs::create_dir_all(&expected).unwrap();
-    std::fs::create_dir_all(&actual).unwrap();
+    let (root, expected, actual) = two_dirs("dirs");
     for k in 0..4 {
         let name = format!("frame_{k:05}.png");
         save(&expected, &name, &picture(80, 60, 20, [0, 0, 0, 255]));
@@ -281,10 +287,7 @@ fn huge_images_are_refused_before_decoding() {
 /// new and a missing frame: parsed, not grepped.
 #[test]
 fn report_junit_and_summary_parse_and_agree() {
-    let root = scratch("formats");
-    let (expected, actual) = (root.join("expected"), root.join("actual"));
-    std::fs::create_dir_all(&expected).unwrap();
-    std::fs::create_dir_all(&actual).unwrap();
+    let (root, expected, actual) = two_dirs("formats");
     let bar = [0, 0, 0, 255];
     for (name, x) in [
         ("a.png", 20),
@@ -498,10 +501,7 @@ fn json_echoes_the_tolerance_applied() {
 
 #[test]
 fn accept_replaces_differing_references_and_never_silently_in_ci() {
-    let root = scratch("accept");
-    let (expected, actual) = (root.join("expected"), root.join("actual"));
-    std::fs::create_dir_all(&expected).unwrap();
-    std::fs::create_dir_all(&actual).unwrap();
+    let (root, expected, actual) = two_dirs("accept");
     let bar = [0, 0, 0, 255];
     save(&expected, "same.png", &picture(80, 60, 20, bar));
     save(&actual, "same.png", &picture(80, 60, 20, bar));
@@ -564,10 +564,7 @@ fn accept_replaces_differing_references_and_never_silently_in_ci() {
 
 #[test]
 fn masks_and_per_file_tolerances_from_diff_toml() {
-    let root = scratch("masks");
-    let (expected, actual) = (root.join("expected"), root.join("actual"));
-    std::fs::create_dir_all(&expected).unwrap();
-    std::fs::create_dir_all(&actual).unwrap();
+    let (root, expected, actual) = two_dirs("masks");
     let bar = [0, 0, 0, 255];
     // The bar moves in "clock.png" (masked) and in "loose.png" (a looser tolerance).
     save(&expected, "clock.png", &picture(80, 60, 20, bar));
@@ -617,10 +614,7 @@ fn masks_and_per_file_tolerances_from_diff_toml() {
 #[test]
 #[ignore = "needs chromium, which a fresh machine and CI do not have"]
 fn the_report_works_in_a_browser() {
-    let root = scratch("browser");
-    let (expected, actual) = (root.join("expected"), root.join("actual"));
-    std::fs::create_dir_all(&expected).unwrap();
-    std::fs::create_dir_all(&actual).unwrap();
+    let (root, expected, actual) = two_dirs("browser");
     save(&expected, "f.png", &picture(200, 120, 40, [0, 0, 0, 255]));
     save(&actual, "f.png", &picture(200, 120, 48, [0, 0, 0, 255]));
     let report = root.join("report");

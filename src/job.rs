@@ -124,12 +124,18 @@ pub fn render_to(
                     .map_or(2, |n| n.get())
                     .clamp(1, 8),
             };
-            let manifest = render_sequence(scene, motion, renderer, &options, progress)?;
-            Ok(format!(
-                "{} frames to {}",
-                manifest.frames.len(),
-                dir.display()
-            ))
+            let SequenceOutcome { manifest, drawn } =
+                render_sequence(scene, motion, renderer, &options, progress)?;
+            let count = manifest.frames.len() as u64;
+            let kept = if *resume {
+                format!(
+                    " (drew {drawn}, kept {} from the earlier run)",
+                    count - drawn
+                )
+            } else {
+                String::new()
+            };
+            Ok(format!("{count} frames{kept} to {}", dir.display()))
         }
         Destination::File { path, format } => {
             if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
@@ -416,6 +422,14 @@ fn sized_figure(scene: &Scene, motion: &Motion, size: [u32; 2]) -> Result<Figure
     }
 }
 
+/// What a sequence run did: its manifest, and how many frames it drew (the rest were kept from
+/// an earlier run by `--resume`).
+#[derive(Debug, Clone)]
+pub struct SequenceOutcome {
+    pub manifest: Manifest,
+    pub drawn: u64,
+}
+
 /// Renders a PNG sequence with its manifest. `progress(done, total)` is called as frames finish.
 pub fn render_sequence(
     scene: &Scene,
@@ -423,7 +437,7 @@ pub fn render_sequence(
     renderer: &mut Renderer,
     options: &SequenceOptions,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<Manifest, JobError> {
+) -> Result<SequenceOutcome, JobError> {
     let dir = &options.out_dir;
     let io_error = |path: &Path| {
         let path = path.to_path_buf();
@@ -469,7 +483,10 @@ pub fn render_sequence(
             let count = options.times.count;
             if previous.complete && reused.len() as u64 == count {
                 progress(count, count);
-                return Ok(previous.clone());
+                return Ok(SequenceOutcome {
+                    manifest: previous.clone(),
+                    drawn: 0,
+                });
             }
             reused
         }
@@ -500,6 +517,7 @@ pub fn render_sequence(
             None => to_draw.push(k),
         }
     }
+    let drawn = to_draw.len() as u64;
     let mut each = |k: u64, t: f64, image: Image| -> Result<(), JobError> {
         writer
             .push(k, t, frame_file_name(k, total), image)
@@ -537,7 +555,7 @@ pub fn render_sequence(
     manifest
         .write(&manifest_path)
         .map_err(io_error(&manifest_path))?;
-    Ok(manifest)
+    Ok(SequenceOutcome { manifest, drawn })
 }
 
 /// Removes sequence frames (`frame_<digits>.png`) other than those this run keeps: frames of

@@ -182,6 +182,15 @@ fn frames_written_after_the_last_manifest_update_are_kept_on_resume() {
     let resumed = manifest(&dir);
     assert_eq!(resumed["frames"], full["frames"]);
     assert_eq!(resumed["complete"], true);
+    // Resuming says what it did.
+    std::fs::remove_file(dir.join("frame_00003.png")).unwrap();
+    let loud: Vec<String> = resume.iter().filter(|a| *a != "--quiet").cloned().collect();
+    let (code, _, stderr) = run(&loud);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr.contains("8 frames (drew 1, kept 7 from the earlier run)"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -314,3 +314,28 @@ fn figure_errors_name_the_key_line() {
         "dynamic scenes show ω and the trail by default"
     );
 }
+
+#[test]
+fn degrees_in_the_radians_key_and_keys_of_other_motions_are_errors() {
+    let sweep = "[body]\nhalf_extents = [1, 0.6, 0.3]\nmass = 1\n[motion]\ntype = \"euler_sweep\"\nduration = 4\n";
+    let e = error(&format!("{sweep}euler_target = [60, 40, 75]\n"));
+    assert!(
+        e.starts_with("test.toml:7:") && e.contains("euler_deg_target"),
+        "{e}"
+    );
+    // Radians within range, and degrees in the degrees key, are fine.
+    parse(&format!("{sweep}euler_target = [1.0, 0.7, 1.3]\n")).unwrap();
+    parse(&format!("{sweep}euler_deg_target = [60, 40, 75]\n")).unwrap();
+    let e = error(&format!(
+        "{sweep}euler_deg_target = [60, 40, 75]\n[figure]\neuler_axis = true\n"
+    ));
+    assert!(
+        e.starts_with("test.toml:9:") && e.contains("euler_theorem"),
+        "{e}"
+    );
+    let theorem = sweep.replace("euler_sweep", "euler_theorem");
+    parse(&format!(
+        "{theorem}euler_deg_target = [60, 40, 75]\n[figure]\neuler_axis = true\n"
+    ))
+    .unwrap();
+}

@@ -110,6 +110,12 @@ impl FigureSpec {
     /// Fills in defaults: the Euler-angle constructions for prescribed motions, ω, L and the
     /// z′ trail for dynamic ones.
     pub(super) fn resolve(raw: RawFigure, motion_type: &str) -> Result<Self, String> {
+        // Keys drawn from one motion type's construction are mistakes on another.
+        if raw.euler_axis == Some(true) && motion_type != "euler_theorem" {
+            return Err(format!(
+                "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
+            ));
+        }
         let dynamic = matches!(motion_type, "torque_free" | "heavy_top");
         let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
         let spec = FigureSpec {

@@ -397,6 +397,18 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                     format!("an {kind} needs `euler_target` or `euler_deg_target`"),
                 )
             })?;
+            // θ beyond π in radians is nearly always degrees written into the radians key.
+            if let Some(r) = &m.euler_target
+                && r.get_ref().0[1].abs() > std::f64::consts::PI
+            {
+                return Err(cx.spanned(
+                    r,
+                    format!(
+                        "`euler_target` is in radians, and θ = {} is more than π: for degrees write `euler_deg_target`",
+                        r.get_ref().0[1]
+                    ),
+                ));
+            }
             let easing = m.easing.as_ref().map(|e| *e.get_ref()).unwrap_or_default();
             let target = EulerAngles::new(target[0], target[1], target[2]);
             if kind == "euler_sweep" {

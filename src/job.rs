@@ -12,7 +12,7 @@ use crate::output::animation::{
     Destination, FileManifest, Format, Playback, animation_writer, sidecar_path,
 };
 use crate::output::sequence::{
-    FrameRecord, Manifest, SequenceWriter, encode_png, frame_file_name, frame_index,
+    FrameRecord, Manifest, SequenceWriter, encode_png, frame_file_name, frame_index, hex,
     reusable_frames, sha256_hex,
 };
 use crate::output::{AtomicFile, DirLock, LockError, remove_stale_temporaries};
@@ -267,7 +267,7 @@ pub fn render_animation(
         let total = options.times.count;
         let mut done = 0;
         let mut each = |_k: u64, _t: f64, image: Image| -> Result<(), JobError> {
-            writer.push(&image).map_err(encode_error)?;
+            writer.push(image).map_err(encode_error)?;
             done += 1;
             progress(done, total);
             Ok(())
@@ -323,11 +323,7 @@ impl<'a> HashingWriter<'a> {
 
     fn finish(self) -> (u64, String) {
         use sha2::Digest;
-        let digest = self.hash.finalize();
-        (
-            self.bytes,
-            digest.iter().map(|b| format!("{b:02x}")).collect(),
-        )
+        (self.bytes, hex(&self.hash.finalize()))
     }
 }
 

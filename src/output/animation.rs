@@ -217,9 +217,11 @@ impl Playback {
     }
 }
 
-/// A writer of one animation: frames in order, then `finish`.
+/// A writer of one animation: frames in order, then `finish`. Frames are handed over, so a
+/// writer that keeps or sends one on (the GIF quantisers, the last frame for the hold) need
+/// not copy it.
 pub trait AnimationWriter {
-    fn push(&mut self, image: &Image) -> io::Result<()>;
+    fn push(&mut self, image: Image) -> io::Result<()>;
     fn finish(self: Box<Self>) -> io::Result<()>;
 }
 
@@ -317,7 +319,7 @@ impl<'a> ApngWriter<'a> {
 }
 
 impl AnimationWriter for ApngWriter<'_> {
-    fn push(&mut self, image: &Image) -> io::Result<()> {
+    fn push(&mut self, image: Image) -> io::Result<()> {
         let p = &self.playback;
         let frame = 1.0 / p.fps;
         let last = self.written + 1 == p.frame_count;
@@ -455,11 +457,11 @@ impl<'a> GifWriter<'a> {
 }
 
 impl AnimationWriter for GifWriter<'_> {
-    fn push(&mut self, image: &Image) -> io::Result<()> {
+    fn push(&mut self, image: Image) -> io::Result<()> {
         self.jobs
             .as_ref()
             .expect("writer is open")
-            .send((self.sent, image.clone()))
+            .send((self.sent, image))
             .map_err(|_| io::Error::other("the GIF quantiser threads stopped"))?;
         self.sent += 1;
         self.receive(false)

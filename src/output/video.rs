@@ -108,8 +108,8 @@ impl<'a> Mp4Writer<'a> {
 
 #[cfg(feature = "mp4")]
 impl AnimationWriter for Mp4Writer<'_> {
-    fn push(&mut self, image: &Image) -> io::Result<()> {
-        let rgb = rgb_even(image, self.size.0, self.size.1);
+    fn push(&mut self, image: Image) -> io::Result<()> {
+        let rgb = rgb_even(&image, self.size.0, self.size.1);
         self.encode(&rgb)?;
         self.last = Some(rgb);
         Ok(())
@@ -268,9 +268,9 @@ impl<'a> FfmpegWriter<'a> {
 }
 
 impl AnimationWriter for FfmpegWriter<'_> {
-    fn push(&mut self, image: &Image) -> io::Result<()> {
+    fn push(&mut self, image: Image) -> io::Result<()> {
         self.write_raw(&image.pixels)?;
-        self.last = Some(image.pixels.clone());
+        self.last = Some(image.pixels);
         Ok(())
     }
 

@@ -136,7 +136,9 @@ impl AnimationWriter for Mp4Writer<'_> {
 pub(crate) struct FfmpegWriter<'a> {
     child: Child,
     out: Box<dyn Write + 'a>,
-    copier: Option<std::thread::JoinHandle<io::Result<Vec<u8>>>>,
+    /// ffmpeg's output as it comes, read on a thread (so that neither side blocks on a full
+    /// pipe) and written to `out` between frames: memory stays flat.
+    chunks: std::sync::mpsc::Receiver<io::Result<Vec<u8>>>,
     playback: Playback,
     last: Option<Vec<u8>>,
 }
@@ -243,18 +245,47 @@ impl<'a> FfmpegWriter<'a> {
             .map_err(|e| io::Error::other(format!("cannot run {}: {e}", ffmpeg.display())))?;
         // Read ffmpeg's output as it comes, so that neither side blocks on a full pipe.
         let mut stdout = child.stdout.take().expect("piped stdout");
-        let copier = std::thread::spawn(move || {
-            let mut bytes = Vec::new();
-            stdout.read_to_end(&mut bytes)?;
-            Ok(bytes)
+        let (send, chunks) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut buffer = vec![0; 1 << 16];
+            loop {
+                let chunk = match stdout.read(&mut buffer) {
+                    Ok(0) => break,
+                    Ok(n) => Ok(buffer[..n].to_vec()),
+                    Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                    Err(e) => Err(e),
+                };
+                let failed = chunk.is_err();
+                if send.send(chunk).is_err() || failed {
+                    break;
+                }
+            }
         });
         Ok(Self {
             child,
             out,
-            copier: Some(copier),
+            chunks,
             playback,
             last: None,
         })
+    }
+
+    /// Writes what ffmpeg has produced so far, or (with `all`) everything until it is done.
+    fn pass_on(&mut self, all: bool) -> io::Result<()> {
+        loop {
+            let chunk = if all {
+                match self.chunks.recv() {
+                    Ok(chunk) => chunk,
+                    Err(_) => return Ok(()),
+                }
+            } else {
+                match self.chunks.try_recv() {
+                    Ok(chunk) => chunk,
+                    Err(_) => return Ok(()),
+                }
+            };
+            self.out.write_all(&chunk?)?;
+        }
     }
 
     fn write_raw(&mut self, pixels: &[u8]) -> io::Result<()> {
@@ -271,7 +302,7 @@ impl AnimationWriter for FfmpegWriter<'_> {
     fn push(&mut self, image: Image) -> io::Result<()> {
         self.write_raw(&image.pixels)?;
         self.last = Some(image.pixels);
-        Ok(())
+        self.pass_on(false)
     }
 
     fn finish(mut self: Box<Self>) -> io::Result<()> {
@@ -282,24 +313,18 @@ impl AnimationWriter for FfmpegWriter<'_> {
             }
         }
         drop(self.child.stdin.take());
+        self.pass_on(true)?;
         let mut stderr = String::new();
         if let Some(mut e) = self.child.stderr.take() {
             let _ = e.read_to_string(&mut stderr);
         }
         let status = self.child.wait()?;
-        let bytes = self
-            .copier
-            .take()
-            .expect("one finish")
-            .join()
-            .map_err(|_| io::Error::other("the ffmpeg reader thread failed"))??;
         if !status.success() {
             return Err(io::Error::other(format!(
                 "ffmpeg failed ({status}): {}",
                 stderr.lines().next().unwrap_or("no message")
             )));
         }
-        self.out.write_all(&bytes)?;
         self.out.flush()
     }
 }

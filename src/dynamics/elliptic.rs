@@ -105,9 +105,11 @@ impl Jacobi {
     }
 }
 
-/// Carlson's symmetric integral R_F(x, y, z), by duplication.
+/// Carlson's symmetric integral R_F(x, y, z), by duplication. Each step shrinks the spread of
+/// the arguments fourfold, so finite non-negative arguments converge in a few dozen steps;
+/// anything else (NaN, a zero mean) is NaN after a bounded number, never an endless loop.
 fn carlson_rf(mut x: f64, mut y: f64, mut z: f64) -> f64 {
-    loop {
+    for _ in 0..200 {
         let mean = (x + y + z) / 3.0;
         let dx = 1.0 - x / mean;
         let dy = 1.0 - y / mean;
@@ -124,6 +126,7 @@ fn carlson_rf(mut x: f64, mut y: f64, mut z: f64) -> f64 {
         y = 0.25 * (y + lambda);
         z = 0.25 * (z + lambda);
     }
+    f64::NAN
 }
 
 /// The incomplete elliptic integral of the first kind F(φ | m), for any real amplitude φ:

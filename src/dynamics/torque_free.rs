@@ -198,6 +198,16 @@ impl TorqueFree {
         }
     }
 
+    /// Gauss–Legendre panels one evaluation of φ at time `t` integrates: 0 where a table of one
+    /// period serves (the usual case), λ·t·16 on (or numerically at) the separatrix, where φ
+    /// is integrated from 0 each time. Callers bound their work with it.
+    pub fn phi_panels_at(&self, t: f64) -> f64 {
+        match (&self.phi_table, &self.omega) {
+            (None, OmegaSolution::Elliptic { lambda, .. }) => (lambda * t.abs() * 16.0).ceil(),
+            _ => 0.0,
+        }
+    }
+
     fn phi(&self, t: f64) -> f64 {
         if let (Some(period), Some(table)) = (self.phi_period, &self.phi_table) {
             let whole = (t / period).floor();

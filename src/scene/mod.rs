@@ -370,7 +370,17 @@ impl Scene {
         let moments = self.body.moments;
         let motion = match &self.motion {
             MotionSpec::TorqueFree { initial, omega } => {
-                Motion::TorqueFree(Box::new(TorqueFree::new(moments, initial.matrix(), *omega)))
+                let motion = TorqueFree::new(moments, initial.matrix(), *omega);
+                // On the separatrix φ has no period to tabulate and each evaluation integrates
+                // from 0: beyond this many panels a frame (and its trail) would run away.
+                let panels = motion.phi_panels_at(self.duration);
+                if panels.is_nan() || panels > MAX_SEPARATRIX_PANELS {
+                    return Err(self.error(format!(
+                        "this spin is on the separatrix (about the intermediate axis), where φ is integrated from 0 at every instant: {panels:e} panels at t = {} s is beyond {MAX_SEPARATRIX_PANELS}; shorten `duration` or move ω off the intermediate axis",
+                        self.duration
+                    )));
+                }
+                Motion::TorqueFree(Box::new(motion))
             }
             MotionSpec::HeavyTop {
                 initial,
@@ -429,6 +439,9 @@ impl Scene {
         }
     }
 }
+
+/// Most Gauss–Legendre panels one evaluation of φ may take on the separatrix.
+pub const MAX_SEPARATRIX_PANELS: f64 = 4096.0;
 
 /// Samples a second of a trail (the figure draws the trail as a polyline of these).
 pub const TRAIL_SAMPLES_PER_SECOND: f64 = 60.0;

@@ -35,6 +35,11 @@ pub enum JobError {
     /// The camera would show an empty frame.
     #[error("{0}")]
     EmptyView(String),
+    #[error(transparent)]
+    Vector(#[from] crate::vector::VectorError),
+    /// A raster output was asked for without opening a renderer (a caller's mistake).
+    #[error("this output is drawn by the graphics adapter, and none was opened")]
+    NoRenderer,
 }
 
 /// Which frames to make and where.
@@ -76,33 +81,59 @@ pub enum Product {
     },
 }
 
+/// How vector output (SVG, PDF) is written.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VectorOptions {
+    /// Glyph outlines instead of text, for tools that lack the font.
+    pub text_as_paths: bool,
+}
+
+/// Whether writing to `target` needs a graphics adapter (everything but SVG and PDF does).
+pub fn needs_renderer(target: &Destination) -> bool {
+    match target {
+        Destination::File { format, .. } | Destination::Stdout(format) => !format.is_vector(),
+        Destination::Sequence(_) => true,
+    }
+}
+
 /// Renders `product` at `size` to `target` (a folder, a file written atomically with its
-/// sidecar, or standard output) and says what was written.
+/// sidecar, or standard output) and says what was written. `renderer` may be `None` only where
+/// [`needs_renderer`] says so.
+#[allow(clippy::too_many_arguments)]
 pub fn render_to(
     scene: &Scene,
     motion: &Motion,
-    renderer: &mut Renderer,
+    mut renderer: Option<&mut Renderer>,
     product: &Product,
     size: [u32; 2],
     target: &Destination,
+    vector: VectorOptions,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<String, JobError> {
     let io_error = |path: &Path| {
         let path = path.to_path_buf();
         move |source| JobError::Io { path, source }
     };
-    let picture = |renderer: &mut Renderer| -> Result<Option<Vec<u8>>, JobError> {
-        let image = match product {
-            Product::Still(t) => render_image(scene, motion, renderer, *t, size)?,
-            Product::Sheet(grid) => render_sheet(scene, motion, renderer, *grid, size)?,
-            Product::Frames { .. } => return Ok(None),
+    let picture =
+        |renderer: Option<&mut Renderer>, format: Format| -> Result<Option<Vec<u8>>, JobError> {
+            if format.is_vector() {
+                return match product {
+                    Product::Frames { .. } => Ok(None),
+                    _ => render_vector(scene, motion, product, size, format, vector).map(Some),
+                };
+            }
+            let renderer = renderer.ok_or(JobError::NoRenderer)?;
+            let image = match product {
+                Product::Still(t) => render_image(scene, motion, renderer, *t, size)?,
+                Product::Sheet(grid) => render_sheet(scene, motion, renderer, *grid, size)?,
+                Product::Frames { .. } => return Ok(None),
+            };
+            let png = encode_png(&image).map_err(|source| JobError::Encode {
+                format: "png",
+                source,
+            })?;
+            Ok(Some(png))
         };
-        let png = encode_png(&image).map_err(|source| JobError::Encode {
-            format: "png",
-            source,
-        })?;
-        Ok(Some(png))
-    };
     let animation = |format: Format| match product {
         Product::Frames { animation, .. } => AnimationOptions {
             format,
@@ -124,6 +155,7 @@ pub fn render_to(
                     .map_or(2, |n| n.get())
                     .clamp(1, 8),
             };
+            let renderer = renderer.ok_or(JobError::NoRenderer)?;
             let SequenceOutcome { manifest, drawn } =
                 render_sequence(scene, motion, renderer, &options, progress)?;
             let count = manifest.frames.len() as u64;
@@ -142,10 +174,11 @@ pub fn render_to(
                 std::fs::create_dir_all(parent).map_err(io_error(parent))?;
             }
             let mut file = AtomicFile::create(path).map_err(io_error(path))?;
-            if let Some(png) = picture(renderer)? {
-                file.write_all(&png).map_err(io_error(path))?;
+            if let Some(bytes) = picture(renderer.as_deref_mut(), *format)? {
+                file.write_all(&bytes).map_err(io_error(path))?;
                 file.commit().map_err(io_error(path))?;
             } else {
+                let renderer = renderer.ok_or(JobError::NoRenderer)?;
                 let options = animation(*format);
                 let manifest =
                     render_animation(scene, motion, renderer, &options, &mut file, progress)?;
@@ -166,9 +199,10 @@ pub fn render_to(
                 path: PathBuf::from("standard output"),
                 source,
             };
-            if let Some(png) = picture(renderer)? {
-                out.write_all(&png).map_err(stdout_error)?;
+            if let Some(bytes) = picture(renderer.as_deref_mut(), *format)? {
+                out.write_all(&bytes).map_err(stdout_error)?;
             } else {
+                let renderer = renderer.ok_or(JobError::NoRenderer)?;
                 render_animation(
                     scene,
                     motion,
@@ -351,7 +385,6 @@ pub fn render_sheet(
     grid: [u32; 2],
     tile: [u32; 2],
 ) -> Result<Image, JobError> {
-    use crate::figure::{Caption, Color};
     let [cols, rows] = grid;
     let figure = sized_figure(scene, motion, tile)?;
     let count = cols as u64 * rows as u64;
@@ -375,19 +408,53 @@ pub fn render_sheet(
         }
         Ok(())
     };
-    // Each tile is its own frame with its caption, drawn like any other.
-    let frame_at = |t: f64| {
-        let mut frame = figure.frame(motion, t);
-        frame.captions.push(Caption {
-            text: figure.instant_caption(motion, t),
-            position: [14.0, 10.0],
-            color: Color([0.2, 0.2, 0.2, 1.0]),
-            size: 26.0,
-        });
-        frame
-    };
+    let frame_at = |t: f64| sheet_tile(&figure, motion, t);
     draw_frames(renderer, &frame_at, &times, tile, 0..count, &mut each)?;
     Ok(sheet)
+}
+
+/// A contact sheet's tile at t: its own frame with its caption, drawn like any other.
+fn sheet_tile(figure: &Figure, motion: &Motion, t: f64) -> Frame {
+    use crate::figure::{Caption, Color};
+    let mut frame = figure.frame(motion, t);
+    frame.captions.push(Caption {
+        text: figure.instant_caption(motion, t),
+        position: [14.0, 10.0],
+        color: Color([0.2, 0.2, 0.2, 1.0]),
+        size: 26.0,
+    });
+    frame
+}
+
+/// A still or a contact sheet drawn by the vector backend, as SVG or PDF bytes.
+pub fn render_vector(
+    scene: &Scene,
+    motion: &Motion,
+    product: &Product,
+    size: [u32; 2],
+    format: Format,
+    options: VectorOptions,
+) -> Result<Vec<u8>, JobError> {
+    let figure = sized_figure(scene, motion, size)?;
+    let svg = match product {
+        Product::Still(t) => crate::vector::frame_svg(&figure.frame(motion, *t), size[0], size[1]),
+        Product::Sheet([cols, rows]) => {
+            let count = *cols as u64 * *rows as u64;
+            let times = FrameTimes::spanning(scene.duration, count, scene.output.fps);
+            let tiles: Vec<Frame> = (0..count)
+                .map(|k| sheet_tile(&figure, motion, times.time(k)))
+                .collect();
+            crate::vector::sheet_svg(&tiles, *cols, size, SHEET_GUTTER)
+        }
+        Product::Frames { .. } => {
+            unreachable!("vector output is one figure; destination() refuses a sequence")
+        }
+    };
+    match format {
+        Format::Pdf => Ok(crate::vector::svg_to_pdf(&svg, options.text_as_paths)?),
+        _ if options.text_as_paths => Ok(crate::vector::svg_text_to_paths(&svg)?.into_bytes()),
+        _ => Ok(svg.into_bytes()),
+    }
 }
 
 /// Pixels between the tiles of a contact sheet.

@@ -13,3 +13,4 @@ pub mod render;
 pub mod rotation;
 pub mod scene;
 pub mod simulate;
+pub mod vector;

@@ -124,6 +124,7 @@ missing or damaged. No GPU is needed: Mesa's llvmpipe (GL) or lavapipe (Vulkan) 
 ROTVIZ_BACKEND=auto|vulkan|gl picks the API (auto tries Vulkan, then GL).\n\n\
 Examples:\n  rotviz render --preset euler-sweep\n  rotviz render scenes/heavy-top.toml --frames 60 --size 640x360\n  \
 rotviz render --preset euler-sweep --still 4 --out figure.png\n  \
+rotviz render --preset euler-sweep --still 4 --out figure.pdf   (vector, for print and LaTeX)\n  \
 rotviz render --preset euler-sweep --out sweep.mp4\n  rotviz render --preset heavy-top --out top.gif --size 480x270"
 )]
 struct RenderArgs {
@@ -133,11 +134,11 @@ struct RenderArgs {
     #[arg(long)]
     preset: Option<String>,
     /// Where to write: a folder (PNG frames and manifest; default out/<scene name>/), or a
-    /// file whose extension picks the format (.apng .gif .mp4 .webm .mov; .png with --still),
-    /// or - for standard output
+    /// file whose extension picks the format (.apng .gif .mp4 .webm .mov; .png, .svg or .pdf
+    /// with --still or --sheet), or - for standard output
     #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
-    /// The format, whatever the extension: png, apng, gif, mp4, webm, mov
+    /// The format, whatever the extension: png, svg, pdf, apng, gif, mp4, webm, mov
     #[arg(long, value_name = "FORMAT")]
     format: Option<String>,
     /// Seconds the last frame of an animation is held before it loops (default 1 for sweeps,
@@ -176,7 +177,12 @@ struct RenderArgs {
     /// Print nothing but errors
     #[arg(long)]
     quiet: bool,
-    /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND
+    /// For .svg and .pdf: glyph outlines instead of text (for tools that lack DejaVu Sans;
+    /// the text is then no longer searchable)
+    #[arg(long)]
+    text_as_paths: bool,
+    /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND (SVG and
+    /// PDF need no graphics adapter)
     #[arg(long)]
     backend: Option<String>,
     /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
@@ -430,7 +436,10 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {
-    use rotviz::job::{AnimationOptions, Product, check_view, default_hold, render_to};
+    use rotviz::job::{
+        AnimationOptions, Product, VectorOptions, check_view, default_hold, needs_renderer,
+        render_to,
+    };
     use rotviz::output::animation::{Destination, Format, destination};
     use rotviz::render::{Backend, Renderer};
 
@@ -508,10 +517,15 @@ fn render(args: RenderArgs) -> Result<(), String> {
         return Err(format!("--msaa must be 1 or 4, got {m}"));
     }
     let samples = args.msaa.or(scene.figure.msaa_request());
-    let mut renderer = Renderer::new(backend, samples).map_err(|e| e.to_string())?;
-    if !args.quiet {
-        note!("rotviz: adapter {}", renderer.adapter_description());
-    }
+    let mut renderer = if needs_renderer(&target) {
+        let renderer = Renderer::new(backend, samples).map_err(|e| e.to_string())?;
+        if !args.quiet {
+            note!("rotviz: adapter {}", renderer.adapter_description());
+        }
+        Some(renderer)
+    } else {
+        None
+    };
     let bar = progress_bar(times.count, args.quiet);
     let mut progress = |done: u64, _total: u64| {
         if let Some(bar) = &bar {
@@ -538,10 +552,13 @@ fn render(args: RenderArgs) -> Result<(), String> {
     let wrote = render_to(
         &scene,
         &motion,
-        &mut renderer,
+        renderer.as_mut(),
         &product,
         size,
         &target,
+        VectorOptions {
+            text_as_paths: args.text_as_paths,
+        },
         &mut progress,
     )
     .map_err(|e| e.to_string())?;
@@ -581,6 +598,11 @@ fn check_options_apply(
             args.quality.is_some() && !video,
             "--quality",
             ".mp4, .webm and .mov",
+        ),
+        (
+            args.text_as_paths && !format.is_some_and(Format::is_vector),
+            "--text-as-paths",
+            ".svg and .pdf",
         ),
         (
             args.resume && format.is_some(),

@@ -11,122 +11,13 @@ use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
 use rotviz::diff::{Tolerance, compare, diff_image};
-use rotviz::dynamics::Motion;
 use rotviz::figure::{Figure, Frame};
 use rotviz::render::{Backend, Renderer};
-use rotviz::scene::{Scene, preset};
+use rotviz::scene::Scene;
 
-const SIZE: [u32; 2] = [320, 180];
-
-const SWEEP: &str = include_str!("../scenes/euler-sweep.toml");
-
-struct Case {
-    name: &'static str,
-    /// A preset name, or scene text.
-    scene: Source,
-    t: f64,
-}
-
-enum Source {
-    Preset(&'static str),
-    /// The Euler sweep with this `[figure]` section.
-    SweepWith(&'static str),
-    Toml(&'static str),
-}
-
-fn cases() -> Vec<Case> {
-    use Source::*;
-    let c = |name, scene, t| Case { name, scene, t };
-    vec![
-        c("euler-sweep-phi", Preset("euler-sweep"), 0.9),
-        c("euler-sweep-theta", Preset("euler-sweep"), 2.0),
-        c("euler-sweep-final", Preset("euler-sweep"), 3.99),
-        c("euler-theorem-sweep", Preset("euler-theorem"), 2.9),
-        c("euler-theorem-single", Preset("euler-theorem"), 4.5),
-        c("ex14-start", Preset("ex14-symmetric-box"), 0.0),
-        c("ex14-later", Preset("ex14-symmetric-box"), 6.0),
-        c("tennis-racket-flip", Preset("tennis-racket"), 5.0),
-        c("heavy-top", Preset("heavy-top"), 4.0),
-        c(
-            "only-space-axes",
-            SweepWith("box = false\nbody_axes = false\nline_of_nodes = false\nangle_arcs = false"),
-            3.99,
-        ),
-        c(
-            "only-body-axes",
-            SweepWith("box = false\nspace_axes = false\nline_of_nodes = false\nangle_arcs = false"),
-            3.99,
-        ),
-        c(
-            "only-box",
-            SweepWith(
-                "space_axes = false\nbody_axes = false\nline_of_nodes = false\nangle_arcs = false",
-            ),
-            3.99,
-        ),
-        c(
-            "line-of-nodes-and-arcs",
-            SweepWith("box = false\nspace_axes = false\nbody_axes = false\nlabel_size = 30.0"),
-            3.99,
-        ),
-        c(
-            "intermediate-axes",
-            SweepWith("intermediate_axes = true\nbox = false"),
-            3.99,
-        ),
-        c("hidden-dashed", SweepWith("hidden = \"dashed\""), 2.0),
-        c("hidden-faded", SweepWith("hidden = \"faded\""), 2.0),
-        c("translucent-box", SweepWith("box_opacity = 0.5"), 2.0),
-        c("perspective", SweepWith("camera = \"perspective\""), 3.99),
-        c(
-            "transparent-background",
-            SweepWith("background = \"transparent\""),
-            3.99,
-        ),
-        c(
-            "greek-labels-large",
-            SweepWith("label_size = 40.0\nbox = false"),
-            3.99,
-        ),
-        c(
-            "gimbal-lock-theta-0",
-            Toml(
-                "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"euler_rates\"\n\
-                 euler_deg = [30.0, 0.0, 40.0]\neuler_rates = [0.0, 0.0, 0.0]\nduration = 1.0\n",
-            ),
-            0.5,
-        ),
-        c(
-            "omega-and-momentum",
-            Toml(
-                "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"torque_free\"\neuler_deg = [0.0, 20.0, 0.0]\nomega = [0.8, 0.3, 2.0]\nduration = 4.0\n[figure]\ntrail = false\n",
-            ),
-            1.5,
-        ),
-    ]
-}
-
-fn scene_of(case: &Case) -> Scene {
-    let scene = match &case.scene {
-        Source::Preset(name) => preset(name),
-        Source::SweepWith(figure) => Scene::parse(
-            &format!("{SWEEP}\n[figure]\n{figure}\n"),
-            case.name,
-            case.name,
-        ),
-        Source::Toml(text) => Scene::parse(text, case.name, case.name),
-    };
-    let mut scene = scene.unwrap_or_else(|e| panic!("{}: {e}", case.name));
-    scene.output.size = SIZE;
-    scene
-}
-
-fn frame_of(case: &Case) -> (Frame, Scene, Motion) {
-    let scene = scene_of(case);
-    let motion = scene.build_motion().unwrap();
-    let frame = Figure::new(&scene, &motion).frame(&motion, case.t);
-    (frame, scene, motion)
-}
+#[path = "common/golden_cases.rs"]
+mod golden_cases;
+use golden_cases::{Case, SIZE, SWEEP, Source, cases, frame_of};
 
 fn renderer(backend: Backend) -> Renderer {
     Renderer::new(backend, None).unwrap_or_else(|e| {

@@ -44,6 +44,20 @@ impl Color {
         [f(r), f(g), f(b), a]
     }
 
+    /// From linear-light RGB and straight alpha (the inverse of [`linear`](Self::linear)).
+    pub fn from_linear(linear: [f32; 4]) -> Color {
+        let f = |c: f32| {
+            let c = c.clamp(0.0, 1.0);
+            if c <= 0.0031308 {
+                c * 12.92
+            } else {
+                1.055 * c.powf(1.0 / 2.4) - 0.055
+            }
+        };
+        let [r, g, b, a] = linear;
+        Color([f(r), f(g), f(b), a])
+    }
+
     pub fn to_rgba8(self) -> [u8; 4] {
         self.0.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
     }
@@ -99,7 +113,8 @@ pub struct Line {
     pub arrow: Option<(f32, f32)>,
 }
 
-/// A flat-shaded triangle mesh (the body).
+/// A flat-shaded triangle mesh (the body). The vector backend takes each mesh to be a convex
+/// body when it works out what hides a line; the raster renderer's depth test does not care.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
     /// Three vertices per triangle, with one normal per triangle.

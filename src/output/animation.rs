@@ -18,11 +18,17 @@ pub enum Format {
     Mp4,
     Webm,
     Mov,
+    /// One frame or a sheet as vectors: paths and text, hidden lines clipped exactly.
+    Svg,
+    /// The SVG as a one-page PDF, its font embedded.
+    Pdf,
 }
 
 /// Every format, in the order they are listed to users.
-pub const FORMATS: [Format; 6] = [
+pub const FORMATS: [Format; 8] = [
     Format::Png,
+    Format::Svg,
+    Format::Pdf,
     Format::Apng,
     Format::Gif,
     Format::Mp4,
@@ -39,6 +45,8 @@ impl Format {
             Format::Mp4 => "mp4",
             Format::Webm => "webm",
             Format::Mov => "mov",
+            Format::Svg => "svg",
+            Format::Pdf => "pdf",
         }
     }
 
@@ -51,12 +59,19 @@ impl Format {
             Format::Mp4 => "video/mp4",
             Format::Webm => "video/webm",
             Format::Mov => "video/quicktime",
+            Format::Svg => "image/svg+xml",
+            Format::Pdf => "application/pdf",
         }
     }
 
     /// Whether the format holds a sequence of frames (rather than one image).
     pub fn is_animation(self) -> bool {
-        self != Format::Png
+        !matches!(self, Format::Png | Format::Svg | Format::Pdf)
+    }
+
+    /// Whether the format is drawn by the vector backend (no graphics adapter needed).
+    pub fn is_vector(self) -> bool {
+        matches!(self, Format::Svg | Format::Pdf)
     }
 
     /// Whether this build and machine can write the format.
@@ -64,6 +79,9 @@ impl Format {
         match self {
             Format::Mp4 if !cfg!(feature = "mp4") => Err(
                 "this rotviz was built without MP4 support (the `mp4` cargo feature); rebuild with default features, or use .apng or .gif".into(),
+            ),
+            Format::Pdf if !cfg!(feature = "pdf") => Err(
+                "this rotviz was built without PDF support (the `pdf` cargo feature); rebuild with default features, or use .svg".into(),
             ),
             Format::Webm | Format::Mov if find_ffmpeg().is_none() => Err(format!(
                 ".{} is written through ffmpeg, which is not on PATH: install it (`apt-get install -y ffmpeg`), or use .mp4, .apng or .gif, which need nothing else",
@@ -88,7 +106,7 @@ impl FromStr for Format {
 
 /// "formats: png (with --still), apng, gif, mp4, webm, mov, or a folder for a PNG sequence".
 pub fn format_list() -> String {
-    "formats: .png (one frame, with --still), .apng, .gif, .mp4, .webm, .mov, or a folder (no extension) for a PNG sequence and manifest".into()
+    "formats: .png, .svg or .pdf (one frame with --still, or a sheet with --sheet), .apng, .gif, .mp4, .webm, .mov, or a folder (no extension) for a PNG sequence and manifest".into()
 }
 
 /// Where a render goes.
@@ -113,7 +131,13 @@ pub fn destination(
     let check = |f: Format| -> Result<Format, String> {
         if one_image && f.is_animation() {
             return Err(format!(
-                "--still and --sheet make one image: write it as .png, not .{}",
+                "--still and --sheet make one image: write it as .png, .svg or .pdf, not .{}",
+                f.name()
+            ));
+        }
+        if !one_image && f.is_vector() {
+            return Err(format!(
+                "a .{} file holds one figure: add --still T (or --sheet CxR)",
                 f.name()
             ));
         }
@@ -157,12 +181,6 @@ pub fn destination(
         None => None,
         Some(e) => match e.parse::<Format>() {
             Ok(f) => Some(f),
-            Err(_) if matches!(e, "svg" | "pdf") => {
-                return Err(format!(
-                    "vector output (.{e}) is not available yet; {}",
-                    format_list()
-                ));
-            }
             // An existing folder keeps its name, dots and all.
             Err(_) if out.is_dir() && format.is_none() => None,
             Err(_) if format.is_none() => {

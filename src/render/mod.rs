@@ -65,6 +65,100 @@ pub(crate) struct LinePasses {
     pub always: Vec<SegmentInstance>,
 }
 
+/// World to pixels (from the image's top-left, y down) through the matrix the shaders use.
+pub(crate) fn pixel_projector(
+    view_proj: Mat4,
+    width: u32,
+    height: u32,
+) -> impl Fn(Vec3) -> glam::Vec2 {
+    move |p: Vec3| {
+        let c = view_proj * Vec4::new(p.x, p.y, p.z, 1.0);
+        let w = if c.w.abs() < 1e-9 { 1e-9 } else { c.w };
+        glam::Vec2::new(
+            (c.x / w * 0.5 + 0.5) * width as f32,
+            (0.5 - c.y / w * 0.5) * height as f32,
+        )
+    }
+}
+
+/// A line's widths, dashes and arrowhead in pixels of an image `height` pixels tall, and its
+/// points with the last one pulled back into the arrowhead: what both drawings of a line share.
+pub(crate) struct ScreenLine {
+    /// The points to stroke (the last one stops short of an arrowhead's tip).
+    pub points: Vec<Vec3>,
+    pub half_width: f32,
+    /// The arrowhead at the line's real end: length and half-width in pixels.
+    pub arrow: Option<(f32, f32)>,
+    /// The line's own dash (on, off) in pixels.
+    pub dash: Option<(f32, f32)>,
+    /// The dash of its hidden parts, where those are dashed.
+    pub hidden_dash: Option<(f32, f32)>,
+}
+
+impl ScreenLine {
+    pub fn new(
+        line: &crate::figure::Line,
+        height: u32,
+        to_px: &dyn Fn(Vec3) -> glam::Vec2,
+    ) -> Self {
+        let scale = height as f32 / 720.0;
+        let mut points = line.points.clone();
+        // Small images scale widths and dashes down, but never below what still reads as a
+        // line or a dash.
+        let half_width = 0.5 * (line.width * scale).max(MIN_LINE_WIDTH);
+        let arrow = line.arrow.map(|(l, w)| (l * scale, w * scale));
+        // Stop the line short of the arrowhead's tip so its round cap stays inside the head.
+        if let (Some((length, _)), n @ 2..) = (arrow, points.len()) {
+            let (a, b) = (points[n - 2], points[n - 1]);
+            let pixels = (to_px(b) - to_px(a)).length();
+            if pixels > 1e-3 {
+                let cut = (0.7 * length / pixels).min(1.0);
+                points[n - 1] = b + (a - b) * cut;
+            }
+        }
+        let dash_px =
+            |d: crate::figure::Dash| ((d.on * scale).max(MIN_DASH), (d.off * scale).max(MIN_GAP));
+        let dash = line.dash.map(dash_px);
+        let hidden_dash = match line.hidden {
+            // A line that is dashed anyway keeps its own pattern when hidden.
+            Hidden::Dashed { dash: hidden, .. } => dash.or(Some(dash_px(hidden))),
+            _ => dash,
+        };
+        ScreenLine {
+            points,
+            half_width,
+            arrow,
+            dash,
+            hidden_dash,
+        }
+    }
+}
+
+/// Where a label's text is centred, in pixels, and its font size in pixels; `None` behind the
+/// eye.
+pub(crate) fn label_placement(
+    label: &crate::figure::Label,
+    view_proj: Mat4,
+    width: u32,
+    height: u32,
+) -> Option<(glam::Vec2, f32)> {
+    let scale = height as f32 / 720.0;
+    // Below about 8 px no letter reads; small images keep that much.
+    let size = (label.size * scale).max(8.0);
+    let c = view_proj * Vec4::new(label.anchor.x, label.anchor.y, label.anchor.z, 1.0);
+    if c.w <= 0.0 {
+        return None;
+    }
+    let x = (c.x / c.w * 0.5 + 0.5) * width as f32 + label.offset[0] * (size / label.size);
+    let y = (0.5 - c.y / c.w * 0.5) * height as f32 + label.offset[1] * (size / label.size);
+    Some((glam::Vec2::new(x, y), size))
+}
+
+/// A caption's font size in pixels for an image `height` pixels tall.
+pub(crate) fn caption_size(caption: &crate::figure::Caption, height: u32) -> f32 {
+    (caption.size * height as f32 / 720.0).max(8.0)
+}
+
 /// Projects to pixels on the CPU (the same matrix the shader uses) so that dash patterns run on
 /// continuously along polylines and arrowheads can be cut out of the line's end.
 pub(crate) fn tessellate_lines(
@@ -73,35 +167,19 @@ pub(crate) fn tessellate_lines(
     width: u32,
     height: u32,
 ) -> LinePasses {
-    let scale = height as f32 / 720.0;
-    let to_px = |p: Vec3| {
-        let c = view_proj * Vec4::new(p.x, p.y, p.z, 1.0);
-        let w = if c.w.abs() < 1e-9 { 1e-9 } else { c.w };
-        glam::Vec2::new(
-            (c.x / w * 0.5 + 0.5) * width as f32,
-            (0.5 - c.y / w * 0.5) * height as f32,
-        )
-    };
+    let to_px = pixel_projector(view_proj, width, height);
     let mut passes = LinePasses::default();
     for line in &frame.lines {
         if line.points.len() < 2 {
             continue;
         }
-        let mut points = line.points.clone();
-        // Small images scale widths and dashes down, but never below what still reads as a
-        // line or a dash.
-        let half_width = 0.5 * (line.width * scale).max(MIN_LINE_WIDTH);
-        let arrow = line.arrow.map(|(l, w)| (l * scale, w * scale));
-        // Stop the line short of the arrowhead's tip so its round cap stays inside the head.
-        if let Some((length, _)) = arrow {
-            let n = points.len();
-            let (a, b) = (points[n - 2], points[n - 1]);
-            let pixels = (to_px(b) - to_px(a)).length();
-            if pixels > 1e-3 {
-                let cut = (0.7 * length / pixels).min(1.0);
-                points[n - 1] = b + (a - b) * cut;
-            }
-        }
+        let ScreenLine {
+            points,
+            half_width,
+            arrow,
+            dash,
+            hidden_dash,
+        } = ScreenLine::new(line, height, &to_px);
         let emit = |style_dash: Option<(f32, f32)>, alpha: f32, out: &mut Vec<SegmentInstance>| {
             let mut color = line.color.linear();
             color[3] *= alpha;
@@ -128,20 +206,11 @@ pub(crate) fn tessellate_lines(
                 });
             }
         };
-        let dash_px =
-            |d: crate::figure::Dash| ((d.on * scale).max(MIN_DASH), (d.off * scale).max(MIN_GAP));
-        let own_dash = line.dash.map(dash_px);
         match line.hidden {
-            Hidden::Shown => emit(own_dash, 1.0, &mut passes.always),
-            Hidden::Omitted => emit(own_dash, 1.0, &mut passes.visible),
-            Hidden::Faded { opacity } => {
-                emit(own_dash, 1.0, &mut passes.visible);
-                emit(own_dash, opacity, &mut passes.hidden);
-            }
-            Hidden::Dashed { dash, opacity } => {
-                emit(own_dash, 1.0, &mut passes.visible);
-                // A line that is dashed anyway keeps its own pattern when hidden.
-                let hidden_dash = own_dash.or(Some(dash_px(dash)));
+            Hidden::Shown => emit(dash, 1.0, &mut passes.always),
+            Hidden::Omitted => emit(dash, 1.0, &mut passes.visible),
+            Hidden::Faded { opacity } | Hidden::Dashed { opacity, .. } => {
+                emit(dash, 1.0, &mut passes.visible);
                 emit(hidden_dash, opacity, &mut passes.hidden);
             }
         }

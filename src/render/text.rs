@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use glam::{Mat4, Vec4};
+use glam::Mat4;
 use glyphon::{
     Attrs, Buffer, Cache, Color as GlyphColor, Family, FontSystem, Metrics, Resolution, Shaping,
     SwashCache, TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
@@ -78,7 +78,7 @@ impl Labels {
         }
         let mut placed = Vec::with_capacity(frame.labels.len() + frame.captions.len());
         for caption in &frame.captions {
-            let size = (caption.size * scale).max(8.0);
+            let size = super::caption_size(caption, height);
             let key = self.shape(&caption.text, size);
             placed.push((
                 key,
@@ -88,15 +88,12 @@ impl Labels {
             ));
         }
         for label in &frame.labels {
-            // Below about 8 px no letter reads; small images keep that much.
-            let size = (label.size * scale).max(8.0);
-            let key = self.shape(&label.text, size);
-            let c = view_proj * Vec4::new(label.anchor.x, label.anchor.y, label.anchor.z, 1.0);
-            if c.w <= 0.0 {
+            let Some((centre, size)) = super::label_placement(label, view_proj, width, height)
+            else {
                 continue;
-            }
-            let x = (c.x / c.w * 0.5 + 0.5) * width as f32 + label.offset[0] * (size / label.size);
-            let y = (0.5 - c.y / c.w * 0.5) * height as f32 + label.offset[1] * (size / label.size);
+            };
+            let key = self.shape(&label.text, size);
+            let (x, y) = (centre.x, centre.y);
             // Centre the text on the point; glyphon wants its top-left corner.
             let buffer = &self.buffers[&key];
             let text_width = buffer

@@ -1,0 +1,395 @@
+//! The vector backend (SVG, PDF) against the raster renderer: two independent drawings of the
+//! same Frame. Each golden case's SVG is rasterised with resvg and compared with the wgpu golden
+//! image by `rotviz diff`'s code, and the geometry alone with a live wgpu drawing at a larger
+//! size, where a wrong clip must fail.
+//!
+//! On a failure the rasterised SVG and the three-panel diff go to `target/vector-diffs/`.
+
+mod common;
+#[path = "common/golden_cases.rs"]
+mod golden_cases;
+
+use std::path::Path;
+
+use common::{rotviz, scratch};
+use golden_cases::{SIZE, cases, frame_of};
+use image::RgbaImage;
+use rotviz::diff::{Comparison, Tolerance, compare, diff_image};
+use rotviz::figure::{Frame, Hidden};
+use rotviz::vector::{frame_svg, parse_svg, svg_text_to_paths, svg_to_pdf};
+
+/// How close the SVG must be to the golden image. The geometry is the same to a hundredth of a
+/// pixel;
+/// what differs is how each rasteriser covers an edge (wgpu's per-fragment distance versus
+/// tiny-skia's analytic coverage), that wgpu blends lines in linear light and SVG in sRGB,
+/// glyph rendering (swash hinting versus resvg's outlines) and the raster renderer's rounding
+/// of text to whole pixels. Those leave a mean FLIP error of 0.004–0.012 at 320×180 and up to
+/// ~2 % of pixels above FLIP 0.2, at glyph and thin-line edges. The limit sits above that; the
+/// sharper test of the clip is the geometry comparison below, at a size where lines are wide.
+fn cross_tolerance() -> Tolerance {
+    Tolerance {
+        flip_mean: 0.02,
+        flip_pixels: Some(SIZE[0] as u64 * SIZE[1] as u64 * 25 / 1000),
+        ..Tolerance::default()
+    }
+}
+
+fn rasterise(svg: &str) -> RgbaImage {
+    let tree = parse_svg(svg).expect("rotviz's SVG parses");
+    let size = tree.size().to_int_size();
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
+    resvg::render(&tree, Default::default(), &mut pixmap.as_mut());
+    let mut image = RgbaImage::new(size.width(), size.height());
+    for (out, p) in image.pixels_mut().zip(pixmap.pixels()) {
+        let c = p.demultiply();
+        *out = image::Rgba([c.red(), c.green(), c.blue(), c.alpha()]);
+    }
+    image
+}
+
+fn golden(name: &str) -> RgbaImage {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{name}.png"));
+    image::open(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgba8()
+}
+
+fn keep_failure(name: &str, expected: &RgbaImage, actual: &RgbaImage, c: &Comparison) -> String {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/vector-diffs");
+    std::fs::create_dir_all(&dir).unwrap();
+    actual.save(dir.join(format!("{name}-svg.png"))).unwrap();
+    diff_image(expected, actual, c)
+        .save(dir.join(format!("{name}-diff.png")))
+        .unwrap();
+    dir.join(format!("{name}-diff.png")).display().to_string()
+}
+
+#[test]
+fn every_golden_case_drawn_as_svg_matches_the_wgpu_image() {
+    let mut failures = Vec::new();
+    let mut worst = (0.0f64, "");
+    for case in cases() {
+        let (frame, _, _) = frame_of(&case);
+        let actual = rasterise(&frame_svg(&frame, SIZE[0], SIZE[1]));
+        let expected = golden(case.name);
+        let c = compare(&expected, &actual, &cross_tolerance());
+        if c.metrics.flip_mean > worst.0 {
+            worst = (c.metrics.flip_mean, case.name);
+        }
+        if std::env::var_os("ROTVIZ_VECTOR_DUMP").is_some() {
+            let at = keep_failure(case.name, &expected, &actual, &c);
+            eprintln!(
+                "{}: FLIP mean {:.4}, {} px over level ({at})",
+                case.name, c.metrics.flip_mean, c.metrics.flip_pixels_over_level
+            );
+        }
+        if !c.metrics.passed {
+            let at = keep_failure(case.name, &expected, &actual, &c);
+            failures.push(format!(
+                "{}: {} (see {at})",
+                case.name,
+                c.metrics.reason.as_deref().unwrap_or("differs")
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    eprintln!("worst FLIP mean {:.4} ({})", worst.0, worst.1);
+}
+
+/// Hidden parts drawn as if visible: what a wrong clip would draw.
+fn with_hidden_drawn_solid(mut frame: Frame) -> Frame {
+    for line in &mut frame.lines {
+        line.hidden = Hidden::Shown;
+    }
+    frame
+}
+
+/// The frame without text: the geometry alone.
+fn without_text(mut frame: Frame) -> Frame {
+    frame.labels.clear();
+    frame.captions.clear();
+    frame
+}
+
+/// The size of the geometry comparison: large enough that lines are several pixels wide, so
+/// that the rasterisers' edge and gamma differences are a thin fringe and a dash drawn solid
+/// is plain to see.
+const GEOMETRY_SIZE: [u32; 2] = [960, 540];
+
+/// For the geometry alone, pixels visibly different (FLIP above 0.4) must be rare. Measured
+/// over the golden cases on lavapipe and llvmpipe: 0–110 such pixels of 518 400 for the right
+/// clip (ex14's translucent trail, whose segments overlap in the raster drawing), 310–2500 for
+/// hidden parts drawn solid. The limit, 0.04 % (207 pixels), sits between the two.
+fn geometry_tolerance() -> Tolerance {
+    Tolerance {
+        flip_mean: 0.02,
+        flip_level: 0.4,
+        flip_pixels: Some(GEOMETRY_SIZE[0] as u64 * GEOMETRY_SIZE[1] as u64 * 4 / 10_000),
+        ..Tolerance::default()
+    }
+}
+
+/// The geometry of every golden case drawn live by wgpu and by the vector backend at
+/// 960×540 agrees at the tight tolerance, and the same SVG with a wrong clip (hidden parts
+/// drawn solid) fails it wherever the figure has hidden parts.
+#[test]
+fn the_clip_matches_the_depth_test_and_a_wrong_clip_fails() {
+    let backend = rotviz::render::Backend::from_env().unwrap();
+    let mut renderer = rotviz::render::Renderer::new(backend, None).unwrap_or_else(|e| {
+        panic!("this test draws the wgpu side live and needs an adapter: {e}. It never skips.")
+    });
+    let [w, h] = GEOMETRY_SIZE;
+    let mut failures = Vec::new();
+    let mut wrong_checked = 0;
+    for case in cases() {
+        let name = case.name;
+        let (frame, _, _) = frame_of(&case);
+        let frame = without_text(frame);
+        let raster = renderer.render(&frame, w, h).unwrap();
+        let raster = RgbaImage::from_raw(raster.width, raster.height, raster.pixels).unwrap();
+        let right_svg = frame_svg(&frame, w, h);
+        let right = rasterise(&right_svg);
+        let c = compare(&raster, &right, &geometry_tolerance());
+        if !c.metrics.passed {
+            let at = keep_failure(&format!("{name}-geometry"), &raster, &right, &c);
+            failures.push(format!(
+                "{name}: {} (see {at})",
+                c.metrics.reason.as_deref().unwrap_or("differs")
+            ));
+        }
+        if !right_svg.contains(r#"class="lines hidden""#) {
+            // Nothing of this figure is hidden (no box, or nothing behind it).
+            continue;
+        }
+        let wrong_svg = frame_svg(&with_hidden_drawn_solid(frame), w, h);
+        wrong_checked += 1;
+        let c = compare(&raster, &rasterise(&wrong_svg), &geometry_tolerance());
+        if c.metrics.passed {
+            failures.push(format!(
+                "{name}: hidden parts drawn solid passed ({} pixels over FLIP 0.4)",
+                c.metrics.flip_pixels_over_level
+            ));
+        }
+    }
+    assert!(
+        wrong_checked >= 15,
+        "only {wrong_checked} cases have hidden parts"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn the_svg_is_xml_with_real_text() {
+    let case = cases()
+        .into_iter()
+        .find(|c| c.name == "euler-sweep-final")
+        .unwrap();
+    let (frame, _, _) = frame_of(&case);
+    let svg = frame_svg(&frame, 1280, 720);
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    assert_eq!(root.attribute("width"), Some("1280"));
+    assert_eq!(root.attribute("viewBox"), Some("0 0 1280 720"));
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or("").to_string())
+        .collect();
+    for wanted in ["φ", "θ", "ψ", "x′", "z′", "N"] {
+        assert!(
+            texts.iter().any(|t| t.contains(wanted)),
+            "no {wanted:?} among {texts:?}"
+        );
+    }
+    // Hidden edges are dashed paths; the faces are filled polygons.
+    let paths = || doc.descendants().filter(|n| n.has_tag_name("path"));
+    assert!(paths().any(|p| p.attribute("stroke-dasharray").is_some()));
+    assert!(
+        paths()
+            .filter(|p| p.attribute("d").is_some_and(|d| d.ends_with('Z')))
+            .count()
+            >= 3
+    );
+}
+
+#[test]
+fn the_same_scene_gives_the_same_bytes() {
+    let case = cases().into_iter().find(|c| c.name == "heavy-top").unwrap();
+    let (a, _, _) = frame_of(&case);
+    let (b, _, _) = frame_of(&case);
+    let (svg_a, svg_b) = (frame_svg(&a, 1280, 720), frame_svg(&b, 1280, 720));
+    assert_eq!(svg_a, svg_b);
+    // svg2pdf orders resources by hash; rotviz sorts them (each conversion hashes afresh).
+    for _ in 0..5 {
+        let (pdf_a, pdf_b) = (
+            svg_to_pdf(&svg_a, false).unwrap(),
+            svg_to_pdf(&svg_b, false).unwrap(),
+        );
+        assert!(pdf_a == pdf_b, "the PDFs differ");
+    }
+}
+
+#[test]
+fn the_pdf_opens_at_the_figures_size_and_embeds_its_font() {
+    let case = cases()
+        .into_iter()
+        .find(|c| c.name == "euler-sweep-final")
+        .unwrap();
+    let (frame, _, _) = frame_of(&case);
+    let svg = frame_svg(&frame, 1280, 720);
+    let pdf = lopdf::Document::load_mem(&svg_to_pdf(&svg, false).unwrap()).expect("PDF opens");
+    let pages = pdf.get_pages();
+    assert_eq!(pages.len(), 1);
+    let page = pdf.get_dictionary(*pages.values().next().unwrap()).unwrap();
+    let media: Vec<f32> = page
+        .get(b"MediaBox")
+        .unwrap()
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_float().unwrap())
+        .collect();
+    // 1280×720 px at 96 dpi: 960×540 pt, 16:9.
+    assert_eq!(media, vec![0.0, 0.0, 960.0, 540.0]);
+    let fonts = embedded_fonts(&pdf);
+    assert!(
+        fonts.iter().any(|f| f.contains("DejaVuSans")),
+        "embedded fonts: {fonts:?}"
+    );
+    // Outlines instead: no font at all.
+    let outlined = lopdf::Document::load_mem(&svg_to_pdf(&svg, true).unwrap()).unwrap();
+    assert!(embedded_fonts(&outlined).is_empty());
+}
+
+/// The names of the fonts whose programs the PDF carries (font descriptors with a FontFile).
+fn embedded_fonts(pdf: &lopdf::Document) -> Vec<String> {
+    pdf.objects
+        .values()
+        .filter_map(|o| o.as_dict().ok())
+        .filter(|d| {
+            d.get(b"Type").and_then(|t| t.as_name()).ok() == Some(b"FontDescriptor".as_slice())
+                && (d.has(b"FontFile2") || d.has(b"FontFile3") || d.has(b"FontFile"))
+        })
+        .filter_map(|d| d.get(b"FontName").and_then(|n| n.as_name()).ok())
+        .map(|n| String::from_utf8_lossy(n).into_owned())
+        .collect()
+}
+
+#[test]
+fn text_as_paths_draws_the_same_figure_without_text() {
+    let case = cases()
+        .into_iter()
+        .find(|c| c.name == "greek-labels-large")
+        .unwrap();
+    let (frame, _, _) = frame_of(&case);
+    let svg = frame_svg(&frame, SIZE[0], SIZE[1]);
+    let outlined = svg_text_to_paths(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&outlined).unwrap();
+    assert!(!doc.descendants().any(|n| n.has_tag_name("text")));
+    let c = compare(
+        &rasterise(&svg),
+        &rasterise(&outlined),
+        &Tolerance::default(),
+    );
+    assert!(c.metrics.passed, "{:?}", c.metrics);
+}
+
+#[test]
+fn cli_writes_svg_and_pdf_stills_and_sheets() {
+    let dir = scratch("vector-cli");
+    let svg = dir.join("fig.svg");
+    let pdf = dir.join("fig.pdf");
+    let sheet = dir.join("sheet.svg");
+    for (out, extra) in [
+        (&svg, vec!["--still", "2"]),
+        (&pdf, vec!["--still", "2"]),
+        (&sheet, vec!["--sheet", "3x2", "--size", "320x180"]),
+    ] {
+        let mut args = vec![
+            "render",
+            "--preset",
+            "euler-sweep",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let (code, _, err) = rotviz(&args);
+        assert_eq!(code, 0, "{err}");
+        // No graphics adapter is opened for vector output.
+        assert!(!err.contains("adapter"), "{err}");
+    }
+    let text = std::fs::read_to_string(&svg).unwrap();
+    roxmltree::Document::parse(&text).unwrap();
+    let first_pdf = std::fs::read(&pdf).unwrap();
+    assert!(first_pdf.starts_with(b"%PDF-"));
+    // Another process makes the same bytes.
+    let (code, _, err) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--still",
+        "2",
+        "--out",
+        pdf.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::read(&pdf).unwrap() == first_pdf,
+        "a second run wrote a different PDF"
+    );
+    let sheet_text = std::fs::read_to_string(&sheet).unwrap();
+    let doc = roxmltree::Document::parse(&sheet_text).unwrap();
+    assert_eq!(doc.root_element().attribute("width"), Some("968"));
+    let tiles = doc
+        .descendants()
+        .filter(|n| n.attribute("clip-path") == Some("url(#tile)"))
+        .count();
+    assert_eq!(tiles, 6);
+    // Each tile carries its caption (time and angles).
+    assert_eq!(sheet_text.matches("t = ").count(), 6, "{sheet_text}");
+
+    // Standard output, by --format.
+    let (code, out, err) = rotviz(&[
+        "render",
+        "--preset",
+        "heavy-top",
+        "--still",
+        "1",
+        "--format",
+        "svg",
+        "--out",
+        "-",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("<svg"));
+}
+
+#[test]
+fn cli_refuses_vector_output_for_a_sequence_and_misplaced_flags() {
+    let dir = scratch("vector-cli-errors");
+    let out = dir.join("anim.svg");
+    let (code, _, err) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--still"), "{err}");
+    let png = dir.join("f.png");
+    let (code, _, err) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--still",
+        "1",
+        "--text-as-paths",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--text-as-paths"), "{err}");
+    assert!(!out.exists() && !png.exists());
+}

@@ -17,6 +17,9 @@ use crate::render::{ScreenLine, caption_size, label_placement, pixel_projector};
 /// The font family of every label; the PDF embeds it.
 pub(crate) const FONT_FAMILY: &str = "DejaVu Sans";
 
+/// The font-family attribute: DejaVu Sans, then whatever sans-serif face a viewer has.
+const FONT_FAMILY_ATTRIBUTE: &str = "'DejaVu Sans', sans-serif";
+
 /// Pieces of a line shorter than this (pixels) take the visibility of their neighbours: they
 /// come from faces that meet at the line, not from anything a reader could see.
 const SHORTEST_PIECE: f32 = 0.05;
@@ -212,7 +215,11 @@ fn draw_text(out: &mut String, frame: &Frame, view_proj: glam::Mat4, width: u32,
     if frame.labels.is_empty() && frame.captions.is_empty() {
         return;
     }
-    let _ = writeln!(out, r#"<g class="text" font-family="{FONT_FAMILY}">"#);
+    // Spaces in captions are kept, as the raster renderer keeps them.
+    let _ = writeln!(
+        out,
+        r#"<g class="text" font-family="{FONT_FAMILY_ATTRIBUTE}" xml:space="preserve">"#
+    );
     let scale = height as f32 / 720.0;
     let metrics = super::font_metrics();
     for caption in &frame.captions {

@@ -385,7 +385,7 @@ fn the_extension_chooses_and_mistakes_are_clear() {
         ("clip.gif", &["--quality", "80"], "--quality is for .mp4"),
         ("clip.apng", &["--resume"], "--resume is for PNG sequences"),
         ("figure.png", &[], "--still"),
-        ("figure.svg", &["--still", "1"], "not available yet"),
+        ("figure.svg", &[], "--still"),
         ("clip.gif", &["--still", "1"], ".png"),
         ("-", &[], "--format"),
     ];

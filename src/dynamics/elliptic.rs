@@ -1,6 +1,10 @@
 //! Jacobi elliptic functions sn, cn, dn, the complete integral K and the incomplete integral F,
 //! all for a parameter m = k² in [0, 1], by the arithmetic–geometric mean (A&S 16.4, 17.6)
 //! and Carlson's symmetric R_F.
+//!
+//! Each also takes the complementary parameter m₁ = 1 − m directly (`*_complement`): near
+//! m = 1 (a torque-free spin near the separatrix) m₁ carries the digits that 1 − m, formed from
+//! a rounded m, would lose, and the AGM ladder starts from √m₁ anyway.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -12,15 +16,16 @@ struct Agm {
     len: usize,
 }
 
-fn agm(m: f64) -> Agm {
+/// The ladder for m = 1 − m1, from m1.
+fn agm(m1: f64) -> Agm {
     let mut out = Agm {
         a: [0.0; 24],
         c: [0.0; 24],
         len: 1,
     };
-    let (mut a, mut b) = (1.0_f64, (1.0 - m).sqrt());
+    let (mut a, mut b) = (1.0_f64, m1.sqrt());
     out.a[0] = a;
-    out.c[0] = m.sqrt();
+    out.c[0] = (1.0 - m1).sqrt();
     while out.len < 24 {
         let c = 0.5 * (a - b);
         if c.abs() <= f64::EPSILON * a {
@@ -38,10 +43,15 @@ fn agm(m: f64) -> Agm {
 
 /// The complete elliptic integral of the first kind K(m) = π / (2·AGM(1, √(1−m))); infinite at m = 1.
 pub fn complete_k(m: f64) -> f64 {
-    if m >= 1.0 {
+    complete_k_complement(1.0 - m)
+}
+
+/// K for the complementary parameter m1 = 1 − m: π / (2·AGM(1, √m1)); infinite at m1 = 0.
+pub fn complete_k_complement(m1: f64) -> f64 {
+    if m1 <= 0.0 {
         return f64::INFINITY;
     }
-    let ladder = agm(m);
+    let ladder = agm(m1);
     FRAC_PI_2 / ladder.a[ladder.len - 1]
 }
 
@@ -54,6 +64,8 @@ pub fn sn_cn_dn(u: f64, m: f64) -> (f64, f64, f64) {
 #[derive(Clone)]
 pub struct Jacobi {
     m: f64,
+    /// 1 − m, as given (not formed from m).
+    m1: f64,
     ladder: Agm,
 }
 
@@ -65,10 +77,16 @@ impl std::fmt::Debug for Jacobi {
 
 impl Jacobi {
     pub fn new(m: f64) -> Self {
-        let m = m.clamp(0.0, 1.0);
+        Self::with_complement(1.0 - m.clamp(0.0, 1.0))
+    }
+
+    /// For the parameter m = 1 − m1, given by its complement.
+    pub fn with_complement(m1: f64) -> Self {
+        let m1 = m1.clamp(0.0, 1.0);
         Self {
-            m,
-            ladder: agm(if m < 1.0 { m } else { 0.0 }),
+            m: 1.0 - m1,
+            m1,
+            ladder: agm(if m1 > 0.0 { m1 } else { 1.0 }),
         }
     }
 
@@ -76,14 +94,19 @@ impl Jacobi {
         self.m
     }
 
+    /// 1 − m.
+    pub fn m1(&self) -> f64 {
+        self.m1
+    }
+
     /// (sn u, cn u, dn u).
     pub fn sn_cn_dn(&self, u: f64) -> (f64, f64, f64) {
-        let m = self.m;
+        let (m, m1) = (self.m, self.m1);
         if m == 0.0 {
             let (s, c) = u.sin_cos();
             return (s, c, 1.0);
         }
-        if m == 1.0 {
+        if m1 == 0.0 {
             let sech = 1.0 / u.cosh();
             return (u.tanh(), sech, sech);
         }
@@ -98,9 +121,9 @@ impl Jacobi {
             phi = 0.5 * (phi + (ladder.c[i] / ladder.a[i] * phi.sin()).asin());
         }
         let (s, c) = phi.sin_cos();
-        // dn² = 1 − m sn² = (1 − m) + m cn²: a sum of two non-negative terms, accurate even at
+        // dn² = 1 − m sn² = m1 + m cn²: a sum of two non-negative terms, accurate even at
         // u = K where A&S's cos φ0 / cos(φ1 − φ0) is 0/0.
-        let dn = ((1.0 - m) + m * c * c).sqrt();
+        let dn = (m1 + m * c * c).sqrt();
         (s, c, dn)
     }
 }
@@ -132,11 +155,33 @@ fn carlson_rf(mut x: f64, mut y: f64, mut z: f64) -> f64 {
 /// The incomplete elliptic integral of the first kind F(φ | m), for any real amplitude φ:
 /// the u with am(u) = φ, so that sn u = sin φ and cn u = cos φ. Needs m < 1.
 pub fn incomplete_f(phi: f64, m: f64) -> f64 {
+    incomplete_f_complement(phi, 1.0 - m)
+}
+
+/// F(φ | m) for m = 1 − m1, given by its complement: 1 − m sin²φ = cos²φ + m1 sin²φ has no
+/// cancellation. Needs m1 > 0.
+pub fn incomplete_f_complement(phi: f64, m1: f64) -> f64 {
     let turns = (phi / PI).round();
     let rest = phi - turns * PI;
     let (s, c) = rest.sin_cos();
-    let partial = s * carlson_rf(c * c, 1.0 - m * s * s, 1.0);
-    partial + 2.0 * turns * complete_k(m)
+    let partial = s * carlson_rf(c * c, c * c + m1 * s * s, 1.0);
+    partial + 2.0 * turns * complete_k_complement(m1)
+}
+
+/// The u in [−2K, 2K] with sn u = `s` and cn u = `c` (scaled onto the unit circle), for
+/// m = 1 − m1 > 0: F from the sine and cosine themselves, not from an angle. Near u = ±K with m
+/// near 1, du/dφ = 1/dn is about 1/√m1, so the rounding of an angle such as π/2 would move u by
+/// ε/√m1; sn and cn taken from data (cn = 0 exactly at a spin's turning point) keep u exact.
+pub fn elliptic_u_from_sn_cn(s: f64, c: f64, m1: f64) -> f64 {
+    let r = s.hypot(c);
+    let (s, c) = if r > 0.0 { (s / r, c / r) } else { (0.0, 1.0) };
+    // F(φ) = sin φ · R_F(cos²φ, 1 − m sin²φ, 1) for |φ| ≤ π/2; beyond, F(π − φ) = 2K − F(φ).
+    let near = s * carlson_rf(c * c, c * c + m1 * s * s, 1.0);
+    if c >= 0.0 {
+        near
+    } else {
+        2.0 * complete_k_complement(m1) * if s < 0.0 { -1.0 } else { 1.0 } - near
+    }
 }
 
 #[cfg(test)]
@@ -169,6 +214,29 @@ mod tests {
         }
         // K(1/2) = Γ(1/4)² / (4√π).
         assert!((complete_k(0.5) - 1.854_074_677_301_372).abs() < 1e-15);
+    }
+
+    #[test]
+    fn u_from_sn_and_cn_inverts_sn_cn_dn() {
+        for &m1 in &[1.0, 0.5, 1e-3, 1e-8, 1e-12] {
+            let k = complete_k_complement(m1);
+            let jacobi = Jacobi::with_complement(m1);
+            for i in -19..=19 {
+                let u = 2.0 * k * i as f64 / 20.0;
+                let (s, c, d) = jacobi.sn_cn_dn(u);
+                let back = elliptic_u_from_sn_cn(s, c, m1);
+                assert!(
+                    (back - u).abs() < 1e-13 * k / d.clamp(1e-3, 1.0),
+                    "m1={m1} u={u} back={back}"
+                );
+            }
+            // The turning point: cn = 0 exactly is u = K to rounding, however small m1 is.
+            let at_k = elliptic_u_from_sn_cn(1.0, 0.0, m1);
+            assert!(
+                (at_k - k).abs() <= 4.0 * f64::EPSILON * k,
+                "m1={m1}: {at_k} vs K = {k}"
+            );
+        }
     }
 
     #[test]

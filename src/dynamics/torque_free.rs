@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 use glam::{DMat3, DVec3};
 
-use super::elliptic::{Jacobi, complete_k, incomplete_f};
+use super::elliptic::{Jacobi, complete_k_complement, elliptic_u_from_sn_cn};
 use super::quadrature::{GaussLegendre, PiecewiseIntegral};
 use crate::rotation::{EulerAngles, passive_elementary};
 
@@ -47,8 +47,12 @@ pub struct TorqueFree {
     initial: DMat3,
     l_magnitude: f64,
     phi0: f64,
-    /// The period of φ̇, and φ − φ0 over one period as a table.
+    /// The period of φ̇, its mean over a period, and the integral of φ̇ − mean over one
+    /// period as a table.
     phi_period: Option<f64>,
+    phi_rate: f64,
+    /// The table's integral over a whole period (≈ 0), taken out linearly.
+    phi_rest_drift: f64,
     phi_table: Option<PiecewiseIntegral>,
 }
 
@@ -72,6 +76,8 @@ impl TorqueFree {
             l_magnitude,
             phi0: 0.0,
             phi_period: None,
+            phi_rate: 0.0,
+            phi_rest_drift: 0.0,
             phi_table: None,
         };
         if !matches!(motion.omega, OmegaSolution::Constant(_)) {
@@ -99,7 +105,18 @@ impl TorqueFree {
                         break;
                     }
                 }
-                motion.phi_table = Some(PiecewiseIntegral::new(phi_dot, 0.0, period, panels));
+                // φ = φ0 + (mean rate)·t + a periodic rest: the table holds only the rest, so
+                // its rounding is that of the rest (small), not of φ over a whole period (over
+                // 10⁶ rad for a near-spherical body, whose period is long).
+                let rate = previous / period;
+                let rest = |t: f64| motion.phi_dot(t) - rate;
+                let table = PiecewiseIntegral::new(rest, 0.0, period, panels);
+                // The table's own integral of the rest over a period is not exactly 0 (its fit
+                // and the rule differ in the last digits); that much goes into the rate, so
+                // that φ is continuous from one period to the next.
+                motion.phi_rate = rate + table.total() / period;
+                motion.phi_rest_drift = table.total();
+                motion.phi_table = Some(table);
             }
         }
         motion
@@ -115,8 +132,24 @@ impl TorqueFree {
             OmegaSolution::Constant(_) => None,
             OmegaSolution::Symmetric { rate, .. } => (*rate != 0.0).then(|| 2.0 * PI / rate.abs()),
             OmegaSolution::Elliptic { lambda, jacobi, .. } => {
-                (jacobi.m() < 1.0).then(|| 4.0 * complete_k(jacobi.m()) / lambda)
+                (jacobi.m1() > 0.0).then(|| 4.0 * complete_k_complement(jacobi.m1()) / lambda)
             }
+        }
+    }
+
+    /// λ of ω's elliptic functions (u = λt + u0), for a body with three different moments.
+    pub fn elliptic_rate(&self) -> Option<f64> {
+        match &self.omega {
+            OmegaSolution::Elliptic { lambda, .. } => Some(*lambda),
+            _ => None,
+        }
+    }
+
+    /// 1 − m of ω's elliptic functions: how near the motion is to the separatrix (0 on it).
+    pub fn complementary_parameter(&self) -> Option<f64> {
+        match &self.omega {
+            OmegaSolution::Elliptic { jacobi, .. } => Some(jacobi.m1()),
+            _ => None,
         }
     }
 
@@ -211,7 +244,10 @@ impl TorqueFree {
     fn phi(&self, t: f64) -> f64 {
         if let (Some(period), Some(table)) = (self.phi_period, &self.phi_table) {
             let whole = (t / period).floor();
-            return self.phi0 + whole * table.total() + table.at(t - whole * period);
+            let within = t - whole * period;
+            return self.phi0
+                + self.phi_rate * t
+                + (table.at(within) - self.phi_rest_drift * (within / period));
         }
         match &self.omega {
             // Constant φ̇ (symmetric about z′).
@@ -259,30 +295,38 @@ fn solve_omega(moments: DVec3, w0: DVec3) -> OmegaSolution {
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| i[a].total_cmp(&i[b]));
     let [small, b, large] = order;
-    let two_t = w0.dot(i * w0);
-    let l2 = (i * w0).length_squared();
+    // L² − 2T·I_k = Σ_i I_i ω_i² (I_i − I_k), in which the k-th term vanishes exactly: formed
+    // so, it keeps its digits where L² and 2T·I_k nearly cancel (near the separatrix for
+    // k = b, where the spin about b dominates both; for every k on a near-spherical body).
+    let excess = |k: usize| -> f64 {
+        (0..3)
+            .filter(|&n| n != k)
+            .map(|n| i[n] * w0[n] * w0[n] * (i[n] - i[k]))
+            .sum()
+    };
     // The axis about which ω never changes sign (dn) is the largest-moment axis when
     // L² > 2T·I_b, the smallest otherwise; sn is the middle axis, cn the remaining one.
-    let (p, q) = if l2 >= two_t * i[b] {
+    let excess_b = excess(b);
+    let (p, q) = if excess_b >= 0.0 {
         (large, small)
     } else {
         (small, large)
     };
-    let amp_q = ((l2 - two_t * i[p]) / (i[q] * (i[q] - i[p])))
-        .max(0.0)
-        .sqrt();
-    let amp_p = ((l2 - two_t * i[q]) / (i[p] * (i[p] - i[q])))
+    let (excess_p, excess_q) = (excess(p), excess(q));
+    let amp_q = (excess_p / (i[q] * (i[q] - i[p]))).max(0.0).sqrt();
+    let amp_p = (excess_q / (i[p] * (i[p] - i[q])))
         .max(0.0)
         .sqrt()
         .copysign(w0[p]);
     let lambda = (-c[b] * c[q]).max(0.0).sqrt() * amp_p.abs();
     let amp_b = c[b] * amp_q * amp_p / lambda;
-    let m = (c[p] * amp_q * amp_q / (c[q] * amp_p * amp_p)).clamp(0.0, 1.0);
-    let jacobi = Jacobi::new(m);
+    // 1 − m = (I_p − I_q)(L² − 2T·I_b) / ((I_p − I_b)(L² − 2T·I_q)), m by Landau & Lifshitz
+    // §37 with the axes named by role; each factor is a sum above or a difference of moments.
+    let m1 = ((i[p] - i[q]) * excess_b / ((i[p] - i[b]) * excess_q)).clamp(0.0, 1.0);
+    let jacobi = Jacobi::with_complement(m1);
     // u0 from sn u0 = ω_b/A_b, cn u0 = ω_q/A_q (A_q > 0).
-    let amplitude_angle = (w0[b] / amp_b).atan2(w0[q] / amp_q);
-    let u0 = if m < 1.0 {
-        incomplete_f(amplitude_angle, m)
+    let u0 = if m1 > 0.0 {
+        elliptic_u_from_sn_cn(w0[b] / amp_b, w0[q] / amp_q, m1)
     } else {
         (w0[b] / amp_b).atanh()
     };

@@ -577,11 +577,14 @@ mod tests {
             Destination::Sequence("frames".into())
         );
         assert!(d("a.xyz", None, false).unwrap_err().contains(".apng"));
-        assert!(
-            d("a.svg", None, true)
-                .unwrap_err()
-                .contains("not available")
+        assert_eq!(
+            d("a.svg", None, true).unwrap(),
+            Destination::File {
+                path: "a.svg".into(),
+                format: Format::Svg
+            }
         );
+        assert!(d("a.pdf", None, false).unwrap_err().contains("--still"));
         assert!(d("a.png", None, false).unwrap_err().contains("--still"));
         assert!(d("a.gif", None, true).unwrap_err().contains(".png"));
         assert_eq!(

@@ -63,8 +63,11 @@ pub fn render_image(
     t: f64,
     size: [u32; 2],
 ) -> Result<Image, JobError> {
+    use crate::timings::{Stage, time};
     let figure = sized_figure(scene, motion, size)?;
-    Ok(renderer.render(&figure.frame(motion, t), size[0], size[1])?)
+    let frame = time(Stage::FigureBuild, || figure.frame(motion, t));
+    let pending = time(Stage::Submit, || renderer.submit(&frame, size[0], size[1]))?;
+    Ok(time(Stage::Readback, || renderer.collect(pending))?)
 }
 
 /// What one render makes.
@@ -128,7 +131,8 @@ pub fn render_to(
                 Product::Sheet(grid) => render_sheet(scene, motion, renderer, *grid, size)?,
                 Product::Frames { .. } => return Ok(None),
             };
-            let png = encode_png(&image).map_err(|source| JobError::Encode {
+            let png = crate::timings::time(crate::timings::Stage::Encode, || encode_png(&image));
+            let png = png.map_err(|source| JobError::Encode {
                 format: "png",
                 source,
             })?;
@@ -228,17 +232,19 @@ fn draw_frames(
     ks: impl IntoIterator<Item = u64>,
     each: &mut dyn FnMut(u64, f64, Image) -> Result<(), JobError>,
 ) -> Result<(), JobError> {
+    use crate::timings::{Stage, time};
     let mut in_flight: Option<(u64, f64, PendingImage)> = None;
     for k in ks {
         let t = times.time(k);
-        let submitted = renderer.submit(&frame_at(t), size[0], size[1])?;
+        let frame = time(Stage::FigureBuild, || frame_at(t));
+        let submitted = time(Stage::Submit, || renderer.submit(&frame, size[0], size[1]))?;
         if let Some((pk, pt, pending)) = in_flight.replace((k, t, submitted)) {
-            let image = renderer.collect(pending)?;
+            let image = time(Stage::Readback, || renderer.collect(pending))?;
             each(pk, pt, image)?;
         }
     }
     if let Some((k, t, pending)) = in_flight.take() {
-        let image = renderer.collect(pending)?;
+        let image = time(Stage::Readback, || renderer.collect(pending))?;
         each(k, t, image)?;
     }
     Ok(())
@@ -301,7 +307,8 @@ pub fn render_animation(
         let total = options.times.count;
         let mut done = 0;
         let mut each = |_k: u64, _t: f64, image: Image| -> Result<(), JobError> {
-            writer.push(image).map_err(encode_error)?;
+            crate::timings::time(crate::timings::Stage::Animation, || writer.push(image))
+                .map_err(encode_error)?;
             done += 1;
             progress(done, total);
             Ok(())
@@ -314,7 +321,8 @@ pub fn render_animation(
             0..total,
             &mut each,
         )?;
-        writer.finish().map_err(encode_error)?;
+        crate::timings::time(crate::timings::Stage::Animation, || writer.finish())
+            .map_err(encode_error)?;
     }
     let (bytes, sha256) = counted.finish();
     Ok(FileManifest {
@@ -435,6 +443,7 @@ pub fn render_vector(
     format: Format,
     options: VectorOptions,
 ) -> Result<Vec<u8>, JobError> {
+    let started = std::time::Instant::now();
     let figure = sized_figure(scene, motion, size)?;
     let svg = match product {
         Product::Still(t) => crate::vector::frame_svg(&figure.frame(motion, *t), size[0], size[1]),
@@ -450,11 +459,13 @@ pub fn render_vector(
             unreachable!("vector output is one figure; destination() refuses a sequence")
         }
     };
-    match format {
-        Format::Pdf => Ok(crate::vector::svg_to_pdf(&svg, options.text_as_paths)?),
-        _ if options.text_as_paths => Ok(crate::vector::svg_text_to_paths(&svg)?.into_bytes()),
-        _ => Ok(svg.into_bytes()),
-    }
+    let bytes = match format {
+        Format::Pdf => crate::vector::svg_to_pdf(&svg, options.text_as_paths)?,
+        _ if options.text_as_paths => crate::vector::svg_text_to_paths(&svg)?.into_bytes(),
+        _ => svg.into_bytes(),
+    };
+    crate::timings::record(crate::timings::Stage::Vector, started.elapsed());
+    Ok(bytes)
 }
 
 /// Pixels between the tiles of a contact sheet.
@@ -613,6 +624,11 @@ pub fn render_sequence(
         done += 1;
         progress(done, total);
     }
+    // The frames went to disk unsynced; one sync for all of them before the manifest that
+    // calls the run complete.
+    crate::timings::time(crate::timings::Stage::Write, || {
+        crate::output::sync_filesystem(dir)
+    });
     manifest.frames = records.into_values().collect();
     manifest.complete = true;
     manifest

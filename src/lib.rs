@@ -13,4 +13,5 @@ pub mod render;
 pub mod rotation;
 pub mod scene;
 pub mod simulate;
+pub mod timings;
 pub mod vector;

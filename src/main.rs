@@ -177,6 +177,10 @@ struct RenderArgs {
     /// Print nothing but errors
     #[arg(long)]
     quiet: bool,
+    /// At the end, print where the time went on stderr: adapter init, figure build, GPU
+    /// submit, readback, PNG encode, file write (also ROTVIZ_TIMINGS=1)
+    #[arg(long)]
+    timings: bool,
     /// For .svg and .pdf: glyph outlines instead of text (for tools that lack DejaVu Sans;
     /// the text is then no longer searchable)
     #[arg(long)]
@@ -436,6 +440,21 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {
+    let started = std::time::Instant::now();
+    if args.timings || rotviz::timings::requested_by_env() {
+        rotviz::timings::enable();
+    }
+    let result = render_job(&args);
+    if rotviz::timings::enabled() {
+        note!(
+            "{}",
+            rotviz::timings::report(started.elapsed().as_secs_f64())
+        );
+    }
+    result
+}
+
+fn render_job(args: &RenderArgs) -> Result<(), String> {
     use rotviz::job::{
         AnimationOptions, Product, VectorOptions, check_view, default_hold, needs_renderer,
         render_to,
@@ -463,7 +482,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
     let default_dir = PathBuf::from("out").join(&scene.name);
     let one_image = args.still.is_some() || args.sheet.is_some();
     let target = destination(args.out.as_deref(), format, one_image, default_dir)?;
-    check_options_apply(&args, &target)?;
+    check_options_apply(args, &target)?;
     let run_frames = match (args.still, args.sheet) {
         (Some(_), _) => 1,
         (None, Some([c, r])) => {
@@ -518,7 +537,10 @@ fn render(args: RenderArgs) -> Result<(), String> {
     }
     let samples = args.msaa.or(scene.figure.msaa_request());
     let mut renderer = if needs_renderer(&target) {
-        let renderer = Renderer::new(backend, samples).map_err(|e| e.to_string())?;
+        let renderer = rotviz::timings::time(rotviz::timings::Stage::AdapterInit, || {
+            Renderer::new(backend, samples)
+        })
+        .map_err(|e| e.to_string())?;
         if !args.quiet {
             note!("rotviz: adapter {}", renderer.adapter_description());
         }

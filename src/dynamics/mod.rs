@@ -91,8 +91,8 @@ impl Motion {
         let moments = self.moments();
         let (euler, orientation, omega, potential) = match self {
             Motion::TorqueFree(m) => {
-                let a = m.orientation(t);
-                (None, a, m.omega(t), 0.0)
+                let (omega, a) = m.omega_orientation(t);
+                (None, a, omega, 0.0)
             }
             Motion::HeavyTop(top) => {
                 let (omega, a) = top.omega_orientation(t);

@@ -9,7 +9,6 @@ use glam::{DMat3, DVec3};
 
 use super::elliptic::{Jacobi, complete_k_complement, elliptic_u_from_sn_cn};
 use super::quadrature::{GaussLegendre, PiecewiseIntegral};
-use crate::rotation::{EulerAngles, passive_elementary};
 
 /// How ω(t) is written.
 // One per motion, so the size of the elliptic variant (its AGM ladder) does not matter.
@@ -82,11 +81,7 @@ impl TorqueFree {
         };
         if !matches!(motion.omega, OmegaSolution::Constant(_)) {
             // φ0 from the whole matrix, so it is exact even where θ is small.
-            let (theta, psi) = motion.theta_psi(omega0);
-            let d = passive_elementary(0, theta).transpose()
-                * passive_elementary(2, psi).transpose()
-                * initial
-                * to_invariable.transpose();
+            let d = motion.nutation_spin(omega0).transpose() * initial * to_invariable.transpose();
             motion.phi0 = d.y_axis.x.atan2(d.x_axis.x);
             motion.phi_period = motion.phi_dot_period();
             if let Some(period) = motion.phi_period {
@@ -190,28 +185,50 @@ impl TorqueFree {
 
     /// The passive orientation A at time t.
     pub fn orientation(&self, t: f64) -> DMat3 {
+        self.omega_orientation(t).1
+    }
+
+    /// ω in body axes and the passive A at time t, ω computed once for both.
+    pub fn omega_orientation(&self, t: f64) -> (DVec3, DMat3) {
         if let OmegaSolution::Constant(w) = self.omega {
             // Rotation about a fixed body axis: A(t) = R(ω t)ᵀ-about-that-axis · A0.
             let angle = w.length() * t;
             if angle == 0.0 {
-                return self.initial;
+                return (w, self.initial);
             }
             let turn = crate::rotation::AxisAngle {
                 axis: Some(w.normalize()),
                 angle,
             };
-            return turn.matrix() * self.initial;
+            return (w, turn.matrix() * self.initial);
         }
         let omega = self.omega(t);
-        let (theta, psi) = self.theta_psi(omega);
-        let phi = self.phi(t);
-        EulerAngles::new(phi, theta, psi).matrix() * self.to_invariable
+        let (sin_phi, cos_phi) = self.phi(t).sin_cos();
+        let d = DMat3::from_cols(
+            DVec3::new(cos_phi, -sin_phi, 0.0),
+            DVec3::new(sin_phi, cos_phi, 0.0),
+            DVec3::Z,
+        );
+        (omega, self.nutation_spin(omega) * d * self.to_invariable)
     }
 
-    /// θ and ψ of the invariable-frame Euler angles, from L in body axes = |L|(sθ sψ, sθ cψ, cθ).
-    fn theta_psi(&self, omega: DVec3) -> (f64, f64) {
-        let l = self.moments * omega;
-        (l.x.hypot(l.y).atan2(l.z), l.x.atan2(l.y))
+    /// B(ψ)·C(θ) of the invariable-frame Euler angles, straight from L in body axes =
+    /// |L|(sθ sψ, sθ cψ, cθ): no angle is formed, so no atan2 and no sine of it.
+    fn nutation_spin(&self, omega: DVec3) -> DMat3 {
+        let l = (self.moments * omega).normalize();
+        let sin_theta = l.x.hypot(l.y);
+        let (sin_psi, cos_psi) = if sin_theta > 0.0 {
+            (l.x / sin_theta, l.y / sin_theta)
+        } else {
+            (0.0, 1.0)
+        };
+        let cos_theta = l.z;
+        // Rows: (cψ, sψ cθ, sψ sθ), (−sψ, cψ cθ, cψ sθ), (0, −sθ, cθ).
+        DMat3::from_cols(
+            DVec3::new(cos_psi, -sin_psi, 0.0),
+            DVec3::new(sin_psi * cos_theta, cos_psi * cos_theta, -sin_theta),
+            DVec3::new(sin_psi * sin_theta, cos_psi * sin_theta, cos_theta),
+        )
     }
 
     fn phi_dot(&self, t: f64) -> f64 {

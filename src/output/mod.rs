@@ -63,11 +63,28 @@ impl AtomicFile {
 
     /// Flushes to disk and renames into place.
     pub fn commit(self) -> io::Result<()> {
+        self.finish(true)
+    }
+
+    /// Renames into place without forcing the data to disk first: still atomic for readers
+    /// and for a killed process, but after a power loss the file may be empty. For files whose
+    /// readers check them (a sequence's frames, which resume verifies), and which are synced
+    /// together at the end ([`sync_filesystem`]); two fsyncs per frame were 40 % of a 720p
+    /// sequence's time on a 2-core machine.
+    pub fn commit_unsynced(self) -> io::Result<()> {
+        self.finish(false)
+    }
+
+    fn finish(self, sync: bool) -> io::Result<()> {
         let temporary = self.out.into_inner().map_err(|e| e.into_error())?;
-        temporary.as_file().sync_all()?;
+        if sync {
+            temporary.as_file().sync_all()?;
+        }
         // A dropped NamedTempFile removes itself, so an error on the way leaves nothing.
         temporary.persist(&self.path).map_err(|e| e.error)?;
-        sync_dir(parent_dir(&self.path));
+        if sync {
+            sync_dir(parent_dir(&self.path));
+        }
         Ok(())
     }
 }
@@ -80,6 +97,21 @@ impl Write for AtomicFile {
     fn flush(&mut self) -> io::Result<()> {
         self.out.flush()
     }
+}
+
+/// Forces what was written to the filesystem holding `dir` to disk: one `syncfs` on Linux;
+/// elsewhere only the folder's entries are synced, and the files' data is left to the OS.
+pub fn sync_filesystem(dir: &Path) {
+    #[cfg(target_os = "linux")]
+    if let Ok(folder) = fs::File::open(dir) {
+        use std::os::fd::AsRawFd;
+        // SAFETY: syncfs takes a file descriptor and nothing else; `folder` keeps it open.
+        unsafe {
+            libc::syncfs(folder.as_raw_fd());
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    sync_dir(dir);
 }
 
 /// `name` with every character but ASCII letters, digits, `-`, `_` and `.` replaced by `_`:

@@ -4,14 +4,14 @@
 
 use std::collections::BTreeMap;
 use std::fs;
-use std::io;
+use std::io::{self, Write};
 use std::path::Path;
 use std::sync::mpsc;
 
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::write_atomically;
+use super::{AtomicFile, write_atomically};
 use crate::render::Image;
 
 /// One frame as the manifest records it.
@@ -72,24 +72,22 @@ pub fn hex(digest: &[u8]) -> String {
     digest.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// Encodes RGBA8 as PNG: fast deflate (frames are mostly flat background, which compresses
-/// well even so), deterministic.
+/// Encodes RGBA8 as PNG, deterministically: fast deflate and the Up filter. Frames are mostly
+/// flat background, where Up leaves rows of zeros that deflate well; trying every filter on
+/// every row (adaptive) took twice as long for files 12 % smaller (`cargo bench --bench
+/// render`).
 pub fn encode_png(image: &Image) -> io::Result<Vec<u8>> {
-    use image::ImageEncoder;
-    let mut out = Vec::new();
-    let encoder = image::codecs::png::PngEncoder::new_with_quality(
-        &mut out,
-        image::codecs::png::CompressionType::Fast,
-        image::codecs::png::FilterType::Adaptive,
-    );
-    encoder
-        .write_image(
-            &image.pixels,
-            image.width,
-            image.height,
-            image::ExtendedColorType::Rgba8,
-        )
+    let mut out = Vec::with_capacity(image.pixels.len() / 16);
+    let mut encoder = png::Encoder::new(&mut out, image.width, image.height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.set_filter(png::Filter::Up);
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    writer
+        .write_image_data(&image.pixels)
         .map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)?;
     Ok(out)
 }
 
@@ -123,8 +121,15 @@ impl SequenceWriter {
                     loop {
                         let job = receiver.lock().expect("queue lock").recv();
                         let Ok((k, t, file, image)) = job else { break };
-                        let outcome = encode_png(&image).and_then(|png| {
-                            write_atomically(&dir.join(&file), |out| out.write_all(&png))?;
+                        use crate::timings::{Stage, time};
+                        let outcome = time(Stage::Encode, || encode_png(&image)).and_then(|png| {
+                            // Atomic, not forced to disk one by one: resume checks every frame
+                            // it keeps (SHA-256 or a decode), and the run syncs once at its end.
+                            time(Stage::Write, || {
+                                let mut out = AtomicFile::create(&dir.join(&file))?;
+                                out.write_all(&png)?;
+                                out.commit_unsynced()
+                            })?;
                             Ok((
                                 k,
                                 FrameRecord {

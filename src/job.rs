@@ -53,6 +53,8 @@ pub struct SequenceOptions {
     pub resume: bool,
     /// PNG encoding threads.
     pub workers: usize,
+    /// Only this shard's block of frames, beside other shards in the same folder.
+    pub shard: Option<crate::shard::Shard>,
 }
 
 /// Renders one instant to memory.
@@ -81,6 +83,8 @@ pub enum Product {
     Frames {
         resume: bool,
         animation: AnimationOptions,
+        /// For a PNG sequence: only this shard's block of frames.
+        shard: Option<crate::shard::Shard>,
     },
 }
 
@@ -147,7 +151,12 @@ pub fn render_to(
     };
     match target {
         Destination::Sequence(dir) => {
-            let Product::Frames { resume, animation } = product else {
+            let Product::Frames {
+                resume,
+                animation,
+                shard,
+            } = product
+            else {
                 unreachable!("a destination for one image is a file")
             };
             let options = SequenceOptions {
@@ -158,11 +167,24 @@ pub fn render_to(
                 workers: std::thread::available_parallelism()
                     .map_or(2, |n| n.get())
                     .clamp(1, 8),
+                shard: *shard,
             };
             let renderer = renderer.ok_or(JobError::NoRenderer)?;
             let SequenceOutcome { manifest, drawn } =
                 render_sequence(scene, motion, renderer, &options, progress)?;
             let count = manifest.frames.len() as u64;
+            if let Some(s) = shard {
+                let range = s.frames(animation.times.count);
+                return Ok(format!(
+                    "frames {}–{} of {} (shard {}/{}; drew {drawn}) to {}",
+                    range.start,
+                    range.end.saturating_sub(1),
+                    animation.times.count,
+                    s.index,
+                    s.count,
+                    dir.display()
+                ));
+            }
             let kept = if *resume {
                 format!(
                     " (drew {drawn}, kept {} from the earlier run)",
@@ -348,14 +370,14 @@ pub fn render_animation(
 
 /// Passes bytes on, counting them and hashing them (the sidecar's SHA-256 without reading
 /// the file back).
-struct HashingWriter<'a> {
+pub(crate) struct HashingWriter<'a> {
     inner: &'a mut dyn Write,
     bytes: u64,
     hash: sha2::Sha256,
 }
 
 impl<'a> HashingWriter<'a> {
-    fn new(inner: &'a mut dyn Write) -> Self {
+    pub(crate) fn new(inner: &'a mut dyn Write) -> Self {
         Self {
             inner,
             bytes: 0,
@@ -363,7 +385,7 @@ impl<'a> HashingWriter<'a> {
         }
     }
 
-    fn finish(self) -> (u64, String) {
+    pub(crate) fn finish(self) -> (u64, String) {
         use sha2::Digest;
         (self.bytes, hex(&self.hash.finalize()))
     }
@@ -526,10 +548,25 @@ pub fn render_sequence(
     }
     let figure = sized_figure(scene, motion, options.size)?;
     std::fs::create_dir_all(dir).map_err(io_error(dir))?;
-    // One run at a time per folder; the lock lives until this function returns.
-    let _lock = DirLock::try_acquire(dir)?;
-    remove_stale_temporaries(dir);
-    let manifest_path = dir.join("manifest.json");
+    // One run at a time per folder (per shard, for shards sharing a folder); the lock lives
+    // until this function returns.
+    let _lock = match options.shard {
+        None => DirLock::try_acquire(dir)?,
+        Some(shard) => DirLock::try_acquire_file(dir, &shard.lock_name())?,
+    };
+    // Shards may run on other machines, whose process ids mean nothing here: their
+    // temporaries are left for the run that assembles.
+    if options.shard.is_none() {
+        remove_stale_temporaries(dir);
+    }
+    let manifest_path = dir.join(
+        options
+            .shard
+            .map_or_else(|| "manifest.json".to_string(), |s| s.manifest_name()),
+    );
+    let range = options
+        .shard
+        .map_or(0..options.times.count, |s| s.frames(options.times.count));
     let mut manifest = Manifest {
         rotviz_version: env!("CARGO_PKG_VERSION").into(),
         scene: scene.name.clone(),
@@ -543,18 +580,21 @@ pub fn render_sequence(
         backend: renderer.backend_name(),
         complete: false,
         frames: Vec::new(),
+        shard: options.shard,
     };
     let previous = Manifest::read(&manifest_path);
-    let resumable = options.resume
+    // A shard run again (a retried pod) keeps what it already wrote: always resumable.
+    let resumable = (options.resume || options.shard.is_some())
         && previous
             .as_ref()
             .is_some_and(|previous| previous.same_render(&manifest));
     let reused: BTreeMap<String, FrameRecord> = match &previous {
         Some(previous) if resumable => {
-            let reused = reusable_frames(dir, previous, &options.times);
+            let mut reused = reusable_frames(dir, previous, &options.times);
+            reused.retain(|name, _| frame_index(name).is_some_and(|k| range.contains(&k)));
             // A resumed run that finds everything in place changes nothing (so an intact run
             // in a read-only folder can be checked).
-            let count = options.times.count;
+            let count = range.end - range.start;
             if previous.complete && reused.len() as u64 == count {
                 progress(count, count);
                 return Ok(SequenceOutcome {
@@ -568,7 +608,10 @@ pub fn render_sequence(
     };
     // The folder holds the frames of one run: those of earlier, different runs go (a shorter
     // re-render would otherwise leave frames beyond its end that a later diff trips over).
-    remove_other_frames(dir, &reused).map_err(io_error(dir))?;
+    // A shard leaves the folder's other frames to their shards.
+    if options.shard.is_none() {
+        remove_other_frames(dir, &reused).map_err(io_error(dir))?;
+    }
     // Written before the first frame, so a run killed at once can still be resumed.
     manifest.frames = reused.values().cloned().collect();
     manifest
@@ -576,17 +619,18 @@ pub fn render_sequence(
         .map_err(io_error(&manifest_path))?;
     let mut records: BTreeMap<u64, FrameRecord> = BTreeMap::new();
     let total = options.times.count;
+    let shard_total = range.end - range.start;
     let mut writer = SequenceWriter::new(dir, options.workers);
     let mut last_flush = Instant::now();
     let mut done = 0u64;
     let mut to_draw = Vec::new();
-    for k in 0..total {
+    for k in range.clone() {
         let t = options.times.time(k);
         match reused.get(&frame_file_name(k, total)).filter(|r| r.t == t) {
             Some(record) => {
                 records.insert(k, record.clone());
                 done += 1;
-                progress(done, total);
+                progress(done, shard_total);
             }
             None => to_draw.push(k),
         }
@@ -599,7 +643,7 @@ pub fn render_sequence(
         for (index, record) in writer.finished().map_err(io_error(dir))? {
             records.insert(index, record);
             done += 1;
-            progress(done, total);
+            progress(done, shard_total);
         }
         // The manifest is refreshed now and then, so an interrupted run can resume.
         if last_flush.elapsed() > Duration::from_secs(2) {
@@ -622,7 +666,7 @@ pub fn render_sequence(
     for (index, record) in writer.finish().map_err(io_error(dir))? {
         records.insert(index, record);
         done += 1;
-        progress(done, total);
+        progress(done, shard_total);
     }
     // The frames went to disk unsynced; one sync for all of them before the manifest that
     // calls the run complete.

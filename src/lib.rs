@@ -12,6 +12,7 @@ pub mod output;
 pub mod render;
 pub mod rotation;
 pub mod scene;
+pub mod shard;
 pub mod simulate;
 pub mod timings;
 pub mod vector;

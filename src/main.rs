@@ -30,6 +30,9 @@ enum Command {
     Render(RenderArgs),
     /// Compare two PNG files, or two directories of frames; exit 1 when they differ.
     Diff(DiffArgs),
+    /// Check the frames that `render --shard I/N` runs wrote into one folder and write its
+    /// whole manifest.json; optionally encode them into an animation file.
+    Assemble(AssembleArgs),
     /// List the built-in scenes.
     Presets,
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
@@ -174,6 +177,12 @@ struct RenderArgs {
     /// Keep frames of an earlier run with the same settings that are intact
     #[arg(long)]
     resume: bool,
+    /// Render shard I of N (1-based) of a PNG sequence: a contiguous block of the frames, into
+    /// a folder the shards share, with its own manifest part; `auto` reads the scheduler's
+    /// variables (ROTVIZ_SHARD, Kubernetes' JOB_COMPLETION_INDEX with ROTVIZ_SHARD_COUNT,
+    /// Slurm's SLURM_ARRAY_TASK_*). Then `rotviz assemble DIR`. See docs/cluster.md
+    #[arg(long, value_name = "I/N|auto")]
+    shard: Option<String>,
     /// Print nothing but errors
     #[arg(long)]
     quiet: bool,
@@ -193,6 +202,35 @@ struct RenderArgs {
     /// adapter, where lines and text are anti-aliased without it)
     #[arg(long, value_name = "N")]
     msaa: Option<u32>,
+}
+
+#[derive(Args)]
+#[command(
+    after_help = "Exit status: 0 assembled, 1 a frame or a shard is missing, unfinished or does not match its shard's manifest (named), 2 bad input.\n\n\
+Examples:\n  rotviz render --preset heavy-top --shard 2/4 --out frames/   (on each of 4 machines)\n  \
+rotviz assemble frames/\n  rotviz assemble frames/ --out top.mp4"
+)]
+struct AssembleArgs {
+    /// The folder the shards wrote into
+    dir: PathBuf,
+    /// Also encode the frames into this animation file (.apng .gif .mp4 .webm .mov)
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// The animation format, whatever the extension: apng, gif, mp4, webm, mov
+    #[arg(long, value_name = "FORMAT")]
+    format: Option<String>,
+    /// Seconds the last frame is held before the loop restarts (default 0)
+    #[arg(long, value_name = "S")]
+    hold: Option<f64>,
+    /// Plays of an APNG or GIF before it stops (default 0: forever)
+    #[arg(long = "loop", value_name = "N")]
+    r#loop: Option<u16>,
+    /// Video quality for .mp4/.webm/.mov, 0 to 100; default 65
+    #[arg(long, value_name = "Q", value_parser = clap::value_parser!(u8).range(0..=100))]
+    quality: Option<u8>,
+    /// Print nothing but errors
+    #[arg(long)]
+    quiet: bool,
 }
 
 fn parse_size(s: &str) -> Result<[u32; 2], String> {
@@ -329,6 +367,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate(args),
         Command::Render(args) => render(args),
         Command::Diff(args) => return diff(args),
+        Command::Assemble(args) => return assemble(args),
         Command::Completions { shell } => {
             let mut script = Vec::new();
             clap_complete::generate(shell, &mut Cli::command(), "rotviz", &mut script);
@@ -483,6 +522,13 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
     let one_image = args.still.is_some() || args.sheet.is_some();
     let target = destination(args.out.as_deref(), format, one_image, default_dir)?;
     check_options_apply(args, &target)?;
+    let shard = match args.shard.as_deref() {
+        None => None,
+        Some("auto") => Some(rotviz::shard::Shard::from_env(&|name| {
+            std::env::var(name).ok()
+        })?),
+        Some(text) => Some(rotviz::shard::Shard::parse(text)?),
+    };
     let run_frames = match (args.still, args.sheet) {
         (Some(_), _) => 1,
         (None, Some([c, r])) => {
@@ -558,6 +604,7 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
         (Some(t), _) => Product::Still(t),
         (None, Some(grid)) => Product::Sheet(grid),
         (None, None) => Product::Frames {
+            shard,
             resume: args.resume,
             animation: AnimationOptions {
                 times,
@@ -625,6 +672,11 @@ fn check_options_apply(
             args.text_as_paths && !format.is_some_and(Format::is_vector),
             "--text-as-paths",
             ".svg and .pdf",
+        ),
+        (
+            args.shard.is_some() && format.is_some(),
+            "--shard",
+            "PNG sequences (a folder the shards share)",
         ),
         (
             args.resume && format.is_some(),
@@ -720,4 +772,72 @@ fn diff(args: DiffArgs) -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+fn assemble(args: AssembleArgs) -> ExitCode {
+    use rotviz::output::animation::{Destination, Format, destination};
+    use rotviz::shard::{AssembleError, Encoding};
+    let fail = |code: u8, message: String| {
+        note!("rotviz: {message}");
+        ExitCode::from(code)
+    };
+    let format = match args.format.as_deref().map(str::parse::<Format>).transpose() {
+        Ok(f) => f,
+        Err(e) => return fail(2, e),
+    };
+    // Checked before any frame is read: a wrong --out is a usage error.
+    let target = match &args.out {
+        None => None,
+        Some(out) => match destination(Some(out), format, false, PathBuf::new()) {
+            Ok(Destination::File { path, format }) => Some((path, format)),
+            Ok(_) => {
+                return fail(
+                    2,
+                    "--out for assemble is one animation file (.apng .gif .mp4 .webm .mov); the frames are already in the folder".into(),
+                );
+            }
+            Err(e) => return fail(2, e),
+        },
+    };
+    if let Some(h) = args.hold
+        && !(h.is_finite() && (0.0..=3600.0).contains(&h))
+    {
+        return fail(
+            2,
+            format!("--hold must be between 0 and 3600 seconds, got {h}"),
+        );
+    }
+    let exit = |e: AssembleError| match e {
+        AssembleError::Incomplete(m) => fail(1, m),
+        other => fail(2, other.to_string()),
+    };
+    let manifest = match rotviz::shard::assemble(&args.dir) {
+        Ok(m) => m,
+        Err(e) => return exit(e),
+    };
+    if !args.quiet {
+        note!(
+            "rotviz: {} frames of {} checked; wrote {}",
+            manifest.frames.len(),
+            manifest.scene,
+            args.dir.join("manifest.json").display()
+        );
+    }
+    if let Some((path, format)) = target {
+        let encoding = Encoding {
+            format,
+            hold: args.hold.unwrap_or(0.0),
+            loops: args.r#loop.filter(|&n| n > 0),
+            quality: args
+                .quality
+                .unwrap_or(rotviz::output::animation::DEFAULT_QUALITY),
+        };
+        if let Err(e) = rotviz::shard::encode_frames(&args.dir, &manifest, &path, encoding) {
+            return exit(e);
+        }
+        if !args.quiet {
+            note!("rotviz: wrote {}", path.display());
+        }
+    }
+    ExitCode::SUCCESS
 }

@@ -235,6 +235,22 @@ pub enum LockError {
 }
 
 impl DirLock {
+    /// Locks the file `name` in `dir` (made if missing) without waiting: for runs that share a
+    /// folder but must not run twice at once (the shards of a sequence).
+    pub fn try_acquire_file(dir: &Path, name: &str) -> Result<Self, LockError> {
+        let file = File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(dir.join(name))
+            .map_err(|e| LockError::Io(dir.into(), e))?;
+        match file.try_lock() {
+            Ok(()) => Ok(Self { _file: file }),
+            Err(std::fs::TryLockError::WouldBlock) => Err(LockError::Busy(dir.into())),
+            Err(std::fs::TryLockError::Error(e)) => Err(LockError::Io(dir.into(), e)),
+        }
+    }
+
     /// Locks `dir` (which must exist) without waiting. On Unix the folder itself is locked (no
     /// lock file, so a read-only folder can still be checked); elsewhere `dir/.rotviz.lock`.
     pub fn try_acquire(dir: &Path) -> Result<Self, LockError> {

@@ -37,6 +37,9 @@ pub struct Manifest {
     pub backend: String,
     pub complete: bool,
     pub frames: Vec<FrameRecord>,
+    /// The shard this manifest part describes (`--shard I/N`); absent in a whole run's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<crate::shard::Shard>,
 }
 
 impl Manifest {

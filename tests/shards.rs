@@ -1,0 +1,267 @@
+//! Rendering in shards and assembling: the union of N shards is one run, byte for byte.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use common::{rotviz, scratch};
+
+fn render_shard(scene: &[&str], shard: &str, out: &Path) -> (i32, String) {
+    let mut args = vec!["render"];
+    args.extend_from_slice(scene);
+    args.extend(["--shard", shard, "--out", out.to_str().unwrap()]);
+    let (code, _, err) = rotviz(&args);
+    (code, err)
+}
+
+fn frames_of(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read(&p).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+fn manifest_frames(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
+    let manifest: serde_json::Value = serde_json::from_str(&text).unwrap();
+    manifest["frames"].clone()
+}
+
+#[test]
+fn the_union_of_shards_is_one_run_byte_for_byte() {
+    let sweep = [
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "30",
+        "--size",
+        "160x90",
+    ];
+    // The heavy top is integrated on a fixed grid from t = 0 whatever frames a shard draws.
+    let top = [
+        "--preset",
+        "heavy-top",
+        "--frames",
+        "30",
+        "--size",
+        "160x90",
+    ];
+    for (name, scene, counts) in [
+        ("sweep", &sweep[..], &[1u64, 2, 3, 7][..]),
+        ("top", &top[..], &[3][..]),
+    ] {
+        let whole = scratch(&format!("shards-{name}-whole"));
+        let mut args = vec!["render"];
+        args.extend_from_slice(scene);
+        args.extend(["--out", whole.to_str().unwrap(), "--quiet"]);
+        let (code, _, err) = rotviz(&args);
+        assert_eq!(code, 0, "{err}");
+        let expected = frames_of(&whole);
+        assert_eq!(expected.len(), 30);
+        for &n in counts {
+            let dir = scratch(&format!("shards-{name}-{n}"));
+            // Shards in reverse order: none depends on another having run.
+            for i in (1..=n).rev() {
+                let (code, err) = render_shard(scene, &format!("{i}/{n}"), &dir);
+                assert_eq!(code, 0, "{name} shard {i}/{n}: {err}");
+                assert!(err.contains(&format!("shard {i}/{n}")), "{err}");
+            }
+            let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+            assert_eq!(code, 0, "{name} {n}: {err}");
+            assert!(
+                frames_of(&dir) == expected,
+                "{name}: {n} shards differ from one run"
+            );
+            assert_eq!(manifest_frames(&dir), manifest_frames(&whole), "{name} {n}");
+        }
+    }
+}
+
+#[test]
+fn a_shard_run_again_keeps_its_frames_and_assemble_names_what_is_wrong() {
+    let scene = [
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "12",
+        "--size",
+        "160x90",
+    ];
+    let dir = scratch("shards-rerun");
+    for i in 1..=3 {
+        assert_eq!(render_shard(&scene, &format!("{i}/3"), &dir).0, 0);
+    }
+    // A retried pod: nothing redrawn, nothing rewritten.
+    let inode = |name: &str| {
+        use std::os::unix::fs::MetadataExt;
+        std::fs::metadata(dir.join(name)).unwrap().ino()
+    };
+    let before = inode("frame_00005.png");
+    let (code, err) = render_shard(&scene, "2/3", &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("drew 0"), "{err}");
+    assert_eq!(inode("frame_00005.png"), before);
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+
+    // A damaged frame, a missing frame, a missing shard: exit 1, named.
+    let png = dir.join("frame_00005.png");
+    let mut bytes = std::fs::read(&png).unwrap();
+    let last = bytes.len() - 20;
+    bytes[last] ^= 0xff;
+    std::fs::write(&png, &bytes).unwrap();
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("frame_00005.png (shard 2/3) does not match"),
+        "{err}"
+    );
+    std::fs::remove_file(&png).unwrap();
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("frame_00005.png (shard 2/3) is missing"),
+        "{err}"
+    );
+    // Running the shard again repairs it.
+    assert_eq!(render_shard(&scene, "2/3", &dir).0, 0);
+    assert_eq!(rotviz(&["assemble", dir.to_str().unwrap()]).0, 0);
+    std::fs::remove_file(dir.join("manifest.shard-3-of-3.json")).unwrap();
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("shard 3/3 has not written its manifest"),
+        "{err}"
+    );
+    // An empty folder is a usage error.
+    let empty = scratch("shards-empty");
+    let (code, _, err) = rotviz(&["assemble", empty.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn assemble_encodes_the_animation() {
+    let scene = [
+        "--preset",
+        "tennis-racket",
+        "--frames",
+        "10",
+        "--size",
+        "160x90",
+    ];
+    let dir = scratch("shards-encode");
+    for i in 1..=2 {
+        assert_eq!(render_shard(&scene, &format!("{i}/2"), &dir).0, 0);
+    }
+    let apng = dir.join("racket.apng");
+    let (code, _, err) = rotviz(&[
+        "assemble",
+        dir.to_str().unwrap(),
+        "--out",
+        apng.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&apng).unwrap()));
+    let reader = decoder.read_info().unwrap();
+    assert_eq!(reader.info().animation_control().unwrap().num_frames, 10);
+    let sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("racket.apng.json")).unwrap())
+            .unwrap();
+    assert_eq!(sidecar["frame_count"], 10);
+    // A folder or a still format is not an animation.
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap(), "--out", "x.png"]);
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn shard_auto_reads_the_schedulers_variables_and_refuses_disagreement() {
+    let run = |vars: &[(&str, &str)], out: &Path| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_rotviz"));
+        cmd.args([
+            "render",
+            "--preset",
+            "euler-sweep",
+            "--frames",
+            "6",
+            "--size",
+            "160x90",
+        ]);
+        cmd.args(["--shard", "auto", "--out", out.to_str().unwrap()]);
+        for name in [
+            "ROTVIZ_SHARD",
+            "JOB_COMPLETION_INDEX",
+            "ROTVIZ_SHARD_COUNT",
+            "SLURM_ARRAY_TASK_ID",
+        ] {
+            cmd.env_remove(name);
+        }
+        cmd.envs(vars.iter().copied());
+        let out = cmd.output().unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let dir = scratch("shards-auto");
+    let (code, err) = run(
+        &[("JOB_COMPLETION_INDEX", "1"), ("ROTVIZ_SHARD_COUNT", "3")],
+        &dir,
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("manifest.shard-2-of-3.json").exists());
+    assert!(err.contains("frames 2–3 of 6"), "{err}");
+    let (code, err) = run(&[("JOB_COMPLETION_INDEX", "1")], &dir);
+    assert_eq!(code, 2);
+    assert!(err.contains("ROTVIZ_SHARD_COUNT"), "{err}");
+    let (code, err) = run(
+        &[
+            ("ROTVIZ_SHARD", "1/3"),
+            ("JOB_COMPLETION_INDEX", "1"),
+            ("ROTVIZ_SHARD_COUNT", "3"),
+        ],
+        &dir,
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("says"), "{err}");
+    let (code, err) = run(&[], &dir);
+    assert_eq!(code, 2);
+    assert!(err.contains("no scheduler variables"), "{err}");
+    // An explicit flag wins over the variables.
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rotviz"));
+    cmd.args([
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "6",
+        "--size",
+        "160x90",
+    ]);
+    cmd.args(["--shard", "3/3", "--out", dir.to_str().unwrap()]);
+    cmd.env("ROTVIZ_SHARD", "1/3");
+    assert!(cmd.status().unwrap().success());
+    assert!(dir.join("manifest.shard-3-of-3.json").exists());
+    // Shards are for PNG sequences.
+    let file = dir.join("a.gif");
+    let (code, _, err) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--shard",
+        "1/2",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--shard is for PNG sequences"), "{err}");
+}

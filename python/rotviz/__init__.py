@@ -33,7 +33,14 @@ os.environ.setdefault("XDG_RUNTIME_DIR", tempfile.gettempdir())
 from . import _rotviz  # noqa: E402
 
 __version__ = _rotviz.__version__
-__all__ = ["Animation", "Scene", "SceneError", "convert", "presets"]
+__all__ = ["Animation", "Scene", "SceneError", "Svg", "convert", "presets"]
+
+
+class Svg(str):
+    """SVG text of one figure; Jupyter shows it inline."""
+
+    def _repr_svg_(self) -> str:
+        return str(self)
 
 
 class SceneError(ValueError):
@@ -268,14 +275,36 @@ class Scene:
             t = self._core.frame_time(k, n)
             yield self.render(t, width, height)
 
-    def still(self, t: float, path: str, width: Optional[int] = None, height: Optional[int] = None) -> None:
-        """Writes the frame at ``t`` to ``path``: PNG (``.png``), byte-identical to ``rotviz
-        render --still``. Vector output (SVG, PDF) is not available yet."""
-        if not str(path).lower().endswith(".png"):
-            raise ValueError(f"{path}: still() writes .png (vector output is not available yet)")
-        data = _scene_errors(lambda: self._core.still_png(float(t), width, height))
+    def still(
+        self,
+        t: float,
+        path: str,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        text_as_paths: bool = False,
+    ) -> None:
+        """Writes the frame at ``t`` to ``path``, the format by its extension: ``.png``, or
+        ``.svg`` / ``.pdf`` drawn as vectors with exact hidden lines (for print and LaTeX);
+        byte-identical to ``rotviz render --still T --out path``. ``text_as_paths`` writes glyph
+        outlines instead of text (SVG and PDF only)."""
+        kind = str(path).lower().rsplit(".", 1)[-1]
+        if kind == "png":
+            if text_as_paths:
+                raise ValueError("text_as_paths is for .svg and .pdf")
+            data = _scene_errors(lambda: self._core.still_png(float(t), width, height))
+        elif kind in ("svg", "pdf"):
+            data = _scene_errors(
+                lambda: self._core.still_vector(float(t), kind, width, height, text_as_paths)
+            )
+        else:
+            raise ValueError(f"{path}: still() writes .png, .svg or .pdf")
         with open(path, "wb") as f:
             f.write(data)
+
+    def svg(self, t: float, width: Optional[int] = None, height: Optional[int] = None) -> "Svg":
+        """The frame at ``t`` as SVG text (paths and real text); shown inline in Jupyter."""
+        data = _scene_errors(lambda: self._core.still_vector(float(t), "svg", width, height, False))
+        return Svg(data.decode("utf-8"))
 
     def animate(
         self,

@@ -5,6 +5,9 @@ import numpy.typing as npt
 
 __version__: str
 
+class Svg(str):
+    def _repr_svg_(self) -> str: ...
+
 class SceneError(ValueError):
     line: Optional[int]
     column: Optional[int]
@@ -71,8 +74,14 @@ class Scene:
         self, n: Optional[int] = ..., width: Optional[int] = ..., height: Optional[int] = ...
     ) -> Iterator[npt.NDArray[np.uint8]]: ...
     def still(
-        self, t: float, path: str, width: Optional[int] = ..., height: Optional[int] = ...
+        self,
+        t: float,
+        path: str,
+        width: Optional[int] = ...,
+        height: Optional[int] = ...,
+        text_as_paths: bool = ...,
     ) -> None: ...
+    def svg(self, t: float, width: Optional[int] = ..., height: Optional[int] = ...) -> Svg: ...
     def animate(
         self,
         format: str = ...,

@@ -10,7 +10,10 @@ use pyo3::types::PyBytes;
 
 use rotviz::convert::{RotationInput, summarize};
 use rotviz::dynamics::Motion;
-use rotviz::job::{AnimationOptions, default_hold, render_animation, render_image};
+use rotviz::job::{
+    AnimationOptions, Product, VectorOptions, default_hold, render_animation, render_image,
+    render_vector,
+};
 use rotviz::output::animation::Format;
 use rotviz::render::{Backend, Renderer};
 use rotviz::rotation::{Convention, EulerAngles};
@@ -279,6 +282,40 @@ impl SceneCore {
         };
         let png = rotviz::output::sequence::encode_png(&image).map_err(runtime)?;
         Ok(PyBytes::new(py, &png))
+    }
+
+    /// The frame at t drawn by the vector backend: format "svg" or "pdf" (no adapter needed).
+    #[pyo3(signature = (t, format = "svg", width = None, height = None, text_as_paths = false))]
+    fn still_vector<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        format: &str,
+        width: Option<u32>,
+        height: Option<u32>,
+        text_as_paths: bool,
+    ) -> PyResult<Bound<'py, PyBytes>> {
+        let format: Format = format.parse().map_err(PyValueError::new_err)?;
+        if !format.is_vector() {
+            return Err(PyValueError::new_err(
+                "still_vector writes svg or pdf; use still_png for png",
+            ));
+        }
+        format.availability().map_err(PyValueError::new_err)?;
+        if !(t.is_finite() && (0.0..=self.scene.duration).contains(&t)) {
+            return Err(PyValueError::new_err(format!(
+                "t = {t}: the time must be within the scene's duration, 0 to {} s",
+                self.scene.duration
+            )));
+        }
+        let size = self.size(width, height)?;
+        let motion = self.motion()?;
+        let scene = &self.scene;
+        let options = VectorOptions { text_as_paths };
+        let bytes = py
+            .detach(|| render_vector(scene, motion, &Product::Still(t), size, format, options))
+            .map_err(runtime)?;
+        Ok(PyBytes::new(py, &bytes))
     }
 
     /// An animation file's bytes: format "mp4", "apng", "gif" (or "webm", "mov" with ffmpeg).

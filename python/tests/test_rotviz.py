@@ -233,3 +233,24 @@ def test_rendering_releases_the_gil():
         time.sleep(0.001)
     worker.join()
     assert ticks > 20, f"the main thread ran {ticks} times while rendering"
+
+
+def test_vector_stills_are_the_command_lines(tmp_path):
+    scene = rotviz.Scene.preset("euler-sweep")
+    for kind in ("svg", "pdf"):
+        theirs = tmp_path / f"cli.{kind}"
+        cli("render", "--preset", "euler-sweep", "--still", "3", "--size", "640x360", "--quiet", "--out", str(theirs))
+        ours = tmp_path / f"ours.{kind}"
+        scene.still(3.0, str(ours), 640, 360)
+        assert ours.read_bytes() == theirs.read_bytes(), kind
+    assert (tmp_path / "ours.pdf").read_bytes().startswith(b"%PDF-")
+    svg = scene.svg(3.0, 640, 360)
+    assert isinstance(svg, str) and svg._repr_svg_().startswith("<?xml")
+    assert "<text" in svg and "θ" in svg
+    outlined = tmp_path / "outlined.svg"
+    scene.still(3.0, str(outlined), 640, 360, text_as_paths=True)
+    assert "<text" not in outlined.read_text()
+    with pytest.raises(ValueError):
+        scene.still(3.0, str(tmp_path / "x.gif"))
+    with pytest.raises(ValueError):
+        scene.still(3.0, str(tmp_path / "x.png"), text_as_paths=True)

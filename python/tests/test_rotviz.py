@@ -119,7 +119,7 @@ def test_render_is_the_still_of_the_command_line(tmp_path):
     with pytest.raises(ValueError):
         scene.render(99.0)
     with pytest.raises(ValueError):
-        scene.still(1.0, str(tmp_path / "fig.svg"))
+        scene.still(1.0, str(tmp_path / "fig.tiff"))
 
 
 def test_scene_errors_carry_line_and_column():

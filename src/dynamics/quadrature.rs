@@ -45,25 +45,16 @@ impl GaussLegendre {
     pub fn integrate(&self, f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
         let width = (b - a) / panels as f64;
         let half = 0.5 * width;
-        // Panels summed with Neumaier's compensation: over thousands of panels plain sums
-        // would lose the last digits that a long-running φ(t) = rate · t multiplies.
-        let (mut total, mut carry) = (0.0f64, 0.0f64);
+        let mut total = 0.0;
         for panel in 0..panels {
             let mid = a + (panel as f64 + 0.5) * width;
             let mut sum = 0.0;
             for (x, w) in self.nodes.iter().zip(&self.weights) {
                 sum += w * f(mid + half * x);
             }
-            let term = sum * half;
-            let next = total + term;
-            carry += if total.abs() >= term.abs() {
-                (total - next) + term
-            } else {
-                (term - next) + total
-            };
-            total = next;
+            total += sum * half;
         }
-        total + carry
+        total
     }
 }
 

@@ -242,13 +242,12 @@ pub fn assemble(dir: &Path) -> Result<Manifest, AssembleError> {
         }
     }
     let mut records = Vec::with_capacity(total as usize);
-    for k in 0..total {
+    // The parts are in shard order, and their blocks cover the frames in order.
+    for (k, owner) in parts
+        .iter()
+        .flat_map(|(s, _)| s.frames(total).map(move |k| (k, *s)))
+    {
         let name = crate::output::sequence::frame_file_name(k, total);
-        let owner = parts
-            .iter()
-            .find(|(s, _)| s.frames(total).contains(&k))
-            .map(|(s, _)| *s)
-            .expect("the shards cover every frame");
         let Some((_, record)) = frames.get(&name) else {
             return Err(AssembleError::Incomplete(format!(
                 "{}: {name} (shard {}/{}) is not in its shard's manifest",

@@ -135,6 +135,16 @@ impl SceneCore {
             })
     }
 
+    fn check_time(&self, t: f64) -> PyResult<()> {
+        if !(t.is_finite() && (0.0..=self.scene.duration).contains(&t)) {
+            return Err(PyValueError::new_err(format!(
+                "t = {t}: the time must be within the scene's duration, 0 to {} s",
+                self.scene.duration
+            )));
+        }
+        Ok(())
+    }
+
     fn size(&self, width: Option<u32>, height: Option<u32>) -> PyResult<[u32; 2]> {
         let [w, h] = self.scene.output.size;
         let size = [width.unwrap_or(w), height.unwrap_or(h)];
@@ -246,12 +256,7 @@ impl SceneCore {
         width: Option<u32>,
         height: Option<u32>,
     ) -> PyResult<(Bound<'py, PyBytes>, u32, u32)> {
-        if !(t.is_finite() && (0.0..=self.scene.duration).contains(&t)) {
-            return Err(PyValueError::new_err(format!(
-                "t = {t}: the time must be within the scene's duration, 0 to {} s",
-                self.scene.duration
-            )));
-        }
+        self.check_time(t)?;
         let size = self.size(width, height)?;
         let motion = self.motion()?;
         let scene = &self.scene;
@@ -302,12 +307,7 @@ impl SceneCore {
             ));
         }
         format.availability().map_err(PyValueError::new_err)?;
-        if !(t.is_finite() && (0.0..=self.scene.duration).contains(&t)) {
-            return Err(PyValueError::new_err(format!(
-                "t = {t}: the time must be within the scene's duration, 0 to {} s",
-                self.scene.duration
-            )));
-        }
+        self.check_time(t)?;
         let size = self.size(width, height)?;
         let motion = self.motion()?;
         let scene = &self.scene;

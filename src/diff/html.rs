@@ -46,10 +46,7 @@ pub fn write_report(
 
 /// Escapes text for HTML (and XML) content and attributes.
 pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    crate::output::escape_xml(s)
 }
 
 /// An `id` for a pair: its name with anything outside `[A-Za-z0-9._-]` as `_`.

@@ -277,7 +277,7 @@ fn text_element(
     if anchor != "start" {
         let _ = write!(out, r#" text-anchor="{anchor}""#);
     }
-    let _ = writeln!(out, ">{}</text>", escape(text));
+    let _ = writeln!(out, ">{}</text>", crate::output::escape_xml(text));
 }
 
 /// A stretch of a line, in pixels, and how far along the whole line (pixels) it starts, which
@@ -481,21 +481,6 @@ fn trim(s: String) -> String {
     if s == "-0" { "0".into() } else { s }
 }
 
-fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c if c.is_control() => {}
-            c => out.push(c),
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -511,7 +496,10 @@ mod tests {
 
     #[test]
     fn text_is_escaped() {
-        assert_eq!(escape("a<b & \"c\"\u{7}"), "a&lt;b &amp; &quot;c&quot;");
+        assert_eq!(
+            crate::output::escape_xml("a<b & \"c\"\u{7}"),
+            "a&lt;b &amp; &quot;c&quot;"
+        );
     }
 
     #[test]

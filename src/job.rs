@@ -40,6 +40,42 @@ pub enum JobError {
     /// A raster output was asked for without opening a renderer (a caller's mistake).
     #[error("this output is drawn by the graphics adapter, and none was opened")]
     NoRenderer,
+    /// The deadline passed between two frames; the frames drawn so far are dropped.
+    #[error("stopped after {frames} of {total} frames: the time allowed ({seconds:.1} s) ran out")]
+    TimedOut {
+        frames: u64,
+        total: u64,
+        seconds: f64,
+    },
+}
+
+/// When a job must stop: checked between frames, so one frame is the most it overruns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deadline {
+    pub at: Instant,
+    /// The time allowed, for the message.
+    pub seconds: f64,
+}
+
+impl Deadline {
+    /// `seconds` from now.
+    pub fn after(seconds: f64) -> Self {
+        Self {
+            at: Instant::now() + Duration::from_secs_f64(seconds.clamp(0.0, 1e9)),
+            seconds,
+        }
+    }
+
+    fn check(deadline: Option<Deadline>, frames: u64, total: u64) -> Result<(), JobError> {
+        match deadline {
+            Some(d) if Instant::now() >= d.at => Err(JobError::TimedOut {
+                frames,
+                total,
+                seconds: d.seconds,
+            }),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// Which frames to make and where.
@@ -132,7 +168,7 @@ pub fn render_to(
             let renderer = renderer.ok_or(JobError::NoRenderer)?;
             let image = match product {
                 Product::Still(t) => render_image(scene, motion, renderer, *t, size)?,
-                Product::Sheet(grid) => render_sheet(scene, motion, renderer, *grid, size)?,
+                Product::Sheet(grid) => render_sheet(scene, motion, renderer, *grid, size, None)?,
                 Product::Frames { .. } => return Ok(None),
             };
             let png = crate::timings::time(crate::timings::Stage::Encode, || encode_png(&image));
@@ -245,18 +281,23 @@ pub fn render_to(
 }
 
 /// Draws frames `ks` in order and hands each image to `each`. Frame k + 1 is submitted before
-/// frame k is read back, so the device draws while the CPU reads back and encodes.
+/// frame k is read back, so the device draws while the CPU reads back and encodes. Stops with
+/// [`JobError::TimedOut`] when `deadline` passes before a frame.
 fn draw_frames(
     renderer: &mut Renderer,
     frame_at: &dyn Fn(f64) -> Frame,
     times: &FrameTimes,
     size: [u32; 2],
-    ks: impl IntoIterator<Item = u64>,
+    ks: impl Iterator<Item = u64>,
+    deadline: Option<Deadline>,
     each: &mut dyn FnMut(u64, f64, Image) -> Result<(), JobError>,
 ) -> Result<(), JobError> {
     use crate::timings::{Stage, time};
+    // Exact for ranges and vectors, the only callers; it only goes into a message.
+    let total = ks.size_hint().0 as u64;
     let mut in_flight: Option<(u64, f64, PendingImage)> = None;
-    for k in ks {
+    for (done, k) in ks.enumerate() {
+        Deadline::check(deadline, done as u64, total)?;
         let t = times.time(k);
         let frame = time(Stage::FigureBuild, || frame_at(t));
         let submitted = time(Stage::Submit, || renderer.submit(&frame, size[0], size[1]))?;
@@ -284,6 +325,8 @@ pub struct AnimationOptions {
     pub loops: Option<u16>,
     /// Video quality 0–100 (MP4, WebM, MOV).
     pub quality: u8,
+    /// Stop between frames once this passes.
+    pub deadline: Option<Deadline>,
 }
 
 /// The hold a motion's animations get by default: a second on the final frame of a sweep (it
@@ -341,6 +384,7 @@ pub fn render_animation(
             &options.times,
             options.size,
             0..total,
+            options.deadline,
             &mut each,
         )?;
         crate::timings::time(crate::timings::Stage::Animation, || writer.finish())
@@ -414,6 +458,7 @@ pub fn render_sheet(
     renderer: &mut Renderer,
     grid: [u32; 2],
     tile: [u32; 2],
+    deadline: Option<Deadline>,
 ) -> Result<Image, JobError> {
     let [cols, rows] = grid;
     let figure = sized_figure(scene, motion, tile)?;
@@ -439,7 +484,15 @@ pub fn render_sheet(
         Ok(())
     };
     let frame_at = |t: f64| sheet_tile(&figure, motion, t);
-    draw_frames(renderer, &frame_at, &times, tile, 0..count, &mut each)?;
+    draw_frames(
+        renderer,
+        &frame_at,
+        &times,
+        tile,
+        0..count,
+        deadline,
+        &mut each,
+    )?;
     Ok(sheet)
 }
 
@@ -488,6 +541,80 @@ pub fn render_vector(
     };
     crate::timings::record(crate::timings::Stage::Vector, started.elapsed());
     Ok(bytes)
+}
+
+/// Renders `product` in `format` to memory, with the facts an animation's sidecar records (for
+/// a still or a sheet, those of its frames). `renderer` may be `None` for SVG and PDF. For
+/// callers that hand the bytes on: the service, bindings.
+#[allow(clippy::too_many_arguments)]
+pub fn render_bytes(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: Option<&mut Renderer>,
+    product: &Product,
+    size: [u32; 2],
+    format: Format,
+    vector: VectorOptions,
+    deadline: Option<Deadline>,
+) -> Result<(Vec<u8>, FileManifest), JobError> {
+    if let Product::Frames { animation, .. } = product {
+        let renderer = renderer.ok_or(JobError::NoRenderer)?;
+        let options = AnimationOptions {
+            format,
+            deadline,
+            ..animation.clone()
+        };
+        let mut out = Vec::new();
+        let manifest =
+            render_animation(scene, motion, renderer, &options, &mut out, &mut |_, _| {})?;
+        return Ok((out, manifest));
+    }
+    let times = match product {
+        Product::Sheet([cols, rows]) => FrameTimes::spanning(
+            scene.duration,
+            *cols as u64 * *rows as u64,
+            scene.output.fps,
+        ),
+        _ => FrameTimes::spanning(scene.duration, 1, scene.output.fps),
+    };
+    let frame_times = match product {
+        Product::Still(t) => vec![*t],
+        _ => (0..times.count).map(|k| times.time(k)).collect(),
+    };
+    let (bytes, adapter, backend) = if format.is_vector() {
+        let bytes = render_vector(scene, motion, product, size, format, vector)?;
+        (bytes, "none (vector)".to_string(), "none".to_string())
+    } else {
+        let renderer = renderer.ok_or(JobError::NoRenderer)?;
+        let image = match product {
+            Product::Sheet(grid) => render_sheet(scene, motion, renderer, *grid, size, deadline)?,
+            Product::Still(t) => render_image(scene, motion, renderer, *t, size)?,
+            Product::Frames { .. } => unreachable!("handled above"),
+        };
+        let png = encode_png(&image).map_err(|source| JobError::Encode {
+            format: "png",
+            source,
+        })?;
+        (png, renderer.adapter_description(), renderer.backend_name())
+    };
+    let manifest = FileManifest {
+        rotviz_version: env!("CARGO_PKG_VERSION").into(),
+        format: format.name().into(),
+        content_type: format.content_type().into(),
+        scene: scene.name.clone(),
+        scene_origin: scene.origin.clone(),
+        scene_sha256: sha256_hex(scene.source.as_bytes()),
+        adapter,
+        backend,
+        size,
+        fps: times.fps,
+        frame_count: frame_times.len() as u64,
+        hold: 0.0,
+        frame_times,
+        bytes: bytes.len() as u64,
+        sha256: sha256_hex(&bytes),
+    };
+    Ok((bytes, manifest))
 }
 
 /// Pixels between the tiles of a contact sheet.
@@ -660,7 +787,8 @@ pub fn render_sequence(
         &|t| figure.frame(motion, t),
         &options.times,
         options.size,
-        to_draw,
+        to_draw.into_iter(),
+        None,
         &mut each,
     )?;
     for (index, record) in writer.finish().map_err(io_error(dir))? {

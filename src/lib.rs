@@ -10,6 +10,7 @@ pub mod figure;
 pub mod job;
 pub mod output;
 pub mod render;
+pub mod request;
 pub mod rotation;
 pub mod scene;
 pub mod shard;

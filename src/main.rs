@@ -9,7 +9,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use rotviz::convert::{RotationInput, summarize};
 use rotviz::rotation::{Convention, EulerAngles};
-use rotviz::scene::{FrameTimes, Scene, preset, presets};
+use rotviz::scene::{Scene, preset, presets};
 
 #[derive(Parser)]
 #[command(name = "rotviz", version, about = "Headless renderer of rigid-body rotation", long_about = None)]
@@ -158,7 +158,7 @@ struct RenderArgs {
     #[arg(long, value_name = "N")]
     frames: Option<u64>,
     /// Image size, e.g. 1280x720
-    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    #[arg(long, value_name = "WxH", value_parser = rotviz::request::parse_size)]
     size: Option<[u32; 2]>,
     /// Frames per second (frame k at t = k / fps)
     #[arg(long, value_name = "F")]
@@ -168,7 +168,7 @@ struct RenderArgs {
     still: Option<f64>,
     /// A contact sheet instead: COLSxROWS frames evenly spanning the motion in one PNG, each
     /// tile --size (default 640 pixels wide) and captioned with its time (and φ θ ψ)
-    #[arg(long, value_name = "CxR", value_parser = parse_grid, conflicts_with = "still")]
+    #[arg(long, value_name = "CxR", value_parser = rotviz::request::parse_grid, conflicts_with = "still")]
     sheet: Option<[u32; 2]>,
     /// Multiply the image size, keeping the figure: line widths and text scale with it (a
     /// device-pixel ratio; --size 1920x1080 --scale 2 is the 1080p figure at 4K)
@@ -231,40 +231,6 @@ struct AssembleArgs {
     /// Print nothing but errors
     #[arg(long)]
     quiet: bool,
-}
-
-fn parse_size(s: &str) -> Result<[u32; 2], String> {
-    let bad = || {
-        format!(
-            "expected WxH with sides 1..{}, e.g. 1280x720, got {s:?}",
-            rotviz::scene::MAX_IMAGE_SIDE
-        )
-    };
-    let (w, h) = s
-        .to_ascii_lowercase()
-        .split_once('x')
-        .map(|(w, h)| (w.trim().to_string(), h.trim().to_string()))
-        .ok_or_else(bad)?;
-    let w: u32 = w.parse().map_err(|_| bad())?;
-    let h: u32 = h.parse().map_err(|_| bad())?;
-    let max = rotviz::scene::MAX_IMAGE_SIDE;
-    if w == 0 || h == 0 || w > max || h > max {
-        return Err(bad());
-    }
-    Ok([w, h])
-}
-
-fn parse_grid(s: &str) -> Result<[u32; 2], String> {
-    let bad = || format!("expected COLSxROWS with 1 to 32 of each, e.g. 4x3, got {s:?}");
-    let (c, r) = s
-        .to_ascii_lowercase()
-        .split_once('x')
-        .map(|(c, r)| (c.trim().parse::<u32>(), r.trim().parse::<u32>()))
-        .ok_or_else(bad)?;
-    match (c, r) {
-        (Ok(c), Ok(r)) if (1..=32).contains(&c) && (1..=32).contains(&r) => Ok([c, r]),
-        _ => Err(bad()),
-    }
 }
 
 #[derive(Args)]
@@ -494,25 +460,12 @@ fn render(args: RenderArgs) -> Result<(), String> {
 }
 
 fn render_job(args: &RenderArgs) -> Result<(), String> {
-    use rotviz::job::{
-        AnimationOptions, Product, VectorOptions, check_view, default_hold, needs_renderer,
-        render_to,
-    };
+    use rotviz::job::{Product, check_view, needs_renderer, render_to};
     use rotviz::output::animation::{Destination, Format, destination};
     use rotviz::render::{Backend, Renderer};
+    use rotviz::request::RenderRequest;
 
     let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
-    let base = match (args.size, args.sheet) {
-        (Some(size), _) => size,
-        // A sheet's tiles default to 640 pixels wide, in the scene's aspect.
-        (None, Some(_)) => {
-            let [w, h] = scene.output.size;
-            [640, ((640.0 * h as f64 / w as f64).round() as u32).max(1)]
-        }
-        (None, None) => scene.output.size,
-    };
-    let size = scaled_size(base, args.scale)?;
-    let times = FrameTimes::for_run(&scene, args.frames, args.fps)?;
     let format = args
         .format
         .as_deref()
@@ -521,7 +474,35 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
     let default_dir = PathBuf::from("out").join(&scene.name);
     let one_image = args.still.is_some() || args.sheet.is_some();
     let target = destination(args.out.as_deref(), format, one_image, default_dir)?;
-    check_options_apply(args, &target)?;
+    let target_format = match &target {
+        Destination::File { format, .. } | Destination::Stdout(format) => Some(*format),
+        Destination::Sequence(_) => None,
+    };
+    // Sharding and resuming are about a folder of frames; the rest the service shares.
+    for (given, flag) in [(args.shard.is_some(), "--shard"), (args.resume, "--resume")] {
+        if given && target_format.is_some() {
+            return Err(format!(
+                "{flag} is for PNG sequences (a folder); here it would change nothing"
+            ));
+        }
+    }
+    let request = RenderRequest {
+        still: args.still,
+        sheet: args.sheet,
+        frames: args.frames,
+        fps: args.fps,
+        size: args.size,
+        scale: args.scale,
+        hold: args.hold,
+        loops: args.r#loop,
+        quality: args.quality,
+        text_as_paths: args.text_as_paths,
+        msaa: args.msaa,
+        spelling: rotviz::request::Spelling::Flags,
+    };
+    let mut plan = request
+        .plan(&scene, target_format)
+        .map_err(|e| e.to_string())?;
     let shard = match args.shard.as_deref() {
         None => None,
         Some("auto") => Some(rotviz::shard::Shard::from_env(&|name| {
@@ -529,39 +510,12 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
         })?),
         Some(text) => Some(rotviz::shard::Shard::parse(text)?),
     };
-    let run_frames = match (args.still, args.sheet) {
-        (Some(_), _) => 1,
-        (None, Some([c, r])) => {
-            let side = |n: u32, tile: u32| n * tile + (n - 1) * rotviz::job::SHEET_GUTTER;
-            let (w, h) = (side(c, size[0]), side(r, size[1]));
-            let max = rotviz::scene::MAX_IMAGE_SIDE;
-            if w > max || h > max {
-                return Err(format!(
-                    "a {c}x{r} sheet of {}×{} tiles is {w}×{h}, over {max} pixels a side; use a smaller --size",
-                    size[0], size[1]
-                ));
-            }
-            c as u64 * r as u64
-        }
-        (None, None) => times.count,
-    };
-    scene
-        .check_run(run_frames, size)
-        .map_err(|over| format!("{}: {}", scene.origin, over.message))?;
-    if let Some(t) = args.still
-        && !(t.is_finite() && (0.0..=scene.duration).contains(&t))
+    if let Product::Frames {
+        resume, shard: s, ..
+    } = &mut plan.product
     {
-        return Err(format!(
-            "--still {t}: the time must be within the scene's duration, 0 to {} s",
-            scene.duration
-        ));
-    }
-    if let Some(h) = args.hold
-        && !(h.is_finite() && (0.0..=3600.0).contains(&h))
-    {
-        return Err(format!(
-            "--hold must be between 0 and 3600 seconds, got {h}"
-        ));
+        *resume = args.resume;
+        *s = shard;
     }
     if let (Some(input), Destination::File { path, .. } | Destination::Sequence(path)) =
         (&args.scene, &target)
@@ -575,16 +529,10 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
         None => Backend::from_env().map_err(|e| e.to_string())?,
     };
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
-    check_view(&scene, &motion, size).map_err(|e| e.to_string())?;
-    if let Some(m) = args.msaa
-        && !matches!(m, 1 | 4)
-    {
-        return Err(format!("--msaa must be 1 or 4, got {m}"));
-    }
-    let samples = args.msaa.or(scene.figure.msaa_request());
+    check_view(&scene, &motion, plan.size).map_err(|e| e.to_string())?;
     let mut renderer = if needs_renderer(&target) {
         let renderer = rotviz::timings::time(rotviz::timings::Stage::AdapterInit, || {
-            Renderer::new(backend, samples)
+            Renderer::new(backend, plan.samples)
         })
         .map_err(|e| e.to_string())?;
         if !args.quiet {
@@ -594,40 +542,20 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
     } else {
         None
     };
-    let bar = progress_bar(times.count, args.quiet);
+    let bar = progress_bar(plan.frames, args.quiet);
     let mut progress = |done: u64, _total: u64| {
         if let Some(bar) = &bar {
             bar.set_position(done);
         }
     };
-    let product = match (args.still, args.sheet) {
-        (Some(t), _) => Product::Still(t),
-        (None, Some(grid)) => Product::Sheet(grid),
-        (None, None) => Product::Frames {
-            shard,
-            resume: args.resume,
-            animation: AnimationOptions {
-                times,
-                size,
-                format: format.unwrap_or(Format::Png),
-                hold: args.hold.unwrap_or_else(|| default_hold(&scene)),
-                loops: args.r#loop.filter(|&n| n > 0),
-                quality: args
-                    .quality
-                    .unwrap_or(rotviz::output::animation::DEFAULT_QUALITY),
-            },
-        },
-    };
     let wrote = render_to(
         &scene,
         &motion,
         renderer.as_mut(),
-        &product,
-        size,
+        &plan.product,
+        plan.size,
         &target,
-        VectorOptions {
-            text_as_paths: args.text_as_paths,
-        },
+        plan.vector,
         &mut progress,
     )
     .map_err(|e| e.to_string())?;
@@ -638,85 +566,6 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
         note!("rotviz: wrote {wrote}");
     }
     Ok(())
-}
-
-/// Options that would change nothing for this output are mistakes worth saying.
-fn check_options_apply(
-    args: &RenderArgs,
-    target: &rotviz::output::animation::Destination,
-) -> Result<(), String> {
-    use rotviz::output::animation::{Destination, Format};
-    let format = match target {
-        Destination::File { format, .. } | Destination::Stdout(format) => Some(*format),
-        Destination::Sequence(_) => None,
-    };
-    let animation = format.is_some_and(Format::is_animation);
-    let video = matches!(format, Some(Format::Mp4 | Format::Webm | Format::Mov));
-    let misplaced = [
-        (
-            args.hold.is_some() && !animation,
-            "--hold",
-            "animation files (.apng .gif .mp4 .webm .mov)",
-        ),
-        (
-            args.r#loop.is_some() && !matches!(format, Some(Format::Apng | Format::Gif)),
-            "--loop",
-            ".apng and .gif (video players loop on their own)",
-        ),
-        (
-            args.quality.is_some() && !video,
-            "--quality",
-            ".mp4, .webm and .mov",
-        ),
-        (
-            args.text_as_paths && !format.is_some_and(Format::is_vector),
-            "--text-as-paths",
-            ".svg and .pdf",
-        ),
-        (
-            args.shard.is_some() && format.is_some(),
-            "--shard",
-            "PNG sequences (a folder the shards share)",
-        ),
-        (
-            args.resume && format.is_some(),
-            "--resume",
-            "PNG sequences (a folder)",
-        ),
-        (
-            (args.still.is_some() || args.sheet.is_some())
-                && (args.frames.is_some() || args.fps.is_some()),
-            "--frames and --fps",
-            "sequences and animations, not --still or --sheet",
-        ),
-    ];
-    for (wrong, flag, applies) in misplaced {
-        if wrong {
-            return Err(format!(
-                "{flag} is for {applies}; here it would change nothing"
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// `size` times `--scale`, each side at least 1 and at most the largest side allowed.
-fn scaled_size(size: [u32; 2], scale: Option<f64>) -> Result<[u32; 2], String> {
-    let Some(s) = scale else {
-        return Ok(size);
-    };
-    let max = rotviz::scene::MAX_IMAGE_SIDE;
-    if !(s.is_finite() && s > 0.0 && s <= 8.0) {
-        return Err(format!("--scale must be above 0 and at most 8, got {s}"));
-    }
-    let side = |v: u32| (v as f64 * s).round().max(1.0);
-    let (w, h) = (side(size[0]), side(size[1]));
-    if w > max as f64 || h > max as f64 {
-        return Err(format!(
-            "--scale {s} makes {w}×{h}, over {max} pixels a side; use a smaller --size or --scale"
-        ));
-    }
-    Ok([w as u32, h as u32])
 }
 
 /// A progress bar on a terminal (not in CI logs, nor with --quiet).

@@ -353,6 +353,7 @@ impl SceneCore {
             hold: hold.unwrap_or_else(|| default_hold(scene)),
             loops: loops.filter(|&n| n > 0),
             quality: quality.unwrap_or(rotviz::output::animation::DEFAULT_QUALITY),
+            deadline: None,
         };
         let motion = self.motion()?;
         let bytes = py

@@ -91,6 +91,7 @@ pub struct Renderer {
     max_side: u32,
     samples: u32,
     globals: wgpu::Buffer,
+    globals_layout: wgpu::BindGroupLayout,
     bind_group: wgpu::BindGroup,
     mesh_pipeline: wgpu::RenderPipeline,
     /// Visible (≤), hidden (>) and always-drawn lines.
@@ -100,6 +101,28 @@ pub struct Renderer {
     /// The first device error wgpu reported outside any error scope (by default it would
     /// panic, or log and draw nothing); collected frames check it.
     device_error: Arc<Mutex<Option<String>>>,
+}
+
+/// A renderer's own uniform buffer and its binding.
+fn globals_binding(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+) -> (wgpu::Buffer, wgpu::BindGroup) {
+    let globals = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("globals"),
+        size: std::mem::size_of::<Globals>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("globals"),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: globals.as_entire_binding(),
+        }],
+    });
+    (globals, bind_group)
 }
 
 fn backends(choice: Backend) -> Vec<wgpu::Backends> {
@@ -154,13 +177,38 @@ impl Renderer {
             let mut slot = slot.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
             slot.get_or_insert_with(|| e.to_string());
         }));
+        Ok(Self::on_device(
+            device,
+            queue,
+            info,
+            limits.max_texture_dimension_2d,
+            samples,
+            device_error,
+        ))
+    }
 
-        let globals = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("globals"),
-            size: std::mem::size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+    /// The same device with pipelines for `samples` (1 or 4) samples per pixel: for a caller
+    /// that keeps one adapter open and meets scenes that ask for either.
+    pub fn with_samples(&self, samples: u32) -> Self {
+        Self::on_device(
+            self.device.clone(),
+            self.queue.clone(),
+            self.info.clone(),
+            self.max_side,
+            samples,
+            self.device_error.clone(),
+        )
+    }
+
+    /// Builds the pipelines on an open device.
+    fn on_device(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        info: wgpu::AdapterInfo,
+        max_side: u32,
+        samples: u32,
+        device_error: Arc<Mutex<Option<String>>>,
+    ) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -174,14 +222,7 @@ impl Renderer {
                 count: None,
             }],
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("globals"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
-        });
+        let (globals, bind_group) = globals_binding(&device, &layout);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("rotviz"),
             bind_group_layouts: &[Some(&layout)],
@@ -295,20 +336,49 @@ impl Renderer {
             line_pipeline(wgpu::CompareFunction::Always, "lines always"),
         ];
         let labels = Labels::new(&device, &queue, COLOR_FORMAT, DEPTH_FORMAT, samples);
-        Ok(Self {
+        Self {
             device,
             queue,
-            max_side: limits.max_texture_dimension_2d,
+            max_side,
             info,
             samples,
             globals,
+            globals_layout: layout,
             bind_group,
             mesh_pipeline,
             line_pipelines,
             labels,
             targets: None,
             device_error,
-        })
+        }
+    }
+
+    /// Another renderer on the same device: the adapter is opened and the pipelines built once,
+    /// and each sibling keeps its own uniforms, text atlas and targets, so siblings can draw
+    /// on separate threads at once (a service's workers).
+    pub fn sibling(&self) -> Self {
+        let (globals, bind_group) = globals_binding(&self.device, &self.globals_layout);
+        Self {
+            device: self.device.clone(),
+            queue: self.queue.clone(),
+            info: self.info.clone(),
+            max_side: self.max_side,
+            samples: self.samples,
+            globals,
+            globals_layout: self.globals_layout.clone(),
+            bind_group,
+            mesh_pipeline: self.mesh_pipeline.clone(),
+            line_pipelines: self.line_pipelines.clone(),
+            labels: Labels::new(
+                &self.device,
+                &self.queue,
+                COLOR_FORMAT,
+                DEPTH_FORMAT,
+                self.samples,
+            ),
+            targets: None,
+            device_error: self.device_error.clone(),
+        }
     }
 
     /// The device error reported since the renderer was made, if any, as a `RenderError`.

@@ -13,6 +13,8 @@ pub mod render;
 pub mod request;
 pub mod rotation;
 pub mod scene;
+#[cfg(feature = "serve")]
+pub mod serve;
 pub mod shard;
 pub mod simulate;
 pub mod timings;

@@ -320,6 +320,9 @@ struct ServeArgs {
     /// Largest scene body, bytes
     #[arg(long, value_name = "BYTES", default_value_t = 1 << 20)]
     max_body: usize,
+    /// Seconds a client has to send its scene, then 408
+    #[arg(long, value_name = "S", default_value_t = 10.0)]
+    body_seconds: f64,
     /// Largest image, pixels (a contact sheet counts whole)
     #[arg(long, value_name = "N", default_value_t = 3840 * 2160)]
     max_pixels: u64,
@@ -685,6 +688,7 @@ fn serve(args: ServeArgs) -> Result<(), String> {
         options.queue = n;
     }
     options.max_body = args.max_body;
+    options.body_seconds = args.body_seconds;
     options.max_pixels = args.max_pixels;
     options.max_frames = args.max_frames;
     options.max_seconds = args.max_seconds;

@@ -582,3 +582,27 @@ fn sigterm_finishes_the_render_in_flight_then_exits_zero() {
     assert!(agent.get(server.url("/healthz")).call().is_err());
     assert!(server.log().iter().any(|l| l.contains("stopping")));
 }
+
+#[test]
+fn a_client_that_never_sends_its_scene_gets_a_408() {
+    use std::io::{Read, Write};
+    let server = Server::start(&["--body-seconds", "0.5"]);
+    let address = server.base.strip_prefix("http://").unwrap();
+    let mut stream = std::net::TcpStream::connect(address).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(20)))
+        .unwrap();
+    // Promises 100 bytes, sends 10.
+    stream
+        .write_all(
+            b"POST /v1/render?still=0 HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\nname = \"x\"",
+        )
+        .unwrap();
+    let started = Instant::now();
+    let mut answer = String::new();
+    let _ = stream.read_to_string(&mut answer);
+    assert!(answer.starts_with("HTTP/1.1 408"), "{answer}");
+    assert!(answer.contains("--body-seconds"), "{answer}");
+    assert!(started.elapsed() < Duration::from_secs(10));
+    assert_eq!(get(&agent(), &server.url("/healthz")).status, 200);
+}

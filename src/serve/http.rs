@@ -2,7 +2,7 @@
 //! failures); bad input is a 4xx, never a 500.
 
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use axum::Router;
 use axum::body::{Body, Bytes};
@@ -362,6 +362,9 @@ async fn render_inner(
     uri: &Uri,
     body: Body,
 ) -> Result<Response, Failure> {
+    let Ok(_admitted) = service.admission.try_acquire() else {
+        return Ok(busy(service));
+    };
     if let Some(kind) = headers.get(header::CONTENT_TYPE) {
         let kind = kind
             .to_str()
@@ -391,7 +394,16 @@ async fn render_inner(
         .and_then(|v| v.to_str().ok())
         .and_then(|v| v.parse::<u64>().ok());
     let limit = service.options.max_body;
-    let body = read_body(body, limit).await?;
+    // A slow sender holds a place in the queue; it gets --body-seconds.
+    let seconds = service.options.body_seconds;
+    let body = tokio::time::timeout(Duration::from_secs_f64(seconds), read_body(body, limit))
+        .await
+        .map_err(|_| {
+            Failure::new(
+                408,
+                format!("the scene did not arrive within {seconds} s (--body-seconds)"),
+            )
+        })??;
     if declared.is_some_and(|n| n > limit as u64) {
         return Err(Failure::new(
             413,
@@ -418,18 +430,7 @@ async fn render_inner(
         reply,
     };
     if service.pool.try_submit(job, &service.metrics).is_err() {
-        service.metrics.rejected.inc();
-        let mut response = failure(&Failure::new(
-            503,
-            format!(
-                "busy: {} renders are waiting (--queue); try again shortly",
-                service.options.queue
-            ),
-        ));
-        response
-            .headers_mut()
-            .insert(header::RETRY_AFTER, HeaderValue::from(retry_after(service)));
-        return Ok(response);
+        return Ok(busy(service));
     }
     let rendered = answer_rx
         .await
@@ -441,6 +442,22 @@ async fn render_inner(
         service.metrics.cache_bytes.set(cache.used() as i64);
     }
     Ok(answer(&rendered, headers, manifest, "miss"))
+}
+
+/// 503: every worker busy and the queue full.
+fn busy(service: &Service) -> Response {
+    service.metrics.rejected.inc();
+    let mut response = failure(&Failure::new(
+        503,
+        format!(
+            "busy: {} renders are being drawn or waiting (--workers, --queue); try again shortly",
+            service.options.workers + service.options.queue
+        ),
+    ));
+    response
+        .headers_mut()
+        .insert(header::RETRY_AFTER, HeaderValue::from(retry_after(service)));
+    response
 }
 
 /// Seconds until a worker is likely free: the queue's renders at the mean render time.

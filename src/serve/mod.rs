@@ -30,6 +30,8 @@ pub struct ServeOptions {
     pub queue: usize,
     /// Largest request body, bytes (413 above).
     pub max_body: usize,
+    /// Seconds a client has to send its body (408 after).
+    pub body_seconds: f64,
     /// Largest image, pixels (a sheet counts whole).
     pub max_pixels: u64,
     /// Most frames one request may draw.
@@ -52,6 +54,7 @@ impl ServeOptions {
             workers: cores,
             queue: 4 * cores,
             max_body: 1 << 20,
+            body_seconds: 10.0,
             max_pixels: 3840 * 2160,
             max_frames: 1000,
             max_seconds: 60.0,
@@ -169,6 +172,9 @@ pub(crate) struct Service {
     pub metrics: Arc<metrics::Metrics>,
     /// The adapter in words, for the cache key and /healthz.
     pub adapter: String,
+    /// Render requests admitted at once (workers + queue): one more is refused before its
+    /// body is read, so bodies and results in memory are bounded by this count.
+    pub admission: tokio::sync::Semaphore,
 }
 
 /// Opens the adapter, starts the workers and serves until SIGTERM or SIGINT; then stops
@@ -182,6 +188,12 @@ pub fn run(options: ServeOptions, on_listening: &dyn Fn(SocketAddr, &str)) -> Re
         return Err(format!(
             "--max-seconds must be a positive number, got {}",
             options.max_seconds
+        ));
+    }
+    if !(options.body_seconds.is_finite() && options.body_seconds > 0.0) {
+        return Err(format!(
+            "--body-seconds must be a positive number, got {}",
+            options.body_seconds
         ));
     }
     if !(options.shutdown_grace.is_finite() && options.shutdown_grace >= 0.0) {
@@ -208,6 +220,7 @@ pub fn run(options: ServeOptions, on_listening: &dyn Fn(SocketAddr, &str)) -> Re
         .build()
         .map_err(|e| format!("cannot start the HTTP runtime: {e}"))?;
     let service = Arc::new(Service {
+        admission: tokio::sync::Semaphore::new(options.workers + options.queue),
         cache: Mutex::new(cache::Cache::new(options.cache_bytes)),
         options,
         pool,

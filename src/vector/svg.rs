@@ -15,6 +15,7 @@ use crate::figure::{Color, Frame, Hidden};
 use crate::render::{ScreenLine, caption_size, label_placement, pixel_projector};
 
 /// The font family of every label; the PDF embeds it.
+#[cfg(feature = "pdf")]
 pub(crate) const FONT_FAMILY: &str = "DejaVu Sans";
 
 /// The font-family attribute: DejaVu Sans, then whatever sans-serif face a viewer has.

@@ -3,7 +3,8 @@
 //! request again and again (the cache answers all). Prints requests/s and p50/p99 latency per
 //! job, and the server's memory after all of them.
 //!
-//! `cargo bench --bench serve` (ROTVIZ_BENCH_CLIENTS, ROTVIZ_BENCH_REQUESTS to change the load).
+//! `cargo bench --bench serve` (ROTVIZ_BENCH_CLIENTS, ROTVIZ_BENCH_REQUESTS to change the load;
+//! ROTVIZ_BENCH_TRACE=1 prints every request: index, per-client count, ms, cache).
 
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
@@ -34,18 +35,16 @@ struct Outcome {
     statuses: Vec<u16>,
 }
 
-/// `requests` POSTs of `scene_of(n)` to `url` from `clients` threads.
+/// `requests` POSTs of `scene_of(n)` to `url` from `clients` threads, on `agent`'s kept-alive
+/// connections (a new connection costs ureq 15–35 ms here, curl under 1 ms, so the benchmark
+/// measures the server on warm connections, as a client that keeps them would see it).
 fn load(
+    agent: &ureq::Agent,
     url: &str,
     clients: usize,
     requests: usize,
     scene_of: &(dyn Fn(usize) -> String + Sync),
 ) -> Outcome {
-    let agent: ureq::Agent = ureq::Agent::config_builder()
-        .http_status_as_error(false)
-        .timeout_global(Some(Duration::from_secs(300)))
-        .build()
-        .into();
     let next = std::sync::atomic::AtomicUsize::new(0);
     let started = Instant::now();
     let results: Vec<(f64, u16)> = std::thread::scope(|scope| {
@@ -67,12 +66,25 @@ fn load(
                             .send(body.as_bytes())
                             .expect("the server answers");
                         let status = response.status().as_u16();
+                        let cache = response
+                            .headers()
+                            .get("x-rotviz-cache")
+                            .and_then(|v| v.to_str().ok())
+                            .unwrap_or("-")
+                            .to_string();
                         let _ = response
                             .body_mut()
                             .with_config()
                             .limit(256 << 20)
                             .read_to_vec();
                         mine.push((sent.elapsed().as_secs_f64() * 1e3, status));
+                        if std::env::var_os("ROTVIZ_BENCH_TRACE").is_some() {
+                            eprintln!(
+                                "{n} {} {:.2} {cache}",
+                                mine.len(),
+                                sent.elapsed().as_secs_f64() * 1e3
+                            );
+                        }
                     }
                 })
             })
@@ -136,33 +148,47 @@ fn main() {
         "/scenes/heavy-top.toml"
     ))
     .unwrap();
-    let distinct = |n: usize| format!("{top}\n# request {n}\n");
+    let agent: ureq::Agent = ureq::Agent::config_builder()
+        .http_status_as_error(false)
+        .timeout_global(Some(Duration::from_secs(300)))
+        .max_idle_connections_per_host(64)
+        .max_idle_connections(64)
+        .build()
+        .into();
+    // A scene text never sent before, so the cache cannot answer it.
+    let sent = std::sync::atomic::AtomicUsize::new(0);
+    let distinct = |_: usize| {
+        let n = sent.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        format!("{top}\n# request {n}\n")
+    };
     let same = |_: usize| top.clone();
     let still = format!("{base}/v1/render?still=1&size=320x180");
     let apng = format!("{base}/v1/render?format=apng&frames=30&size=320x180");
-    // Warm-up: first use of each path (pipelines, glyph atlas).
-    let _ = load(&still, 1, 2, &distinct);
-    let _ = load(&apng, 1, 1, &distinct);
+    // Warm-up: each client's connection, the first use of each path (pipelines, glyph atlas).
+    let _ = load(&agent, &still, clients, 2 * clients, &distinct);
+    let _ = load(&agent, &apng, 1, 1, &distinct);
     report(
         "320x180 still PNG, cache misses",
-        &load(&still, clients, requests, &distinct),
+        &load(&agent, &still, clients, requests, &distinct),
     );
+    let _ = load(&agent, &still, 1, 1, &same); // now in the cache
     report(
         "320x180 still PNG, cache hits",
-        &load(&still, clients, requests, &same),
+        &load(&agent, &still, clients, requests, &same),
     );
     let apngs = (requests / 5).max(10);
     report(
         "30-frame 320x180 APNG, cache misses",
-        &load(&apng, clients, apngs, &distinct),
+        &load(&agent, &apng, clients, apngs, &distinct),
     );
+    let _ = load(&agent, &apng, 1, 1, &same);
     report(
         "30-frame 320x180 APNG, cache hits",
-        &load(&apng, clients, apngs, &same),
+        &load(&agent, &apng, clients, apngs, &same),
     );
     println!(
         "server memory after {} requests: RSS {} MiB, peak {} MiB",
-        2 * requests + 2 * apngs + 5,
+        2 * requests + 2 * apngs + 3 + 2 * clients,
         memory_kib(pid, "VmRSS").unwrap_or(0) / 1024,
         memory_kib(pid, "VmHWM").unwrap_or(0) / 1024
     );

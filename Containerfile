@@ -1,6 +1,7 @@
-# rotviz in a container: the CLI (render, assemble, diff) on Mesa's software adapters, no GPU
-# needed. Build: `podman build -t rotviz -f Containerfile .` (or docker build).
+# rotviz in a container: the CLI (render, assemble, diff) and the service (serve) on Mesa's
+# software adapters, no GPU needed. Build: `podman build -t rotviz -f Containerfile .` (or docker).
 # Run:   `podman run --rm -v "$PWD/out:/out" rotviz render --preset euler-sweep --out /out/sweep`
+# Serve: `podman run --rm -p 8080:8080 rotviz serve --listen 0.0.0.0:8080`
 
 FROM docker.io/library/rust:1-bookworm AS build
 WORKDIR /src
@@ -17,5 +18,6 @@ COPY --from=build /src/target/release/rotviz /usr/local/bin/rotviz
 ENV XDG_RUNTIME_DIR=/tmp
 USER 65534:65534
 WORKDIR /out
+EXPOSE 8080
 ENTRYPOINT ["rotviz"]
 CMD ["--help"]

@@ -3,7 +3,8 @@
 //! request again and again (the cache answers all). Prints requests/s and p50/p99 latency per
 //! job, and the server's memory after all of them.
 //!
-//! `cargo bench --bench serve` (ROTVIZ_BENCH_CLIENTS, ROTVIZ_BENCH_REQUESTS to change the load;
+//! `cargo bench --bench serve` (ROTVIZ_BENCH_CLIENTS, ROTVIZ_BENCH_REQUESTS to change the load,
+//! ROTVIZ_BENCH_CACHE_MIB the server's --cache-mib;
 //! ROTVIZ_BENCH_TRACE=1 prints every request: index, per-client count, ms, cache).
 
 use std::io::{BufRead, BufReader};
@@ -121,8 +122,10 @@ fn main() {
     // `cargo bench` passes --bench; nothing else is read from the arguments.
     let clients = env_number("ROTVIZ_BENCH_CLIENTS", 4);
     let requests = env_number("ROTVIZ_BENCH_REQUESTS", 200);
+    let cache_mib = env_number("ROTVIZ_BENCH_CACHE_MIB", 256).to_string();
     let mut server = Command::new(env!("CARGO_BIN_EXE_rotviz"))
         .args(["serve", "--listen", "127.0.0.1:0", "--queue", "64"])
+        .args(["--cache-mib", &cache_mib])
         .stderr(Stdio::piped())
         .spawn()
         .expect("rotviz serve starts");

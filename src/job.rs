@@ -285,7 +285,7 @@ pub fn render_to(
 /// [`JobError::TimedOut`] when `deadline` passes before a frame.
 fn draw_frames(
     renderer: &mut Renderer,
-    frame_at: &dyn Fn(f64) -> Frame,
+    frame_at: &mut dyn FnMut(u64, f64) -> Frame,
     times: &FrameTimes,
     size: [u32; 2],
     ks: impl Iterator<Item = u64>,
@@ -299,7 +299,7 @@ fn draw_frames(
     for (done, k) in ks.enumerate() {
         Deadline::check(deadline, done as u64, total)?;
         let t = times.time(k);
-        let frame = time(Stage::FigureBuild, || frame_at(t));
+        let frame = time(Stage::FigureBuild, || frame_at(k, t));
         let submitted = time(Stage::Submit, || renderer.submit(&frame, size[0], size[1]))?;
         if let Some((pk, pt, pending)) = in_flight.replace((k, t, submitted)) {
             let image = time(Stage::Readback, || renderer.collect(pending))?;
@@ -378,9 +378,10 @@ pub fn render_animation(
             progress(done, total);
             Ok(())
         };
+        let mut sequence = crate::figure::FrameSequence::new(&figure, motion, options.times);
         draw_frames(
             renderer,
-            &|t| figure.frame(motion, t),
+            &mut |k, _| sequence.frame(k),
             &options.times,
             options.size,
             0..total,
@@ -483,10 +484,10 @@ pub fn render_sheet(
         }
         Ok(())
     };
-    let frame_at = |t: f64| sheet_tile(&figure, motion, t);
+    let mut frame_at = |_: u64, t: f64| sheet_tile(&figure, motion, t);
     draw_frames(
         renderer,
-        &frame_at,
+        &mut frame_at,
         &times,
         tile,
         0..count,
@@ -782,9 +783,10 @@ pub fn render_sequence(
         }
         Ok(())
     };
+    let mut sequence = crate::figure::FrameSequence::new(&figure, motion, options.times);
     draw_frames(
         renderer,
-        &|t| figure.frame(motion, t),
+        &mut |k, _| sequence.frame(k),
         &options.times,
         options.size,
         to_draw.into_iter(),

@@ -109,9 +109,15 @@ fn apng_has_every_frame_with_exact_delays() {
         (6, 5),
         "the last frame shows 1/5 s + the 1 s hold"
     );
-    // Lossless: the frames are the stills at t = 0 and at the end, pixel for pixel.
+    // Lossless: the first frame is the still at t = 0 and the last the PNG sequence's last
+    // frame, pixel for pixel. (A sequence's labels remember the frame before, so its last frame
+    // may place a label where a still at t = 4, laid out on its own, would not.)
     assert!(first.unwrap() == still(&dir, "0"));
-    assert!(last.unwrap() == still(&dir, "4"));
+    let frames = dir.join("frames");
+    let (code, stderr) = sweep(&frames, &[]);
+    assert_eq!(code, 0, "{stderr}");
+    let last_png = image::open(frames.join("frame_00020.png")).unwrap().to_rgba8();
+    assert!(last.unwrap() == last_png);
     let side = sidecar(&path);
     assert_eq!(side["format"], "apng");
     assert_eq!(side["frame_count"], 21);

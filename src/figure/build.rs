@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 use glam::{DMat3, DVec3, Vec3};
 
 use super::frame::*;
+use super::layout::LabelMemory;
 use crate::dynamics::{Motion, State};
 use crate::rotation::{EulerAngles, elementary};
 use crate::scene::{CameraKind, FigureSpec, HiddenStyle, MotionSpec, Scene};
@@ -18,6 +19,15 @@ const OMEGA: [f32; 3] = [0.902, 0.624, 0.0];
 const MOMENTUM: [f32; 3] = [0.337, 0.706, 0.914];
 const INK: [f32; 3] = [0.2, 0.2, 0.2];
 
+// Label placement order: the motion's vectors first, then the axes, arcs and lines.
+const VECTOR: u8 = 0;
+const BODY_AXIS: u8 = 1;
+const SPACE_AXIS: u8 = 2;
+const ARC: u8 = 3;
+const LINE: u8 = 4;
+const NOTE: u8 = 5;
+const INTERMEDIATE: u8 = 6;
+
 fn rgb(c: [f32; 3]) -> Color {
     Color([c[0], c[1], c[2], 1.0])
 }
@@ -29,6 +39,54 @@ fn darker(c: [f32; 3]) -> Color {
 
 fn v(d: DVec3) -> Vec3 {
     d.as_vec3()
+}
+
+/// The frames of a run, k = 0 … count − 1, whose labels keep their places from frame to frame.
+/// The memory restarts at each block of [`FrameSequence::BLOCK`] frames, from a warm-up over the
+/// [`FrameSequence::WARM_UP`] frames before it, so frame k depends only on the frames from
+/// ⌊k / BLOCK⌋·BLOCK − WARM_UP to k: a shard or a resumed run that starts anywhere draws the
+/// same frames as one run from the start.
+pub struct FrameSequence<'a> {
+    figure: &'a Figure,
+    motion: &'a Motion,
+    times: crate::scene::FrameTimes,
+    last: Option<(u64, LabelMemory)>,
+}
+
+impl<'a> FrameSequence<'a> {
+    pub const BLOCK: u64 = 120;
+    pub const WARM_UP: u64 = 15;
+
+    pub fn new(figure: &'a Figure, motion: &'a Motion, times: crate::scene::FrameTimes) -> Self {
+        Self {
+            figure,
+            motion,
+            times,
+            last: None,
+        }
+    }
+
+    /// Frame k.
+    pub fn frame(&mut self, k: u64) -> Frame {
+        let start = k / Self::BLOCK * Self::BLOCK;
+        let mut memory = match self.last.take() {
+            Some((j, memory)) if j + 1 == k && k != start => memory,
+            _ => {
+                let mut memory = LabelMemory::new();
+                for j in start.saturating_sub(Self::WARM_UP)..k {
+                    let _ =
+                        self.figure
+                            .frame_remembering(self.motion, self.times.time(j), &mut memory);
+                }
+                memory
+            }
+        };
+        let frame = self
+            .figure
+            .frame_remembering(self.motion, self.times.time(k), &mut memory);
+        self.last = Some((k, memory));
+        frame
+    }
 }
 
 /// The figure of a scene: its settled style and the scales that stay fixed over the run.
@@ -200,6 +258,7 @@ impl Figure {
         text: &str,
         color: Color,
         offset: [f32; 2],
+        priority: u8,
     ) {
         if self.spec.labels {
             labels.push(Label {
@@ -208,6 +267,8 @@ impl Figure {
                 color,
                 size: self.spec.label_size as f32,
                 offset,
+                preferred_offset: offset,
+                priority,
             });
         }
     }
@@ -244,6 +305,12 @@ impl Figure {
 
     /// The frame at time t.
     pub fn frame(&self, motion: &Motion, t: f64) -> Frame {
+        self.frame_remembering(motion, t, &mut LabelMemory::new())
+    }
+
+    /// The frame at time t, its labels kept where `memory` (the frame before's) says while
+    /// those spots stay free; `memory` becomes this frame's. See [`FrameSequence`].
+    pub fn frame_remembering(&self, motion: &Motion, t: f64, memory: &mut LabelMemory) -> Frame {
         let state = motion.state(t);
         let s = &self.spec;
         let mut lines = Vec::new();
@@ -268,7 +335,14 @@ impl Figure {
             {
                 let tip = DVec3::AXES[i] * self.space_axis;
                 lines.push(self.arrow_line(DVec3::ZERO, tip, darker(hue), 2.2, 0.75));
-                self.label(&mut labels, tip, name, darker(hue), self.beyond(tip, 3.0));
+                self.label(
+                    &mut labels,
+                    tip,
+                    name,
+                    darker(hue),
+                    self.beyond(tip, 3.0),
+                    SPACE_AXIS,
+                );
             }
         }
         if s.body_axes {
@@ -278,7 +352,14 @@ impl Figure {
             {
                 let tip = to_space * DVec3::AXES[i] * self.body_axis;
                 lines.push(self.arrow_line(DVec3::ZERO, tip, rgb(hue), 3.4, 0.85));
-                self.label(&mut labels, tip, name, rgb(hue), self.beyond(tip, 3.0));
+                self.label(
+                    &mut labels,
+                    tip,
+                    name,
+                    rgb(hue),
+                    self.beyond(tip, 3.0),
+                    BODY_AXIS,
+                );
             }
         }
         self.euler_construction(&state, motion, t, &mut lines, &mut labels);
@@ -286,14 +367,21 @@ impl Figure {
             let w = to_space * state.omega * self.omega_scale;
             if w.length() > 1e-9 {
                 lines.push(self.arrow_line(DVec3::ZERO, w, rgb(OMEGA), 3.0, 0.8));
-                self.label(&mut labels, w, "ω", rgb(OMEGA), self.beyond(w, 3.0));
+                self.label(&mut labels, w, "ω", rgb(OMEGA), self.beyond(w, 3.0), VECTOR);
             }
         }
         if s.angular_momentum && self.momentum_scale > 0.0 {
             let l = state.angular_momentum * self.momentum_scale;
             if l.length() > 1e-9 {
                 lines.push(self.arrow_line(DVec3::ZERO, l, rgb(MOMENTUM), 3.0, 0.8));
-                self.label(&mut labels, l, "L", rgb(MOMENTUM), self.beyond(l, 3.0));
+                self.label(
+                    &mut labels,
+                    l,
+                    "L",
+                    rgb(MOMENTUM),
+                    self.beyond(l, 3.0),
+                    VECTOR,
+                );
             }
         }
         if s.trail && s.trail_duration > 0.0 {
@@ -337,8 +425,9 @@ impl Figure {
             lines,
             labels,
             captions: Vec::new(),
+            label_halo: (background.0[3] >= 1.0).then_some(background),
         };
-        frame.separate_labels(self.aspect as f32);
+        super::layout::place_labels(&mut frame, self.aspect as f32, memory);
         frame
     }
 
@@ -373,7 +462,14 @@ impl Figure {
                 hidden: self.hidden(0.6),
                 arrow: None,
             });
-            self.label(labels, nodes * r, "N", rgb(NODES), self.beyond(nodes, 3.0));
+            self.label(
+                labels,
+                nodes * r,
+                "N",
+                rgb(NODES),
+                self.beyond(nodes, 3.0),
+                LINE,
+            );
         }
         if s.angle_arcs && angles.is_some() {
             let min = 0.5f64.to_radians();
@@ -381,20 +477,20 @@ impl Figure {
                 let r = 0.5 * self.body_axis;
                 lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, ink));
                 let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r;
-                self.label(labels, mid, "φ", ink, self.beyond(mid, 1.0));
+                self.label(labels, mid, "φ", ink, self.beyond(mid, 1.0), ARC);
             }
             if e.theta.abs() > min {
                 let r = 0.62 * self.body_axis;
                 lines.push(self.arc(nodes, DVec3::Z, e.theta, r, ink));
                 let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r;
-                self.label(labels, mid, "θ", ink, self.beyond(mid, 1.0));
+                self.label(labels, mid, "θ", ink, self.beyond(mid, 1.0), ARC);
             }
             if e.psi.abs() > min {
                 let z_body = e.matrix().row(2);
                 let r = 0.42 * self.body_axis;
                 lines.push(self.arc(z_body, nodes, e.psi, r, ink));
                 let mid = rotate(nodes, z_body, 0.5 * e.psi) * r;
-                self.label(labels, mid, "ψ", ink, self.beyond(mid, 1.0));
+                self.label(labels, mid, "ψ", ink, self.beyond(mid, 1.0), ARC);
             }
         }
         if s.intermediate_axes && angles.is_some() {
@@ -413,7 +509,14 @@ impl Figure {
                         hidden: self.hidden(0.5),
                         arrow: None,
                     });
-                    self.label(labels, tip, name, faint, self.beyond(tip, 2.0));
+                    self.label(
+                        labels,
+                        tip,
+                        name,
+                        faint,
+                        self.beyond(tip, 2.0),
+                        INTERMEDIATE,
+                    );
                 }
             }
         }
@@ -432,11 +535,18 @@ impl Figure {
             });
             let chi = theorem.axis.angle.to_degrees();
             let at_tip = self.beyond(n, 3.0);
-            self.label(labels, n * r, "n", ink, at_tip);
-            // χ to the right of n, clear of the axis line.
+            self.label(labels, n * r, "n", ink, at_tip, LINE);
+            // χ beside the axis, a little below n's tip, on the right of it as it is drawn.
             let size = self.spec.label_size as f32;
-            let beside = [at_tip[0] + 3.0 * size, at_tip[1]];
-            self.label(labels, n * r, &format!("χ = {chi:.1}°"), ink, beside);
+            let text = format!("χ = {chi:.1}°");
+            let along = glam::Vec2::from(self.beyond(n, 0.0)).normalize_or(glam::Vec2::Y);
+            let side = if along.perp().x >= 0.0 {
+                along.perp()
+            } else {
+                -along.perp()
+            };
+            let beside = side * (0.3 * size * text.chars().count() as f32 + 8.0);
+            self.label(labels, n * (0.8 * r), &text, ink, beside.into(), NOTE);
             if single_rotation {
                 // The turn so far, as an arc about n.
                 let so_far = theorem_progress(motion, t);

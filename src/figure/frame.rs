@@ -1,7 +1,7 @@
 //! The resolved picture of one instant: primitives in world space (f32), colours, widths and
 //! styles settled. The renderer draws exactly this and knows nothing of Euler angles.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3};
 
 /// An sRGB colour with straight alpha, components in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -132,6 +132,11 @@ pub struct Label {
     /// Font size in pixels at 720p.
     pub size: f32,
     pub offset: [f32; 2],
+    /// Where the figure asked for it; `offset` is where the layout put it (the two differ
+    /// where something else was in the way).
+    pub preferred_offset: [f32; 2],
+    /// Placement order: lower first (the nearer its preferred spot).
+    pub priority: u8,
 }
 
 /// Text placed on the screen rather than in space: its top-left corner at `position` pixels
@@ -156,7 +161,13 @@ pub struct Frame {
     pub lines: Vec<Line>,
     pub labels: Vec<Label>,
     pub captions: Vec<Caption>,
+    /// A thin outline of this colour round each label's glyphs (the background), so that a
+    /// line passing under a label never cuts a letter; `None` on a transparent background.
+    pub label_halo: Option<Color>,
 }
+
+/// The label halo's radius in pixels at 720p.
+pub const HALO_RADIUS: f32 = 1.6;
 
 impl Camera {
     /// View and projection matrices at an aspect ratio (width / height), with near and far
@@ -193,36 +204,5 @@ impl Frame {
             .fold(1.0f32, |r, p| r.max(p.length()))
             + self.camera.target.length();
         self.camera.view_projection(aspect, radius)
-    }
-
-    /// Moves each label that would overlap an earlier one downwards until it is clear
-    /// (estimated boxes, in pixels at 720 lines), so that labels of nearly parallel arrows stay
-    /// apart.
-    pub fn separate_labels(&mut self, aspect: f32) {
-        let view_proj = self.view_projection(aspect);
-        let centre = |l: &Label| {
-            let c = view_proj * Vec4::new(l.anchor.x, l.anchor.y, l.anchor.z, 1.0);
-            let w = if c.w.abs() < 1e-9 { 1e-9 } else { c.w };
-            glam::Vec2::new(
-                c.x / w * 360.0 * aspect + l.offset[0],
-                -c.y / w * 360.0 + l.offset[1],
-            )
-        };
-        let extent =
-            |l: &Label| glam::Vec2::new(0.6 * l.size * l.text.chars().count() as f32, 1.1 * l.size);
-        for i in 1..self.labels.len() {
-            for _attempt in 0..4 {
-                let (p, e) = (centre(&self.labels[i]), extent(&self.labels[i]));
-                let clash = self.labels[..i].iter().find_map(|other| {
-                    let d = centre(other) - p;
-                    let reach = 0.5 * (extent(other) + e);
-                    (d.x.abs() < reach.x && d.y.abs() < reach.y).then_some(reach.y + d.y)
-                });
-                match clash {
-                    Some(shift) => self.labels[i].offset[1] += shift + 1.0,
-                    None => break,
-                }
-            }
-        }
     }
 }

@@ -3,7 +3,11 @@
 
 mod frame;
 
-pub use frame::{Camera, Caption, Color, Dash, Frame, Hidden, Label, Line, Mesh, Projection};
+pub use frame::{
+    Camera, Caption, Color, Dash, Frame, HALO_RADIUS, Hidden, Label, Line, Mesh, Projection,
+};
 mod build;
+mod layout;
 
-pub use build::Figure;
+pub use build::{Figure, FrameSequence};
+pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};

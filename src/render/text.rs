@@ -101,12 +101,19 @@ impl Labels {
                 .map(|run| run.line_w)
                 .fold(0.0f32, f32::max);
             let line_height = buffer.metrics().line_height;
-            placed.push((
-                key,
+            let (left, top) = (
                 (x - 0.5 * text_width).round(),
                 (y - 0.5 * line_height).round(),
-                label.color.to_rgba8(),
-            ));
+            );
+            // The halo: the glyphs in the background colour, shifted eight ways, beneath.
+            if let Some(halo) = frame.label_halo {
+                let r = (crate::figure::HALO_RADIUS * scale).max(1.0);
+                for k in 0..8 {
+                    let (dy, dx) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
+                    placed.push((key.clone(), left + r * dx, top + r * dy, halo.to_rgba8()));
+                }
+            }
+            placed.push((key, left, top, label.color.to_rgba8()));
         }
         let areas = placed
             .iter()

@@ -238,6 +238,7 @@ mod tests {
             }],
             lines: vec![],
             labels: vec![],
+            label_halo: None,
             captions: vec![],
         }
     }

@@ -244,6 +244,21 @@ fn draw_text(out: &mut String, frame: &Frame, view_proj: glam::Mat4, width: u32,
             continue;
         };
         let baseline = centre.y + size * metrics.baseline_from_centre;
+        // The halo: the text outlined in the background colour, beneath (a separate element,
+        // which every viewer and the PDF draw alike).
+        if let Some(halo) = frame.label_halo {
+            let r = (crate::figure::HALO_RADIUS * scale).max(1.0);
+            let _ = write!(
+                out,
+                r#"<text class="halo" x="{}" y="{}" font-size="{}" fill="{c}" stroke="{c}" stroke-width="{}" stroke-linejoin="round" text-anchor="middle">"#,
+                num(centre.x),
+                num(baseline),
+                num(size),
+                num(2.0 * r),
+                c = hex(halo),
+            );
+            let _ = writeln!(out, "{}</text>", crate::output::escape_xml(&label.text));
+        }
         text_element(
             out,
             &label.text,

@@ -1,0 +1,248 @@
+//! Label layout: in every preset and the crowded views users met, no label overlaps another
+//! label or a drawn line, and labels do not jump about from frame to frame.
+
+use glam::Vec2;
+use rotviz::figure::{
+    Figure, Frame, FrameSequence, Label, ScreenRect, label_rects, screen_segments,
+};
+use rotviz::scene::{Scene, preset, presets};
+
+/// Scenes whose default or chosen views once crowded their labels.
+const CROWDED: [(&str, &str); 3] = [
+    (
+        "heavy top in perspective",
+        r#"
+name = "top-perspective"
+[body]
+half_extents = [0.5, 0.5, 0.2]
+mass = 1.0
+[motion]
+type = "heavy_top"
+euler_deg = [0.0, 30.0, 0.0]
+omega = [0.0, 0.0, 25.0]
+gravity = 9.81
+com_distance = 0.6
+duration = 8.0
+[figure]
+camera = "perspective"
+"#,
+    ),
+    (
+        "a sweep seen edge-on",
+        r#"
+name = "edge-on"
+[body]
+half_extents = [1.0, 0.7, 0.4]
+mass = 1.0
+[motion]
+type = "euler_sweep"
+euler_deg_target = [30.0, 60.0, 45.0]
+duration = 6.0
+[figure]
+azimuth_deg = 120.0
+elevation_deg = 30.0
+"#,
+    ),
+    (
+        "intermediate axes",
+        r#"
+name = "intermediate"
+[body]
+half_extents = [1.0, 0.7, 0.4]
+mass = 1.0
+[motion]
+type = "euler_sweep"
+euler_deg_target = [60.0, 40.0, 75.0]
+duration = 6.0
+[figure]
+intermediate_axes = true
+"#,
+    ),
+];
+
+fn scenes() -> Vec<(String, Scene)> {
+    let mut out: Vec<(String, Scene)> = presets()
+        .iter()
+        .map(|p| (p.name.to_string(), preset(p.name).unwrap()))
+        .collect();
+    for (name, text) in CROWDED {
+        out.push((name.into(), Scene::parse(text, name, "crowded").unwrap()));
+    }
+    out
+}
+
+fn frames(scene: &Scene, count: usize) -> Vec<(f64, Frame)> {
+    let motion = scene.build_motion().unwrap();
+    let figure = Figure::new(scene, &motion);
+    (0..count)
+        .map(|k| {
+            let t = scene.duration * k as f64 / (count - 1) as f64;
+            (t, figure.frame(&motion, t))
+        })
+        .collect()
+}
+
+/// What overlaps what in one frame, in words.
+fn clashes(frame: &Frame, aspect: f32) -> Vec<String> {
+    let rects = label_rects(frame, aspect);
+    let segments = screen_segments(frame, aspect);
+    let mut out = Vec::new();
+    for (i, a) in rects.iter().enumerate() {
+        let Some(a) = a else { continue };
+        for (j, b) in rects.iter().enumerate().skip(i + 1) {
+            if let Some(b) = b
+                && a.overlap_area(b) > 0.5
+            {
+                out.push(format!(
+                    "{:?} overlaps {:?}",
+                    frame.labels[i].text, frame.labels[j].text
+                ));
+            }
+        }
+        // A line may graze a box's corner; crossing the text is what reads badly.
+        let crossing: f32 = segments.iter().map(|s| a.clipped_length(s.a, s.b)).sum();
+        if crossing > 3.0 {
+            let which: Vec<usize> = segments
+                .iter()
+                .filter(|s| a.clipped_length(s.a, s.b) > 0.0)
+                .map(|s| s.line)
+                .collect();
+            out.push(format!(
+                "lines {which:?} of {} cross {:?} for {crossing:.1} px",
+                frame.lines.len(),
+                frame.labels[i].text
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn no_label_overlaps_a_label_or_a_line_in_the_presets_and_crowded_views() {
+    let mut failures = Vec::new();
+    for (name, scene) in scenes() {
+        let aspect = scene.output.size[0] as f32 / scene.output.size[1] as f32;
+        for (t, frame) in frames(&scene, 10) {
+            for clash in clashes(&frame, aspect) {
+                failures.push(format!("{name} at t = {t:.2}: {clash}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Whether a label's box at `rect` would be free in `frame`: inside the image, clear of the
+/// other labels and of every line, holding no other anchor and nearer its own.
+fn free_in(frame: &Frame, aspect: f32, index: usize, rect: ScreenRect, anchor: Vec2) -> bool {
+    let size = Vec2::new(720.0 * aspect, 720.0);
+    if rect.min.x < 2.0
+        || rect.min.y < 2.0
+        || rect.max.x > size.x - 2.0
+        || rect.max.y > size.y - 2.0
+    {
+        return false;
+    }
+    let rects = label_rects(frame, aspect);
+    for (j, other) in rects.iter().enumerate() {
+        let Some(other) = other else { continue };
+        if j == index {
+            continue;
+        }
+        if rect.overlap_area(&other.inflate(2.0)) > 0.0 {
+            return false;
+        }
+        let other_anchor = 0.5 * (other.min + other.max) - Vec2::from(frame.labels[j].offset);
+        if (other_anchor - anchor).length() >= 1.0
+            && (rect.inflate(4.0).contains(other_anchor)
+                || rect.distance(other_anchor) + 6.0 < rect.distance(anchor))
+        {
+            return false;
+        }
+    }
+    // Far from its anchor, the label needs a leader line that crosses no other label.
+    let centre = 0.5 * (rect.min + rect.max);
+    if rect.distance(anchor) > 20.0 {
+        let leader_crosses = rects.iter().enumerate().any(|(j, other)| {
+            j != index && other.is_some_and(|o| o.inflate(2.0).clipped_length(anchor, centre) > 0.0)
+        });
+        if leader_crosses {
+            return false;
+        }
+    }
+    screen_segments(frame, aspect)
+        .iter()
+        .all(|s| rect.inflate(s.half_width + 3.0).clipped_length(s.a, s.b) == 0.0)
+}
+
+#[test]
+fn labels_stay_put_between_consecutive_frames_unless_they_must_move() {
+    // At the scenes' own 30 fps. A label moves with its anchor and the direction of its arrow
+    // (the preferred spot, which a fast spin turns by tens of degrees a frame); what the
+    // layout adds is its displacement from there, along and across that direction. A change
+    // of that by more than 8 px is a jump; it is forced when the spot the label had would be
+    // taken in the next frame (by a line, a label, the border or another anchor), or when the
+    // label goes home to its preferred spot. No jump may be unforced.
+    let local = |l: &Label| {
+        let asked = Vec2::from(l.preferred_offset);
+        let base = asked.try_normalize().unwrap_or(Vec2::new(0.0, -1.0));
+        let d = Vec2::from(l.offset) - asked;
+        (base, Vec2::new(d.dot(base), d.dot(base.perp())))
+    };
+    let (mut forced, mut unforced, mut steps) = (0usize, Vec::new(), 0usize);
+    for (name, scene) in scenes() {
+        let aspect = scene.output.size[0] as f32 / scene.output.size[1] as f32;
+        let motion = scene.build_motion().unwrap();
+        let figure = Figure::new(&scene, &motion);
+        let times = scene.frame_times();
+        let mut sequence = FrameSequence::new(&figure, &motion, times);
+        let mut before = sequence.frame(0);
+        for k in 1..times.count {
+            let now = sequence.frame(k);
+            let rects = label_rects(&now, aspect);
+            for (i, lb) in now.labels.iter().enumerate() {
+                let Some(la) = before.labels.iter().find(|l| l.text == lb.text) else {
+                    continue;
+                };
+                let Some(rect) = rects[i] else { continue };
+                steps += 1;
+                let ((_, was), (base, is)) = (local(la), local(lb));
+                if (is - was).length() <= 8.0 {
+                    continue;
+                }
+                let home =
+                    (Vec2::from(lb.offset) - Vec2::from(lb.preferred_offset)).length() < 0.01;
+                // Each block of frames starts from a short warm-up, not the whole run before.
+                let restart = k % FrameSequence::BLOCK == 0;
+                let anchor = 0.5 * (rect.min + rect.max) - Vec2::from(lb.offset);
+                let kept = Vec2::from(lb.preferred_offset) + base * was.x + base.perp() * was.y;
+                let half = 0.5 * (rect.max - rect.min);
+                let kept_rect = ScreenRect::around(anchor + kept, half);
+                // A spot that came within 2 px of its own anchor is no longer past it.
+                let too_close = kept_rect.inflate(2.0).contains(anchor);
+                if home || restart || too_close || !free_in(&now, aspect, i, kept_rect, anchor) {
+                    forced += 1;
+                } else {
+                    unforced.push(format!(
+                        "{name} frame {k} {:?}: was {was:?} is {is:?} kept {kept:?} anchor {anchor:?} offset {:?} preferred {:?} kept distance {}",
+                        lb.text, lb.offset, lb.preferred_offset, kept_rect.distance(anchor)
+                    ));
+                }
+            }
+            before = now;
+        }
+    }
+    eprintln!(
+        "{forced} forced jumps in {steps} label steps ({:.2} %)",
+        100.0 * forced as f64 / steps as f64
+    );
+    assert!(
+        unforced.is_empty(),
+        "unforced jumps:\n{}",
+        unforced.join("\n")
+    );
+    // The crowded, fast scenes force some; a layout without memory forces many more.
+    assert!(
+        (forced as f64) < 0.08 * steps as f64,
+        "{forced} forced jumps in {steps}"
+    );
+}

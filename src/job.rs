@@ -499,12 +499,12 @@ pub fn render_sheet(
 
 /// A contact sheet's tile at t: its own frame with its caption, drawn like any other.
 fn sheet_tile(figure: &Figure, motion: &Motion, t: f64) -> Frame {
-    use crate::figure::{Caption, Color};
+    use crate::figure::Caption;
     let mut frame = figure.frame(motion, t);
     frame.captions.push(Caption {
         text: figure.instant_caption(motion, t),
         position: [14.0, 10.0],
-        color: Color([0.2, 0.2, 0.2, 1.0]),
+        color: figure.ink(),
         size: 26.0,
     });
     frame

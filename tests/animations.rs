@@ -116,7 +116,9 @@ fn apng_has_every_frame_with_exact_delays() {
     let frames = dir.join("frames");
     let (code, stderr) = sweep(&frames, &[]);
     assert_eq!(code, 0, "{stderr}");
-    let last_png = image::open(frames.join("frame_00020.png")).unwrap().to_rgba8();
+    let last_png = image::open(frames.join("frame_00020.png"))
+        .unwrap()
+        .to_rgba8();
     assert!(last.unwrap() == last_png);
     let side = sidecar(&path);
     assert_eq!(side["format"], "apng");

@@ -339,3 +339,49 @@ fn degrees_in_the_radians_key_and_keys_of_other_motions_are_errors() {
     ))
     .unwrap();
 }
+
+#[test]
+fn figure_styles_parse_and_their_mistakes_are_named() {
+    use rotviz::scene::{Element, Theme};
+    // `[figure.style]` opens the figure table on its own, without a `[figure]` header.
+    let scene = parse(&format!(
+        "{GOOD}\n[figure.style]\ntheme = \"dark\"\n[figure.style.body_z]\nlabel = \"e₃\"\ncolor = \"#112233\"\nwidth = 4.5\n[figure.style.omega]\nlabel = \"\"\n"
+    ))
+    .unwrap();
+    let style = &scene.figure.style;
+    assert_eq!(style.theme, Theme::Dark);
+    let z = style.element(Element::BodyZ).unwrap();
+    assert_eq!(
+        (z.label.as_deref(), z.color.as_deref(), z.width),
+        (Some("e₃"), Some("#112233"), Some(4.5))
+    );
+    assert_eq!(
+        style.element(Element::Omega).unwrap().label.as_deref(),
+        Some("")
+    );
+    // The dark theme's own background and box, unless the scene sets them.
+    assert_eq!(scene.figure.background, "#17191e");
+    let set = parse(&format!(
+        "{GOOD}\n[figure]\nbackground = \"#000000\"\n[figure.style]\ntheme = \"print\"\n"
+    ))
+    .unwrap();
+    assert_eq!(set.figure.background, "#000000");
+
+    let e = error(&format!("{GOOD}\n[figure.style]\ntheme = \"neon\"\n"));
+    assert!(e.contains("neon") && e.contains("light"), "{e}");
+    let e = error(&format!("{GOOD}\n[figure.style.omgea]\nlabel = \"w\"\n"));
+    assert!(e.contains("omega"), "{e}");
+    let e = error(&format!(
+        "{GOOD}\n[figure.style.omega]\ncolour = \"#ffffff\"\n"
+    ));
+    assert!(e.contains("colour") && e.contains("color"), "{e}");
+    let e = error(&format!("{GOOD}\n[figure.style.omega]\ncolor = \"red\"\n"));
+    assert!(
+        e.contains("figure.style.omega.color") && e.contains("#rrggbb"),
+        "{e}"
+    );
+    let e = error(&format!("{GOOD}\n[figure.style.space_x]\nwidth = -1.0\n"));
+    assert!(e.contains("figure.style.space_x.width"), "{e}");
+    let e = error(&format!("{GOOD}\n[figure.style.trail]\nlabel_size = 1e9\n"));
+    assert!(e.contains("label_size"), "{e}");
+}

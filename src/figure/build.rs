@@ -8,7 +8,7 @@ use super::frame::*;
 use super::layout::LabelMemory;
 use crate::dynamics::{Motion, State};
 use crate::rotation::{EulerAngles, elementary};
-use crate::scene::{CameraKind, FigureSpec, HiddenStyle, MotionSpec, Scene};
+use crate::scene::{CameraKind, Element, FigureSpec, HiddenStyle, MotionSpec, Scene, Theme};
 
 // Okabe–Ito colours (colour-blind safe); each body axis echoes its space axis in hue.
 const X_HUE: [f32; 3] = [0.835, 0.369, 0.0];
@@ -27,6 +27,102 @@ const ARC: u8 = 3;
 const LINE: u8 = 4;
 const NOTE: u8 = 5;
 const INTERMEDIATE: u8 = 6;
+
+/// The theme's colours, widths (pixels at 720p) and dashes for each element.
+struct Palette {
+    ink: Color,
+    element: fn(Element) -> (Color, f32, Option<Dash>),
+}
+
+fn palette(theme: Theme) -> Palette {
+    match theme {
+        Theme::Light => Palette {
+            ink: rgb(INK),
+            element: |e| {
+                let (c, w) = match e {
+                    Element::SpaceX => (darker(X_HUE), 2.2),
+                    Element::SpaceY => (darker(Y_HUE), 2.2),
+                    Element::SpaceZ => (darker(Z_HUE), 2.2),
+                    Element::BodyX => (rgb(X_HUE), 3.4),
+                    Element::BodyY => (rgb(Y_HUE), 3.4),
+                    Element::BodyZ => (rgb(Z_HUE), 3.4),
+                    Element::LineOfNodes => (rgb(NODES), 2.2),
+                    Element::Omega => (rgb(OMEGA), 3.0),
+                    Element::AngularMomentum => (rgb(MOMENTUM), 3.0),
+                    Element::Phi | Element::Theta | Element::Psi => (rgb(INK), 1.8),
+                    Element::EulerAxis | Element::Chi => (rgb(INK), 2.2),
+                    Element::Trail => (rgb(Z_HUE).with_alpha(0.55), 2.0),
+                    Element::Edges => (Color([0.25, 0.25, 0.25, 1.0]), 1.6),
+                    Element::Intermediate => (Color([0.45, 0.45, 0.45, 0.7]), 1.3),
+                };
+                (c, w, None)
+            },
+        },
+        // Lighter shades of the same hues on a dark slate; space axes paler than body axes.
+        Theme::Dark => Palette {
+            ink: Color([0.90, 0.90, 0.90, 1.0]),
+            element: |e| {
+                let (c, w) = match e {
+                    Element::SpaceX => (paler(X_HUE, 0.45), 2.2),
+                    Element::SpaceY => (paler(Y_HUE, 0.45), 2.2),
+                    Element::SpaceZ => (paler(Z_HUE, 0.45), 2.2),
+                    Element::BodyX => (paler(X_HUE, 0.15), 3.4),
+                    Element::BodyY => (paler(Y_HUE, 0.15), 3.4),
+                    Element::BodyZ => (paler(Z_HUE, 0.25), 3.4),
+                    Element::LineOfNodes => (paler(NODES, 0.3), 2.2),
+                    Element::Omega => (paler(OMEGA, 0.1), 3.0),
+                    Element::AngularMomentum => (paler(MOMENTUM, 0.2), 3.0),
+                    Element::Phi | Element::Theta | Element::Psi => {
+                        (Color([0.90, 0.90, 0.90, 1.0]), 1.8)
+                    }
+                    Element::EulerAxis | Element::Chi => (Color([0.90, 0.90, 0.90, 1.0]), 2.2),
+                    Element::Trail => (paler(Z_HUE, 0.35).with_alpha(0.65), 2.0),
+                    Element::Edges => (Color([0.80, 0.82, 0.86, 1.0]), 1.6),
+                    Element::Intermediate => (Color([0.65, 0.65, 0.65, 0.8]), 1.3),
+                };
+                (c, w, None)
+            },
+        },
+        // Black and greys: told apart by weight and dash, as in a printed book.
+        Theme::Print => Palette {
+            ink: Color([0.1, 0.1, 0.1, 1.0]),
+            element: |e| {
+                let grey = |g: f32| Color([g, g, g, 1.0]);
+                let dash = |on: f32, off: f32| Some(Dash { on, off });
+                match e {
+                    Element::SpaceX | Element::SpaceY | Element::SpaceZ => (grey(0.0), 1.8, None),
+                    Element::BodyX | Element::BodyY | Element::BodyZ => (grey(0.3), 3.4, None),
+                    Element::LineOfNodes => (grey(0.35), 2.0, dash(10.0, 6.0)),
+                    Element::Omega => (grey(0.1), 3.0, dash(12.0, 5.0)),
+                    Element::AngularMomentum => (grey(0.1), 3.0, dash(4.0, 4.0)),
+                    Element::Phi | Element::Theta | Element::Psi => (grey(0.1), 1.8, None),
+                    Element::EulerAxis | Element::Chi => (grey(0.1), 2.2, None),
+                    Element::Trail => (grey(0.55), 1.6, None),
+                    Element::Edges => (grey(0.15), 1.6, None),
+                    Element::Intermediate => (grey(0.55).with_alpha(0.8), 1.3, None),
+                }
+            },
+        },
+    }
+}
+
+/// The hue mixed with white by `amount`.
+fn paler(c: [f32; 3], amount: f32) -> Color {
+    let mix = |x: f32| x + (1.0 - x) * amount;
+    Color([mix(c[0]), mix(c[1]), mix(c[2]), 1.0])
+}
+
+/// How one element is drawn: its theme's look with the scene's overrides.
+struct Look {
+    color: Color,
+    /// Pixels at 720p, `figure.line_width` applied.
+    width: f32,
+    dash: Option<Dash>,
+    /// `None`: no label.
+    label: Option<String>,
+    label_size: f32,
+    label_color: Color,
+}
 
 fn rgb(c: [f32; 3]) -> Color {
     Color([c[0], c[1], c[2], 1.0])
@@ -212,23 +308,65 @@ impl Figure {
         }
     }
 
+    /// How `element` is drawn, its label `text` unless the scene says otherwise.
+    fn look(&self, element: Element, text: &str) -> Look {
+        let (color, width, dash) = (palette(self.spec.style.theme).element)(element);
+        let over = self.spec.style.element(element);
+        let hex = |c: &Option<String>| c.as_deref().and_then(Color::from_hex);
+        let color = over.and_then(|o| hex(&o.color)).unwrap_or(color);
+        let width = over.and_then(|o| o.width).map_or(width, |w| w as f32);
+        let label = over
+            .and_then(|o| o.label.clone())
+            .unwrap_or_else(|| text.to_string());
+        Look {
+            color,
+            width: self.width(width),
+            dash,
+            label: (self.spec.labels && !label.is_empty()).then_some(label),
+            label_size: over
+                .and_then(|o| o.label_size)
+                .unwrap_or(self.spec.label_size) as f32,
+            label_color: over.and_then(|o| hex(&o.label_color)).unwrap_or(color),
+        }
+    }
+
+    /// The colour of text that belongs to no element (a contact sheet's captions).
+    pub fn ink(&self) -> Color {
+        palette(self.spec.style.theme).ink
+    }
+
+    /// Labels `anchor` as `look` says (nothing where its label is hidden).
+    fn label_as(
+        &self,
+        labels: &mut Vec<Label>,
+        anchor: DVec3,
+        look: &Look,
+        offset: [f32; 2],
+        priority: u8,
+    ) {
+        if let Some(text) = &look.label {
+            labels.push(Label {
+                anchor: v(anchor),
+                text: text.clone(),
+                color: look.label_color,
+                size: look.label_size,
+                offset,
+                preferred_offset: offset,
+                priority,
+            });
+        }
+    }
+
     fn width(&self, w: f32) -> f32 {
         w * self.spec.line_width as f32
     }
 
-    fn arrow_line(
-        &self,
-        from: DVec3,
-        to: DVec3,
-        color: Color,
-        width: f32,
-        hidden_opacity: f32,
-    ) -> Line {
+    fn arrow_line(&self, from: DVec3, to: DVec3, look: &Look, hidden_opacity: f32) -> Line {
         Line {
             points: vec![v(from), v(to)],
-            color,
-            width: self.width(width),
-            dash: None,
+            color: look.color,
+            width: look.width,
+            dash: look.dash,
             hidden: self.hidden(hidden_opacity),
             arrow: Some((
                 12.0 * self.spec.line_width as f32,
@@ -251,32 +389,10 @@ impl Figure {
         (screen * reach).into()
     }
 
-    fn label(
-        &self,
-        labels: &mut Vec<Label>,
-        anchor: DVec3,
-        text: &str,
-        color: Color,
-        offset: [f32; 2],
-        priority: u8,
-    ) {
-        if self.spec.labels {
-            labels.push(Label {
-                anchor: v(anchor),
-                text: text.into(),
-                color,
-                size: self.spec.label_size as f32,
-                offset,
-                preferred_offset: offset,
-                priority,
-            });
-        }
-    }
-
     /// An arc of radius r from `from` turning about `axis` by `angle` (both unit), as a polyline.
     /// An angle of more than a turn is drawn as its last turn, ending where it ends: more
     /// windings look the same, and their segments would grow without bound with the angle.
-    fn arc(&self, axis: DVec3, from: DVec3, angle: f64, r: f64, color: Color) -> Line {
+    fn arc(&self, axis: DVec3, from: DVec3, angle: f64, r: f64, look: &Look) -> Line {
         let (from, angle) = if angle.abs() > 2.0 * PI {
             let start = angle - 2.0 * PI * angle.signum();
             (rotate(from, axis, start), 2.0 * PI * angle.signum())
@@ -292,9 +408,9 @@ impl Figure {
             .collect();
         Line {
             points,
-            color,
-            width: self.width(1.8),
-            dash: None,
+            color: look.color,
+            width: look.width,
+            dash: look.dash,
             hidden: self.hidden(0.7),
             arrow: Some((
                 9.0 * self.spec.line_width as f32,
@@ -329,59 +445,46 @@ impl Figure {
             lines.extend(self.box_edges(to_space));
         }
         if s.space_axes {
-            for (i, (hue, name)) in [(X_HUE, "x"), (Y_HUE, "y"), (Z_HUE, "z")]
-                .into_iter()
-                .enumerate()
-            {
+            let axes = [
+                (Element::SpaceX, "x"),
+                (Element::SpaceY, "y"),
+                (Element::SpaceZ, "z"),
+            ];
+            for (i, (element, name)) in axes.into_iter().enumerate() {
+                let look = self.look(element, name);
                 let tip = DVec3::AXES[i] * self.space_axis;
-                lines.push(self.arrow_line(DVec3::ZERO, tip, darker(hue), 2.2, 0.75));
-                self.label(
-                    &mut labels,
-                    tip,
-                    name,
-                    darker(hue),
-                    self.beyond(tip, 3.0),
-                    SPACE_AXIS,
-                );
+                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.75));
+                self.label_as(&mut labels, tip, &look, self.beyond(tip, 3.0), SPACE_AXIS);
             }
         }
         if s.body_axes {
-            for (i, (hue, name)) in [(X_HUE, "x′"), (Y_HUE, "y′"), (Z_HUE, "z′")]
-                .into_iter()
-                .enumerate()
-            {
+            let axes = [
+                (Element::BodyX, "x′"),
+                (Element::BodyY, "y′"),
+                (Element::BodyZ, "z′"),
+            ];
+            for (i, (element, name)) in axes.into_iter().enumerate() {
+                let look = self.look(element, name);
                 let tip = to_space * DVec3::AXES[i] * self.body_axis;
-                lines.push(self.arrow_line(DVec3::ZERO, tip, rgb(hue), 3.4, 0.85));
-                self.label(
-                    &mut labels,
-                    tip,
-                    name,
-                    rgb(hue),
-                    self.beyond(tip, 3.0),
-                    BODY_AXIS,
-                );
+                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.85));
+                self.label_as(&mut labels, tip, &look, self.beyond(tip, 3.0), BODY_AXIS);
             }
         }
         self.euler_construction(&state, motion, t, &mut lines, &mut labels);
         if s.omega && self.omega_scale > 0.0 {
             let w = to_space * state.omega * self.omega_scale;
             if w.length() > 1e-9 {
-                lines.push(self.arrow_line(DVec3::ZERO, w, rgb(OMEGA), 3.0, 0.8));
-                self.label(&mut labels, w, "ω", rgb(OMEGA), self.beyond(w, 3.0), VECTOR);
+                let look = self.look(Element::Omega, "ω");
+                lines.push(self.arrow_line(DVec3::ZERO, w, &look, 0.8));
+                self.label_as(&mut labels, w, &look, self.beyond(w, 3.0), VECTOR);
             }
         }
         if s.angular_momentum && self.momentum_scale > 0.0 {
             let l = state.angular_momentum * self.momentum_scale;
             if l.length() > 1e-9 {
-                lines.push(self.arrow_line(DVec3::ZERO, l, rgb(MOMENTUM), 3.0, 0.8));
-                self.label(
-                    &mut labels,
-                    l,
-                    "L",
-                    rgb(MOMENTUM),
-                    self.beyond(l, 3.0),
-                    VECTOR,
-                );
+                let look = self.look(Element::AngularMomentum, "L");
+                lines.push(self.arrow_line(DVec3::ZERO, l, &look, 0.8));
+                self.label_as(&mut labels, l, &look, self.beyond(l, 3.0), VECTOR);
             }
         }
         if s.trail && s.trail_duration > 0.0 {
@@ -397,11 +500,12 @@ impl Figure {
                 })
                 .collect();
             if t > start {
+                let look = self.look(Element::Trail, "");
                 lines.push(Line {
                     points,
-                    color: rgb(Z_HUE).with_alpha(0.55),
-                    width: self.width(2.0),
-                    dash: None,
+                    color: look.color,
+                    width: look.width,
+                    dash: look.dash,
                     hidden: self.hidden(0.5),
                     arrow: None,
                 });
@@ -441,7 +545,6 @@ impl Figure {
         labels: &mut Vec<Label>,
     ) {
         let s = &self.spec;
-        let ink = rgb(INK);
         let (angles, single_rotation) = match (&self.motion_type, motion) {
             (MotionSpec::EulerTheorem { .. }, Motion::EulerTheorem { theorem, .. }) => {
                 let single = theorem.single_rotation(t);
@@ -454,69 +557,59 @@ impl Figure {
         let sweep_started = e.phi.abs() > 1e-9 || e.theta.abs() > 1e-9;
         if s.line_of_nodes && angles.is_some() && sweep_started {
             let r = self.space_axis * 1.05;
+            let look = self.look(Element::LineOfNodes, "N");
             lines.push(Line {
                 points: vec![v(-nodes * r * 0.55), v(nodes * r)],
-                color: rgb(NODES),
-                width: self.width(2.2),
-                dash: Some(Dash { on: 10.0, off: 6.0 }),
+                color: look.color,
+                width: look.width,
+                dash: look.dash.or(Some(Dash { on: 10.0, off: 6.0 })),
                 hidden: self.hidden(0.6),
                 arrow: None,
             });
-            self.label(
-                labels,
-                nodes * r,
-                "N",
-                rgb(NODES),
-                self.beyond(nodes, 3.0),
-                LINE,
-            );
+            self.label_as(labels, nodes * r, &look, self.beyond(nodes, 3.0), LINE);
         }
         if s.angle_arcs && angles.is_some() {
             let min = 0.5f64.to_radians();
             if e.phi.abs() > min {
+                let look = self.look(Element::Phi, "φ");
                 let r = 0.5 * self.body_axis;
-                lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, ink));
+                lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, &look));
                 let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r;
-                self.label(labels, mid, "φ", ink, self.beyond(mid, 1.0), ARC);
+                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
             }
             if e.theta.abs() > min {
+                let look = self.look(Element::Theta, "θ");
                 let r = 0.62 * self.body_axis;
-                lines.push(self.arc(nodes, DVec3::Z, e.theta, r, ink));
+                lines.push(self.arc(nodes, DVec3::Z, e.theta, r, &look));
                 let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r;
-                self.label(labels, mid, "θ", ink, self.beyond(mid, 1.0), ARC);
+                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
             }
             if e.psi.abs() > min {
+                let look = self.look(Element::Psi, "ψ");
                 let z_body = e.matrix().row(2);
                 let r = 0.42 * self.body_axis;
-                lines.push(self.arc(z_body, nodes, e.psi, r, ink));
+                lines.push(self.arc(z_body, nodes, e.psi, r, &look));
                 let mid = rotate(nodes, z_body, 0.5 * e.psi) * r;
-                self.label(labels, mid, "ψ", ink, self.beyond(mid, 1.0), ARC);
+                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
             }
         }
         if s.intermediate_axes && angles.is_some() {
-            let faint = Color([0.45, 0.45, 0.45, 0.7]);
             let first = elementary(2, e.phi);
             let second = first * elementary(0, e.theta);
             for (frame, names) in [(first, ["x₁", "y₁", "z₁"]), (second, ["x₂", "y₂", "z₂"])]
             {
                 for (i, name) in names.iter().enumerate() {
+                    let look = self.look(Element::Intermediate, name);
                     let tip = frame * DVec3::AXES[i] * (0.85 * self.body_axis);
                     lines.push(Line {
                         points: vec![Vec3::ZERO, v(tip)],
-                        color: faint,
-                        width: self.width(1.3),
-                        dash: None,
+                        color: look.color,
+                        width: look.width,
+                        dash: look.dash,
                         hidden: self.hidden(0.5),
                         arrow: None,
                     });
-                    self.label(
-                        labels,
-                        tip,
-                        name,
-                        faint,
-                        self.beyond(tip, 2.0),
-                        INTERMEDIATE,
-                    );
+                    self.label_as(labels, tip, &look, self.beyond(tip, 2.0), INTERMEDIATE);
                 }
             }
         }
@@ -525,20 +618,22 @@ impl Figure {
             && let Some(n) = theorem.axis.axis
         {
             let r = self.space_axis;
+            let look = self.look(Element::EulerAxis, "n");
             lines.push(Line {
                 points: vec![v(-n * r * 0.6), v(n * r)],
-                color: ink,
-                width: self.width(2.2),
-                dash: Some(Dash { on: 14.0, off: 5.0 }),
+                color: look.color,
+                width: look.width,
+                dash: look.dash.or(Some(Dash { on: 14.0, off: 5.0 })),
                 hidden: self.hidden(0.6),
                 arrow: None,
             });
             let chi = theorem.axis.angle.to_degrees();
             let at_tip = self.beyond(n, 3.0);
-            self.label(labels, n * r, "n", ink, at_tip, LINE);
+            self.label_as(labels, n * r, &look, at_tip, LINE);
             // χ beside the axis, a little below n's tip, on the right of it as it is drawn.
-            let size = self.spec.label_size as f32;
-            let text = format!("χ = {chi:.1}°");
+            let chi_look = self.look(Element::Chi, &format!("χ = {chi:.1}°"));
+            let size = chi_look.label_size;
+            let text = chi_look.label.clone().unwrap_or_default();
             let along = glam::Vec2::from(self.beyond(n, 0.0)).normalize_or(glam::Vec2::Y);
             let side = if along.perp().x >= 0.0 {
                 along.perp()
@@ -546,13 +641,17 @@ impl Figure {
                 -along.perp()
             };
             let beside = side * (0.3 * size * text.chars().count() as f32 + 8.0);
-            self.label(labels, n * (0.8 * r), &text, ink, beside.into(), NOTE);
+            self.label_as(labels, n * (0.8 * r), &chi_look, beside.into(), NOTE);
             if single_rotation {
-                // The turn so far, as an arc about n.
+                // The turn so far, as an arc about n, in χ's colour.
                 let so_far = theorem_progress(motion, t);
                 let perp = any_perpendicular(n);
                 if so_far.abs() > 1e-3 {
-                    lines.push(self.arc(n, perp, so_far, 0.35 * self.body_axis, ink));
+                    let arc = Look {
+                        width: self.width(1.8),
+                        ..chi_look
+                    };
+                    lines.push(self.arc(n, perp, so_far, 0.35 * self.body_axis, &arc));
                 }
             }
         }
@@ -609,6 +708,7 @@ impl Figure {
 
     fn box_edges(&self, to_space: DMat3) -> Vec<Line> {
         let corners = self.corners(to_space);
+        let edges = self.look(Element::Edges, "");
         let mut out = Vec::with_capacity(12);
         for i in 0..8usize {
             for k in 0..3 {
@@ -616,8 +716,8 @@ impl Figure {
                 if j != i {
                     out.push(Line {
                         points: vec![v(corners[i]), v(corners[j])],
-                        color: Color([0.25, 0.25, 0.25, 1.0]),
-                        width: self.width(1.6),
+                        color: edges.color,
+                        width: edges.width,
                         dash: None,
                         hidden: match self.spec.hidden {
                             HiddenStyle::Shown => Hidden::Shown,
@@ -699,5 +799,78 @@ fn up_for(toward_eye: DVec3) -> Vec3 {
         Vec3::Y
     } else {
         Vec3::Z
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::Scene;
+
+    const SWEEP: &str = include_str!("../../scenes/euler-sweep.toml");
+
+    fn frame(figure_toml: &str) -> super::Frame {
+        let scene = Scene::parse(&format!("{SWEEP}\n{figure_toml}"), "t", "t").unwrap();
+        let motion = scene.build_motion().unwrap();
+        super::Figure::new(&scene, &motion).frame(&motion, 3.9)
+    }
+
+    #[test]
+    fn element_styles_change_that_element_only() {
+        let plain = frame("");
+        let styled = frame(
+            "[figure.style.body_z]\nlabel = \"e₃\"\ncolor = \"#ff0000\"\nwidth = 7.0\n\
+             [figure.style.line_of_nodes]\nlabel = \"\"",
+        );
+        let texts = |f: &super::Frame| f.labels.iter().map(|l| l.text.clone()).collect::<Vec<_>>();
+        assert!(texts(&plain).contains(&"z′".to_string()) && texts(&plain).contains(&"N".into()));
+        assert!(texts(&styled).contains(&"e₃".to_string()));
+        assert!(!texts(&styled).contains(&"z′".to_string()));
+        assert!(
+            !texts(&styled).contains(&"N".to_string()),
+            "label = \"\" hides it"
+        );
+        let red: Vec<_> = styled
+            .lines
+            .iter()
+            .filter(|l| l.color.0 == [1.0, 0.0, 0.0, 1.0])
+            .collect();
+        assert_eq!(red.len(), 1, "one red line, z′");
+        assert_eq!(red[0].width, 7.0);
+        let e3 = styled.labels.iter().find(|l| l.text == "e₃").unwrap();
+        assert_eq!(
+            e3.color.0,
+            [1.0, 0.0, 0.0, 1.0],
+            "the label takes the element's colour"
+        );
+        // Nothing else changed: the same lines, the same colours elsewhere.
+        assert_eq!(plain.lines.len(), styled.lines.len());
+    }
+
+    #[test]
+    fn themes_recolour_the_figure() {
+        let light = frame("");
+        let dark = frame("[figure.style]\ntheme = \"dark\"");
+        let print = frame("[figure.style]\ntheme = \"print\"");
+        assert_eq!(light.background.0, [1.0, 1.0, 1.0, 1.0]);
+        assert!(dark.background.0[..3].iter().all(|c| *c < 0.15));
+        // Print is greys only.
+        for l in &print.lines {
+            let [r, g, b, _] = l.color.0;
+            assert!(
+                (r - g).abs() < 1e-6 && (g - b).abs() < 1e-6,
+                "{:?}",
+                l.color
+            );
+        }
+        // On the dark slate, every line is lighter than the background.
+        let luma = |c: [f32; 4]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        for l in &dark.lines {
+            assert!(
+                luma(l.color.0) > luma(dark.background.0) + 0.2,
+                "{:?}",
+                l.color
+            );
+        }
+        assert_eq!(dark.label_halo, Some(dark.background));
     }
 }

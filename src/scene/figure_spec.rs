@@ -62,6 +62,227 @@ pub(super) struct RawFigure {
     pub label_size: Option<f64>,
     pub line_width: Option<f64>,
     pub hidden: Option<HiddenStyle>,
+    pub style: Option<RawStyle>,
+}
+
+/// A colour scheme for the whole figure.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Theme {
+    /// Colour-blind-safe hues (Okabe–Ito) on white: screens and the web.
+    #[default]
+    Light,
+    /// Light lines on a dark slate: slides in a dark room.
+    Dark,
+    /// Black and greys, told apart by weight and dashes: print.
+    Print,
+}
+
+/// The parts of a figure that can be styled one by one, by their `[figure.style.NAME]` name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Element {
+    SpaceX,
+    SpaceY,
+    SpaceZ,
+    BodyX,
+    BodyY,
+    BodyZ,
+    LineOfNodes,
+    Omega,
+    AngularMomentum,
+    Phi,
+    Theta,
+    Psi,
+    EulerAxis,
+    Chi,
+    Trail,
+    Edges,
+    Intermediate,
+}
+
+impl Element {
+    pub const ALL: [Element; 17] = [
+        Element::SpaceX,
+        Element::SpaceY,
+        Element::SpaceZ,
+        Element::BodyX,
+        Element::BodyY,
+        Element::BodyZ,
+        Element::LineOfNodes,
+        Element::Omega,
+        Element::AngularMomentum,
+        Element::Phi,
+        Element::Theta,
+        Element::Psi,
+        Element::EulerAxis,
+        Element::Chi,
+        Element::Trail,
+        Element::Edges,
+        Element::Intermediate,
+    ];
+
+    /// The name in `[figure.style.NAME]`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Element::SpaceX => "space_x",
+            Element::SpaceY => "space_y",
+            Element::SpaceZ => "space_z",
+            Element::BodyX => "body_x",
+            Element::BodyY => "body_y",
+            Element::BodyZ => "body_z",
+            Element::LineOfNodes => "line_of_nodes",
+            Element::Omega => "omega",
+            Element::AngularMomentum => "angular_momentum",
+            Element::Phi => "phi",
+            Element::Theta => "theta",
+            Element::Psi => "psi",
+            Element::EulerAxis => "euler_axis",
+            Element::Chi => "chi",
+            Element::Trail => "trail",
+            Element::Edges => "edges",
+            Element::Intermediate => "intermediate",
+        }
+    }
+}
+
+/// One element's overrides as written.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawElementStyle {
+    pub color: Option<String>,
+    pub width: Option<f64>,
+    pub label: Option<String>,
+    pub label_size: Option<f64>,
+    pub label_color: Option<String>,
+}
+
+/// `[figure.style]` as written: a theme and any element's overrides.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawStyle {
+    pub theme: Option<Theme>,
+    pub space_x: Option<RawElementStyle>,
+    pub space_y: Option<RawElementStyle>,
+    pub space_z: Option<RawElementStyle>,
+    pub body_x: Option<RawElementStyle>,
+    pub body_y: Option<RawElementStyle>,
+    pub body_z: Option<RawElementStyle>,
+    pub line_of_nodes: Option<RawElementStyle>,
+    pub omega: Option<RawElementStyle>,
+    pub angular_momentum: Option<RawElementStyle>,
+    pub phi: Option<RawElementStyle>,
+    pub theta: Option<RawElementStyle>,
+    pub psi: Option<RawElementStyle>,
+    pub euler_axis: Option<RawElementStyle>,
+    pub chi: Option<RawElementStyle>,
+    pub trail: Option<RawElementStyle>,
+    pub edges: Option<RawElementStyle>,
+    pub intermediate: Option<RawElementStyle>,
+}
+
+impl RawStyle {
+    fn elements(self) -> [(Element, Option<RawElementStyle>); 17] {
+        [
+            (Element::SpaceX, self.space_x),
+            (Element::SpaceY, self.space_y),
+            (Element::SpaceZ, self.space_z),
+            (Element::BodyX, self.body_x),
+            (Element::BodyY, self.body_y),
+            (Element::BodyZ, self.body_z),
+            (Element::LineOfNodes, self.line_of_nodes),
+            (Element::Omega, self.omega),
+            (Element::AngularMomentum, self.angular_momentum),
+            (Element::Phi, self.phi),
+            (Element::Theta, self.theta),
+            (Element::Psi, self.psi),
+            (Element::EulerAxis, self.euler_axis),
+            (Element::Chi, self.chi),
+            (Element::Trail, self.trail),
+            (Element::Edges, self.edges),
+            (Element::Intermediate, self.intermediate),
+        ]
+    }
+}
+
+/// One element's overrides, checked. `None` keeps the theme's.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ElementStyle {
+    /// `#rrggbb[aa]`.
+    pub color: Option<String>,
+    /// Line width in pixels at 720 lines (before `figure.line_width`'s scale).
+    pub width: Option<f64>,
+    /// The label's text; empty hides the label.
+    pub label: Option<String>,
+    pub label_size: Option<f64>,
+    pub label_color: Option<String>,
+}
+
+/// The figure's style: a theme and overrides by element.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Style {
+    pub theme: Theme,
+    pub elements: std::collections::BTreeMap<Element, ElementStyle>,
+}
+
+impl Style {
+    pub fn element(&self, e: Element) -> Option<&ElementStyle> {
+        self.elements.get(&e)
+    }
+}
+
+fn resolve_style(raw: Option<RawStyle>) -> Result<Style, String> {
+    let Some(raw) = raw else {
+        return Ok(Style::default());
+    };
+    let theme = raw.theme.unwrap_or_default();
+    let mut elements = std::collections::BTreeMap::new();
+    for (element, e) in raw.elements() {
+        let Some(e) = e else { continue };
+        let name = element.name();
+        let key = |k: &str| format!("`figure.style.{name}.{k}`");
+        for (k, c) in [("color", &e.color), ("label_color", &e.label_color)] {
+            if let Some(c) = c
+                && crate::figure::Color::from_hex(c).is_none()
+            {
+                return Err(format!(
+                    "{} must be #rrggbb or #rrggbbaa, got {c:?}",
+                    key(k)
+                ));
+            }
+        }
+        if let Some(w) = e.width
+            && !(w.is_finite() && w > 0.0 && w <= 50.0)
+        {
+            return Err(format!(
+                "{} must be above 0 and at most 50 pixels, got {w}",
+                key("width")
+            ));
+        }
+        if let Some(z) = e.label_size
+            && !(z.is_finite() && z > 0.0 && z <= 200.0)
+        {
+            return Err(format!(
+                "{} must be above 0 and at most 200 pixels, got {z}",
+                key("label_size")
+            ));
+        }
+        if let Some(l) = &e.label
+            && l.chars().count() > 64
+        {
+            return Err(format!("{} must be at most 64 characters", key("label")));
+        }
+        elements.insert(
+            element,
+            ElementStyle {
+                color: e.color,
+                width: e.width,
+                label: e.label,
+                label_size: e.label_size,
+                label_color: e.label_color,
+            },
+        );
+    }
+    Ok(Style { theme, elements })
 }
 
 /// What to draw, settled.
@@ -98,6 +319,7 @@ pub struct FigureSpec {
     pub label_size: f64,
     pub line_width: f64,
     pub hidden: HiddenStyle,
+    pub style: Style,
 }
 
 impl FigureSpec {
@@ -118,6 +340,12 @@ impl FigureSpec {
         }
         let dynamic = matches!(motion_type, "torque_free" | "heavy_top");
         let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
+        let style = resolve_style(raw.style)?;
+        let (background, box_color) = match style.theme {
+            Theme::Light => ("#ffffff", "#e9e4d8"),
+            Theme::Dark => ("#17191e", "#5d6470"),
+            Theme::Print => ("#ffffff", "#f0f0f0"),
+        };
         let spec = FigureSpec {
             camera: raw.camera.unwrap_or(CameraKind::Orthographic),
             azimuth_deg: raw.azimuth_deg.unwrap_or(28.0),
@@ -127,10 +355,10 @@ impl FigureSpec {
             eye: raw.eye.map(|a| a.0),
             target: raw.target.map(|a| a.0),
             zoom: raw.zoom.unwrap_or(1.0),
-            background: raw.background.unwrap_or_else(|| "#ffffff".into()),
+            background: raw.background.unwrap_or_else(|| background.into()),
             msaa: raw.msaa,
             show_box: raw.show_box.unwrap_or(true),
-            box_color: raw.box_color.unwrap_or_else(|| "#e9e4d8".into()),
+            box_color: raw.box_color.unwrap_or_else(|| box_color.into()),
             box_opacity: raw.box_opacity.unwrap_or(1.0),
             edges: raw.edges.unwrap_or(true),
             space_axes: raw.space_axes.unwrap_or(true),
@@ -147,6 +375,7 @@ impl FigureSpec {
             label_size: raw.label_size.unwrap_or(22.0),
             line_width: raw.line_width.unwrap_or(1.0),
             hidden: raw.hidden.unwrap_or(HiddenStyle::Dashed),
+            style,
         };
         let finite = [
             ("azimuth_deg", spec.azimuth_deg),

@@ -43,7 +43,8 @@ struct RawScene {
     body: S<RawBody>,
     motion: S<RawMotion>,
     output: Option<S<RawOutput>>,
-    figure: Option<S<RawFigure>>,
+    // Not spanned: toml's spans fail on a table that only `[figure.style]` opens.
+    figure: Option<RawFigure>,
 }
 
 #[derive(Deserialize)]
@@ -155,6 +156,19 @@ fn line_col(source: &str, offset: usize) -> (usize, usize) {
 
 /// The byte offset of `key = …` in the table that starts at `table_start`, if it is written
 /// there on a line of its own.
+/// Where the `[figure]` table (or the first `[figure.…]` one) starts, 0 if nowhere.
+fn figure_table_start(source: &str) -> usize {
+    let mut offset = 0;
+    for line in source.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        if trimmed.starts_with("[figure]") || trimmed.starts_with("[figure.") {
+            return offset + (line.len() - trimmed.len());
+        }
+        offset += line.len();
+    }
+    0
+}
+
 fn key_offset(source: &str, table_start: usize, key: &str) -> Option<usize> {
     let mut offset = table_start;
     for line in source.get(table_start..)?.split_inclusive('\n') {
@@ -482,14 +496,15 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
     };
     let duration_offset = raw.motion.get_ref().duration.span().start;
     let frames = super::FrameTimes::at_fps(duration, fps).count;
+    let figure_start = figure_table_start(source);
     let figure = match &raw.figure {
-        Some(f) => FigureSpec::resolve(f.get_ref().clone(), kind).map_err(|m| {
+        Some(f) => FigureSpec::resolve(f.clone(), kind).map_err(|m| {
             // Point at the offending key's line where the message names one.
             let offset = m
                 .strip_prefix("`figure.")
                 .and_then(|rest| rest.split('`').next())
-                .and_then(|key| key_offset(source, f.span().start, key))
-                .unwrap_or(f.span().start);
+                .and_then(|key| key_offset(source, figure_start, key))
+                .unwrap_or(figure_start);
             cx.at(offset, m)
         })?,
         None => FigureSpec::resolve(RawFigure::default(), kind).map_err(|m| cx.at(0, m))?,
@@ -514,7 +529,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
     scene.check_work().map_err(|over| {
         // At the limit's key if the scene sets it, else at what asks for the work.
         let asker = match (over.key, &raw.figure) {
-            ("max_trail_samples", Some(f)) => key_offset(source, f.span().start, "trail_duration"),
+            ("max_trail_samples", Some(_)) => key_offset(source, figure_start, "trail_duration"),
             _ => None,
         };
         let offset = limit_offsets

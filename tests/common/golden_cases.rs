@@ -93,6 +93,43 @@ pub fn cases() -> Vec<Case> {
             ),
             1.5,
         ),
+        c(
+            "theme-dark",
+            SweepWith("[figure.style]\ntheme = \"dark\""),
+            3.99,
+        ),
+        c(
+            "theme-print",
+            SweepWith("[figure.style]\ntheme = \"print\""),
+            3.99,
+        ),
+        c(
+            "style-overrides",
+            SweepWith(
+                "[figure.style.body_x]\nlabel = \"e₁\"\n[figure.style.body_y]\nlabel = \"e₂\"\n\
+                 [figure.style.body_z]\nlabel = \"e₃\"\ncolor = \"#7a1fa2\"\nwidth = 5.0\n\
+                 [figure.style.line_of_nodes]\nlabel = \"\"\n[figure.style.space_z]\nlabel_size = 34.0",
+            ),
+            3.99,
+        ),
+        c(
+            "heavy-top-perspective",
+            Toml(
+                "[body]\nhalf_extents = [0.5, 0.5, 0.2]\nmass = 1.0\n[motion]\ntype = \"heavy_top\"\n\
+                 euler_deg = [0.0, 30.0, 0.0]\nomega = [0.0, 0.0, 25.0]\ngravity = 9.81\n\
+                 com_distance = 0.6\nduration = 8.0\n[figure]\ncamera = \"perspective\"\n",
+            ),
+            1.6,
+        ),
+        c(
+            "crowded-view",
+            Toml(
+                "[body]\nhalf_extents = [1.0, 0.7, 0.4]\nmass = 1.0\n[motion]\ntype = \"euler_sweep\"\n\
+                 euler_deg_target = [30.0, 60.0, 45.0]\nduration = 6.0\n[figure]\n\
+                 azimuth_deg = 120.0\nelevation_deg = 30.0\n",
+            ),
+            5.99,
+        ),
     ]
 }
 

@@ -193,6 +193,10 @@ struct RenderArgs {
     /// submit, readback, PNG encode, file write (also ROTVIZ_TIMINGS=1)
     #[arg(long)]
     timings: bool,
+    /// Choose the azimuth and elevation that keep every labelled direction and angle arc
+    /// readable over the motion (as `figure.view = "auto"`)
+    #[arg(long)]
+    auto_view: bool,
     /// For .svg and .pdf: glyph outlines instead of text (for tools that lack DejaVu Sans;
     /// the text is then no longer searchable)
     #[arg(long)]
@@ -519,7 +523,16 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
     use rotviz::render::{Backend, Renderer};
     use rotviz::request::RenderRequest;
 
-    let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
+    let mut scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
+    if args.auto_view {
+        if scene.figure.eye.is_some() {
+            return Err(format!(
+                "--auto-view chooses the azimuth and elevation; {} places the eye with `figure.eye`",
+                scene.origin
+            ));
+        }
+        scene.figure.auto_view = true;
+    }
     let format = args
         .format
         .as_deref()
@@ -584,6 +597,9 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
     };
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
     check_view(&scene, &motion, plan.size).map_err(|e| e.to_string())?;
+    if !args.quiet {
+        warn_about_view(&scene, &motion, &plan);
+    }
     let mut renderer = if needs_renderer(&target) {
         let renderer = rotviz::timings::time(rotviz::timings::Stage::AdapterInit, || {
             Renderer::new(backend, plan.samples)
@@ -620,6 +636,33 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
         note!("rotviz: wrote {wrote}");
     }
     Ok(())
+}
+
+/// One line on stderr when the view makes labels pile up or an arc edge-on, with a better one.
+fn warn_about_view(scene: &Scene, motion: &rotviz::dynamics::Motion, plan: &rotviz::request::Plan) {
+    use rotviz::job::Product;
+    let mut sized = scene.clone();
+    sized.output.size = plan.size;
+    let figure = rotviz::figure::Figure::new(&sized, motion);
+    let span = match plan.product {
+        Product::Still(t) => (t, t),
+        _ => (0.0, scene.duration),
+    };
+    let report = figure.view_report(motion, span);
+    if report.problems.is_empty() {
+        return;
+    }
+    let (az, el) = figure.view_angles();
+    let advice = match report.suggestion {
+        Some((saz, sel)) => {
+            format!("; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} (or --auto-view)")
+        }
+        None => String::new(),
+    };
+    note!(
+        "rotviz: warning: from azimuth {az:.0}°, elevation {el:.0}°, {}{advice}",
+        report.problems.join(", and ")
+    );
 }
 
 /// A progress bar on a terminal (not in CI logs, nor with --quiet).

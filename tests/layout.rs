@@ -1,6 +1,8 @@
 //! Label layout: in every preset and the crowded views users met, no label overlaps another
 //! label or a drawn line, and labels do not jump about from frame to frame.
 
+mod common;
+
 use glam::Vec2;
 use rotviz::figure::{
     Figure, Frame, FrameSequence, Label, ScreenRect, label_rects, screen_segments,
@@ -245,4 +247,127 @@ fn labels_stay_put_between_consecutive_frames_unless_they_must_move() {
         (forced as f64) < 0.08 * steps as f64,
         "{forced} forced jumps in {steps}"
     );
+}
+
+const EDGE_ON_VIEW: &str = r#"
+name = "edge-on"
+[body]
+half_extents = [1.0, 0.7, 0.4]
+mass = 1.0
+[motion]
+type = "euler_sweep"
+euler_deg_target = [30.0, 60.0, 45.0]
+duration = 6.0
+[figure]
+azimuth_deg = 120.0
+elevation_deg = 30.0
+"#;
+
+#[test]
+fn a_degenerate_view_is_named_and_a_readable_one_suggested() {
+    let scene = Scene::parse(EDGE_ON_VIEW, "edge-on", "edge-on").unwrap();
+    let motion = scene.build_motion().unwrap();
+    let figure = Figure::new(&scene, &motion);
+    // The end of the sweep, where the issue saw it: z′ over z, the θ arc edge-on.
+    let still = figure.view_report(&motion, (5.9, 5.9));
+    let text = still.problems.join("; ");
+    assert!(text.contains("θ arc is seen edge-on"), "{text}");
+    assert!(
+        text.contains("z, z′ and θ are drawn along one line"),
+        "{text}"
+    );
+    let (az, el) = still.suggestion.expect("a better view");
+    let better = Scene::parse(
+        &EDGE_ON_VIEW
+            .replace("azimuth_deg = 120.0", &format!("azimuth_deg = {az}"))
+            .replace("elevation_deg = 30.0", &format!("elevation_deg = {el}")),
+        "better",
+        "better",
+    )
+    .unwrap();
+    let better_figure = Figure::new(&better, &motion);
+    assert!(
+        better_figure
+            .view_report(&motion, (5.9, 5.9))
+            .problems
+            .is_empty(),
+        "the suggestion ({az}, {el}) is readable"
+    );
+    // Over the whole motion, too.
+    assert!(!figure.view_report(&motion, (0.0, 6.0)).problems.is_empty());
+}
+
+#[test]
+fn the_presets_views_raise_no_warning_and_auto_view_fixes_a_bad_one() {
+    for p in presets() {
+        let scene = preset(p.name).unwrap();
+        let motion = scene.build_motion().unwrap();
+        let report = Figure::new(&scene, &motion).view_report(&motion, (0.0, scene.duration));
+        assert!(
+            report.problems.is_empty(),
+            "{}: {:?}",
+            p.name,
+            report.problems
+        );
+    }
+    let auto = EDGE_ON_VIEW.replace("[figure]", "[figure]\nview = \"auto\"");
+    let scene = Scene::parse(&auto, "auto", "auto").unwrap();
+    let motion = scene.build_motion().unwrap();
+    let figure = Figure::new(&scene, &motion);
+    assert_ne!(
+        figure.view_angles(),
+        (120.0, 30.0),
+        "auto chose its own view"
+    );
+    let report = figure.view_report(&motion, (0.0, scene.duration));
+    assert!(report.problems.is_empty(), "{:?}", report.problems);
+    // An eye placed by hand cannot be moved.
+    let placed = auto.replace("[figure]", "[figure]\neye = [5.0, 1.0, 2.0]");
+    let e = Scene::parse(&placed, "placed", "placed")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("figure.eye"), "{e}");
+}
+
+#[test]
+fn the_command_line_warns_once_and_auto_view_silences_it() {
+    let dir = common::scratch("view-warning");
+    let scene = dir.join("edge-on.toml");
+    std::fs::write(&scene, EDGE_ON_VIEW).unwrap();
+    let out = dir.join("still.png");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            scene.to_str().unwrap(),
+            "--still",
+            "5.9",
+            "--size",
+            "320x180",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        common::rotviz(&args)
+    };
+    let (code, _, err) = run(&[]);
+    assert_eq!(code, 0, "{err}");
+    let warnings: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("rotviz: warning:"))
+        .collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(warnings[0].contains("θ arc is seen edge-on") && warnings[0].contains("--auto-view"));
+    let (code, _, err) = run(&["--auto-view"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("rotviz: warning:"), "{err}");
+    let (code, _, err) = run(&["--quiet"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    std::fs::write(
+        &scene,
+        EDGE_ON_VIEW.replace("[figure]", "[figure]\neye = [4.0, 2.0, 2.0]"),
+    )
+    .unwrap();
+    let (code, _, err) = run(&["--auto-view"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("figure.eye"), "{err}");
 }

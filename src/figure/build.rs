@@ -221,7 +221,7 @@ impl Figure {
         }
         let scale = |m: f64| if m > 0.0 { 0.95 * space_axis / m } else { 0.0 };
         let aspect = scene.output.size[0] as f64 / scene.output.size[1] as f64;
-        Self {
+        let mut figure = Self {
             spec: scene.figure.clone(),
             motion_type: scene.motion.clone(),
             half_extents: h,
@@ -232,7 +232,79 @@ impl Figure {
             momentum_scale: scale(max_l),
             aspect,
             camera: camera_for(&scene.figure, space_axis, aspect),
+        };
+        // `figure.view = "auto"`: the most readable viewpoint over the motion.
+        if figure.spec.auto_view && figure.spec.eye.is_none() {
+            let (az, el) = figure.auto_view(motion, scene.duration);
+            figure.spec.azimuth_deg = az;
+            figure.spec.elevation_deg = el;
+            figure.camera = camera_for(&figure.spec, figure.space_axis, figure.aspect);
         }
+        figure
+    }
+
+    pub(super) fn spec(&self) -> &FigureSpec {
+        &self.spec
+    }
+
+    pub(super) fn aspect(&self) -> f64 {
+        self.aspect
+    }
+
+    pub(super) fn space_axis(&self) -> f64 {
+        self.space_axis
+    }
+
+    /// The same figure seen by another camera.
+    pub(super) fn with_camera(&self, camera: Camera) -> Figure {
+        Figure {
+            camera,
+            ..self.clone()
+        }
+    }
+
+    /// The azimuth and elevation the figure is seen from (degrees).
+    pub fn view_angles(&self) -> (f64, f64) {
+        (self.spec.azimuth_deg, self.spec.elevation_deg)
+    }
+
+    /// A frame with the camera and nothing to draw: for projecting points.
+    pub(super) fn frame_skeleton(&self) -> Frame {
+        Frame {
+            background: Color::WHITE,
+            camera: self.camera,
+            light: Vec3::Z,
+            meshes: Vec::new(),
+            lines: Vec::new(),
+            labels: Vec::new(),
+            captions: Vec::new(),
+            label_halo: None,
+        }
+    }
+
+    /// The planes of the angle arcs drawn at t, by name, as unit normals.
+    pub(super) fn arc_normals(&self, motion: &Motion, t: f64) -> Vec<(&'static str, DVec3)> {
+        let mut out = Vec::new();
+        if !self.spec.angle_arcs {
+            return out;
+        }
+        if let Motion::EulerTheorem { theorem, .. } = motion
+            && theorem.single_rotation(t)
+        {
+            return out;
+        }
+        let e = motion.state(t).euler;
+        let min = 0.5f64.to_radians();
+        if e.phi.abs() > min {
+            out.push(("φ", DVec3::Z));
+        }
+        if e.theta.abs() > min {
+            out.push(("θ", e.line_of_nodes()));
+        }
+        if e.psi.abs() > min {
+            out.push(("ψ", e.matrix().row(2)));
+        }
+        out
     }
 
     /// A line that says which instant a frame shows: its time and, for motions given by Euler
@@ -759,7 +831,7 @@ fn rotate(p: DVec3, axis: DVec3, angle: f64) -> DVec3 {
 }
 
 /// The camera of a figure: fixed for the run.
-fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera {
+pub(super) fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera {
     let target = s
         .target
         .map(DVec3::from_array)

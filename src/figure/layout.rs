@@ -138,7 +138,7 @@ pub struct ScreenSegment {
 
 /// World to 720p pixels; `None` behind the eye.
 pub(crate) struct Screen {
-    view_proj: Mat4,
+    pub view_proj: Mat4,
     pub size: Vec2,
 }
 

@@ -8,6 +8,8 @@ pub use frame::{
 };
 mod build;
 mod layout;
+mod view;
 
 pub use build::{Figure, FrameSequence};
 pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};
+pub use view::ViewReport;

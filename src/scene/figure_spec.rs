@@ -63,6 +63,18 @@ pub(super) struct RawFigure {
     pub line_width: Option<f64>,
     pub hidden: Option<HiddenStyle>,
     pub style: Option<RawStyle>,
+    pub view: Option<ViewChoice>,
+}
+
+/// `figure.view`: the viewpoint as given, or chosen for readability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ViewChoice {
+    /// `azimuth_deg` and `elevation_deg` (or `eye`) as given.
+    Fixed,
+    /// The azimuth and elevation that keep every labelled direction and arc readable over the
+    /// motion.
+    Auto,
 }
 
 /// A colour scheme for the whole figure.
@@ -320,6 +332,8 @@ pub struct FigureSpec {
     pub line_width: f64,
     pub hidden: HiddenStyle,
     pub style: Style,
+    /// Choose azimuth and elevation for readability (`figure.view = "auto"`, `--auto-view`).
+    pub auto_view: bool,
 }
 
 impl FigureSpec {
@@ -376,7 +390,13 @@ impl FigureSpec {
             line_width: raw.line_width.unwrap_or(1.0),
             hidden: raw.hidden.unwrap_or(HiddenStyle::Dashed),
             style,
+            auto_view: raw.view == Some(ViewChoice::Auto),
         };
+        if spec.auto_view && spec.eye.is_some() {
+            return Err(
+                "`figure.view = \"auto\"` chooses the azimuth and elevation; it cannot move an eye placed by `figure.eye`".into(),
+            );
+        }
         let finite = [
             ("azimuth_deg", spec.azimuth_deg),
             ("elevation_deg", spec.elevation_deg),

@@ -385,3 +385,39 @@ fn figure_styles_parse_and_their_mistakes_are_named() {
     let e = error(&format!("{GOOD}\n[figure.style.trail]\nlabel_size = 1e9\n"));
     assert!(e.contains("label_size"), "{e}");
 }
+
+#[test]
+fn annotations_are_checked() {
+    for (extra, says) in [
+        (
+            "[[figure.vector]]\ndirection = [0.0, 0.0, 0.0]\n",
+            "figure.vector[0].direction",
+        ),
+        ("[[figure.vector]]\ndirection = [1.0, 0.0]\n", "3 numbers"),
+        (
+            "[[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\nlength = 0.0\n",
+            "length",
+        ),
+        (
+            "[[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\nframe = \"world\"\n",
+            "world",
+        ),
+        (
+            "[[figure.point]]\nposition = [1e9, 0.0, 0.0]\n",
+            "figure.point[0].position",
+        ),
+        (
+            "[[figure.text]]\ntext = \"a\"\nposition = [1.0, 2.0]\nsize = -3.0\n",
+            "size",
+        ),
+        ("[figure]\ntrail_of = \"w′\"\n", "trail_of"),
+    ] {
+        let e = error(&format!("{GOOD}\n{extra}"));
+        assert!(e.contains(says), "{extra}: {e}");
+    }
+    let ok = parse(&format!(
+        "{GOOD}\n[figure]\ntrail_of = [0.0, 1.0, 0.0]\n[[figure.vector]]\ndirection = [1.0, 1.0, 0.0]\nframe = \"body\"\n"
+    ))
+    .unwrap();
+    assert_eq!(ok.figure.vectors.len(), 1);
+}

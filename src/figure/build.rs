@@ -8,7 +8,9 @@ use super::frame::*;
 use super::layout::LabelMemory;
 use crate::dynamics::{Motion, State};
 use crate::rotation::{EulerAngles, elementary};
-use crate::scene::{CameraKind, Element, FigureSpec, HiddenStyle, MotionSpec, Scene, Theme};
+use crate::scene::{
+    Axes, CameraKind, Element, FigureSpec, HiddenStyle, MotionSpec, Scene, Theme, TrailOf,
+};
 
 // Okabe–Ito colours (colour-blind safe); each body axis echoes its space axis in hue.
 const X_HUE: [f32; 3] = [0.835, 0.369, 0.0];
@@ -559,20 +561,37 @@ impl Figure {
                 self.label_as(&mut labels, l, &look, self.beyond(l, 3.0), VECTOR);
             }
         }
+        self.annotations(&to_space, &mut lines, &mut labels);
         if s.trail && s.trail_duration > 0.0 {
-            // The path of the tip of z′ over the last trail_duration seconds, recomputed from
-            // the motion so that each frame stands alone.
+            // The path of the tip of z′ (or what `trail_of` names) over the last
+            // trail_duration seconds, recomputed from the motion so that each frame stands
+            // alone.
+            let traced = |ti: f64| match s.trail_of {
+                TrailOf::Axis(i) => motion.orientation(ti).row(i) * self.body_axis,
+                TrailOf::Point(p) => motion.orientation(ti).transpose() * DVec3::from_array(p),
+            };
             let start = (t - s.trail_duration).max(0.0);
             let samples =
                 (((t - start) * crate::scene::TRAIL_SAMPLES_PER_SECOND).ceil() as usize).max(1);
             let points: Vec<Vec3> = (0..=samples)
                 .map(|i| {
                     let ti = start + (t - start) * i as f64 / samples as f64;
-                    v(motion.orientation(ti).row(2) * self.body_axis)
+                    v(traced(ti))
                 })
                 .collect();
             if t > start {
-                let look = self.look(Element::Trail, "");
+                let mut look = self.look(Element::Trail, "");
+                // A body axis's trail takes that axis's hue, unless the scene colours it.
+                let coloured = self
+                    .spec
+                    .style
+                    .element(Element::Trail)
+                    .is_some_and(|e| e.color.is_some());
+                if let (TrailOf::Axis(i @ 0..=1), false) = (s.trail_of, coloured) {
+                    let axis = [Element::BodyX, Element::BodyY][i];
+                    let alpha = look.color.0[3];
+                    look.color = self.look(axis, "").color.with_alpha(alpha);
+                }
                 lines.push(Line {
                     points,
                     color: look.color,
@@ -600,11 +619,93 @@ impl Figure {
             meshes,
             lines,
             labels,
-            captions: Vec::new(),
+            captions: s
+                .texts
+                .iter()
+                .map(|n| crate::figure::Caption {
+                    text: n.text.clone(),
+                    position: [n.position[0] as f32, n.position[1] as f32],
+                    color: n
+                        .color
+                        .as_deref()
+                        .and_then(Color::from_hex)
+                        .unwrap_or(self.ink()),
+                    size: n.size as f32,
+                })
+                .collect(),
             label_halo: (background.0[3] >= 1.0).then_some(background),
         };
         super::layout::place_labels(&mut frame, self.aspect as f32, memory);
         frame
+    }
+
+    /// The scene's own vectors, points and text (`[[figure.vector]]`, `[[figure.point]]`,
+    /// `[[figure.text]]`), in the theme's ink unless coloured.
+    fn annotations(&self, to_space: &DMat3, lines: &mut Vec<Line>, labels: &mut Vec<Label>) {
+        let s = &self.spec;
+        let ink = self.ink();
+        let look = |color: &Option<String>, label: &str, width: f32| {
+            let color = color.as_deref().and_then(Color::from_hex).unwrap_or(ink);
+            Look {
+                color,
+                width: self.width(width),
+                dash: None,
+                label: (s.labels && !label.is_empty()).then(|| label.to_string()),
+                label_size: s.label_size as f32,
+                label_color: color,
+            }
+        };
+        let place = |a: &crate::scene::Annotation, scale: f64| {
+            let p = DVec3::from_array(a.at) * scale;
+            match a.frame {
+                Axes::Body => *to_space * p,
+                Axes::Space => p,
+            }
+        };
+        for a in &s.vectors {
+            let look = look(&a.color, &a.label, 2.6);
+            let tip = place(a, self.body_axis * a.length);
+            lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.8));
+            self.label_as(labels, tip, &look, self.beyond(tip, 3.0), VECTOR);
+        }
+        for a in &s.points {
+            let look = look(&a.color, &a.label, 4.0);
+            let at = place(a, 1.0);
+            lines.push(self.dot(at, &look));
+            let offset = [0.0, -(6.0 + 0.6 * look.label_size)];
+            self.label_as(labels, at, &look, offset, VECTOR);
+        }
+    }
+
+    /// A filled dot of about 7 pixels at `at`: a ring of radius 2 px drawn 4 px wide, in the
+    /// plane facing the camera.
+    fn dot(&self, at: DVec3, look: &Look) -> Line {
+        let camera = self.camera;
+        let forward = (camera.target - camera.eye).normalize();
+        let right = forward.cross(camera.up).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        let per_pixel = match camera.projection {
+            Projection::Orthographic { height } => height / 720.0,
+            Projection::Perspective { fov_y } => {
+                let depth = (v(at) - camera.eye).dot(forward).max(1e-3);
+                2.0 * depth * (0.5 * fov_y).tan() / 720.0
+            }
+        };
+        let r = 2.0 * per_pixel;
+        let points = (0..=16)
+            .map(|k| {
+                let a = k as f32 * std::f32::consts::TAU / 16.0;
+                v(at) + (right * a.cos() + up * a.sin()) * r
+            })
+            .collect();
+        Line {
+            points,
+            color: look.color,
+            width: look.width,
+            dash: None,
+            hidden: self.hidden(0.8),
+            arrow: None,
+        }
     }
 
     /// Line of nodes, angle arcs, intermediate axes and Euler's axis, as the motion has them.
@@ -916,6 +1017,45 @@ mod tests {
         );
         // Nothing else changed: the same lines, the same colours elsewhere.
         assert_eq!(plain.lines.len(), styled.lines.len());
+    }
+
+    #[test]
+    fn annotations_are_drawn_in_their_frames_and_the_trail_follows_what_it_is_told() {
+        let racket = include_str!("../../scenes/tennis-racket.toml");
+        let scene = Scene::parse(
+            &format!(
+                "{racket}\n[figure]\ntrail_of = \"y′\"\n\
+                 [[figure.vector]]\ndirection = [0.0, 0.0, 2.0]\nframe = \"body\"\nlabel = \"r\"\n\
+                 [[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\nlabel = \"e\"\nlength = 0.5\n\
+                 [[figure.point]]\nposition = [1.0, 0.6, 0.15]\nframe = \"body\"\nlabel = \"P\"\n\
+                 [[figure.text]]\ntext = \"note\"\nposition = [10.0, 12.0]\n"
+            ),
+            "t",
+            "t",
+        )
+        .unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = super::Figure::new(&scene, &motion);
+        let t = 5.0;
+        let frame = figure.frame(&motion, t);
+        let a = motion.orientation(t);
+        let label = |text: &str| frame.labels.iter().find(|l| l.text == text).unwrap();
+        // A body vector along z′ (its length given by `length`, not its direction's norm).
+        let r = label("r").anchor.as_dvec3();
+        let z_body = a.row(2) * figure.body_axis;
+        assert!((r - z_body).length() < 1e-5, "{r} vs {z_body}");
+        // A space vector stays put, at half the body axes' length.
+        let e = label("e").anchor.as_dvec3();
+        assert!((e - glam::DVec3::X * 0.5 * figure.body_axis).length() < 1e-5);
+        // The point turns with the body.
+        let p = label("P").anchor.as_dvec3();
+        assert!((p - a.transpose() * glam::DVec3::new(1.0, 0.6, 0.15)).length() < 1e-5);
+        assert_eq!(frame.captions.len(), 1);
+        assert_eq!(frame.captions[0].text, "note");
+        // The trail ends at y′'s tip now.
+        let trail = frame.lines.iter().max_by_key(|l| l.points.len()).unwrap();
+        let end = trail.points.last().unwrap().as_dvec3();
+        assert!((end - a.row(1) * figure.body_axis).length() < 1e-5, "{end}");
     }
 
     #[test]

@@ -17,7 +17,10 @@ use crate::dynamics::{
 };
 use crate::rotation::{EulerAngles, EulerRates, body_omega};
 
-pub use figure_spec::{CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, Style, Theme};
+pub use figure_spec::{
+    Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, Style, TextNote,
+    Theme, TrailOf,
+};
 pub use presets::{Preset, preset, presets};
 
 /// Runs longer than this many frames need `output.max_frames` raised explicitly.

@@ -154,9 +154,15 @@ pub enum TrailOf {
 /// At most this many vectors, points or texts (each is drawn every frame).
 const MAX_ANNOTATIONS: usize = 64;
 
-fn resolve_annotations(
-    raw: &RawFigure,
-) -> Result<(Vec<Annotation>, Vec<Annotation>, Vec<TextNote>, TrailOf), String> {
+/// The scene's own additions to the figure, checked.
+struct Annotations {
+    vectors: Vec<Annotation>,
+    points: Vec<Annotation>,
+    texts: Vec<TextNote>,
+    trail_of: TrailOf,
+}
+
+fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String> {
     let colour = |key: String, c: &Option<String>| match c {
         Some(c) if crate::figure::Color::from_hex(c).is_none() => {
             Err(format!("{key} must be #rrggbb or #rrggbbaa, got {c:?}"))
@@ -294,7 +300,12 @@ fn resolve_annotations(
             TrailOf::Point(p.0)
         }
     };
-    Ok((vectors, points, texts, trail_of))
+    Ok(Annotations {
+        vectors,
+        points,
+        texts,
+        trail_of,
+    })
 }
 
 /// `figure.view`: the viewpoint as given, or chosen for readability.
@@ -593,7 +604,12 @@ impl FigureSpec {
         }
         let dynamic = matches!(motion_type, "torque_free" | "heavy_top");
         let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
-        let (vectors, points, texts, trail_of) = resolve_annotations(&raw)?;
+        let Annotations {
+            vectors,
+            points,
+            texts,
+            trail_of,
+        } = resolve_annotations(&raw)?;
         let style = resolve_style(raw.style)?;
         let (background, box_color) = match style.theme {
             Theme::Light => ("#ffffff", "#e9e4d8"),

@@ -635,6 +635,9 @@ impl Figure {
                 .collect(),
             label_halo: (background.0[3] >= 1.0).then_some(background),
         };
+        if self.spec.line_gaps {
+            super::layout::gap_crossings(&mut frame, self.aspect as f32);
+        }
         super::layout::place_labels(&mut frame, self.aspect as f32, memory);
         frame
     }

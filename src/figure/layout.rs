@@ -457,6 +457,115 @@ fn leader_ends(anchor: Vec2, centre: Vec2, half: Vec2) -> (Vec2, Vec2) {
     (anchor - toward * 2.0, centre + toward * (exit + 3.0))
 }
 
+/// Pixels of gap (at 720p) on each side of a line that passes in front, beyond its half width.
+const GAP: f32 = 2.5;
+/// Crossings this close (pixels) to either line's end are joints, not crossings.
+const JOINT: f32 = 7.0;
+
+/// Where two straight, solid lines cross on the screen, the one behind gets a small gap (the
+/// textbook's way of showing which passes in front). Lines of two points without a dash take
+/// part: axes, vectors, the box's edges.
+pub(crate) fn gap_crossings(frame: &mut Frame, aspect: f32) {
+    let screen = Screen::new(frame, aspect);
+    let forward = (frame.camera.target - frame.camera.eye).normalize();
+    let eye = frame.camera.eye;
+    struct Straight {
+        index: usize,
+        a: Vec2,
+        b: Vec2,
+        from: Vec3,
+        to: Vec3,
+        half_width: f32,
+    }
+    let straight: Vec<Straight> = frame
+        .lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.points.len() == 2 && l.dash.is_none() && l.color.0[3] > 0.0)
+        .filter_map(|(index, l)| {
+            let (a, b) = (screen.project(l.points[0])?, screen.project(l.points[1])?);
+            ((b - a).length() > 2.0 * JOINT).then_some(Straight {
+                index,
+                a,
+                b,
+                from: l.points[0],
+                to: l.points[1],
+                half_width: 0.5 * l.width,
+            })
+        })
+        .collect();
+    // Gaps, as parameter intervals along each line.
+    let mut gaps: HashMap<usize, Vec<(f32, f32)>> = HashMap::new();
+    for (n, p) in straight.iter().enumerate() {
+        for q in &straight[n + 1..] {
+            let (dp, dq) = (p.b - p.a, q.b - q.a);
+            let denom = dp.perp_dot(dq);
+            if denom.abs() < 1e-6 {
+                continue;
+            }
+            let s = (q.a - p.a).perp_dot(dq) / denom;
+            let u = (q.a - p.a).perp_dot(dp) / denom;
+            if !(0.0..=1.0).contains(&s) || !(0.0..=1.0).contains(&u) {
+                continue;
+            }
+            let at = p.a + dp * s;
+            if [p.a, p.b, q.a, q.b]
+                .iter()
+                .any(|e| (*e - at).length() < JOINT)
+            {
+                continue;
+            }
+            let depth = |from: Vec3, to: Vec3, t: f32| (from + (to - from) * t - eye).dot(forward);
+            let (dp_depth, dq_depth) = (depth(p.from, p.to, s), depth(q.from, q.to, u));
+            // Lines that meet in space (a box's edges at a corner) have no front and back.
+            if (dp_depth - dq_depth).abs() < 1e-4 * dp_depth.abs().max(1.0) {
+                continue;
+            }
+            let (behind, t, front) = if dp_depth > dq_depth {
+                (p, s, q)
+            } else {
+                (q, u, p)
+            };
+            let half = (front.half_width + GAP) / (behind.b - behind.a).length();
+            gaps.entry(behind.index)
+                .or_default()
+                .push(((t - half).max(0.0), (t + half).min(1.0)));
+        }
+    }
+    if gaps.is_empty() {
+        return;
+    }
+    let mut lines = Vec::with_capacity(frame.lines.len() + 2 * gaps.len());
+    for (index, line) in std::mem::take(&mut frame.lines).into_iter().enumerate() {
+        let Some(mut cuts) = gaps.remove(&index) else {
+            lines.push(line);
+            continue;
+        };
+        cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let (from, to) = (line.points[0], line.points[1]);
+        let mut start = 0.0f32;
+        let mut pieces = Vec::new();
+        for (g0, g1) in cuts {
+            if g0 > start {
+                pieces.push((start, g0));
+            }
+            start = start.max(g1);
+        }
+        if start < 1.0 {
+            pieces.push((start, 1.0));
+        }
+        for (t0, t1) in pieces {
+            lines.push(Line {
+                points: vec![from + (to - from) * t0, from + (to - from) * t1],
+                // The arrowhead stays on the piece that ends at the tip.
+                arrow: if t1 >= 1.0 { line.arrow } else { None },
+                ..line.clone()
+            });
+        }
+    }
+    frame.lines = lines;
+}
+
 /// The world point at `pixel` (720p) at the depth of `at`.
 fn unproject(frame: &Frame, screen: &Screen, at: Vec3, pixel: Vec2) -> Option<Vec3> {
     let c = screen.view_proj * Vec4::new(at.x, at.y, at.z, 1.0);
@@ -542,6 +651,66 @@ mod tests {
         );
         assert!(x.x > 8.0 && x.x < 16.0, "{x}");
         assert!(chi.x > 7.0 * x.x, "{chi}");
+    }
+
+    /// Two lines crossing in an orthographic view from +z: x at height 1, y at height 0.
+    fn crossing(x_depth: f32, y_depth: f32) -> Frame {
+        use super::super::frame::{Camera, Projection};
+        let line = |a: Vec3, b: Vec3| Line {
+            points: vec![a, b],
+            color: Color([0.0, 0.0, 0.0, 1.0]),
+            width: 2.0,
+            dash: None,
+            hidden: Hidden::Shown,
+            arrow: Some((12.0, 4.5)),
+        };
+        Frame {
+            background: Color::WHITE,
+            camera: Camera {
+                eye: Vec3::new(0.0, 0.0, 10.0),
+                target: Vec3::ZERO,
+                up: Vec3::Y,
+                projection: Projection::Orthographic { height: 4.0 },
+            },
+            light: Vec3::Z,
+            meshes: vec![],
+            lines: vec![
+                line(Vec3::new(-1.0, 0.0, x_depth), Vec3::new(1.0, 0.0, x_depth)),
+                line(Vec3::new(0.0, -1.0, y_depth), Vec3::new(0.0, 1.0, y_depth)),
+                // Meets the first at its end: a joint, no gap.
+                line(Vec3::new(1.0, 0.0, x_depth), Vec3::new(1.0, 1.0, 0.5)),
+            ],
+            labels: vec![],
+            captions: vec![],
+            label_halo: None,
+        }
+    }
+
+    #[test]
+    fn the_line_behind_a_crossing_gets_a_gap_and_keeps_its_arrow() {
+        let mut frame = crossing(1.0, 0.0);
+        gap_crossings(&mut frame, 1.0);
+        // y (farther from the eye at +z) is cut in two around x = 0; x and the joint stay whole.
+        assert_eq!(frame.lines.len(), 4);
+        let x = &frame.lines[0];
+        assert_eq!(
+            x.points,
+            vec![Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 1.0)]
+        );
+        let (low, high) = (&frame.lines[1], &frame.lines[2]);
+        // 360 px per 2 units: the gap is (1 + 2.5) px each side = 0.0194 units.
+        let gap = 3.5 * 4.0 / 720.0;
+        assert!((low.points[1].y + gap).abs() < 1e-4, "{:?}", low.points);
+        assert!((high.points[0].y - gap).abs() < 1e-4, "{:?}", high.points);
+        assert!(
+            low.arrow.is_none() && high.arrow.is_some(),
+            "the head stays at the tip"
+        );
+        // The other way round, x is cut instead.
+        let mut frame = crossing(0.0, 1.0);
+        gap_crossings(&mut frame, 1.0);
+        assert_eq!(frame.lines[1].points.len(), 2);
+        assert!(frame.lines[0].points[1].x < 0.0 && frame.lines[1].points[0].x > 0.0);
     }
 
     #[test]

@@ -64,6 +64,7 @@ pub(super) struct RawFigure {
     pub hidden: Option<HiddenStyle>,
     pub style: Option<RawStyle>,
     pub view: Option<ViewChoice>,
+    pub line_gaps: Option<bool>,
     pub vector: Option<Vec<RawVector>>,
     pub point: Option<Vec<RawPoint>>,
     pub text: Option<Vec<RawText>>,
@@ -584,6 +585,8 @@ pub struct FigureSpec {
     pub texts: Vec<TextNote>,
     /// What the trail traces (default: the tip of z′).
     pub trail_of: TrailOf,
+    /// A small gap in the line behind where two straight lines cross on the image.
+    pub line_gaps: bool,
 }
 
 impl FigureSpec {
@@ -651,6 +654,7 @@ impl FigureSpec {
             points,
             texts,
             trail_of,
+            line_gaps: raw.line_gaps.unwrap_or(true),
         };
         if spec.auto_view && spec.eye.is_some() {
             return Err(

@@ -9,6 +9,20 @@ use rotviz::figure::{
 };
 use rotviz::scene::{Scene, preset, presets};
 
+const EDGE_ON_VIEW: &str = r#"
+name = "edge-on"
+[body]
+half_extents = [1.0, 0.7, 0.4]
+mass = 1.0
+[motion]
+type = "euler_sweep"
+euler_deg_target = [30.0, 60.0, 45.0]
+duration = 6.0
+[figure]
+azimuth_deg = 120.0
+elevation_deg = 30.0
+"#;
+
 /// Scenes whose default or chosen views once crowded their labels.
 const CROWDED: [(&str, &str); 3] = [
     (
@@ -29,22 +43,7 @@ duration = 8.0
 camera = "perspective"
 "#,
     ),
-    (
-        "a sweep seen edge-on",
-        r#"
-name = "edge-on"
-[body]
-half_extents = [1.0, 0.7, 0.4]
-mass = 1.0
-[motion]
-type = "euler_sweep"
-euler_deg_target = [30.0, 60.0, 45.0]
-duration = 6.0
-[figure]
-azimuth_deg = 120.0
-elevation_deg = 30.0
-"#,
-    ),
+    ("a sweep seen edge-on", EDGE_ON_VIEW),
     (
         "intermediate axes",
         r#"
@@ -248,20 +247,6 @@ fn labels_stay_put_between_consecutive_frames_unless_they_must_move() {
         "{forced} forced jumps in {steps}"
     );
 }
-
-const EDGE_ON_VIEW: &str = r#"
-name = "edge-on"
-[body]
-half_extents = [1.0, 0.7, 0.4]
-mass = 1.0
-[motion]
-type = "euler_sweep"
-euler_deg_target = [30.0, 60.0, 45.0]
-duration = 6.0
-[figure]
-azimuth_deg = 120.0
-elevation_deg = 30.0
-"#;
 
 #[test]
 fn a_degenerate_view_is_named_and_a_readable_one_suggested() {

@@ -583,7 +583,7 @@ fn unproject(frame: &Frame, screen: &Screen, at: Vec3, pixel: Vec2) -> Option<Ve
 }
 
 /// The convex hull of points, counter-clockwise (monotone chain).
-fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
+pub(crate) fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
     points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     points.dedup();
     if points.len() < 3 {

@@ -11,5 +11,6 @@ mod layout;
 mod view;
 
 pub use build::{Figure, FrameSequence};
+pub(crate) use layout::convex_hull;
 pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};
 pub use view::ViewReport;

@@ -11,6 +11,7 @@ use std::fmt::Write;
 use glam::{DVec3, Vec2, Vec3};
 
 use super::hidden::Occluders;
+use crate::figure::convex_hull;
 use crate::figure::{Color, Frame, Hidden};
 use crate::render::{ScreenLine, caption_size, label_placement, pixel_projector};
 
@@ -434,35 +435,6 @@ fn path_data(points: &[Vec2]) -> String {
         );
     }
     d
-}
-
-/// The convex hull of points, counter-clockwise on screen (Andrew's monotone chain).
-fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
-    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    points.dedup();
-    if points.len() < 3 {
-        return points;
-    }
-    let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
-    let mut hull: Vec<Vec2> = Vec::with_capacity(points.len() + 1);
-    for pass in 0..2 {
-        let start = hull.len();
-        let ordered: Box<dyn Iterator<Item = &Vec2>> = if pass == 0 {
-            Box::new(points.iter())
-        } else {
-            Box::new(points.iter().rev())
-        };
-        for &p in ordered {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
-    hull
 }
 
 fn opacity_attr(name: &str, alpha: f32) -> String {

@@ -367,6 +367,10 @@ fn figure_styles_parse_and_their_mistakes_are_named() {
     .unwrap();
     assert_eq!(set.figure.background, "#000000");
 
+    let serif = parse(&format!("{GOOD}\n[figure]\nfont = \"serif\"\n")).unwrap();
+    assert_eq!(serif.figure.typeface, rotviz::figure::Typeface::Serif);
+    let e = error(&format!("{GOOD}\n[figure]\nfont = \"/etc/passwd\"\n"));
+    assert!(e.contains("figure.font") && e.contains("serif"), "{e}");
     let e = error(&format!("{GOOD}\n[figure.style]\ntheme = \"neon\"\n"));
     assert!(e.contains("neon") && e.contains("light"), "{e}");
     let e = error(&format!("{GOOD}\n[figure.style.omgea]\nlabel = \"w\"\n"));

@@ -269,6 +269,27 @@ fn the_pdf_opens_at_the_figures_size_and_embeds_its_font() {
     assert!(embedded_fonts(&outlined).is_empty());
 }
 
+#[test]
+fn a_serif_figure_is_serif_in_the_svg_and_the_pdf() {
+    let case = cases()
+        .into_iter()
+        .find(|c| c.name == "serif-labels")
+        .unwrap();
+    let (frame, _, _) = frame_of(&case);
+    let svg = frame_svg(&frame, 1280, 720);
+    assert!(
+        svg.contains("font-family=\"'DejaVu Serif', serif\""),
+        "{}",
+        &svg[..400]
+    );
+    let pdf = lopdf::Document::load_mem(&svg_to_pdf(&svg, false).unwrap()).unwrap();
+    let fonts = embedded_fonts(&pdf);
+    assert!(
+        fonts.iter().all(|f| f.contains("DejaVuSerif")) && !fonts.is_empty(),
+        "embedded fonts: {fonts:?}"
+    );
+}
+
 /// The names of the fonts whose programs the PDF carries (font descriptors with a FontFile).
 fn embedded_fonts(pdf: &lopdf::Document) -> Vec<String> {
     pdf.objects

@@ -281,6 +281,7 @@ impl Figure {
             labels: Vec::new(),
             captions: Vec::new(),
             label_halo: None,
+            typeface: Default::default(),
         }
     }
 
@@ -634,6 +635,7 @@ impl Figure {
                 })
                 .collect(),
             label_halo: (background.0[3] >= 1.0).then_some(background),
+            typeface: s.typeface,
         };
         if self.spec.line_gaps {
             super::layout::gap_crossings(&mut frame, self.aspect as f32);

@@ -164,6 +164,45 @@ pub struct Frame {
     /// A thin outline of this colour round each label's glyphs (the background), so that a
     /// line passing under a label never cuts a letter; `None` on a transparent background.
     pub label_halo: Option<Color>,
+    /// The face of every label and caption.
+    pub typeface: Typeface,
+}
+
+/// The typeface of a figure's text, embedded in the binary so that output is the same
+/// everywhere: DejaVu Sans, or DejaVu Serif for figures beside a serif (LaTeX) text.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum Typeface {
+    #[default]
+    Sans,
+    Serif,
+}
+
+impl Typeface {
+    /// The family name in the font files (and in SVG).
+    pub fn family(self) -> &'static str {
+        match self {
+            Typeface::Sans => "DejaVu Sans",
+            Typeface::Serif => "DejaVu Serif",
+        }
+    }
+
+    /// The CSS generic family a viewer without the font falls back to.
+    pub fn generic(self) -> &'static str {
+        match self {
+            Typeface::Sans => "sans-serif",
+            Typeface::Serif => "serif",
+        }
+    }
+
+    /// The font file.
+    pub fn data(self) -> &'static [u8] {
+        match self {
+            Typeface::Sans => dejavu::sans::regular(),
+            Typeface::Serif => dejavu::serif::regular(),
+        }
+    }
+
+    pub const ALL: [Typeface; 2] = [Typeface::Sans, Typeface::Serif];
 }
 
 /// The label halo's radius in pixels at 720p.

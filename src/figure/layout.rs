@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use super::frame::{Color, Frame, Hidden, Label, Line};
+use super::frame::{Color, Frame, Hidden, Label, Line, Typeface};
 
 /// The search for a free spot: rings this far apart (pixels) round the preferred one, this many.
 const SEARCH_STEP: f32 = 2.0;
@@ -37,18 +37,25 @@ const HARD: f32 = 1.0e4;
 /// anchor's.
 const AMBIGUITY_MARGIN: f32 = 6.0;
 
-/// The text's ink box at 720p: width, height.
-pub(crate) fn label_extent(label: &Label) -> Vec2 {
-    Vec2::new(text_advance(&label.text) * label.size, 1.0 * label.size)
+/// The text's ink box at 720p in `typeface`: width, height.
+pub(crate) fn label_extent(label: &Label, typeface: Typeface) -> Vec2 {
+    Vec2::new(
+        text_advance(&label.text, typeface) * label.size,
+        1.0 * label.size,
+    )
 }
 
-/// The advance of `text` in DejaVu Sans, in font sizes.
-fn text_advance(text: &str) -> f32 {
-    static FACE: OnceLock<ttf_parser::Face<'static>> = OnceLock::new();
-    let face = FACE.get_or_init(|| {
-        ttf_parser::Face::parse(dejavu::sans::regular(), 0)
-            .expect("the embedded DejaVu Sans parses")
+/// The advance of `text` in `typeface`, in font sizes.
+fn text_advance(text: &str, typeface: Typeface) -> f32 {
+    static FACES: OnceLock<[ttf_parser::Face<'static>; 2]> = OnceLock::new();
+    let faces = FACES.get_or_init(|| {
+        Typeface::ALL
+            .map(|t| ttf_parser::Face::parse(t.data(), 0).expect("the embedded fonts parse"))
     });
+    let face = &faces[Typeface::ALL
+        .iter()
+        .position(|t| *t == typeface)
+        .unwrap_or(0)];
     let em = face.units_per_em() as f32;
     text.chars()
         .map(|c| {
@@ -203,9 +210,12 @@ pub fn label_rects(frame: &Frame, aspect: f32) -> Vec<Option<ScreenRect>> {
         .labels
         .iter()
         .map(|l| {
-            screen
-                .project(l.anchor)
-                .map(|a| ScreenRect::around(a + Vec2::from(l.offset), 0.5 * label_extent(l)))
+            screen.project(l.anchor).map(|a| {
+                ScreenRect::around(
+                    a + Vec2::from(l.offset),
+                    0.5 * label_extent(l, frame.typeface),
+                )
+            })
         })
         .collect()
 }
@@ -256,7 +266,7 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
     for i in order {
         let Some(anchor) = anchors[i] else { continue };
         let label = &frame.labels[i];
-        let half = 0.5 * label_extent(label);
+        let half = 0.5 * label_extent(label, frame.typeface);
         let asked = Vec2::from(label.preferred_offset);
         let preferred = anchor + asked;
         let base = asked.try_normalize().unwrap_or(Vec2::new(0.0, -1.0));
@@ -683,6 +693,7 @@ mod tests {
             labels: vec![],
             captions: vec![],
             label_halo: None,
+            typeface: Default::default(),
         }
     }
 

@@ -10,7 +10,7 @@ use glyphon::{
 };
 
 use super::RenderError;
-use crate::figure::Frame;
+use crate::figure::{Frame, Typeface};
 
 pub(crate) struct Labels {
     font_system: FontSystem,
@@ -18,8 +18,8 @@ pub(crate) struct Labels {
     viewport: Viewport,
     atlas: TextAtlas,
     renderer: TextRenderer,
-    /// Shaped text by (string, size in 1/64 px).
-    buffers: HashMap<(String, u32), Buffer>,
+    /// Shaped text by (string, size in 1/64 px, face).
+    buffers: HashMap<(String, u32, Typeface), Buffer>,
 }
 
 impl Labels {
@@ -31,7 +31,9 @@ impl Labels {
         samples: u32,
     ) -> Self {
         let mut db = glyphon::fontdb::Database::new();
-        db.load_font_data(dejavu::sans::regular().to_vec());
+        for face in crate::figure::Typeface::ALL {
+            db.load_font_data(face.data().to_vec());
+        }
         let font_system = FontSystem::new_with_locale_and_db("en-US".into(), db);
         let cache = Cache::new(device);
         let viewport = Viewport::new(device, &cache);
@@ -79,7 +81,7 @@ impl Labels {
         let mut placed = Vec::with_capacity(frame.labels.len() + frame.captions.len());
         for caption in &frame.captions {
             let size = super::caption_size(caption, height);
-            let key = self.shape(&caption.text, size);
+            let key = self.shape(&caption.text, size, frame.typeface);
             placed.push((
                 key,
                 (caption.position[0] * scale).round(),
@@ -92,7 +94,7 @@ impl Labels {
             else {
                 continue;
             };
-            let key = self.shape(&label.text, size);
+            let key = self.shape(&label.text, size, frame.typeface);
             let (x, y) = (centre.x, centre.y);
             // Centre the text on the point; glyphon wants its top-left corner.
             let buffer = &self.buffers[&key];
@@ -145,14 +147,14 @@ impl Labels {
     }
 
     /// Shapes `text` at `size` pixels (once; kept for later frames) and returns its key.
-    fn shape(&mut self, text: &str, size: f32) -> (String, u32) {
-        let key = (text.to_string(), (size * 64.0).round() as u32);
+    fn shape(&mut self, text: &str, size: f32, face: Typeface) -> (String, u32, Typeface) {
+        let key = (text.to_string(), (size * 64.0).round() as u32, face);
         if !self.buffers.contains_key(&key) {
             let mut buffer = Buffer::new(&mut self.font_system, Metrics::new(size, size * 1.2));
             buffer.set_size(Some(size * 40.0), Some(size * 2.0));
             buffer.set_text(
                 text,
-                &Attrs::new().family(Family::Name("DejaVu Sans")),
+                &Attrs::new().family(Family::Name(face.family())),
                 Shaping::Advanced,
                 None,
             );

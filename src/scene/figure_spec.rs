@@ -65,6 +65,7 @@ pub(super) struct RawFigure {
     pub style: Option<RawStyle>,
     pub view: Option<ViewChoice>,
     pub line_gaps: Option<bool>,
+    pub font: Option<String>,
     pub vector: Option<Vec<RawVector>>,
     pub point: Option<Vec<RawPoint>>,
     pub text: Option<Vec<RawText>>,
@@ -587,6 +588,8 @@ pub struct FigureSpec {
     pub trail_of: TrailOf,
     /// A small gap in the line behind where two straight lines cross on the image.
     pub line_gaps: bool,
+    /// The face of labels and captions.
+    pub typeface: crate::figure::Typeface,
 }
 
 impl FigureSpec {
@@ -655,6 +658,15 @@ impl FigureSpec {
             texts,
             trail_of,
             line_gaps: raw.line_gaps.unwrap_or(true),
+            typeface: match raw.font.as_deref() {
+                None | Some("sans") => crate::figure::Typeface::Sans,
+                Some("serif") => crate::figure::Typeface::Serif,
+                Some(other) => {
+                    return Err(format!(
+                        "`figure.font` is \"sans\" (DejaVu Sans) or \"serif\" (DejaVu Serif), both embedded so the output is the same everywhere; got {other:?} (font files are not read)"
+                    ));
+                }
+            },
         };
         if spec.auto_view && spec.eye.is_some() {
             return Err(

@@ -239,6 +239,7 @@ mod tests {
             lines: vec![],
             labels: vec![],
             label_halo: None,
+            typeface: Default::default(),
             captions: vec![],
         }
     }

@@ -7,6 +7,7 @@ mod svg;
 
 pub use svg::{frame_svg, sheet_svg};
 
+#[cfg(feature = "pdf")]
 use std::sync::OnceLock;
 
 /// Why a vector file could not be made.
@@ -22,24 +23,23 @@ pub enum VectorError {
     Svg(String),
 }
 
-/// Vertical metrics of the label font, as the raster renderer's text layout uses them.
+/// Vertical metrics of a label font, as the raster renderer's text layout uses them.
 pub(crate) struct FontMetrics {
     /// How far the baseline lies below the middle of a line of text, in font sizes: the layout
     /// centres ascent + descent in the line.
     pub baseline_from_centre: f32,
 }
 
-pub(crate) fn font_metrics() -> &'static FontMetrics {
-    static METRICS: OnceLock<FontMetrics> = OnceLock::new();
-    METRICS.get_or_init(|| {
-        let face = ttf_parser::Face::parse(dejavu::sans::regular(), 0)
-            .expect("the embedded DejaVu Sans parses");
-        let em = face.units_per_em() as f32;
-        let (ascent, descent) = (face.ascender() as f32 / em, -(face.descender() as f32) / em);
-        FontMetrics {
-            baseline_from_centre: 0.5 * (ascent - descent),
-        }
-    })
+pub(crate) fn font_metrics(face: crate::figure::Typeface) -> FontMetrics {
+    let parsed = ttf_parser::Face::parse(face.data(), 0).expect("the embedded fonts parse");
+    let em = parsed.units_per_em() as f32;
+    let (ascent, descent) = (
+        parsed.ascender() as f32 / em,
+        -(parsed.descender() as f32) / em,
+    );
+    FontMetrics {
+        baseline_from_centre: 0.5 * (ascent - descent),
+    }
 }
 
 /// The fonts a figure's text uses (DejaVu Sans, embedded in the binary), for reading the SVG
@@ -49,7 +49,9 @@ pub fn font_database() -> std::sync::Arc<usvg::fontdb::Database> {
     static DB: OnceLock<std::sync::Arc<usvg::fontdb::Database>> = OnceLock::new();
     DB.get_or_init(|| {
         let mut db = usvg::fontdb::Database::new();
-        db.load_font_data(dejavu::sans::regular().to_vec());
+        for face in crate::figure::Typeface::ALL {
+            db.load_font_data(face.data().to_vec());
+        }
         std::sync::Arc::new(db)
     })
     .clone()
@@ -60,7 +62,7 @@ pub fn font_database() -> std::sync::Arc<usvg::fontdb::Database> {
 pub fn parse_svg(svg: &str) -> Result<usvg::Tree, VectorError> {
     let options = usvg::Options {
         fontdb: font_database(),
-        font_family: svg::FONT_FAMILY.into(),
+        font_family: crate::figure::Typeface::Sans.family().into(),
         ..Default::default()
     };
     usvg::Tree::from_str(svg, &options).map_err(|e| VectorError::Svg(e.to_string()))

@@ -15,13 +15,6 @@ use crate::figure::convex_hull;
 use crate::figure::{Color, Frame, Hidden};
 use crate::render::{ScreenLine, caption_size, label_placement, pixel_projector};
 
-/// The font family of every label; the PDF embeds it.
-#[cfg(feature = "pdf")]
-pub(crate) const FONT_FAMILY: &str = "DejaVu Sans";
-
-/// The font-family attribute: DejaVu Sans, then whatever sans-serif face a viewer has.
-const FONT_FAMILY_ATTRIBUTE: &str = "'DejaVu Sans', sans-serif";
-
 /// Pieces of a line shorter than this (pixels) take the visibility of their neighbours: they
 /// come from faces that meet at the line, not from anything a reader could see.
 const SHORTEST_PIECE: f32 = 0.05;
@@ -220,10 +213,12 @@ fn draw_text(out: &mut String, frame: &Frame, view_proj: glam::Mat4, width: u32,
     // Spaces in captions are kept, as the raster renderer keeps them.
     let _ = writeln!(
         out,
-        r#"<g class="text" font-family="{FONT_FAMILY_ATTRIBUTE}" xml:space="preserve">"#
+        r#"<g class="text" font-family="'{}', {}" xml:space="preserve">"#,
+        frame.typeface.family(),
+        frame.typeface.generic()
     );
     let scale = height as f32 / 720.0;
-    let metrics = super::font_metrics();
+    let metrics = super::font_metrics(frame.typeface);
     for caption in &frame.captions {
         let size = caption_size(caption, height);
         let left = caption.position[0] * scale;

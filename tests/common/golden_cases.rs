@@ -122,6 +122,11 @@ pub fn cases() -> Vec<Case> {
             1.6,
         ),
         c(
+            "serif-labels",
+            SweepWith("font = \"serif\"\nlabel_size = 30.0"),
+            3.99,
+        ),
+        c(
             "annotations",
             Toml(
                 "[body]\nhalf_extents = [1.0, 0.6, 0.15]\nmass = 1.0\n[motion]\ntype = \"torque_free\"\n\

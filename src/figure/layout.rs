@@ -655,12 +655,18 @@ mod tests {
             preferred_offset: [0.0, 0.0],
             priority: 0,
         };
+        let extent = |text: &str, face| label_extent(&label(text), face);
         let (x, chi) = (
-            label_extent(&label("x")),
-            label_extent(&label("χ = 137.8°")),
+            extent("x", Typeface::Sans),
+            extent("χ = 137.8°", Typeface::Sans),
         );
         assert!(x.x > 8.0 && x.x < 16.0, "{x}");
         assert!(chi.x > 7.0 * x.x, "{chi}");
+        // The serif face has its own advances.
+        assert_ne!(
+            extent("θ = 40°", Typeface::Serif),
+            extent("θ = 40°", Typeface::Sans)
+        );
     }
 
     /// Two lines crossing in an orthographic view from +z: x at height 1, y at height 0.

@@ -393,12 +393,6 @@ pub fn render_animation(
     }
     let (bytes, sha256) = counted.finish();
     Ok(FileManifest {
-        rotviz_version: env!("CARGO_PKG_VERSION").into(),
-        format: options.format.name().into(),
-        content_type: options.format.content_type().into(),
-        scene: scene.name.clone(),
-        scene_origin: scene.origin.clone(),
-        scene_sha256: sha256_hex(scene.source.as_bytes()),
         adapter: renderer.adapter_description(),
         backend: renderer.backend_name(),
         size: options.size,
@@ -410,7 +404,29 @@ pub fn render_animation(
             .collect(),
         bytes,
         sha256,
+        ..file_manifest_of(scene, options.format)
     })
+}
+
+/// What every file's facts share: rotviz, the format, the scene. The rest is the caller's.
+fn file_manifest_of(scene: &Scene, format: Format) -> FileManifest {
+    FileManifest {
+        rotviz_version: env!("CARGO_PKG_VERSION").into(),
+        format: format.name().into(),
+        content_type: format.content_type().into(),
+        scene: scene.name.clone(),
+        scene_origin: scene.origin.clone(),
+        scene_sha256: sha256_hex(scene.source.as_bytes()),
+        adapter: String::new(),
+        backend: String::new(),
+        size: [0, 0],
+        fps: 0.0,
+        frame_count: 0,
+        hold: 0.0,
+        frame_times: Vec::new(),
+        bytes: 0,
+        sha256: String::new(),
+    }
 }
 
 /// Passes bytes on, counting them and hashing them (the sidecar's SHA-256 without reading
@@ -599,21 +615,15 @@ pub fn render_bytes(
         (png, renderer.adapter_description(), renderer.backend_name())
     };
     let manifest = FileManifest {
-        rotviz_version: env!("CARGO_PKG_VERSION").into(),
-        format: format.name().into(),
-        content_type: format.content_type().into(),
-        scene: scene.name.clone(),
-        scene_origin: scene.origin.clone(),
-        scene_sha256: sha256_hex(scene.source.as_bytes()),
         adapter,
         backend,
         size,
         fps: times.fps,
         frame_count: frame_times.len() as u64,
-        hold: 0.0,
         frame_times,
         bytes: bytes.len() as u64,
         sha256: sha256_hex(&bytes),
+        ..file_manifest_of(scene, format)
     };
     Ok((bytes, manifest))
 }

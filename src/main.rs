@@ -299,6 +299,9 @@ struct ConvertArgs {
 }
 
 #[cfg(feature = "serve")]
+use rotviz::serve::ServeOptions;
+
+#[cfg(feature = "serve")]
 #[derive(Args)]
 #[command(
     after_help = "Routes:\n  POST /v1/render?format=png&still=2&size=640x360   body: a scene (TOML); answers the file\n  \
@@ -322,25 +325,25 @@ struct ServeArgs {
     #[arg(long, value_name = "N")]
     queue: Option<usize>,
     /// Largest scene body, bytes
-    #[arg(long, value_name = "BYTES", default_value_t = 1 << 20)]
+    #[arg(long, value_name = "BYTES", default_value_t = ServeOptions::DEFAULT_MAX_BODY)]
     max_body: usize,
     /// Seconds a client has to send its scene, then 408
-    #[arg(long, value_name = "S", default_value_t = 10.0)]
+    #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_BODY_SECONDS)]
     body_seconds: f64,
     /// Largest image, pixels (a contact sheet counts whole)
-    #[arg(long, value_name = "N", default_value_t = 3840 * 2160)]
+    #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_MAX_PIXELS)]
     max_pixels: u64,
     /// Most frames one request may draw
-    #[arg(long, value_name = "N", default_value_t = 1000)]
+    #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_MAX_FRAMES)]
     max_frames: u64,
     /// Seconds one render may take (checked between frames), then 504
-    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_MAX_SECONDS)]
     max_seconds: f64,
     /// Memory for finished renders answered again from the cache, MiB (0: no cache)
-    #[arg(long, value_name = "MIB", default_value_t = 256)]
+    #[arg(long, value_name = "MIB", default_value_t = ServeOptions::DEFAULT_CACHE_MIB)]
     cache_mib: u64,
     /// Seconds in-flight requests get to finish after SIGTERM or SIGINT
-    #[arg(long, value_name = "S", default_value_t = 30.0)]
+    #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_SHUTDOWN_GRACE)]
     shutdown_grace: f64,
     /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND
     #[arg(long)]
@@ -597,7 +600,9 @@ fn render_job(args: &RenderArgs) -> Result<(), String> {
     };
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
     check_view(&scene, &motion, plan.size).map_err(|e| e.to_string())?;
-    if !args.quiet {
+    // An automatic view is the most readable one found; judging it again would repeat the
+    // search for nothing.
+    if !args.quiet && !scene.figure.auto_view {
         warn_about_view(&scene, &motion, &plan);
     }
     let mut renderer = if needs_renderer(&target) {
@@ -722,10 +727,10 @@ fn diff(args: DiffArgs) -> ExitCode {
 
 #[cfg(feature = "serve")]
 fn serve(args: ServeArgs) -> Result<(), String> {
-    let mut options = rotviz::serve::ServeOptions::new(&args.listen);
+    let mut options = ServeOptions::new(&args.listen);
     if let Some(n) = args.workers {
         options.workers = n;
-        options.queue = 4 * n;
+        options.queue = ServeOptions::QUEUE_PER_WORKER * n;
     }
     if let Some(n) = args.queue {
         options.queue = n;

@@ -357,7 +357,6 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
             }
             (cost, free)
         };
-        let exit_along = |u: Vec2| (half.x / u.x.abs().max(1e-6)).min(half.y / u.y.abs().max(1e-6));
         // How far the box would be from its anchor.
         let clearance_at = |centre: Vec2| ScreenRect::around(centre, half).distance(anchor);
         // The free spot nearest to where the figure asked, searched outwards on fine rings:
@@ -390,11 +389,7 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
                 ((std::f32::consts::TAU * radius / SEARCH_STEP) as usize).max(8)
             };
             for k in 0..count {
-                // Outwards from the anchor first, then alternately either side.
-                let step = (k as i32 + 1) / 2 * if k % 2 == 1 { 1 } else { -1 };
-                let u = Vec2::from_angle(step as f32 * std::f32::consts::TAU / count as f32)
-                    .rotate(base);
-                let centre = preferred + u * radius;
+                let centre = preferred + around(base, k, count) * radius;
                 if clearance_at(centre) >= 2.0 && judge(centre).1 {
                     chosen = Some((centre, clearance_at(centre)));
                     break 'search;
@@ -406,10 +401,8 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
             let mut best: Option<(f32, Vec2, f32)> = None;
             for (ring, gap) in RINGS.iter().enumerate() {
                 for k in 0..DIRECTIONS {
-                    let step = (k as i32 + 1) / 2 * if k % 2 == 1 { 1 } else { -1 };
-                    let angle = step as f32 * std::f32::consts::TAU / DIRECTIONS as f32;
-                    let u = Vec2::from_angle(angle).rotate(base);
-                    let exit = exit_along(u);
+                    let u = around(base, k, DIRECTIONS);
+                    let exit = exit_along(u, half);
                     let reach = asked.length().max(exit) + gap;
                     let centre = anchor + u * reach;
                     let (cost, _) = judge(centre);
@@ -454,16 +447,22 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
     }
 }
 
-/// How far from a box's centre its edge lies, along the ray from `anchor` through the centre.
-fn exit_along_ray(anchor: Vec2, centre: Vec2, half: Vec2) -> f32 {
-    let u = (centre - anchor).normalize_or_zero();
+/// The k-th of `count` directions round `base`: `base` first, then alternately either side
+/// (0, +1, −1, +2, −2, … steps of a turn / count), so nearer the preferred side comes first.
+fn around(base: Vec2, k: usize, count: usize) -> Vec2 {
+    let step = (k as i32 + 1) / 2 * if k % 2 == 1 { 1 } else { -1 };
+    Vec2::from_angle(step as f32 * std::f32::consts::TAU / count as f32).rotate(base)
+}
+
+/// How far from a box's centre (half extents `half`) its edge lies along the unit `u`.
+fn exit_along(u: Vec2, half: Vec2) -> f32 {
     (half.x / u.x.abs().max(1e-6)).min(half.y / u.y.abs().max(1e-6))
 }
 
 /// A leader line's ends: just off the anchor, and just short of the label's box.
 fn leader_ends(anchor: Vec2, centre: Vec2, half: Vec2) -> (Vec2, Vec2) {
     let toward = (anchor - centre).normalize_or_zero();
-    let exit = exit_along_ray(anchor, centre, half);
+    let exit = exit_along(toward, half);
     (anchor - toward * 2.0, centre + toward * (exit + 3.0))
 }
 

@@ -389,10 +389,6 @@ async fn render_inner(
             ));
         }
     }
-    let declared = headers
-        .get(header::CONTENT_LENGTH)
-        .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.parse::<u64>().ok());
     let limit = service.options.max_body;
     // A slow sender holds a place in the queue; it gets --body-seconds.
     let seconds = service.options.body_seconds;
@@ -404,12 +400,6 @@ async fn render_inner(
                 format!("the scene did not arrive within {seconds} s (--body-seconds)"),
             )
         })??;
-    if declared.is_some_and(|n| n > limit as u64) {
-        return Err(Failure::new(
-            413,
-            format!("the scene is larger than {limit} bytes, the limit (--max-body)"),
-        ));
-    }
     let (scene, plan, format, manifest) = prepare(service, uri, body)?;
     let key = cache_key(service, &scene, &plan, format);
     let cached = service

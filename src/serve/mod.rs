@@ -46,20 +46,31 @@ pub struct ServeOptions {
 }
 
 impl ServeOptions {
-    /// The defaults of `rotviz serve`, listening on `listen`.
+    // The defaults, also the `rotviz serve` flags' (one place for both).
+    pub const DEFAULT_MAX_BODY: usize = 1 << 20;
+    pub const DEFAULT_BODY_SECONDS: f64 = 10.0;
+    pub const DEFAULT_MAX_PIXELS: u64 = 3840 * 2160;
+    pub const DEFAULT_MAX_FRAMES: u64 = 1000;
+    pub const DEFAULT_MAX_SECONDS: f64 = 60.0;
+    pub const DEFAULT_CACHE_MIB: u64 = 256;
+    pub const DEFAULT_SHUTDOWN_GRACE: f64 = 30.0;
+    /// Places in the queue per worker.
+    pub const QUEUE_PER_WORKER: usize = 4;
+
+    /// The defaults of `rotviz serve`, listening on `listen`: a worker per core.
     pub fn new(listen: &str) -> Self {
         let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
         Self {
             listen: listen.to_string(),
             workers: cores,
-            queue: 4 * cores,
-            max_body: 1 << 20,
-            body_seconds: 10.0,
-            max_pixels: 3840 * 2160,
-            max_frames: 1000,
-            max_seconds: 60.0,
-            cache_bytes: 256 << 20,
-            shutdown_grace: 30.0,
+            queue: Self::QUEUE_PER_WORKER * cores,
+            max_body: Self::DEFAULT_MAX_BODY,
+            body_seconds: Self::DEFAULT_BODY_SECONDS,
+            max_pixels: Self::DEFAULT_MAX_PIXELS,
+            max_frames: Self::DEFAULT_MAX_FRAMES,
+            max_seconds: Self::DEFAULT_MAX_SECONDS,
+            cache_bytes: Self::DEFAULT_CACHE_MIB << 20,
+            shutdown_grace: Self::DEFAULT_SHUTDOWN_GRACE,
             backend: Backend::Auto,
         }
     }

@@ -783,13 +783,8 @@ fn assemble(args: AssembleArgs) -> ExitCode {
             Err(e) => return fail(2, e),
         },
     };
-    if let Some(h) = args.hold
-        && !(h.is_finite() && (0.0..=3600.0).contains(&h))
-    {
-        return fail(
-            2,
-            format!("--hold must be between 0 and 3600 seconds, got {h}"),
-        );
+    if let Some(Err(e)) = args.hold.map(|h| rotviz::request::check_hold(h, "--hold")) {
+        return fail(2, e);
     }
     let exit = |e: AssembleError| match e {
         AssembleError::Incomplete(m) => fail(1, m),

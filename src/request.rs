@@ -136,13 +136,8 @@ impl RenderRequest {
                 scene.duration
             )));
         }
-        if let Some(h) = self.hold
-            && !(h.is_finite() && (0.0..=3600.0).contains(&h))
-        {
-            return Err(invalid(format!(
-                "{} must be between 0 and 3600 seconds, got {h}",
-                knob("hold")
-            )));
+        if let Some(h) = self.hold {
+            check_hold(h, &knob("hold")).map_err(invalid)?;
         }
         if let Some(m) = self.msaa
             && !matches!(m, 1 | 4)
@@ -248,6 +243,17 @@ fn scaled_size(size: [u32; 2], scale: Option<f64>, knob: &str) -> Result<[u32; 2
         ));
     }
     Ok([w as u32, h as u32])
+}
+
+/// The last frame's hold of an animation: 0 to an hour. `name` is the knob as the caller spells it.
+pub fn check_hold(seconds: f64, name: &str) -> Result<(), String> {
+    if seconds.is_finite() && (0.0..=3600.0).contains(&seconds) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{name} must be between 0 and 3600 seconds, got {seconds}"
+        ))
+    }
 }
 
 /// Parses an image size `WxH`, e.g. `1280x720`.

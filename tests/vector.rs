@@ -32,7 +32,18 @@ use rotviz::vector::{frame_svg, parse_svg, svg_text_to_paths, svg_to_pdf};
 /// Those cases get their own, measured, allowance where they need it (the dark theme in the
 /// whole-figure comparison, the print theme in the geometry one); a wrong clip must still fail.
 fn cross_tolerance(case: &str) -> Tolerance {
-    let k: f64 = if case == "theme-dark" { 3.0 } else { 1.0 };
+    // Measured: dark, light-on-dark anti-aliasing differs between linear-light and sRGB
+    // blending; curved surfaces, wgpu shades them smoothly and SVG fills each once in one tone
+    // (2 606–3 862 px over 0.2 at 320×180).
+    let curved = matches!(
+        case,
+        "poinsot" | "body-space-cones" | "body-space-cones-oblate"
+    );
+    let k: f64 = if case == "theme-dark" || curved {
+        3.0
+    } else {
+        1.0
+    };
     Tolerance {
         flip_mean: 0.02 * k.sqrt(),
         flip_pixels: Some((SIZE[0] as f64 * SIZE[1] as f64 * 0.025 * k) as u64),
@@ -126,6 +137,18 @@ const GEOMETRY_SIZE: [u32; 2] = [960, 540];
 /// over the golden cases on lavapipe and llvmpipe: 0–110 such pixels of 518 400 for the right
 /// clip (ex14's translucent trail, whose segments overlap in the raster drawing), 310–2500 for
 /// hidden parts drawn solid. The limit, 0.04 % (207 pixels), sits between the two.
+/// Curved surfaces (ellipsoid, cones) made fully transparent: they still hide what is behind
+/// them, in both backends, but their fills (shaded smoothly in wgpu, filled once in SVG) do
+/// not hide differences in the lines, which are what this test is about.
+fn clear_curved_surfaces(mut frame: Frame) -> Frame {
+    for mesh in &mut frame.meshes {
+        if !mesh.vertex_normals.is_empty() {
+            mesh.color = mesh.color.with_alpha(0.0);
+        }
+    }
+    frame
+}
+
 fn geometry_tolerance(case: &str) -> Tolerance {
     let k: f64 = if case == "theme-print" { 2.5 } else { 1.0 };
     Tolerance {
@@ -151,7 +174,7 @@ fn the_clip_matches_the_depth_test_and_a_wrong_clip_fails() {
     for case in cases() {
         let name = case.name;
         let (frame, _, _) = frame_of(&case);
-        let frame = without_text(frame);
+        let frame = clear_curved_surfaces(without_text(frame));
         let raster = renderer.render(&frame, w, h).unwrap();
         let raster = RgbaImage::from_raw(raster.width, raster.height, raster.pixels).unwrap();
         let right_svg = frame_svg(&frame, w, h);

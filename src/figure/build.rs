@@ -1,5 +1,8 @@
 //! Builds the [`Frame`] of one instant.
 
+mod constructions;
+pub use constructions::{Poinsot, cone_angles, symmetry_axis};
+
 use std::f64::consts::PI;
 
 use glam::{DMat3, DVec3, Vec3};
@@ -20,6 +23,8 @@ const NODES: [f32; 3] = [0.800, 0.475, 0.655];
 const OMEGA: [f32; 3] = [0.902, 0.624, 0.0];
 const MOMENTUM: [f32; 3] = [0.337, 0.706, 0.914];
 const INK: [f32; 3] = [0.2, 0.2, 0.2];
+/// The herpolhode's violet, apart from every axis hue.
+const POLHODE_TRACE: [f32; 3] = [0.40, 0.27, 0.66];
 
 // Label placement order: the motion's vectors first, then the axes, arcs and lines.
 const VECTOR: u8 = 0;
@@ -56,6 +61,15 @@ fn palette(theme: Theme) -> Palette {
                     Element::Trail => (rgb(Z_HUE).with_alpha(0.55), 2.0),
                     Element::Edges => (Color([0.25, 0.25, 0.25, 1.0]), 1.6),
                     Element::Intermediate => (Color([0.45, 0.45, 0.45, 0.7]), 1.3),
+                    // Surfaces moving with the body in the box's sand; those fixed in space
+                    // in L's sky blue or grey.
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (Color([0.85, 0.74, 0.52, 0.42]), 0.0)
+                    }
+                    Element::SpaceCone => (paler(MOMENTUM, 0.35).with_alpha(0.42), 0.0),
+                    Element::InvariablePlane => (Color([0.55, 0.58, 0.62, 0.35]), 0.0),
+                    Element::Polhode => (rgb(NODES), 2.6),
+                    Element::Herpolhode => (rgb(POLHODE_TRACE), 2.6),
                 };
                 (c, w, None)
             },
@@ -81,6 +95,13 @@ fn palette(theme: Theme) -> Palette {
                     Element::Trail => (paler(Z_HUE, 0.35).with_alpha(0.65), 2.0),
                     Element::Edges => (Color([0.80, 0.82, 0.86, 1.0]), 1.6),
                     Element::Intermediate => (Color([0.65, 0.65, 0.65, 0.8]), 1.3),
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (Color([0.62, 0.56, 0.44, 0.45]), 0.0)
+                    }
+                    Element::SpaceCone => (paler(MOMENTUM, 0.1).with_alpha(0.38), 0.0),
+                    Element::InvariablePlane => (Color([0.60, 0.64, 0.70, 0.30]), 0.0),
+                    Element::Polhode => (paler(NODES, 0.2), 2.6),
+                    Element::Herpolhode => (paler(POLHODE_TRACE, 0.45), 2.6),
                 };
                 (c, w, None)
             },
@@ -102,6 +123,13 @@ fn palette(theme: Theme) -> Palette {
                     Element::Trail => (grey(0.55), 1.6, None),
                     Element::Edges => (grey(0.15), 1.6, None),
                     Element::Intermediate => (grey(0.55).with_alpha(0.8), 1.3, None),
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (grey(0.75).with_alpha(0.45), 0.0, None)
+                    }
+                    Element::SpaceCone => (grey(0.55).with_alpha(0.4), 0.0, None),
+                    Element::InvariablePlane => (grey(0.85).with_alpha(0.6), 0.0, None),
+                    Element::Polhode => (grey(0.1), 2.4, None),
+                    Element::Herpolhode => (grey(0.1), 2.4, dash(7.0, 4.0)),
                 }
             },
         },
@@ -115,6 +143,7 @@ fn paler(c: [f32; 3], amount: f32) -> Color {
 }
 
 /// How one element is drawn: its theme's look with the scene's overrides.
+#[derive(Clone)]
 struct Look {
     color: Color,
     /// Pixels at 720p, `figure.line_width` applied.
@@ -193,6 +222,8 @@ pub struct Figure {
     spec: FigureSpec,
     motion_type: MotionSpec,
     half_extents: DVec3,
+    /// Principal moments (Poinsot's ellipsoid, the cones' axis).
+    moments: DVec3,
     /// The body's centre in body axes (the heavy top turns about a point below it).
     body_offset: DVec3,
     space_axis: f64,
@@ -227,6 +258,7 @@ impl Figure {
             spec: scene.figure.clone(),
             motion_type: scene.motion.clone(),
             half_extents: h,
+            moments: scene.body.moments,
             body_offset,
             space_axis,
             body_axis,
@@ -546,11 +578,22 @@ impl Figure {
             }
         }
         self.euler_construction(&state, motion, t, &mut lines, &mut labels);
+        if s.poinsot {
+            self.poinsot(&state, motion, t, &mut meshes, &mut lines, &mut labels);
+        }
+        if s.cones {
+            self.cones(&state, &mut meshes, &mut labels);
+        }
         if s.omega && self.omega_scale > 0.0 {
-            let w = to_space * state.omega * self.omega_scale;
+            let w = self.omega_tip(&state, to_space);
             if w.length() > 1e-9 {
                 let look = self.look(Element::Omega, "ω");
-                lines.push(self.arrow_line(DVec3::ZERO, w, &look, 0.8));
+                let mut arrow = self.arrow_line(DVec3::ZERO, w, &look, 0.8);
+                if s.cones {
+                    // On the cones' line of contact, on both surfaces: never behind them.
+                    arrow.hidden = Hidden::Shown;
+                }
+                lines.push(arrow);
                 self.label_as(&mut labels, w, &look, self.beyond(w, 3.0), VECTOR);
             }
         }
@@ -871,6 +914,7 @@ impl Figure {
         Mesh {
             triangles,
             normals,
+            vertex_normals: Vec::new(),
             color,
         }
     }

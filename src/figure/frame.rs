@@ -113,13 +113,18 @@ pub struct Line {
     pub arrow: Option<(f32, f32)>,
 }
 
-/// A flat-shaded triangle mesh (the body). The vector backend takes each mesh to be a convex
-/// body when it works out what hides a line; the raster renderer's depth test does not care.
+/// A triangle mesh (the body, an ellipsoid, a cone). The vector backend takes each mesh to be
+/// a convex body when it works out what hides a line; the raster renderer's depth test does
+/// not care. Translucent meshes are drawn in order, so the farther comes first.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
     /// Three vertices per triangle, with one normal per triangle.
     pub triangles: Vec<[Vec3; 3]>,
     pub normals: Vec<Vec3>,
+    /// Empty for a flat-shaded mesh (the box); for a curved surface, the surface's normal at
+    /// each triangle's corners: the raster renderer shades it smoothly, and the vector backend
+    /// fills its outline once rather than each facet.
+    pub vertex_normals: Vec<[Vec3; 3]>,
     pub color: Color,
 }
 

@@ -11,7 +11,7 @@ mod build;
 mod layout;
 mod view;
 
-pub use build::{Figure, FrameSequence};
+pub use build::{Figure, FrameSequence, Poinsot, cone_angles, symmetry_axis};
 pub(crate) use layout::convex_hull;
 pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};
 pub use view::ViewReport;

@@ -522,11 +522,13 @@ impl Renderer {
         let mut vertices = Vec::new();
         for mesh in &frame.meshes {
             let color = mesh.color.linear();
-            for (triangle, normal) in mesh.triangles.iter().zip(&mesh.normals) {
-                for p in triangle {
+            for (i, (triangle, normal)) in mesh.triangles.iter().zip(&mesh.normals).enumerate() {
+                // A curved surface's own normals at the corners, else the face's.
+                let corners = mesh.vertex_normals.get(i).copied().unwrap_or([*normal; 3]);
+                for (p, n) in triangle.iter().zip(corners) {
                     vertices.push(MeshVertex {
                         position: (*p).into(),
-                        normal: (*normal).into(),
+                        normal: n.into(),
                         color,
                     });
                 }

@@ -70,6 +70,8 @@ pub(super) struct RawFigure {
     pub point: Option<Vec<RawPoint>>,
     pub text: Option<Vec<RawText>>,
     pub trail_of: Option<RawTrailOf>,
+    pub poinsot: Option<bool>,
+    pub cones: Option<bool>,
 }
 
 /// Which frame a direction or point is given in.
@@ -354,10 +356,16 @@ pub enum Element {
     Trail,
     Edges,
     Intermediate,
+    Ellipsoid,
+    InvariablePlane,
+    Polhode,
+    Herpolhode,
+    BodyCone,
+    SpaceCone,
 }
 
 impl Element {
-    pub const ALL: [Element; 17] = [
+    pub const ALL: [Element; 23] = [
         Element::SpaceX,
         Element::SpaceY,
         Element::SpaceZ,
@@ -375,6 +383,12 @@ impl Element {
         Element::Trail,
         Element::Edges,
         Element::Intermediate,
+        Element::Ellipsoid,
+        Element::InvariablePlane,
+        Element::Polhode,
+        Element::Herpolhode,
+        Element::BodyCone,
+        Element::SpaceCone,
     ];
 
     /// The name in `[figure.style.NAME]`.
@@ -397,6 +411,12 @@ impl Element {
             Element::Trail => "trail",
             Element::Edges => "edges",
             Element::Intermediate => "intermediate",
+            Element::Ellipsoid => "ellipsoid",
+            Element::InvariablePlane => "invariable_plane",
+            Element::Polhode => "polhode",
+            Element::Herpolhode => "herpolhode",
+            Element::BodyCone => "body_cone",
+            Element::SpaceCone => "space_cone",
         }
     }
 }
@@ -434,10 +454,16 @@ pub(super) struct RawStyle {
     pub trail: Option<RawElementStyle>,
     pub edges: Option<RawElementStyle>,
     pub intermediate: Option<RawElementStyle>,
+    pub ellipsoid: Option<RawElementStyle>,
+    pub invariable_plane: Option<RawElementStyle>,
+    pub polhode: Option<RawElementStyle>,
+    pub herpolhode: Option<RawElementStyle>,
+    pub body_cone: Option<RawElementStyle>,
+    pub space_cone: Option<RawElementStyle>,
 }
 
 impl RawStyle {
-    fn elements(self) -> [(Element, Option<RawElementStyle>); 17] {
+    fn elements(self) -> [(Element, Option<RawElementStyle>); 23] {
         [
             (Element::SpaceX, self.space_x),
             (Element::SpaceY, self.space_y),
@@ -456,6 +482,12 @@ impl RawStyle {
             (Element::Trail, self.trail),
             (Element::Edges, self.edges),
             (Element::Intermediate, self.intermediate),
+            (Element::Ellipsoid, self.ellipsoid),
+            (Element::InvariablePlane, self.invariable_plane),
+            (Element::Polhode, self.polhode),
+            (Element::Herpolhode, self.herpolhode),
+            (Element::BodyCone, self.body_cone),
+            (Element::SpaceCone, self.space_cone),
         ]
     }
 }
@@ -590,6 +622,11 @@ pub struct FigureSpec {
     pub line_gaps: bool,
     /// The face of labels and captions.
     pub typeface: crate::figure::Typeface,
+    /// Poinsot's construction (torque-free motion): the inertia ellipsoid rolling on the
+    /// invariable plane, with the polhode and herpolhode traced over the trail's time.
+    pub poinsot: bool,
+    /// The body and space cones of a symmetric body's torque-free motion.
+    pub cones: bool,
 }
 
 impl FigureSpec {
@@ -608,6 +645,14 @@ impl FigureSpec {
                 "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
             ));
         }
+        for (key, on) in [("poinsot", raw.poinsot), ("cones", raw.cones)] {
+            if on == Some(true) && motion_type != "torque_free" {
+                return Err(format!(
+                    "`figure.{key}` draws a construction of torque-free motion; it does not apply to {motion_type}"
+                ));
+            }
+        }
+        let construction = raw.poinsot == Some(true) || raw.cones == Some(true);
         let dynamic = matches!(motion_type, "torque_free" | "heavy_top");
         let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
         let Annotations {
@@ -644,7 +689,8 @@ impl FigureSpec {
             intermediate_axes: raw.intermediate_axes.unwrap_or(false),
             omega: raw.omega.unwrap_or(dynamic),
             angular_momentum: raw.angular_momentum.unwrap_or(dynamic),
-            trail: raw.trail.unwrap_or(dynamic),
+            // The constructions trace their own curves.
+            trail: raw.trail.unwrap_or(dynamic && !construction),
             trail_duration: raw.trail_duration.unwrap_or(3.0),
             euler_axis: raw.euler_axis.unwrap_or(motion_type == "euler_theorem"),
             labels: raw.labels.unwrap_or(true),
@@ -658,6 +704,8 @@ impl FigureSpec {
             texts,
             trail_of,
             line_gaps: raw.line_gaps.unwrap_or(true),
+            poinsot: raw.poinsot.unwrap_or(false),
+            cones: raw.cones.unwrap_or(false),
             typeface: match raw.font.as_deref() {
                 None | Some("sans") => crate::figure::Typeface::Sans,
                 Some("serif") => crate::figure::Typeface::Serif,

@@ -341,7 +341,8 @@ impl Scene {
             }
         }
         let f = &self.figure;
-        if f.trail && f.trail_duration > 0.0 {
+        // The trail and Poinsot's polhode and herpolhode are sampled alike.
+        if (f.trail || f.poinsot) && f.trail_duration > 0.0 {
             let samples = (f.trail_duration.min(self.duration) * TRAIL_SAMPLES_PER_SECOND).ceil();
             if samples > l.max_trail_samples as f64 {
                 return Err(OverBudget {

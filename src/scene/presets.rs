@@ -36,6 +36,21 @@ const PRESETS: &[Preset] = &[
         summary: "a heavy symmetric top: precession and nutation",
         source: include_str!("../../scenes/heavy-top.toml"),
     },
+    Preset {
+        name: "poinsot",
+        summary: "Poinsot's construction: the inertia ellipsoid rolls on the invariable plane, tracing polhode and herpolhode",
+        source: include_str!("../../scenes/poinsot.toml"),
+    },
+    Preset {
+        name: "body-space-cones",
+        summary: "Example 14's prolate box: the body cone rolls on the outside of the space cone, ω along their contact",
+        source: include_str!("../../scenes/body-space-cones.toml"),
+    },
+    Preset {
+        name: "body-space-cones-oblate",
+        summary: "Example 14's flat box: the body cone rolls round the space cone inside it",
+        source: include_str!("../../scenes/body-space-cones-oblate.toml"),
+    },
 ];
 
 /// All presets, in a fixed order.

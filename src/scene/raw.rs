@@ -509,6 +509,15 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         })?,
         None => FigureSpec::resolve(RawFigure::default(), kind).map_err(|m| cx.at(0, m))?,
     };
+    if figure.cones && crate::figure::symmetry_axis(moments).is_none() {
+        return Err(cx.at(
+            key_offset(source, figure_start, "cones").unwrap_or(figure_start),
+            format!(
+                "`figure.cones` needs a symmetric body (two equal principal moments), got moments {:?}; the body cone turns about the axis of symmetry",
+                moments.to_array()
+            ),
+        ));
+    }
     let scene = Scene {
         name,
         figure,

@@ -234,6 +234,7 @@ mod tests {
             meshes: vec![Mesh {
                 triangles,
                 normals,
+                vertex_normals: vec![],
                 color: Color::WHITE,
             }],
             lines: vec![],

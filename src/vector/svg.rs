@@ -154,6 +154,10 @@ fn draw(out: &mut String, frame: &Frame, width: u32, height: u32) {
 fn draw_faces(out: &mut String, frame: &Frame, to_px: &dyn Fn(Vec3) -> Vec2) {
     let mut faces = String::new();
     for mesh in &frame.meshes {
+        if !mesh.vertex_normals.is_empty() {
+            curved_face(&mut faces, frame, mesh, to_px);
+            continue;
+        }
         let mut planes: Vec<(Vec3, f32, Vec<Vec2>)> = Vec::new();
         for (triangle, normal) in mesh.triangles.iter().zip(&mesh.normals) {
             let [a, b, c] = triangle.map(to_px);
@@ -192,6 +196,60 @@ fn draw_faces(out: &mut String, frame: &Frame, to_px: &dyn Fn(Vec3) -> Vec2) {
         out.push_str(&faces);
         out.push_str("</g>\n");
     }
+}
+
+/// A curved surface (a convex one: an ellipsoid, a cone) as its outline on the screen, filled
+/// once in the colour its facets have where they face the eye, and as translucent as it is
+/// (facets filled one by one would show seams, and a curved surface is drawn smooth anyway).
+fn curved_face(
+    out: &mut String,
+    frame: &Frame,
+    mesh: &crate::figure::Mesh,
+    to_px: &dyn Fn(Vec3) -> Vec2,
+) {
+    let points: Vec<Vec2> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| t.map(to_px))
+        .filter(|p| p.is_finite())
+        .collect();
+    if points.len() < 3 {
+        return;
+    }
+    let outline = convex_hull(points);
+    let toward_eye = (frame.camera.eye - frame.camera.target).normalize_or_zero();
+    let shade = 0.5 + 0.5 * toward_eye.dot(frame.light).max(0.0);
+    let [r, g, b, a] = mesh.color.linear();
+    let fill = Color::from_linear([r * shade, g * shade, b * shade, a]);
+    let fill = matched_over_background(fill, frame.background);
+    let _ = write!(
+        out,
+        r#"<path d="{}Z" fill="{}""#,
+        path_data(&outline),
+        hex(fill)
+    );
+    out.push_str(&opacity_attr("fill-opacity", a));
+    out.push_str("/>\n");
+}
+
+/// A translucent fill whose blend over an opaque background, as SVG blends (in sRGB), gives
+/// the colour the raster renderer's linear-light blend gives there; over what else lies
+/// behind it the two differ a little.
+fn matched_over_background(fill: Color, background: Color) -> Color {
+    let a = fill.0[3];
+    if background.0[3] < 1.0 || a <= 0.0 || a >= 1.0 {
+        return fill;
+    }
+    let (lit, under) = (fill.linear(), background.linear());
+    let target = Color::from_linear(std::array::from_fn(|i| {
+        if i == 3 {
+            1.0
+        } else {
+            lit[i] * a + under[i] * (1.0 - a)
+        }
+    }));
+    let channel = |i: usize| ((target.0[i] - background.0[i] * (1.0 - a)) / a).clamp(0.0, 1.0);
+    Color([channel(0), channel(1), channel(2), a])
 }
 
 /// A lit colour (linear, straight alpha) as drawn over the background: blended in linear light

@@ -37,6 +37,13 @@ pub fn cases() -> Vec<Case> {
         c("ex14-later", Preset("ex14-symmetric-box"), 6.0),
         c("tennis-racket-flip", Preset("tennis-racket"), 5.0),
         c("heavy-top", Preset("heavy-top"), 4.0),
+        c("poinsot", Preset("poinsot"), 6.0),
+        c("body-space-cones", Preset("body-space-cones"), 3.0),
+        c(
+            "body-space-cones-oblate",
+            Preset("body-space-cones-oblate"),
+            3.0,
+        ),
         c(
             "only-space-axes",
             SweepWith("box = false\nbody_axes = false\nline_of_nodes = false\nangle_arcs = false"),

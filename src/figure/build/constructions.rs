@@ -1,0 +1,426 @@
+//! The constructions of torque-free motion a lecturer draws beside the body: Poinsot's inertia
+//! ellipsoid rolling on the invariable plane, and the body cone rolling on the space cone.
+
+use glam::{DMat3, DVec3};
+
+use super::{Figure, LINE, Look, NOTE, any_perpendicular, v};
+use crate::dynamics::{Motion, State};
+use crate::figure::frame::{Label, Line, Mesh};
+use crate::scene::Element;
+
+/// Poinsot's construction at one instant, in figure units. The inertia ellipsoid is
+/// xᵀ I x = κ² in body axes (semi-axes κ/√Iᵢ); ω/√(2T), scaled by κ, lies on it, and its
+/// tangent plane there is perpendicular to L at the fixed distance κ√(2T)/|L| from the centre:
+/// the invariable plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Poinsot {
+    /// κ: the ellipsoid's size in figure units.
+    pub scale: f64,
+    /// The point of contact, body axes.
+    pub contact_body: DVec3,
+    /// The point of contact, space axes.
+    pub contact: DVec3,
+    /// Unit normal of the invariable plane (along L), space axes.
+    pub normal: DVec3,
+    /// The plane's distance from the centre.
+    pub distance: f64,
+}
+
+impl Poinsot {
+    /// The construction for the body with these principal moments in `state`, its ellipsoid
+    /// `scale` (κ) in figure units. `None` when the body does not turn.
+    pub fn at(moments: DVec3, state: &State, scale: f64) -> Option<Poinsot> {
+        let w = state.omega;
+        let l_body = moments * w;
+        let two_t = w.dot(l_body);
+        let l = l_body.length();
+        if !(two_t > 0.0 && l > 0.0) {
+            return None;
+        }
+        let contact_body = w * (scale / two_t.sqrt());
+        let to_space = state.orientation.transpose();
+        Some(Poinsot {
+            scale,
+            contact_body,
+            contact: to_space * contact_body,
+            // L from the body's own ω, so that plane and contact agree to rounding.
+            normal: to_space * (l_body / l),
+            distance: scale * two_t.sqrt() / l,
+        })
+    }
+}
+
+/// The body's axis of symmetry (the index of the moment that differs from the other two), if
+/// two of its principal moments are equal to 1e-9.
+pub fn symmetry_axis(moments: DVec3) -> Option<usize> {
+    let m = moments.to_array();
+    let equal = |i: usize, j: usize| (m[i] - m[j]).abs() <= 1e-9 * m[i].abs().max(m[j].abs());
+    (0..3).find(|&k| {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        equal(i, j) && !equal(i, k)
+    })
+}
+
+/// Half-angles of the body cone (ω about the symmetry axis, taken on the side ω is) and of
+/// the space cone (ω about L), radians.
+pub fn cone_angles(moments: DVec3, omega_body: DVec3, axis: usize) -> (f64, f64) {
+    let l = moments * omega_body;
+    let angle = |a: DVec3, b: DVec3| a.cross(b).length().atan2(a.dot(b));
+    let e = DVec3::AXES[axis] * omega_body[axis].signum();
+    (angle(omega_body, e), angle(omega_body, l))
+}
+
+/// Rows × columns of the ellipsoid's latitude–longitude mesh.
+const ELLIPSOID_ROWS: usize = 28;
+const ELLIPSOID_COLUMNS: usize = 56;
+/// Segments round a cone or the plane's disc.
+const ROUND: usize = 72;
+
+impl Figure {
+    /// ω's arrow tip in space: on the ellipsoid at the point of contact for Poinsot's
+    /// construction, else scaled like the other arrows.
+    pub(super) fn omega_tip(&self, state: &State, to_space: DMat3) -> DVec3 {
+        if self.spec.poinsot
+            && let Some(p) = Poinsot::at(self.moments, state, self.poinsot_scale())
+        {
+            return p.contact;
+        }
+        to_space * state.omega * self.omega_scale
+    }
+
+    /// κ: the ellipsoid's longest semi-axis is 0.8 of a body axis.
+    fn poinsot_scale(&self) -> f64 {
+        0.8 * self.body_axis * self.moments.min_element().sqrt()
+    }
+
+    /// The invariable plane (a disc about the foot of the perpendicular from the centre), the
+    /// inertia ellipsoid, and the polhode (in the body) and herpolhode (on the plane) traced
+    /// over the last `trail_duration` seconds.
+    pub(super) fn poinsot(
+        &self,
+        state: &State,
+        motion: &Motion,
+        t: f64,
+        meshes: &mut Vec<Mesh>,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let scale = self.poinsot_scale();
+        let Some(now) = Poinsot::at(self.moments, state, scale) else {
+            return;
+        };
+        let to_space = state.orientation.transpose();
+        let longest = scale / self.moments.min_element().sqrt();
+        // Drawn before the ellipsoid: the translucent ellipsoid then blends over it.
+        let foot = now.normal * now.distance;
+        let plane = self.look(Element::InvariablePlane, "invariable plane");
+        let plane_color = plane.color;
+        let plane = surface_label(plane, plane_color);
+        let radius = 1.25 * longest;
+        meshes.push(disc_mesh(foot, now.normal, radius, plane.color));
+        let rim = foot + any_perpendicular(now.normal) * radius;
+        let ellipsoid = self.look(Element::Ellipsoid, "");
+        meshes.push(ellipsoid_mesh(
+            scale / self.moments.map(f64::sqrt),
+            to_space,
+            ellipsoid.color,
+        ));
+
+        let start = (t - self.spec.trail_duration).max(0.0);
+        let samples =
+            (((t - start) * crate::scene::TRAIL_SAMPLES_PER_SECOND).ceil() as usize).max(1);
+        let (mut polhode, mut herpolhode) = (Vec::new(), Vec::new());
+        for i in 0..=samples {
+            let ti = start + (t - start) * i as f64 / samples as f64;
+            let Some(p) = Poinsot::at(self.moments, &motion.state(ti), scale) else {
+                continue;
+            };
+            polhode.push(to_space * p.contact_body);
+            // A hair off the plane on the ellipsoid's side, so the plane never covers it.
+            herpolhode.push(p.contact - now.normal * (1e-4 * scale));
+        }
+        if t > start {
+            let look = self.look(Element::Polhode, "polhode");
+            let first = polhode[0];
+            lines.push(self.curve(polhode, &look, 0.7));
+            self.label_as(labels, first, &look, self.beyond(first, 4.0), LINE);
+            let look = self.look(Element::Herpolhode, "herpolhode");
+            // Labelled at its front right on the screen, away from the crowd of ω and L at
+            // the foot and from the ellipsoid above.
+            let forward = (self.camera.target - self.camera.eye)
+                .normalize()
+                .as_dvec3();
+            let right = forward.cross(self.camera.up.as_dvec3()).normalize_or_zero();
+            let toward = right * 0.85 - forward * 0.5;
+            let widest = herpolhode
+                .iter()
+                .copied()
+                .max_by(|a, b| (*a - foot).dot(toward).total_cmp(&(*b - foot).dot(toward)))
+                .unwrap_or(foot);
+            lines.push(self.curve(herpolhode, &look, 0.7));
+            self.label_as(labels, widest, &look, self.beyond(widest - foot, 4.0), LINE);
+        }
+        self.label_as(labels, rim, &plane, self.beyond(rim - foot, 4.0), NOTE);
+    }
+
+    /// The body cone (about the symmetry axis, fixed in the body) and the space cone (about L,
+    /// fixed in space), touching along ω; their slant is ω's arrow.
+    pub(super) fn cones(&self, state: &State, meshes: &mut Vec<Mesh>, labels: &mut Vec<Label>) {
+        let Some(axis) = symmetry_axis(self.moments) else {
+            return;
+        };
+        let to_space = state.orientation.transpose();
+        let (body_half, space_half) = cone_angles(self.moments, state.omega, axis);
+        let slant = self.omega_tip(state, to_space).length();
+        if slant <= 1e-9 {
+            return;
+        }
+        let body_axis = to_space * (DVec3::AXES[axis] * state.omega[axis].signum());
+        let l = state.angular_momentum.normalize();
+        let body = self.look(Element::BodyCone, "body cone");
+        let body = surface_label(body.clone(), body.color);
+        let space = self.look(Element::SpaceCone, "space cone");
+        let space = surface_label(space.clone(), space.color);
+        let body_mesh = cone_mesh(body_axis, body_half, slant, body.color);
+        let space_mesh = cone_mesh(l, space_half, slant, space.color);
+        // The inner cone first, so that the outer one blends over it (an oblate body's cone
+        // holds the space cone); else the farther first.
+        let toward_eye = (self.camera.eye - self.camera.target)
+            .normalize()
+            .as_dvec3();
+        let space_first = body_half > space_half
+            || l.dot(toward_eye) * space_half.cos() < body_axis.dot(toward_eye) * body_half.cos();
+        if space_first {
+            meshes.extend([space_mesh, body_mesh]);
+        } else {
+            meshes.extend([body_mesh, space_mesh]);
+        }
+        for (look, axis, half) in [(&body, body_axis, body_half), (&space, l, space_half)] {
+            // At the far side of the base from ω.
+            let omega = to_space * state.omega;
+            let across = (omega - axis * omega.dot(axis)).normalize_or(any_perpendicular(axis));
+            let rim = (axis * half.cos() - across * half.sin()) * slant;
+            self.label_as(
+                labels,
+                rim,
+                look,
+                self.beyond(rim - axis * slant, 4.0),
+                NOTE,
+            );
+        }
+    }
+
+    fn curve(&self, points: Vec<DVec3>, look: &Look, hidden_opacity: f32) -> Line {
+        Line {
+            points: points.into_iter().map(v).collect(),
+            color: look.color,
+            width: look.width,
+            dash: look.dash,
+            hidden: self.hidden(hidden_opacity),
+            arrow: None,
+        }
+    }
+}
+
+/// A surface's label: its pale, translucent colour darkened and made opaque, so that it reads
+/// (unless the scene gave the label its own colour).
+fn surface_label(mut look: Look, surface: crate::figure::Color) -> Look {
+    if look.label_color == surface {
+        let [r, g, b, _] = surface.0;
+        look.label_color = crate::figure::Color([r * 0.6, g * 0.6, b * 0.6, 1.0]);
+    }
+    look
+}
+
+/// The ellipsoid with these semi-axes (body axes), turned into space; smooth normals.
+fn ellipsoid_mesh(semi_axes: DVec3, to_space: DMat3, color: crate::figure::Color) -> Mesh {
+    let point = |row: usize, column: usize| {
+        let polar = std::f64::consts::PI * row as f64 / ELLIPSOID_ROWS as f64;
+        let azimuth = std::f64::consts::TAU * column as f64 / ELLIPSOID_COLUMNS as f64;
+        let unit = DVec3::new(
+            polar.sin() * azimuth.cos(),
+            polar.sin() * azimuth.sin(),
+            polar.cos(),
+        );
+        let p = unit * semi_axes;
+        // The gradient of xᵀ diag(1/s²) x.
+        let n = (unit / semi_axes).normalize();
+        (to_space * p, to_space * n)
+    };
+    let mut mesh = Mesh::smooth(color);
+    for row in 0..ELLIPSOID_ROWS {
+        for column in 0..ELLIPSOID_COLUMNS {
+            let [a, b, c, d] = [
+                point(row, column),
+                point(row + 1, column),
+                point(row + 1, column + 1),
+                point(row, column + 1),
+            ];
+            // Counter-clockwise seen from outside; the poles' degenerate triangles skipped.
+            if row > 0 {
+                mesh.push_smooth([a, b, d]);
+            }
+            if row + 1 < ELLIPSOID_ROWS {
+                mesh.push_smooth([b, c, d]);
+            }
+        }
+    }
+    mesh
+}
+
+/// A right circular cone with its apex at the origin: `axis` unit, half-angle and slant
+/// length, closed by its base; the side shaded smoothly.
+fn cone_mesh(axis: DVec3, half_angle: f64, slant: f64, color: crate::figure::Color) -> Mesh {
+    let u = any_perpendicular(axis);
+    let w = axis.cross(u);
+    let (sin, cos) = half_angle.sin_cos();
+    let centre = axis * (slant * cos);
+    let at = |k: f64| {
+        let a = std::f64::consts::TAU * k / ROUND as f64;
+        let radial = u * a.cos() + w * a.sin();
+        (centre + radial * (slant * sin), radial * cos - axis * sin)
+    };
+    let mut mesh = Mesh::smooth(color);
+    for k in 0..ROUND {
+        let (p, n) = at(k as f64);
+        let (q, m) = at(k as f64 + 1.0);
+        let (_, apex_normal) = at(k as f64 + 0.5);
+        // Counter-clockwise seen from outside: k runs anticlockwise about the axis.
+        mesh.push_smooth([(DVec3::ZERO, apex_normal), (q, m), (p, n)]);
+        mesh.push_smooth([(centre, axis), (p, axis), (q, axis)]);
+    }
+    mesh
+}
+
+/// A flat disc, seen from both sides (each side wound towards its own normal).
+fn disc_mesh(centre: DVec3, normal: DVec3, radius: f64, color: crate::figure::Color) -> Mesh {
+    let u = any_perpendicular(normal);
+    let w = normal.cross(u);
+    let at = |k: usize| {
+        let a = std::f64::consts::TAU * k as f64 / ROUND as f64;
+        centre + (u * a.cos() + w * a.sin()) * radius
+    };
+    let mut mesh = Mesh {
+        triangles: Vec::new(),
+        normals: Vec::new(),
+        vertex_normals: Vec::new(),
+        color,
+    };
+    for k in 0..ROUND {
+        let (p, q) = (at(k), at(k + 1));
+        for side in [1.0, -1.0] {
+            let n = normal * side;
+            let tri = if side > 0.0 {
+                [centre, p, q]
+            } else {
+                [centre, q, p]
+            };
+            mesh.triangles.push(tri.map(v));
+            mesh.normals.push(v(n));
+        }
+    }
+    mesh
+}
+
+impl Mesh {
+    /// An empty curved surface (see [`Mesh::vertex_normals`]).
+    fn smooth(color: crate::figure::Color) -> Mesh {
+        Mesh {
+            triangles: Vec::new(),
+            normals: Vec::new(),
+            vertex_normals: Vec::new(),
+            color,
+        }
+    }
+
+    /// A triangle of (point, normal) pairs, counter-clockwise seen from outside.
+    fn push_smooth(&mut self, corners: [(DVec3, DVec3); 3]) {
+        let p = corners.map(|(p, _)| p);
+        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+        self.triangles.push(p.map(v));
+        self.normals.push(v(face));
+        self.vertex_normals
+            .push(corners.map(|(_, n)| v(n.normalize())));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::TorqueFree;
+    use crate::rotation::EulerAngles;
+
+    #[test]
+    fn the_contact_point_lies_on_the_ellipsoid_and_on_the_fixed_plane() {
+        let moments = DVec3::new(1.0, 2.3, 3.1);
+        let initial = EulerAngles::from_degrees(20.0, 50.0, -30.0).matrix();
+        for omega in [
+            DVec3::new(0.3, 0.4, 2.0),
+            DVec3::new(1.5, 0.05, 0.2),
+            DVec3::new(0.01, 2.0, 0.02),
+        ] {
+            let motion = Motion::TorqueFree(Box::new(TorqueFree::new(moments, initial, omega)));
+            let first = Poinsot::at(moments, &motion.state(0.0), 1.7).unwrap();
+            for k in 0..200 {
+                let state = motion.state(0.37 * k as f64);
+                let p = Poinsot::at(moments, &state, 1.7).unwrap();
+                // On the ellipsoid xᵀ I x = κ².
+                let on_ellipsoid = p.contact_body.dot(moments * p.contact_body) / (1.7 * 1.7);
+                assert!((on_ellipsoid - 1.0).abs() < 1e-14, "{on_ellipsoid}");
+                // On the plane, which does not move: the same normal and distance.
+                let height = p.contact.dot(first.normal);
+                assert!((height - first.distance).abs() < 1e-13, "{height}");
+                assert!((p.normal - first.normal).length() < 1e-13);
+                assert!((p.distance - first.distance).abs() < 1e-14);
+                // Touching it: the ellipsoid's normal there is the plane's.
+                let gradient =
+                    (state.orientation.transpose() * (moments * p.contact_body)).normalize();
+                assert!((gradient - p.normal).length() < 1e-13);
+            }
+        }
+    }
+
+    #[test]
+    fn symmetric_bodies_have_their_axis_found() {
+        assert_eq!(symmetry_axis(DVec3::new(2.0, 2.0, 3.0)), Some(2));
+        assert_eq!(symmetry_axis(DVec3::new(1.0, 2.0, 2.0)), Some(0));
+        assert_eq!(symmetry_axis(DVec3::new(2.0, 1.0, 2.0)), Some(1));
+        assert_eq!(symmetry_axis(DVec3::new(1.0, 2.0, 3.0)), None);
+        assert_eq!(symmetry_axis(DVec3::splat(2.0)), None);
+    }
+
+    /// Example 14: I₁ = I₂ = m(a² + b²)/3, I₃ = 2ma²/3, ω₃ = n. The body cone's half-angle α
+    /// has tan α = ω⊥/n; L makes γ with z′, tan γ = I₁ω⊥/(I₃n); the space cone's half-angle is
+    /// |γ − α|: inside the body cone for the oblate box (a > b), outside for the prolate one.
+    #[test]
+    fn the_cones_have_the_books_half_angles_and_touch_along_omega() {
+        for (a, b) in [(1.0, 0.5), (0.5, 1.0)] {
+            let m = 3.0;
+            let i1 = m * (a * a + b * b) / 3.0;
+            let i3 = 2.0 * m * a * a / 3.0;
+            let moments = DVec3::new(i1, i1, i3);
+            let (n, perp) = (2.0, 0.6f64.hypot(-0.2));
+            let alpha = (perp / n).atan();
+            let gamma = (i1 * perp / (i3 * n)).atan();
+            let omega = DVec3::new(0.6, -0.2, n);
+            let initial = EulerAngles::from_degrees(0.0, 17.0, 0.0).matrix();
+            let motion = Motion::TorqueFree(Box::new(TorqueFree::new(moments, initial, omega)));
+            for k in 0..50 {
+                let state = motion.state(0.41 * k as f64);
+                let (body, space) = cone_angles(moments, state.omega, 2);
+                assert!((body - alpha).abs() < 1e-13, "{body} {alpha}");
+                assert!((space - (gamma - alpha).abs()).abs() < 1e-13);
+                // ω lies on both cones, in space: at α from z′ and at the space half-angle
+                // from the fixed L.
+                let w = state.orientation.transpose() * state.omega;
+                let z = state.orientation.row(2);
+                let l = state.angular_momentum;
+                let angle = |p: DVec3, q: DVec3| p.cross(q).length().atan2(p.dot(q));
+                assert!((angle(w, z) - body).abs() < 1e-13);
+                assert!((angle(w, l) - space).abs() < 1e-13);
+            }
+            // Oblate: the space cone inside the body cone (L between z′ and ω).
+            assert_eq!(gamma < alpha, a > b);
+        }
+    }
+}

@@ -304,6 +304,33 @@ fn figure_errors_name_the_key_line() {
             "expected {position} … {needle}: {e}"
         );
     }
+    // The constructions of torque-free motion: on that motion only, the cones on a symmetric
+    // body only (GOOD's box is symmetric; a third edge makes it not).
+    assert!(parse(&format!("{base}cones = true\npoinsot = true\n")).is_ok());
+    let asymmetric = base.replace("[1.0, 1.0, 0.5]", "[1.0, 0.8, 0.5]");
+    let top = base.replace(
+        "type = \"torque_free\"",
+        "type = \"heavy_top\"\ngravity = 9.81\ncom_distance = 1.0",
+    );
+    let cases = [
+        (
+            format!("{asymmetric}cones = true\n"),
+            "test.toml:16:",
+            "needs a symmetric body",
+        ),
+        (
+            format!("{top}poinsot = true\n"),
+            "test.toml:18:",
+            "`figure.poinsot` draws a construction of torque-free motion",
+        ),
+    ];
+    for (src, position, needle) in cases {
+        let e = error(&src);
+        assert!(
+            e.starts_with(position) && e.contains(needle),
+            "expected {position} … {needle}: {e}"
+        );
+    }
     let ok = parse(&format!(
         "{base}camera = \"perspective\"\nbackground = \"transparent\"\nmsaa = 4\n"
     ))

@@ -380,6 +380,48 @@ mod tests {
         }
     }
 
+    /// The preset's frames draw what the construction says: ω's arrow ends on the plane's disc
+    /// and on the ellipsoid (to f32 rounding), and the herpolhode lies on the plane.
+    #[test]
+    fn the_poinsot_preset_draws_the_contact_at_the_tip_of_omega() {
+        let scene = crate::scene::preset("poinsot").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = Figure::new(&scene, &motion);
+        for t in [0.0, 3.3, 7.9] {
+            let frame = figure.frame(&motion, t);
+            assert_eq!(frame.meshes.len(), 2, "plane and ellipsoid");
+            let state = motion.state(t);
+            let p = Poinsot::at(scene.body.moments, &state, figure.poinsot_scale()).unwrap();
+            let disc = &frame.meshes[0];
+            let plane_at = |q: glam::Vec3| (q.as_dvec3().dot(p.normal) - p.distance).abs();
+            assert!(disc.triangles.iter().flatten().all(|&q| plane_at(q) < 1e-5));
+            let omega = frame
+                .lines
+                .iter()
+                .find(|l| l.color == figure.look(Element::Omega, "").color)
+                .unwrap();
+            let tip = *omega.points.last().unwrap();
+            assert!(plane_at(tip) < 1e-5, "{}", plane_at(tip));
+            let body = state.orientation * tip.as_dvec3();
+            let on = body.dot(scene.body.moments * body) / (p.scale * p.scale);
+            assert!((on - 1.0).abs() < 1e-5, "{on}");
+            if t > 0.0 {
+                let herpolhode = frame
+                    .lines
+                    .iter()
+                    .find(|l| l.color == figure.look(Element::Herpolhode, "").color)
+                    .unwrap();
+                assert!(herpolhode.points.len() > 10);
+                assert!(
+                    herpolhode
+                        .points
+                        .iter()
+                        .all(|&q| plane_at(q) < 1e-3 * p.scale)
+                );
+            }
+        }
+    }
+
     #[test]
     fn symmetric_bodies_have_their_axis_found() {
         assert_eq!(symmetry_axis(DVec3::new(2.0, 2.0, 3.0)), Some(2));

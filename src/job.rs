@@ -526,6 +526,40 @@ fn sheet_tile(figure: &Figure, motion: &Motion, t: f64) -> Frame {
     frame
 }
 
+/// The time series of a run as a figure of their own (`rotviz plot`), as PNG (drawn by
+/// `renderer`), SVG or PDF bytes.
+pub fn render_plot(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: Option<&mut Renderer>,
+    series: &[crate::scene::Series],
+    size: [u32; 2],
+    format: Format,
+    options: VectorOptions,
+) -> Result<Vec<u8>, JobError> {
+    let mut sized = scene.clone();
+    sized.output.size = size;
+    let frame = Figure::new(&sized, motion).plot_frame(motion, series, scene.duration);
+    match format {
+        Format::Svg | Format::Pdf => {
+            let svg = crate::vector::frame_svg(&frame, size[0], size[1]);
+            Ok(match format {
+                Format::Pdf => crate::vector::svg_to_pdf(&svg, options.text_as_paths)?,
+                _ if options.text_as_paths => crate::vector::svg_text_to_paths(&svg)?.into_bytes(),
+                _ => svg.into_bytes(),
+            })
+        }
+        _ => {
+            let renderer = renderer.ok_or(JobError::NoRenderer)?;
+            let image = renderer.render(&frame, size[0], size[1])?;
+            crate::output::sequence::encode_png(&image).map_err(|source| JobError::Encode {
+                format: "PNG",
+                source,
+            })
+        }
+    }
+}
+
 /// A still or a contact sheet drawn by the vector backend, as SVG or PDF bytes.
 pub fn render_vector(
     scene: &Scene,

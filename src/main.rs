@@ -28,6 +28,9 @@ enum Command {
     /// Render a scene (or a preset): a PNG sequence with a manifest, a still, a contact sheet,
     /// or an animation (APNG, GIF, MP4, WebM, MOV).
     Render(RenderArgs),
+    /// Plot a scene's time series (ω in body axes, energy and |L|, Euler angles, Euler
+    /// parameters) as a figure of its own: PNG, SVG or PDF.
+    Plot(PlotArgs),
     /// Compare two PNG files, or two directories of frames; exit 1 when they differ.
     Diff(DiffArgs),
     /// Check the frames that `render --shard I/N` runs wrote into one folder and write its
@@ -49,6 +52,44 @@ rotviz completions zsh > \"${fpath[1]}/_rotviz\"\n  rotviz completions fish > ~/
     },
     /// Print the manual page (roff), e.g. `rotviz man > rotviz.1 && man ./rotviz.1`.
     Man,
+}
+
+#[derive(Args)]
+#[command(
+    after_help = "Series: omega (ω₁ ω₂ ω₃ in body axes), energy (the energy and |L| over \
+their values at t = 0, with the largest relative drift in the legend: flat where conserved), euler \
+(φ θ ψ in degrees, unwrapped), euler_parameters (e₀ … e₃, continuous along the motion, so that a \
+turn of 2π shows their change of sign). Default: the scene's [figure.panels] series, else \
+omega,energy. The same panels drawn beside the view by [figure.panels].\n\n\
+Examples:\n  rotviz plot --preset tennis-racket --out racket.png\n  \
+rotviz plot --preset ex14-symmetric-box --series omega,energy --out ex14.pdf\n  \
+rotviz plot scenes/heavy-top.toml --series euler --size 1000x400 --out top.svg"
+)]
+struct PlotArgs {
+    /// The scene file (TOML; see docs/scene-format.md)
+    scene: Option<PathBuf>,
+    /// A built-in scene instead of a file (see `rotviz presets`)
+    #[arg(long)]
+    preset: Option<String>,
+    /// The file to write; .png, .svg or .pdf picks the format (or --format); - for standard
+    /// output
+    #[arg(long, value_name = "PATH")]
+    out: PathBuf,
+    /// png, svg or pdf, whatever the extension
+    #[arg(long, value_name = "FORMAT")]
+    format: Option<String>,
+    /// Comma-separated: omega, energy, euler, euler_parameters
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    series: Option<Vec<String>>,
+    /// Image size (default 1280 wide, 250 high per series)
+    #[arg(long, value_name = "WxH", value_parser = rotviz::request::parse_size)]
+    size: Option<[u32; 2]>,
+    /// Text as glyph outlines in SVG or PDF, for tools without DejaVu Sans
+    #[arg(long)]
+    text_as_paths: bool,
+    /// Say nothing on success
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 #[derive(Args)]
@@ -391,6 +432,7 @@ fn main() -> ExitCode {
         Command::Convert(args) => convert(args),
         Command::Simulate(args) => simulate(args),
         Command::Render(args) => render(args),
+        Command::Plot(args) => plot(args),
         Command::Diff(args) => return diff(args),
         Command::Assemble(args) => return assemble(args),
         #[cfg(feature = "serve")]
@@ -503,6 +545,91 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
             }
         }
     }
+}
+
+fn plot(args: PlotArgs) -> Result<(), String> {
+    use rotviz::output::animation::Format;
+    use rotviz::render::{Backend, Renderer};
+    use rotviz::scene::Series;
+
+    let scene = load_scene(args.scene.as_deref(), args.preset.as_deref())?;
+    let to_stdout = args.out.as_os_str() == "-";
+    let format = match (&args.format, to_stdout) {
+        (Some(f), _) => f.parse::<Format>()?,
+        (None, true) => return Err("--out - needs --format png, svg or pdf".into()),
+        (None, false) => {
+            let ext = args
+                .out
+                .extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase());
+            match ext.as_deref() {
+                Some(ext) => ext.parse::<Format>()?,
+                None => {
+                    return Err(format!(
+                        "--out {}: give the file an extension (.png, .svg, .pdf) or --format",
+                        args.out.display()
+                    ));
+                }
+            }
+        }
+    };
+    if !matches!(format, Format::Png | Format::Svg | Format::Pdf) {
+        return Err(format!(
+            "a plot is one figure: png, svg or pdf, not {format:?}"
+        ));
+    }
+    let series = match &args.series {
+        Some(names) => Series::parse_list(names).map_err(|e| format!("--series: {e}"))?,
+        None => scene
+            .figure
+            .panels
+            .as_ref()
+            .map_or(vec![Series::Omega, Series::Energy], |p| p.series.clone()),
+    };
+    let size = args
+        .size
+        .unwrap_or([1280, (250 * series.len() as u32).clamp(300, 1400)]);
+    if let Some(input) = &args.scene
+        && !to_stdout
+    {
+        refuse_overwriting_input(&args.out, input)?;
+    }
+    let motion = scene.build_motion().map_err(|e| e.to_string())?;
+    let mut renderer = if format == Format::Png {
+        let backend = Backend::from_env().map_err(|e| e.to_string())?;
+        let renderer = Renderer::new(backend, None).map_err(|e| e.to_string())?;
+        if !args.quiet {
+            note!("rotviz: adapter {}", renderer.adapter_description());
+        }
+        Some(renderer)
+    } else {
+        None
+    };
+    let bytes = rotviz::job::render_plot(
+        &scene,
+        &motion,
+        renderer.as_mut(),
+        &series,
+        size,
+        format,
+        rotviz::job::VectorOptions {
+            text_as_paths: args.text_as_paths,
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    if to_stdout {
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(&bytes)
+            .and_then(|()| out.flush())
+            .map_err(|e| format!("cannot write to standard output: {e}"));
+    }
+    rotviz::output::write_atomically(&args.out, |w| w.write_all(&bytes))
+        .map_err(|e| format!("{}: {e}", args.out.display()))?;
+    if !args.quiet {
+        note!("rotviz: wrote {}", args.out.display());
+    }
+    Ok(())
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {

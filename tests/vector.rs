@@ -39,7 +39,13 @@ fn cross_tolerance(case: &str) -> Tolerance {
         case,
         "poinsot" | "body-space-cones" | "body-space-cones-oblate"
     );
-    let k: f64 = if case == "theme-dark" || curved {
+    // Panels: many thin lines and small text, where linear-light and sRGB anti-aliasing differ
+    // most (FLIP mean 0.041–0.043, 3 729–3 874 px over 0.2); their geometry, text removed,
+    // passes the tight test below unchanged.
+    let panels = matches!(case, "spinor-turn" | "panels-below");
+    let k: f64 = if panels {
+        5.0
+    } else if case == "theme-dark" || curved {
         3.0
     } else {
         1.0

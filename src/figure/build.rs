@@ -12,7 +12,8 @@ use super::layout::LabelMemory;
 use crate::dynamics::{Motion, State};
 use crate::rotation::{EulerAngles, elementary};
 use crate::scene::{
-    Axes, CameraKind, Element, FigureSpec, HiddenStyle, MotionSpec, Scene, Theme, TrailOf,
+    Axes, CameraKind, Element, FigureSpec, HiddenStyle, MotionSpec, PanelPosition, Scene, Series,
+    Theme, TrailOf,
 };
 
 // Okabe–Ito colours (colour-blind safe); each body axis echoes its space axis in hue.
@@ -231,8 +232,12 @@ pub struct Figure {
     omega_scale: f64,
     momentum_scale: f64,
     aspect: f64,
+    /// The image's height in pixels (text has a least size in pixels).
+    height: u32,
     /// Fixed for the run.
     camera: Camera,
+    /// `[figure.panels]`, sampled over the run.
+    panels: Option<super::Panels>,
 }
 
 impl Figure {
@@ -265,8 +270,21 @@ impl Figure {
             omega_scale: scale(max_omega),
             momentum_scale: scale(max_l),
             aspect,
+            height: scene.output.size[1],
             camera: camera_for(&scene.figure, space_axis, aspect),
+            panels: None,
         };
+        if let Some(spec) = &scene.figure.panels {
+            let is_top = matches!(scene.motion, MotionSpec::HeavyTop { .. });
+            let colors = figure.panel_colors();
+            figure.panels = Some(super::Panels::new(
+                spec,
+                motion,
+                scene.duration,
+                is_top,
+                colors,
+            ));
+        }
         // `figure.view = "auto"`: the most readable viewpoint over the motion.
         if figure.spec.auto_view && figure.spec.eye.is_none() {
             let (az, el) = figure.auto_view(motion, scene.duration);
@@ -312,6 +330,7 @@ impl Figure {
             lines: Vec::new(),
             labels: Vec::new(),
             captions: Vec::new(),
+            overlay: Vec::new(),
             label_halo: None,
             typeface: Default::default(),
         }
@@ -434,6 +453,57 @@ impl Figure {
                 .and_then(|o| o.label_size)
                 .unwrap_or(self.spec.label_size) as f32,
             label_color: over.and_then(|o| hex(&o.label_color)).unwrap_or(color),
+        }
+    }
+
+    fn background(&self) -> Color {
+        if self.spec.background == "transparent" {
+            Color::TRANSPARENT
+        } else {
+            Color::from_hex(&self.spec.background).unwrap_or(Color::WHITE)
+        }
+    }
+
+    /// Time series of the motion over the run, alone (`rotviz plot`): one panel per series,
+    /// stacked, filling the image, each curve whole.
+    pub fn plot_frame(&self, motion: &Motion, series: &[Series], duration: f64) -> Frame {
+        let is_top = matches!(self.motion_type, MotionSpec::HeavyTop { .. });
+        let panels = super::Panels::of_series(
+            series,
+            PanelPosition::Right,
+            1.0,
+            motion,
+            duration,
+            is_top,
+            self.panel_colors(),
+        );
+        let background = self.background();
+        let mut frame = Frame {
+            background,
+            label_halo: (background.0[3] >= 1.0).then_some(background),
+            typeface: self.spec.typeface,
+            ..self.frame_skeleton()
+        };
+        let area = panels.area(720.0 * self.aspect as f32);
+        panels.draw(
+            None,
+            area,
+            self.height,
+            true,
+            self.spec.typeface,
+            &mut frame.overlay,
+            &mut frame.captions,
+        );
+        frame
+    }
+
+    /// The colours plots are drawn in: the body axes' hues, ink and L's colour.
+    pub(crate) fn panel_colors(&self) -> super::PanelColors {
+        super::PanelColors {
+            axes: [Element::BodyX, Element::BodyY, Element::BodyZ].map(|e| self.look(e, "").color),
+            ink: self.ink(),
+            momentum: self.look(Element::AngularMomentum, "").color,
+            dashed: self.spec.style.theme == Theme::Print,
         }
     }
 
@@ -646,11 +716,7 @@ impl Figure {
                 });
             }
         }
-        let background = if s.background == "transparent" {
-            Color::TRANSPARENT
-        } else {
-            Color::from_hex(&s.background).unwrap_or(Color::WHITE)
-        };
+        let background = self.background();
         let camera = self.camera;
         let toward_eye = (camera.eye - camera.target).normalize();
         let light =
@@ -677,9 +743,22 @@ impl Figure {
                     size: n.size as f32,
                 })
                 .collect(),
+            overlay: Vec::new(),
             label_halo: (background.0[3] >= 1.0).then_some(background),
             typeface: s.typeface,
         };
+        if let Some(panels) = &self.panels {
+            let area = panels.area(720.0 * self.aspect as f32);
+            panels.draw(
+                Some(t),
+                area,
+                self.height,
+                panels.stacked(),
+                s.typeface,
+                &mut frame.overlay,
+                &mut frame.captions,
+            );
+        }
         if self.spec.line_gaps {
             super::layout::gap_crossings(&mut frame, self.aspect as f32);
         }
@@ -988,6 +1067,8 @@ pub(super) fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera
         .unwrap_or(DVec3::Z * (0.18 * space_axis));
     let (az, el) = (s.azimuth_deg.to_radians(), s.elevation_deg.to_radians());
     let direction = DVec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+    let window = s.panels.as_ref().map_or(Camera::WHOLE, |p| p.view_window());
+    let aspect = aspect * ((window[2] - window[0]) / (window[3] - window[1])) as f64;
     // Fit the space axes: a view about 2.1 axis lengths high (wider for tall images).
     let fit = 2.1 * space_axis * (1.0f64).max(1.4 / aspect) / s.zoom;
     let fov = s.fov_deg.to_radians();
@@ -1010,6 +1091,7 @@ pub(super) fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera
         target: v(target),
         up: up_for(eye - target),
         projection,
+        window,
     }
 }
 

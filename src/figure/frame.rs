@@ -78,6 +78,9 @@ pub struct Camera {
     pub target: Vec3,
     pub up: Vec3,
     pub projection: Projection,
+    /// The part of the image the view fills, as fractions of its width and height from the
+    /// top-left: left, top, right, bottom ([`Camera::WHOLE`] for all of it; less beside panels).
+    pub window: [f32; 4],
 }
 
 /// Dash pattern in pixels.
@@ -166,6 +169,9 @@ pub struct Frame {
     pub lines: Vec<Line>,
     pub labels: Vec<Label>,
     pub captions: Vec<Caption>,
+    /// Lines drawn flat on the image over everything else (plots beside the view): points
+    /// are pixels at 720 lines of height from the top-left (x, y, 0), scaled with the image.
+    pub overlay: Vec<Line>,
     /// A thin outline of this colour round each label's glyphs (the background), so that a
     /// line passing under a label never cuts a letter; `None` on a transparent background.
     pub label_halo: Option<Color>,
@@ -214,6 +220,8 @@ impl Typeface {
 pub const HALO_RADIUS: f32 = 1.6;
 
 impl Camera {
+    pub const WHOLE: [f32; 4] = [0.0, 0.0, 1.0, 1.0];
+
     /// View and projection matrices at an aspect ratio (width / height), with near and far
     /// planes that hold a scene of `scene_radius` around the origin, so that depth precision is
     /// spent on it. Depth runs 0 (near) to 1 (far).
@@ -222,6 +230,9 @@ impl Camera {
         let distance = (self.eye - self.target).length();
         let near = (distance - scene_radius * 2.0 - 1.0).max(1e-3);
         let far = distance + scene_radius * 2.0 + 1.0;
+        let [left, top, right, bottom] = self.window;
+        let (w, h) = (right - left, bottom - top);
+        let aspect = aspect * w / h;
         let proj = match self.projection {
             Projection::Perspective { fov_y } => {
                 glam::camera::rh::proj::directx::perspective(fov_y, aspect, near, far)
@@ -233,7 +244,14 @@ impl Camera {
                 )
             }
         };
-        proj * view
+        // From the whole of NDC into the window's part of it (y up in NDC).
+        let into_window = Mat4::from_cols(
+            glam::Vec4::new(w, 0.0, 0.0, 0.0),
+            glam::Vec4::new(0.0, h, 0.0, 0.0),
+            glam::Vec4::new(0.0, 0.0, 1.0, 0.0),
+            glam::Vec4::new(left + right - 1.0, 1.0 - top - bottom, 0.0, 1.0),
+        );
+        into_window * proj * view
     }
 }
 

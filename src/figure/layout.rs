@@ -46,7 +46,7 @@ pub(crate) fn label_extent(label: &Label, typeface: Typeface) -> Vec2 {
 }
 
 /// The advance of `text` in `typeface`, in font sizes.
-fn text_advance(text: &str, typeface: Typeface) -> f32 {
+pub(crate) fn text_advance(text: &str, typeface: Typeface) -> f32 {
     static FACES: OnceLock<[ttf_parser::Face<'static>; 2]> = OnceLock::new();
     let faces = FACES.get_or_init(|| {
         Typeface::ALL
@@ -255,9 +255,11 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
         .collect();
     let mut order: Vec<usize> = (0..frame.labels.len()).collect();
     order.sort_by_key(|&i| frame.labels[i].priority);
+    // Inside the view's part of the image (beside panels, less than all of it).
+    let [left, top, right, bottom] = frame.camera.window;
     let border = ScreenRect {
-        min: Vec2::splat(2.0),
-        max: screen.size - Vec2::splat(2.0),
+        min: screen.size * Vec2::new(left, top) + Vec2::splat(2.0),
+        max: screen.size * Vec2::new(right, bottom) - Vec2::splat(2.0),
     };
     let mut placed: Vec<ScreenRect> = Vec::new();
     let mut leaders = Vec::new();
@@ -686,6 +688,7 @@ mod tests {
                 target: Vec3::ZERO,
                 up: Vec3::Y,
                 projection: Projection::Orthographic { height: 4.0 },
+                window: Camera::WHOLE,
             },
             light: Vec3::Z,
             meshes: vec![],
@@ -697,6 +700,7 @@ mod tests {
             ],
             labels: vec![],
             captions: vec![],
+            overlay: vec![],
             label_halo: None,
             typeface: Default::default(),
         }

@@ -9,9 +9,11 @@ pub use frame::{
 };
 mod build;
 mod layout;
+mod panels;
 mod view;
 
 pub use build::{Figure, FrameSequence, Poinsot, cone_angles, symmetry_axis};
 pub(crate) use layout::convex_hull;
 pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};
+pub(crate) use panels::{PanelColors, Panels};
 pub use view::ViewReport;

@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt;
 
 use super::text::Labels;
-use super::{Image, RenderError, SegmentInstance, tessellate_lines};
+use super::{Image, RenderError, SegmentInstance, overlay_projection, tessellate_lines};
 use crate::figure::Frame;
 
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -93,6 +93,9 @@ pub struct Renderer {
     globals: wgpu::Buffer,
     globals_layout: wgpu::BindGroupLayout,
     bind_group: wgpu::BindGroup,
+    /// The uniforms of the flat overlay (panels): pixels in place of the camera.
+    overlay_globals: wgpu::Buffer,
+    overlay_bind_group: wgpu::BindGroup,
     mesh_pipeline: wgpu::RenderPipeline,
     /// Visible (≤), hidden (>) and always-drawn lines.
     line_pipelines: [wgpu::RenderPipeline; 3],
@@ -223,6 +226,7 @@ impl Renderer {
             }],
         });
         let (globals, bind_group) = globals_binding(&device, &layout);
+        let (overlay_globals, overlay_bind_group) = globals_binding(&device, &layout);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("rotviz"),
             bind_group_layouts: &[Some(&layout)],
@@ -345,6 +349,8 @@ impl Renderer {
             globals,
             globals_layout: layout,
             bind_group,
+            overlay_globals,
+            overlay_bind_group,
             mesh_pipeline,
             line_pipelines,
             labels,
@@ -358,6 +364,8 @@ impl Renderer {
     /// on separate threads at once (a service's workers).
     pub fn sibling(&self) -> Self {
         let (globals, bind_group) = globals_binding(&self.device, &self.globals_layout);
+        let (overlay_globals, overlay_bind_group) =
+            globals_binding(&self.device, &self.globals_layout);
         Self {
             device: self.device.clone(),
             queue: self.queue.clone(),
@@ -367,6 +375,8 @@ impl Renderer {
             globals,
             globals_layout: self.globals_layout.clone(),
             bind_group,
+            overlay_globals,
+            overlay_bind_group,
             mesh_pipeline: self.mesh_pipeline.clone(),
             line_pipelines: self.line_pipelines.clone(),
             labels: Labels::new(
@@ -534,7 +544,7 @@ impl Renderer {
                 }
             }
         }
-        let passes = tessellate_lines(frame, view_proj, width, height);
+        let passes = tessellate_lines(&frame.lines, view_proj, width, height);
         let mut instances: Vec<SegmentInstance> = Vec::new();
         let mut ranges = Vec::new();
         for list in [&passes.visible, &passes.hidden, &passes.always] {
@@ -542,6 +552,22 @@ impl Renderer {
             instances.extend_from_slice(list);
             ranges.push(start..instances.len() as u32);
         }
+        // The overlay's lines are all "shown"; they follow in the same buffer.
+        let overlay_range = if frame.overlay.is_empty() {
+            0..0
+        } else {
+            let overlay_proj = overlay_projection(width, height);
+            let overlay = Globals {
+                view_proj: overlay_proj.to_cols_array_2d(),
+                ..globals
+            };
+            self.queue
+                .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
+            let passes = tessellate_lines(&frame.overlay, overlay_proj, width, height);
+            let start = instances.len() as u32;
+            instances.extend_from_slice(&passes.always);
+            start..instances.len() as u32
+        };
         self.labels
             .prepare(&self.device, &self.queue, frame, view_proj, width, height)?;
 
@@ -616,6 +642,11 @@ impl Renderer {
                         pass.set_pipeline(pipeline);
                         pass.draw(0..6, range);
                     }
+                }
+                if !overlay_range.is_empty() {
+                    pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+                    pass.set_pipeline(&self.line_pipelines[2]);
+                    pass.draw(0..6, overlay_range);
                 }
             }
             self.labels.render(&mut pass)?;

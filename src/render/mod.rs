@@ -10,7 +10,7 @@ use glam::{Mat4, Vec3, Vec4};
 
 pub use gpu::{Backend, PendingImage, Renderer};
 
-use crate::figure::{Frame, Hidden};
+use crate::figure::Hidden;
 
 /// Why rendering cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -63,6 +63,19 @@ pub(crate) struct LinePasses {
     pub visible: Vec<SegmentInstance>,
     pub hidden: Vec<SegmentInstance>,
     pub always: Vec<SegmentInstance>,
+}
+
+/// The matrix that takes a [`Frame::overlay`] point (pixels at 720 lines, from the top-left)
+/// to clip space, in front of everything.
+pub(crate) fn overlay_projection(width: u32, height: u32) -> Mat4 {
+    let per_pixel = height as f32 / 720.0;
+    let (sx, sy) = (2.0 * per_pixel / width as f32, 2.0 / 720.0);
+    Mat4::from_cols(
+        Vec4::new(sx, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, -sy, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 0.0, 0.0),
+        Vec4::new(-1.0, 1.0, 0.5, 1.0),
+    )
 }
 
 /// World to pixels (from the image's top-left, y down) through the matrix the shaders use.
@@ -162,14 +175,14 @@ pub(crate) fn caption_size(caption: &crate::figure::Caption, height: u32) -> f32
 /// Projects to pixels on the CPU (the same matrix the shader uses) so that dash patterns run on
 /// continuously along polylines and arrowheads can be cut out of the line's end.
 pub(crate) fn tessellate_lines(
-    frame: &Frame,
+    lines: &[crate::figure::Line],
     view_proj: Mat4,
     width: u32,
     height: u32,
 ) -> LinePasses {
     let to_px = pixel_projector(view_proj, width, height);
     let mut passes = LinePasses::default();
-    for line in &frame.lines {
+    for line in lines {
         if line.points.len() < 2 {
             continue;
         }

@@ -51,6 +51,11 @@ const PRESETS: &[Preset] = &[
         summary: "Example 14's flat box: the body cone rolls round the space cone inside it",
         source: include_str!("../../scenes/body-space-cones-oblate.toml"),
     },
+    Preset {
+        name: "spinor-turn",
+        summary: "a turn of 4π about one axis beside the Euler parameters: back at 2π, yet e₀ = −1",
+        source: include_str!("../../scenes/spinor-turn.toml"),
+    },
 ];
 
 /// All presets, in a fixed order.

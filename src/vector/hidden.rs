@@ -229,6 +229,7 @@ mod tests {
                 target: Vec3::ZERO,
                 up: Vec3::Y,
                 projection,
+                window: Camera::WHOLE,
             },
             light: Vec3::Z,
             meshes: vec![Mesh {
@@ -242,6 +243,7 @@ mod tests {
             label_halo: None,
             typeface: Default::default(),
             captions: vec![],
+            overlay: vec![],
         }
     }
 

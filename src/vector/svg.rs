@@ -13,7 +13,9 @@ use glam::{DVec3, Vec2, Vec3};
 use super::hidden::Occluders;
 use crate::figure::convex_hull;
 use crate::figure::{Color, Frame, Hidden};
-use crate::render::{ScreenLine, caption_size, label_placement, pixel_projector};
+use crate::render::{
+    ScreenLine, caption_size, label_placement, overlay_projection, pixel_projector,
+};
 
 /// Pieces of a line shorter than this (pixels) take the visibility of their neighbours: they
 /// come from faces that meet at the line, not from anything a reader could see.
@@ -144,7 +146,38 @@ fn draw(out: &mut String, frame: &Frame, width: u32, height: u32) {
             out.push_str("</g>\n");
         }
     }
+    draw_overlay(out, frame, width, height);
     draw_text(out, frame, view_proj, width, height);
+}
+
+/// The flat overlay (panels), over the figure, as the raster renderer draws it.
+fn draw_overlay(out: &mut String, frame: &Frame, width: u32, height: u32) {
+    if frame.overlay.is_empty() {
+        return;
+    }
+    let to_px = pixel_projector(overlay_projection(width, height), width, height);
+    let mut body = String::new();
+    for line in frame.overlay.iter().filter(|l| l.points.len() >= 2) {
+        let screen = ScreenLine::new(line, height, &to_px);
+        let run = Run {
+            points: screen.points.iter().map(|&p| to_px(p)).collect(),
+            travelled: 0.0,
+        };
+        stroke_path(
+            &mut body,
+            &run,
+            line.color,
+            1.0,
+            2.0 * screen.half_width,
+            screen.dash,
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<g class="overlay" fill="none" stroke-linecap="round" stroke-linejoin="round">"#
+    );
+    out.push_str(&body);
+    out.push_str("</g>\n");
 }
 
 /// The faces that look towards the eye (those the raster renderer keeps after culling), each

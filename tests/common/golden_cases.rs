@@ -44,6 +44,16 @@ pub fn cases() -> Vec<Case> {
             Preset("body-space-cones-oblate"),
             3.0,
         ),
+        c("spinor-turn", Preset("spinor-turn"), 4.0),
+        c(
+            "panels-below",
+            Toml(
+                "[body]\nhalf_extents = [1.0, 1.0, 0.5]\nmass = 3.0\n[motion]\ntype = \"torque_free\"\n\
+                 euler = [0.0, 0.3, 0.0]\nomega = [0.6, -0.2, 2.0]\nduration = 10.0\n\
+                 [figure.panels]\nseries = [\"omega\", \"energy\"]\nposition = \"below\"\nsize = 0.5\n",
+            ),
+            6.0,
+        ),
         c(
             "only-space-axes",
             SweepWith("box = false\nbody_axes = false\nline_of_nodes = false\nangle_arcs = false"),

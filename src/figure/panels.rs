@@ -1,0 +1,650 @@
+//! Time series beside the view (`[figure.panels]`) and alone (`rotviz plot`): ω in body axes,
+//! the energy and |L| over their starting values, the Euler angles, the Euler parameters. Drawn
+//! as flat lines and text in the same [`Frame`], so the raster and vector backends both draw
+//! them: axes, ticks, tick labels, a title with a legend, the curve traced so far over the
+//! whole curve faint, and a cursor at the frame's time.
+
+use glam::Vec3;
+
+use super::frame::{Caption, Color, Dash, Hidden, Line, Typeface};
+use crate::dynamics::Motion;
+use crate::rotation::EulerParameters;
+use crate::scene::{PanelPosition, PanelSpec, Series};
+
+/// Font size of tick labels and legends, pixels at 720 lines.
+const TEXT: f32 = 14.0;
+/// Font size of a panel's title.
+const TITLE: f32 = 16.0;
+
+/// The colours the panels draw in: the theme's axis hues, ink, L's colour, and whether
+/// curves must be told apart by dashes (the print theme's greys).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PanelColors {
+    pub axes: [Color; 3],
+    pub ink: Color,
+    pub momentum: Color,
+    pub dashed: bool,
+}
+
+#[derive(Debug, Clone)]
+struct Curve {
+    name: String,
+    color: Color,
+    values: Vec<f64>,
+}
+
+#[derive(Debug, Clone)]
+struct Plot {
+    title: &'static str,
+    curves: Vec<Curve>,
+    /// The value axis: from, to, and the ticks between (inclusive).
+    low: f64,
+    high: f64,
+    ticks: Vec<f64>,
+    decimals: usize,
+}
+
+/// The sampled series of a run, ready to draw at any instant.
+#[derive(Debug, Clone)]
+pub(crate) struct Panels {
+    position: PanelPosition,
+    size: f64,
+    times: Vec<f64>,
+    plots: Vec<Plot>,
+    colors: PanelColors,
+    time_ticks: Vec<f64>,
+    time_decimals: usize,
+}
+
+/// A rectangle in pixels at 720 lines: left, top, right, bottom.
+type Area = [f32; 4];
+
+impl Panels {
+    /// Samples `series` of `motion` over [0, duration].
+    pub fn new(
+        spec: &PanelSpec,
+        motion: &Motion,
+        duration: f64,
+        is_heavy_top: bool,
+        colors: PanelColors,
+    ) -> Self {
+        Self::of_series(
+            &spec.series,
+            spec.position,
+            spec.size,
+            motion,
+            duration,
+            is_heavy_top,
+            colors,
+        )
+    }
+
+    pub fn of_series(
+        series: &[Series],
+        position: PanelPosition,
+        size: f64,
+        motion: &Motion,
+        duration: f64,
+        is_heavy_top: bool,
+        colors: PanelColors,
+    ) -> Self {
+        // Enough samples that a curve looks smooth and that the Euler parameters, whose sign
+        // is carried from sample to sample, never jump by a half-turn between two.
+        let count = ((duration * 60.0).ceil() as usize).clamp(240, 4000);
+        let times: Vec<f64> = (0..=count)
+            .map(|k| duration * k as f64 / count as f64)
+            .collect();
+        let states: Vec<_> = times.iter().map(|&t| motion.state(t)).collect();
+        let plots = series
+            .iter()
+            .map(|s| plot_of(*s, &states, is_heavy_top, &colors))
+            .collect();
+        let (time_ticks, time_decimals) = nice_ticks(0.0, duration.max(1e-9), 5);
+        Panels {
+            position,
+            size,
+            times,
+            plots,
+            colors,
+            time_ticks: time_ticks
+                .into_iter()
+                .filter(|&t| t <= duration * (1.0 + 1e-9))
+                .collect(),
+            time_decimals,
+        }
+    }
+
+    /// The panels' part of an image `width` pixels wide at 720 lines (720 · aspect).
+    pub fn area(&self, width: f32) -> Area {
+        let f = self.size as f32;
+        match self.position {
+            PanelPosition::Right => [width * (1.0 - f), 0.0, width, 720.0],
+            PanelPosition::Below => [0.0, 720.0 * (1.0 - f), width, 720.0],
+        }
+    }
+
+    /// Draws the panels into `area` at time t (each curve traced to t and a cursor there), or
+    /// whole where t is `None`: lines into `overlay`, text into `captions`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw(
+        &self,
+        t: Option<f64>,
+        area: Area,
+        height: u32,
+        stacked: bool,
+        typeface: Typeface,
+        overlay: &mut Vec<Line>,
+        captions: &mut Vec<Caption>,
+    ) {
+        let n = self.plots.len() as f32;
+        let [x0, y0, x1, y1] = area;
+        for (i, plot) in self.plots.iter().enumerate() {
+            let k = i as f32;
+            let cell = if stacked {
+                let h = (y1 - y0) / n;
+                [x0, y0 + k * h, x1, y0 + (k + 1.0) * h]
+            } else {
+                let w = (x1 - x0) / n;
+                [x0 + k * w, y0, x0 + (k + 1.0) * w, y1]
+            };
+            let last = !stacked || i + 1 == self.plots.len();
+            self.draw_plot(plot, t, cell, height, last, typeface, overlay, captions);
+        }
+    }
+
+    /// Stacked (one above another) beside the view, side by side below it.
+    pub fn stacked(&self) -> bool {
+        self.position == PanelPosition::Right
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn draw_plot(
+        &self,
+        plot: &Plot,
+        t: Option<f64>,
+        cell: Area,
+        height: u32,
+        bottom: bool,
+        typeface: Typeface,
+        overlay: &mut Vec<Line>,
+        captions: &mut Vec<Caption>,
+    ) {
+        let ink = self.colors.ink;
+        let faint = ink.with_alpha(0.35);
+        // Small images draw text at no less than 8 pixels: the layout grows with it.
+        let k = (8.0 / (TEXT * height as f32 / 720.0)).max(1.0);
+        let text_size = TEXT * k;
+        let [cx0, cy0, cx1, cy1] = cell;
+        let tick_width = plot
+            .ticks
+            .iter()
+            .map(|v| text_width(&format_tick(*v, plot.decimals), typeface, text_size))
+            .fold(0.0f32, f32::max);
+        // The legend goes on the title's line where it fits, else on the line beneath.
+        let title_width = text_width(plot.title, typeface, TITLE * k);
+        let legend_width: f32 = plot
+            .curves
+            .iter()
+            .map(|c| (21.0 + 16.0) * k + text_width(&c.name, typeface, text_size))
+            .sum();
+        let left = cx0 + tick_width + 18.0 * k;
+        let right = cx1 - 28.0 * k;
+        let one_line = title_width + 20.0 * k + legend_width <= right - left;
+        let rect = [
+            left,
+            cy0 + k * if one_line { 30.0 } else { 48.0 },
+            right,
+            cy1 - k * if bottom { 50.0 } else { 34.0 },
+        ];
+        let [px0, py0, px1, py1] = rect;
+        if px1 - px0 < 20.0 || py1 - py0 < 20.0 {
+            return;
+        }
+        let duration = *self.times.last().unwrap_or(&1.0);
+        let (t, cursor) = match t {
+            Some(t) => (t, true),
+            None => (duration, false),
+        };
+        let x_of = |time: f64| px0 + (px1 - px0) * (time / duration.max(1e-12)) as f32;
+        let y_of = |v: f64| {
+            let f = ((v - plot.low) / (plot.high - plot.low)).clamp(0.0, 1.0) as f32;
+            py1 - (py1 - py0) * f
+        };
+        let flat = |points: Vec<[f32; 2]>, color: Color, width: f32, dash: Option<Dash>| Line {
+            points: points
+                .into_iter()
+                .map(|[x, y]| Vec3::new(x, y, 0.0))
+                .collect(),
+            color,
+            width,
+            dash,
+            hidden: Hidden::Shown,
+            arrow: None,
+        };
+        let text = |captions: &mut Vec<Caption>, s: String, x: f32, y: f32, size: f32, color| {
+            captions.push(Caption {
+                text: s,
+                position: [x, y],
+                color,
+                size,
+            })
+        };
+        text(
+            captions,
+            plot.title.into(),
+            px0,
+            cy0 + 6.0 * k,
+            TITLE * k,
+            ink,
+        );
+        let (mut x, y) = if one_line {
+            (px0 + title_width + 20.0 * k, cy0 + 16.0 * k)
+        } else {
+            (px0, cy0 + 34.0 * k)
+        };
+        for (j, curve) in plot.curves.iter().enumerate() {
+            overlay.push(flat(
+                vec![[x, y], [x + 16.0 * k, y]],
+                curve.color,
+                2.4,
+                self.dash(j),
+            ));
+            text(
+                captions,
+                curve.name.clone(),
+                x + 21.0 * k,
+                y - 9.0 * k,
+                text_size,
+                curve.color,
+            );
+            x += (21.0 + 16.0) * k + text_width(&curve.name, typeface, text_size);
+        }
+        // Grid lines at the ticks, then the frame.
+        for &v in &plot.ticks {
+            let y = y_of(v);
+            overlay.push(flat(
+                vec![[px0, y], [px1, y]],
+                ink.with_alpha(0.12),
+                1.0,
+                None,
+            ));
+            overlay.push(flat(vec![[px0 - 5.0 * k, y], [px0, y]], ink, 1.2, None));
+            let label = format_tick(v, plot.decimals);
+            let w = text_width(&label, typeface, text_size);
+            text(
+                captions,
+                label,
+                px0 - 8.0 * k - w,
+                y - 9.0 * k,
+                text_size,
+                ink,
+            );
+        }
+        for &time in &self.time_ticks {
+            let x = x_of(time);
+            overlay.push(flat(vec![[x, py1], [x, py1 + 5.0 * k]], ink, 1.2, None));
+            let label = format_tick(time, self.time_decimals);
+            let w = text_width(&label, typeface, text_size);
+            text(captions, label, x - 0.5 * w, py1 + 8.0 * k, text_size, ink);
+        }
+        if bottom {
+            let unit = "t / s";
+            let w = text_width(unit, typeface, text_size);
+            text(
+                captions,
+                unit.into(),
+                px1 - w,
+                py1 + 26.0 * k,
+                text_size,
+                faint,
+            );
+        }
+        overlay.push(flat(
+            vec![[px0, py0], [px1, py0], [px1, py1], [px0, py1], [px0, py0]],
+            ink,
+            1.2,
+            None,
+        ));
+        // Each curve whole and faint, then traced to t.
+        let traced = self.times.partition_point(|&s| s <= t);
+        for (j, curve) in plot.curves.iter().enumerate() {
+            let points = |upto: usize| -> Vec<[f32; 2]> {
+                self.times[..upto]
+                    .iter()
+                    .zip(&curve.values)
+                    .map(|(&s, &v)| [x_of(s), y_of(v)])
+                    .collect()
+            };
+            if cursor {
+                let all = points(self.times.len());
+                overlay.push(flat(all, curve.color.with_alpha(0.28), 1.6, self.dash(j)));
+            }
+            let mut now = points(traced);
+            if traced < self.times.len() && traced > 0 {
+                // The last piece ends at t exactly.
+                let (a, b) = (traced - 1, traced);
+                let f = (t - self.times[a]) / (self.times[b] - self.times[a]);
+                let v = curve.values[a] + (curve.values[b] - curve.values[a]) * f;
+                now.push([x_of(t), y_of(v)]);
+            }
+            if now.len() >= 2 {
+                overlay.push(flat(now, curve.color, 2.4, self.dash(j)));
+            }
+        }
+        if cursor {
+            let x = x_of(t.clamp(0.0, duration));
+            overlay.push(flat(
+                vec![[x, py0], [x, py1]],
+                ink.with_alpha(0.55),
+                1.2,
+                None,
+            ));
+        }
+    }
+
+    /// Curves after the first are dashed where colour cannot tell them apart.
+    fn dash(&self, j: usize) -> Option<Dash> {
+        let patterns = [
+            None,
+            Some(Dash { on: 8.0, off: 4.0 }),
+            Some(Dash { on: 2.5, off: 3.5 }),
+            Some(Dash { on: 10.0, off: 3.0 }),
+        ];
+        if self.colors.dashed {
+            patterns[j % patterns.len()]
+        } else {
+            None
+        }
+    }
+}
+
+fn plot_of(
+    series: Series,
+    states: &[crate::dynamics::State],
+    is_heavy_top: bool,
+    colors: &PanelColors,
+) -> Plot {
+    let [x, y, z] = colors.axes;
+    let curve = |name: &str, color: Color, values: Vec<f64>| Curve {
+        name: name.into(),
+        color,
+        values,
+    };
+    let (title, curves, least_span) = match series {
+        Series::Omega => {
+            let of = |i: usize| states.iter().map(|s| s.omega[i]).collect::<Vec<_>>();
+            (
+                "ω in body axes (rad/s)",
+                vec![
+                    curve("ω₁", x, of(0)),
+                    curve("ω₂", y, of(1)),
+                    curve("ω₃", z, of(2)),
+                ],
+                1e-3,
+            )
+        }
+        Series::Energy => {
+            let energy: Vec<f64> = states.iter().map(|s| s.energy).collect();
+            let momentum: Vec<f64> = states.iter().map(|s| s.angular_momentum.length()).collect();
+            let (e, e_name) = relative(&energy, if is_heavy_top { "E" } else { "T" });
+            let (l, l_name) = relative(&momentum, "|L|");
+            (
+                "conserved quantities",
+                vec![
+                    curve(&e_name, colors.ink, e),
+                    curve(&l_name, colors.momentum, l),
+                ],
+                0.1,
+            )
+        }
+        Series::Euler => {
+            let angle = |i: usize, unwrap: bool| {
+                let mut out: Vec<f64> = Vec::with_capacity(states.len());
+                for s in states {
+                    let mut v = s.euler.to_array()[i].to_degrees();
+                    if unwrap && let Some(&last) = out.last() {
+                        v += 360.0 * ((last - v) / 360.0).round();
+                    }
+                    out.push(v);
+                }
+                out
+            };
+            (
+                "Euler angles (degrees)",
+                vec![
+                    curve("φ", z, angle(0, true)),
+                    curve("θ", x, angle(1, false)),
+                    curve("ψ", y, angle(2, true)),
+                ],
+                10.0,
+            )
+        }
+        Series::EulerParameters => {
+            let mut params: Vec<[f64; 4]> = Vec::with_capacity(states.len());
+            for s in states {
+                let mut e = EulerParameters::from_matrix(s.orientation).to_array();
+                match params.last() {
+                    // Carried along: the side of the double cover the motion is on.
+                    Some(last) if dot4(last, &e) < 0.0 => e = e.map(|c| -c),
+                    None if e[0] < 0.0 => e = e.map(|c| -c),
+                    _ => {}
+                }
+                params.push(e);
+            }
+            let of = |i: usize| params.iter().map(|e| e[i]).collect::<Vec<_>>();
+            (
+                "Euler parameters",
+                vec![
+                    curve("e₀", colors.ink, of(0)),
+                    curve("e₁", x, of(1)),
+                    curve("e₂", y, of(2)),
+                    curve("e₃", z, of(3)),
+                ],
+                0.2,
+            )
+        }
+    };
+    let (mut low, mut high) = curves
+        .iter()
+        .flat_map(|c| c.values.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !(low.is_finite() && high.is_finite()) {
+        (low, high) = (-1.0, 1.0);
+    }
+    if high - low < least_span {
+        let mid = 0.5 * (low + high);
+        (low, high) = (mid - 0.5 * least_span, mid + 0.5 * least_span);
+    } else {
+        // A little room, so that no curve runs along the frame.
+        let pad = 0.04 * (high - low);
+        (low, high) = (low - pad, high + pad);
+    }
+    if series == Series::EulerParameters {
+        // Bounded by 1 in size: the same axis for every motion.
+        (low, high) = (-1.1, 1.1);
+    }
+    let (ticks, decimals) = nice_ticks(low, high, 4);
+    let span = high - low;
+    let ticks = ticks
+        .into_iter()
+        .filter(|v| (low - 1e-9 * span..=high + 1e-9 * span).contains(v))
+        .collect();
+    Plot {
+        title,
+        curves,
+        low,
+        high,
+        ticks,
+        decimals,
+    }
+}
+
+fn dot4(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Values over their value at t = 0 (over their largest where that is 0), named so, with the
+/// largest relative drift from 1 in the name.
+fn relative(values: &[f64], name: &str) -> (Vec<f64>, String) {
+    let first = values.first().copied().unwrap_or(0.0);
+    let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (reference, over) = if first.abs() > 1e-12 * largest {
+        (first, format!("{name}/{name}₀"))
+    } else {
+        (largest.max(f64::MIN_POSITIVE), format!("{name}/max"))
+    };
+    let out: Vec<f64> = values.iter().map(|v| v / reference).collect();
+    let drift = out.iter().fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
+    let drift = if drift == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{drift:.1e}")
+    };
+    (out, format!("{over}  drift {drift}"))
+}
+
+/// About `count` round ticks covering [low, high], and the decimals they need.
+fn nice_ticks(low: f64, high: f64, count: usize) -> (Vec<f64>, usize) {
+    let span = (high - low).max(1e-300);
+    let raw = span / count.max(1) as f64;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * magnitude)
+        .find(|s| *s >= raw * (1.0 - 1e-9))
+        .unwrap_or(10.0 * magnitude);
+    let first = (low / step + 1e-9).floor() * step;
+    let mut ticks = Vec::new();
+    let mut k = 0;
+    loop {
+        let v = first + step * k as f64;
+        ticks.push(if v.abs() < step * 1e-9 { 0.0 } else { v });
+        if v >= high - step * 1e-9 || k > 50 {
+            break;
+        }
+        k += 1;
+    }
+    // 2.5 × 10ᵏ needs one digit more than its magnitude.
+    let decimals =
+        -(step.log10().floor() as i32) + i32::from((step / magnitude - 2.5).abs() < 1e-9);
+    (ticks, decimals.clamp(0, 12) as usize)
+}
+
+fn format_tick(v: f64, decimals: usize) -> String {
+    // A typographic minus, as in print.
+    format!("{v:.decimals$}").replace('-', "−")
+}
+
+/// A line of text's width in pixels at `size`.
+fn text_width(text: &str, typeface: Typeface, size: f32) -> f32 {
+    super::layout::text_advance(text, typeface) * size
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        let (t, d) = nice_ticks(0.0, 10.0, 5);
+        assert_eq!(t, vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        assert_eq!(d, 0);
+        let (t, d) = nice_ticks(-0.93, 0.97, 4);
+        assert_eq!(d, 1);
+        assert!(t[0] <= -0.93 && *t.last().unwrap() >= 0.97);
+        assert!(t.contains(&0.0));
+        let (_, d) = nice_ticks(0.95, 1.05, 4);
+        assert_eq!(d, 3, "steps of 0.025");
+        assert_eq!(format_tick(-0.5, 1), "−0.5");
+    }
+
+    fn colors() -> PanelColors {
+        PanelColors {
+            axes: [Color::WHITE; 3],
+            ink: Color::WHITE,
+            momentum: Color::WHITE,
+            dashed: false,
+        }
+    }
+
+    fn panels_of(preset: &str, series: &[Series]) -> (Panels, crate::scene::Scene) {
+        let scene = crate::scene::preset(preset).unwrap();
+        let motion = scene.build_motion().unwrap();
+        let p = Panels::of_series(
+            series,
+            PanelPosition::Right,
+            0.4,
+            &motion,
+            scene.duration,
+            false,
+            colors(),
+        );
+        (p, scene)
+    }
+
+    /// The chapter's Cayley–Klein point: a turn of 2π brings the box back but changes the sign
+    /// of every Euler parameter; 4π brings both back.
+    #[test]
+    fn the_euler_parameters_change_sign_over_one_turn_and_return_over_two() {
+        let (p, scene) = panels_of("spinor-turn", &[Series::EulerParameters]);
+        let motion = scene.build_motion().unwrap();
+        let at = |t: f64| {
+            let k = p.times.iter().position(|&s| (s - t).abs() < 1e-9).unwrap();
+            p.plots[0]
+                .curves
+                .iter()
+                .map(|c| c.values[k])
+                .collect::<Vec<_>>()
+        };
+        let identity = |t: f64| {
+            let d = motion.orientation(t) - glam::DMat3::IDENTITY;
+            [d.x_axis, d.y_axis, d.z_axis]
+                .iter()
+                .map(|c| c.abs().max_element())
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            identity(4.0) < 1e-12 && identity(8.0) < 1e-12,
+            "the box is back"
+        );
+        let (start, one, two) = (at(0.0), at(4.0), at(8.0));
+        assert!((start[0] - 1.0).abs() < 1e-12);
+        assert!((one[0] + 1.0).abs() < 1e-12, "e₀ at 2π: {one:?}");
+        assert!((two[0] - 1.0).abs() < 1e-12, "e₀ at 4π: {two:?}");
+        // e₀ = cos(χ/2) all along.
+        for (k, &t) in p.times.iter().enumerate() {
+            let chi = std::f64::consts::FRAC_PI_2 * t;
+            assert!((p.plots[0].curves[0].values[k] - (0.5 * chi).cos()).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn torque_free_motion_conserves_energy_and_momentum_to_rounding_in_the_plot() {
+        for preset in ["ex14-symmetric-box", "tennis-racket", "poinsot"] {
+            let (p, _) = panels_of(preset, &[Series::Energy]);
+            for curve in &p.plots[0].curves {
+                let drift = curve
+                    .values
+                    .iter()
+                    .fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
+                assert!(drift < 1e-13, "{preset}: {} drifts {drift:e}", curve.name);
+            }
+        }
+    }
+
+    #[test]
+    fn relative_values_name_their_drift() {
+        let (v, name) = relative(&[2.0, 2.0, 2.002], "T");
+        assert_eq!(v, vec![1.0, 1.0, 1.001]);
+        assert!(
+            name.starts_with("T/T₀") && name.ends_with("1.0e-3"),
+            "{name}"
+        );
+        let (v, name) = relative(&[0.0, 1.0, 4.0], "T");
+        assert_eq!(v, vec![0.0, 0.25, 1.0]);
+        assert!(name.starts_with("T/max"), "{name}");
+    }
+}

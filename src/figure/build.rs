@@ -1,7 +1,7 @@
 //! Builds the [`Frame`] of one instant.
 
 mod constructions;
-pub use constructions::{Poinsot, cone_angles, symmetry_axis};
+pub use constructions::{PointVelocities, Poinsot, cone_angles, point_velocities, symmetry_axis};
 
 use std::f64::consts::PI;
 
@@ -71,6 +71,10 @@ fn palette(theme: Theme) -> Palette {
                     Element::InvariablePlane => (Color([0.55, 0.58, 0.62, 0.35]), 0.0),
                     Element::Polhode => (rgb(NODES), 2.6),
                     Element::Herpolhode => (rgb(POLHODE_TRACE), 2.6),
+                    Element::Position => (rgb(INK), 2.6),
+                    Element::BodyRate => (rgb(Y_HUE), 2.8),
+                    Element::Transport => (rgb(OMEGA), 2.8),
+                    Element::SpaceRate => (rgb(POLHODE_TRACE), 3.2),
                 };
                 (c, w, None)
             },
@@ -103,6 +107,10 @@ fn palette(theme: Theme) -> Palette {
                     Element::InvariablePlane => (Color([0.60, 0.64, 0.70, 0.30]), 0.0),
                     Element::Polhode => (paler(NODES, 0.2), 2.6),
                     Element::Herpolhode => (paler(POLHODE_TRACE, 0.45), 2.6),
+                    Element::Position => (Color([0.90, 0.90, 0.90, 1.0]), 2.6),
+                    Element::BodyRate => (paler(Y_HUE, 0.15), 2.8),
+                    Element::Transport => (paler(OMEGA, 0.1), 2.8),
+                    Element::SpaceRate => (paler(POLHODE_TRACE, 0.45), 3.2),
                 };
                 (c, w, None)
             },
@@ -131,6 +139,10 @@ fn palette(theme: Theme) -> Palette {
                     Element::InvariablePlane => (grey(0.85).with_alpha(0.6), 0.0, None),
                     Element::Polhode => (grey(0.1), 2.4, None),
                     Element::Herpolhode => (grey(0.1), 2.4, dash(7.0, 4.0)),
+                    Element::Position => (grey(0.1), 2.4, None),
+                    Element::BodyRate => (grey(0.35), 2.6, dash(8.0, 4.0)),
+                    Element::Transport => (grey(0.35), 2.6, dash(3.0, 3.0)),
+                    Element::SpaceRate => (grey(0.0), 3.2, None),
                 }
             },
         },
@@ -238,6 +250,11 @@ pub struct Figure {
     camera: Camera,
     /// `[figure.panels]`, sampled over the run.
     panels: Option<super::Panels>,
+    /// Arrows of the moving point's velocities per unit of speed: the fastest is 0.8 of a
+    /// body axis.
+    velocity_scale: f64,
+    /// The motion's length in seconds.
+    duration: f64,
 }
 
 impl Figure {
@@ -273,7 +290,25 @@ impl Figure {
             height: scene.output.size[1],
             camera: camera_for(&scene.figure, space_axis, aspect),
             panels: None,
+            velocity_scale: 0.0,
+            duration: scene.duration,
         };
+        if let Some(point) = scene.figure.moving_point {
+            let fastest = (0..=200)
+                .map(|k| {
+                    let t = scene.duration * k as f64 / 200.0;
+                    let v = point_velocities(point, &motion.state(t), t);
+                    [v.body, v.transport, v.space]
+                        .iter()
+                        .fold(0.0f64, |m, d| m.max(d.length()))
+                })
+                .fold(0.0f64, f64::max);
+            figure.velocity_scale = if fastest > 0.0 {
+                0.8 * figure.body_axis / fastest
+            } else {
+                0.0
+            };
+        }
         if let Some(spec) = &scene.figure.panels {
             let is_top = matches!(scene.motion, MotionSpec::HeavyTop { .. });
             let colors = figure.panel_colors();
@@ -653,6 +688,9 @@ impl Figure {
         }
         if s.cones {
             self.cones(&state, &mut meshes, &mut labels);
+        }
+        if let Some(point) = s.moving_point {
+            self.moving_point(point, &state, motion, t, &mut lines, &mut labels);
         }
         if s.omega && self.omega_scale > 0.0 {
             let w = self.omega_tip(&state, to_space);

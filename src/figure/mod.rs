@@ -12,7 +12,9 @@ mod layout;
 mod panels;
 mod view;
 
-pub use build::{Figure, FrameSequence, Poinsot, cone_angles, symmetry_axis};
+pub use build::{
+    Figure, FrameSequence, PointVelocities, Poinsot, cone_angles, point_velocities, symmetry_axis,
+};
 pub(crate) use layout::convex_hull;
 pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};
 pub(crate) use panels::{PanelColors, Panels};

@@ -73,6 +73,38 @@ pub(super) struct RawFigure {
     pub poinsot: Option<bool>,
     pub cones: Option<bool>,
     pub panels: Option<RawPanels>,
+    pub moving_point: Option<RawMovingPoint>,
+}
+
+/// `[figure.moving_point]` as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMovingPoint {
+    pub start: Array<f64, 3>,
+    pub velocity: Array<f64, 3>,
+}
+
+/// A point moving at a constant velocity through the body (Example 11): r in body axes is
+/// `start + velocity · t`, in scene lengths and per second.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MovingPoint {
+    pub start: [f64; 3],
+    pub velocity: [f64; 3],
+}
+
+fn resolve_moving_point(raw: &Option<RawMovingPoint>) -> Result<Option<MovingPoint>, String> {
+    let Some(raw) = raw else { return Ok(None) };
+    for (key, v) in [("start", raw.start.0), ("velocity", raw.velocity.0)] {
+        if v.iter().any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH)) {
+            return Err(format!(
+                "`figure.moving_point.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"
+            ));
+        }
+    }
+    Ok(Some(MovingPoint {
+        start: raw.start.0,
+        velocity: raw.velocity.0,
+    }))
 }
 
 /// `[figure.panels]` as written.
@@ -480,10 +512,14 @@ pub enum Element {
     Herpolhode,
     BodyCone,
     SpaceCone,
+    Position,
+    BodyRate,
+    Transport,
+    SpaceRate,
 }
 
 impl Element {
-    pub const ALL: [Element; 23] = [
+    pub const ALL: [Element; 27] = [
         Element::SpaceX,
         Element::SpaceY,
         Element::SpaceZ,
@@ -507,6 +543,10 @@ impl Element {
         Element::Herpolhode,
         Element::BodyCone,
         Element::SpaceCone,
+        Element::Position,
+        Element::BodyRate,
+        Element::Transport,
+        Element::SpaceRate,
     ];
 
     /// The name in `[figure.style.NAME]`.
@@ -535,6 +575,10 @@ impl Element {
             Element::Herpolhode => "herpolhode",
             Element::BodyCone => "body_cone",
             Element::SpaceCone => "space_cone",
+            Element::Position => "position",
+            Element::BodyRate => "body_rate",
+            Element::Transport => "transport",
+            Element::SpaceRate => "space_rate",
         }
     }
 }
@@ -578,10 +622,14 @@ pub(super) struct RawStyle {
     pub herpolhode: Option<RawElementStyle>,
     pub body_cone: Option<RawElementStyle>,
     pub space_cone: Option<RawElementStyle>,
+    pub position: Option<RawElementStyle>,
+    pub body_rate: Option<RawElementStyle>,
+    pub transport: Option<RawElementStyle>,
+    pub space_rate: Option<RawElementStyle>,
 }
 
 impl RawStyle {
-    fn elements(self) -> [(Element, Option<RawElementStyle>); 23] {
+    fn elements(self) -> [(Element, Option<RawElementStyle>); 27] {
         [
             (Element::SpaceX, self.space_x),
             (Element::SpaceY, self.space_y),
@@ -606,6 +654,10 @@ impl RawStyle {
             (Element::Herpolhode, self.herpolhode),
             (Element::BodyCone, self.body_cone),
             (Element::SpaceCone, self.space_cone),
+            (Element::Position, self.position),
+            (Element::BodyRate, self.body_rate),
+            (Element::Transport, self.transport),
+            (Element::SpaceRate, self.space_rate),
         ]
     }
 }
@@ -747,6 +799,8 @@ pub struct FigureSpec {
     pub cones: bool,
     /// `[figure.panels]`: time series beside the view.
     pub panels: Option<PanelSpec>,
+    /// `[figure.moving_point]`: a point moving through the body, with its velocities.
+    pub moving_point: Option<MovingPoint>,
 }
 
 impl FigureSpec {
@@ -826,6 +880,7 @@ impl FigureSpec {
             line_gaps: raw.line_gaps.unwrap_or(true),
             poinsot: raw.poinsot.unwrap_or(false),
             cones: raw.cones.unwrap_or(false),
+            moving_point: resolve_moving_point(&raw.moving_point)?,
             panels: resolve_panels(raw.panels)?,
             typeface: match raw.font.as_deref() {
                 None | Some("sans") => crate::figure::Typeface::Sans,

@@ -18,8 +18,8 @@ use crate::dynamics::{
 use crate::rotation::{EulerAngles, EulerRates, body_omega};
 
 pub use figure_spec::{
-    Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, PanelPosition,
-    PanelSpec, Series, Style, TextNote, Theme, TrailOf,
+    Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, MovingPoint,
+    PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf,
 };
 pub use presets::{Preset, preset, presets};
 

@@ -56,6 +56,11 @@ const PRESETS: &[Preset] = &[
         summary: "a turn of 4π about one axis beside the Euler parameters: back at 2π, yet e₀ = −1",
         source: include_str!("../../scenes/spinor-turn.toml"),
     },
+    Preset {
+        name: "rotating-frame",
+        summary: "Example 11: a point moving through a turning body; (dr/dt) space = (dr/dt) body + ω × r at its tip",
+        source: include_str!("../../scenes/rotating-frame.toml"),
+    },
 ];
 
 /// All presets, in a fixed order.

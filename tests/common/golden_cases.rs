@@ -45,6 +45,7 @@ pub fn cases() -> Vec<Case> {
             3.0,
         ),
         c("spinor-turn", Preset("spinor-turn"), 4.0),
+        c("rotating-frame", Preset("rotating-frame"), 6.0),
         c(
             "panels-below",
             Toml(

@@ -3,10 +3,10 @@
 
 use glam::{DMat3, DVec3};
 
-use super::{Figure, LINE, Look, NOTE, any_perpendicular, v};
+use super::{Figure, LINE, Look, NOTE, VECTOR, any_perpendicular, v};
 use crate::dynamics::{Motion, State};
 use crate::figure::frame::{Label, Line, Mesh};
-use crate::scene::Element;
+use crate::scene::{Element, MovingPoint};
 
 /// Poinsot's construction at one instant, in figure units. The inertia ellipsoid is
 /// xᵀ I x = κ² in body axes (semi-axes κ/√Iᵢ); ω/√(2T), scaled by κ, lies on it, and its
@@ -68,6 +68,32 @@ pub fn cone_angles(moments: DVec3, omega_body: DVec3, axis: usize) -> (f64, f64)
     let angle = |a: DVec3, b: DVec3| a.cross(b).length().atan2(a.dot(b));
     let e = DVec3::AXES[axis] * omega_body[axis].signum();
     (angle(omega_body, e), angle(omega_body, l))
+}
+
+/// Example 11 at one instant, in space axes: where the moving point is, its velocity as the body
+/// sees it (turned into space), the body's turning carrying it (ω × r), and the sum, its velocity
+/// as space sees it: (dr/dt)_space = (dr/dt)_body + ω × r.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointVelocities {
+    pub position: DVec3,
+    pub body: DVec3,
+    pub transport: DVec3,
+    pub space: DVec3,
+}
+
+/// The moving point's position and velocities at t, in space axes.
+pub fn point_velocities(point: MovingPoint, state: &State, t: f64) -> PointVelocities {
+    let to_space = state.orientation.transpose();
+    let [start, velocity] = [point.start, point.velocity].map(DVec3::from_array);
+    let position = to_space * (start + velocity * t);
+    let body = to_space * velocity;
+    let transport = (to_space * state.omega).cross(position);
+    PointVelocities {
+        position,
+        body,
+        transport,
+        space: body + transport,
+    }
 }
 
 /// Rows × columns of the ellipsoid's latitude–longitude mesh.
@@ -207,6 +233,65 @@ impl Figure {
                 self.beyond(rim - axis * slant, 4.0),
                 NOTE,
             );
+        }
+    }
+
+    /// Example 11: r to the moving point, its path through the body (fixed in the body, so it
+    /// turns with it) and its path in space (over the trail's time), and at its tip the three
+    /// velocities, the parallelogram (dr/dt)_space = (dr/dt)_body + ω × r.
+    pub(super) fn moving_point(
+        &self,
+        point: MovingPoint,
+        state: &State,
+        motion: &Motion,
+        t: f64,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let to_space = state.orientation.transpose();
+        let now = point_velocities(point, state, t);
+        let p = now.position;
+        let r = self.look(Element::Position, "r");
+        lines.push(self.arrow_line(DVec3::ZERO, p, &r, 0.8));
+        self.label_as(labels, p * 0.55, &r, self.beyond(any_perpendicular(p), 3.0), LINE);
+        // The straight path through the body over the whole run, as the body carries it now.
+        let [start, velocity] = [point.start, point.velocity].map(DVec3::from_array);
+        let end = start + velocity * self.duration;
+        let mut path = self.curve(vec![to_space * start, to_space * end], &r, 0.5);
+        path.width *= 0.5;
+        path.dash = Some(crate::figure::Dash { on: 3.0, off: 4.0 });
+        lines.push(path);
+        // The path in space, over the trail's time.
+        let from = (t - self.spec.trail_duration).max(0.0);
+        if t > from {
+            let samples =
+                (((t - from) * crate::scene::TRAIL_SAMPLES_PER_SECOND).ceil() as usize).max(1);
+            let traced: Vec<DVec3> = (0..=samples)
+                .map(|i| {
+                    let ti = from + (t - from) * i as f64 / samples as f64;
+                    point_velocities(point, &motion.state(ti), ti).position
+                })
+                .collect();
+            let look = self.look(Element::Trail, "");
+            lines.push(self.curve(traced, &look, 0.5));
+        }
+        if self.velocity_scale <= 0.0 {
+            return;
+        }
+        let k = self.velocity_scale;
+        let arrows = [
+            (Element::BodyRate, "(dr/dt) body", p, now.body),
+            (Element::Transport, "ω × r", p + now.body * k, now.transport),
+            (Element::SpaceRate, "(dr/dt) space", p, now.space),
+        ];
+        for (element, name, from, d) in arrows {
+            if d.length() * k < 1e-6 {
+                continue;
+            }
+            let look = self.look(element, name);
+            let tip = from + d * k;
+            lines.push(self.arrow_line(from, tip, &look, 0.8));
+            self.label_as(labels, tip, &look, self.beyond(d, 3.0), VECTOR);
         }
     }
 
@@ -418,6 +503,35 @@ mod tests {
                         .iter()
                         .all(|&q| plane_at(q) < 1e-3 * p.scale)
                 );
+            }
+        }
+    }
+
+    /// Example 11: the velocity of the moving point as space sees it is the derivative of its
+    /// position in space, (dr/dt)_space = (dr/dt)_body + ω × r, for a uniform turn and for a
+    /// tumbling torque-free body alike.
+    #[test]
+    fn the_moving_points_space_velocity_is_the_derivative_of_its_position() {
+        let point = MovingPoint {
+            start: [-0.8, 0.9, 0.35],
+            velocity: [0.2, -0.05, 0.1],
+        };
+        for name in ["rotating-frame", "tennis-racket", "heavy-top"] {
+            let scene = crate::scene::preset(name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            for k in 1..20 {
+                let t = 0.37 * k as f64;
+                let at = |t: f64| point_velocities(point, &motion.state(t), t);
+                let h = 1e-5;
+                let derivative = (at(t + h).position - at(t - h).position) / (2.0 * h);
+                let v = at(t);
+                let scale = v.space.length().max(1.0);
+                assert!(
+                    (derivative - v.space).length() < 1e-6 * scale,
+                    "{name} at {t}: {derivative} vs {}",
+                    v.space
+                );
+                assert!((v.space - v.body - v.transport).length() < 1e-12 * scale);
             }
         }
     }

@@ -35,9 +35,11 @@ fn cross_tolerance(case: &str) -> Tolerance {
     // Measured: dark, light-on-dark anti-aliasing differs between linear-light and sRGB
     // blending; curved surfaces, wgpu shades them smoothly and SVG fills each once in one tone
     // (2 606–3 862 px over 0.2 at 320×180).
+    // rotating-frame: a half-transparent trail over a translucent plate, and a line of text
+    // (2 123 px).
     let curved = matches!(
         case,
-        "poinsot" | "body-space-cones" | "body-space-cones-oblate"
+        "poinsot" | "body-space-cones" | "body-space-cones-oblate" | "rotating-frame"
     );
     // Panels: many thin lines and small text, where linear-light and sRGB anti-aliasing differ
     // most (FLIP mean 0.041–0.043, 3 729–3 874 px over 0.2); their geometry, text removed,

@@ -1,7 +1,7 @@
 //! Builds the [`Frame`] of one instant.
 
 mod constructions;
-pub use constructions::{PointVelocities, Poinsot, cone_angles, point_velocities, symmetry_axis};
+pub use constructions::{Poinsot, PointVelocities, cone_angles, point_velocities, symmetry_axis};
 
 use std::f64::consts::PI;
 

@@ -13,7 +13,7 @@ mod panels;
 mod view;
 
 pub use build::{
-    Figure, FrameSequence, PointVelocities, Poinsot, cone_angles, point_velocities, symmetry_axis,
+    Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities, symmetry_axis,
 };
 pub(crate) use layout::convex_hull;
 pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};

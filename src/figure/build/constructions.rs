@@ -253,7 +253,13 @@ impl Figure {
         let p = now.position;
         let r = self.look(Element::Position, "r");
         lines.push(self.arrow_line(DVec3::ZERO, p, &r, 0.8));
-        self.label_as(labels, p * 0.55, &r, self.beyond(any_perpendicular(p), 3.0), LINE);
+        self.label_as(
+            labels,
+            p * 0.55,
+            &r,
+            self.beyond(any_perpendicular(p), 3.0),
+            LINE,
+        );
         // The straight path through the body over the whole run, as the body carries it now.
         let [start, velocity] = [point.start, point.velocity].map(DVec3::from_array);
         let end = start + velocity * self.duration;
@@ -280,9 +286,9 @@ impl Figure {
         }
         let k = self.velocity_scale;
         let arrows = [
-            (Element::BodyRate, "(dr/dt) body", p, now.body),
+            (Element::BodyRate, "v′", p, now.body),
             (Element::Transport, "ω × r", p + now.body * k, now.transport),
-            (Element::SpaceRate, "(dr/dt) space", p, now.space),
+            (Element::SpaceRate, "v", p, now.space),
         ];
         for (element, name, from, d) in arrows {
             if d.length() * k < 1e-6 {

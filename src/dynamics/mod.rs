@@ -14,7 +14,9 @@ pub use heavy_top::{BlowUp, HeavyTop, TopParameters};
 pub use inertia::{
     InertiaError, box_moments, check_moments, kinetic_energy, parallel_axis, principal_axes,
 };
-pub use prescribed::{ConstantRates, Easing, EulerSweep, EulerTheorem};
+pub use prescribed::{
+    ConstantRates, Easing, EulerSweep, EulerTheorem, RotationStep, RotationSteps,
+};
 pub use torque_free::TorqueFree;
 
 use crate::rotation::{Convention, EulerAngles, body_omega};
@@ -53,6 +55,10 @@ pub enum Motion {
         theorem: EulerTheorem,
         moments: DVec3,
     },
+    Rotations {
+        steps: RotationSteps,
+        moments: DVec3,
+    },
 }
 
 impl Motion {
@@ -63,7 +69,8 @@ impl Motion {
             Motion::HeavyTop(top) => top.parameters().moments,
             Motion::EulerSweep { moments, .. }
             | Motion::EulerRates { moments, .. }
-            | Motion::EulerTheorem { moments, .. } => *moments,
+            | Motion::EulerTheorem { moments, .. }
+            | Motion::Rotations { moments, .. } => *moments,
         }
     }
 
@@ -84,6 +91,7 @@ impl Motion {
             Motion::EulerSweep { sweep, .. } => sweep.angles_rates(t).0.matrix(),
             Motion::EulerRates { rates, .. } => rates.angles(t).matrix(),
             Motion::EulerTheorem { theorem, .. } => theorem.state(t).1,
+            Motion::Rotations { steps, .. } => steps.state(t).0,
         }
     }
 
@@ -110,6 +118,10 @@ impl Motion {
             Motion::EulerTheorem { theorem, .. } => {
                 let (angles, a, omega) = theorem.state(t);
                 (angles, a, omega, 0.0)
+            }
+            Motion::Rotations { steps, .. } => {
+                let (a, omega) = steps.state(t);
+                (None, a, omega, 0.0)
             }
             Motion::EulerRates { rates, .. } => {
                 let angles = rates.angles(t);

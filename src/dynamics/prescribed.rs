@@ -139,3 +139,148 @@ impl EulerTheorem {
         (None, a, omega)
     }
 }
+
+/// One finite rotation of a [`RotationSteps`]: by `angle` about a unit axis, fixed in space or
+/// the body's own (turned by the steps before).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotationStep {
+    pub axis: DVec3,
+    pub angle: f64,
+    pub body: bool,
+}
+
+/// Finite rotations one after another, each eased over an equal share of the duration
+/// (Examples 5 and 8: the order matters).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotationSteps {
+    pub steps: Vec<RotationStep>,
+    pub duration: f64,
+    pub easing: Easing,
+}
+
+impl RotationSteps {
+    /// The passive A and ω in body axes at t.
+    pub fn state(&self, t: f64) -> (DMat3, DVec3) {
+        let n = self.steps.len().max(1) as f64;
+        let share = self.duration / n;
+        // A of a rotation χ about u (passive: x_body = A x_space).
+        let passive = |u: DVec3, chi: f64| {
+            AxisAngle {
+                axis: Some(u),
+                angle: chi,
+            }
+            .matrix()
+        };
+        let mut a = DMat3::IDENTITY;
+        let mut omega = DVec3::ZERO;
+        for (i, step) in self.steps.iter().enumerate() {
+            let start = share * i as f64;
+            let (f, df) = self.easing.eval((t - start) / share);
+            if t < start {
+                break;
+            }
+            let turn = passive(step.axis, step.angle * f);
+            let rate = step.angle * df / share;
+            // The active rotations compose R = R₂R₁ about space axes and R = R₁R₂ about body
+            // axes; A is Rᵀ.
+            let during = t < start + share;
+            if step.body {
+                a = turn * a;
+                if during {
+                    omega = step.axis * rate;
+                }
+            } else {
+                a *= turn;
+                if during {
+                    omega = a * (step.axis * rate);
+                }
+            }
+        }
+        (a, omega)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn steps(list: &[(usize, f64, bool)]) -> RotationSteps {
+        RotationSteps {
+            steps: list
+                .iter()
+                .map(|&(i, angle, body)| RotationStep {
+                    axis: DVec3::AXES[i],
+                    angle,
+                    body,
+                })
+                .collect(),
+            duration: 2.0,
+            easing: Easing::Smoothstep,
+        }
+    }
+
+    fn distance(a: DMat3, b: DMat3) -> f64 {
+        let d = a - b;
+        [d.x_axis, d.y_axis, d.z_axis]
+            .iter()
+            .map(|c| c.length_squared())
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Examples 5 and 8: 90° about x then y is not y then x; for small angles δ, ε the two
+    /// orders differ by a term of order δε (the commutator), while each differs from the
+    /// identity at first order.
+    #[test]
+    fn finite_rotations_do_not_commute_and_small_ones_do_to_first_order() {
+        use std::f64::consts::FRAC_PI_2;
+        let xy = steps(&[(0, FRAC_PI_2, false), (1, FRAC_PI_2, false)])
+            .state(2.0)
+            .0;
+        let yx = steps(&[(1, FRAC_PI_2, false), (0, FRAC_PI_2, false)])
+            .state(2.0)
+            .0;
+        assert!(distance(xy, yx) > 1.0);
+        // x then y, active R = R_y R_x: body x′ ends along −z, y′ along x, z′ along −y; the
+        // rows of A are the body axes in space.
+        let rows = [xy.row(0), xy.row(1), xy.row(2)];
+        let want = [-DVec3::Z, DVec3::X, -DVec3::Y];
+        for (got, want) in rows.iter().zip(want) {
+            assert!((*got - want).length() < 1e-15, "{got} vs {want}");
+        }
+        for d in [1e-2, 1e-3, 1e-4] {
+            let a = steps(&[(0, d, false), (1, d, false)]).state(2.0).0;
+            let b = steps(&[(1, d, false), (0, d, false)]).state(2.0).0;
+            let apart = distance(a, b);
+            // ‖[Rx, Ry]‖ ≈ √2 δε: second order, while each is first order from the identity.
+            assert!((apart / (d * d) - 2f64.sqrt()).abs() < 0.05, "{d}: {apart}");
+            assert!(distance(a, DMat3::IDENTITY) > d);
+        }
+        // About the body's own axes the order reverses: x′ then y′ is y then x in space.
+        let body = steps(&[(0, FRAC_PI_2, true), (1, FRAC_PI_2, true)])
+            .state(2.0)
+            .0;
+        assert!(distance(body, yx) < 1e-14);
+    }
+
+    /// ω is the rate of the turn: A(t + h) ≈ (I − [ω]× h) A(t) (ω in body axes: Ȧ = −[ω]× A).
+    #[test]
+    fn the_angular_velocity_matches_the_turning() {
+        for body in [false, true] {
+            let motion = steps(&[(0, 1.2, body), (2, -0.7, body), (1, 2.0, body)]);
+            for k in 1..40 {
+                let t = 0.05 * k as f64;
+                let h = 1e-6;
+                let (a, w) = motion.state(t);
+                let da = (motion.state(t + h).0 - motion.state(t - h).0) * (0.5 / h);
+                let skew = DMat3::from_cols(
+                    DVec3::new(0.0, w.z, -w.y),
+                    DVec3::new(-w.z, 0.0, w.x),
+                    DVec3::new(w.y, -w.x, 0.0),
+                );
+                let want = -(skew * a);
+                assert!(distance(da, want) < 1e-6, "body {body} t {t}");
+            }
+        }
+    }
+}

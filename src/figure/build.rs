@@ -255,6 +255,19 @@ pub struct Figure {
     velocity_scale: f64,
     /// The motion's length in seconds.
     duration: f64,
+    /// `[[figure.views]]`, each with its own figure and motion.
+    views: Vec<ViewPart>,
+}
+
+/// One of several views: its figure and motion, where it sits in space (seen by the one
+/// camera), and its caption's place (pixels at 720 lines).
+#[derive(Debug, Clone)]
+struct ViewPart {
+    figure: Figure,
+    motion: Motion,
+    offset: DVec3,
+    caption: String,
+    caption_at: [f32; 2],
 }
 
 impl Figure {
@@ -292,6 +305,7 @@ impl Figure {
             panels: None,
             velocity_scale: 0.0,
             duration: scene.duration,
+            views: Vec::new(),
         };
         if let Some(point) = scene.figure.moving_point {
             let fastest = (0..=200)
@@ -327,7 +341,91 @@ impl Figure {
             figure.spec.elevation_deg = el;
             figure.camera = camera_for(&figure.spec, figure.space_axis, figure.aspect);
         }
+        if !scene.figure.views.is_empty() {
+            figure.lay_out_views(scene);
+        }
         figure
+    }
+
+    /// `[[figure.views]]`: a figure for each view, in a cell of a grid, all seen by one camera
+    /// (the same viewpoint for each, so that they compare), which is fitted to the grid.
+    fn lay_out_views(&mut self, scene: &Scene) {
+        let n = scene.figure.views.len() as u32;
+        let columns = scene.figure.views_per_row.clamp(1, n);
+        let rows = n.div_ceil(columns);
+        let [width, height] = scene.output.size;
+        let cell = [(width / columns).max(1), (height / rows).max(1)];
+        let easing = match &scene.motion {
+            MotionSpec::Rotations { easing, .. } => *easing,
+            _ => Default::default(),
+        };
+        let mut parts = Vec::new();
+        for (i, view) in scene.figure.views.iter().enumerate() {
+            let mut sub = scene.clone();
+            if let (Some(steps), MotionSpec::Rotations { .. }) = (&view.steps, &scene.motion) {
+                sub.motion = MotionSpec::Rotations {
+                    steps: steps.clone(),
+                    easing,
+                };
+            }
+            sub.figure.views.clear();
+            sub.figure.texts.clear();
+            sub.figure.auto_view = false;
+            sub.figure.azimuth_deg = self.spec.azimuth_deg;
+            sub.figure.elevation_deg = self.spec.elevation_deg;
+            sub.output.size = cell;
+            let Ok(motion) = sub.build_motion() else {
+                continue;
+            };
+            let figure = Figure::new(&sub, &motion);
+            parts.push((i as u32, figure, motion, view.caption.clone()));
+        }
+        let Some((_, first, _, _)) = parts.first() else {
+            return;
+        };
+        // One camera for all: the view's own, seeing `rows` cells high.
+        let mut camera = first.camera;
+        let (cell_height, grow) = match camera.projection {
+            Projection::Orthographic { height } => (height as f64, rows as f32),
+            Projection::Perspective { fov_y } => {
+                let distance = (camera.eye - camera.target).length();
+                (
+                    2.0 * distance as f64 * (0.5 * fov_y as f64).tan(),
+                    rows as f32,
+                )
+            }
+        };
+        match &mut camera.projection {
+            Projection::Orthographic { height } => *height *= grow,
+            Projection::Perspective { .. } => {
+                camera.eye = camera.target + (camera.eye - camera.target) * grow;
+            }
+        }
+        camera.window = self.camera.window;
+        let forward = (camera.target - camera.eye).normalize().as_dvec3();
+        let right = forward.cross(camera.up.as_dvec3()).normalize();
+        let up = right.cross(forward);
+        let cell_width = cell_height * cell[0] as f64 / cell[1] as f64;
+        let image_width = 720.0 * self.aspect as f32;
+        self.views = parts
+            .into_iter()
+            .map(|(i, figure, motion, caption)| {
+                let (column, row) = (i % columns, i / columns);
+                let across = column as f64 - 0.5 * (columns - 1) as f64;
+                let down = row as f64 - 0.5 * (rows - 1) as f64;
+                ViewPart {
+                    figure,
+                    motion,
+                    offset: right * (across * cell_width) - up * (down * cell_height),
+                    caption,
+                    caption_at: [
+                        column as f32 * image_width / columns as f32 + 16.0,
+                        row as f32 * 720.0 / rows as f32 + 12.0,
+                    ],
+                }
+            })
+            .collect();
+        self.camera = camera;
     }
 
     pub(super) fn spec(&self) -> &FigureSpec {
@@ -639,6 +737,75 @@ impl Figure {
     /// The frame at time t, its labels kept where `memory` (the frame before's) says while
     /// those spots stay free; `memory` becomes this frame's. See [`FrameSequence`].
     pub fn frame_remembering(&self, motion: &Motion, t: f64, memory: &mut LabelMemory) -> Frame {
+        let mut frame = if self.views.is_empty() {
+            self.contents(motion, t)
+        } else {
+            self.views_contents(t)
+        };
+        let s = &self.spec;
+        if let Some(panels) = &self.panels {
+            let area = panels.area(720.0 * self.aspect as f32);
+            panels.draw(
+                Some(t),
+                area,
+                self.height,
+                panels.stacked(),
+                s.typeface,
+                &mut frame.overlay,
+                &mut frame.captions,
+            );
+        }
+        if self.spec.line_gaps {
+            super::layout::gap_crossings(&mut frame, self.aspect as f32);
+        }
+        super::layout::place_labels(&mut frame, self.aspect as f32, memory);
+        frame
+    }
+
+    /// `[[figure.views]]`: each view's figure at t, moved to its place beside the others, with
+    /// its caption above it; one camera sees them all.
+    fn views_contents(&self, t: f64) -> Frame {
+        let mut frame = Frame {
+            meshes: Vec::new(),
+            lines: Vec::new(),
+            labels: Vec::new(),
+            ..self.contents_around(Vec::new(), Vec::new(), Vec::new())
+        };
+        for view in &self.views {
+            let part = view.figure.contents(&view.motion, t);
+            let shift = v(view.offset);
+            frame.meshes.extend(part.meshes.into_iter().map(|mut m| {
+                for triangle in &mut m.triangles {
+                    for p in triangle {
+                        *p += shift;
+                    }
+                }
+                m
+            }));
+            frame.lines.extend(part.lines.into_iter().map(|mut l| {
+                for p in &mut l.points {
+                    *p += shift;
+                }
+                l
+            }));
+            frame.labels.extend(part.labels.into_iter().map(|mut l| {
+                l.anchor += shift;
+                l
+            }));
+            if !view.caption.is_empty() {
+                frame.captions.push(crate::figure::Caption {
+                    text: view.caption.clone(),
+                    position: view.caption_at,
+                    color: self.ink(),
+                    size: (self.spec.label_size * 1.05) as f32,
+                });
+            }
+        }
+        frame
+    }
+
+    /// The figure of one body at t, before gaps and label layout.
+    fn contents(&self, motion: &Motion, t: f64) -> Frame {
         let state = motion.state(t);
         let s = &self.spec;
         let mut lines = Vec::new();
@@ -754,13 +921,19 @@ impl Figure {
                 });
             }
         }
+        self.contents_around(meshes, lines, labels)
+    }
+
+    /// A frame of these primitives with the figure's background, camera, light and text.
+    fn contents_around(&self, meshes: Vec<Mesh>, lines: Vec<Line>, labels: Vec<Label>) -> Frame {
+        let s = &self.spec;
         let background = self.background();
         let camera = self.camera;
         let toward_eye = (camera.eye - camera.target).normalize();
         let light =
             (toward_eye + Vec3::Z * 0.9 + toward_eye.cross(Vec3::Z).normalize_or_zero() * 0.6)
                 .normalize();
-        let mut frame = Frame {
+        Frame {
             background,
             camera,
             light,
@@ -784,24 +957,7 @@ impl Figure {
             overlay: Vec::new(),
             label_halo: (background.0[3] >= 1.0).then_some(background),
             typeface: s.typeface,
-        };
-        if let Some(panels) = &self.panels {
-            let area = panels.area(720.0 * self.aspect as f32);
-            panels.draw(
-                Some(t),
-                area,
-                self.height,
-                panels.stacked(),
-                s.typeface,
-                &mut frame.overlay,
-                &mut frame.captions,
-            );
         }
-        if self.spec.line_gaps {
-            super::layout::gap_crossings(&mut frame, self.aspect as f32);
-        }
-        super::layout::place_labels(&mut frame, self.aspect as f32, memory);
-        frame
     }
 
     /// The scene's own vectors, points and text (`[[figure.vector]]`, `[[figure.point]]`,

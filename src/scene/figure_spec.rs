@@ -74,6 +74,76 @@ pub(super) struct RawFigure {
     pub cones: Option<bool>,
     pub panels: Option<RawPanels>,
     pub moving_point: Option<RawMovingPoint>,
+    pub views: Option<Vec<RawView>>,
+    pub views_per_row: Option<u32>,
+}
+
+/// One of `[[figure.views]]` as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawView {
+    pub caption: Option<String>,
+    pub steps: Option<Vec<(String, f64)>>,
+}
+
+/// One of several views in one figure: its own rotations and caption.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewSpec {
+    pub caption: String,
+    /// The view's own `steps` (else the motion's).
+    pub steps: Option<Vec<crate::dynamics::RotationStep>>,
+}
+
+/// Most views in one figure.
+pub const MAX_VIEWS: usize = 16;
+
+fn resolve_views(raw: &RawFigure, motion_type: &str) -> Result<(Vec<ViewSpec>, u32), String> {
+    let Some(list) = &raw.views else {
+        if raw.views_per_row.is_some() {
+            return Err(
+                "`figure.views_per_row` lays out `[[figure.views]]`; there are none".into(),
+            );
+        }
+        return Ok((Vec::new(), 1));
+    };
+    if motion_type != "rotations" {
+        return Err(format!(
+            "`figure.views` shows several `rotations` motions side by side; it does not apply to {motion_type}"
+        ));
+    }
+    if list.is_empty() || list.len() > MAX_VIEWS {
+        return Err(format!(
+            "`figure.views`: 1 to {MAX_VIEWS} views, got {}",
+            list.len()
+        ));
+    }
+    if raw.panels.is_some() {
+        return Err("`figure.views` and `figure.panels` cannot be combined yet: give one".into());
+    }
+    let mut views = Vec::new();
+    for (i, v) in list.iter().enumerate() {
+        let caption = v.caption.clone().unwrap_or_default();
+        if caption.chars().count() > 120 {
+            return Err(format!(
+                "`figure.views[{i}].caption` must be at most 120 characters"
+            ));
+        }
+        let steps = v
+            .steps
+            .as_ref()
+            .map(|s| {
+                super::rotation_steps(s).map_err(|e| format!("`figure.views[{i}].steps`: {e}"))
+            })
+            .transpose()?;
+        views.push(ViewSpec { caption, steps });
+    }
+    let per_row = raw.views_per_row.unwrap_or(views.len() as u32);
+    if !(1..=8).contains(&per_row) {
+        return Err(format!(
+            "`figure.views_per_row` must be 1 to 8, got {per_row}"
+        ));
+    }
+    Ok((views, per_row))
 }
 
 /// `[figure.moving_point]` as written.
@@ -801,6 +871,10 @@ pub struct FigureSpec {
     pub panels: Option<PanelSpec>,
     /// `[figure.moving_point]`: a point moving through the body, with its velocities.
     pub moving_point: Option<MovingPoint>,
+    /// `[[figure.views]]`: several bodies side by side, each with its own rotations.
+    pub views: Vec<ViewSpec>,
+    /// Views in a row before the next row starts.
+    pub views_per_row: u32,
 }
 
 impl FigureSpec {
@@ -835,6 +909,7 @@ impl FigureSpec {
             texts,
             trail_of,
         } = resolve_annotations(&raw)?;
+        let (views, views_per_row) = resolve_views(&raw, motion_type)?;
         let style = resolve_style(raw.style)?;
         let (background, box_color) = match style.theme {
             Theme::Light => ("#ffffff", "#e9e4d8"),
@@ -881,6 +956,8 @@ impl FigureSpec {
             poinsot: raw.poinsot.unwrap_or(false),
             cones: raw.cones.unwrap_or(false),
             moving_point: resolve_moving_point(&raw.moving_point)?,
+            views,
+            views_per_row,
             panels: resolve_panels(raw.panels)?,
             typeface: match raw.font.as_deref() {
                 None | Some("sans") => crate::figure::Typeface::Sans,

@@ -12,14 +12,14 @@ use std::path::Path;
 use glam::DVec3;
 
 use crate::dynamics::{
-    ConstantRates, Easing, EulerSweep, EulerTheorem, HeavyTop, Motion, TopParameters, TorqueFree,
-    box_moments, check_moments,
+    ConstantRates, Easing, EulerSweep, EulerTheorem, HeavyTop, Motion, RotationStep, RotationSteps,
+    TopParameters, TorqueFree, box_moments, check_moments,
 };
 use crate::rotation::{EulerAngles, EulerRates, body_omega};
 
 pub use figure_spec::{
     Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, MovingPoint,
-    PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf,
+    PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
 };
 pub use presets::{Preset, preset, presets};
 
@@ -196,6 +196,11 @@ pub enum MotionSpec {
         initial: EulerAngles,
         rates: EulerRates,
     },
+    /// Finite rotations in turn (`type = "rotations"`).
+    Rotations {
+        steps: Vec<RotationStep>,
+        easing: Easing,
+    },
     /// The sweep to `target` in the first half, then the single rotation of Euler's theorem
     /// from the space axes to the same orientation in the second.
     EulerTheorem {
@@ -213,6 +218,7 @@ impl MotionSpec {
             MotionSpec::EulerSweep { .. } => "euler_sweep",
             MotionSpec::EulerRates { .. } => "euler_rates",
             MotionSpec::EulerTheorem { .. } => "euler_theorem",
+            MotionSpec::Rotations { .. } => "rotations",
         }
     }
 }
@@ -414,6 +420,14 @@ impl Scene {
                 theorem: EulerTheorem::new(*target, self.duration, *easing),
                 moments,
             },
+            MotionSpec::Rotations { steps, easing } => Motion::Rotations {
+                steps: RotationSteps {
+                    steps: steps.clone(),
+                    duration: self.duration,
+                    easing: *easing,
+                },
+                moments,
+            },
             MotionSpec::EulerRates { initial, rates } => Motion::EulerRates {
                 rates: ConstantRates {
                     initial: *initial,
@@ -442,6 +456,48 @@ impl Scene {
             message,
         }
     }
+}
+
+/// Most steps of a `rotations` motion.
+pub const MAX_ROTATION_STEPS: usize = 64;
+
+/// `steps` of a rotations motion, checked: each an axis (x, y, z fixed in space; x′, y′, z′ the
+/// body's own) and an angle in degrees.
+pub(crate) fn rotation_steps(list: &[(String, f64)]) -> Result<Vec<RotationStep>, String> {
+    if list.is_empty() || list.len() > MAX_ROTATION_STEPS {
+        return Err(format!(
+            "`steps` holds 1 to {MAX_ROTATION_STEPS} rotations, got {}",
+            list.len()
+        ));
+    }
+    list.iter()
+        .map(|(axis, degrees)| {
+            let name = axis.trim().replace('\'', "′");
+            let (index, body) = match name.as_str() {
+                "x" => (0, false),
+                "y" => (1, false),
+                "z" => (2, false),
+                "x′" => (0, true),
+                "y′" => (1, true),
+                "z′" => (2, true),
+                _ => {
+                    return Err(format!(
+                        "a step's axis is x, y or z (fixed in space) or x′, y′ or z′ (the body's), got {axis:?}"
+                    ));
+                }
+            };
+            if !(degrees.is_finite() && degrees.abs() <= 36_000.0) {
+                return Err(format!(
+                    "a step's angle is in degrees, finite and at most 36000 in size, got {degrees}"
+                ));
+            }
+            Ok(RotationStep {
+                axis: DVec3::AXES[index],
+                angle: degrees.to_radians(),
+                body,
+            })
+        })
+        .collect()
 }
 
 /// Most Gauss–Legendre panels one evaluation of φ may take on the separatrix.

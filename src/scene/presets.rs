@@ -61,6 +61,11 @@ const PRESETS: &[Preset] = &[
         summary: "Example 11: a point moving through a turning body; (dr/dt) space = (dr/dt) body + ω × r at its tip",
         source: include_str!("../../scenes/rotating-frame.toml"),
     },
+    Preset {
+        name: "finite-rotations-do-not-commute",
+        summary: "Examples 5 and 8: 90° about x then y, beside y then x: two different orientations",
+        source: include_str!("../../scenes/finite-rotations-do-not-commute.toml"),
+    },
 ];
 
 /// All presets, in a fixed order.

@@ -70,6 +70,7 @@ struct RawMotion {
     euler_target: Option<S<F3>>,
     euler_deg_target: Option<S<F3>>,
     easing: Option<S<Easing>>,
+    steps: Option<S<Vec<(String, f64)>>>,
 }
 
 #[derive(Deserialize)]
@@ -83,12 +84,13 @@ struct RawOutput {
     max_trail_samples: Option<S<u64>>,
 }
 
-const MOTION_TYPES: [&str; 5] = [
+const MOTION_TYPES: [&str; 6] = [
     "torque_free",
     "heavy_top",
     "euler_sweep",
     "euler_rates",
     "euler_theorem",
+    "rotations",
 ];
 
 struct Context<'a> {
@@ -342,10 +344,19 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             "euler_deg_target",
             span3(&m.euler_deg_target),
         )?;
+        if kind != "rotations" {
+            not_for(
+                m.easing.is_some(),
+                "easing",
+                m.easing.as_ref().map(|s| s.span().start),
+            )?;
+        }
+    }
+    if kind != "rotations" {
         not_for(
-            m.easing.is_some(),
-            "easing",
-            m.easing.as_ref().map(|s| s.span().start),
+            m.steps.is_some(),
+            "steps",
+            m.steps.as_ref().map(|s| s.span().start),
         )?;
     }
     let motion = match kind {
@@ -430,6 +441,28 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             } else {
                 MotionSpec::EulerTheorem { target, easing }
             }
+        }
+        "rotations" => {
+            not_for(
+                m.euler.is_some() || m.euler_deg.is_some(),
+                "euler (the rotations start from the space axes)",
+                span3(&m.euler).or(span3(&m.euler_deg)),
+            )?;
+            not_for(m.omega.is_some(), "omega", span3(&m.omega))?;
+            not_for(
+                m.euler_rates.is_some(),
+                "euler_rates",
+                span3(&m.euler_rates),
+            )?;
+            let Some(list) = &m.steps else {
+                return Err(cx.spanned(
+                    &raw.motion,
+                    "a rotations motion needs `steps`, e.g. [[\"x\", 90.0], [\"y\", 90.0]]",
+                ));
+            };
+            let steps = super::rotation_steps(list.get_ref()).map_err(|e| cx.spanned(list, e))?;
+            let easing = m.easing.as_ref().map(|e| *e.get_ref()).unwrap_or_default();
+            MotionSpec::Rotations { steps, easing }
         }
         _ => {
             not_for(

@@ -47,6 +47,11 @@ pub fn cases() -> Vec<Case> {
         c("spinor-turn", Preset("spinor-turn"), 4.0),
         c("rotating-frame", Preset("rotating-frame"), 6.0),
         c(
+            "finite-rotations-do-not-commute",
+            Preset("finite-rotations-do-not-commute"),
+            6.0,
+        ),
+        c(
             "panels-below",
             Toml(
                 "[body]\nhalf_extents = [1.0, 1.0, 0.5]\nmass = 3.0\n[motion]\ntype = \"torque_free\"\n\

@@ -5,7 +5,7 @@ mod common;
 
 use glam::Vec2;
 use rotviz::figure::{
-    Figure, Frame, FrameSequence, Label, ScreenRect, label_rects, screen_segments,
+    Figure, Frame, FrameSequence, Label, ScreenRect, label_rects, memory_keys, screen_segments,
 };
 use rotviz::scene::{Scene, preset, presets};
 
@@ -200,8 +200,14 @@ fn labels_stay_put_between_consecutive_frames_unless_they_must_move() {
         for k in 1..times.count {
             let now = sequence.frame(k);
             let rects = label_rects(&now, aspect);
+            // Labels of the same text (an axis in each of several views) told apart in order.
+            let (keys_now, keys_before) = (memory_keys(&now), memory_keys(&before));
             for (i, lb) in now.labels.iter().enumerate() {
-                let Some(la) = before.labels.iter().find(|l| l.text == lb.text) else {
+                let Some(la) = keys_before
+                    .iter()
+                    .position(|k| *k == keys_now[i])
+                    .map(|j| &before.labels[j])
+                else {
                     continue;
                 };
                 let Some(rect) = rects[i] else { continue };

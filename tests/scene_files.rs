@@ -238,6 +238,51 @@ fn motion_types_need_their_keys() {
         ))
         .is_ok()
     );
+    // Finite rotations in turn, and views of several of them side by side.
+    let turns = "[body]\nhalf_extents = [1, 1, 1]\nmass = 1\n[motion]\ntype = \"rotations\"\nduration = 3\n";
+    assert!(error(turns).contains("needs `steps`"));
+    let ok = parse(&format!(
+        "{turns}steps = [[\"x\", 90.0], [\"y′\", -45.0], [\"z'\", 10.0]]\neasing = \"linear\"\n"
+    ))
+    .unwrap();
+    let MotionSpec::Rotations { steps, .. } = &ok.motion else {
+        panic!("{:?}", ok.motion)
+    };
+    assert_eq!(steps.len(), 3);
+    assert!(!steps[0].body && steps[1].body && steps[2].body);
+    assert!((steps[1].angle + 45f64.to_radians()).abs() < 1e-15);
+    for (extra, needle) in [
+        ("steps = [[\"w\", 90.0]]", "x, y or z"),
+        ("steps = []", "1 to 64"),
+        ("steps = [[\"x\", 1e9]]", "at most 36000"),
+        (
+            "steps = [[\"x\", 90.0]]\nomega = [1, 0, 0]",
+            "`omega` does not apply",
+        ),
+        (
+            "steps = [[\"x\", 90.0]]\n[[figure.views]]\nsteps = [[\"q\", 1.0]]",
+            "figure.views[0].steps",
+        ),
+        (
+            "steps = [[\"x\", 90.0]]\n[figure]\nviews_per_row = 2",
+            "there are none",
+        ),
+    ] {
+        let e = error(&format!("{turns}{extra}\n"));
+        assert!(e.contains(needle), "{extra}: {e}");
+    }
+    let e = error(&format!(
+        "{sweep}euler_deg_target = [60, 40, 75]\nsteps = [[\"x\", 90.0]]\n"
+    ));
+    assert!(e.contains("`steps` does not apply"), "{e}");
+    let e = error(&format!("{GOOD}[[figure.views]]\ncaption = \"a\"\n"));
+    assert!(e.contains("does not apply to torque_free"), "{e}");
+    let two = parse(&format!(
+        "{turns}steps = [[\"x\", 90.0]]\n[figure]\nviews_per_row = 1\n[[figure.views]]\ncaption = \"a\"\n[[figure.views]]\nsteps = [[\"y\", 90.0]]\n"
+    ))
+    .unwrap();
+    assert_eq!(two.figure.views.len(), 2);
+    assert_eq!(two.figure.views_per_row, 1);
 }
 
 #[test]

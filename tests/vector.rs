@@ -36,10 +36,15 @@ fn cross_tolerance(case: &str) -> Tolerance {
     // blending; curved surfaces, wgpu shades them smoothly and SVG fills each once in one tone
     // (2 606–3 862 px over 0.2 at 320×180).
     // rotating-frame: a half-transparent trail over a translucent plate, and a line of text
-    // (2 123 px).
+    // (2 123 px); finite-rotations-do-not-commute: two figures and three lines of text
+    // (2 279 px).
     let curved = matches!(
         case,
-        "poinsot" | "body-space-cones" | "body-space-cones-oblate" | "rotating-frame"
+        "poinsot"
+            | "body-space-cones"
+            | "body-space-cones-oblate"
+            | "rotating-frame"
+            | "finite-rotations-do-not-commute"
     );
     // Panels: many thin lines and small text, where linear-light and sRGB anti-aliasing differ
     // most (FLIP mean 0.041–0.043, 3 729–3 874 px over 0.2); their geometry, text removed,

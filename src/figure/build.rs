@@ -1383,6 +1383,45 @@ mod tests {
         assert!((end - a.row(1) * figure.body_axis).length() < 1e-5, "{end}");
     }
 
+    /// Two views of two bodies in one image: each body in its own half, turned its own way,
+    /// and each view's caption over it.
+    #[test]
+    fn views_stand_side_by_side_each_with_its_own_motion() {
+        let scene = crate::scene::preset("finite-rotations-do-not-commute").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = super::Figure::new(&scene, &motion);
+        let frame = figure.frame(&motion, scene.duration);
+        assert_eq!(frame.meshes.len(), 2);
+        let view_proj = frame.view_projection(1280.0 / 720.0);
+        let centre_x = |m: &super::Mesh| {
+            let points: Vec<glam::Vec3> = m.triangles.iter().flatten().copied().collect();
+            let c = points.iter().copied().sum::<glam::Vec3>() / points.len() as f32;
+            let p = view_proj * c.extend(1.0);
+            p.x / p.w
+        };
+        assert!(centre_x(&frame.meshes[0]) < -0.2 && centre_x(&frame.meshes[1]) > 0.2);
+        // The same box, turned differently: its face normals differ.
+        let normals = |m: &super::Mesh| m.normals.iter().map(|n| n.to_array()).collect::<Vec<_>>();
+        let (a, b) = (normals(&frame.meshes[0]), normals(&frame.meshes[1]));
+        assert!(
+            a.iter()
+                .zip(&b)
+                .any(|(p, q)| (glam::Vec3::from(*p) - glam::Vec3::from(*q)).length() > 0.5)
+        );
+        let captions: Vec<&str> = frame.captions.iter().map(|c| c.text.as_str()).collect();
+        assert!(
+            captions.contains(&"90° about x, then 90° about y"),
+            "{captions:?}"
+        );
+        assert!(
+            captions.contains(&"90° about y, then 90° about x"),
+            "{captions:?}"
+        );
+        // At t = 0 the two bodies are the same.
+        let start = figure.frame(&motion, 0.0);
+        assert_eq!(normals(&start.meshes[0]), normals(&start.meshes[1]));
+    }
+
     #[test]
     fn themes_recolour_the_figure() {
         let light = frame("");

@@ -225,6 +225,25 @@ pub fn label_rects(frame: &Frame, aspect: f32) -> Vec<Option<ScreenRect>> {
 /// that spot stays free, so it does not jump.
 pub type LabelMemory = HashMap<String, Vec2>;
 
+/// Each label's key in the memory: its text, and for the second and later labels of the same
+/// text (the same axis in several views) the count of those before it.
+pub fn memory_keys(frame: &Frame) -> Vec<String> {
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    frame
+        .labels
+        .iter()
+        .map(|l| {
+            let n = seen.entry(l.text.as_str()).or_insert(0);
+            *n += 1;
+            if *n == 1 {
+                l.text.clone()
+            } else {
+                format!("{}#{}", l.text, *n - 1)
+            }
+        })
+        .collect()
+}
+
 /// A displacement this small gives way to the preferred spot when that is free.
 const SETTLE: f32 = 12.0;
 
@@ -233,6 +252,7 @@ const SETTLE: f32 = 12.0;
 /// placements (empty for a frame on its own) and is replaced by this frame's.
 pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMemory) {
     let previous = std::mem::take(memory);
+    let keys = memory_keys(frame);
     let screen = Screen::new(frame, aspect);
     let segments = screen_segments(frame, aspect);
     let silhouettes: Vec<Vec<Vec2>> = frame
@@ -370,7 +390,7 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
         // Displacements are kept in the frame of the label's direction (along it, across it),
         // so a label on a turning arrow keeps its side of the arrow.
         let (along, across) = (base, base.perp());
-        if let Some(&local) = previous.get(&label.text) {
+        if let Some(&local) = previous.get(&keys[i]) {
             let d = along * local.x + across * local.y;
             let remembered = preferred + d;
             let home = d.length() < SETTLE && judge(preferred).1 && clearance_at(preferred) >= 2.0;
@@ -418,10 +438,9 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
             (centre, clearance)
         });
         let (centre, clearance) = chosen;
-        let text = label.text.clone();
         frame.labels[i].offset = (centre - anchor).into();
         let d = centre - preferred;
-        memory.insert(text, Vec2::new(d.dot(along), d.dot(across)));
+        memory.insert(keys[i].clone(), Vec2::new(d.dot(along), d.dot(across)));
         placed.push(ScreenRect::around(centre, half));
         if clearance > LEADER_BEYOND {
             leaders.push((i, anchor, centre, half));

@@ -16,6 +16,8 @@ pub use build::{
     Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities, symmetry_axis,
 };
 pub(crate) use layout::convex_hull;
-pub use layout::{LabelMemory, ScreenRect, ScreenSegment, label_rects, screen_segments};
+pub use layout::{
+    LabelMemory, ScreenRect, ScreenSegment, label_rects, memory_keys, screen_segments,
+};
 pub(crate) use panels::{PanelColors, Panels};
 pub use view::ViewReport;

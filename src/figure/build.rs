@@ -411,6 +411,8 @@ impl Figure {
             .into_iter()
             .map(|(i, figure, motion, caption)| {
                 let (column, row) = (i % columns, i / columns);
+                let caption_width = super::layout::text_advance(&caption, self.spec.typeface)
+                    * (self.spec.label_size * 1.05) as f32;
                 let across = column as f64 - 0.5 * (columns - 1) as f64;
                 let down = row as f64 - 0.5 * (rows - 1) as f64;
                 ViewPart {
@@ -418,9 +420,10 @@ impl Figure {
                     motion,
                     offset: right * (across * cell_width) - up * (down * cell_height),
                     caption,
+                    // Centred over its cell, clear of a contact sheet's time at the top left.
                     caption_at: [
-                        column as f32 * image_width / columns as f32 + 16.0,
-                        row as f32 * 720.0 / rows as f32 + 12.0,
+                        (column as f32 + 0.5) * image_width / columns as f32 - 0.5 * caption_width,
+                        row as f32 * 720.0 / rows as f32 + 14.0,
                     ],
                 }
             })

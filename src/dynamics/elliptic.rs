@@ -66,7 +66,12 @@ pub struct Jacobi {
     m: f64,
     /// 1 − m, as given (not formed from m).
     m1: f64,
-    ladder: Agm,
+    /// Bulirsch's descending Landen ladder (the `sncndn` of Numerical Recipes): a_i and
+    /// √(m₁-chain)_i for i < `steps`, and the last mean, by which u is scaled.
+    landen_a: [f64; 24],
+    landen_b: [f64; 24],
+    steps: usize,
+    mean: f64,
 }
 
 impl std::fmt::Debug for Jacobi {
@@ -83,10 +88,31 @@ impl Jacobi {
     /// For the parameter m = 1 − m1, given by its complement.
     pub fn with_complement(m1: f64) -> Self {
         let m1 = m1.clamp(0.0, 1.0);
+        let (mut landen_a, mut landen_b) = ([0.0; 24], [0.0; 24]);
+        let (mut a, mut emc, mut mean, mut steps) = (1.0f64, m1, 1.0f64, 0usize);
+        if m1 > 0.0 {
+            while steps < 24 {
+                landen_a[steps] = a;
+                emc = emc.sqrt();
+                landen_b[steps] = emc;
+                steps += 1;
+                mean = 0.5 * (a + emc);
+                // Quadratic convergence: once a and √(m₁-chain) agree to √ε, the next mean is
+                // exact.
+                if (a - emc).abs() <= 1e-8 * a {
+                    break;
+                }
+                emc *= a;
+                a = mean;
+            }
+        }
         Self {
             m: 1.0 - m1,
             m1,
-            ladder: agm(if m1 > 0.0 { m1 } else { 1.0 }),
+            landen_a,
+            landen_b,
+            steps,
+            mean,
         }
     }
 
@@ -110,17 +136,28 @@ impl Jacobi {
             let sech = 1.0 / u.cosh();
             return (u.tanh(), sech, sech);
         }
-        let ladder = &self.ladder;
-        let n = ladder.len - 1;
-        let a_n = ladder.a[n];
-        // Reduce u by the period 4K of sn and cn, so that the ladder starts from a small angle.
-        let four_k = 2.0 * PI / a_n;
+        // Reduce u by the period 4K of sn and cn (4K = 2π / the AGM's mean).
+        let four_k = 2.0 * PI / self.mean;
         let u = u - four_k * (u / four_k).round();
-        let mut phi = (1u64 << n) as f64 * a_n * u;
-        for i in (1..=n).rev() {
-            phi = 0.5 * (phi + (ladder.c[i] / ladder.a[i] * phi.sin()).asin());
-        }
-        let (s, c) = phi.sin_cos();
+        // Bulirsch: one sine and cosine of the scaled argument, then the ladder climbed back by
+        // products and quotients (no sine or arcsine per rung, as A&S 16.4's descent has).
+        let (sin, cos) = (u * self.mean).sin_cos();
+        let (s, c) = if sin == 0.0 {
+            (sin, cos)
+        } else {
+            let mut a = cos / sin;
+            let mut c = self.mean * a;
+            let mut d = 1.0;
+            for i in (0..self.steps).rev() {
+                let b = self.landen_a[i];
+                a *= c;
+                c *= d;
+                d = (self.landen_b[i] + a) / (b + a);
+                a = c / b;
+            }
+            let s = (c * c + 1.0).sqrt().recip().copysign(sin);
+            (s, c * s)
+        };
         // dn² = 1 − m sn² = m1 + m cn²: a sum of two non-negative terms, accurate even at
         // u = K where A&S's cos φ0 / cos(φ1 − φ0) is 0/0.
         let dn = (m1 + m * c * c).sqrt();

@@ -216,7 +216,9 @@ impl TorqueFree {
     /// |L|(sθ sψ, sθ cψ, cθ): no angle is formed, so no atan2 and no sine of it.
     fn nutation_spin(&self, omega: DVec3) -> DMat3 {
         let l = (self.moments * omega).normalize();
-        let sin_theta = l.x.hypot(l.y);
+        // A unit vector's components: their squares neither overflow nor matter if they
+        // underflow (then θ is 0 to rounding and ψ is set to 0).
+        let sin_theta = (l.x * l.x + l.y * l.y).sqrt();
         let (sin_psi, cos_psi) = if sin_theta > 0.0 {
             (l.x / sin_theta, l.y / sin_theta)
         } else {

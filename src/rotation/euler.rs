@@ -264,7 +264,11 @@ impl Convention {
         };
         let half_sum = qb.atan2(qa);
         let half_diff = qd.atan2(qc);
-        let mut middle = 2.0 * qc.hypot(qd).atan2(qa.hypot(qb));
+        // The components are at most 1 in size, so the squares cannot overflow (libm's hypot
+        // guards against that at several times the cost); below 1e-154 they underflow, deep
+        // inside the gimbal-lock tolerance either way.
+        let norm = |x: f64, y: f64| (x * x + y * y).sqrt();
+        let mut middle = 2.0 * norm(qc, qd).atan2(norm(qa, qb));
         let low = middle.abs() <= GIMBAL_LOCK_TOLERANCE;
         let high = (middle - PI).abs() <= GIMBAL_LOCK_TOLERANCE;
         let gimbal_lock = low || high;

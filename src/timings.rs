@@ -14,6 +14,10 @@ pub enum Stage {
     FigureBuild,
     /// Tessellating, uploading and submitting a frame's draw.
     Submit,
+    /// Of the submit: laying out and uploading the text.
+    Text,
+    /// Of the submit: the queue's submit call (software adapters draw inside it).
+    QueueSubmit,
     /// Waiting for the device to finish and copying the image out.
     Readback,
     /// PNG encoding (worker threads).
@@ -26,10 +30,12 @@ pub enum Stage {
     Vector,
 }
 
-const STAGES: [(Stage, &str); 8] = [
+const STAGES: [(Stage, &str); 10] = [
     (Stage::AdapterInit, "adapter init"),
     (Stage::FigureBuild, "figure build"),
     (Stage::Submit, "GPU submit"),
+    (Stage::Text, "  · text layout"),
+    (Stage::QueueSubmit, "  · queue submit"),
     (Stage::Readback, "readback wait"),
     (Stage::Encode, "PNG encode"),
     (Stage::Write, "file write"),
@@ -38,8 +44,8 @@ const STAGES: [(Stage, &str); 8] = [
 ];
 
 static ENABLED: AtomicBool = AtomicBool::new(false);
-static NANOS: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
-static COUNTS: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
+static NANOS: [AtomicU64; 10] = [const { AtomicU64::new(0) }; 10];
+static COUNTS: [AtomicU64; 10] = [const { AtomicU64::new(0) }; 10];
 
 /// Starts keeping timings (from here on, for the whole process).
 pub fn enable() {

@@ -568,8 +568,10 @@ impl Renderer {
             instances.extend_from_slice(&passes.always);
             start..instances.len() as u32
         };
-        self.labels
-            .prepare(&self.device, &self.queue, frame, view_proj, width, height)?;
+        crate::timings::time(crate::timings::Stage::Text, || {
+            self.labels
+                .prepare(&self.device, &self.queue, frame, view_proj, width, height)
+        })?;
 
         // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
         let vertex_buffer = (!vertices.is_empty()).then(|| {
@@ -667,7 +669,9 @@ impl Renderer {
                 depth_or_array_layers: 1,
             },
         );
-        let submission = self.queue.submit(Some(encoder.finish()));
+        let submission = crate::timings::time(crate::timings::Stage::QueueSubmit, || {
+            self.queue.submit(Some(encoder.finish()))
+        });
         let (sender, mapped) = std::sync::mpsc::channel();
         readback
             .slice(..)

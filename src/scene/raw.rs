@@ -359,6 +359,20 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             m.steps.as_ref().map(|s| s.span().start),
         )?;
     }
+    // The prescribed turns start from the space axes at rest: no initial state to give.
+    let from_rest = |euler_key: &str| -> Result<(), SceneError> {
+        not_for(
+            m.euler.is_some() || m.euler_deg.is_some(),
+            euler_key,
+            span3(&m.euler).or(span3(&m.euler_deg)),
+        )?;
+        not_for(m.omega.is_some(), "omega", span3(&m.omega))?;
+        not_for(
+            m.euler_rates.is_some(),
+            "euler_rates",
+            span3(&m.euler_rates),
+        )
+    };
     let motion = match kind {
         "torque_free" => MotionSpec::TorqueFree {
             initial,
@@ -399,17 +413,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             }
         }
         "euler_sweep" | "euler_theorem" => {
-            not_for(
-                m.euler.is_some() || m.euler_deg.is_some(),
-                "euler (the sweep starts from 0, 0, 0)",
-                span3(&m.euler).or(span3(&m.euler_deg)),
-            )?;
-            not_for(m.omega.is_some(), "omega", span3(&m.omega))?;
-            not_for(
-                m.euler_rates.is_some(),
-                "euler_rates",
-                span3(&m.euler_rates),
-            )?;
+            from_rest("euler (the sweep starts from 0, 0, 0)")?;
             let target = pick_angles(
                 &m.euler_target,
                 &m.euler_deg_target,
@@ -443,17 +447,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             }
         }
         "rotations" => {
-            not_for(
-                m.euler.is_some() || m.euler_deg.is_some(),
-                "euler (the rotations start from the space axes)",
-                span3(&m.euler).or(span3(&m.euler_deg)),
-            )?;
-            not_for(m.omega.is_some(), "omega", span3(&m.omega))?;
-            not_for(
-                m.euler_rates.is_some(),
-                "euler_rates",
-                span3(&m.euler_rates),
-            )?;
+            from_rest("euler (the rotations start from the space axes)")?;
             let Some(list) = &m.steps else {
                 return Err(cx.spanned(
                     &raw.motion,

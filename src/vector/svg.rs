@@ -213,15 +213,7 @@ fn draw_faces(out: &mut String, frame: &Frame, to_px: &dyn Fn(Vec3) -> Vec2) {
             let [r, g, b, a] = mesh.color.linear();
             let lit = [r * shade, g * shade, b * shade, a];
             let (fill, alpha) = over_background(lit, frame.background);
-            let outline = convex_hull(points);
-            let _ = write!(
-                faces,
-                r#"<path d="{}Z" fill="{}""#,
-                path_data(&outline),
-                hex(fill)
-            );
-            faces.push_str(&opacity_attr("fill-opacity", alpha));
-            faces.push_str("/>\n");
+            filled_outline(&mut faces, &convex_hull(points), fill, alpha);
         }
     }
     if !faces.is_empty() {
@@ -255,13 +247,18 @@ fn curved_face(
     let [r, g, b, a] = mesh.color.linear();
     let fill = Color::from_linear([r * shade, g * shade, b * shade, a]);
     let fill = matched_over_background(fill, frame.background);
+    filled_outline(out, &outline, fill, a);
+}
+
+/// A closed outline filled in one colour at `alpha`.
+fn filled_outline(out: &mut String, outline: &[Vec2], fill: Color, alpha: f32) {
     let _ = write!(
         out,
         r#"<path d="{}Z" fill="{}""#,
-        path_data(&outline),
+        path_data(outline),
         hex(fill)
     );
-    out.push_str(&opacity_attr("fill-opacity", a));
+    out.push_str(&opacity_attr("fill-opacity", alpha));
     out.push_str("/>\n");
 }
 

@@ -59,7 +59,8 @@ rotviz completions zsh > \"${fpath[1]}/_rotviz\"\n  rotviz completions fish > ~/
     after_help = "Series: omega (ω₁ ω₂ ω₃ in body axes), energy (the energy and |L| over \
 their values at t = 0, with the largest relative drift in the legend: flat where conserved), euler \
 (φ θ ψ in degrees, unwrapped), euler_parameters (e₀ … e₃, continuous along the motion, so that a \
-turn of 2π shows their change of sign). Default: the scene's [figure.panels] series, else \
+turn of 2π shows their change of sign), cayley_klein (Re and Im of α = e₀ + i e₃ and β = e₂ + \
+i e₁). Default: the scene's [figure.panels] series, else \
 omega,energy. The same panels drawn beside the view by [figure.panels].\n\n\
 Examples:\n  rotviz plot --preset tennis-racket --out racket.png\n  \
 rotviz plot --preset ex14-symmetric-box --series omega,energy --out ex14.pdf\n  \
@@ -78,7 +79,7 @@ struct PlotArgs {
     /// png, svg or pdf, whatever the extension
     #[arg(long, value_name = "FORMAT")]
     format: Option<String>,
-    /// Comma-separated: omega, energy, euler, euler_parameters
+    /// Comma-separated: omega, energy, euler, euler_parameters, cayley_klein
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     series: Option<Vec<String>>,
     /// Image size (default 1280 wide, 250 high per series)

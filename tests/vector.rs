@@ -47,11 +47,12 @@ fn cross_tolerance(case: &str) -> Tolerance {
             | "finite-rotations-do-not-commute"
     );
     // Panels: many thin lines and small text, where linear-light and sRGB anti-aliasing differ
-    // most (FLIP mean 0.041–0.043, 3 729–3 874 px over 0.2); their geometry, text removed,
-    // passes the tight test below unchanged.
+    // most (FLIP mean 0.043 and 0.053, 3 729 and 5 397 px over 0.2, at 320×180 where the text
+    // is at its 8-pixel least); their geometry, text removed, passes the tight test below
+    // unchanged.
     let panels = matches!(case, "spinor-turn" | "panels-below");
     let k: f64 = if panels {
-        5.0
+        8.0
     } else if case == "theme-dark" || curved {
         3.0
     } else {

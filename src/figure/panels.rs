@@ -420,18 +420,8 @@ fn plot_of(
             )
         }
         Series::EulerParameters => {
-            let mut params: Vec<[f64; 4]> = Vec::with_capacity(states.len());
-            for s in states {
-                let mut e = EulerParameters::from_matrix(s.orientation).to_array();
-                match params.last() {
-                    // Carried along: the side of the double cover the motion is on.
-                    Some(last) if dot4(last, &e) < 0.0 => e = e.map(|c| -c),
-                    None if e[0] < 0.0 => e = e.map(|c| -c),
-                    _ => {}
-                }
-                params.push(e);
-            }
-            let of = |i: usize| params.iter().map(|e| e[i]).collect::<Vec<_>>();
+            let e = carried_parameters(states);
+            let of = |i: usize| e.iter().map(|e| e[i]).collect::<Vec<_>>();
             (
                 "Euler parameters",
                 vec![
@@ -439,6 +429,30 @@ fn plot_of(
                     curve("e₁", x, of(1)),
                     curve("e₂", y, of(2)),
                     curve("e₃", z, of(3)),
+                ],
+                0.2,
+            )
+        }
+        Series::CayleyKlein => {
+            let ck: Vec<_> = carried_parameters(states)
+                .into_iter()
+                .map(|[e0, e1, e2, e3]| {
+                    crate::rotation::CayleyKlein::from_euler_parameters(EulerParameters {
+                        e0,
+                        e1,
+                        e2,
+                        e3,
+                    })
+                })
+                .collect();
+            let of = |f: fn(&crate::rotation::CayleyKlein) -> f64| ck.iter().map(f).collect();
+            (
+                "Cayley–Klein α, β",
+                vec![
+                    curve("Re α", colors.ink, of(|c| c.alpha.re)),
+                    curve("Im α", z, of(|c| c.alpha.im)),
+                    curve("Re β", y, of(|c| c.beta.re)),
+                    curve("Im β", x, of(|c| c.beta.im)),
                 ],
                 0.2,
             )
@@ -462,7 +476,7 @@ fn plot_of(
         let pad = 0.04 * (high - low);
         (low, high) = (low - pad, high + pad);
     }
-    if series == Series::EulerParameters {
+    if matches!(series, Series::EulerParameters | Series::CayleyKlein) {
         // Bounded by 1 in size: the same axis for every motion.
         (low, high) = (-1.1, 1.1);
     }
@@ -480,6 +494,22 @@ fn plot_of(
         ticks,
         decimals,
     }
+}
+
+/// The Euler parameters of each state, each on the side of the double cover the one before is
+/// on: the path the motion traces in SU(2), so that a turn of 2π ends at −1.
+fn carried_parameters(states: &[crate::dynamics::State]) -> Vec<[f64; 4]> {
+    let mut params: Vec<[f64; 4]> = Vec::with_capacity(states.len());
+    for s in states {
+        let mut e = EulerParameters::from_matrix(s.orientation).to_array();
+        match params.last() {
+            Some(last) if dot4(last, &e) < 0.0 => e = e.map(|c| -c),
+            None if e[0] < 0.0 => e = e.map(|c| -c),
+            _ => {}
+        }
+        params.push(e);
+    }
+    params
 }
 
 fn dot4(a: &[f64; 4], b: &[f64; 4]) -> f64 {
@@ -619,6 +649,31 @@ mod tests {
             let chi = std::f64::consts::FRAC_PI_2 * t;
             assert!((p.plots[0].curves[0].values[k] - (0.5 * chi).cos()).abs() < 1e-12);
         }
+        // The Cayley–Klein α = e₀ + i e₃ goes round the unit circle once in 4π: −1 at 2π.
+        let (ck, _) = panels_of("spinor-turn", &[Series::CayleyKlein]);
+        let k = |t: f64| ck.times.iter().position(|&s| (s - t).abs() < 1e-9).unwrap();
+        let alpha = |t: f64| {
+            (
+                ck.plots[0].curves[0].values[k(t)],
+                ck.plots[0].curves[1].values[k(t)],
+            )
+        };
+        let (re, im) = alpha(4.0);
+        assert!(
+            (re + 1.0).abs() < 1e-12 && im.abs() < 1e-12,
+            "α at 2π: {re} {im}"
+        );
+        let (re, im) = alpha(2.0);
+        assert!(
+            re.abs() < 1e-12 && (im.abs() - 1.0).abs() < 1e-12,
+            "α at π: {re} {im}"
+        );
+        // β = 0 for a turn about z.
+        assert!(
+            ck.plots[0].curves[2..]
+                .iter()
+                .all(|c| c.values.iter().all(|v| v.abs() < 1e-12))
+        );
     }
 
     #[test]

@@ -206,14 +206,18 @@ pub enum Series {
     Euler,
     /// e₀ … e₃, continuous along the motion (so a turn of 2π changes their sign).
     EulerParameters,
+    /// The Cayley–Klein α = e₀ + i e₃ and β = e₂ + i e₁, as real and imaginary parts, carried
+    /// along like the Euler parameters.
+    CayleyKlein,
 }
 
 impl Series {
-    pub const ALL: [Series; 4] = [
+    pub const ALL: [Series; 5] = [
         Series::Omega,
         Series::Energy,
         Series::Euler,
         Series::EulerParameters,
+        Series::CayleyKlein,
     ];
 
     /// The name in `series = [...]` and `--series`.
@@ -223,6 +227,7 @@ impl Series {
             Series::Energy => "energy",
             Series::Euler => "euler",
             Series::EulerParameters => "euler_parameters",
+            Series::CayleyKlein => "cayley_klein",
         }
     }
 

@@ -265,6 +265,10 @@ pub struct Figure {
 struct ViewPart {
     figure: Figure,
     motion: Motion,
+    /// Turns the view's figure about `pivot` (the target) so that the one camera sees it from
+    /// the view's own viewpoint; the identity where the view has none.
+    turn: DMat3,
+    pivot: DVec3,
     offset: DVec3,
     caption: String,
     caption_at: [f32; 2],
@@ -371,8 +375,8 @@ impl Figure {
             sub.figure.views.clear();
             sub.figure.texts.clear();
             sub.figure.auto_view = false;
-            sub.figure.azimuth_deg = self.spec.azimuth_deg;
-            sub.figure.elevation_deg = self.spec.elevation_deg;
+            sub.figure.azimuth_deg = view.azimuth_deg.unwrap_or(self.spec.azimuth_deg);
+            sub.figure.elevation_deg = view.elevation_deg.unwrap_or(self.spec.elevation_deg);
             sub.output.size = cell;
             let Ok(motion) = sub.build_motion() else {
                 continue;
@@ -380,11 +384,14 @@ impl Figure {
             let figure = Figure::new(&sub, &motion);
             parts.push((i as u32, figure, motion, view.caption.clone()));
         }
-        let Some((_, first, _, _)) = parts.first() else {
+        if parts.is_empty() {
             return;
-        };
-        // One camera for all: the view's own, seeing `rows` cells high.
-        let mut camera = first.camera;
+        }
+        // One camera for all, from the figure's viewpoint, seeing `rows` cells high; a view
+        // with its own viewpoint is turned about the target so that this camera sees it as its
+        // own camera would.
+        let cell_aspect = cell[0] as f64 / cell[1] as f64;
+        let mut camera = camera_for(&self.spec, self.space_axis, cell_aspect);
         let (cell_height, grow) = match camera.projection {
             Projection::Orthographic { height } => (height as f64, rows as f32),
             Projection::Perspective { fov_y } => {
@@ -407,9 +414,17 @@ impl Figure {
         let up = right.cross(forward);
         let cell_width = cell_height * cell[0] as f64 / cell[1] as f64;
         let image_width = 720.0 * self.aspect as f32;
+        let basis = |c: &Camera| {
+            let forward = (c.target - c.eye).normalize().as_dvec3();
+            let right = forward.cross(c.up.as_dvec3()).normalize();
+            DMat3::from_cols(right, right.cross(forward), forward)
+        };
+        let seen_from = basis(&camera);
+        let pivot = camera.target.as_dvec3();
         self.views = parts
             .into_iter()
             .map(|(i, figure, motion, caption)| {
+                let turn = seen_from * basis(&figure.camera).transpose();
                 let (column, row) = (i % columns, i / columns);
                 let caption_width = super::layout::text_advance(&caption, self.spec.typeface)
                     * (self.spec.label_size * 1.05) as f32;
@@ -418,6 +433,8 @@ impl Figure {
                 ViewPart {
                     figure,
                     motion,
+                    turn,
+                    pivot,
                     offset: right * (across * cell_width) - up * (down * cell_height),
                     caption,
                     // Centred over its cell, clear of a contact sheet's time at the top left.
@@ -776,23 +793,33 @@ impl Figure {
         };
         for view in &self.views {
             let part = view.figure.contents(&view.motion, t);
+            let (turn, pivot) = (view.turn.as_mat3(), v(view.pivot));
             let shift = v(view.offset);
+            let place = |p: Vec3| pivot + turn * (p - pivot) + shift;
             frame.meshes.extend(part.meshes.into_iter().map(|mut m| {
                 for triangle in &mut m.triangles {
                     for p in triangle {
-                        *p += shift;
+                        *p = place(*p);
+                    }
+                }
+                for n in &mut m.normals {
+                    *n = turn * *n;
+                }
+                for corners in &mut m.vertex_normals {
+                    for n in corners {
+                        *n = turn * *n;
                     }
                 }
                 m
             }));
             frame.lines.extend(part.lines.into_iter().map(|mut l| {
                 for p in &mut l.points {
-                    *p += shift;
+                    *p = place(*p);
                 }
                 l
             }));
             frame.labels.extend(part.labels.into_iter().map(|mut l| {
-                l.anchor += shift;
+                l.anchor = place(l.anchor);
                 l
             }));
             if !view.caption.is_empty() {
@@ -1423,6 +1450,43 @@ mod tests {
         // At t = 0 the two bodies are the same.
         let start = figure.frame(&motion, 0.0);
         assert_eq!(normals(&start.meshes[0]), normals(&start.meshes[1]));
+    }
+
+    /// A view with its own viewpoint is drawn as a figure seen from there: one view at azimuth
+    /// 80°, elevation 35° projects the box's corners where a plain figure from there does.
+    #[test]
+    fn a_view_with_its_own_viewpoint_looks_as_seen_from_it() {
+        let body = "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"rotations\"\n\
+                    steps = [[\"x\", 60.0], [\"y\", 30.0]]\nduration = 2.0\n";
+        let plain = format!("{body}[figure]\nazimuth_deg = 80.0\nelevation_deg = 35.0\n");
+        let viewed = format!(
+            "{body}[figure]\nazimuth_deg = -20.0\n[[figure.views]]\nazimuth_deg = 80.0\nelevation_deg = 35.0\n"
+        );
+        let corners = |src: &str| {
+            let scene = Scene::parse(src, "t", "t").unwrap();
+            let motion = scene.build_motion().unwrap();
+            let frame = super::Figure::new(&scene, &motion).frame(&motion, 1.3);
+            let view_proj = frame.view_projection(1280.0 / 720.0);
+            let points: Vec<glam::Vec2> = frame.meshes[0]
+                .triangles
+                .iter()
+                .flatten()
+                .map(|p| {
+                    let c = view_proj * p.extend(1.0);
+                    glam::Vec2::new(c.x, c.y) / c.w
+                })
+                .collect();
+            let centre = points.iter().copied().sum::<glam::Vec2>() / points.len() as f32;
+            points.into_iter().map(|p| p - centre).collect::<Vec<_>>()
+        };
+        let (a, b) = (corners(&plain), corners(&viewed));
+        assert_eq!(a.len(), b.len());
+        for (p, q) in a.iter().zip(&b) {
+            assert!((*p - *q).length() < 1e-4, "{p} vs {q}");
+        }
+        // And not as seen from the figure's own azimuth.
+        let other = corners(&format!("{body}[figure]\nazimuth_deg = -20.0\n"));
+        assert!(a.iter().zip(&other).any(|(p, q)| (*p - *q).length() > 0.05));
     }
 
     #[test]

@@ -84,6 +84,8 @@ pub(super) struct RawFigure {
 pub(super) struct RawView {
     pub caption: Option<String>,
     pub steps: Option<Vec<(String, f64)>>,
+    pub azimuth_deg: Option<f64>,
+    pub elevation_deg: Option<f64>,
 }
 
 /// One of several views in one figure: its own rotations and caption.
@@ -92,6 +94,9 @@ pub struct ViewSpec {
     pub caption: String,
     /// The view's own `steps` (else the motion's).
     pub steps: Option<Vec<crate::dynamics::RotationStep>>,
+    /// The view's own viewpoint (else the figure's).
+    pub azimuth_deg: Option<f64>,
+    pub elevation_deg: Option<f64>,
 }
 
 /// Most views in one figure.
@@ -135,7 +140,34 @@ fn resolve_views(raw: &RawFigure, motion_type: &str) -> Result<(Vec<ViewSpec>, u
                 super::rotation_steps(s).map_err(|e| format!("`figure.views[{i}].steps`: {e}"))
             })
             .transpose()?;
-        views.push(ViewSpec { caption, steps });
+        for (key, v) in [
+            ("azimuth_deg", v.azimuth_deg),
+            ("elevation_deg", v.elevation_deg),
+        ] {
+            if let Some(x) = v
+                && !x.is_finite()
+            {
+                return Err(format!("`figure.views[{i}].{key}` must be finite, got {x}"));
+            }
+        }
+        if let Some(e) = v.elevation_deg
+            && e.abs() >= 90.0
+        {
+            return Err(format!(
+                "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {e}"
+            ));
+        }
+        if (v.azimuth_deg.is_some() || v.elevation_deg.is_some()) && raw.eye.is_some() {
+            return Err(format!(
+                "`figure.views[{i}]` sets its own viewpoint, which `figure.eye` fixes for all"
+            ));
+        }
+        views.push(ViewSpec {
+            caption,
+            steps,
+            azimuth_deg: v.azimuth_deg,
+            elevation_deg: v.elevation_deg,
+        });
     }
     let per_row = raw.views_per_row.unwrap_or(views.len() as u32);
     if !(1..=8).contains(&per_row) {

@@ -347,8 +347,9 @@ impl Scene {
             }
         }
         let f = &self.figure;
-        // The trail and Poinsot's polhode and herpolhode are sampled alike.
-        if (f.trail || f.poinsot) && f.trail_duration > 0.0 {
+        // The trail, Poinsot's polhode and herpolhode and the moving point's path are sampled
+        // alike, over `trail_duration`.
+        if (f.trail || f.poinsot || f.moving_point.is_some()) && f.trail_duration > 0.0 {
             let samples = (f.trail_duration.min(self.duration) * TRAIL_SAMPLES_PER_SECOND).ceil();
             if samples > l.max_trail_samples as f64 {
                 return Err(OverBudget {

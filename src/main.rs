@@ -451,9 +451,10 @@ fn main() -> ExitCode {
                 .and_then(|()| emit(&String::from_utf8_lossy(&page)))
         }
         Command::Presets => {
+            let width = presets().iter().map(|p| p.name.len()).max().unwrap_or(0);
             let list: String = presets()
                 .iter()
-                .map(|p| format!("{:<20} {}\n", p.name, p.summary))
+                .map(|p| format!("{:<width$}  {}\n", p.name, p.summary))
                 .collect();
             emit(&list)
         }

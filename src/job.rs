@@ -541,14 +541,11 @@ pub fn render_plot(
     sized.output.size = size;
     let frame = Figure::new(&sized, motion).plot_frame(motion, series, scene.duration);
     match format {
-        Format::Svg | Format::Pdf => {
-            let svg = crate::vector::frame_svg(&frame, size[0], size[1]);
-            Ok(match format {
-                Format::Pdf => crate::vector::svg_to_pdf(&svg, options.text_as_paths)?,
-                _ if options.text_as_paths => crate::vector::svg_text_to_paths(&svg)?.into_bytes(),
-                _ => svg.into_bytes(),
-            })
-        }
+        Format::Svg | Format::Pdf => vector_bytes(
+            crate::vector::frame_svg(&frame, size[0], size[1]),
+            format,
+            options,
+        ),
         _ => {
             let renderer = renderer.ok_or(JobError::NoRenderer)?;
             let image = renderer.render(&frame, size[0], size[1])?;
@@ -585,13 +582,19 @@ pub fn render_vector(
             unreachable!("vector output is one figure; destination() refuses a sequence")
         }
     };
-    let bytes = match format {
+    let bytes = vector_bytes(svg, format, options)?;
+    crate::timings::record(crate::timings::Stage::Vector, started.elapsed());
+    Ok(bytes)
+}
+
+/// An SVG document as the bytes of `format`: the SVG itself (its text as outlines if asked), or
+/// a PDF made from it.
+fn vector_bytes(svg: String, format: Format, options: VectorOptions) -> Result<Vec<u8>, JobError> {
+    Ok(match format {
         Format::Pdf => crate::vector::svg_to_pdf(&svg, options.text_as_paths)?,
         _ if options.text_as_paths => crate::vector::svg_text_to_paths(&svg)?.into_bytes(),
         _ => svg.into_bytes(),
-    };
-    crate::timings::record(crate::timings::Stage::Vector, started.elapsed());
-    Ok(bytes)
+    })
 }
 
 /// Renders `product` in `format` to memory, with the facts an animation's sidecar records (for

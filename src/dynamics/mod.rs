@@ -95,6 +95,19 @@ impl Motion {
         }
     }
 
+    /// ω in body axes and the passive A at t, without the rest of [`Motion::state`] (the Euler
+    /// angles, L, the energy): for curves that sample many instants per frame.
+    pub fn omega_orientation(&self, t: f64) -> (DVec3, DMat3) {
+        match self {
+            Motion::TorqueFree(m) => m.omega_orientation(t),
+            Motion::HeavyTop(top) => top.omega_orientation(t),
+            _ => {
+                let s = self.state(t);
+                (s.omega, s.orientation)
+            }
+        }
+    }
+
     pub fn state(&self, t: f64) -> State {
         let moments = self.moments();
         let (euler, orientation, omega, potential) = match self {

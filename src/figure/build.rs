@@ -156,7 +156,6 @@ fn paler(c: [f32; 3], amount: f32) -> Color {
 }
 
 /// How one element is drawn: its theme's look with the scene's overrides.
-#[derive(Clone)]
 struct Look {
     color: Color,
     /// Pixels at 720p, `figure.line_width` applied.
@@ -315,7 +314,7 @@ impl Figure {
             let fastest = (0..=200)
                 .map(|k| {
                     let t = scene.duration * k as f64 / 200.0;
-                    let v = point_velocities(point, &motion.state(t), t);
+                    let v = point_velocities(point, motion.omega_orientation(t), t);
                     [v.body, v.transport, v.space]
                         .iter()
                         .fold(0.0f64, |m, d| m.max(d.length()))
@@ -621,15 +620,12 @@ impl Figure {
     /// stacked, filling the image, each curve whole.
     pub fn plot_frame(&self, motion: &Motion, series: &[Series], duration: f64) -> Frame {
         let is_top = matches!(self.motion_type, MotionSpec::HeavyTop { .. });
-        let panels = super::Panels::of_series(
-            series,
-            PanelPosition::Right,
-            1.0,
-            motion,
-            duration,
-            is_top,
-            self.panel_colors(),
-        );
+        let spec = crate::scene::PanelSpec {
+            series: series.to_vec(),
+            position: PanelPosition::Right,
+            size: 1.0,
+        };
+        let panels = super::Panels::new(&spec, motion, duration, is_top, self.panel_colors());
         let background = self.background();
         let mut frame = Frame {
             background,
@@ -642,7 +638,6 @@ impl Figure {
             None,
             area,
             self.height,
-            true,
             self.spec.typeface,
             &mut frame.overlay,
             &mut frame.captions,
@@ -769,7 +764,6 @@ impl Figure {
                 Some(t),
                 area,
                 self.height,
-                panels.stacked(),
                 s.typeface,
                 &mut frame.overlay,
                 &mut frame.captions,
@@ -785,12 +779,7 @@ impl Figure {
     /// `[[figure.views]]`: each view's figure at t, moved to its place beside the others, with
     /// its caption above it; one camera sees them all.
     fn views_contents(&self, t: f64) -> Frame {
-        let mut frame = Frame {
-            meshes: Vec::new(),
-            lines: Vec::new(),
-            labels: Vec::new(),
-            ..self.contents_around(Vec::new(), Vec::new(), Vec::new())
-        };
+        let mut frame = self.contents_around(Vec::new(), Vec::new(), Vec::new());
         for view in &self.views {
             let part = view.figure.contents(&view.motion, t);
             let (turn, pivot) = (view.turn.as_mat3(), v(view.pivot));

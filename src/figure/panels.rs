@@ -60,29 +60,9 @@ pub(crate) struct Panels {
 type Area = [f32; 4];
 
 impl Panels {
-    /// Samples `series` of `motion` over [0, duration].
+    /// Samples the series of `spec` for `motion` over [0, duration].
     pub fn new(
         spec: &PanelSpec,
-        motion: &Motion,
-        duration: f64,
-        is_heavy_top: bool,
-        colors: PanelColors,
-    ) -> Self {
-        Self::of_series(
-            &spec.series,
-            spec.position,
-            spec.size,
-            motion,
-            duration,
-            is_heavy_top,
-            colors,
-        )
-    }
-
-    pub fn of_series(
-        series: &[Series],
-        position: PanelPosition,
-        size: f64,
         motion: &Motion,
         duration: f64,
         is_heavy_top: bool,
@@ -95,14 +75,15 @@ impl Panels {
             .map(|k| duration * k as f64 / count as f64)
             .collect();
         let states: Vec<_> = times.iter().map(|&t| motion.state(t)).collect();
-        let plots = series
+        let plots = spec
+            .series
             .iter()
             .map(|s| plot_of(*s, &states, is_heavy_top, &colors))
             .collect();
         let (time_ticks, time_decimals) = nice_ticks(0.0, duration.max(1e-9), 5);
         Panels {
-            position,
-            size,
+            position: spec.position,
+            size: spec.size,
             times,
             plots,
             colors,
@@ -131,12 +112,12 @@ impl Panels {
         t: Option<f64>,
         area: Area,
         height: u32,
-        stacked: bool,
         typeface: Typeface,
         overlay: &mut Vec<Line>,
         captions: &mut Vec<Caption>,
     ) {
         let n = self.plots.len() as f32;
+        let stacked = self.stacked();
         let [x0, y0, x1, y1] = area;
         for (i, plot) in self.plots.iter().enumerate() {
             let k = i as f32;
@@ -153,7 +134,7 @@ impl Panels {
     }
 
     /// Stacked (one above another) beside the view, side by side below it.
-    pub fn stacked(&self) -> bool {
+    fn stacked(&self) -> bool {
         self.position == PanelPosition::Right
     }
 
@@ -603,15 +584,12 @@ mod tests {
     fn panels_of(preset: &str, series: &[Series]) -> (Panels, crate::scene::Scene) {
         let scene = crate::scene::preset(preset).unwrap();
         let motion = scene.build_motion().unwrap();
-        let p = Panels::of_series(
-            series,
-            PanelPosition::Right,
-            0.4,
-            &motion,
-            scene.duration,
-            false,
-            colors(),
-        );
+        let spec = PanelSpec {
+            series: series.to_vec(),
+            position: PanelPosition::Right,
+            size: 0.4,
+        };
+        let p = Panels::new(&spec, &motion, scene.duration, false, colors());
         (p, scene)
     }
 

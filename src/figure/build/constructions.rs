@@ -27,10 +27,10 @@ pub struct Poinsot {
 }
 
 impl Poinsot {
-    /// The construction for the body with these principal moments in `state`, its ellipsoid
-    /// `scale` (κ) in figure units. `None` when the body does not turn.
-    pub fn at(moments: DVec3, state: &State, scale: f64) -> Option<Poinsot> {
-        let w = state.omega;
+    /// The construction for the body with these principal moments turning at ω (body axes)
+    /// in orientation A, its ellipsoid `scale` (κ) in figure units. `None` when the body does not turn.
+    pub fn at(moments: DVec3, omega: DVec3, orientation: DMat3, scale: f64) -> Option<Poinsot> {
+        let w = omega;
         let l_body = moments * w;
         let two_t = w.dot(l_body);
         let l = l_body.length();
@@ -38,7 +38,7 @@ impl Poinsot {
             return None;
         }
         let contact_body = w * (scale / two_t.sqrt());
-        let to_space = state.orientation.transpose();
+        let to_space = orientation.transpose();
         Some(Poinsot {
             scale,
             contact_body,
@@ -82,12 +82,16 @@ pub struct PointVelocities {
 }
 
 /// The moving point's position and velocities at t, in space axes.
-pub fn point_velocities(point: MovingPoint, state: &State, t: f64) -> PointVelocities {
-    let to_space = state.orientation.transpose();
+pub fn point_velocities(
+    point: MovingPoint,
+    (omega, orientation): (DVec3, DMat3),
+    t: f64,
+) -> PointVelocities {
+    let to_space = orientation.transpose();
     let [start, velocity] = [point.start, point.velocity].map(DVec3::from_array);
     let position = to_space * (start + velocity * t);
     let body = to_space * velocity;
-    let transport = (to_space * state.omega).cross(position);
+    let transport = (to_space * omega).cross(position);
     PointVelocities {
         position,
         body,
@@ -107,7 +111,12 @@ impl Figure {
     /// construction, else scaled like the other arrows.
     pub(super) fn omega_tip(&self, state: &State, to_space: DMat3) -> DVec3 {
         if self.spec.poinsot
-            && let Some(p) = Poinsot::at(self.moments, state, self.poinsot_scale())
+            && let Some(p) = Poinsot::at(
+                self.moments,
+                state.omega,
+                state.orientation,
+                self.poinsot_scale(),
+            )
         {
             return p.contact;
         }
@@ -132,16 +141,14 @@ impl Figure {
         labels: &mut Vec<Label>,
     ) {
         let scale = self.poinsot_scale();
-        let Some(now) = Poinsot::at(self.moments, state, scale) else {
+        let Some(now) = Poinsot::at(self.moments, state.omega, state.orientation, scale) else {
             return;
         };
         let to_space = state.orientation.transpose();
         let longest = scale / self.moments.min_element().sqrt();
         // Drawn before the ellipsoid: the translucent ellipsoid then blends over it.
         let foot = now.normal * now.distance;
-        let plane = self.look(Element::InvariablePlane, "invariable plane");
-        let plane_color = plane.color;
-        let plane = surface_label(plane, plane_color);
+        let plane = surface_label(self.look(Element::InvariablePlane, "invariable plane"));
         let radius = 1.25 * longest;
         meshes.push(disc_mesh(foot, now.normal, radius, plane.color));
         let rim = foot + any_perpendicular(now.normal) * radius;
@@ -158,7 +165,8 @@ impl Figure {
         let (mut polhode, mut herpolhode) = (Vec::new(), Vec::new());
         for i in 0..=samples {
             let ti = start + (t - start) * i as f64 / samples as f64;
-            let Some(p) = Poinsot::at(self.moments, &motion.state(ti), scale) else {
+            let (omega, orientation) = motion.omega_orientation(ti);
+            let Some(p) = Poinsot::at(self.moments, omega, orientation, scale) else {
                 continue;
             };
             polhode.push(to_space * p.contact_body);
@@ -203,10 +211,8 @@ impl Figure {
         }
         let body_axis = to_space * (DVec3::AXES[axis] * state.omega[axis].signum());
         let l = state.angular_momentum.normalize();
-        let body = self.look(Element::BodyCone, "body cone");
-        let body = surface_label(body.clone(), body.color);
-        let space = self.look(Element::SpaceCone, "space cone");
-        let space = surface_label(space.clone(), space.color);
+        let body = surface_label(self.look(Element::BodyCone, "body cone"));
+        let space = surface_label(self.look(Element::SpaceCone, "space cone"));
         let body_mesh = cone_mesh(body_axis, body_half, slant, body.color);
         let space_mesh = cone_mesh(l, space_half, slant, space.color);
         // The inner cone first, so that the outer one blends over it (an oblate body's cone
@@ -249,7 +255,7 @@ impl Figure {
         labels: &mut Vec<Label>,
     ) {
         let to_space = state.orientation.transpose();
-        let now = point_velocities(point, state, t);
+        let now = point_velocities(point, (state.omega, state.orientation), t);
         let p = now.position;
         let r = self.look(Element::Position, "r");
         lines.push(self.arrow_line(DVec3::ZERO, p, &r, 0.8));
@@ -275,7 +281,7 @@ impl Figure {
             let traced: Vec<DVec3> = (0..=samples)
                 .map(|i| {
                     let ti = from + (t - from) * i as f64 / samples as f64;
-                    point_velocities(point, &motion.state(ti), ti).position
+                    point_velocities(point, motion.omega_orientation(ti), ti).position
                 })
                 .collect();
             let look = self.look(Element::Trail, "");
@@ -315,9 +321,9 @@ impl Figure {
 
 /// A surface's label: its pale, translucent colour darkened and made opaque, so that it reads
 /// (unless the scene gave the label its own colour).
-fn surface_label(mut look: Look, surface: crate::figure::Color) -> Look {
-    if look.label_color == surface {
-        let [r, g, b, _] = surface.0;
+fn surface_label(mut look: Look) -> Look {
+    if look.label_color == look.color {
+        let [r, g, b, _] = look.color.0;
         look.label_color = crate::figure::Color([r * 0.6, g * 0.6, b * 0.6, 1.0]);
     }
     look
@@ -451,10 +457,11 @@ mod tests {
             DVec3::new(0.01, 2.0, 0.02),
         ] {
             let motion = Motion::TorqueFree(Box::new(TorqueFree::new(moments, initial, omega)));
-            let first = Poinsot::at(moments, &motion.state(0.0), 1.7).unwrap();
+            let s0 = motion.state(0.0);
+            let first = Poinsot::at(moments, s0.omega, s0.orientation, 1.7).unwrap();
             for k in 0..200 {
                 let state = motion.state(0.37 * k as f64);
-                let p = Poinsot::at(moments, &state, 1.7).unwrap();
+                let p = Poinsot::at(moments, state.omega, state.orientation, 1.7).unwrap();
                 // On the ellipsoid xᵀ I x = κ².
                 let on_ellipsoid = p.contact_body.dot(moments * p.contact_body) / (1.7 * 1.7);
                 assert!((on_ellipsoid - 1.0).abs() < 1e-14, "{on_ellipsoid}");
@@ -482,7 +489,13 @@ mod tests {
             let frame = figure.frame(&motion, t);
             assert_eq!(frame.meshes.len(), 2, "plane and ellipsoid");
             let state = motion.state(t);
-            let p = Poinsot::at(scene.body.moments, &state, figure.poinsot_scale()).unwrap();
+            let p = Poinsot::at(
+                scene.body.moments,
+                state.omega,
+                state.orientation,
+                figure.poinsot_scale(),
+            )
+            .unwrap();
             let disc = &frame.meshes[0];
             let plane_at = |q: glam::Vec3| (q.as_dvec3().dot(p.normal) - p.distance).abs();
             assert!(disc.triangles.iter().flatten().all(|&q| plane_at(q) < 1e-5));
@@ -527,7 +540,7 @@ mod tests {
             let motion = scene.build_motion().unwrap();
             for k in 1..20 {
                 let t = 0.37 * k as f64;
-                let at = |t: f64| point_velocities(point, &motion.state(t), t);
+                let at = |t: f64| point_velocities(point, motion.omega_orientation(t), t);
                 let h = 1e-5;
                 let derivative = (at(t + h).position - at(t - h).position) / (2.0 * h);
                 let v = at(t);

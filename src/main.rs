@@ -413,6 +413,16 @@ fn main() -> ExitCode {
         // SAFETY: at the very start of main, before any thread is spawned.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
+    // Mesa's software rasterisers (llvmpipe, lavapipe) start a thread per core by default. On
+    // two cores those threads only contend with the PNG encoders: drawing on the submitting
+    // thread instead measured 13 % less wall time for a 720p sequence (README, Speed). More
+    // cores keep Mesa's default; an explicit LP_NUM_THREADS always wins.
+    if std::env::var_os("LP_NUM_THREADS").is_none()
+        && std::thread::available_parallelism().is_ok_and(|n| n.get() <= 2)
+    {
+        // SAFETY: as above, before any thread is spawned.
+        unsafe { std::env::set_var("LP_NUM_THREADS", "0") };
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

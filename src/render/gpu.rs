@@ -6,7 +6,10 @@ use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt;
 
 use super::text::Labels;
-use super::{Image, RenderError, SegmentInstance, overlay_projection, tessellate_lines};
+use super::{
+    Image, PixelBounds, PixelRect, RenderError, SegmentInstance, overlay_projection,
+    tessellate_lines,
+};
 use crate::figure::Frame;
 
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -59,6 +62,7 @@ struct MeshVertex {
     color: [f32; 4],
 }
 
+/// Render targets of one size: the part of an image a frame draws on (see [`crop_size`]).
 struct Targets {
     width: u32,
     height: u32,
@@ -66,10 +70,62 @@ struct Targets {
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
     depth: wgpu::TextureView,
+}
+
+/// How many target sizes are kept: the drawn part's size changes from frame to frame, within
+/// a few steps of [`CROP_STEP`].
+const TARGETS_KEPT: usize = 6;
+/// Drawn parts are rounded up to whole steps of this many pixels, so that a sequence's frames
+/// share a few target sizes instead of making new targets every frame.
+const CROP_STEP: u32 = 64;
+
+/// The readback buffers for images of one size.
+struct Readback {
+    width: u32,
+    height: u32,
     /// Two, so that frame k can be read back while frame k + 1 renders.
-    readback: [wgpu::Buffer; 2],
-    next_readback: usize,
-    padded_row: u32,
+    buffers: [wgpu::Buffer; 2],
+    next: usize,
+}
+
+/// The drawn rectangle grown to whole [`CROP_STEP`]s (within the image), moved back inside
+/// the image where it grew past its edge: still holding everything, and one of few sizes.
+fn crop_size(drawn: PixelRect, width: u32, height: u32) -> PixelRect {
+    let grow = |start: u32, size: u32, limit: u32| {
+        let size = size
+            .div_ceil(CROP_STEP)
+            .saturating_mul(CROP_STEP)
+            .min(limit);
+        (start.min(limit - size), size)
+    };
+    let (x, w) = grow(drawn.x, drawn.width, width);
+    let (y, h) = grow(drawn.y, drawn.height, height);
+    PixelRect {
+        x,
+        y,
+        width: w,
+        height: h,
+    }
+}
+
+/// Clip space of the whole image to clip space of its `crop`: pixels keep their size and
+/// move by the crop's corner. The identity for the whole image.
+fn crop_matrix(crop: PixelRect, width: u32, height: u32) -> glam::Mat4 {
+    if crop.is_full(width, height) {
+        return glam::Mat4::IDENTITY;
+    }
+    let (fw, fh) = (width as f32, height as f32);
+    let (cw, ch) = (crop.width as f32, crop.height as f32);
+    let sx = fw / cw;
+    let sy = fh / ch;
+    let tx = (fw - 2.0 * crop.x as f32 - cw) / cw;
+    let ty = (ch - fh + 2.0 * crop.y as f32) / ch;
+    glam::Mat4::from_cols(
+        glam::Vec4::new(sx, 0.0, 0.0, 0.0),
+        glam::Vec4::new(0.0, sy, 0.0, 0.0),
+        glam::Vec4::new(0.0, 0.0, 1.0, 0.0),
+        glam::Vec4::new(tx, ty, 0.0, 1.0),
+    )
 }
 
 /// A frame submitted to the device whose pixels are not read back yet.
@@ -78,6 +134,8 @@ pub struct PendingImage {
     padded_row: u32,
     width: u32,
     height: u32,
+    /// The part of the image that was drawn and copied; the rest is background.
+    drawn: PixelRect,
     transparent: bool,
     submission: wgpu::SubmissionIndex,
     mapped: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
@@ -100,7 +158,14 @@ pub struct Renderer {
     /// Visible (≤), hidden (>) and always-drawn lines.
     line_pipelines: [wgpu::RenderPipeline; 3],
     labels: Labels,
-    targets: Option<Targets>,
+    /// Most recently used last.
+    targets: Vec<Targets>,
+    readback: Option<Readback>,
+    /// Whether targets hold only the part of the image a frame can touch (always, but in the
+    /// test that compares with the whole).
+    crop: bool,
+    /// The pixels the last frame submitted could touch (before rounding up to a crop).
+    touched: PixelRect,
     /// The first device error wgpu reported outside any error scope (by default it would
     /// panic, or log and draw nothing); collected frames check it.
     device_error: Arc<Mutex<Option<String>>>,
@@ -354,7 +419,10 @@ impl Renderer {
             mesh_pipeline,
             line_pipelines,
             labels,
-            targets: None,
+            targets: Vec::new(),
+            readback: None,
+            crop: true,
+            touched: PixelRect::full(0, 0),
             device_error,
         }
     }
@@ -386,7 +454,10 @@ impl Renderer {
                 DEPTH_FORMAT,
                 self.samples,
             ),
-            targets: None,
+            targets: Vec::new(),
+            readback: None,
+            crop: self.crop,
+            touched: PixelRect::full(0, 0),
             device_error: self.device_error.clone(),
         }
     }
@@ -429,7 +500,8 @@ impl Renderer {
         self.samples
     }
 
-    fn ensure_targets(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
+    /// The readback buffers for `width`×`height` images, made when the size is new.
+    fn ensure_readback(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
         if width > self.max_side || height > self.max_side {
             return Err(RenderError::TooLarge {
                 width,
@@ -438,12 +510,51 @@ impl Renderer {
             });
         }
         if self
-            .targets
+            .readback
             .as_ref()
-            .is_some_and(|t| t.width == width && t.height == height)
+            .is_some_and(|r| r.width == width && r.height == height)
         {
             return Ok(());
         }
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffers = [0, 1].map(|_| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: padded_row as u64 * height as u64,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        });
+        self.readback = Some(Readback {
+            width,
+            height,
+            buffers,
+            next: 0,
+        });
+        Ok(())
+    }
+
+    /// Puts targets of `width`×`height` last in `targets`, made when that size is not among
+    /// the last few used.
+    fn use_targets(&mut self, width: u32, height: u32) {
+        if let Some(i) = self
+            .targets
+            .iter()
+            .position(|t| t.width == width && t.height == height)
+        {
+            let found = self.targets.remove(i);
+            self.targets.push(found);
+        } else {
+            if self.targets.len() == TARGETS_KEPT {
+                self.targets.remove(0);
+            }
+            let made = self.make_targets(width, height);
+            self.targets.push(made);
+        }
+    }
+
+    fn make_targets(&self, width: u32, height: u32) -> Targets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -475,28 +586,14 @@ impl Renderer {
         let resolve_view = resolve.create_view(&Default::default());
         let depth = texture("depth", DEPTH_FORMAT, self.samples, attachment)
             .create_view(&Default::default());
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = [0, 1].map(|_| {
-            self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size: padded_row as u64 * height as u64,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        });
-        self.targets = Some(Targets {
+        Targets {
             width,
             height,
             multisampled,
             resolve,
             resolve_view,
             depth,
-            readback,
-            next_readback: 0,
-            padded_row,
-        });
-        Ok(())
+        }
     }
 
     /// Renders a frame to an RGBA8 image in memory.
@@ -514,21 +611,10 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<PendingImage, RenderError> {
-        self.ensure_targets(width, height)?;
+        self.ensure_readback(width, height)?;
         let view_proj = frame.view_projection(width as f32 / height as f32);
-        let globals = Globals {
-            view_proj: view_proj.to_cols_array_2d(),
-            light: frame.light.extend(0.0).into(),
-            viewport: [
-                width as f32,
-                height as f32,
-                height as f32 / 720.0,
-                LINE_DEPTH_BIAS,
-            ],
-        };
-        self.queue
-            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
 
+        let mut bounds = PixelBounds::default();
         let mut vertices = Vec::new();
         for mesh in &frame.meshes {
             let color = mesh.color.linear();
@@ -536,6 +622,7 @@ impl Renderer {
                 // A curved surface's own normals at the corners, else the face's.
                 let corners = mesh.vertex_normals.get(i).copied().unwrap_or([*normal; 3]);
                 for (p, n) in triangle.iter().zip(corners) {
+                    bounds.add_world(view_proj, width, height, *p, 1.0);
                     vertices.push(MeshVertex {
                         position: (*p).into(),
                         normal: n.into(),
@@ -548,29 +635,58 @@ impl Renderer {
         let mut instances: Vec<SegmentInstance> = Vec::new();
         let mut ranges = Vec::new();
         for list in [&passes.visible, &passes.hidden, &passes.always] {
+            bounds.add_segments(list, view_proj, width, height);
             let start = instances.len() as u32;
             instances.extend_from_slice(list);
             ranges.push(start..instances.len() as u32);
         }
         // The overlay's lines are all "shown"; they follow in the same buffer.
-        let overlay_range = if frame.overlay.is_empty() {
-            0..0
-        } else {
-            let overlay_proj = overlay_projection(width, height);
-            let overlay = Globals {
-                view_proj: overlay_proj.to_cols_array_2d(),
-                ..globals
-            };
-            self.queue
-                .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
+        let overlay_proj = overlay_projection(width, height);
+        let overlay_range = {
             let passes = tessellate_lines(&frame.overlay, overlay_proj, width, height);
+            bounds.add_segments(&passes.always, overlay_proj, width, height);
             let start = instances.len() as u32;
             instances.extend_from_slice(&passes.always);
             start..instances.len() as u32
         };
+        let texts = crate::timings::time(crate::timings::Stage::Text, || {
+            self.labels
+                .place(frame, view_proj, width, height, &mut bounds)
+        });
+        // Software adapters pay for every pixel they clear, resolve and copy, and most of a
+        // figure is background: the targets hold only the part of the image the frame can
+        // touch, and the rest is filled in on readback.
+        self.touched = bounds.rect(width, height);
+        let crop = if self.crop {
+            crop_size(self.touched, width, height)
+        } else {
+            PixelRect::full(width, height)
+        };
+        let to_crop = crop_matrix(crop, width, height);
+        let globals = Globals {
+            view_proj: (to_crop * view_proj).to_cols_array_2d(),
+            light: frame.light.extend(0.0).into(),
+            // Line widths stay those of the whole image's height.
+            viewport: [
+                crop.width as f32,
+                crop.height as f32,
+                height as f32 / 720.0,
+                LINE_DEPTH_BIAS,
+            ],
+        };
+        self.queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        if !overlay_range.is_empty() {
+            let overlay = Globals {
+                view_proj: (to_crop * overlay_proj).to_cols_array_2d(),
+                ..globals
+            };
+            self.queue
+                .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
+        }
         crate::timings::time(crate::timings::Stage::Text, || {
             self.labels
-                .prepare(&self.device, &self.queue, frame, view_proj, width, height)
+                .prepare(&self.device, &self.queue, &texts, crop, width, height)
         })?;
 
         // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
@@ -591,10 +707,11 @@ impl Renderer {
                 })
         });
 
-        let targets = self.targets.as_mut().expect("targets were just made");
-        let readback = targets.readback[targets.next_readback].clone();
-        targets.next_readback = 1 - targets.next_readback;
-        let targets = self.targets.as_ref().expect("targets were just made");
+        let readback = {
+            let r = self.readback.as_mut().expect("readback was just made");
+            r.next = 1 - r.next;
+            r.buffers[r.next].clone()
+        };
         let [r, g, b, a] = frame.background.linear();
         let clear = wgpu::Color {
             r: (r * a) as f64,
@@ -602,6 +719,8 @@ impl Renderer {
             b: (b * a) as f64,
             a: a as f64,
         };
+        self.use_targets(crop.width, crop.height);
+        let targets = self.targets.last().expect("targets were just put last");
         let (view, resolve_target) = match &targets.multisampled {
             Some(ms) => (ms, Some(&targets.resolve_view)),
             None => (&targets.resolve_view, None),
@@ -653,19 +772,21 @@ impl Renderer {
             }
             self.labels.render(&mut pass)?;
         }
+        let padded_row = (crop.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         encoder.copy_texture_to_buffer(
             targets.resolve.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(targets.padded_row),
-                    rows_per_image: Some(height),
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(crop.height),
                 },
             },
             wgpu::Extent3d {
-                width,
-                height,
+                width: crop.width,
+                height: crop.height,
                 depth_or_array_layers: 1,
             },
         );
@@ -673,16 +794,18 @@ impl Renderer {
             self.queue.submit(Some(encoder.finish()))
         });
         let (sender, mapped) = std::sync::mpsc::channel();
+        let copied = padded_row as u64 * crop.height as u64;
         readback
-            .slice(..)
+            .slice(..copied)
             .map_async(wgpu::MapMode::Read, move |result| {
                 let _ = sender.send(result);
             });
         Ok(PendingImage {
             buffer: readback,
-            padded_row: targets.padded_row,
+            padded_row,
             width,
             height,
+            drawn: crop,
             transparent: a < 1.0,
             submission,
             mapped,
@@ -696,6 +819,7 @@ impl Renderer {
             padded_row,
             width,
             height,
+            drawn,
             transparent,
             submission,
             mapped,
@@ -710,16 +834,14 @@ impl Renderer {
             .recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut pixels = Vec::with_capacity((width * height * 4) as usize);
-        {
+        let mut pixels = {
+            let copied = padded_row as u64 * drawn.height as u64;
             let data = buffer
-                .slice(..)
+                .slice(..copied)
                 .get_mapped_range()
                 .map_err(|e| RenderError::Readback(e.to_string()))?;
-            for row in data.chunks(padded_row as usize).take(height as usize) {
-                pixels.extend_from_slice(&row[..(width * 4) as usize]);
-            }
-        }
+            compose(&data, padded_row as usize, drawn, width, height)
+        };
         buffer.unmap();
         // A frame drawn after a validation error may be empty or partial: never hand it on.
         self.check_device()?;
@@ -732,6 +854,48 @@ impl Renderer {
             pixels,
         })
     }
+}
+
+/// The whole image from the drawn rectangle's rows (`padded_row` bytes apart): the rest is
+/// the background, whose pixel is taken from the rectangle's own edge on a side that does not
+/// touch the image's border (the rectangle reaches past what the frame draws on every side,
+/// so that edge is background as the device drew it; no second conversion to disagree).
+fn compose(data: &[u8], padded_row: usize, drawn: PixelRect, width: u32, height: u32) -> Vec<u8> {
+    let row_bytes = drawn.width as usize * 4;
+    let rows = data.chunks(padded_row).take(drawn.height as usize);
+    let mut pixels = Vec::with_capacity(width as usize * height as usize * 4);
+    if drawn.is_full(width, height) {
+        for row in rows {
+            pixels.extend_from_slice(&row[..row_bytes]);
+        }
+        return pixels;
+    }
+    let last_row = (drawn.height as usize - 1) * padded_row;
+    let at = if drawn.x > 0 || drawn.y > 0 {
+        0
+    } else if drawn.x + drawn.width < width {
+        row_bytes - 4
+    } else {
+        last_row
+    };
+    let background: [u8; 4] = data[at..at + 4].try_into().expect("four bytes");
+    let blank = background.repeat(width as usize);
+    let (left, right) = (
+        drawn.x as usize * 4,
+        (width - drawn.x - drawn.width) as usize * 4,
+    );
+    for _ in 0..drawn.y {
+        pixels.extend_from_slice(&blank);
+    }
+    for row in rows {
+        pixels.extend_from_slice(&blank[..left]);
+        pixels.extend_from_slice(&row[..row_bytes]);
+        pixels.extend_from_slice(&blank[..right]);
+    }
+    for _ in drawn.y + drawn.height..height {
+        pixels.extend_from_slice(&blank);
+    }
+    pixels
 }
 
 /// Premultiplied to straight alpha, for PNG: the target holds sRGB encodings of premultiplied
@@ -779,5 +943,122 @@ mod tests {
         let e = renderer.check_device().unwrap_err();
         assert!(matches!(e, RenderError::Device(_)), "{e}");
         assert!(e.to_string().contains("invalid on purpose"), "{e}");
+    }
+
+    /// Drawing only the part of the image a frame can touch changes nothing but the last bit
+    /// of rounding: every preset, at several instants and sizes, against the whole-image
+    /// drawing. A bound that missed anything (a label's halo, an arrowhead, a line's
+    /// anti-aliased edge, a caption) would lose pixels here.
+    #[test]
+    fn drawing_the_touched_part_only_matches_drawing_the_whole_image() {
+        let mut cropped = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut whole = cropped.sibling();
+        whole.crop = false;
+        let mut smaller = 0;
+        for preset in crate::scene::presets() {
+            let scene = crate::scene::preset(preset.name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            let figure = crate::figure::Figure::new(&scene, &motion);
+            let end = scene.frame_times().duration;
+            for (k, [w, h]) in [[640, 360], [1280, 720], [500, 500]]
+                .into_iter()
+                .enumerate()
+            {
+                let t = end * (k as f64 + 0.5) / 3.0;
+                let frame = figure.frame(&motion, t);
+                let a = cropped.render(&frame, w, h).unwrap();
+                let b = whole.render(&frame, w, h).unwrap();
+                let (mut differ, mut worst) = (0usize, 0u8);
+                for (p, q) in a.pixels.iter().zip(&b.pixels) {
+                    let d = p.abs_diff(*q);
+                    differ += (d > 0) as usize;
+                    worst = worst.max(d);
+                }
+                assert!(
+                    worst <= 1 && differ * 200 < a.pixels.len(),
+                    "{} at t = {t} ({w}×{h}): {differ} channels differ, by up to {worst}",
+                    preset.name
+                );
+                let last = cropped.targets.last().unwrap();
+                smaller += (last.width < w || last.height < h) as usize;
+                // And tighter: outside the touched part (before rounding up), the whole
+                // image's drawing is one colour, the background.
+                let r = whole.touched;
+                let inside = |x: u32, y: u32| {
+                    (r.x..r.x + r.width).contains(&x) && (r.y..r.y + r.height).contains(&y)
+                };
+                let at = |x: u32, y: u32| &b.pixels[(y * w + x) as usize * 4..][..4];
+                let mut background = None;
+                for y in 0..h {
+                    for x in (0..w).filter(|&x| !inside(x, y)) {
+                        assert_eq!(
+                            at(x, y),
+                            *background.get_or_insert(at(x, y)),
+                            "{} at t = {t} ({w}×{h}): ({x}, {y}) is drawn, outside {r:?}",
+                            preset.name
+                        );
+                    }
+                }
+            }
+        }
+        // The test means something only where the crop is smaller than the image.
+        assert!(smaller >= 20, "only {smaller} frames were cropped");
+    }
+
+    #[test]
+    fn crops_are_whole_steps_inside_the_image_and_hold_what_was_drawn() {
+        let (w, h) = (1280, 720);
+        for drawn in [
+            PixelRect {
+                x: 432,
+                y: 39,
+                width: 560,
+                height: 531,
+            },
+            PixelRect {
+                x: 1200,
+                y: 700,
+                width: 80,
+                height: 20,
+            },
+            PixelRect {
+                x: 0,
+                y: 0,
+                width: 1,
+                height: 1,
+            },
+            PixelRect::full(w, h),
+        ] {
+            let crop = crop_size(drawn, w, h);
+            assert!(
+                crop.width.is_multiple_of(CROP_STEP) || crop.width == w,
+                "{crop:?}"
+            );
+            assert!(
+                crop.height.is_multiple_of(CROP_STEP) || crop.height == h,
+                "{crop:?}"
+            );
+            assert!(
+                crop.x + crop.width <= w && crop.y + crop.height <= h,
+                "{crop:?}"
+            );
+            assert!(crop.x <= drawn.x && crop.y <= drawn.y, "{crop:?}");
+            assert!(crop.x + crop.width >= drawn.x + drawn.width, "{crop:?}");
+            assert!(crop.y + crop.height >= drawn.y + drawn.height, "{crop:?}");
+            // A pixel's centre lands on the same pixel, moved by the crop's corner.
+            let m = crop_matrix(crop, w, h);
+            let centre = glam::Vec2::new(drawn.x as f32 + 0.5, drawn.y as f32 + 0.5);
+            let ndc = glam::Vec4::new(
+                centre.x / w as f32 * 2.0 - 1.0,
+                1.0 - centre.y / h as f32 * 2.0,
+                0.5,
+                1.0,
+            );
+            let c = m * ndc;
+            let px = (c.x * 0.5 + 0.5) * crop.width as f32;
+            let py = (0.5 - c.y * 0.5) * crop.height as f32;
+            assert!((px - (centre.x - crop.x as f32)).abs() < 1e-3, "{px}");
+            assert!((py - (centre.y - crop.y as f32)).abs() < 1e-3, "{py}");
+        }
     }
 }

@@ -230,3 +230,203 @@ pub(crate) fn tessellate_lines(
     }
     passes
 }
+
+/// A rectangle of an image, in whole pixels from the top-left.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct PixelRect {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl PixelRect {
+    pub fn full(width: u32, height: u32) -> Self {
+        PixelRect {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        }
+    }
+
+    pub fn is_full(&self, width: u32, height: u32) -> bool {
+        *self == Self::full(width, height)
+    }
+}
+
+/// How far past what a primitive covers (by the CPU's projection) its drawing may reach: the
+/// GPU projects in its own f32 arithmetic and anti-aliases edges over a pixel.
+const BOUNDS_MARGIN: f32 = 2.0;
+
+/// The pixels a frame can touch, grown primitive by primitive: everything outside is
+/// background, so a software adapter need neither draw nor read it back. Conservative by
+/// construction; anything it cannot bound (a point behind the eye) makes it the whole image.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PixelBounds {
+    min: glam::Vec2,
+    max: glam::Vec2,
+    unbounded: bool,
+}
+
+impl Default for PixelBounds {
+    fn default() -> Self {
+        PixelBounds {
+            min: glam::Vec2::splat(f32::INFINITY),
+            max: glam::Vec2::splat(f32::NEG_INFINITY),
+            unbounded: false,
+        }
+    }
+}
+
+impl PixelBounds {
+    /// A box from `min` to `max`, in pixels.
+    pub fn add_box(&mut self, min: glam::Vec2, max: glam::Vec2) {
+        if !(min.is_finite() && max.is_finite()) {
+            self.unbounded = true;
+            return;
+        }
+        self.min = self.min.min(min);
+        self.max = self.max.max(max);
+    }
+
+    /// A disc of `radius` pixels about `centre`.
+    pub fn add_disc(&mut self, centre: glam::Vec2, radius: f32) {
+        self.add_box(centre - radius, centre + radius);
+    }
+
+    /// A world point through `view_proj`, with `radius` pixels about it; `None` (and the
+    /// bounds become the whole image) where the point is not in front of the eye.
+    pub fn add_world(
+        &mut self,
+        view_proj: Mat4,
+        width: u32,
+        height: u32,
+        p: Vec3,
+        radius: f32,
+    ) -> Option<glam::Vec2> {
+        let c = view_proj * p.extend(1.0);
+        // The line shader divides by w itself; near zero the quad it builds is unbounded.
+        if !(c.w > 1e-6 && c.is_finite()) {
+            self.unbounded = true;
+            return None;
+        }
+        let px = glam::Vec2::new(
+            (c.x / c.w * 0.5 + 0.5) * width as f32,
+            (0.5 - c.y / c.w * 0.5) * height as f32,
+        );
+        self.add_disc(px, radius);
+        Some(px)
+    }
+
+    /// What the line shader's quads can cover: a segment's capsule (half width + 1 px of
+    /// anti-aliasing round both ends, the quad's corners at √2 of that) or an arrowhead's
+    /// triangle (length + 1 back from the tip, half-width + 1 across).
+    pub fn add_segments(
+        &mut self,
+        segments: &[SegmentInstance],
+        view_proj: Mat4,
+        width: u32,
+        height: u32,
+    ) {
+        for s in segments {
+            let reach = if s.shape[0] < 0.5 {
+                std::f32::consts::SQRT_2 * (s.style[0] + 1.0)
+            } else {
+                s.shape[1] + s.shape[2] + 2.0
+            };
+            self.add_world(view_proj, width, height, s.p0.into(), reach);
+            self.add_world(view_proj, width, height, s.p1.into(), reach);
+            if self.unbounded {
+                return;
+            }
+        }
+    }
+
+    /// The whole pixels that hold the bounds and a margin, within a `width`×`height` image; at
+    /// least one pixel, so that a frame with nothing on it still reads its background.
+    pub fn rect(&self, width: u32, height: u32) -> PixelRect {
+        if self.unbounded {
+            return PixelRect::full(width, height);
+        }
+        if self.min.x > self.max.x || self.min.y > self.max.y {
+            return PixelRect {
+                x: 0,
+                y: 0,
+                width: 1.min(width),
+                height: 1.min(height),
+            };
+        }
+        let clamp = |v: f32, limit: u32| v.clamp(0.0, limit as f32) as u32;
+        let x0 = clamp((self.min.x - BOUNDS_MARGIN).floor(), width);
+        let y0 = clamp((self.min.y - BOUNDS_MARGIN).floor(), height);
+        let x1 = clamp((self.max.x + BOUNDS_MARGIN).ceil(), width);
+        let y1 = clamp((self.max.y + BOUNDS_MARGIN).ceil(), height);
+        if x1 <= x0 || y1 <= y0 {
+            // All of it off the image.
+            return PixelRect {
+                x: 0,
+                y: 0,
+                width: 1.min(width),
+                height: 1.min(height),
+            };
+        }
+        PixelRect {
+            x: x0,
+            y: y0,
+            width: x1 - x0,
+            height: y1 - y0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_hold_their_primitives_and_give_up_behind_the_eye() {
+        let mut b = PixelBounds::default();
+        // Nothing drawn: one pixel, to read the background from.
+        assert_eq!(
+            b.rect(100, 50),
+            PixelRect {
+                x: 0,
+                y: 0,
+                width: 1,
+                height: 1
+            }
+        );
+        b.add_disc(glam::Vec2::new(40.0, 20.0), 3.0);
+        b.add_box(glam::Vec2::new(50.0, 10.0), glam::Vec2::new(60.5, 12.0));
+        // 37…60.5 by 10…23, and the margin.
+        assert_eq!(
+            b.rect(100, 50),
+            PixelRect {
+                x: 35,
+                y: 8,
+                width: 28,
+                height: 17
+            }
+        );
+        // Clamped to the image.
+        b.add_disc(glam::Vec2::new(99.0, 49.0), 5.0);
+        assert_eq!(
+            b.rect(100, 50),
+            PixelRect {
+                x: 35,
+                y: 8,
+                width: 65,
+                height: 42
+            }
+        );
+        // A point behind the eye could reach anywhere.
+        // w = −z: the eye looks down −z.
+        let proj = Mat4::from_cols(Vec4::X, Vec4::Y, Vec4::ZERO, Vec4::new(0.0, 0.0, -1.0, 0.0));
+        assert!(
+            b.add_world(proj, 100, 50, Vec3::new(0.0, 0.0, 1.0), 1.0)
+                .is_none()
+        );
+        assert!(b.rect(100, 50).is_full(100, 50));
+    }
+}

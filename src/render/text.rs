@@ -12,6 +12,14 @@ use glyphon::{
 use super::RenderError;
 use crate::figure::{Frame, Typeface};
 
+/// A shaped text and where its top-left corner goes on the image, in pixels.
+pub(crate) struct PlacedText {
+    key: (String, u32, Typeface),
+    left: f32,
+    top: f32,
+    color: [u8; 4],
+}
+
 pub(crate) struct Labels {
     font_system: FontSystem,
     swash_cache: SwashCache,
@@ -61,18 +69,17 @@ impl Labels {
         }
     }
 
-    /// Lays out the frame's labels for a `width`×`height` image.
-    pub fn prepare(
+    /// Lays out the frame's labels and captions for a `width`×`height` image, adding the
+    /// pixels they may cover to `bounds`.
+    pub fn place(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
         frame: &Frame,
         view_proj: Mat4,
         width: u32,
         height: u32,
-    ) -> Result<(), RenderError> {
+        bounds: &mut super::PixelBounds,
+    ) -> Vec<PlacedText> {
         let scale = height as f32 / 720.0;
-        self.viewport.update(queue, Resolution { width, height });
         // Shaped text is kept between frames; text that changes every frame (captions) must
         // not grow the cache without bound.
         if self.buffers.len() > 512 {
@@ -117,22 +124,69 @@ impl Labels {
             }
             placed.push((key, left, top, label.color.to_rgba8()));
         }
-        let areas = placed
-            .iter()
-            .map(|(key, left, top, [r, g, b, a])| TextArea {
-                buffer: &self.buffers[key],
-                left: *left,
-                top: *top,
+        for (key, left, top, _) in &placed {
+            // The layout's lines, and a font size round them for glyphs that reach past
+            // their advance or line (accents, primes, italic overhang).
+            let buffer = &self.buffers[key];
+            let size = buffer.metrics().font_size;
+            let line_height = buffer.metrics().line_height;
+            let (mut text_width, mut lines) = (0.0f32, 0);
+            for run in buffer.layout_runs() {
+                text_width = text_width.max(run.line_w);
+                lines += 1;
+            }
+            let corner = glam::Vec2::new(*left, *top);
+            let extent = glam::Vec2::new(text_width, lines.max(1) as f32 * line_height);
+            bounds.add_box(corner - size, corner + extent + size);
+        }
+        placed
+            .into_iter()
+            .map(|(key, left, top, color)| PlacedText {
+                key,
+                left,
+                top,
+                color,
+            })
+            .collect()
+    }
+
+    /// Uploads the placed texts for drawing into `crop`, the part of a `width`×`height` image
+    /// that the target holds.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        placed: &[PlacedText],
+        crop: super::PixelRect,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        self.viewport.update(
+            queue,
+            Resolution {
+                width: crop.width,
+                height: crop.height,
+            },
+        );
+        // Whole-pixel shifts: the glyphs are rasterised exactly as on the whole image.
+        let (dx, dy) = (crop.x as f32, crop.y as f32);
+        let areas = placed.iter().map(|p| {
+            let [r, g, b, a] = p.color;
+            TextArea {
+                buffer: &self.buffers[&p.key],
+                left: p.left - dx,
+                top: p.top - dy,
                 scale: 1.0,
                 bounds: TextBounds {
-                    left: 0,
-                    top: 0,
-                    right: width as i32,
-                    bottom: height as i32,
+                    left: -(crop.x as i32),
+                    top: -(crop.y as i32),
+                    right: width as i32 - crop.x as i32,
+                    bottom: height as i32 - crop.y as i32,
                 },
-                default_color: GlyphColor::rgba(*r, *g, *b, *a),
+                default_color: GlyphColor::rgba(r, g, b, a),
                 custom_glyphs: &[],
-            });
+            }
+        });
         self.renderer
             .prepare(
                 device,

@@ -103,8 +103,9 @@ fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
     }
     let coverage = clamp(0.5 - dist, 0.0, 1.0);
     let alpha = v.color.a * coverage;
-    if (alpha <= 0.0) {
-        discard;
-    }
+    // No discard where alpha is 0 (premultiplied, it leaves the pixel as it was): a shader
+    // that may discard is depth-tested only after it runs, and software rasterisers then shade
+    // every fragment of a line hidden behind the body, or shown in front of it in the hidden
+    // pass. Without, they test depth first and skip whole blocks.
     return vec4<f32>(v.color.rgb * alpha, alpha);
 }

@@ -16,7 +16,7 @@ use crate::output::sequence::{
     reusable_frames, sha256_hex,
 };
 use crate::output::{AtomicFile, DirLock, LockError, remove_stale_temporaries};
-use crate::render::{Image, PendingImage, RenderError, Renderer};
+use crate::render::{DrawnImage, Image, PendingImage, RenderError, Renderer};
 use crate::scene::{FrameTimes, Scene};
 
 #[derive(Debug, thiserror::Error)]
@@ -290,7 +290,7 @@ fn draw_frames(
     size: [u32; 2],
     ks: impl Iterator<Item = u64>,
     deadline: Option<Deadline>,
-    each: &mut dyn FnMut(u64, f64, Image) -> Result<(), JobError>,
+    each: &mut dyn FnMut(u64, f64, DrawnImage) -> Result<(), JobError>,
 ) -> Result<(), JobError> {
     use crate::timings::{Stage, time};
     // Exact for ranges and vectors, the only callers; it only goes into a message.
@@ -302,12 +302,12 @@ fn draw_frames(
         let frame = time(Stage::FigureBuild, || frame_at(k, t));
         let submitted = time(Stage::Submit, || renderer.submit(&frame, size[0], size[1]))?;
         if let Some((pk, pt, pending)) = in_flight.replace((k, t, submitted)) {
-            let image = time(Stage::Readback, || renderer.collect(pending))?;
+            let image = time(Stage::Readback, || renderer.collect_drawn(pending))?;
             each(pk, pt, image)?;
         }
     }
     if let Some((k, t, pending)) = in_flight.take() {
-        let image = time(Stage::Readback, || renderer.collect(pending))?;
+        let image = time(Stage::Readback, || renderer.collect_drawn(pending))?;
         each(k, t, image)?;
     }
     Ok(())
@@ -371,9 +371,11 @@ pub fn render_animation(
             .map_err(encode_error)?;
         let total = options.times.count;
         let mut done = 0;
-        let mut each = |_k: u64, _t: f64, image: Image| -> Result<(), JobError> {
-            crate::timings::time(crate::timings::Stage::Animation, || writer.push(image))
-                .map_err(encode_error)?;
+        let mut each = |_k: u64, _t: f64, image: DrawnImage| -> Result<(), JobError> {
+            crate::timings::time(crate::timings::Stage::Animation, || {
+                writer.push(image.into_image())
+            })
+            .map_err(encode_error)?;
             done += 1;
             progress(done, total);
             Ok(())
@@ -489,7 +491,8 @@ pub fn render_sheet(
         height,
         pixels: [0xd0, 0xd0, 0xd0, 0xff].repeat(width as usize * height as usize),
     };
-    let mut each = |k: u64, _t: f64, image: Image| -> Result<(), JobError> {
+    let mut each = |k: u64, _t: f64, image: DrawnImage| -> Result<(), JobError> {
+        let image = image.into_image();
         let (col, row) = ((k % cols as u64) as u32, (k / cols as u64) as u32);
         let (x0, y0) = (col * (tile[0] + gutter), row * (tile[1] + gutter));
         let row_bytes = tile[0] as usize * 4;
@@ -811,7 +814,7 @@ pub fn render_sequence(
         }
     }
     let drawn = to_draw.len() as u64;
-    let mut each = |k: u64, t: f64, image: Image| -> Result<(), JobError> {
+    let mut each = |k: u64, t: f64, image: DrawnImage| -> Result<(), JobError> {
         writer
             .push(k, t, frame_file_name(k, total), image)
             .map_err(io_error(dir))?;

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::{AtomicFile, write_atomically};
-use crate::render::Image;
+use crate::render::{DrawnImage, Image};
 
 /// One frame as the manifest records it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -102,7 +102,7 @@ pub fn frame_file_name(k: u64, count: u64) -> String {
 
 /// Writes frames handed to it on `workers` threads; collects their records.
 pub struct SequenceWriter {
-    sender: Option<mpsc::SyncSender<(u64, f64, String, Image)>>,
+    sender: Option<mpsc::SyncSender<(u64, f64, String, DrawnImage)>>,
     results: mpsc::Receiver<io::Result<(u64, FrameRecord)>>,
     threads: Vec<std::thread::JoinHandle<()>>,
     pending: usize,
@@ -112,7 +112,7 @@ impl SequenceWriter {
     pub fn new(dir: &Path, workers: usize) -> Self {
         // A short queue: rendering may run ahead of encoding by a few frames, no more, so memory
         // does not grow with the frame count.
-        let (sender, receiver) = mpsc::sync_channel::<(u64, f64, String, Image)>(workers * 2);
+        let (sender, receiver) = mpsc::sync_channel::<(u64, f64, String, DrawnImage)>(workers * 2);
         let receiver = std::sync::Arc::new(std::sync::Mutex::new(receiver));
         let (result_sender, results) = mpsc::channel();
         let threads = (0..workers.max(1))
@@ -125,23 +125,25 @@ impl SequenceWriter {
                         let job = receiver.lock().expect("queue lock").recv();
                         let Ok((k, t, file, image)) = job else { break };
                         use crate::timings::{Stage, time};
-                        let outcome = time(Stage::Encode, || encode_png(&image)).and_then(|png| {
-                            // Atomic, not forced to disk one by one: resume checks every frame
-                            // it keeps (SHA-256 or a decode), and the run syncs once at its end.
-                            time(Stage::Write, || {
-                                let mut out = AtomicFile::create(&dir.join(&file))?;
-                                out.write_all(&png)?;
-                                out.commit_unsynced()
-                            })?;
-                            Ok((
-                                k,
-                                FrameRecord {
-                                    file,
-                                    t,
-                                    sha256: sha256_hex(&png),
-                                },
-                            ))
-                        });
+                        // The whole image is made here, off the drawing thread.
+                        let outcome = time(Stage::Encode, || encode_png(&image.into_image()))
+                            .and_then(|png| {
+                                // Atomic, not forced to disk one by one: resume checks every frame
+                                // it keeps (SHA-256 or a decode), and the run syncs once at its end.
+                                time(Stage::Write, || {
+                                    let mut out = AtomicFile::create(&dir.join(&file))?;
+                                    out.write_all(&png)?;
+                                    out.commit_unsynced()
+                                })?;
+                                Ok((
+                                    k,
+                                    FrameRecord {
+                                        file,
+                                        t,
+                                        sha256: sha256_hex(&png),
+                                    },
+                                ))
+                            });
                         if results.send(outcome).is_err() {
                             break;
                         }
@@ -159,7 +161,7 @@ impl SequenceWriter {
     }
 
     /// Queues a frame (blocks while the queue is full).
-    pub fn push(&mut self, k: u64, t: f64, file: String, image: Image) -> io::Result<()> {
+    pub fn push(&mut self, k: u64, t: f64, file: String, image: DrawnImage) -> io::Result<()> {
         self.pending += 1;
         self.sender
             .as_ref()

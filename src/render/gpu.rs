@@ -814,6 +814,12 @@ impl Renderer {
 
     /// Waits for a submitted frame and reads its pixels back.
     pub fn collect(&mut self, pending: PendingImage) -> Result<Image, RenderError> {
+        Ok(self.collect_drawn(pending)?.into_image())
+    }
+
+    /// Waits for a submitted frame and copies out the part that was drawn; the whole image is
+    /// made from it later ([`DrawnImage::into_image`]), on whichever thread needs it.
+    pub fn collect_drawn(&mut self, pending: PendingImage) -> Result<DrawnImage, RenderError> {
         let PendingImage {
             buffer,
             padded_row,
@@ -834,68 +840,93 @@ impl Renderer {
             .recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut pixels = {
+        let pixels = {
             let copied = padded_row as u64 * drawn.height as u64;
             let data = buffer
                 .slice(..copied)
                 .get_mapped_range()
                 .map_err(|e| RenderError::Readback(e.to_string()))?;
-            compose(&data, padded_row as usize, drawn, width, height)
+            let row_bytes = drawn.width as usize * 4;
+            let mut pixels = Vec::with_capacity(row_bytes * drawn.height as usize);
+            for row in data.chunks(padded_row as usize).take(drawn.height as usize) {
+                pixels.extend_from_slice(&row[..row_bytes]);
+            }
+            pixels
         };
         buffer.unmap();
         // A frame drawn after a validation error may be empty or partial: never hand it on.
         self.check_device()?;
-        if transparent {
-            unpremultiply(&mut pixels);
-        }
-        Ok(Image {
+        Ok(DrawnImage {
             width,
             height,
+            drawn,
             pixels,
+            transparent,
         })
     }
 }
 
-/// The whole image from the drawn rectangle's rows (`padded_row` bytes apart): the rest is
-/// the background, whose pixel is taken from the rectangle's own edge on a side that does not
-/// touch the image's border (the rectangle reaches past what the frame draws on every side,
-/// so that edge is background as the device drew it; no second conversion to disagree).
-fn compose(data: &[u8], padded_row: usize, drawn: PixelRect, width: u32, height: u32) -> Vec<u8> {
-    let row_bytes = drawn.width as usize * 4;
-    let rows = data.chunks(padded_row).take(drawn.height as usize);
-    let mut pixels = Vec::with_capacity(width as usize * height as usize * 4);
-    if drawn.is_full(width, height) {
-        for row in rows {
-            pixels.extend_from_slice(&row[..row_bytes]);
+/// A frame as read back: the part of the image that was drawn; the rest is background.
+pub struct DrawnImage {
+    width: u32,
+    height: u32,
+    drawn: PixelRect,
+    /// The drawn part's rows, premultiplied.
+    pixels: Vec<u8>,
+    transparent: bool,
+}
+
+impl DrawnImage {
+    /// The whole image. The background's pixel is taken from the drawn part's own edge on a
+    /// side that does not touch the image's border (the part reaches past what the frame draws
+    /// on every side, so that edge is background as the device drew it: no second conversion
+    /// to disagree with it).
+    pub fn into_image(self) -> Image {
+        let DrawnImage {
+            width,
+            height,
+            drawn,
+            pixels: part,
+            transparent,
+        } = self;
+        let mut pixels = if drawn.is_full(width, height) {
+            part
+        } else {
+            let row_bytes = drawn.width as usize * 4;
+            let at = if drawn.x > 0 || drawn.y > 0 {
+                0
+            } else if drawn.x + drawn.width < width {
+                row_bytes - 4
+            } else {
+                (drawn.height as usize - 1) * row_bytes
+            };
+            let background: [u8; 4] = part[at..at + 4].try_into().expect("four bytes");
+            let blank = background.repeat(width as usize);
+            let left = drawn.x as usize * 4;
+            let right = (width - drawn.x - drawn.width) as usize * 4;
+            let mut pixels = Vec::with_capacity(width as usize * height as usize * 4);
+            for _ in 0..drawn.y {
+                pixels.extend_from_slice(&blank);
+            }
+            for row in part.chunks_exact(row_bytes) {
+                pixels.extend_from_slice(&blank[..left]);
+                pixels.extend_from_slice(row);
+                pixels.extend_from_slice(&blank[..right]);
+            }
+            for _ in drawn.y + drawn.height..height {
+                pixels.extend_from_slice(&blank);
+            }
+            pixels
+        };
+        if transparent {
+            unpremultiply(&mut pixels);
         }
-        return pixels;
+        Image {
+            width,
+            height,
+            pixels,
+        }
     }
-    let last_row = (drawn.height as usize - 1) * padded_row;
-    let at = if drawn.x > 0 || drawn.y > 0 {
-        0
-    } else if drawn.x + drawn.width < width {
-        row_bytes - 4
-    } else {
-        last_row
-    };
-    let background: [u8; 4] = data[at..at + 4].try_into().expect("four bytes");
-    let blank = background.repeat(width as usize);
-    let (left, right) = (
-        drawn.x as usize * 4,
-        (width - drawn.x - drawn.width) as usize * 4,
-    );
-    for _ in 0..drawn.y {
-        pixels.extend_from_slice(&blank);
-    }
-    for row in rows {
-        pixels.extend_from_slice(&blank[..left]);
-        pixels.extend_from_slice(&row[..row_bytes]);
-        pixels.extend_from_slice(&blank[..right]);
-    }
-    for _ in drawn.y + drawn.height..height {
-        pixels.extend_from_slice(&blank);
-    }
-    pixels
 }
 
 /// Premultiplied to straight alpha, for PNG: the target holds sRGB encodings of premultiplied

@@ -81,14 +81,87 @@ pub fn hex(digest: &[u8]) -> String {
 /// render`).
 pub fn encode_png(image: &Image) -> io::Result<Vec<u8>> {
     let mut out = Vec::with_capacity(image.pixels.len() / 16);
-    let mut encoder = png::Encoder::new(&mut out, image.width, image.height);
+    let encoder = png_encoder(&mut out, image.width, image.height);
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    writer
+        .write_image_data(&image.pixels)
+        .map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)?;
+    Ok(out)
+}
+
+/// A frame's PNG settings: RGBA8, fast deflate, the Up filter.
+fn png_encoder(out: &mut Vec<u8>, width: u32, height: u32) -> png::Encoder<'static, &mut Vec<u8>> {
+    let mut encoder = png::Encoder::new(out, width, height);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_compression(png::Compression::Fast);
     encoder.set_filter(png::Filter::Up);
+    encoder
+}
+
+/// The bytes [`encode_png`] makes of the whole image, made from the drawn part alone: under
+/// the Up filter the background's rows and margins are zeros, so only the drawn part is
+/// filtered and no whole image is assembled. A translucent background (unpremultiplied pixel
+/// by pixel) and a frame drawn whole take the long way.
+pub fn encode_png_drawn(image: DrawnImage) -> io::Result<Vec<u8>> {
+    let part = image.drawn;
+    if image.transparent || part.is_full(image.width, image.height) {
+        return encode_png(&image.into_image());
+    }
+    let (width, height) = (image.width as usize, image.height as usize);
+    let (x0, y0) = (part.x as usize * 4, part.y as usize);
+    let (part_bytes, part_rows) = (part.width as usize * 4, part.height as usize);
+    let part_row = |y: usize| {
+        (y0..y0 + part_rows)
+            .contains(&y)
+            .then(|| &image.pixels[(y - y0) * part_bytes..][..part_bytes])
+    };
+    let background = image.background();
+    let blank = background.repeat(part.width as usize);
+    // Each row as the Up filter leaves it, its filter type first: every byte less the one
+    // above (nothing above the first row). The same rows, written one call each, that png
+    // gives fdeflate, so the bytes are the same too.
+    let mut line = vec![0u8; width * 4 + 1];
+    let mut compressor = fdeflate::Compressor::new(io::Cursor::new(Vec::new()))?;
+    for y in 0..height {
+        if y == 0 {
+            for px in line[1..].chunks_exact_mut(4) {
+                px.copy_from_slice(&background);
+            }
+            if let Some(row) = part_row(0) {
+                line[1 + x0..][..part_bytes].copy_from_slice(row);
+            }
+        } else {
+            if y == 1 {
+                line[1..].fill(0);
+            }
+            let middle = &mut line[1 + x0..][..part_bytes];
+            match (part_row(y), part_row(y - 1)) {
+                (None, None) => middle.fill(0),
+                (now, above) => {
+                    let (now, above) = (now.unwrap_or(&blank), above.unwrap_or(&blank));
+                    for ((out, a), b) in middle.iter_mut().zip(now).zip(above) {
+                        *out = a.wrapping_sub(*b);
+                    }
+                }
+            }
+        }
+        line[0] = 2; // Up
+        compressor.write_data(&line)?;
+    }
+    let compressed = compressor.finish()?.into_inner();
+    // png stores the rows uncompressed where deflate would not shrink them; so does this,
+    // by asking png.
+    if compressed.len() > fdeflate::StoredOnlyCompressor::<()>::compressed_size(line.len() * height)
+    {
+        return encode_png(&image.into_image());
+    }
+    let mut out = Vec::with_capacity(compressed.len() + 128);
+    let encoder = png_encoder(&mut out, image.width, image.height);
     let mut writer = encoder.write_header().map_err(io::Error::other)?;
     writer
-        .write_image_data(&image.pixels)
+        .write_chunk(png::chunk::IDAT, &compressed)
         .map_err(io::Error::other)?;
     writer.finish().map_err(io::Error::other)?;
     Ok(out)
@@ -125,9 +198,8 @@ impl SequenceWriter {
                         let job = receiver.lock().expect("queue lock").recv();
                         let Ok((k, t, file, image)) = job else { break };
                         use crate::timings::{Stage, time};
-                        // The whole image is made here, off the drawing thread.
-                        let outcome = time(Stage::Encode, || encode_png(&image.into_image()))
-                            .and_then(|png| {
+                        let outcome =
+                            time(Stage::Encode, || encode_png_drawn(image)).and_then(|png| {
                                 // Atomic, not forced to disk one by one: resume checks every frame
                                 // it keeps (SHA-256 or a decode), and the run syncs once at its end.
                                 time(Stage::Write, || {
@@ -252,4 +324,45 @@ pub fn reusable_frames(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::{Backend, Renderer};
+
+    /// Encoding from the drawn part gives the very bytes of encoding the whole image: frames
+    /// whose drawn part lies inside the image, touches its edges or is the whole of it, and a
+    /// translucent background.
+    #[test]
+    fn frames_encode_from_their_drawn_part_to_the_bytes_of_the_whole_image() {
+        let mut renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut cases = 0;
+        for (name, sizes) in [
+            ("euler-sweep", [[1280, 720], [320, 180], [64, 64]]),
+            ("tennis-racket", [[640, 360], [1000, 300], [300, 1000]]),
+            ("spinor-turn", [[1280, 720], [321, 181], [200, 120]]),
+        ] {
+            let scene = crate::scene::preset(name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            let figure = crate::figure::Figure::new(&scene, &motion);
+            for transparent in [false, true] {
+                for [w, h] in sizes {
+                    let mut frame = figure.frame(&motion, 1.3);
+                    if transparent {
+                        frame.background.0[3] = 0.4;
+                    }
+                    let pending = renderer.submit(&frame, w, h).unwrap();
+                    let drawn = renderer.collect_drawn(pending).unwrap();
+                    let whole = encode_png(&drawn.clone().into_image()).unwrap();
+                    assert!(
+                        encode_png_drawn(drawn).unwrap() == whole,
+                        "{name} {w}×{h}, transparent {transparent}"
+                    );
+                    cases += 1;
+                }
+            }
+        }
+        assert_eq!(cases, 18);
+    }
 }

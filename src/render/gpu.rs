@@ -867,21 +867,37 @@ impl Renderer {
 }
 
 /// A frame as read back: the part of the image that was drawn; the rest is background.
+#[derive(Debug, Clone)]
 pub struct DrawnImage {
-    width: u32,
-    height: u32,
-    drawn: PixelRect,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+    pub(crate) drawn: PixelRect,
     /// The drawn part's rows, premultiplied.
-    pixels: Vec<u8>,
-    transparent: bool,
+    pub(crate) pixels: Vec<u8>,
+    /// Whether the background is translucent (then the pixels must be unpremultiplied).
+    pub(crate) transparent: bool,
 }
 
 impl DrawnImage {
-    /// The whole image. The background's pixel is taken from the drawn part's own edge on a
-    /// side that does not touch the image's border (the part reaches past what the frame draws
-    /// on every side, so that edge is background as the device drew it: no second conversion
-    /// to disagree with it).
+    /// The background's pixel, as the device drew it. It is taken from the drawn part's own
+    /// edge on a side that does not touch the image's border: the part reaches past what the
+    /// frame draws on every side, so that edge is background (and no second conversion of
+    /// the colour can disagree with the device's). Premultiplied, as drawn.
+    pub(crate) fn background(&self) -> [u8; 4] {
+        let row_bytes = self.drawn.width as usize * 4;
+        let at = if self.drawn.x > 0 || self.drawn.y > 0 {
+            0
+        } else if self.drawn.x + self.drawn.width < self.width {
+            row_bytes - 4
+        } else {
+            (self.drawn.height as usize - 1) * row_bytes
+        };
+        self.pixels[at..at + 4].try_into().expect("four bytes")
+    }
+
+    /// The whole image: the drawn part within the [`background`](Self::background).
     pub fn into_image(self) -> Image {
+        let background = (!self.drawn.is_full(self.width, self.height)).then(|| self.background());
         let DrawnImage {
             width,
             height,
@@ -889,18 +905,8 @@ impl DrawnImage {
             pixels: part,
             transparent,
         } = self;
-        let mut pixels = if drawn.is_full(width, height) {
-            part
-        } else {
+        let mut pixels = if let Some(background) = background {
             let row_bytes = drawn.width as usize * 4;
-            let at = if drawn.x > 0 || drawn.y > 0 {
-                0
-            } else if drawn.x + drawn.width < width {
-                row_bytes - 4
-            } else {
-                (drawn.height as usize - 1) * row_bytes
-            };
-            let background: [u8; 4] = part[at..at + 4].try_into().expect("four bytes");
             let blank = background.repeat(width as usize);
             let left = drawn.x as usize * 4;
             let right = (width - drawn.x - drawn.width) as usize * 4;
@@ -917,6 +923,8 @@ impl DrawnImage {
                 pixels.extend_from_slice(&blank);
             }
             pixels
+        } else {
+            part
         };
         if transparent {
             unpremultiply(&mut pixels);

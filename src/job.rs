@@ -313,6 +313,105 @@ fn draw_frames(
     Ok(())
 }
 
+/// Draws frames `ks` as [`draw_frames`] does, and where a software adapter has a second core,
+/// on a second device too, opened meanwhile on its own thread: a software adapter draws on one
+/// CPU thread per device, so two devices draw two frames at once. Frames are still built here
+/// in order (labels remember the frame before), and each device's thread takes the next one
+/// built; `each` sees them as they finish, not in order. They are the same bytes whichever
+/// device draws them (the same adapter and driver, checked when the second opens). Returns how
+/// many the second device drew.
+fn draw_frames_on_two_devices(
+    renderer: &mut Renderer,
+    frame_at: &mut dyn FnMut(u64, f64) -> Frame,
+    times: &FrameTimes,
+    size: [u32; 2],
+    ks: Vec<u64>,
+    each: &mut dyn FnMut(u64, f64, DrawnImage) -> Result<(), JobError>,
+) -> Result<u64, JobError> {
+    use crate::timings::{Stage, time};
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let another = renderer.another_device();
+    let Some(another) = another.filter(|_| cores >= 2 && ks.len() >= 8) else {
+        return draw_frames(renderer, frame_at, times, size, ks.into_iter(), None, each)
+            .map(|()| 0);
+    };
+    type Done = (u64, f64, Result<DrawnImage, RenderError>);
+    // A short queue: frames are built just ahead of the devices, no further.
+    let (jobs, queue) = std::sync::mpsc::sync_channel::<(u64, f64, Frame)>(2);
+    let queue = std::sync::Mutex::new(queue);
+    let (finished, results) = std::sync::mpsc::channel::<Done>();
+    // One device's loop: submit the next frame, then read back the one before. After a
+    // failure it goes on taking frames, unseen, so that the builder never waits on it.
+    // Returns how many frames it drew.
+    let draw = |renderer: &mut Renderer, finished: std::sync::mpsc::Sender<Done>| {
+        let mut drew = 0u64;
+        let mut in_flight: Option<(u64, f64, PendingImage)> = None;
+        let mut failed = false;
+        loop {
+            let job = queue.lock().unwrap_or_else(|p| p.into_inner()).recv();
+            let Ok((k, t, frame)) = job else { break };
+            if failed {
+                continue;
+            }
+            match time(Stage::Submit, || renderer.submit(&frame, size[0], size[1])) {
+                Ok(pending) => {
+                    if let Some((k, t, pending)) = in_flight.replace((k, t, pending)) {
+                        let image = time(Stage::Readback, || renderer.collect_drawn(pending));
+                        failed = image.is_err();
+                        drew += 1;
+                        let _ = finished.send((k, t, image));
+                    }
+                }
+                Err(e) => {
+                    failed = true;
+                    let _ = finished.send((k, t, Err(e)));
+                }
+            }
+        }
+        if let Some((k, t, pending)) = in_flight.take().filter(|_| !failed) {
+            let image = time(Stage::Readback, || renderer.collect_drawn(pending));
+            drew += 1;
+            let _ = finished.send((k, t, image));
+        }
+        drew
+    };
+    std::thread::scope(|scope| {
+        let draw = &draw;
+        let to_first = finished.clone();
+        scope.spawn(move || draw(renderer, to_first));
+        let second = scope.spawn(move || match time(Stage::AdapterInit, || another.open()) {
+            Some(mut second) => draw(&mut second, finished),
+            None => 0,
+        });
+        let mut outcome = Ok(());
+        let mut hand_on = |(k, t, image): Done, outcome: &mut Result<(), JobError>| {
+            if outcome.is_ok() {
+                *outcome = image
+                    .map_err(JobError::from)
+                    .and_then(|image| each(k, t, image));
+            }
+        };
+        for k in ks {
+            let t = times.time(k);
+            let frame = time(Stage::FigureBuild, || frame_at(k, t));
+            if jobs.send((k, t, frame)).is_err() {
+                break;
+            }
+            while let Ok(done) = results.try_recv() {
+                hand_on(done, &mut outcome);
+            }
+            if outcome.is_err() {
+                break;
+            }
+        }
+        drop(jobs);
+        for done in results.iter() {
+            hand_on(done, &mut outcome);
+        }
+        outcome.map(|()| second.join().unwrap_or(0))
+    })
+}
+
 /// What an animation is made of.
 #[derive(Debug, Clone)]
 pub struct AnimationOptions {
@@ -834,13 +933,12 @@ pub fn render_sequence(
         Ok(())
     };
     let mut sequence = crate::figure::FrameSequence::new(&figure, motion, options.times);
-    draw_frames(
+    draw_frames_on_two_devices(
         renderer,
         &mut |k, _| sequence.frame(k),
         &options.times,
         options.size,
-        to_draw.into_iter(),
-        None,
+        to_draw,
         &mut each,
     )?;
     for (index, record) in writer.finish().map_err(io_error(dir))? {
@@ -872,4 +970,53 @@ fn remove_other_frames(dir: &Path, keep: &BTreeMap<String, FrameRecord>) -> io::
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sequence drawn on two devices is the sequence drawn on one: every frame, whichever
+    /// device drew it, byte for byte; and on lavapipe the second device draws some of them.
+    #[test]
+    fn two_devices_draw_the_frames_one_device_draws() {
+        let mut renderer =
+            Renderer::new(crate::render::Backend::from_env().unwrap(), None).unwrap();
+        let lavapipe = renderer.another_device().is_some();
+        let scene = crate::scene::preset("tennis-racket").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = crate::figure::Figure::new(&scene, &motion);
+        let times = FrameTimes::spanning(scene.frame_times().duration, 90, 30.0);
+        let size = [960, 540];
+        let mut draw = |two: bool| {
+            let mut sequence = crate::figure::FrameSequence::new(&figure, &motion, times);
+            let mut frames = BTreeMap::new();
+            let mut each = |k: u64, _t: f64, image: DrawnImage| {
+                assert!(
+                    frames.insert(k, image.into_image()).is_none(),
+                    "frame {k} twice"
+                );
+                Ok(())
+            };
+            let mut frame_at = |k: u64, _t: f64| sequence.frame(k);
+            let ks: Vec<u64> = (0..times.count).collect();
+            let r = &mut renderer;
+            let second = if two {
+                draw_frames_on_two_devices(r, &mut frame_at, &times, size, ks, &mut each)
+            } else {
+                let ks = ks.into_iter();
+                draw_frames(r, &mut frame_at, &times, size, ks, None, &mut each).map(|()| 0)
+            }
+            .unwrap();
+            (frames, second)
+        };
+        let ((one, _), (two, second)) = (draw(false), draw(true));
+        assert_eq!(one.len(), 90);
+        assert!(one == two);
+        assert_eq!(
+            second > 0,
+            lavapipe,
+            "the second device drew {second} frames"
+        );
+    }
 }

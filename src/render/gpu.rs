@@ -128,6 +128,22 @@ fn crop_matrix(crop: PixelRect, width: u32, height: u32) -> glam::Mat4 {
     )
 }
 
+/// A second device of a software adapter, to be opened ([`Renderer::another_device`]).
+pub struct AnotherDevice {
+    choice: Backend,
+    samples: u32,
+    description: String,
+}
+
+impl AnotherDevice {
+    /// Opens it; `None` where it fails or finds another adapter (which would draw other
+    /// pixels).
+    pub fn open(self) -> Option<Renderer> {
+        let other = Renderer::new(self.choice, Some(self.samples)).ok()?;
+        (other.adapter_description() == self.description).then_some(other)
+    }
+}
+
 /// A frame submitted to the device whose pixels are not read back yet.
 pub struct PendingImage {
     buffer: wgpu::Buffer,
@@ -158,6 +174,8 @@ pub struct Renderer {
     /// Visible (≤), hidden (>) and always-drawn lines.
     line_pipelines: [wgpu::RenderPipeline; 3],
     labels: Labels,
+    /// The backend it was opened with (for [`another_device`](Self::another_device)).
+    choice: Backend,
     /// Most recently used last.
     targets: Vec<Targets>,
     readback: Option<Readback>,
@@ -208,6 +226,26 @@ impl Renderer {
     /// costs about 11 ms a 720p frame and adds nothing visible, since lines, arrowheads and
     /// text are anti-aliased analytically and the box's silhouette is drawn over by its edges.
     pub fn new(choice: Backend, samples: Option<u32>) -> Result<Self, RenderError> {
+        let mut renderer = Self::open(choice, samples)?;
+        renderer.choice = choice;
+        Ok(renderer)
+    }
+
+    /// How to open a second device of this adapter, with its own queue: lavapipe draws on
+    /// its queue's thread, so two devices draw two frames at once on two cores where one
+    /// device draws them one after the other. `None` for a GPU, and for llvmpipe through GL,
+    /// where every context of the process shares one rasteriser (measured: slower).
+    pub fn another_device(&self) -> Option<AnotherDevice> {
+        let lavapipe = self.info.device_type == wgpu::DeviceType::Cpu
+            && self.info.backend == wgpu::Backend::Vulkan;
+        lavapipe.then(|| AnotherDevice {
+            choice: self.choice,
+            samples: self.samples,
+            description: self.adapter_description(),
+        })
+    }
+
+    fn open(choice: Backend, samples: Option<u32>) -> Result<Self, RenderError> {
         let mut tried = Vec::new();
         let mut found = None;
         for backends in backends(choice) {
@@ -258,14 +296,16 @@ impl Renderer {
     /// The same device with pipelines for `samples` (1 or 4) samples per pixel: for a caller
     /// that keeps one adapter open and meets scenes that ask for either.
     pub fn with_samples(&self, samples: u32) -> Self {
-        Self::on_device(
+        let mut renderer = Self::on_device(
             self.device.clone(),
             self.queue.clone(),
             self.info.clone(),
             self.max_side,
             samples,
             self.device_error.clone(),
-        )
+        );
+        renderer.choice = self.choice;
+        renderer
     }
 
     /// Builds the pipelines on an open device.
@@ -419,6 +459,7 @@ impl Renderer {
             mesh_pipeline,
             line_pipelines,
             labels,
+            choice: Backend::Auto,
             targets: Vec::new(),
             readback: None,
             crop: true,
@@ -454,6 +495,7 @@ impl Renderer {
                 DEPTH_FORMAT,
                 self.samples,
             ),
+            choice: self.choice,
             targets: Vec::new(),
             readback: None,
             crop: self.crop,

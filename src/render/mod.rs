@@ -8,7 +8,7 @@ mod text;
 
 use glam::{Mat4, Vec3, Vec4};
 
-pub use gpu::{Backend, DrawnImage, PendingImage, Renderer};
+pub use gpu::{AnotherDevice, Backend, DrawnImage, PendingImage, Renderer};
 
 use crate::figure::Hidden;
 

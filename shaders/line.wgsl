@@ -70,7 +70,8 @@ fn vs_main(@builtin(vertex_index) corner: u32, inst: Instance) -> VertexOut {
 
 @fragment
 fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
-    let p = v.clip.xy;
+    // The fragment's pixel in the whole image.
+    let p = v.clip.xy + globals.origin.xy;
     var d = v.s1 - v.s0;
     let len = length(d);
     d = select(vec2<f32>(1.0, 0.0), d / max(len, 1e-6), len > 1e-6);

@@ -52,6 +52,7 @@ struct Globals {
     view_proj: [[f32; 4]; 4],
     light: [f32; 4],
     viewport: [f32; 4],
+    origin: [f32; 4],
 }
 
 #[repr(C)]
@@ -106,26 +107,6 @@ fn crop_size(drawn: PixelRect, width: u32, height: u32) -> PixelRect {
         width: w,
         height: h,
     }
-}
-
-/// Clip space of the whole image to clip space of its `crop`: pixels keep their size and
-/// move by the crop's corner. The identity for the whole image.
-fn crop_matrix(crop: PixelRect, width: u32, height: u32) -> glam::Mat4 {
-    if crop.is_full(width, height) {
-        return glam::Mat4::IDENTITY;
-    }
-    let (fw, fh) = (width as f32, height as f32);
-    let (cw, ch) = (crop.width as f32, crop.height as f32);
-    let sx = fw / cw;
-    let sy = fh / ch;
-    let tx = (fw - 2.0 * crop.x as f32 - cw) / cw;
-    let ty = (ch - fh + 2.0 * crop.y as f32) / ch;
-    glam::Mat4::from_cols(
-        glam::Vec4::new(sx, 0.0, 0.0, 0.0),
-        glam::Vec4::new(0.0, sy, 0.0, 0.0),
-        glam::Vec4::new(0.0, 0.0, 1.0, 0.0),
-        glam::Vec4::new(tx, ty, 0.0, 1.0),
-    )
 }
 
 /// A second device of a software adapter, to be opened ([`Renderer::another_device`]).
@@ -704,23 +685,24 @@ impl Renderer {
         } else {
             PixelRect::full(width, height)
         };
-        let to_crop = crop_matrix(crop, width, height);
+        // The whole image's projection and viewport, moved by whole pixels onto the crop's
+        // target (set_viewport below): every pixel is drawn as in the whole image.
         let globals = Globals {
-            view_proj: (to_crop * view_proj).to_cols_array_2d(),
+            view_proj: view_proj.to_cols_array_2d(),
             light: frame.light.extend(0.0).into(),
-            // Line widths stay those of the whole image's height.
             viewport: [
-                crop.width as f32,
-                crop.height as f32,
+                width as f32,
+                height as f32,
                 height as f32 / 720.0,
                 LINE_DEPTH_BIAS,
             ],
+            origin: [crop.x as f32, crop.y as f32, 0.0, 0.0],
         };
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         if !overlay_range.is_empty() {
             let overlay = Globals {
-                view_proj: (to_crop * overlay_proj).to_cols_array_2d(),
+                view_proj: overlay_proj.to_cols_array_2d(),
                 ..globals
             };
             self.queue
@@ -728,7 +710,7 @@ impl Renderer {
         }
         crate::timings::time(crate::timings::Stage::Text, || {
             self.labels
-                .prepare(&self.device, &self.queue, &texts, crop, width, height)
+                .prepare(&self.device, &self.queue, &texts, width, height)
         })?;
 
         // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
@@ -792,6 +774,15 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
+            // Outside the target's bounds, as WebGPU allows: the target is the crop.
+            pass.set_viewport(
+                -(crop.x as f32),
+                -(crop.y as f32),
+                width as f32,
+                height as f32,
+                0.0,
+                1.0,
+            );
             pass.set_bind_group(0, &self.bind_group, &[]);
             if let Some(buffer) = &vertex_buffer {
                 pass.set_pipeline(&self.mesh_pipeline);
@@ -1026,10 +1017,12 @@ mod tests {
         assert!(e.to_string().contains("invalid on purpose"), "{e}");
     }
 
-    /// Drawing only the part of the image a frame can touch changes nothing but the last bit
-    /// of rounding: every preset, at several instants and sizes, against the whole-image
-    /// drawing. A bound that missed anything (a label's halo, an arrowhead, a line's
-    /// anti-aliased edge, a caption) would lose pixels here.
+    /// Drawing only the part of the image a frame can touch changes next to nothing: every
+    /// preset, at several instants and sizes, against the whole-image drawing. Lines and text
+    /// are the same pixels (the viewport moves by whole pixels); a face's edge may snap to the
+    /// rasteriser's sub-pixel grid differently at a pixel or two, since the window coordinate
+    /// is rounded once from the moved viewport. A bound that missed anything (a label's halo,
+    /// an arrowhead, a line's anti-aliased edge, a caption) would lose many pixels here.
     #[test]
     fn drawing_the_touched_part_only_matches_drawing_the_whole_image() {
         let mut cropped = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
@@ -1049,15 +1042,15 @@ mod tests {
                 let frame = figure.frame(&motion, t);
                 let a = cropped.render(&frame, w, h).unwrap();
                 let b = whole.render(&frame, w, h).unwrap();
-                let (mut differ, mut worst) = (0usize, 0u8);
-                for (p, q) in a.pixels.iter().zip(&b.pixels) {
-                    let d = p.abs_diff(*q);
-                    differ += (d > 0) as usize;
-                    worst = worst.max(d);
-                }
+                let differ = a
+                    .pixels
+                    .chunks_exact(4)
+                    .zip(b.pixels.chunks_exact(4))
+                    .filter(|(p, q)| p != q)
+                    .count();
                 assert!(
-                    worst <= 1 && differ * 200 < a.pixels.len(),
-                    "{} at t = {t} ({w}×{h}): {differ} channels differ, by up to {worst}",
+                    differ <= 8,
+                    "{} at t = {t} ({w}×{h}): {differ} pixels differ",
                     preset.name
                 );
                 let last = cropped.targets.last().unwrap();
@@ -1126,20 +1119,6 @@ mod tests {
             assert!(crop.x <= drawn.x && crop.y <= drawn.y, "{crop:?}");
             assert!(crop.x + crop.width >= drawn.x + drawn.width, "{crop:?}");
             assert!(crop.y + crop.height >= drawn.y + drawn.height, "{crop:?}");
-            // A pixel's centre lands on the same pixel, moved by the crop's corner.
-            let m = crop_matrix(crop, w, h);
-            let centre = glam::Vec2::new(drawn.x as f32 + 0.5, drawn.y as f32 + 0.5);
-            let ndc = glam::Vec4::new(
-                centre.x / w as f32 * 2.0 - 1.0,
-                1.0 - centre.y / h as f32 * 2.0,
-                0.5,
-                1.0,
-            );
-            let c = m * ndc;
-            let px = (c.x * 0.5 + 0.5) * crop.width as f32;
-            let py = (0.5 - c.y * 0.5) * crop.height as f32;
-            assert!((px - (centre.x - crop.x as f32)).abs() < 1e-3, "{px}");
-            assert!((py - (centre.y - crop.y as f32)).abs() < 1e-3, "{py}");
         }
     }
 }

@@ -150,38 +150,29 @@ impl Labels {
             .collect()
     }
 
-    /// Uploads the placed texts for drawing into `crop`, the part of a `width`×`height` image
-    /// that the target holds.
+    /// Uploads the placed texts for drawing on a `width`×`height` image (or the part of it
+    /// that the target holds, by the pass's viewport).
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         placed: &[PlacedText],
-        crop: super::PixelRect,
         width: u32,
         height: u32,
     ) -> Result<(), RenderError> {
-        self.viewport.update(
-            queue,
-            Resolution {
-                width: crop.width,
-                height: crop.height,
-            },
-        );
-        // Whole-pixel shifts: the glyphs are rasterised exactly as on the whole image.
-        let (dx, dy) = (crop.x as f32, crop.y as f32);
+        self.viewport.update(queue, Resolution { width, height });
         let areas = placed.iter().map(|p| {
             let [r, g, b, a] = p.color;
             TextArea {
                 buffer: &self.buffers[&p.key],
-                left: p.left - dx,
-                top: p.top - dy,
+                left: p.left,
+                top: p.top,
                 scale: 1.0,
                 bounds: TextBounds {
-                    left: -(crop.x as i32),
-                    top: -(crop.y as i32),
-                    right: width as i32 - crop.x as i32,
-                    bottom: height as i32 - crop.y as i32,
+                    left: 0,
+                    top: 0,
+                    right: width as i32,
+                    bottom: height as i32,
                 },
                 default_color: GlyphColor::rgba(r, g, b, a),
                 custom_glyphs: &[],

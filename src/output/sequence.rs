@@ -193,7 +193,9 @@ impl SequenceWriter {
                 let receiver = receiver.clone();
                 let results = result_sender.clone();
                 let dir = dir.to_path_buf();
-                std::thread::spawn(move || {
+                // Named, so that profiles and debuggers tell the encoders from the drawing.
+                let thread = std::thread::Builder::new().name("rotviz-png".into());
+                let spawned = thread.spawn(move || {
                     loop {
                         let job = receiver.lock().expect("queue lock").recv();
                         let Ok((k, t, file, image)) = job else { break };
@@ -220,7 +222,9 @@ impl SequenceWriter {
                             break;
                         }
                     }
-                })
+                });
+                // As std::thread::spawn does when the system has no thread for it.
+                spawned.expect("a PNG writer thread")
             })
             .collect();
         Self {

@@ -1,6 +1,8 @@
 //! Where a run's time goes: per-stage totals, kept only when asked (`--timings` or
-//! `ROTVIZ_TIMINGS=1`) and printed on stderr at the end. Stages on worker threads (PNG encode
-//! and write) add up the time of every thread, so they can exceed the wall-clock time.
+//! `ROTVIZ_TIMINGS=1`) and printed on stderr at the end. A stage run on several threads adds up
+//! the time of every thread (PNG encode and write on the encoder threads; on lavapipe a
+//! sequence's adapter init, submit and readback on two devices' threads), so it can exceed the
+//! wall-clock time.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
@@ -107,7 +109,7 @@ pub fn report(wall: f64) -> String {
             seconds * 1e3 / count as f64
         );
     }
-    out += "  (encode and write sum their worker threads' time)";
+    out += "  (a stage on several threads sums their time)";
     out
 }
 

@@ -672,10 +672,12 @@ impl Renderer {
             instances.extend_from_slice(&passes.always);
             start..instances.len() as u32
         };
-        let texts = crate::timings::time(crate::timings::Stage::Text, || {
-            self.labels
-                .place(frame, view_proj, width, height, &mut bounds)
-        });
+        // Text is laid out before the crop is known and uploaded after: one timing for both.
+        let text_start = std::time::Instant::now();
+        let texts = self
+            .labels
+            .place(frame, view_proj, width, height, &mut bounds);
+        let mut text_time = text_start.elapsed();
         // Software adapters pay for every pixel they clear, resolve and copy, and most of a
         // figure is background: the targets hold only the part of the image the frame can
         // touch, and the rest is filled in on readback.
@@ -708,10 +710,11 @@ impl Renderer {
             self.queue
                 .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
         }
-        crate::timings::time(crate::timings::Stage::Text, || {
-            self.labels
-                .prepare(&self.device, &self.queue, &texts, width, height)
-        })?;
+        let text_start = std::time::Instant::now();
+        self.labels
+            .prepare(&self.device, &self.queue, &texts, width, height)?;
+        text_time += text_start.elapsed();
+        crate::timings::record(crate::timings::Stage::Text, text_time);
 
         // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
         let vertex_buffer = (!vertices.is_empty()).then(|| {

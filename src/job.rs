@@ -344,6 +344,18 @@ fn draw_frames_on_two_devices(
     // failure it goes on taking frames, unseen, so that the builder never waits on it.
     // Returns how many frames it drew.
     let draw = |renderer: &mut Renderer, finished: std::sync::mpsc::Sender<Done>| {
+        // Should the drawing panic, the queue is still emptied as it unwinds, so that the
+        // builder does not wait for ever; the panic then reaches the caller with the scope's.
+        struct Drain<'q, T>(&'q std::sync::Mutex<std::sync::mpsc::Receiver<T>>);
+        impl<T> Drop for Drain<'_, T> {
+            fn drop(&mut self) {
+                if std::thread::panicking() {
+                    let queue = self.0.lock().unwrap_or_else(|p| p.into_inner());
+                    while queue.recv().is_ok() {}
+                }
+            }
+        }
+        let _drain = Drain(&queue);
         let mut drew = 0u64;
         let mut in_flight: Option<(u64, f64, PendingImage)> = None;
         let mut failed = false;
@@ -384,7 +396,10 @@ fn draw_frames_on_two_devices(
             None => 0,
         });
         let mut outcome = Ok(());
+        let total = ks.len();
+        let mut handed = 0usize;
         let mut hand_on = |(k, t, image): Done, outcome: &mut Result<(), JobError>| {
+            handed += 1;
             if outcome.is_ok() {
                 *outcome = image
                     .map_err(JobError::from)
@@ -408,7 +423,18 @@ fn draw_frames_on_two_devices(
         for done in results.iter() {
             hand_on(done, &mut outcome);
         }
-        outcome.map(|()| second.join().unwrap_or(0))
+        // A device thread that panicked lost its frames: its panic is the run's.
+        let second = second
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        outcome?;
+        if handed != total {
+            return Err(JobError::Render(RenderError::Device(format!(
+                "{} of {total} frames came back from the devices",
+                handed
+            ))));
+        }
+        Ok(second)
     })
 }
 

@@ -331,7 +331,10 @@ fn draw_frames_on_two_devices(
     use crate::timings::{Stage, time};
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let another = renderer.another_device();
-    let Some(another) = another.filter(|_| cores >= 2 && ks.len() >= 8) else {
+    // Opening a device takes about as long as drawing a dozen 720p frames, and the run waits
+    // for it to open: short runs keep one.
+    const FRAMES_FOR_TWO: usize = 30;
+    let Some(another) = another.filter(|_| cores >= 2 && ks.len() >= FRAMES_FOR_TWO) else {
         return draw_frames(renderer, frame_at, times, size, ks.into_iter(), None, each)
             .map(|()| 0);
     };

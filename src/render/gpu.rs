@@ -109,6 +109,11 @@ fn crop_size(drawn: PixelRect, width: u32, height: u32) -> PixelRect {
     }
 }
 
+/// The bytes a row of `width` RGBA8 pixels takes in a readback buffer (rows are aligned).
+fn padded_row(width: u32) -> u32 {
+    (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
 /// A second device of a software adapter, to be opened ([`Renderer::another_device`]).
 pub struct AnotherDevice {
     choice: Backend,
@@ -539,12 +544,10 @@ impl Renderer {
         {
             return Ok(());
         }
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let buffers = [0, 1].map(|_| {
             self.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("readback"),
-                size: padded_row as u64 * height as u64,
+                size: padded_row(width) as u64 * height as u64,
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             })
@@ -672,12 +675,17 @@ impl Renderer {
             instances.extend_from_slice(&passes.always);
             start..instances.len() as u32
         };
-        // Text is laid out before the crop is known and uploaded after: one timing for both.
-        let text_start = std::time::Instant::now();
-        let texts = self
-            .labels
-            .place(frame, view_proj, width, height, &mut bounds);
-        let mut text_time = text_start.elapsed();
+        crate::timings::time(crate::timings::Stage::Text, || {
+            self.labels.prepare(
+                &self.device,
+                &self.queue,
+                frame,
+                view_proj,
+                width,
+                height,
+                &mut bounds,
+            )
+        })?;
         // Software adapters pay for every pixel they clear, resolve and copy, and most of a
         // figure is background: the targets hold only the part of the image the frame can
         // touch, and the rest is filled in on readback.
@@ -710,11 +718,6 @@ impl Renderer {
             self.queue
                 .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
         }
-        let text_start = std::time::Instant::now();
-        self.labels
-            .prepare(&self.device, &self.queue, &texts, width, height)?;
-        text_time += text_start.elapsed();
-        crate::timings::record(crate::timings::Stage::Text, text_time);
 
         // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
         let vertex_buffer = (!vertices.is_empty()).then(|| {
@@ -808,8 +811,7 @@ impl Renderer {
             }
             self.labels.render(&mut pass)?;
         }
-        let padded_row = (crop.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = padded_row(crop.width);
         encoder.copy_texture_to_buffer(
             targets.resolve.as_image_copy(),
             wgpu::TexelCopyBufferInfo {

@@ -12,14 +12,6 @@ use glyphon::{
 use super::RenderError;
 use crate::figure::{Frame, Typeface};
 
-/// A shaped text and where its top-left corner goes on the image, in pixels.
-pub(crate) struct PlacedText {
-    key: (String, u32, Typeface),
-    left: f32,
-    top: f32,
-    color: [u8; 4],
-}
-
 pub(crate) struct Labels {
     font_system: FontSystem,
     swash_cache: SwashCache,
@@ -69,17 +61,22 @@ impl Labels {
         }
     }
 
-    /// Lays out the frame's labels and captions for a `width`×`height` image, adding the
-    /// pixels they may cover to `bounds`.
-    pub fn place(
+    /// Lays out the frame's labels and captions for a `width`×`height` image (drawn whole, or
+    /// the part of it that the target holds, by the pass's viewport), adding the pixels they
+    /// may cover to `bounds`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn prepare(
         &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
         frame: &Frame,
         view_proj: Mat4,
         width: u32,
         height: u32,
         bounds: &mut super::PixelBounds,
-    ) -> Vec<PlacedText> {
+    ) -> Result<(), RenderError> {
         let scale = height as f32 / 720.0;
+        self.viewport.update(queue, Resolution { width, height });
         // Shaped text is kept between frames; text that changes every frame (captions) must
         // not grow the cache without bound.
         if self.buffers.len() > 512 {
@@ -139,34 +136,12 @@ impl Labels {
             let extent = glam::Vec2::new(text_width, lines.max(1) as f32 * line_height);
             bounds.add_box(corner - size, corner + extent + size);
         }
-        placed
-            .into_iter()
-            .map(|(key, left, top, color)| PlacedText {
-                key,
-                left,
-                top,
-                color,
-            })
-            .collect()
-    }
-
-    /// Uploads the placed texts for drawing on a `width`×`height` image (or the part of it
-    /// that the target holds, by the pass's viewport).
-    pub fn prepare(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        placed: &[PlacedText],
-        width: u32,
-        height: u32,
-    ) -> Result<(), RenderError> {
-        self.viewport.update(queue, Resolution { width, height });
-        let areas = placed.iter().map(|p| {
-            let [r, g, b, a] = p.color;
-            TextArea {
-                buffer: &self.buffers[&p.key],
-                left: p.left,
-                top: p.top,
+        let areas = placed
+            .iter()
+            .map(|(key, left, top, [r, g, b, a])| TextArea {
+                buffer: &self.buffers[key],
+                left: *left,
+                top: *top,
                 scale: 1.0,
                 bounds: TextBounds {
                     left: 0,
@@ -174,10 +149,9 @@ impl Labels {
                     right: width as i32,
                     bottom: height as i32,
                 },
-                default_color: GlyphColor::rgba(r, g, b, a),
+                default_color: GlyphColor::rgba(*r, *g, *b, *a),
                 custom_glyphs: &[],
-            }
-        });
+            });
         self.renderer
             .prepare(
                 device,

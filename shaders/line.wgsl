@@ -20,6 +20,8 @@ struct VertexOut {
     @location(2) @interpolate(flat) s1: vec2<f32>,
     @location(3) @interpolate(flat) style: vec4<f32>,
     @location(4) @interpolate(flat) shape: vec4<f32>,
+    // The segment's direction in pixels and its length: the same for every fragment.
+    @location(5) @interpolate(flat) dir: vec3<f32>,
 };
 
 fn to_pixels(clip: vec4<f32>) -> vec2<f32> {
@@ -65,6 +67,7 @@ fn vs_main(@builtin(vertex_index) corner: u32, inst: Instance) -> VertexOut {
     out.s1 = s1;
     out.style = inst.style;
     out.shape = inst.shape;
+    out.dir = vec3<f32>(d, len);
     return out;
 }
 
@@ -72,9 +75,8 @@ fn vs_main(@builtin(vertex_index) corner: u32, inst: Instance) -> VertexOut {
 fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
     // The fragment's pixel in the whole image.
     let p = v.clip.xy + globals.origin.xy;
-    var d = v.s1 - v.s0;
-    let len = length(d);
-    d = select(vec2<f32>(1.0, 0.0), d / max(len, 1e-6), len > 1e-6);
+    let d = v.dir.xy;
+    let len = v.dir.z;
     let n = vec2<f32>(-d.y, d.x);
     let rel = p - v.s0;
     let along = dot(rel, d);

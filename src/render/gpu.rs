@@ -1084,6 +1084,46 @@ mod tests {
         assert!(smaller >= 20, "only {smaller} frames were cropped");
     }
 
+    /// A label's halo drawn as one glyph covers what its eight shifted copies did: every
+    /// preset with halos, at two sizes, against the copies drawn one over another. Only the
+    /// rounding of eight blends against one differs, by a level or two where a halo's edge
+    /// lies over a line or another label.
+    #[test]
+    fn a_halo_drawn_as_one_glyph_matches_its_eight_copies() {
+        let mut one = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut copies = one.sibling();
+        copies.labels.halo_copies = true;
+        let (mut haloed, mut changed) = (0, 0);
+        for preset in crate::scene::presets() {
+            let scene = crate::scene::preset(preset.name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            let figure = crate::figure::Figure::new(&scene, &motion);
+            let t = scene.frame_times().duration * 0.4;
+            let frame = figure.frame(&motion, t);
+            if frame.label_halo.is_none() || frame.labels.is_empty() {
+                continue;
+            }
+            haloed += 1;
+            for [w, h] in [[1280, 720], [640, 360]] {
+                let a = one.render(&frame, w, h).unwrap();
+                let b = copies.render(&frame, w, h).unwrap();
+                let mut worst = 0;
+                for (p, q) in a.pixels.iter().zip(&b.pixels) {
+                    worst = worst.max(p.abs_diff(*q));
+                    changed += usize::from(p != q);
+                }
+                assert!(
+                    worst <= 2,
+                    "{} ({w}×{h}): a channel differs by {worst}",
+                    preset.name
+                );
+            }
+        }
+        assert!(haloed >= 5, "only {haloed} presets have halos");
+        // The copies were drawn: rounding shows somewhere.
+        assert!(changed > 0, "the two ways drew the same bytes");
+    }
+
     #[test]
     fn crops_are_whole_steps_inside_the_image_and_hold_what_was_drawn() {
         let (w, h) = (1280, 720);

@@ -5,21 +5,37 @@ use std::collections::HashMap;
 
 use glam::Mat4;
 use glyphon::{
-    Attrs, Buffer, Cache, Color as GlyphColor, Family, FontSystem, Metrics, Resolution, Shaping,
-    SwashCache, TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
+    Attrs, Buffer, Cache, Color as GlyphColor, ContentType, CustomGlyph, Family, FontSystem,
+    Metrics, RasterizeCustomGlyphRequest, RasterizedCustomGlyph, Resolution, Shaping, SwashCache,
+    SwashContent, TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
 };
 
 use super::RenderError;
 use crate::figure::{Frame, Typeface};
 
+/// Shaped text: (string, size in 1/64 px, face).
+type TextKey = (String, u32, Typeface);
+
 pub(crate) struct Labels {
     font_system: FontSystem,
     swash_cache: SwashCache,
     viewport: Viewport,
+    cache: Cache,
+    format: wgpu::TextureFormat,
+    multisample: wgpu::MultisampleState,
+    depth: wgpu::DepthStencilState,
     atlas: TextAtlas,
     renderer: TextRenderer,
-    /// Shaped text by (string, size in 1/64 px, face).
-    buffers: HashMap<(String, u32, Typeface), Buffer>,
+    buffers: HashMap<TextKey, Buffer>,
+    /// Each label's halo is one glyph of its own (see [`Labels::halo`]), by text and radius (in
+    /// 1/64 px), placed from the text's top-left corner; its id is its mask's index.
+    halos: HashMap<(TextKey, u32), CustomGlyph>,
+    halo_masks: Vec<Vec<u8>>,
+    /// Holds no text: the text area that carries a halo's glyph.
+    empty: Buffer,
+    /// Draws halos as eight shifted copies of the text instead (as the halo glyph stands
+    /// for), to compare with in a test.
+    pub(crate) halo_copies: bool,
 }
 
 impl Labels {
@@ -50,14 +66,22 @@ impl Labels {
             stencil: Default::default(),
             bias: Default::default(),
         };
-        let renderer = TextRenderer::new(&mut atlas, device, multisample, Some(depth));
+        let renderer = TextRenderer::new(&mut atlas, device, multisample, Some(depth.clone()));
         Self {
             font_system,
             swash_cache: SwashCache::new(),
             viewport,
+            cache,
+            format,
+            multisample,
+            depth,
             atlas,
             renderer,
             buffers: HashMap::new(),
+            halos: HashMap::new(),
+            halo_masks: Vec::new(),
+            empty: Buffer::new_empty(Metrics::new(1.0, 1.0)),
+            halo_copies: false,
         }
     }
 
@@ -82,16 +106,30 @@ impl Labels {
         if self.buffers.len() > 512 {
             self.buffers.clear();
         }
-        let mut placed = Vec::with_capacity(frame.labels.len() + frame.captions.len());
+        // Halo glyph ids are never reused while the atlas may still hold the old glyph: when
+        // they run out (or too many labels have come and gone), the atlas starts afresh.
+        if self.halos.len() > 512 || self.halo_masks.len() >= usize::from(u16::MAX) {
+            self.atlas = TextAtlas::new(device, queue, &self.cache, self.format);
+            self.renderer = TextRenderer::new(
+                &mut self.atlas,
+                device,
+                self.multisample,
+                Some(self.depth.clone()),
+            );
+            self.halos.clear();
+            self.halo_masks.clear();
+        }
+        let mut placed = Vec::with_capacity(2 * frame.labels.len() + frame.captions.len());
         for caption in &frame.captions {
             let size = super::caption_size(caption, height);
             let key = self.shape(&caption.text, size, frame.typeface);
-            placed.push((
+            placed.push(Placed {
                 key,
-                (caption.position[0] * scale).round(),
-                (caption.position[1] * scale).round(),
-                caption.color.to_rgba8(),
-            ));
+                left: (caption.position[0] * scale).round(),
+                top: (caption.position[1] * scale).round(),
+                color: caption.color.to_rgba8(),
+                halo: None,
+            });
         }
         for label in &frame.labels {
             let Some((centre, size)) = super::label_placement(label, view_proj, width, height)
@@ -111,37 +149,64 @@ impl Labels {
                 (x - 0.5 * text_width).round(),
                 (y - 0.5 * line_height).round(),
             );
-            // The halo: the glyphs in the background colour, shifted eight ways, beneath.
+            // The halo, in the background colour, beneath.
             if let Some(halo) = frame.label_halo {
                 let r = (crate::figure::HALO_RADIUS * scale).max(1.0);
-                for k in 0..8 {
-                    let (dy, dx) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
-                    placed.push((key.clone(), left + r * dx, top + r * dy, halo.to_rgba8()));
+                if self.halo_copies {
+                    for k in 0..8 {
+                        let (dy, dx) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
+                        placed.push(Placed {
+                            key: key.clone(),
+                            left: left + r * dx,
+                            top: top + r * dy,
+                            color: halo.to_rgba8(),
+                            halo: None,
+                        });
+                    }
+                } else {
+                    let glyph = self.halo(&key, r);
+                    placed.push(Placed {
+                        key: key.clone(),
+                        left,
+                        top,
+                        color: halo.to_rgba8(),
+                        halo: Some((glyph, r)),
+                    });
                 }
             }
-            placed.push((key, left, top, label.color.to_rgba8()));
+            placed.push(Placed {
+                key,
+                left,
+                top,
+                color: label.color.to_rgba8(),
+                halo: None,
+            });
         }
-        for (key, left, top, _) in &placed {
+        for text in &placed {
             // The layout's lines, and a font size round them for glyphs that reach past
-            // their advance or line (accents, primes, italic overhang).
-            let buffer = &self.buffers[key];
-            let size = buffer.metrics().font_size;
+            // their advance or line (accents, primes, italic overhang), and a halo's radius.
+            let buffer = &self.buffers[&text.key];
+            let margin = buffer.metrics().font_size + text.halo.map_or(0.0, |(_, r)| r);
             let line_height = buffer.metrics().line_height;
             let (mut text_width, mut lines) = (0.0f32, 0);
             for run in buffer.layout_runs() {
                 text_width = text_width.max(run.line_w);
                 lines += 1;
             }
-            let corner = glam::Vec2::new(*left, *top);
+            let corner = glam::Vec2::new(text.left, text.top);
             let extent = glam::Vec2::new(text_width, lines.max(1) as f32 * line_height);
-            bounds.add_box(corner - size, corner + extent + size);
+            bounds.add_box(corner - margin, corner + extent + margin);
         }
-        let areas = placed
-            .iter()
-            .map(|(key, left, top, [r, g, b, a])| TextArea {
-                buffer: &self.buffers[key],
-                left: *left,
-                top: *top,
+        let areas = placed.iter().map(|text| {
+            let [r, g, b, a] = text.color;
+            let (buffer, custom_glyphs) = match &text.halo {
+                Some((glyph, _)) => (&self.empty, std::slice::from_ref(glyph)),
+                None => (&self.buffers[&text.key], &[][..]),
+            };
+            TextArea {
+                buffer,
+                left: text.left,
+                top: text.top,
                 scale: 1.0,
                 bounds: TextBounds {
                     left: 0,
@@ -149,11 +214,13 @@ impl Labels {
                     right: width as i32,
                     bottom: height as i32,
                 },
-                default_color: GlyphColor::rgba(*r, *g, *b, *a),
-                custom_glyphs: &[],
-            });
+                default_color: GlyphColor::rgba(r, g, b, a),
+                custom_glyphs,
+            }
+        });
+        let masks = &self.halo_masks;
         self.renderer
-            .prepare(
+            .prepare_with_custom(
                 device,
                 queue,
                 &mut self.font_system,
@@ -161,12 +228,93 @@ impl Labels {
                 &self.viewport,
                 areas,
                 &mut self.swash_cache,
+                |request: RasterizeCustomGlyphRequest| {
+                    Some(RasterizedCustomGlyph {
+                        data: masks.get(usize::from(request.id))?.clone(),
+                        content_type: ContentType::Mask,
+                    })
+                },
             )
             .map_err(|e| RenderError::Text(e.to_string()))
     }
 
+    /// The halo of radius `r` pixels round the shaped text `key`, as one glyph (made once;
+    /// kept): the coverage of the text drawn eight times, shifted by `r` in the eight
+    /// directions, combined as the eight copies blended one over another would cover
+    /// (1 − Π(1 − cᵢ)). The halo then costs one quad per label instead of eight per letter,
+    /// which software adapters pay for pixel by pixel.
+    fn halo(&mut self, key: &TextKey, r: f32) -> CustomGlyph {
+        let halo_key = (key.clone(), (r * 64.0).round() as u32);
+        if let Some(halo) = self.halos.get(&halo_key) {
+            return *halo;
+        }
+        // The glyphs' coverage as glyphon places them for a text at (left + r·cos, top + r·sin),
+        // worked out from a whole-pixel corner far enough from 0 that truncation towards zero
+        // (glyphon's vertical hinting) rounds down, as it does for a label on the image.
+        const CORNER: f32 = 1024.0;
+        let buffer = &self.buffers[key];
+        let mut images = Vec::new();
+        for k in 0..8 {
+            let (dy, dx) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
+            for run in buffer.layout_runs() {
+                for glyph in run.glyphs {
+                    let physical = glyph.physical((CORNER + r * dx, CORNER + r * dy), 1.0);
+                    let image = self
+                        .swash_cache
+                        .get_image(&mut self.font_system, physical.cache_key);
+                    let Some(image) = image else { continue };
+                    let p = image.placement;
+                    let x = physical.x + p.left;
+                    let y = run.line_y.round() as i32 + physical.y - p.top;
+                    let coverage: Vec<u8> = match image.content {
+                        SwashContent::Mask => image.data.clone(),
+                        // Colour glyphs (none in the embedded faces): their alpha.
+                        SwashContent::Color => image.data.chunks(4).map(|px| px[3]).collect(),
+                        SwashContent::SubpixelMask => continue,
+                    };
+                    images.push((x, y, p.width as i32, p.height as i32, coverage));
+                }
+            }
+        }
+        // The rectangle the copies cover (empty for a text of spaces).
+        let (x0, y0, x1, y1) = images
+            .iter()
+            .map(|(x, y, w, h, _)| (*x, *y, x + w, y + h))
+            .reduce(|a, b| (a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3)))
+            .unwrap_or((CORNER as i32, CORNER as i32, CORNER as i32, CORNER as i32));
+        let (width, height) = (x1 - x0, y1 - y0);
+        // What each copy leaves of what is beneath, multiplied.
+        let mut kept = vec![1.0f32; (width * height) as usize];
+        for (x, y, w, _, coverage) in &images {
+            for (row, line) in coverage.chunks_exact((*w).max(1) as usize).enumerate() {
+                let start = ((y - y0 + row as i32) * width + (x - x0)) as usize;
+                for (kept, c) in kept[start..start + *w as usize].iter_mut().zip(line) {
+                    *kept *= 1.0 - f32::from(*c) / 255.0;
+                }
+            }
+        }
+        let mask = kept
+            .iter()
+            .map(|kept| ((1.0 - kept) * 255.0).round() as u8)
+            .collect();
+        let halo = CustomGlyph {
+            id: self.halo_masks.len() as u16,
+            left: (x0 - CORNER as i32) as f32,
+            top: (y0 - CORNER as i32) as f32,
+            width: width as f32,
+            height: height as f32,
+            // The text area's colour: the background's.
+            color: None,
+            snap_to_physical_pixel: true,
+            metadata: 0,
+        };
+        self.halo_masks.push(mask);
+        self.halos.insert(halo_key, halo);
+        halo
+    }
+
     /// Shapes `text` at `size` pixels (once; kept for later frames) and returns its key.
-    fn shape(&mut self, text: &str, size: f32, face: Typeface) -> (String, u32, Typeface) {
+    fn shape(&mut self, text: &str, size: f32, face: Typeface) -> TextKey {
         let key = (text.to_string(), (size * 64.0).round() as u32, face);
         if !self.buffers.contains_key(&key) {
             let mut buffer = Buffer::new(&mut self.font_system, Metrics::new(size, size * 1.2));
@@ -188,4 +336,13 @@ impl Labels {
             .render(&self.atlas, &self.viewport, pass)
             .map_err(|e| RenderError::Text(e.to_string()))
     }
+}
+
+/// A text to draw at its top-left corner, or its halo (the glyph and its radius).
+struct Placed {
+    key: TextKey,
+    left: f32,
+    top: f32,
+    color: [u8; 4],
+    halo: Option<(CustomGlyph, f32)>,
 }

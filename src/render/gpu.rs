@@ -80,13 +80,17 @@ const TARGETS_KEPT: usize = 6;
 /// share a few target sizes instead of making new targets every frame.
 const CROP_STEP: u32 = 64;
 
-/// The readback buffers for images of one size.
+/// The readback buffers for images of one size. A frame's pixels stay in its buffer, mapped,
+/// until the image is dropped (an encoder thread reads them there, and a software adapter's
+/// thread copies nothing more); then the buffer comes back to be unmapped and used again.
 struct Readback {
     width: u32,
     height: u32,
-    /// Two, so that frame k can be read back while frame k + 1 renders.
-    buffers: [wgpu::Buffer; 2],
-    next: usize,
+    /// Unmapped, free to copy into.
+    free: Vec<wgpu::Buffer>,
+    /// Where images send their buffers when they are dropped (still mapped).
+    home: std::sync::mpsc::Sender<wgpu::Buffer>,
+    returned: std::sync::mpsc::Receiver<wgpu::Buffer>,
 }
 
 /// The drawn rectangle grown to whole [`CROP_STEP`]s (within the image), moved back inside
@@ -544,21 +548,37 @@ impl Renderer {
         {
             return Ok(());
         }
-        let buffers = [0, 1].map(|_| {
-            self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size: padded_row(width) as u64 * height as u64,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        });
+        // Buffers of the old size still held by images are dropped when they come back.
+        let (home, returned) = std::sync::mpsc::channel();
         self.readback = Some(Readback {
             width,
             height,
-            buffers,
-            next: 0,
+            free: Vec::new(),
+            home,
+            returned,
         });
         Ok(())
+    }
+
+    /// A readback buffer to copy a frame into: one that has come back, or a new one (as many
+    /// as there are images in flight: two being drawn and those queued for encoding).
+    fn take_readback(&mut self) -> wgpu::Buffer {
+        let r = self
+            .readback
+            .as_mut()
+            .expect("readback was made for this size");
+        while let Ok(buffer) = r.returned.try_recv() {
+            buffer.unmap();
+            r.free.push(buffer);
+        }
+        r.free.pop().unwrap_or_else(|| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: padded_row(r.width) as u64 * r.height as u64,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        })
     }
 
     /// Puts targets of `width`×`height` last in `targets`, made when that size is not among
@@ -737,11 +757,7 @@ impl Renderer {
                 })
         });
 
-        let readback = {
-            let r = self.readback.as_mut().expect("readback was just made");
-            r.next = 1 - r.next;
-            r.buffers[r.next].clone()
-        };
+        let readback = self.take_readback();
         let [r, g, b, a] = frame.background.linear();
         let clear = wgpu::Color {
             r: (r * a) as f64,
@@ -878,20 +894,36 @@ impl Renderer {
             .recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let pixels = {
-            let copied = padded_row as u64 * drawn.height as u64;
-            let data = buffer
-                .slice(..copied)
-                .get_mapped_range()
-                .map_err(|e| RenderError::Readback(e.to_string()))?;
-            let row_bytes = drawn.width as usize * 4;
+        let copied = padded_row as u64 * drawn.height as u64;
+        let data = buffer
+            .slice(..copied)
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let row_bytes = drawn.width as usize * 4;
+        let pixels = if padded_row as usize == row_bytes {
+            // The rows as the buffer holds them: the image keeps the buffer mapped.
+            DrawnPixels::Mapped(MappedRows {
+                view: Some(data),
+                buffer: Some(buffer),
+                home: self
+                    .readback
+                    .as_ref()
+                    .expect("a frame was read back")
+                    .home
+                    .clone(),
+            })
+        } else {
             let mut pixels = Vec::with_capacity(row_bytes * drawn.height as usize);
             for row in data.chunks(padded_row as usize).take(drawn.height as usize) {
                 pixels.extend_from_slice(&row[..row_bytes]);
             }
-            pixels
+            drop(data);
+            buffer.unmap();
+            if let Some(r) = self.readback.as_mut() {
+                r.free.push(buffer);
+            }
+            DrawnPixels::Copied(pixels)
         };
-        buffer.unmap();
         // A frame drawn after a validation error may be empty or partial: never hand it on.
         self.check_device()?;
         Ok(DrawnImage {
@@ -911,7 +943,7 @@ pub struct DrawnImage {
     pub(crate) height: u32,
     pub(crate) drawn: PixelRect,
     /// The drawn part's rows, premultiplied.
-    pub(crate) pixels: Vec<u8>,
+    pub(crate) pixels: DrawnPixels,
     /// Whether the background is translucent (then the pixels must be unpremultiplied).
     pub(crate) transparent: bool,
 }
@@ -962,7 +994,7 @@ impl DrawnImage {
             }
             pixels
         } else {
-            part
+            part.into_vec()
         };
         if transparent {
             unpremultiply(&mut pixels);
@@ -972,6 +1004,73 @@ impl DrawnImage {
             height,
             pixels,
         }
+    }
+}
+
+/// A drawn part's rows: in the readback buffer they were copied to, or copied out of it
+/// (where the buffer's rows are padded).
+pub(crate) enum DrawnPixels {
+    Mapped(MappedRows),
+    Copied(Vec<u8>),
+}
+
+/// A mapped readback buffer's rows; dropped, the buffer goes back to its renderer, which
+/// unmaps it (on its own thread, as GL needs) before using it again.
+pub(crate) struct MappedRows {
+    view: Option<wgpu::BufferView>,
+    buffer: Option<wgpu::Buffer>,
+    home: std::sync::mpsc::Sender<wgpu::Buffer>,
+}
+
+impl Drop for MappedRows {
+    fn drop(&mut self) {
+        drop(self.view.take());
+        if let Some(buffer) = self.buffer.take() {
+            // A renderer that is gone (or has moved on to another size) lets it drop.
+            let _ = self.home.send(buffer);
+        }
+    }
+}
+
+impl DrawnPixels {
+    /// The rows, owned.
+    fn into_vec(self) -> Vec<u8> {
+        match self {
+            DrawnPixels::Copied(pixels) => pixels,
+            DrawnPixels::Mapped(_) => self.to_vec(),
+        }
+    }
+}
+
+impl std::ops::Deref for DrawnPixels {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        match self {
+            DrawnPixels::Mapped(rows) => rows.view.as_deref().expect("mapped until dropped"),
+            DrawnPixels::Copied(pixels) => pixels,
+        }
+    }
+}
+
+impl From<Vec<u8>> for DrawnPixels {
+    fn from(pixels: Vec<u8>) -> Self {
+        DrawnPixels::Copied(pixels)
+    }
+}
+
+impl Clone for DrawnPixels {
+    fn clone(&self) -> Self {
+        DrawnPixels::Copied(self.to_vec())
+    }
+}
+
+impl std::fmt::Debug for DrawnPixels {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = match self {
+            DrawnPixels::Mapped(_) => "mapped",
+            DrawnPixels::Copied(_) => "copied",
+        };
+        write!(f, "{} bytes, {kind}", self.len())
     }
 }
 
@@ -1122,6 +1221,55 @@ mod tests {
         assert!(haloed >= 5, "only {haloed} presets have halos");
         // The copies were drawn: rounding shows somewhere.
         assert!(changed > 0, "the two ways drew the same bytes");
+    }
+
+    /// Images read back keep their readback buffers mapped while they live, each its own, and
+    /// give them back when dropped: held images keep their pixels, and once they are dropped
+    /// their buffers are used again instead of new ones.
+    #[test]
+    fn readback_buffers_are_held_by_their_images_and_come_back() {
+        let mut renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let scene = crate::scene::preset("euler-sweep").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = crate::figure::Figure::new(&scene, &motion);
+        let end = scene.frame_times().duration;
+        let frames: Vec<_> = (0..5)
+            .map(|k| figure.frame(&motion, end * k as f64 / 5.0))
+            .collect();
+        let (w, h) = (1280, 720);
+        // Held at once (submitted two ahead, as a sequence does).
+        let mut held = Vec::new();
+        let mut pending = std::collections::VecDeque::new();
+        for frame in &frames {
+            pending.push_back(renderer.submit(frame, w, h).unwrap());
+            if pending.len() == 2 {
+                held.push(
+                    renderer
+                        .collect_drawn(pending.pop_front().unwrap())
+                        .unwrap(),
+                );
+            }
+        }
+        for p in pending {
+            held.push(renderer.collect_drawn(p).unwrap());
+        }
+        assert!(
+            held.iter()
+                .all(|image| matches!(image.pixels, DrawnPixels::Mapped(_))),
+            "whole-step crops are read in place"
+        );
+        // Each still holds its own frame, drawn again one at a time.
+        let mut again = renderer.sibling();
+        for (image, frame) in held.iter().zip(&frames) {
+            let fresh = again.render(frame, w, h).unwrap();
+            assert!(image.clone().into_image().pixels == fresh.pixels);
+        }
+        drop(held);
+        let before = renderer.readback.as_ref().unwrap().free.len();
+        let _ = renderer.take_readback();
+        let r = renderer.readback.as_ref().unwrap();
+        assert_eq!(before, 0, "held images' buffers are not free");
+        assert_eq!(r.free.len(), 4, "five came back, one taken again");
     }
 
     #[test]

@@ -567,14 +567,18 @@ impl Renderer {
             .readback
             .as_mut()
             .expect("readback was made for this size");
+        let size = padded_row(r.width) as u64 * r.height as u64;
         while let Ok(buffer) = r.returned.try_recv() {
             buffer.unmap();
-            r.free.push(buffer);
+            // One of the size before, collected after a frame of this size was submitted.
+            if buffer.size() == size {
+                r.free.push(buffer);
+            }
         }
         r.free.pop().unwrap_or_else(|| {
             self.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("readback"),
-                size: padded_row(r.width) as u64 * r.height as u64,
+                size,
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             })
@@ -871,8 +875,9 @@ impl Renderer {
         Ok(self.collect_drawn(pending)?.into_image())
     }
 
-    /// Waits for a submitted frame and copies out the part that was drawn; the whole image is
-    /// made from it later ([`DrawnImage::into_image`]), on whichever thread needs it.
+    /// Waits for a submitted frame and reads back the part that was drawn (in place, in its
+    /// mapped buffer, where the buffer's rows are not padded); the whole image is made from it
+    /// later ([`DrawnImage::into_image`]), on whichever thread needs it.
     pub fn collect_drawn(&mut self, pending: PendingImage) -> Result<DrawnImage, RenderError> {
         let PendingImage {
             buffer,
@@ -918,9 +923,9 @@ impl Renderer {
                 pixels.extend_from_slice(&row[..row_bytes]);
             }
             drop(data);
-            buffer.unmap();
-            if let Some(r) = self.readback.as_mut() {
-                r.free.push(buffer);
+            // Home as every buffer comes back, mapped (its renderer unmaps it before reuse).
+            if let Some(r) = self.readback.as_ref() {
+                let _ = r.home.send(buffer);
             }
             DrawnPixels::Copied(pixels)
         };
@@ -1049,12 +1054,6 @@ impl std::ops::Deref for DrawnPixels {
             DrawnPixels::Mapped(rows) => rows.view.as_deref().expect("mapped until dropped"),
             DrawnPixels::Copied(pixels) => pixels,
         }
-    }
-}
-
-impl From<Vec<u8>> for DrawnPixels {
-    fn from(pixels: Vec<u8>) -> Self {
-        DrawnPixels::Copied(pixels)
     }
 }
 
@@ -1270,6 +1269,27 @@ mod tests {
         let r = renderer.readback.as_ref().unwrap();
         assert_eq!(before, 0, "held images' buffers are not free");
         assert_eq!(r.free.len(), 4, "five came back, one taken again");
+    }
+
+    /// A frame collected after one of another size was submitted sends its buffer back to a
+    /// renderer whose buffers are now of that other size: it is not used for them.
+    #[test]
+    fn readback_buffers_of_another_size_are_not_used_again() {
+        let mut renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut again = renderer.sibling();
+        let scene = crate::scene::preset("euler-sweep").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = crate::figure::Figure::new(&scene, &motion);
+        let frame = figure.frame(&motion, 1.0);
+        let small = renderer.submit(&frame, 640, 360).unwrap();
+        let large = renderer.submit(&frame, 1280, 720).unwrap();
+        // The small one back last, so that it would be the first taken.
+        drop(renderer.collect_drawn(large).unwrap());
+        drop(renderer.collect_drawn(small).unwrap());
+        for _ in 0..3 {
+            let image = renderer.render(&frame, 1280, 720).unwrap();
+            assert!(image.pixels == again.render(&frame, 1280, 720).unwrap().pixels);
+        }
     }
 
     #[test]

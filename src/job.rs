@@ -8,14 +8,14 @@ use std::time::{Duration, Instant};
 
 use crate::dynamics::Motion;
 use crate::figure::{Figure, Frame};
-use crate::output::animation::{
-    Destination, FileManifest, Format, Playback, animation_writer, sidecar_path,
-};
+use crate::output::HashingWriter;
+use crate::output::animation::animation_writer;
 use crate::output::sequence::{
-    FrameRecord, Manifest, SequenceWriter, encode_png, frame_file_name, frame_index, hex,
+    FrameRecord, Manifest, SequenceWriter, encode_png, frame_file_name, frame_index,
     reusable_frames, sha256_hex,
 };
 use crate::output::{AtomicFile, DirLock, LockError, remove_stale_temporaries};
+use crate::output::{Destination, FileManifest, Format, Playback, sidecar_path};
 use crate::render::{DrawnImage, Image, PendingImage, RenderError, Renderer};
 use crate::scene::{FrameTimes, Scene};
 
@@ -90,7 +90,7 @@ pub struct SequenceOptions {
     /// PNG encoding threads.
     pub workers: usize,
     /// Only this shard's block of frames, beside other shards in the same folder.
-    pub shard: Option<crate::shard::Shard>,
+    pub shard: Option<crate::output::Shard>,
 }
 
 /// Renders one instant to memory.
@@ -120,7 +120,7 @@ pub enum Product {
         resume: bool,
         animation: AnimationOptions,
         /// For a PNG sequence: only this shard's block of frames.
-        shard: Option<crate::shard::Shard>,
+        shard: Option<crate::output::Shard>,
     },
 }
 
@@ -556,43 +556,6 @@ fn file_manifest_of(scene: &Scene, format: Format) -> FileManifest {
         frame_times: Vec::new(),
         bytes: 0,
         sha256: String::new(),
-    }
-}
-
-/// Passes bytes on, counting them and hashing them (the sidecar's SHA-256 without reading
-/// the file back).
-pub(crate) struct HashingWriter<'a> {
-    inner: &'a mut dyn Write,
-    bytes: u64,
-    hash: sha2::Sha256,
-}
-
-impl<'a> HashingWriter<'a> {
-    pub(crate) fn new(inner: &'a mut dyn Write) -> Self {
-        Self {
-            inner,
-            bytes: 0,
-            hash: sha2::Sha256::default(),
-        }
-    }
-
-    pub(crate) fn finish(self) -> (u64, String) {
-        use sha2::Digest;
-        (self.bytes, hex(&self.hash.finalize()))
-    }
-}
-
-impl Write for HashingWriter<'_> {
-    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        use sha2::Digest;
-        let n = self.inner.write(buf)?;
-        self.hash.update(&buf[..n]);
-        self.bytes += n as u64;
-        Ok(n)
-    }
-
-    fn flush(&mut self) -> io::Result<()> {
-        self.inner.flush()
     }
 }
 

@@ -17,5 +17,6 @@ pub mod scene;
 pub mod serve;
 pub mod shard;
 pub mod simulate;
+pub mod text;
 pub mod timings;
 pub mod vector;

@@ -560,7 +560,7 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
 }
 
 fn plot(args: PlotArgs) -> Result<(), String> {
-    use rotviz::output::animation::Format;
+    use rotviz::output::Format;
     use rotviz::render::{Backend, Renderer};
     use rotviz::scene::Series;
 
@@ -661,7 +661,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
 
 fn render_job(args: &RenderArgs) -> Result<(), String> {
     use rotviz::job::{Product, check_view, needs_renderer, render_to};
-    use rotviz::output::animation::{Destination, Format, destination};
+    use rotviz::output::{Destination, Format, destination};
     use rotviz::render::{Backend, Renderer};
     use rotviz::request::RenderRequest;
 
@@ -898,7 +898,7 @@ fn serve(args: ServeArgs) -> Result<(), String> {
 }
 
 fn assemble(args: AssembleArgs) -> ExitCode {
-    use rotviz::output::animation::{Destination, Format, destination};
+    use rotviz::output::{Destination, Format, destination};
     use rotviz::shard::{AssembleError, Encoding};
     let fail = |code: u8, message: String| {
         note!("rotviz: {message}");
@@ -946,9 +946,7 @@ fn assemble(args: AssembleArgs) -> ExitCode {
             format,
             hold: args.hold.unwrap_or(0.0),
             loops: args.r#loop.filter(|&n| n > 0),
-            quality: args
-                .quality
-                .unwrap_or(rotviz::output::animation::DEFAULT_QUALITY),
+            quality: args.quality.unwrap_or(rotviz::output::DEFAULT_QUALITY),
         };
         if let Err(e) = rotviz::shard::encode_frames(&args.dir, &manifest, &path, encoding) {
             return exit(e);

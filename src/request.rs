@@ -2,7 +2,7 @@
 //! service's query — checked once, the same way for both, into a [`Plan`] the job runs.
 
 use crate::job::{AnimationOptions, Product, SHEET_GUTTER, VectorOptions, default_hold};
-use crate::output::animation::{DEFAULT_QUALITY, Format};
+use crate::output::{DEFAULT_QUALITY, Format};
 use crate::scene::{FrameTimes, MAX_IMAGE_SIDE, Scene};
 
 /// The knobs of one render. `None` takes the scene's own setting or the default.

@@ -14,7 +14,7 @@ use rotviz::job::{
     AnimationOptions, Product, VectorOptions, default_hold, render_animation, render_image,
     render_vector,
 };
-use rotviz::output::animation::Format;
+use rotviz::output::Format;
 use rotviz::render::{Backend, Renderer};
 use rotviz::rotation::{Convention, EulerAngles};
 use rotviz::scene::{FrameTimes, Scene};
@@ -352,7 +352,7 @@ impl SceneCore {
             format,
             hold: hold.unwrap_or_else(|| default_hold(scene)),
             loops: loops.filter(|&n| n > 0),
-            quality: quality.unwrap_or(rotviz::output::animation::DEFAULT_QUALITY),
+            quality: quality.unwrap_or(rotviz::output::DEFAULT_QUALITY),
             deadline: None,
         };
         let motion = self.motion()?;

@@ -46,12 +46,12 @@ pub fn write_report(
 
 /// Escapes text for HTML (and XML) content and attributes.
 pub fn escape(s: &str) -> String {
-    crate::output::escape_xml(s)
+    crate::text::escape_xml(s)
 }
 
 /// An `id` for a pair: its name with anything outside `[A-Za-z0-9._-]` as `_`.
 pub fn anchor(name: &str) -> String {
-    format!("pair-{}", crate::output::safe_chars(name))
+    format!("pair-{}", crate::text::safe_chars(name))
 }
 
 const STYLE: &str = "\

@@ -213,7 +213,7 @@ pub struct ReportImages<'a> {
 
 /// A name safe in a file name and a URL, without its `.png`.
 fn file_stem_for(name: &str) -> String {
-    crate::output::safe_chars(name.strip_suffix(".png").unwrap_or(name))
+    crate::text::safe_chars(name.strip_suffix(".png").unwrap_or(name))
 }
 
 /// What every pair of a directory comparison shares.

@@ -115,10 +115,30 @@ pub fn angular_momentum(moments: DVec3, omega: DVec3) -> DVec3 {
     moments * omega
 }
 
+/// The body's axis of symmetry (the index of the moment that differs from the other two), if
+/// two of its principal moments are equal to 1e-9.
+pub fn symmetry_axis(moments: DVec3) -> Option<usize> {
+    let m = moments.to_array();
+    let equal = |i: usize, j: usize| (m[i] - m[j]).abs() <= 1e-9 * m[i].abs().max(m[j].abs());
+    (0..3).find(|&k| {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        equal(i, j) && !equal(i, k)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::rotation::EulerAngles;
+
+    #[test]
+    fn symmetric_bodies_have_their_axis_found() {
+        assert_eq!(symmetry_axis(DVec3::new(2.0, 2.0, 3.0)), Some(2));
+        assert_eq!(symmetry_axis(DVec3::new(1.0, 2.0, 2.0)), Some(0));
+        assert_eq!(symmetry_axis(DVec3::new(2.0, 1.0, 2.0)), Some(1));
+        assert_eq!(symmetry_axis(DVec3::new(1.0, 2.0, 3.0)), None);
+        assert_eq!(symmetry_axis(DVec3::splat(2.0)), None);
+    }
 
     #[test]
     fn principal_axes_diagonalise() {

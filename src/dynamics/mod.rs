@@ -13,6 +13,7 @@ use glam::{DMat3, DVec3};
 pub use heavy_top::{BlowUp, HeavyTop, TopParameters};
 pub use inertia::{
     InertiaError, box_moments, check_moments, kinetic_energy, parallel_axis, principal_axes,
+    symmetry_axis,
 };
 pub use prescribed::{
     ConstantRates, Easing, EulerSweep, EulerTheorem, RotationStep, RotationSteps,

@@ -1,8 +1,9 @@
 //! Builds the [`Frame`] of one instant.
 
 mod constructions;
-pub use constructions::{Poinsot, PointVelocities, cone_angles, point_velocities, symmetry_axis};
+pub use constructions::{Poinsot, PointVelocities, cone_angles, point_velocities};
 
+use super::REFERENCE_HEIGHT;
 use std::f64::consts::PI;
 
 use glam::{DMat3, DVec3, Vec3};
@@ -412,7 +413,7 @@ impl Figure {
         let right = forward.cross(camera.up.as_dvec3()).normalize();
         let up = right.cross(forward);
         let cell_width = cell_height * cell[0] as f64 / cell[1] as f64;
-        let image_width = 720.0 * self.aspect as f32;
+        let image_width = REFERENCE_HEIGHT * self.aspect as f32;
         let basis = |c: &Camera| {
             let forward = (c.target - c.eye).normalize().as_dvec3();
             let right = forward.cross(c.up.as_dvec3()).normalize();
@@ -439,7 +440,7 @@ impl Figure {
                     // Centred over its cell, clear of a contact sheet's time at the top left.
                     caption_at: [
                         (column as f32 + 0.5) * image_width / columns as f32 - 0.5 * caption_width,
-                        row as f32 * 720.0 / rows as f32 + 14.0,
+                        row as f32 * REFERENCE_HEIGHT / rows as f32 + 14.0,
                     ],
                 }
             })
@@ -633,7 +634,7 @@ impl Figure {
             typeface: self.spec.typeface,
             ..self.frame_skeleton()
         };
-        let area = panels.area(720.0 * self.aspect as f32);
+        let area = panels.area(REFERENCE_HEIGHT * self.aspect as f32);
         panels.draw(
             None,
             area,
@@ -759,7 +760,7 @@ impl Figure {
         };
         let s = &self.spec;
         if let Some(panels) = &self.panels {
-            let area = panels.area(720.0 * self.aspect as f32);
+            let area = panels.area(REFERENCE_HEIGHT * self.aspect as f32);
             panels.draw(
                 Some(t),
                 area,
@@ -1025,10 +1026,10 @@ impl Figure {
         let right = forward.cross(camera.up).normalize_or(Vec3::X);
         let up = right.cross(forward);
         let per_pixel = match camera.projection {
-            Projection::Orthographic { height } => height / 720.0,
+            Projection::Orthographic { height } => height / REFERENCE_HEIGHT,
             Projection::Perspective { fov_y } => {
                 let depth = (v(at) - camera.eye).dot(forward).max(1e-3);
-                2.0 * depth * (0.5 * fov_y).tan() / 720.0
+                2.0 * depth * (0.5 * fov_y).tan() / REFERENCE_HEIGHT
             }
         };
         let r = 2.0 * per_pixel;

@@ -10,6 +10,7 @@
 //!
 //! Units are pixels of a 720-line image (what `Label::offset` is in), y down.
 
+use super::REFERENCE_HEIGHT;
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
@@ -153,7 +154,7 @@ impl Screen {
     pub fn new(frame: &Frame, aspect: f32) -> Self {
         Self {
             view_proj: frame.view_projection(aspect),
-            size: Vec2::new(720.0 * aspect, 720.0),
+            size: Vec2::new(REFERENCE_HEIGHT * aspect, REFERENCE_HEIGHT),
         }
     }
 

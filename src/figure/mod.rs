@@ -10,14 +10,17 @@ pub use frame::{
 mod build;
 mod layout;
 mod panels;
+mod screen;
 mod view;
 
-pub use build::{
-    Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities, symmetry_axis,
-};
+pub use build::{Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities};
 pub(crate) use layout::convex_hull;
 pub use layout::{
     LabelMemory, ScreenRect, ScreenSegment, label_rects, memory_keys, screen_segments,
 };
 pub(crate) use panels::{PanelColors, Panels};
+pub use screen::{
+    REFERENCE_HEIGHT, ScreenLine, caption_size, label_placement, overlay_projection,
+    pixel_projector,
+};
 pub use view::ViewReport;

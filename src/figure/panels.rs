@@ -4,6 +4,7 @@
 //! them: axes, ticks, tick labels, a title with a legend, the curve traced so far over the
 //! whole curve faint, and a cursor at the frame's time.
 
+use super::REFERENCE_HEIGHT;
 use glam::Vec3;
 
 use super::frame::{Caption, Color, Dash, Hidden, Line, Typeface};
@@ -99,8 +100,8 @@ impl Panels {
     pub fn area(&self, width: f32) -> Area {
         let f = self.size as f32;
         match self.position {
-            PanelPosition::Right => [width * (1.0 - f), 0.0, width, 720.0],
-            PanelPosition::Below => [0.0, 720.0 * (1.0 - f), width, 720.0],
+            PanelPosition::Right => [width * (1.0 - f), 0.0, width, REFERENCE_HEIGHT],
+            PanelPosition::Below => [0.0, REFERENCE_HEIGHT * (1.0 - f), width, REFERENCE_HEIGHT],
         }
     }
 
@@ -153,7 +154,7 @@ impl Panels {
         let ink = self.colors.ink;
         let faint = ink.with_alpha(0.35);
         // Small images draw text at no less than 8 pixels: the layout grows with it.
-        let k = (8.0 / (TEXT * height as f32 / 720.0)).max(1.0);
+        let k = (8.0 / (TEXT * height as f32 / REFERENCE_HEIGHT)).max(1.0);
         let text_size = TEXT * k;
         let [cx0, cy0, cx1, cy1] = cell;
         let tick_width = plot

@@ -10,8 +10,54 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 pub mod animation;
+mod format;
+mod playback;
 pub mod sequence;
-pub(crate) mod video;
+mod shard;
+mod video;
+
+pub use format::{
+    Destination, FORMATS, FileManifest, Format, destination, format_list, sidecar_path,
+};
+pub use playback::{AnimationWriter, DEFAULT_QUALITY, Playback, find_ffmpeg};
+pub use shard::{MAX_SHARDS, Shard};
+
+/// Passes bytes on, counting them and hashing them (the sidecar's SHA-256 without reading
+/// the file back).
+pub struct HashingWriter<'a> {
+    inner: &'a mut dyn Write,
+    bytes: u64,
+    hash: sha2::Sha256,
+}
+
+impl<'a> HashingWriter<'a> {
+    pub fn new(inner: &'a mut dyn Write) -> Self {
+        Self {
+            inner,
+            bytes: 0,
+            hash: sha2::Sha256::default(),
+        }
+    }
+
+    pub fn finish(self) -> (u64, String) {
+        use sha2::Digest;
+        (self.bytes, sequence::hex(&self.hash.finalize()))
+    }
+}
+
+impl Write for HashingWriter<'_> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        use sha2::Digest;
+        let n = self.inner.write(buf)?;
+        self.hash.update(&buf[..n]);
+        self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.inner.flush()
+    }
+}
 
 /// The prefix of every temporary file rotviz writes.
 const TEMPORARY_PREFIX: &str = ".rotviz-";
@@ -112,38 +158,6 @@ pub fn sync_filesystem(dir: &Path) {
     }
     #[cfg(not(target_os = "linux"))]
     sync_dir(dir);
-}
-
-/// Text for XML (and HTML) content and attributes: `& < > "` escaped, and control characters,
-/// which XML 1.0 does not allow, dropped (tabs and line breaks kept).
-pub fn escape_xml(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\t' | '\n' | '\r' => out.push(c),
-            c if c.is_control() => {}
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-/// `name` with every character but ASCII letters, digits, `-`, `_` and `.` replaced by `_`:
-/// safe in a file name, a URL and an HTML id.
-pub fn safe_chars(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
 }
 
 /// The folder a path is in (`.` for a bare file name).

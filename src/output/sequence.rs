@@ -39,7 +39,7 @@ pub struct Manifest {
     pub frames: Vec<FrameRecord>,
     /// The shard this manifest part describes (`--shard I/N`); absent in a whole run's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shard: Option<crate::shard::Shard>,
+    pub shard: Option<super::Shard>,
 }
 
 impl Manifest {

@@ -4,7 +4,7 @@
 use std::io::{self, Read, Write};
 use std::process::{Child, Command, Stdio};
 
-use super::animation::{AnimationWriter, Format, Playback, find_ffmpeg};
+use super::{AnimationWriter, Format, Playback, find_ffmpeg};
 use crate::render::Image;
 
 /// RGBA over white (video has no alpha), as RGB, padded to even sides by repeating the last

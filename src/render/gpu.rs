@@ -1,16 +1,14 @@
 //! The wgpu device, pipelines and targets, reused across frames.
 
+use crate::figure::REFERENCE_HEIGHT;
 use std::str::FromStr;
 use std::sync::{Arc, Mutex};
 
 use wgpu::util::DeviceExt;
 
 use super::text::Labels;
-use super::{
-    Image, PixelBounds, PixelRect, RenderError, SegmentInstance, overlay_projection,
-    tessellate_lines,
-};
-use crate::figure::Frame;
+use super::{Image, PixelBounds, PixelRect, RenderError, SegmentInstance, tessellate_lines};
+use crate::figure::{Frame, overlay_projection};
 
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -727,7 +725,7 @@ impl Renderer {
             viewport: [
                 width as f32,
                 height as f32,
-                height as f32 / 720.0,
+                height as f32 / REFERENCE_HEIGHT,
                 LINE_DEPTH_BIAS,
             ],
             origin: [crop.x as f32, crop.y as f32, 0.0, 0.0],

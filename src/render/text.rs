@@ -1,6 +1,7 @@
 //! Labels with glyphon, from DejaVu Sans embedded in the binary (no system font lookup, so the
 //! output is the same everywhere).
 
+use crate::figure::REFERENCE_HEIGHT;
 use std::collections::HashMap;
 
 use glam::Mat4;
@@ -99,7 +100,7 @@ impl Labels {
         height: u32,
         bounds: &mut super::PixelBounds,
     ) -> Result<(), RenderError> {
-        let scale = height as f32 / 720.0;
+        let scale = height as f32 / REFERENCE_HEIGHT;
         self.viewport.update(queue, Resolution { width, height });
         // Shaped text is kept between frames; text that changes every frame (captions) must
         // not grow the cache without bound.
@@ -121,7 +122,7 @@ impl Labels {
         }
         let mut placed = Vec::with_capacity(2 * frame.labels.len() + frame.captions.len());
         for caption in &frame.captions {
-            let size = super::caption_size(caption, height);
+            let size = crate::figure::caption_size(caption, height);
             let key = self.shape(&caption.text, size, frame.typeface);
             placed.push(Placed {
                 key,
@@ -132,7 +133,8 @@ impl Labels {
             });
         }
         for label in &frame.labels {
-            let Some((centre, size)) = super::label_placement(label, view_proj, width, height)
+            let Some((centre, size)) =
+                crate::figure::label_placement(label, view_proj, width, height)
             else {
                 continue;
             };

@@ -3,7 +3,7 @@
 use serde::Deserialize;
 
 use super::MAX_LENGTH;
-use super::raw::Array;
+use super::array::Array;
 
 /// Zoom factors beyond these draw nothing useful (a speck, or the inside of one edge).
 const ZOOM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e3;
@@ -425,7 +425,7 @@ struct Annotations {
 
 fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String> {
     let colour = |key: String, c: &Option<String>| match c {
-        Some(c) if crate::figure::Color::from_hex(c).is_none() => {
+        Some(c) if super::Color::from_hex(c).is_none() => {
             Err(format!("{key} must be #rrggbb or #rrggbbaa, got {c:?}"))
         }
         _ => Ok(()),
@@ -807,7 +807,7 @@ fn resolve_style(raw: Option<RawStyle>) -> Result<Style, String> {
         let key = |k: &str| format!("`figure.style.{name}.{k}`");
         for (k, c) in [("color", &e.color), ("label_color", &e.label_color)] {
             if let Some(c) = c
-                && crate::figure::Color::from_hex(c).is_none()
+                && super::Color::from_hex(c).is_none()
             {
                 return Err(format!(
                     "{} must be #rrggbb or #rrggbbaa, got {c:?}",
@@ -898,7 +898,7 @@ pub struct FigureSpec {
     /// A small gap in the line behind where two straight lines cross on the image.
     pub line_gaps: bool,
     /// The face of labels and captions.
-    pub typeface: crate::figure::Typeface,
+    pub typeface: super::Typeface,
     /// Poinsot's construction (torque-free motion): the inertia ellipsoid rolling on the
     /// invariable plane, with the polhode and herpolhode traced over the trail's time.
     pub poinsot: bool,
@@ -997,8 +997,8 @@ impl FigureSpec {
             views_per_row,
             panels: resolve_panels(raw.panels)?,
             typeface: match raw.font.as_deref() {
-                None | Some("sans") => crate::figure::Typeface::Sans,
-                Some("serif") => crate::figure::Typeface::Serif,
+                None | Some("sans") => super::Typeface::Sans,
+                Some("serif") => super::Typeface::Serif,
                 Some(other) => {
                     return Err(format!(
                         "`figure.font` is \"sans\" (DejaVu Sans) or \"serif\" (DejaVu Serif), both embedded so the output is the same everywhere; got {other:?} (font files are not read)"
@@ -1096,15 +1096,13 @@ impl FigureSpec {
                 m
             ));
         }
-        if spec.background != "transparent"
-            && crate::figure::Color::from_hex(&spec.background).is_none()
-        {
+        if spec.background != "transparent" && super::Color::from_hex(&spec.background).is_none() {
             return Err(format!(
                 "`figure.background` must be #rrggbb, #rrggbbaa or \"transparent\", got {:?}",
                 spec.background
             ));
         }
-        if crate::figure::Color::from_hex(&spec.box_color).is_none() {
+        if super::Color::from_hex(&spec.box_color).is_none() {
             return Err(format!(
                 "`figure.box_color` must be #rrggbb or #rrggbbaa, got {:?}",
                 spec.box_color

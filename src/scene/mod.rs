@@ -2,9 +2,11 @@
 //! [`Scene`] whose every field is settled. Every error names `file:line:col` where it can.
 //! The format is documented in `docs/scene-format.md`.
 
+mod array;
 mod figure_spec;
 mod presets;
 mod raw;
+mod style;
 
 use std::fmt;
 use std::path::Path;
@@ -22,6 +24,7 @@ pub use figure_spec::{
     PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
 };
 pub use presets::{Preset, preset, presets};
+pub use style::{Color, Typeface};
 
 /// Runs longer than this many frames need `output.max_frames` raised explicitly.
 pub const DEFAULT_MAX_FRAMES: u64 = 1_000_000;
@@ -520,7 +523,7 @@ pub(crate) fn is_folder_name(name: &str) -> bool {
 /// A scene's default name from its file's stem, made safe as a folder name (`...toml` has the
 /// stem `..`, which would put its frames in the folder above).
 fn folder_name(stem: &str) -> String {
-    let cleaned = crate::output::safe_chars(stem);
+    let cleaned = crate::text::safe_chars(stem);
     let cleaned = cleaned.trim_start_matches('.');
     if cleaned.is_empty() {
         "scene".into()

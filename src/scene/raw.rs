@@ -4,6 +4,7 @@ use glam::DVec3;
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::array::Array;
 use super::figure_spec::{FigureSpec, RawFigure};
 use super::{
     Body, Limits, MAX_IMAGE_SIDE, MAX_LENGTH, MIN_LENGTH, MotionSpec, Output, Scene, SceneError,
@@ -13,26 +14,6 @@ use crate::dynamics::Easing;
 use crate::rotation::{EulerAngles, EulerRates};
 
 type S<T> = Spanned<T>;
-
-/// `N` values, exactly: serde's arrays from `toml` drop extra elements silently, so
-/// `half_extents = [1, 1, 1, 4]` would lose its 4th value without a word.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Array<T, const N: usize>(pub [T; N]);
-
-impl<'de, T: Deserialize<'de> + Copy + Default, const N: usize> Deserialize<'de> for Array<T, N> {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let values = Vec::<T>::deserialize(deserializer)?;
-        if values.len() != N {
-            return Err(serde::de::Error::custom(format!(
-                "expected an array of {N} numbers, got {}",
-                values.len()
-            )));
-        }
-        let mut out = [T::default(); N];
-        out.copy_from_slice(&values);
-        Ok(Array(out))
-    }
-}
 
 type F3 = Array<f64, 3>;
 
@@ -536,7 +517,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         })?,
         None => FigureSpec::resolve(RawFigure::default(), kind).map_err(|m| cx.at(0, m))?,
     };
-    if figure.cones && crate::figure::symmetry_axis(moments).is_none() {
+    if figure.cones && crate::dynamics::symmetry_axis(moments).is_none() {
         return Err(cx.at(
             key_offset(source, figure_start, "cones").unwrap_or(figure_start),
             format!(

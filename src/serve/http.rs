@@ -16,7 +16,7 @@ use tokio::sync::oneshot;
 
 use super::workers::Job;
 use super::{Failure, Rendered, Service, log_line};
-use crate::output::animation::Format;
+use crate::output::Format;
 use crate::request::{Plan, RenderRequest, RequestError, Spelling};
 use crate::scene::{Limits, Scene, presets};
 

@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use crate::job::JobError;
-use crate::output::animation::FileManifest;
+use crate::output::FileManifest;
 use crate::render::{Backend, RenderError, Renderer};
 use crate::scene::SceneError;
 

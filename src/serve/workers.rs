@@ -13,7 +13,7 @@ use tokio::sync::oneshot;
 use super::metrics::Metrics;
 use super::{Failure, Rendered};
 use crate::job::{Deadline, JobError, render_bytes};
-use crate::output::animation::Format;
+use crate::output::Format;
 use crate::render::Renderer;
 use crate::request::Plan;
 use crate::scene::Scene;

@@ -6,15 +6,16 @@
 //! then text. Numbers are printed with two decimals (a hundredth of a pixel), so the same frame
 //! gives the same bytes.
 
+use crate::figure::REFERENCE_HEIGHT;
 use std::fmt::Write;
 
 use glam::{DVec3, Vec2, Vec3};
 
 use super::hidden::Occluders;
 use crate::figure::convex_hull;
-use crate::figure::{Color, Frame, Hidden};
-use crate::render::{
-    ScreenLine, caption_size, label_placement, overlay_projection, pixel_projector,
+use crate::figure::{
+    Color, Frame, Hidden, ScreenLine, caption_size, label_placement, overlay_projection,
+    pixel_projector,
 };
 
 /// Pieces of a line shorter than this (pixels) take the visibility of their neighbours: they
@@ -305,7 +306,7 @@ fn draw_text(out: &mut String, frame: &Frame, view_proj: glam::Mat4, width: u32,
         frame.typeface.family(),
         frame.typeface.generic()
     );
-    let scale = height as f32 / 720.0;
+    let scale = height as f32 / REFERENCE_HEIGHT;
     let metrics = super::font_metrics(frame.typeface);
     for caption in &frame.captions {
         let size = caption_size(caption, height);
@@ -341,7 +342,7 @@ fn draw_text(out: &mut String, frame: &Frame, view_proj: glam::Mat4, width: u32,
                 num(2.0 * r),
                 c = hex(halo),
             );
-            let _ = writeln!(out, "{}</text>", crate::output::escape_xml(&label.text));
+            let _ = writeln!(out, "{}</text>", crate::text::escape_xml(&label.text));
         }
         text_element(
             out,
@@ -377,7 +378,7 @@ fn text_element(
     if anchor != "start" {
         let _ = write!(out, r#" text-anchor="{anchor}""#);
     }
-    let _ = writeln!(out, ">{}</text>", crate::output::escape_xml(text));
+    let _ = writeln!(out, ">{}</text>", crate::text::escape_xml(text));
 }
 
 /// A stretch of a line, in pixels, and how far along the whole line (pixels) it starts, which
@@ -568,7 +569,7 @@ mod tests {
     #[test]
     fn text_is_escaped() {
         assert_eq!(
-            crate::output::escape_xml("a<b & \"c\"\u{7}"),
+            crate::text::escape_xml("a<b & \"c\"\u{7}"),
             "a&lt;b &amp; &quot;c&quot;"
         );
     }

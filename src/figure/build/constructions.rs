@@ -4,7 +4,7 @@
 use glam::{DMat3, DVec3};
 
 use super::{Figure, LINE, Look, NOTE, VECTOR, any_perpendicular, v};
-use crate::dynamics::{Motion, State};
+use crate::dynamics::{Motion, State, symmetry_axis};
 use crate::figure::frame::{Label, Line, Mesh};
 use crate::scene::{Element, MovingPoint};
 
@@ -48,17 +48,6 @@ impl Poinsot {
             distance: scale * two_t.sqrt() / l,
         })
     }
-}
-
-/// The body's axis of symmetry (the index of the moment that differs from the other two), if
-/// two of its principal moments are equal to 1e-9.
-pub fn symmetry_axis(moments: DVec3) -> Option<usize> {
-    let m = moments.to_array();
-    let equal = |i: usize, j: usize| (m[i] - m[j]).abs() <= 1e-9 * m[i].abs().max(m[j].abs());
-    (0..3).find(|&k| {
-        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-        equal(i, j) && !equal(i, k)
-    })
 }
 
 /// Half-angles of the body cone (ω about the symmetry axis, taken on the side ω is) and of
@@ -553,15 +542,6 @@ mod tests {
                 assert!((v.space - v.body - v.transport).length() < 1e-12 * scale);
             }
         }
-    }
-
-    #[test]
-    fn symmetric_bodies_have_their_axis_found() {
-        assert_eq!(symmetry_axis(DVec3::new(2.0, 2.0, 3.0)), Some(2));
-        assert_eq!(symmetry_axis(DVec3::new(1.0, 2.0, 2.0)), Some(0));
-        assert_eq!(symmetry_axis(DVec3::new(2.0, 1.0, 2.0)), Some(1));
-        assert_eq!(symmetry_axis(DVec3::new(1.0, 2.0, 3.0)), None);
-        assert_eq!(symmetry_axis(DVec3::splat(2.0)), None);
     }
 
     /// Example 14: I₁ = I₂ = m(a² + b²)/3, I₃ = 2ma²/3, ω₃ = n. The body cone's half-angle α

@@ -1,0 +1,99 @@
+//! The small value types a scene settles and a figure draws with: colours and typefaces.
+//! They live with the scene (which parses them) so that the scene never imports the figure.
+
+/// An sRGB colour with straight alpha, components in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Color(pub [f32; 4]);
+
+impl Color {
+    pub const WHITE: Color = Color([1.0, 1.0, 1.0, 1.0]);
+    pub const TRANSPARENT: Color = Color([0.0, 0.0, 0.0, 0.0]);
+
+    /// From `#rrggbb` or `#rrggbbaa`.
+    pub fn from_hex(hex: &str) -> Option<Color> {
+        let h = hex.strip_prefix('#')?;
+        if !(h.len() == 6 || h.len() == 8) || !h.is_ascii() {
+            return None;
+        }
+        let byte = |i: usize| {
+            u8::from_str_radix(&h[i..i + 2], 16)
+                .ok()
+                .map(|b| b as f32 / 255.0)
+        };
+        let alpha = if h.len() == 8 { byte(6)? } else { 1.0 };
+        Some(Color([byte(0)?, byte(2)?, byte(4)?, alpha]))
+    }
+
+    pub fn with_alpha(self, alpha: f32) -> Color {
+        let [r, g, b, _] = self.0;
+        Color([r, g, b, alpha])
+    }
+
+    /// Linear-light RGB (for shading and blending), straight alpha.
+    pub fn linear(self) -> [f32; 4] {
+        let f = |c: f32| {
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        let [r, g, b, a] = self.0;
+        [f(r), f(g), f(b), a]
+    }
+
+    /// From linear-light RGB and straight alpha (the inverse of [`linear`](Self::linear)).
+    pub fn from_linear(linear: [f32; 4]) -> Color {
+        let f = |c: f32| {
+            let c = c.clamp(0.0, 1.0);
+            if c <= 0.0031308 {
+                c * 12.92
+            } else {
+                1.055 * c.powf(1.0 / 2.4) - 0.055
+            }
+        };
+        let [r, g, b, a] = linear;
+        Color([f(r), f(g), f(b), a])
+    }
+
+    pub fn to_rgba8(self) -> [u8; 4] {
+        self.0.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+    }
+}
+
+/// The typeface of a figure's text, embedded in the binary so that output is the same
+/// everywhere: DejaVu Sans, or DejaVu Serif for figures beside a serif (LaTeX) text.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum Typeface {
+    #[default]
+    Sans,
+    Serif,
+}
+
+impl Typeface {
+    /// The family name in the font files (and in SVG).
+    pub fn family(self) -> &'static str {
+        match self {
+            Typeface::Sans => "DejaVu Sans",
+            Typeface::Serif => "DejaVu Serif",
+        }
+    }
+
+    /// The CSS generic family a viewer without the font falls back to.
+    pub fn generic(self) -> &'static str {
+        match self {
+            Typeface::Sans => "sans-serif",
+            Typeface::Serif => "serif",
+        }
+    }
+
+    /// The font file.
+    pub fn data(self) -> &'static [u8] {
+        match self {
+            Typeface::Sans => dejavu::sans::regular(),
+            Typeface::Serif => dejavu::serif::regular(),
+        }
+    }
+
+    pub const ALL: [Typeface; 2] = [Typeface::Sans, Typeface::Serif];
+}

@@ -1,0 +1,1509 @@
+//! Builds the [`Frame`] of one instant.
+
+mod constructions;
+pub use constructions::{Poinsot, PointVelocities, cone_angles, point_velocities};
+
+use super::REFERENCE_HEIGHT;
+use std::f64::consts::PI;
+
+use glam::{DMat3, DVec3, Vec3};
+
+use super::frame::*;
+use super::layout::LabelMemory;
+use crate::dynamics::{Motion, State};
+use crate::rotation::{EulerAngles, elementary};
+use crate::scene::{
+    Axes, CameraKind, Element, FigureSpec, HiddenStyle, MotionSpec, PanelPosition, Scene, Series,
+    Theme, TrailOf,
+};
+
+// Okabe–Ito colours (colour-blind safe); each body axis echoes its space axis in hue.
+const X_HUE: [f32; 3] = [0.835, 0.369, 0.0];
+const Y_HUE: [f32; 3] = [0.0, 0.620, 0.451];
+const Z_HUE: [f32; 3] = [0.0, 0.447, 0.698];
+const NODES: [f32; 3] = [0.800, 0.475, 0.655];
+const OMEGA: [f32; 3] = [0.902, 0.624, 0.0];
+const MOMENTUM: [f32; 3] = [0.337, 0.706, 0.914];
+const INK: [f32; 3] = [0.2, 0.2, 0.2];
+/// The herpolhode's violet, apart from every axis hue.
+const POLHODE_TRACE: [f32; 3] = [0.40, 0.27, 0.66];
+
+// Label placement order: the motion's vectors first, then the axes, arcs and lines.
+const VECTOR: u8 = 0;
+const BODY_AXIS: u8 = 1;
+const SPACE_AXIS: u8 = 2;
+const ARC: u8 = 3;
+const LINE: u8 = 4;
+const NOTE: u8 = 5;
+const INTERMEDIATE: u8 = 6;
+
+/// The theme's colours, widths (pixels at 720p) and dashes for each element.
+struct Palette {
+    ink: Color,
+    element: fn(Element) -> (Color, f32, Option<Dash>),
+}
+
+fn palette(theme: Theme) -> Palette {
+    match theme {
+        Theme::Light => Palette {
+            ink: rgb(INK),
+            element: |e| {
+                let (c, w) = match e {
+                    Element::SpaceX => (darker(X_HUE), 2.2),
+                    Element::SpaceY => (darker(Y_HUE), 2.2),
+                    Element::SpaceZ => (darker(Z_HUE), 2.2),
+                    Element::BodyX => (rgb(X_HUE), 3.4),
+                    Element::BodyY => (rgb(Y_HUE), 3.4),
+                    Element::BodyZ => (rgb(Z_HUE), 3.4),
+                    Element::LineOfNodes => (rgb(NODES), 2.2),
+                    Element::Omega => (rgb(OMEGA), 3.0),
+                    Element::AngularMomentum => (rgb(MOMENTUM), 3.0),
+                    Element::Phi | Element::Theta | Element::Psi => (rgb(INK), 1.8),
+                    Element::EulerAxis | Element::Chi => (rgb(INK), 2.2),
+                    Element::Trail => (rgb(Z_HUE).with_alpha(0.55), 2.0),
+                    Element::Edges => (Color([0.25, 0.25, 0.25, 1.0]), 1.6),
+                    Element::Intermediate => (Color([0.45, 0.45, 0.45, 0.7]), 1.3),
+                    // Surfaces moving with the body in the box's sand; those fixed in space
+                    // in L's sky blue or grey.
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (Color([0.85, 0.74, 0.52, 0.42]), 0.0)
+                    }
+                    Element::SpaceCone => (paler(MOMENTUM, 0.35).with_alpha(0.42), 0.0),
+                    Element::InvariablePlane => (Color([0.55, 0.58, 0.62, 0.35]), 0.0),
+                    Element::Polhode => (rgb(NODES), 2.6),
+                    Element::Herpolhode => (rgb(POLHODE_TRACE), 2.6),
+                    Element::Position => (rgb(INK), 2.6),
+                    Element::BodyRate => (rgb(Y_HUE), 2.8),
+                    Element::Transport => (rgb(OMEGA), 2.8),
+                    Element::SpaceRate => (rgb(POLHODE_TRACE), 3.2),
+                };
+                (c, w, None)
+            },
+        },
+        // Lighter shades of the same hues on a dark slate; space axes paler than body axes.
+        Theme::Dark => Palette {
+            ink: Color([0.90, 0.90, 0.90, 1.0]),
+            element: |e| {
+                let (c, w) = match e {
+                    Element::SpaceX => (paler(X_HUE, 0.45), 2.2),
+                    Element::SpaceY => (paler(Y_HUE, 0.45), 2.2),
+                    Element::SpaceZ => (paler(Z_HUE, 0.45), 2.2),
+                    Element::BodyX => (paler(X_HUE, 0.15), 3.4),
+                    Element::BodyY => (paler(Y_HUE, 0.15), 3.4),
+                    Element::BodyZ => (paler(Z_HUE, 0.25), 3.4),
+                    Element::LineOfNodes => (paler(NODES, 0.3), 2.2),
+                    Element::Omega => (paler(OMEGA, 0.1), 3.0),
+                    Element::AngularMomentum => (paler(MOMENTUM, 0.2), 3.0),
+                    Element::Phi | Element::Theta | Element::Psi => {
+                        (Color([0.90, 0.90, 0.90, 1.0]), 1.8)
+                    }
+                    Element::EulerAxis | Element::Chi => (Color([0.90, 0.90, 0.90, 1.0]), 2.2),
+                    Element::Trail => (paler(Z_HUE, 0.35).with_alpha(0.65), 2.0),
+                    Element::Edges => (Color([0.80, 0.82, 0.86, 1.0]), 1.6),
+                    Element::Intermediate => (Color([0.65, 0.65, 0.65, 0.8]), 1.3),
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (Color([0.62, 0.56, 0.44, 0.45]), 0.0)
+                    }
+                    Element::SpaceCone => (paler(MOMENTUM, 0.1).with_alpha(0.38), 0.0),
+                    Element::InvariablePlane => (Color([0.60, 0.64, 0.70, 0.30]), 0.0),
+                    Element::Polhode => (paler(NODES, 0.2), 2.6),
+                    Element::Herpolhode => (paler(POLHODE_TRACE, 0.45), 2.6),
+                    Element::Position => (Color([0.90, 0.90, 0.90, 1.0]), 2.6),
+                    Element::BodyRate => (paler(Y_HUE, 0.15), 2.8),
+                    Element::Transport => (paler(OMEGA, 0.1), 2.8),
+                    Element::SpaceRate => (paler(POLHODE_TRACE, 0.45), 3.2),
+                };
+                (c, w, None)
+            },
+        },
+        // Black and greys: told apart by weight and dash, as in a printed book.
+        Theme::Print => Palette {
+            ink: Color([0.1, 0.1, 0.1, 1.0]),
+            element: |e| {
+                let grey = |g: f32| Color([g, g, g, 1.0]);
+                let dash = |on: f32, off: f32| Some(Dash { on, off });
+                match e {
+                    Element::SpaceX | Element::SpaceY | Element::SpaceZ => (grey(0.0), 1.8, None),
+                    Element::BodyX | Element::BodyY | Element::BodyZ => (grey(0.3), 3.4, None),
+                    Element::LineOfNodes => (grey(0.35), 2.0, dash(10.0, 6.0)),
+                    Element::Omega => (grey(0.1), 3.0, dash(12.0, 5.0)),
+                    Element::AngularMomentum => (grey(0.1), 3.0, dash(4.0, 4.0)),
+                    Element::Phi | Element::Theta | Element::Psi => (grey(0.1), 1.8, None),
+                    Element::EulerAxis | Element::Chi => (grey(0.1), 2.2, None),
+                    Element::Trail => (grey(0.55), 1.6, None),
+                    Element::Edges => (grey(0.15), 1.6, None),
+                    Element::Intermediate => (grey(0.55).with_alpha(0.8), 1.3, None),
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (grey(0.75).with_alpha(0.45), 0.0, None)
+                    }
+                    Element::SpaceCone => (grey(0.55).with_alpha(0.4), 0.0, None),
+                    Element::InvariablePlane => (grey(0.85).with_alpha(0.6), 0.0, None),
+                    Element::Polhode => (grey(0.1), 2.4, None),
+                    Element::Herpolhode => (grey(0.1), 2.4, dash(7.0, 4.0)),
+                    Element::Position => (grey(0.1), 2.4, None),
+                    Element::BodyRate => (grey(0.35), 2.6, dash(8.0, 4.0)),
+                    Element::Transport => (grey(0.35), 2.6, dash(3.0, 3.0)),
+                    Element::SpaceRate => (grey(0.0), 3.2, None),
+                }
+            },
+        },
+    }
+}
+
+/// The hue mixed with white by `amount`.
+fn paler(c: [f32; 3], amount: f32) -> Color {
+    let mix = |x: f32| x + (1.0 - x) * amount;
+    Color([mix(c[0]), mix(c[1]), mix(c[2]), 1.0])
+}
+
+/// How one element is drawn: its theme's look with the scene's overrides.
+struct Look {
+    color: Color,
+    /// Pixels at 720p, `figure.line_width` applied.
+    width: f32,
+    dash: Option<Dash>,
+    /// `None`: no label.
+    label: Option<String>,
+    label_size: f32,
+    label_color: Color,
+}
+
+fn rgb(c: [f32; 3]) -> Color {
+    Color([c[0], c[1], c[2], 1.0])
+}
+
+/// Space axes are a darker shade of the hue, so the two triads read apart.
+fn darker(c: [f32; 3]) -> Color {
+    Color([c[0] * 0.62, c[1] * 0.62, c[2] * 0.62, 1.0])
+}
+
+fn v(d: DVec3) -> Vec3 {
+    d.as_vec3()
+}
+
+/// The frames of a run, k = 0 … count − 1, whose labels keep their places from frame to frame.
+/// The memory restarts at each block of [`FrameSequence::BLOCK`] frames, from a warm-up over the
+/// [`FrameSequence::WARM_UP`] frames before it, so frame k depends only on the frames from
+/// ⌊k / BLOCK⌋·BLOCK − WARM_UP to k: a shard or a resumed run that starts anywhere draws the
+/// same frames as one run from the start.
+pub struct FrameSequence<'a> {
+    figure: &'a Figure,
+    motion: &'a Motion,
+    times: crate::scene::FrameTimes,
+    last: Option<(u64, LabelMemory)>,
+}
+
+impl<'a> FrameSequence<'a> {
+    pub const BLOCK: u64 = 120;
+    pub const WARM_UP: u64 = 15;
+
+    pub fn new(figure: &'a Figure, motion: &'a Motion, times: crate::scene::FrameTimes) -> Self {
+        Self {
+            figure,
+            motion,
+            times,
+            last: None,
+        }
+    }
+
+    /// Frame k.
+    pub fn frame(&mut self, k: u64) -> Frame {
+        let start = k / Self::BLOCK * Self::BLOCK;
+        let mut memory = match self.last.take() {
+            Some((j, memory)) if j + 1 == k && k != start => memory,
+            _ => {
+                let mut memory = LabelMemory::new();
+                for j in start.saturating_sub(Self::WARM_UP)..k {
+                    let _ =
+                        self.figure
+                            .frame_remembering(self.motion, self.times.time(j), &mut memory);
+                }
+                memory
+            }
+        };
+        let frame = self
+            .figure
+            .frame_remembering(self.motion, self.times.time(k), &mut memory);
+        self.last = Some((k, memory));
+        frame
+    }
+}
+
+/// The figure of a scene: its settled style and the scales that stay fixed over the run.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    spec: FigureSpec,
+    motion_type: MotionSpec,
+    half_extents: DVec3,
+    /// Principal moments (Poinsot's ellipsoid, the cones' axis).
+    moments: DVec3,
+    /// The body's centre in body axes (the heavy top turns about a point below it).
+    body_offset: DVec3,
+    space_axis: f64,
+    body_axis: f64,
+    omega_scale: f64,
+    momentum_scale: f64,
+    aspect: f64,
+    /// The image's height in pixels (text has a least size in pixels).
+    height: u32,
+    /// Fixed for the run.
+    camera: Camera,
+    /// `[figure.panels]`, sampled over the run.
+    panels: Option<super::Panels>,
+    /// Arrows of the moving point's velocities per unit of speed: the fastest is 0.8 of a
+    /// body axis.
+    velocity_scale: f64,
+    /// The motion's length in seconds.
+    duration: f64,
+    /// `[[figure.views]]`, each with its own figure and motion.
+    views: Vec<ViewPart>,
+}
+
+/// One of several views: its figure and motion, where it sits in space (seen by the one
+/// camera), and its caption's place (pixels at 720 lines).
+#[derive(Debug, Clone)]
+struct ViewPart {
+    figure: Figure,
+    motion: Motion,
+    /// Turns the view's figure about `pivot` (the target) so that the one camera sees it from
+    /// the view's own viewpoint; the identity where the view has none.
+    turn: DMat3,
+    pivot: DVec3,
+    offset: DVec3,
+    caption: String,
+    caption_at: [f32; 2],
+}
+
+impl Figure {
+    pub fn new(scene: &Scene, motion: &Motion) -> Self {
+        let body_offset = match scene.motion {
+            MotionSpec::HeavyTop { com_distance, .. } => DVec3::Z * com_distance,
+            _ => DVec3::ZERO,
+        };
+        let h = scene.body.half_extents;
+        let reach = (body_offset.abs() + h).length();
+        let space_axis = 1.55 * reach + 0.25;
+        let body_axis = 1.3 * reach + 0.15;
+        // ω and L arrows are scaled so that their longest over the run is about an axis long.
+        let (mut max_omega, mut max_l) = (0.0f64, 0.0f64);
+        for k in 0..=200 {
+            let s = motion.state(scene.duration * k as f64 / 200.0);
+            max_omega = max_omega.max(s.omega.length());
+            max_l = max_l.max(s.angular_momentum.length());
+        }
+        let scale = |m: f64| if m > 0.0 { 0.95 * space_axis / m } else { 0.0 };
+        let aspect = scene.output.size[0] as f64 / scene.output.size[1] as f64;
+        let mut figure = Self {
+            spec: scene.figure.clone(),
+            motion_type: scene.motion.clone(),
+            half_extents: h,
+            moments: scene.body.moments,
+            body_offset,
+            space_axis,
+            body_axis,
+            omega_scale: scale(max_omega),
+            momentum_scale: scale(max_l),
+            aspect,
+            height: scene.output.size[1],
+            camera: camera_for(&scene.figure, space_axis, aspect),
+            panels: None,
+            velocity_scale: 0.0,
+            duration: scene.duration,
+            views: Vec::new(),
+        };
+        if let Some(point) = scene.figure.moving_point {
+            let fastest = (0..=200)
+                .map(|k| {
+                    let t = scene.duration * k as f64 / 200.0;
+                    let v = point_velocities(point, motion.omega_orientation(t), t);
+                    [v.body, v.transport, v.space]
+                        .iter()
+                        .fold(0.0f64, |m, d| m.max(d.length()))
+                })
+                .fold(0.0f64, f64::max);
+            figure.velocity_scale = if fastest > 0.0 {
+                0.8 * figure.body_axis / fastest
+            } else {
+                0.0
+            };
+        }
+        if let Some(spec) = &scene.figure.panels {
+            let is_top = matches!(scene.motion, MotionSpec::HeavyTop { .. });
+            let colors = figure.panel_colors();
+            figure.panels = Some(super::Panels::new(
+                spec,
+                motion,
+                scene.duration,
+                is_top,
+                colors,
+            ));
+        }
+        // `figure.view = "auto"`: the most readable viewpoint over the motion.
+        if figure.spec.auto_view && figure.spec.eye.is_none() {
+            let (az, el) = figure.auto_view(motion, scene.duration);
+            figure.spec.azimuth_deg = az;
+            figure.spec.elevation_deg = el;
+            figure.camera = camera_for(&figure.spec, figure.space_axis, figure.aspect);
+        }
+        if !scene.figure.views.is_empty() {
+            figure.lay_out_views(scene);
+        }
+        figure
+    }
+
+    /// `[[figure.views]]`: a figure for each view, in a cell of a grid, all seen by one camera
+    /// (the same viewpoint for each, so that they compare), which is fitted to the grid.
+    fn lay_out_views(&mut self, scene: &Scene) {
+        let n = scene.figure.views.len() as u32;
+        let columns = scene.figure.views_per_row.clamp(1, n);
+        let rows = n.div_ceil(columns);
+        let [width, height] = scene.output.size;
+        let cell = [(width / columns).max(1), (height / rows).max(1)];
+        let easing = match &scene.motion {
+            MotionSpec::Rotations { easing, .. } => *easing,
+            _ => Default::default(),
+        };
+        let mut parts = Vec::new();
+        for (i, view) in scene.figure.views.iter().enumerate() {
+            let mut sub = scene.clone();
+            if let (Some(steps), MotionSpec::Rotations { .. }) = (&view.steps, &scene.motion) {
+                sub.motion = MotionSpec::Rotations {
+                    steps: steps.clone(),
+                    easing,
+                };
+            }
+            sub.figure.views.clear();
+            sub.figure.texts.clear();
+            sub.figure.auto_view = false;
+            sub.figure.azimuth_deg = view.azimuth_deg.unwrap_or(self.spec.azimuth_deg);
+            sub.figure.elevation_deg = view.elevation_deg.unwrap_or(self.spec.elevation_deg);
+            sub.output.size = cell;
+            let Ok(motion) = sub.build_motion() else {
+                continue;
+            };
+            let figure = Figure::new(&sub, &motion);
+            parts.push((i as u32, figure, motion, view.caption.clone()));
+        }
+        if parts.is_empty() {
+            return;
+        }
+        // One camera for all, from the figure's viewpoint, seeing `rows` cells high; a view
+        // with its own viewpoint is turned about the target so that this camera sees it as its
+        // own camera would.
+        let cell_aspect = cell[0] as f64 / cell[1] as f64;
+        let mut camera = camera_for(&self.spec, self.space_axis, cell_aspect);
+        let (cell_height, grow) = match camera.projection {
+            Projection::Orthographic { height } => (height as f64, rows as f32),
+            Projection::Perspective { fov_y } => {
+                let distance = (camera.eye - camera.target).length();
+                (
+                    2.0 * distance as f64 * (0.5 * fov_y as f64).tan(),
+                    rows as f32,
+                )
+            }
+        };
+        match &mut camera.projection {
+            Projection::Orthographic { height } => *height *= grow,
+            Projection::Perspective { .. } => {
+                camera.eye = camera.target + (camera.eye - camera.target) * grow;
+            }
+        }
+        camera.window = self.camera.window;
+        let forward = (camera.target - camera.eye).normalize().as_dvec3();
+        let right = forward.cross(camera.up.as_dvec3()).normalize();
+        let up = right.cross(forward);
+        let cell_width = cell_height * cell[0] as f64 / cell[1] as f64;
+        let image_width = REFERENCE_HEIGHT * self.aspect as f32;
+        let basis = |c: &Camera| {
+            let forward = (c.target - c.eye).normalize().as_dvec3();
+            let right = forward.cross(c.up.as_dvec3()).normalize();
+            DMat3::from_cols(right, right.cross(forward), forward)
+        };
+        let seen_from = basis(&camera);
+        let pivot = camera.target.as_dvec3();
+        self.views = parts
+            .into_iter()
+            .map(|(i, figure, motion, caption)| {
+                let turn = seen_from * basis(&figure.camera).transpose();
+                let (column, row) = (i % columns, i / columns);
+                let caption_width = super::layout::text_advance(&caption, self.spec.typeface)
+                    * (self.spec.label_size * 1.05) as f32;
+                let across = column as f64 - 0.5 * (columns - 1) as f64;
+                let down = row as f64 - 0.5 * (rows - 1) as f64;
+                ViewPart {
+                    figure,
+                    motion,
+                    turn,
+                    pivot,
+                    offset: right * (across * cell_width) - up * (down * cell_height),
+                    caption,
+                    // Centred over its cell, clear of a contact sheet's time at the top left.
+                    caption_at: [
+                        (column as f32 + 0.5) * image_width / columns as f32 - 0.5 * caption_width,
+                        row as f32 * REFERENCE_HEIGHT / rows as f32 + 14.0,
+                    ],
+                }
+            })
+            .collect();
+        self.camera = camera;
+    }
+
+    pub(super) fn spec(&self) -> &FigureSpec {
+        &self.spec
+    }
+
+    pub(super) fn aspect(&self) -> f64 {
+        self.aspect
+    }
+
+    pub(super) fn space_axis(&self) -> f64 {
+        self.space_axis
+    }
+
+    /// The same figure seen by another camera.
+    pub(super) fn with_camera(&self, camera: Camera) -> Figure {
+        Figure {
+            camera,
+            ..self.clone()
+        }
+    }
+
+    /// The azimuth and elevation the figure is seen from (degrees).
+    pub fn view_angles(&self) -> (f64, f64) {
+        (self.spec.azimuth_deg, self.spec.elevation_deg)
+    }
+
+    /// A frame with the camera and nothing to draw: for projecting points.
+    pub(super) fn frame_skeleton(&self) -> Frame {
+        Frame {
+            background: Color::WHITE,
+            camera: self.camera,
+            light: Vec3::Z,
+            meshes: Vec::new(),
+            lines: Vec::new(),
+            labels: Vec::new(),
+            captions: Vec::new(),
+            overlay: Vec::new(),
+            label_halo: None,
+            typeface: Default::default(),
+        }
+    }
+
+    /// The planes of the angle arcs drawn at t, by name, as unit normals.
+    pub(super) fn arc_normals(&self, motion: &Motion, t: f64) -> Vec<(&'static str, DVec3)> {
+        let mut out = Vec::new();
+        if !self.spec.angle_arcs {
+            return out;
+        }
+        if let Motion::EulerTheorem { theorem, .. } = motion
+            && theorem.single_rotation(t)
+        {
+            return out;
+        }
+        let e = motion.state(t).euler;
+        let min = 0.5f64.to_radians();
+        if e.phi.abs() > min {
+            out.push(("φ", DVec3::Z));
+        }
+        if e.theta.abs() > min {
+            out.push(("θ", e.line_of_nodes()));
+        }
+        if e.psi.abs() > min {
+            out.push(("ψ", e.matrix().row(2)));
+        }
+        out
+    }
+
+    /// A line that says which instant a frame shows: its time and, for motions given by Euler
+    /// angles, the angles (for contact sheets).
+    pub fn instant_caption(&self, motion: &Motion, t: f64) -> String {
+        let time = format!("t = {t:.2} s");
+        match self.motion_type {
+            MotionSpec::EulerSweep { .. } | MotionSpec::EulerRates { .. } => {
+                let e = motion.state(t).euler;
+                format!(
+                    "{time}   φ {:.1}°  θ {:.1}°  ψ {:.1}°",
+                    e.phi.to_degrees(),
+                    e.theta.to_degrees(),
+                    e.psi.to_degrees()
+                )
+            }
+            _ => time,
+        }
+    }
+
+    /// Why every frame from this camera would show nothing, if it would: the figure (within a
+    /// sphere of the space axes' length about the origin) out of view, or under a pixel.
+    pub fn empty_view(&self) -> Option<String> {
+        let r = self.space_axis as f32;
+        let camera = self.camera;
+        let aspect = self.aspect as f32;
+        let clip = camera.view_projection(aspect, r + camera.target.length())
+            * glam::Vec4::new(0.0, 0.0, 0.0, 1.0);
+        let (centre, radius) = match camera.projection {
+            Projection::Orthographic { height } => (clip.truncate().truncate(), 2.0 * r / height),
+            Projection::Perspective { fov_y } => {
+                let depth = clip.w;
+                if camera.eye.length() <= r {
+                    return None;
+                }
+                if depth <= 0.0 {
+                    return Some(
+                        "the camera looks away from the figure; check `figure.eye` and `figure.target`"
+                            .into(),
+                    );
+                }
+                (
+                    clip.truncate().truncate() / depth,
+                    r / (depth * (0.5 * fov_y).tan()),
+                )
+            }
+        };
+        if !(centre.is_finite() && radius.is_finite()) || radius * 360.0 < 0.5 {
+            return Some(
+                "the figure would be smaller than a pixel; check `figure.zoom`, `figure.distance` and `figure.eye`"
+                    .into(),
+            );
+        }
+        if centre.x.abs() > 1.0 + radius / aspect || centre.y.abs() > 1.0 + radius {
+            return Some(
+                "the figure is outside the view; check `figure.target` and `figure.eye`".into(),
+            );
+        }
+        None
+    }
+
+    fn hidden(&self, opacity: f32) -> Hidden {
+        match self.spec.hidden {
+            HiddenStyle::Dashed => Hidden::Dashed {
+                dash: Dash { on: 6.0, off: 5.0 },
+                opacity,
+            },
+            HiddenStyle::Faded => Hidden::Faded {
+                opacity: 0.3 * opacity,
+            },
+            HiddenStyle::Omitted => Hidden::Omitted,
+            HiddenStyle::Shown => Hidden::Shown,
+        }
+    }
+
+    /// How `element` is drawn, its label `text` unless the scene says otherwise.
+    fn look(&self, element: Element, text: &str) -> Look {
+        let (color, width, dash) = (palette(self.spec.style.theme).element)(element);
+        let over = self.spec.style.element(element);
+        let hex = |c: &Option<String>| c.as_deref().and_then(Color::from_hex);
+        let color = over.and_then(|o| hex(&o.color)).unwrap_or(color);
+        let width = over.and_then(|o| o.width).map_or(width, |w| w as f32);
+        let label = over
+            .and_then(|o| o.label.clone())
+            .unwrap_or_else(|| text.to_string());
+        Look {
+            color,
+            width: self.width(width),
+            dash,
+            label: (self.spec.labels && !label.is_empty()).then_some(label),
+            label_size: over
+                .and_then(|o| o.label_size)
+                .unwrap_or(self.spec.label_size) as f32,
+            label_color: over.and_then(|o| hex(&o.label_color)).unwrap_or(color),
+        }
+    }
+
+    fn background(&self) -> Color {
+        if self.spec.background == "transparent" {
+            Color::TRANSPARENT
+        } else {
+            Color::from_hex(&self.spec.background).unwrap_or(Color::WHITE)
+        }
+    }
+
+    /// Time series of the motion over the run, alone (`rotviz plot`): one panel per series,
+    /// stacked, filling the image, each curve whole.
+    pub fn plot_frame(&self, motion: &Motion, series: &[Series], duration: f64) -> Frame {
+        let is_top = matches!(self.motion_type, MotionSpec::HeavyTop { .. });
+        let spec = crate::scene::PanelSpec {
+            series: series.to_vec(),
+            position: PanelPosition::Right,
+            size: 1.0,
+        };
+        let panels = super::Panels::new(&spec, motion, duration, is_top, self.panel_colors());
+        let background = self.background();
+        let mut frame = Frame {
+            background,
+            label_halo: (background.0[3] >= 1.0).then_some(background),
+            typeface: self.spec.typeface,
+            ..self.frame_skeleton()
+        };
+        let area = panels.area(REFERENCE_HEIGHT * self.aspect as f32);
+        panels.draw(
+            None,
+            area,
+            self.height,
+            self.spec.typeface,
+            &mut frame.overlay,
+            &mut frame.captions,
+        );
+        frame
+    }
+
+    /// The colours plots are drawn in: the body axes' hues, ink and L's colour.
+    pub(crate) fn panel_colors(&self) -> super::PanelColors {
+        super::PanelColors {
+            axes: [Element::BodyX, Element::BodyY, Element::BodyZ].map(|e| self.look(e, "").color),
+            ink: self.ink(),
+            momentum: self.look(Element::AngularMomentum, "").color,
+            dashed: self.spec.style.theme == Theme::Print,
+        }
+    }
+
+    /// The colour of text that belongs to no element (a contact sheet's captions).
+    pub fn ink(&self) -> Color {
+        palette(self.spec.style.theme).ink
+    }
+
+    /// Labels `anchor` as `look` says (nothing where its label is hidden).
+    fn label_as(
+        &self,
+        labels: &mut Vec<Label>,
+        anchor: DVec3,
+        look: &Look,
+        offset: [f32; 2],
+        priority: u8,
+    ) {
+        if let Some(text) = &look.label {
+            labels.push(Label {
+                anchor: v(anchor),
+                text: text.clone(),
+                color: look.label_color,
+                size: look.label_size,
+                offset,
+                preferred_offset: offset,
+                priority,
+            });
+        }
+    }
+
+    fn width(&self, w: f32) -> f32 {
+        w * self.spec.line_width as f32
+    }
+
+    fn arrow_line(&self, from: DVec3, to: DVec3, look: &Look, hidden_opacity: f32) -> Line {
+        Line {
+            points: vec![v(from), v(to)],
+            color: look.color,
+            width: look.width,
+            dash: look.dash,
+            hidden: self.hidden(hidden_opacity),
+            arrow: Some((
+                12.0 * self.spec.line_width as f32,
+                4.5 * self.spec.line_width as f32,
+            )),
+        }
+    }
+
+    /// A label offset (pixels at 720p) that puts the label's centre just past a point in the
+    /// screen direction of `direction` from the origin, clear of the line that ends there.
+    fn beyond(&self, direction: DVec3, gap: f32) -> [f32; 2] {
+        let camera = self.camera;
+        let forward = (camera.target - camera.eye).normalize();
+        let right = forward.cross(camera.up).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        let d = v(direction);
+        let screen =
+            glam::Vec2::new(d.dot(right), -d.dot(up)).normalize_or(glam::Vec2::new(0.0, -1.0));
+        let reach = gap + 0.65 * self.spec.label_size as f32;
+        (screen * reach).into()
+    }
+
+    /// An arc of radius r from `from` turning about `axis` by `angle` (both unit), as a polyline.
+    /// An angle of more than a turn is drawn as its last turn, ending where it ends: more
+    /// windings look the same, and their segments would grow without bound with the angle.
+    fn arc(&self, axis: DVec3, from: DVec3, angle: f64, r: f64, look: &Look) -> Line {
+        let (from, angle) = if angle.abs() > 2.0 * PI {
+            let start = angle - 2.0 * PI * angle.signum();
+            (rotate(from, axis, start), 2.0 * PI * angle.signum())
+        } else {
+            (from, angle)
+        };
+        let steps = ((angle.abs() / (PI / 90.0)).ceil() as usize).max(2);
+        let points = (0..=steps)
+            .map(|i| {
+                let a = angle * i as f64 / steps as f64;
+                v(rotate(from, axis, a) * r)
+            })
+            .collect();
+        Line {
+            points,
+            color: look.color,
+            width: look.width,
+            dash: look.dash,
+            hidden: self.hidden(0.7),
+            arrow: Some((
+                9.0 * self.spec.line_width as f32,
+                3.6 * self.spec.line_width as f32,
+            )),
+        }
+    }
+
+    /// The frame at time t.
+    pub fn frame(&self, motion: &Motion, t: f64) -> Frame {
+        self.frame_remembering(motion, t, &mut LabelMemory::new())
+    }
+
+    /// The frame at time t, its labels kept where `memory` (the frame before's) says while
+    /// those spots stay free; `memory` becomes this frame's. See [`FrameSequence`].
+    pub fn frame_remembering(&self, motion: &Motion, t: f64, memory: &mut LabelMemory) -> Frame {
+        let mut frame = if self.views.is_empty() {
+            self.contents(motion, t)
+        } else {
+            self.views_contents(t)
+        };
+        let s = &self.spec;
+        if let Some(panels) = &self.panels {
+            let area = panels.area(REFERENCE_HEIGHT * self.aspect as f32);
+            panels.draw(
+                Some(t),
+                area,
+                self.height,
+                s.typeface,
+                &mut frame.overlay,
+                &mut frame.captions,
+            );
+        }
+        if self.spec.line_gaps {
+            super::layout::gap_crossings(&mut frame, self.aspect as f32);
+        }
+        super::layout::place_labels(&mut frame, self.aspect as f32, memory);
+        frame
+    }
+
+    /// `[[figure.views]]`: each view's figure at t, moved to its place beside the others, with
+    /// its caption above it; one camera sees them all.
+    fn views_contents(&self, t: f64) -> Frame {
+        let mut frame = self.contents_around(Vec::new(), Vec::new(), Vec::new());
+        for view in &self.views {
+            let part = view.figure.contents(&view.motion, t);
+            let (turn, pivot) = (view.turn.as_mat3(), v(view.pivot));
+            let shift = v(view.offset);
+            let place = |p: Vec3| pivot + turn * (p - pivot) + shift;
+            frame.meshes.extend(part.meshes.into_iter().map(|mut m| {
+                for triangle in &mut m.triangles {
+                    for p in triangle {
+                        *p = place(*p);
+                    }
+                }
+                for n in &mut m.normals {
+                    *n = turn * *n;
+                }
+                for corners in &mut m.vertex_normals {
+                    for n in corners {
+                        *n = turn * *n;
+                    }
+                }
+                m
+            }));
+            frame.lines.extend(part.lines.into_iter().map(|mut l| {
+                for p in &mut l.points {
+                    *p = place(*p);
+                }
+                l
+            }));
+            frame.labels.extend(part.labels.into_iter().map(|mut l| {
+                l.anchor = place(l.anchor);
+                l
+            }));
+            if !view.caption.is_empty() {
+                frame.captions.push(crate::figure::Caption {
+                    text: view.caption.clone(),
+                    position: view.caption_at,
+                    color: self.ink(),
+                    size: (self.spec.label_size * 1.05) as f32,
+                });
+            }
+        }
+        frame
+    }
+
+    /// The figure of one body at t, before gaps and label layout.
+    fn contents(&self, motion: &Motion, t: f64) -> Frame {
+        let state = motion.state(t);
+        let s = &self.spec;
+        let mut lines = Vec::new();
+        let mut labels = Vec::new();
+        let mut meshes = Vec::new();
+        let a = state.orientation;
+        let to_space = a.transpose();
+
+        if s.show_box {
+            let color = Color::from_hex(&s.box_color)
+                .unwrap_or(Color::WHITE)
+                .with_alpha(s.box_opacity as f32);
+            meshes.push(self.box_mesh(to_space, color));
+        }
+        if s.show_box && s.edges {
+            lines.extend(self.box_edges(to_space));
+        }
+        if s.space_axes {
+            let axes = [
+                (Element::SpaceX, "x"),
+                (Element::SpaceY, "y"),
+                (Element::SpaceZ, "z"),
+            ];
+            for (i, (element, name)) in axes.into_iter().enumerate() {
+                let look = self.look(element, name);
+                let tip = DVec3::AXES[i] * self.space_axis;
+                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.75));
+                self.label_as(&mut labels, tip, &look, self.beyond(tip, 3.0), SPACE_AXIS);
+            }
+        }
+        if s.body_axes {
+            let axes = [
+                (Element::BodyX, "x′"),
+                (Element::BodyY, "y′"),
+                (Element::BodyZ, "z′"),
+            ];
+            for (i, (element, name)) in axes.into_iter().enumerate() {
+                let look = self.look(element, name);
+                let tip = to_space * DVec3::AXES[i] * self.body_axis;
+                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.85));
+                self.label_as(&mut labels, tip, &look, self.beyond(tip, 3.0), BODY_AXIS);
+            }
+        }
+        self.euler_construction(&state, motion, t, &mut lines, &mut labels);
+        if s.poinsot {
+            self.poinsot(&state, motion, t, &mut meshes, &mut lines, &mut labels);
+        }
+        if s.cones {
+            self.cones(&state, &mut meshes, &mut labels);
+        }
+        if let Some(point) = s.moving_point {
+            self.moving_point(point, &state, motion, t, &mut lines, &mut labels);
+        }
+        if s.omega && self.omega_scale > 0.0 {
+            let w = self.omega_tip(&state, to_space);
+            if w.length() > 1e-9 {
+                let look = self.look(Element::Omega, "ω");
+                let mut arrow = self.arrow_line(DVec3::ZERO, w, &look, 0.8);
+                if s.cones {
+                    // On the cones' line of contact, on both surfaces: never behind them.
+                    arrow.hidden = Hidden::Shown;
+                }
+                lines.push(arrow);
+                self.label_as(&mut labels, w, &look, self.beyond(w, 3.0), VECTOR);
+            }
+        }
+        if s.angular_momentum && self.momentum_scale > 0.0 {
+            let l = state.angular_momentum * self.momentum_scale;
+            if l.length() > 1e-9 {
+                let look = self.look(Element::AngularMomentum, "L");
+                lines.push(self.arrow_line(DVec3::ZERO, l, &look, 0.8));
+                self.label_as(&mut labels, l, &look, self.beyond(l, 3.0), VECTOR);
+            }
+        }
+        self.annotations(&to_space, &mut lines, &mut labels);
+        if s.trail && s.trail_duration > 0.0 {
+            // The path of the tip of z′ (or what `trail_of` names) over the last
+            // trail_duration seconds, recomputed from the motion so that each frame stands
+            // alone.
+            let traced = |ti: f64| match s.trail_of {
+                TrailOf::Axis(i) => motion.orientation(ti).row(i) * self.body_axis,
+                TrailOf::Point(p) => motion.orientation(ti).transpose() * DVec3::from_array(p),
+            };
+            let start = (t - s.trail_duration).max(0.0);
+            let samples =
+                (((t - start) * crate::scene::TRAIL_SAMPLES_PER_SECOND).ceil() as usize).max(1);
+            let points: Vec<Vec3> = (0..=samples)
+                .map(|i| {
+                    let ti = start + (t - start) * i as f64 / samples as f64;
+                    v(traced(ti))
+                })
+                .collect();
+            if t > start {
+                let mut look = self.look(Element::Trail, "");
+                // A body axis's trail takes that axis's hue, unless the scene colours it.
+                let coloured = self
+                    .spec
+                    .style
+                    .element(Element::Trail)
+                    .is_some_and(|e| e.color.is_some());
+                if let (TrailOf::Axis(i @ 0..=1), false) = (s.trail_of, coloured) {
+                    let axis = [Element::BodyX, Element::BodyY][i];
+                    let alpha = look.color.0[3];
+                    look.color = self.look(axis, "").color.with_alpha(alpha);
+                }
+                lines.push(Line {
+                    points,
+                    color: look.color,
+                    width: look.width,
+                    dash: look.dash,
+                    hidden: self.hidden(0.5),
+                    arrow: None,
+                });
+            }
+        }
+        self.contents_around(meshes, lines, labels)
+    }
+
+    /// A frame of these primitives with the figure's background, camera, light and text.
+    fn contents_around(&self, meshes: Vec<Mesh>, lines: Vec<Line>, labels: Vec<Label>) -> Frame {
+        let s = &self.spec;
+        let background = self.background();
+        let camera = self.camera;
+        let toward_eye = (camera.eye - camera.target).normalize();
+        let light =
+            (toward_eye + Vec3::Z * 0.9 + toward_eye.cross(Vec3::Z).normalize_or_zero() * 0.6)
+                .normalize();
+        Frame {
+            background,
+            camera,
+            light,
+            meshes,
+            lines,
+            labels,
+            captions: s
+                .texts
+                .iter()
+                .map(|n| crate::figure::Caption {
+                    text: n.text.clone(),
+                    position: [n.position[0] as f32, n.position[1] as f32],
+                    color: n
+                        .color
+                        .as_deref()
+                        .and_then(Color::from_hex)
+                        .unwrap_or(self.ink()),
+                    size: n.size as f32,
+                })
+                .collect(),
+            overlay: Vec::new(),
+            label_halo: (background.0[3] >= 1.0).then_some(background),
+            typeface: s.typeface,
+        }
+    }
+
+    /// The scene's own vectors, points and text (`[[figure.vector]]`, `[[figure.point]]`,
+    /// `[[figure.text]]`), in the theme's ink unless coloured.
+    fn annotations(&self, to_space: &DMat3, lines: &mut Vec<Line>, labels: &mut Vec<Label>) {
+        let s = &self.spec;
+        let ink = self.ink();
+        let look = |color: &Option<String>, label: &str, width: f32| {
+            let color = color.as_deref().and_then(Color::from_hex).unwrap_or(ink);
+            Look {
+                color,
+                width: self.width(width),
+                dash: None,
+                label: (s.labels && !label.is_empty()).then(|| label.to_string()),
+                label_size: s.label_size as f32,
+                label_color: color,
+            }
+        };
+        let place = |a: &crate::scene::Annotation, scale: f64| {
+            let p = DVec3::from_array(a.at) * scale;
+            match a.frame {
+                Axes::Body => *to_space * p,
+                Axes::Space => p,
+            }
+        };
+        for a in &s.vectors {
+            let look = look(&a.color, &a.label, 2.6);
+            let tip = place(a, self.body_axis * a.length);
+            lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.8));
+            self.label_as(labels, tip, &look, self.beyond(tip, 3.0), VECTOR);
+        }
+        for a in &s.points {
+            let look = look(&a.color, &a.label, 4.0);
+            let at = place(a, 1.0);
+            lines.push(self.dot(at, &look));
+            let offset = [0.0, -(6.0 + 0.6 * look.label_size)];
+            self.label_as(labels, at, &look, offset, VECTOR);
+        }
+    }
+
+    /// A filled dot of about 7 pixels at `at`: a ring of radius 2 px drawn 4 px wide, in the
+    /// plane facing the camera.
+    fn dot(&self, at: DVec3, look: &Look) -> Line {
+        let camera = self.camera;
+        let forward = (camera.target - camera.eye).normalize();
+        let right = forward.cross(camera.up).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        let per_pixel = match camera.projection {
+            Projection::Orthographic { height } => height / REFERENCE_HEIGHT,
+            Projection::Perspective { fov_y } => {
+                let depth = (v(at) - camera.eye).dot(forward).max(1e-3);
+                2.0 * depth * (0.5 * fov_y).tan() / REFERENCE_HEIGHT
+            }
+        };
+        let r = 2.0 * per_pixel;
+        let points = (0..=16)
+            .map(|k| {
+                let a = k as f32 * std::f32::consts::TAU / 16.0;
+                v(at) + (right * a.cos() + up * a.sin()) * r
+            })
+            .collect();
+        Line {
+            points,
+            color: look.color,
+            width: look.width,
+            dash: None,
+            hidden: self.hidden(0.8),
+            arrow: None,
+        }
+    }
+
+    /// Line of nodes, angle arcs, intermediate axes and Euler's axis, as the motion has them.
+    fn euler_construction(
+        &self,
+        state: &State,
+        motion: &Motion,
+        t: f64,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let s = &self.spec;
+        let (angles, single_rotation) = match (&self.motion_type, motion) {
+            (MotionSpec::EulerTheorem { .. }, Motion::EulerTheorem { theorem, .. }) => {
+                let single = theorem.single_rotation(t);
+                (if single { None } else { Some(state.euler) }, single)
+            }
+            _ => (Some(state.euler), false),
+        };
+        let e: EulerAngles = angles.unwrap_or(state.euler);
+        let nodes = e.line_of_nodes();
+        let sweep_started = e.phi.abs() > 1e-9 || e.theta.abs() > 1e-9;
+        if s.line_of_nodes && angles.is_some() && sweep_started {
+            let r = self.space_axis * 1.05;
+            let look = self.look(Element::LineOfNodes, "N");
+            lines.push(Line {
+                points: vec![v(-nodes * r * 0.55), v(nodes * r)],
+                color: look.color,
+                width: look.width,
+                dash: look.dash.or(Some(Dash { on: 10.0, off: 6.0 })),
+                hidden: self.hidden(0.6),
+                arrow: None,
+            });
+            self.label_as(labels, nodes * r, &look, self.beyond(nodes, 3.0), LINE);
+        }
+        if s.angle_arcs && angles.is_some() {
+            let min = 0.5f64.to_radians();
+            if e.phi.abs() > min {
+                let look = self.look(Element::Phi, "φ");
+                let r = 0.5 * self.body_axis;
+                lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, &look));
+                let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r;
+                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
+            }
+            if e.theta.abs() > min {
+                let look = self.look(Element::Theta, "θ");
+                let r = 0.62 * self.body_axis;
+                lines.push(self.arc(nodes, DVec3::Z, e.theta, r, &look));
+                let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r;
+                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
+            }
+            if e.psi.abs() > min {
+                let look = self.look(Element::Psi, "ψ");
+                let z_body = e.matrix().row(2);
+                let r = 0.42 * self.body_axis;
+                lines.push(self.arc(z_body, nodes, e.psi, r, &look));
+                let mid = rotate(nodes, z_body, 0.5 * e.psi) * r;
+                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
+            }
+        }
+        if s.intermediate_axes && angles.is_some() {
+            let first = elementary(2, e.phi);
+            let second = first * elementary(0, e.theta);
+            for (frame, names) in [(first, ["x₁", "y₁", "z₁"]), (second, ["x₂", "y₂", "z₂"])]
+            {
+                for (i, name) in names.iter().enumerate() {
+                    let look = self.look(Element::Intermediate, name);
+                    let tip = frame * DVec3::AXES[i] * (0.85 * self.body_axis);
+                    lines.push(Line {
+                        points: vec![Vec3::ZERO, v(tip)],
+                        color: look.color,
+                        width: look.width,
+                        dash: look.dash,
+                        hidden: self.hidden(0.5),
+                        arrow: None,
+                    });
+                    self.label_as(labels, tip, &look, self.beyond(tip, 2.0), INTERMEDIATE);
+                }
+            }
+        }
+        if s.euler_axis
+            && let Motion::EulerTheorem { theorem, .. } = motion
+            && let Some(n) = theorem.axis.axis
+        {
+            let r = self.space_axis;
+            let look = self.look(Element::EulerAxis, "n");
+            lines.push(Line {
+                points: vec![v(-n * r * 0.6), v(n * r)],
+                color: look.color,
+                width: look.width,
+                dash: look.dash.or(Some(Dash { on: 14.0, off: 5.0 })),
+                hidden: self.hidden(0.6),
+                arrow: None,
+            });
+            let chi = theorem.axis.angle.to_degrees();
+            let at_tip = self.beyond(n, 3.0);
+            self.label_as(labels, n * r, &look, at_tip, LINE);
+            // χ beside the axis, a little below n's tip, on the right of it as it is drawn.
+            let chi_look = self.look(Element::Chi, &format!("χ = {chi:.1}°"));
+            let size = chi_look.label_size;
+            let text = chi_look.label.clone().unwrap_or_default();
+            let along = glam::Vec2::from(self.beyond(n, 0.0)).normalize_or(glam::Vec2::Y);
+            let side = if along.perp().x >= 0.0 {
+                along.perp()
+            } else {
+                -along.perp()
+            };
+            let beside = side * (0.3 * size * text.chars().count() as f32 + 8.0);
+            self.label_as(labels, n * (0.8 * r), &chi_look, beside.into(), NOTE);
+            if single_rotation {
+                // The turn so far, as an arc about n, in χ's colour.
+                let so_far = theorem_progress(motion, t);
+                let perp = any_perpendicular(n);
+                if so_far.abs() > 1e-3 {
+                    let arc = Look {
+                        width: self.width(1.8),
+                        ..chi_look
+                    };
+                    lines.push(self.arc(n, perp, so_far, 0.35 * self.body_axis, &arc));
+                }
+            }
+        }
+    }
+
+    fn box_mesh(&self, to_space: DMat3, color: Color) -> Mesh {
+        let corners = self.corners(to_space);
+        let mut triangles = Vec::with_capacity(12);
+        let mut normals = Vec::with_capacity(12);
+        for axis in 0..3 {
+            for sign in [-1.0, 1.0] {
+                let normal = to_space * (DVec3::AXES[axis] * sign);
+                let face: Vec<usize> = (0..8)
+                    .filter(|&i| ((i >> axis) & 1 == 1) == (sign > 0.0))
+                    .collect();
+                // Corners of a face, ordered around it: the two other axes' bits in Gray order.
+                let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
+                let pick = |bu: usize, bw: usize| {
+                    face.iter()
+                        .copied()
+                        .find(|&i| (i >> u) & 1 == bu && (i >> w) & 1 == bw)
+                        .unwrap()
+                };
+                let quad = [pick(0, 0), pick(1, 0), pick(1, 1), pick(0, 1)];
+                let [p0, p1, p2, p3] = quad.map(|i| v(corners[i]));
+                let n = v(normal);
+                // Wind counter-clockwise seen from outside.
+                let (p1, p3) = if (p1 - p0).cross(p2 - p0).dot(n) < 0.0 {
+                    (p3, p1)
+                } else {
+                    (p1, p3)
+                };
+                triangles.push([p0, p1, p2]);
+                triangles.push([p0, p2, p3]);
+                normals.push(n);
+                normals.push(n);
+            }
+        }
+        Mesh {
+            triangles,
+            normals,
+            vertex_normals: Vec::new(),
+            color,
+        }
+    }
+
+    /// The box's corners in space; corner i has bit k set where its k-th coordinate is +.
+    fn corners(&self, to_space: DMat3) -> [DVec3; 8] {
+        let h = self.half_extents;
+        std::array::from_fn(|i| {
+            let sign = |k: usize| if (i >> k) & 1 == 1 { 1.0 } else { -1.0 };
+            to_space * (self.body_offset + DVec3::new(sign(0) * h.x, sign(1) * h.y, sign(2) * h.z))
+        })
+    }
+
+    fn box_edges(&self, to_space: DMat3) -> Vec<Line> {
+        let corners = self.corners(to_space);
+        let edges = self.look(Element::Edges, "");
+        let mut out = Vec::with_capacity(12);
+        for i in 0..8usize {
+            for k in 0..3 {
+                let j = i | (1 << k);
+                if j != i {
+                    out.push(Line {
+                        points: vec![v(corners[i]), v(corners[j])],
+                        color: edges.color,
+                        width: edges.width,
+                        dash: None,
+                        hidden: match self.spec.hidden {
+                            HiddenStyle::Shown => Hidden::Shown,
+                            HiddenStyle::Omitted => Hidden::Omitted,
+                            HiddenStyle::Faded => Hidden::Faded { opacity: 0.25 },
+                            HiddenStyle::Dashed => Hidden::Dashed {
+                                dash: Dash { on: 5.0, off: 4.0 },
+                                opacity: 0.55,
+                            },
+                        },
+                        arrow: None,
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
+/// How far the single rotation of Euler's theorem has turned at t.
+fn theorem_progress(motion: &Motion, t: f64) -> f64 {
+    if let Motion::EulerTheorem { theorem, .. } = motion {
+        let half = theorem.sweep.duration;
+        let (f, _) = theorem.sweep.easing.eval((t - half) / half);
+        return theorem.axis.angle * f;
+    }
+    0.0
+}
+
+fn any_perpendicular(n: DVec3) -> DVec3 {
+    let helper = if n.z.abs() < 0.9 { DVec3::Z } else { DVec3::X };
+    (helper - n * helper.dot(n)).normalize()
+}
+
+/// Active rotation of `p` about the unit `axis` by `angle` (Rodrigues).
+fn rotate(p: DVec3, axis: DVec3, angle: f64) -> DVec3 {
+    let (s, c) = angle.sin_cos();
+    p * c + axis.cross(p) * s + axis * axis.dot(p) * (1.0 - c)
+}
+
+/// The camera of a figure: fixed for the run.
+pub(super) fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera {
+    let target = s
+        .target
+        .map(DVec3::from_array)
+        .unwrap_or(DVec3::Z * (0.18 * space_axis));
+    let (az, el) = (s.azimuth_deg.to_radians(), s.elevation_deg.to_radians());
+    let direction = DVec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+    let window = s.panels.as_ref().map_or(Camera::WHOLE, |p| p.view_window());
+    let aspect = aspect * ((window[2] - window[0]) / (window[3] - window[1])) as f64;
+    // Fit the space axes: a view about 2.1 axis lengths high (wider for tall images).
+    let fit = 2.1 * space_axis * (1.0f64).max(1.4 / aspect) / s.zoom;
+    let fov = s.fov_deg.to_radians();
+    let distance = s.distance.unwrap_or(0.5 * fit / (0.5 * fov).tan());
+    let projection = match s.camera {
+        CameraKind::Orthographic => Projection::Orthographic { height: fit as f32 },
+        CameraKind::Perspective => Projection::Perspective { fov_y: fov as f32 },
+    };
+    // An orthographic view looks the same from any distance; keep the eye well outside.
+    let standoff = match s.camera {
+        CameraKind::Perspective => distance,
+        CameraKind::Orthographic => distance.max(4.0 * space_axis),
+    };
+    let eye = s
+        .eye
+        .map(DVec3::from_array)
+        .unwrap_or(target + direction * standoff);
+    Camera {
+        eye: v(eye),
+        target: v(target),
+        up: up_for(eye - target),
+        projection,
+        window,
+    }
+}
+
+/// Space z up on the screen, unless the view looks (nearly) along z: then space y, so that a
+/// view from straight above shows x to the right and y up, as on a page.
+fn up_for(toward_eye: DVec3) -> Vec3 {
+    let d = toward_eye.normalize();
+    if d.cross(DVec3::Z).length() < 1e-6 {
+        Vec3::Y
+    } else {
+        Vec3::Z
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::Scene;
+
+    const SWEEP: &str = include_str!("../../../../scenes/euler-sweep.toml");
+
+    fn frame(figure_toml: &str) -> super::Frame {
+        let scene = Scene::parse(&format!("{SWEEP}\n{figure_toml}"), "t", "t").unwrap();
+        let motion = scene.build_motion().unwrap();
+        super::Figure::new(&scene, &motion).frame(&motion, 3.9)
+    }
+
+    #[test]
+    fn element_styles_change_that_element_only() {
+        let plain = frame("");
+        let styled = frame(
+            "[figure.style.body_z]\nlabel = \"e₃\"\ncolor = \"#ff0000\"\nwidth = 7.0\n\
+             [figure.style.line_of_nodes]\nlabel = \"\"",
+        );
+        let texts = |f: &super::Frame| f.labels.iter().map(|l| l.text.clone()).collect::<Vec<_>>();
+        assert!(texts(&plain).contains(&"z′".to_string()) && texts(&plain).contains(&"N".into()));
+        assert!(texts(&styled).contains(&"e₃".to_string()));
+        assert!(!texts(&styled).contains(&"z′".to_string()));
+        assert!(
+            !texts(&styled).contains(&"N".to_string()),
+            "label = \"\" hides it"
+        );
+        let red: Vec<_> = styled
+            .lines
+            .iter()
+            .filter(|l| l.color.0 == [1.0, 0.0, 0.0, 1.0])
+            .collect();
+        assert_eq!(red.len(), 1, "one red line, z′");
+        assert_eq!(red[0].width, 7.0);
+        let e3 = styled.labels.iter().find(|l| l.text == "e₃").unwrap();
+        assert_eq!(
+            e3.color.0,
+            [1.0, 0.0, 0.0, 1.0],
+            "the label takes the element's colour"
+        );
+        // Nothing else changed: the same lines, the same colours elsewhere.
+        assert_eq!(plain.lines.len(), styled.lines.len());
+    }
+
+    #[test]
+    fn annotations_are_drawn_in_their_frames_and_the_trail_follows_what_it_is_told() {
+        let racket = include_str!("../../../../scenes/tennis-racket.toml");
+        let scene = Scene::parse(
+            &format!(
+                "{racket}\n[figure]\ntrail_of = \"y′\"\n\
+                 [[figure.vector]]\ndirection = [0.0, 0.0, 2.0]\nframe = \"body\"\nlabel = \"r\"\n\
+                 [[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\nlabel = \"e\"\nlength = 0.5\n\
+                 [[figure.point]]\nposition = [1.0, 0.6, 0.15]\nframe = \"body\"\nlabel = \"P\"\n\
+                 [[figure.text]]\ntext = \"note\"\nposition = [10.0, 12.0]\n"
+            ),
+            "t",
+            "t",
+        )
+        .unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = super::Figure::new(&scene, &motion);
+        let t = 5.0;
+        let frame = figure.frame(&motion, t);
+        let a = motion.orientation(t);
+        let label = |text: &str| frame.labels.iter().find(|l| l.text == text).unwrap();
+        // A body vector along z′ (its length given by `length`, not its direction's norm).
+        let r = label("r").anchor.as_dvec3();
+        let z_body = a.row(2) * figure.body_axis;
+        assert!((r - z_body).length() < 1e-5, "{r} vs {z_body}");
+        // A space vector stays put, at half the body axes' length.
+        let e = label("e").anchor.as_dvec3();
+        assert!((e - glam::DVec3::X * 0.5 * figure.body_axis).length() < 1e-5);
+        // The point turns with the body.
+        let p = label("P").anchor.as_dvec3();
+        assert!((p - a.transpose() * glam::DVec3::new(1.0, 0.6, 0.15)).length() < 1e-5);
+        assert_eq!(frame.captions.len(), 1);
+        assert_eq!(frame.captions[0].text, "note");
+        // The trail ends at y′'s tip now.
+        let trail = frame.lines.iter().max_by_key(|l| l.points.len()).unwrap();
+        let end = trail.points.last().unwrap().as_dvec3();
+        assert!((end - a.row(1) * figure.body_axis).length() < 1e-5, "{end}");
+    }
+
+    /// Two views of two bodies in one image: each body in its own half, turned its own way,
+    /// and each view's caption over it.
+    #[test]
+    fn views_stand_side_by_side_each_with_its_own_motion() {
+        let scene = crate::scene::preset("finite-rotations-do-not-commute").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = super::Figure::new(&scene, &motion);
+        let frame = figure.frame(&motion, scene.duration);
+        assert_eq!(frame.meshes.len(), 2);
+        let view_proj = frame.view_projection(1280.0 / 720.0);
+        let centre_x = |m: &super::Mesh| {
+            let points: Vec<glam::Vec3> = m.triangles.iter().flatten().copied().collect();
+            let c = points.iter().copied().sum::<glam::Vec3>() / points.len() as f32;
+            let p = view_proj * c.extend(1.0);
+            p.x / p.w
+        };
+        assert!(centre_x(&frame.meshes[0]) < -0.2 && centre_x(&frame.meshes[1]) > 0.2);
+        // The same box, turned differently: its face normals differ.
+        let normals = |m: &super::Mesh| m.normals.iter().map(|n| n.to_array()).collect::<Vec<_>>();
+        let (a, b) = (normals(&frame.meshes[0]), normals(&frame.meshes[1]));
+        assert!(
+            a.iter()
+                .zip(&b)
+                .any(|(p, q)| (glam::Vec3::from(*p) - glam::Vec3::from(*q)).length() > 0.5)
+        );
+        let captions: Vec<&str> = frame.captions.iter().map(|c| c.text.as_str()).collect();
+        assert!(
+            captions.contains(&"90° about x, then 90° about y"),
+            "{captions:?}"
+        );
+        assert!(
+            captions.contains(&"90° about y, then 90° about x"),
+            "{captions:?}"
+        );
+        // At t = 0 the two bodies are the same.
+        let start = figure.frame(&motion, 0.0);
+        assert_eq!(normals(&start.meshes[0]), normals(&start.meshes[1]));
+    }
+
+    /// A view with its own viewpoint is drawn as a figure seen from there: one view at azimuth
+    /// 80°, elevation 35° projects the box's corners where a plain figure from there does.
+    #[test]
+    fn a_view_with_its_own_viewpoint_looks_as_seen_from_it() {
+        let body = "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"rotations\"\n\
+                    steps = [[\"x\", 60.0], [\"y\", 30.0]]\nduration = 2.0\n";
+        let plain = format!("{body}[figure]\nazimuth_deg = 80.0\nelevation_deg = 35.0\n");
+        let viewed = format!(
+            "{body}[figure]\nazimuth_deg = -20.0\n[[figure.views]]\nazimuth_deg = 80.0\nelevation_deg = 35.0\n"
+        );
+        let corners = |src: &str| {
+            let scene = Scene::parse(src, "t", "t").unwrap();
+            let motion = scene.build_motion().unwrap();
+            let frame = super::Figure::new(&scene, &motion).frame(&motion, 1.3);
+            let view_proj = frame.view_projection(1280.0 / 720.0);
+            let points: Vec<glam::Vec2> = frame.meshes[0]
+                .triangles
+                .iter()
+                .flatten()
+                .map(|p| {
+                    let c = view_proj * p.extend(1.0);
+                    glam::Vec2::new(c.x, c.y) / c.w
+                })
+                .collect();
+            let centre = points.iter().copied().sum::<glam::Vec2>() / points.len() as f32;
+            points.into_iter().map(|p| p - centre).collect::<Vec<_>>()
+        };
+        let (a, b) = (corners(&plain), corners(&viewed));
+        assert_eq!(a.len(), b.len());
+        for (p, q) in a.iter().zip(&b) {
+            assert!((*p - *q).length() < 1e-4, "{p} vs {q}");
+        }
+        // And not as seen from the figure's own azimuth.
+        let other = corners(&format!("{body}[figure]\nazimuth_deg = -20.0\n"));
+        assert!(a.iter().zip(&other).any(|(p, q)| (*p - *q).length() > 0.05));
+    }
+
+    #[test]
+    fn themes_recolour_the_figure() {
+        let light = frame("");
+        let dark = frame("[figure.style]\ntheme = \"dark\"");
+        let print = frame("[figure.style]\ntheme = \"print\"");
+        assert_eq!(light.background.0, [1.0, 1.0, 1.0, 1.0]);
+        assert!(dark.background.0[..3].iter().all(|c| *c < 0.15));
+        // Print is greys only.
+        for l in &print.lines {
+            let [r, g, b, _] = l.color.0;
+            assert!(
+                (r - g).abs() < 1e-6 && (g - b).abs() < 1e-6,
+                "{:?}",
+                l.color
+            );
+        }
+        // On the dark slate, every line is lighter than the background.
+        let luma = |c: [f32; 4]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        for l in &dark.lines {
+            assert!(
+                luma(l.color.0) > luma(dark.background.0) + 0.2,
+                "{:?}",
+                l.color
+            );
+        }
+        assert_eq!(dark.label_halo, Some(dark.background));
+    }
+}

@@ -1,0 +1,26 @@
+//! The figure: from the motion's state at time t and the scene's `[figure]` section to a
+//! [`Frame`] of resolved primitives. All conventions are settled here; the renderer draws.
+
+mod frame;
+
+pub use frame::{
+    Camera, Caption, Color, Dash, Frame, HALO_RADIUS, Hidden, Label, Line, Mesh, Projection,
+    Typeface,
+};
+mod build;
+mod layout;
+mod panels;
+mod screen;
+mod view;
+
+pub use build::{Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities};
+pub use layout::convex_hull;
+pub use layout::{
+    LabelMemory, ScreenRect, ScreenSegment, label_rects, memory_keys, screen_segments,
+};
+pub(crate) use panels::{PanelColors, Panels};
+pub use screen::{
+    REFERENCE_HEIGHT, ScreenLine, caption_size, label_placement, overlay_projection,
+    pixel_projector,
+};
+pub use view::ViewReport;

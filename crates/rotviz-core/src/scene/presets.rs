@@ -1,0 +1,87 @@
+//! Built-in scenes: the chapter's figures. Each is a scene file under `scenes/`, embedded.
+
+use super::{Scene, SceneError};
+
+/// A built-in scene.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    pub name: &'static str,
+    pub summary: &'static str,
+    pub source: &'static str,
+}
+
+const PRESETS: &[Preset] = &[
+    Preset {
+        name: "euler-sweep",
+        summary: "φ 0→60°, then θ 0→40°, then ψ 0→75°: the Euler angles of Theorem 2",
+        source: include_str!("../../../../scenes/euler-sweep.toml"),
+    },
+    Preset {
+        name: "euler-theorem",
+        summary: "the same orientation by the sweep, then by one rotation χ about the Euler axis",
+        source: include_str!("../../../../scenes/euler-theorem.toml"),
+    },
+    Preset {
+        name: "ex14-symmetric-box",
+        summary: "Example 14: torque-free box with edges 2a, 2a, 2b; ω precesses about z′",
+        source: include_str!("../../../../scenes/ex14-symmetric-box.toml"),
+    },
+    Preset {
+        name: "tennis-racket",
+        summary: "spin near the intermediate axis: the tennis-racket flip",
+        source: include_str!("../../../../scenes/tennis-racket.toml"),
+    },
+    Preset {
+        name: "heavy-top",
+        summary: "a heavy symmetric top: precession and nutation",
+        source: include_str!("../../../../scenes/heavy-top.toml"),
+    },
+    Preset {
+        name: "poinsot",
+        summary: "Poinsot's construction: the inertia ellipsoid rolls on the invariable plane, tracing polhode and herpolhode",
+        source: include_str!("../../../../scenes/poinsot.toml"),
+    },
+    Preset {
+        name: "body-space-cones",
+        summary: "Example 14's prolate box: the body cone rolls on the outside of the space cone, ω along their contact",
+        source: include_str!("../../../../scenes/body-space-cones.toml"),
+    },
+    Preset {
+        name: "body-space-cones-oblate",
+        summary: "Example 14's flat box: the body cone rolls round the space cone inside it",
+        source: include_str!("../../../../scenes/body-space-cones-oblate.toml"),
+    },
+    Preset {
+        name: "spinor-turn",
+        summary: "a turn of 4π about one axis beside the Euler parameters: back at 2π, yet e₀ = −1",
+        source: include_str!("../../../../scenes/spinor-turn.toml"),
+    },
+    Preset {
+        name: "rotating-frame",
+        summary: "Example 11: a point moving through a turning body; (dr/dt) space = (dr/dt) body + ω × r at its tip",
+        source: include_str!("../../../../scenes/rotating-frame.toml"),
+    },
+    Preset {
+        name: "finite-rotations-do-not-commute",
+        summary: "Examples 5 and 8: 90° about x then y, beside y then x: two different orientations",
+        source: include_str!("../../../../scenes/finite-rotations-do-not-commute.toml"),
+    },
+];
+
+/// All presets, in a fixed order.
+pub fn presets() -> &'static [Preset] {
+    PRESETS
+}
+
+/// A preset by name, parsed; an error lists the names there are.
+pub fn preset(name: &str) -> Result<Scene, SceneError> {
+    let Some(p) = PRESETS.iter().find(|p| p.name == name) else {
+        let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+        return Err(SceneError {
+            origin: format!("preset:{name}"),
+            position: None,
+            message: format!("no such preset; there are: {}", names.join(", ")),
+        });
+    };
+    Scene::parse(p.source, &format!("preset:{}", p.name), p.name)
+}

@@ -1,0 +1,56 @@
+//! What every animation writer shares: how the animation plays, the writer's interface, and
+//! where ffmpeg is (for the formats written through it).
+
+use std::io;
+use std::path::PathBuf;
+
+use rotviz_raster::Image;
+
+/// How an animation plays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Playback {
+    pub width: u32,
+    pub height: u32,
+    /// Frames per second: each frame shows for 1/fps.
+    pub fps: f64,
+    pub frame_count: u64,
+    /// Extra seconds the last frame stays before the loop restarts.
+    pub hold: f64,
+    /// Plays before stopping; `None` loops forever (APNG and GIF).
+    pub loops: Option<u16>,
+    /// Video quality, 0–100 (MP4, WebM, MOV); see [`Playback::quantizer`].
+    pub quality: u8,
+    /// Whether the figure's background is transparent (kept by APNG, GIF, WebM, MOV).
+    pub transparent: bool,
+}
+
+/// The default `--quality`: H.264 QP 24, where thin lines and small text stay clean.
+pub const DEFAULT_QUALITY: u8 = 65;
+
+impl Playback {
+    /// The H.264 quantizer for the quality: 100 → 10 (near lossless), 0 → 51 (coarsest), a
+    /// fixed QP for every frame (constant quality; figures need few bits where nothing moves).
+    pub fn quantizer(&self) -> u8 {
+        (51.0 - 0.41 * self.quality.min(100) as f64).round() as u8
+    }
+}
+
+/// A writer of one animation: frames in order, then `finish`. Frames are handed over, so a
+/// writer that keeps or sends one on (the GIF quantisers, the last frame for the hold) need
+/// not copy it.
+pub trait AnimationWriter {
+    fn push(&mut self, image: Image) -> io::Result<()>;
+    fn finish(self: Box<Self>) -> io::Result<()>;
+}
+
+/// Where ffmpeg is, if on PATH.
+pub fn find_ffmpeg() -> Option<PathBuf> {
+    let name = std::env::var_os("ROTVIZ_FFMPEG").unwrap_or_else(|| "ffmpeg".into());
+    let candidate = PathBuf::from(&name);
+    if candidate.components().count() > 1 {
+        return candidate.is_file().then_some(candidate);
+    }
+    std::env::split_paths(&std::env::var_os("PATH")?)
+        .map(|dir| dir.join(&name))
+        .find(|p| p.is_file())
+}

@@ -1,0 +1,372 @@
+//! PNG sequences: frames encoded on worker threads while the next frame renders, each written
+//! atomically, and a manifest (`manifest.json`) that records what was made and lets `--resume`
+//! skip what is already there and intact.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::io::{self, Write};
+use std::path::Path;
+use std::sync::mpsc;
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::{AtomicFile, write_atomically};
+use rotviz_raster::{DrawnImage, Image};
+
+/// One frame as the manifest records it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrameRecord {
+    pub file: String,
+    pub t: f64,
+    pub sha256: String,
+}
+
+/// What a render made. Rewritten as frames finish, so an interrupted run can be resumed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub rotviz_version: String,
+    pub scene: String,
+    pub scene_origin: String,
+    pub scene_sha256: String,
+    pub frame_count: u64,
+    pub fps: f64,
+    pub size: [u32; 2],
+    pub msaa: u32,
+    pub adapter: String,
+    pub backend: String,
+    pub complete: bool,
+    pub frames: Vec<FrameRecord>,
+    /// The shard this manifest part describes (`--shard I/N`); absent in a whole run's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<super::Shard>,
+}
+
+impl Manifest {
+    /// Whether `other` describes the same render settings (so its frames can be reused).
+    pub fn same_render(&self, other: &Manifest) -> bool {
+        self.scene_sha256 == other.scene_sha256
+            && self.frame_count == other.frame_count
+            && self.fps == other.fps
+            && self.size == other.size
+            && self.msaa == other.msaa
+            && self.adapter == other.adapter
+    }
+
+    pub fn read(path: &Path) -> Option<Manifest> {
+        serde_json::from_str(&fs::read_to_string(path).ok()?).ok()
+    }
+
+    pub fn write(&self, path: &Path) -> io::Result<()> {
+        let text = serde_json::to_string_pretty(self).map_err(io::Error::other)?;
+        write_atomically(path, |out| {
+            out.write_all(text.as_bytes())
+                .and_then(|()| out.write_all(b"\n"))
+        })
+    }
+}
+
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    hex(&Sha256::digest(bytes))
+}
+
+/// Lower-case hexadecimal of a digest.
+pub fn hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Encodes RGBA8 as PNG, deterministically: fast deflate and the Up filter. Frames are mostly
+/// flat background, where Up leaves rows of zeros that deflate well; trying every filter on
+/// every row (adaptive) took twice as long for files 12 % smaller (`cargo bench --bench
+/// render`).
+pub fn encode_png(image: &Image) -> io::Result<Vec<u8>> {
+    let mut out = Vec::with_capacity(image.pixels.len() / 16);
+    let encoder = png_encoder(&mut out, image.width, image.height);
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    writer
+        .write_image_data(&image.pixels)
+        .map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)?;
+    Ok(out)
+}
+
+/// A frame's PNG settings: RGBA8, fast deflate, the Up filter.
+fn png_encoder(out: &mut Vec<u8>, width: u32, height: u32) -> png::Encoder<'static, &mut Vec<u8>> {
+    let mut encoder = png::Encoder::new(out, width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.set_filter(png::Filter::Up);
+    encoder
+}
+
+/// The bytes [`encode_png`] makes of the whole image, made from the drawn part alone: under
+/// the Up filter the background's rows and margins are zeros, so only the drawn part is
+/// filtered and no whole image is assembled. A translucent background (unpremultiplied pixel
+/// by pixel) and a frame drawn whole take the long way.
+pub fn encode_png_drawn(image: DrawnImage) -> io::Result<Vec<u8>> {
+    let part = image.drawn();
+    if image.is_transparent() || part.is_full(image.width(), image.height()) {
+        return encode_png(&image.into_image());
+    }
+    let (width, height) = (image.width() as usize, image.height() as usize);
+    let (x0, y0) = (part.x as usize * 4, part.y as usize);
+    let (part_bytes, part_rows) = (part.width as usize * 4, part.height as usize);
+    let part_row = |y: usize| {
+        (y0..y0 + part_rows)
+            .contains(&y)
+            .then(|| &image.drawn_rows()[(y - y0) * part_bytes..][..part_bytes])
+    };
+    let background = image.background();
+    let blank = background.repeat(part.width as usize);
+    // Each row as the Up filter leaves it, its filter type first: every byte less the one
+    // above (nothing above the first row). The same rows, written one call each, that png
+    // gives fdeflate, so the bytes are the same too.
+    let mut line = vec![0u8; width * 4 + 1];
+    let mut compressor = fdeflate::Compressor::new(io::Cursor::new(Vec::new()))?;
+    for y in 0..height {
+        if y == 0 {
+            for px in line[1..].chunks_exact_mut(4) {
+                px.copy_from_slice(&background);
+            }
+            if let Some(row) = part_row(0) {
+                line[1 + x0..][..part_bytes].copy_from_slice(row);
+            }
+        } else {
+            if y == 1 {
+                line[1..].fill(0);
+            }
+            let middle = &mut line[1 + x0..][..part_bytes];
+            match (part_row(y), part_row(y - 1)) {
+                (None, None) => middle.fill(0),
+                (now, above) => {
+                    let (now, above) = (now.unwrap_or(&blank), above.unwrap_or(&blank));
+                    for ((out, a), b) in middle.iter_mut().zip(now).zip(above) {
+                        *out = a.wrapping_sub(*b);
+                    }
+                }
+            }
+        }
+        line[0] = 2; // Up
+        compressor.write_data(&line)?;
+    }
+    let compressed = compressor.finish()?.into_inner();
+    // png stores the rows uncompressed where deflate would not shrink them; so does this,
+    // by asking png.
+    if compressed.len() > fdeflate::StoredOnlyCompressor::<()>::compressed_size(line.len() * height)
+    {
+        return encode_png(&image.into_image());
+    }
+    let mut out = Vec::with_capacity(compressed.len() + 128);
+    let encoder = png_encoder(&mut out, image.width(), image.height());
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    writer
+        .write_chunk(png::chunk::IDAT, &compressed)
+        .map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)?;
+    Ok(out)
+}
+
+/// The file name of frame k in a sequence of `count`.
+pub fn frame_file_name(k: u64, count: u64) -> String {
+    let digits = count.saturating_sub(1).to_string().len().max(5);
+    format!("frame_{k:0digits$}.png")
+}
+
+/// Writes frames handed to it on `workers` threads; collects their records.
+pub struct SequenceWriter {
+    sender: Option<mpsc::SyncSender<(u64, f64, String, DrawnImage)>>,
+    results: mpsc::Receiver<io::Result<(u64, FrameRecord)>>,
+    threads: Vec<std::thread::JoinHandle<()>>,
+    pending: usize,
+}
+
+impl SequenceWriter {
+    pub fn new(dir: &Path, workers: usize) -> Self {
+        // A short queue: rendering may run ahead of encoding by a few frames, no more, so memory
+        // does not grow with the frame count.
+        let (sender, receiver) = mpsc::sync_channel::<(u64, f64, String, DrawnImage)>(workers * 2);
+        let receiver = std::sync::Arc::new(std::sync::Mutex::new(receiver));
+        let (result_sender, results) = mpsc::channel();
+        let threads = (0..workers.max(1))
+            .map(|_| {
+                let receiver = receiver.clone();
+                let results = result_sender.clone();
+                let dir = dir.to_path_buf();
+                // Named, so that profiles and debuggers tell the encoders from the drawing.
+                let thread = std::thread::Builder::new().name("rotviz-png".into());
+                let spawned = thread.spawn(move || {
+                    loop {
+                        let job = receiver.lock().expect("queue lock").recv();
+                        let Ok((k, t, file, image)) = job else { break };
+                        use rotviz_core::timings::{Stage, time};
+                        let outcome =
+                            time(Stage::Encode, || encode_png_drawn(image)).and_then(|png| {
+                                // Atomic, not forced to disk one by one: resume checks every frame
+                                // it keeps (SHA-256 or a decode), and the run syncs once at its end.
+                                time(Stage::Write, || {
+                                    let mut out = AtomicFile::create(&dir.join(&file))?;
+                                    out.write_all(&png)?;
+                                    out.commit_unsynced()
+                                })?;
+                                Ok((
+                                    k,
+                                    FrameRecord {
+                                        file,
+                                        t,
+                                        sha256: sha256_hex(&png),
+                                    },
+                                ))
+                            });
+                        if results.send(outcome).is_err() {
+                            break;
+                        }
+                    }
+                });
+                // As std::thread::spawn does when the system has no thread for it.
+                spawned.expect("a PNG writer thread")
+            })
+            .collect();
+        Self {
+            sender: Some(sender),
+            results,
+            threads,
+
+            pending: 0,
+        }
+    }
+
+    /// Queues a frame (blocks while the queue is full).
+    pub fn push(&mut self, k: u64, t: f64, file: String, image: DrawnImage) -> io::Result<()> {
+        self.pending += 1;
+        self.sender
+            .as_ref()
+            .expect("writer is open")
+            .send((k, t, file, image))
+            .map_err(|_| io::Error::other("the PNG writer threads stopped"))
+    }
+
+    /// Records of frames finished so far, without waiting.
+    pub fn finished(&mut self) -> io::Result<Vec<(u64, FrameRecord)>> {
+        let mut out = Vec::new();
+        while let Ok(result) = self.results.try_recv() {
+            self.pending -= 1;
+            out.push(result?);
+        }
+        Ok(out)
+    }
+
+    /// Waits for every queued frame.
+    pub fn finish(mut self) -> io::Result<Vec<(u64, FrameRecord)>> {
+        self.sender = None;
+        let mut out = Vec::new();
+        while self.pending > 0 {
+            let result = self
+                .results
+                .recv()
+                .map_err(|_| io::Error::other("the PNG writer threads stopped"))?;
+            self.pending -= 1;
+            out.push(result?);
+        }
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+        Ok(out)
+    }
+}
+
+/// The index k of a sequence frame's file name `frame_<digits>.png`.
+pub fn frame_index(name: &str) -> Option<u64> {
+    let digits = name.strip_prefix("frame_")?.strip_suffix(".png")?;
+    if digits.len() < 5 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    digits.parse().ok()
+}
+
+/// Frames of an earlier run with the same settings that can be kept: those its manifest lists
+/// whose SHA-256 still matches, and those it wrote after its last manifest update (a run
+/// writes its manifest before its first frame and a folder holds one run's frames, so a
+/// whole frame file under this run's name is this run's) that decode at the right size.
+pub fn reusable_frames(
+    dir: &Path,
+    previous: &Manifest,
+    times: &rotviz_core::scene::FrameTimes,
+) -> BTreeMap<String, FrameRecord> {
+    let count = times.count;
+    let mut out: BTreeMap<String, FrameRecord> = previous
+        .frames
+        .iter()
+        .filter(|r| fs::read(dir.join(&r.file)).is_ok_and(|bytes| sha256_hex(&bytes) == r.sha256))
+        .map(|r| (r.file.clone(), r.clone()))
+        .collect();
+    let listed: std::collections::BTreeSet<&str> =
+        previous.frames.iter().map(|r| r.file.as_str()).collect();
+    let Ok(entries) = fs::read_dir(dir) else {
+        return out;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(k) = frame_index(&name) else {
+            continue;
+        };
+        if k >= count || frame_file_name(k, count) != name || listed.contains(name.as_str()) {
+            continue;
+        }
+        let Ok(bytes) = fs::read(entry.path()) else {
+            continue;
+        };
+        let whole = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .is_ok_and(|img| [img.width(), img.height()] == previous.size);
+        if whole {
+            let record = FrameRecord {
+                file: name.clone(),
+                t: times.time(k),
+                sha256: sha256_hex(&bytes),
+            };
+            out.insert(name, record);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rotviz_raster::{Backend, Renderer};
+
+    /// Encoding from the drawn part gives the very bytes of encoding the whole image: frames
+    /// whose drawn part lies inside the image, touches its edges or is the whole of it, and a
+    /// translucent background.
+    #[test]
+    fn frames_encode_from_their_drawn_part_to_the_bytes_of_the_whole_image() {
+        let mut renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut cases = 0;
+        for (name, sizes) in [
+            ("euler-sweep", [[1280, 720], [320, 180], [64, 64]]),
+            ("tennis-racket", [[640, 360], [1000, 300], [300, 1000]]),
+            ("spinor-turn", [[1280, 720], [321, 181], [200, 120]]),
+        ] {
+            let scene = rotviz_core::scene::preset(name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            let figure = rotviz_core::figure::Figure::new(&scene, &motion);
+            for transparent in [false, true] {
+                for [w, h] in sizes {
+                    let mut frame = figure.frame(&motion, 1.3);
+                    if transparent {
+                        frame.background.0[3] = 0.4;
+                    }
+                    let pending = renderer.submit(&frame, w, h).unwrap();
+                    let drawn = renderer.collect_drawn(pending).unwrap();
+                    let whole = encode_png(&drawn.clone().into_image()).unwrap();
+                    assert!(
+                        encode_png_drawn(drawn).unwrap() == whole,
+                        "{name} {w}×{h}, transparent {transparent}"
+                    );
+                    cases += 1;
+                }
+            }
+        }
+        assert_eq!(cases, 18);
+    }
+}

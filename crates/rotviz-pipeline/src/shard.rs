@@ -1,0 +1,252 @@
+//! Rendering on a cluster: a sequence split into N contiguous blocks of frames (`--shard I/N`),
+//! each written by its own process into a shared folder with its own manifest part, and
+//! `rotviz assemble`, which checks the parts and writes the whole manifest. No scheduler of
+//! our own: the index comes from the engine that runs the shards (a Kubernetes Indexed Job,
+//! a Slurm array, a CI matrix).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use rotviz_output::sequence::{FrameRecord, Manifest, sha256_hex};
+pub use rotviz_output::{MAX_SHARDS, Shard};
+
+/// Why a folder of shards cannot be assembled.
+#[derive(Debug, thiserror::Error)]
+pub enum AssembleError {
+    /// Bad input (no parts, parts of different runs): exit 2.
+    #[error("{0}")]
+    Input(String),
+    /// A frame missing or not what its shard recorded: exit 1.
+    #[error("{0}")]
+    Incomplete(String),
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// The manifest parts in `dir`, checked to be the N parts of one run: (shard, part) by index.
+fn read_parts(dir: &Path) -> Result<Vec<(Shard, Manifest)>, AssembleError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| AssembleError::Io {
+        path: dir.into(),
+        source,
+    })?;
+    let mut parts: BTreeMap<u64, (Shard, Manifest)> = BTreeMap::new();
+    let mut counts = std::collections::BTreeSet::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(spec) = name
+            .strip_prefix("manifest.shard-")
+            .and_then(|rest| rest.strip_suffix(".json"))
+        else {
+            continue;
+        };
+        let Some(shard) = spec
+            .split_once("-of-")
+            .and_then(|(i, n)| Shard::new(i.parse().ok()?, n.parse().ok()?))
+        else {
+            continue;
+        };
+        let manifest = Manifest::read(&entry.path()).ok_or_else(|| {
+            AssembleError::Input(format!("{name}: not a readable rotviz manifest"))
+        })?;
+        counts.insert(shard.count);
+        parts.insert(shard.index, (shard, manifest));
+    }
+    if parts.is_empty() {
+        return Err(AssembleError::Input(format!(
+            "{}: no shard manifests (manifest.shard-I-of-N.json); render with --shard I/N into this folder first",
+            dir.display()
+        )));
+    }
+    if counts.len() > 1 {
+        return Err(AssembleError::Input(format!(
+            "{}: parts of runs split different ways ({:?} shards); remove the stale ones",
+            dir.display(),
+            counts
+        )));
+    }
+    let count = *counts.iter().next().expect("one count");
+    let missing: Vec<String> = (1..=count)
+        .filter(|i| !parts.contains_key(i))
+        .map(|i| format!("{i}/{count}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(AssembleError::Incomplete(format!(
+            "{}: shard {} has not written its manifest (not run, or not finished)",
+            dir.display(),
+            missing.join(", ")
+        )));
+    }
+    let parts: Vec<(Shard, Manifest)> = parts.into_values().collect();
+    let first = &parts[0].1;
+    for (shard, part) in &parts[1..] {
+        if !part.same_render(first) || part.rotviz_version != first.rotviz_version {
+            return Err(AssembleError::Input(format!(
+                "{}: shard {}/{} was rendered with other settings (scene, size, fps, frames, adapter or version) than shard 1",
+                dir.display(),
+                shard.index,
+                shard.count
+            )));
+        }
+    }
+    Ok(parts)
+}
+
+/// Checks that every frame of the run is in `dir` and matches its shard's manifest (SHA-256),
+/// then writes the whole `manifest.json`. Returns it.
+pub fn assemble(dir: &Path) -> Result<Manifest, AssembleError> {
+    let parts = read_parts(dir)?;
+    let total = parts[0].1.frame_count;
+    let mut frames: BTreeMap<String, (Shard, FrameRecord)> = BTreeMap::new();
+    for (shard, part) in &parts {
+        if !part.complete {
+            return Err(AssembleError::Incomplete(format!(
+                "{}: shard {}/{} did not finish (its manifest is not complete); run it again",
+                dir.display(),
+                shard.index,
+                shard.count
+            )));
+        }
+        for record in &part.frames {
+            frames.insert(record.file.clone(), (*shard, record.clone()));
+        }
+    }
+    let mut records = Vec::with_capacity(total as usize);
+    // The parts are in shard order, and their blocks cover the frames in order.
+    for (k, owner) in parts
+        .iter()
+        .flat_map(|(s, _)| s.frames(total).map(move |k| (k, *s)))
+    {
+        let name = rotviz_output::sequence::frame_file_name(k, total);
+        let Some((_, record)) = frames.get(&name) else {
+            return Err(AssembleError::Incomplete(format!(
+                "{}: {name} (shard {}/{}) is not in its shard's manifest",
+                dir.display(),
+                owner.index,
+                owner.count
+            )));
+        };
+        let path = dir.join(&name);
+        let bytes = std::fs::read(&path).map_err(|_| {
+            AssembleError::Incomplete(format!(
+                "{}: {name} (shard {}/{}) is missing",
+                dir.display(),
+                owner.index,
+                owner.count
+            ))
+        })?;
+        if sha256_hex(&bytes) != record.sha256 {
+            return Err(AssembleError::Incomplete(format!(
+                "{}: {name} (shard {}/{}) does not match its shard's manifest (SHA-256); render that shard again",
+                dir.display(),
+                owner.index,
+                owner.count
+            )));
+        }
+        records.push(record.clone());
+    }
+    let mut manifest = parts[0].1.clone();
+    manifest.frames = records;
+    manifest.complete = true;
+    manifest.shard = None;
+    let path = dir.join("manifest.json");
+    manifest
+        .write(&path)
+        .map_err(|source| AssembleError::Io { path, source })?;
+    Ok(manifest)
+}
+
+/// How `assemble` encodes the frames into one animation file.
+#[derive(Debug, Clone, Copy)]
+pub struct Encoding {
+    pub format: rotviz_output::Format,
+    pub hold: f64,
+    pub loops: Option<u16>,
+    pub quality: u8,
+}
+
+/// Encodes the assembled frames of `dir`, in order, into `out` (written atomically, with its
+/// `FILE.json` sidecar), as a one-process render to that file would.
+pub fn encode_frames(
+    dir: &Path,
+    manifest: &Manifest,
+    out: &Path,
+    encoding: Encoding,
+) -> Result<(), AssembleError> {
+    use rotviz_output::{FileManifest, Playback, animation::animation_writer, sidecar_path};
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| AssembleError::Io { path, source }
+    };
+    let decode = |record: &FrameRecord| -> Result<rotviz_raster::Image, AssembleError> {
+        let path = dir.join(&record.file);
+        let bytes = std::fs::read(&path).map_err(io(&path))?;
+        let image = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .map_err(|e| AssembleError::Incomplete(format!("{}: {e}", path.display())))?
+            .to_rgba8();
+        Ok(rotviz_raster::Image {
+            width: image.width(),
+            height: image.height(),
+            pixels: image.into_raw(),
+        })
+    };
+    let first = match manifest.frames.first() {
+        Some(record) => decode(record)?,
+        None => {
+            return Err(AssembleError::Input(
+                "the run has no frames to encode".into(),
+            ));
+        }
+    };
+    let playback = Playback {
+        width: manifest.size[0],
+        height: manifest.size[1],
+        fps: manifest.fps,
+        frame_count: manifest.frame_count,
+        hold: encoding.hold,
+        loops: encoding.loops,
+        quality: encoding.quality,
+        transparent: first.pixels.chunks_exact(4).any(|p| p[3] < 255),
+    };
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(io(parent))?;
+    }
+    let mut file = rotviz_output::AtomicFile::create(out).map_err(io(out))?;
+    let (bytes, sha256) = {
+        let mut counted = rotviz_output::HashingWriter::new(&mut file);
+        {
+            let mut writer = animation_writer(encoding.format, playback, Box::new(&mut counted))
+                .map_err(io(out))?;
+            writer.push(first).map_err(io(out))?;
+            for record in &manifest.frames[1..] {
+                writer.push(decode(record)?).map_err(io(out))?;
+            }
+            writer.finish().map_err(io(out))?;
+        }
+        counted.finish()
+    };
+    file.commit().map_err(io(out))?;
+    let sidecar = FileManifest {
+        rotviz_version: env!("CARGO_PKG_VERSION").into(),
+        format: encoding.format.name().into(),
+        content_type: encoding.format.content_type().into(),
+        scene: manifest.scene.clone(),
+        scene_origin: manifest.scene_origin.clone(),
+        scene_sha256: manifest.scene_sha256.clone(),
+        adapter: manifest.adapter.clone(),
+        backend: manifest.backend.clone(),
+        size: manifest.size,
+        fps: manifest.fps,
+        frame_count: manifest.frame_count,
+        hold: encoding.hold,
+        frame_times: manifest.frames.iter().map(|r| r.t).collect(),
+        bytes,
+        sha256,
+    };
+    let path = sidecar_path(out);
+    let text = serde_json::to_string_pretty(&sidecar).map_err(std::io::Error::other);
+    text.and_then(|text| rotviz_output::write_atomically(&path, |f| f.write_all(text.as_bytes())))
+        .map_err(io(&path))
+}

@@ -1,0 +1,1361 @@
+//! The wgpu device, pipelines and targets, reused across frames.
+
+use rotviz_core::figure::REFERENCE_HEIGHT;
+use std::str::FromStr;
+use std::sync::{Arc, Mutex};
+
+use wgpu::util::DeviceExt;
+
+use super::text::Labels;
+use super::{Image, PixelBounds, PixelRect, RenderError, SegmentInstance, tessellate_lines};
+use rotviz_core::figure::{Frame, overlay_projection};
+
+const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// How far lines are pulled towards the eye (NDC depth), so that edges on a face count as
+/// visible.
+const LINE_DEPTH_BIAS: f32 = 1.5e-3;
+
+/// Which graphics API to use (`ROTVIZ_BACKEND`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Backend {
+    /// Vulkan, then GL.
+    Auto,
+    Vulkan,
+    Gl,
+}
+
+impl FromStr for Backend {
+    type Err = RenderError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "" | "auto" => Ok(Backend::Auto),
+            "vulkan" | "vk" => Ok(Backend::Vulkan),
+            "gl" | "opengl" | "gles" => Ok(Backend::Gl),
+            _ => Err(RenderError::UnknownBackend(s.to_string())),
+        }
+    }
+}
+
+impl Backend {
+    /// From `ROTVIZ_BACKEND`, `auto` when unset.
+    pub fn from_env() -> Result<Self, RenderError> {
+        std::env::var("ROTVIZ_BACKEND").unwrap_or_default().parse()
+    }
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Globals {
+    view_proj: [[f32; 4]; 4],
+    light: [f32; 4],
+    viewport: [f32; 4],
+    origin: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    color: [f32; 4],
+}
+
+/// Render targets of one size: the part of an image a frame draws on (see [`crop_size`]).
+struct Targets {
+    width: u32,
+    height: u32,
+    multisampled: Option<wgpu::TextureView>,
+    resolve: wgpu::Texture,
+    resolve_view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+}
+
+/// How many target sizes are kept: the drawn part's size changes from frame to frame, within
+/// a few steps of [`CROP_STEP`].
+const TARGETS_KEPT: usize = 6;
+/// Drawn parts are rounded up to whole steps of this many pixels, so that a sequence's frames
+/// share a few target sizes instead of making new targets every frame.
+const CROP_STEP: u32 = 64;
+
+/// The readback buffers for images of one size. A frame's pixels stay in its buffer, mapped,
+/// until the image is dropped (an encoder thread reads them there, and a software adapter's
+/// thread copies nothing more); then the buffer comes back to be unmapped and used again.
+struct Readback {
+    width: u32,
+    height: u32,
+    /// Unmapped, free to copy into.
+    free: Vec<wgpu::Buffer>,
+    /// Where images send their buffers when they are dropped (still mapped).
+    home: std::sync::mpsc::Sender<wgpu::Buffer>,
+    returned: std::sync::mpsc::Receiver<wgpu::Buffer>,
+}
+
+/// The drawn rectangle grown to whole [`CROP_STEP`]s (within the image), moved back inside
+/// the image where it grew past its edge: still holding everything, and one of few sizes.
+fn crop_size(drawn: PixelRect, width: u32, height: u32) -> PixelRect {
+    let grow = |start: u32, size: u32, limit: u32| {
+        let size = size
+            .div_ceil(CROP_STEP)
+            .saturating_mul(CROP_STEP)
+            .min(limit);
+        (start.min(limit - size), size)
+    };
+    let (x, w) = grow(drawn.x, drawn.width, width);
+    let (y, h) = grow(drawn.y, drawn.height, height);
+    PixelRect {
+        x,
+        y,
+        width: w,
+        height: h,
+    }
+}
+
+/// The bytes a row of `width` RGBA8 pixels takes in a readback buffer (rows are aligned).
+fn padded_row(width: u32) -> u32 {
+    (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
+/// A second device of a software adapter, to be opened ([`Renderer::another_device`]).
+pub struct AnotherDevice {
+    choice: Backend,
+    samples: u32,
+    description: String,
+}
+
+impl AnotherDevice {
+    /// Opens it; `None` where it fails or finds another adapter (which would draw other
+    /// pixels).
+    pub fn open(self) -> Option<Renderer> {
+        let other = Renderer::new(self.choice, Some(self.samples)).ok()?;
+        (other.adapter_description() == self.description).then_some(other)
+    }
+}
+
+/// A frame submitted to the device whose pixels are not read back yet.
+pub struct PendingImage {
+    buffer: wgpu::Buffer,
+    padded_row: u32,
+    width: u32,
+    height: u32,
+    /// The part of the image that was drawn and copied; the rest is background.
+    drawn: PixelRect,
+    transparent: bool,
+    submission: wgpu::SubmissionIndex,
+    mapped: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+}
+
+/// An offscreen renderer: one device, its pipelines and targets, reused frame after frame.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+    max_side: u32,
+    samples: u32,
+    globals: wgpu::Buffer,
+    globals_layout: wgpu::BindGroupLayout,
+    bind_group: wgpu::BindGroup,
+    /// The uniforms of the flat overlay (panels): pixels in place of the camera.
+    overlay_globals: wgpu::Buffer,
+    overlay_bind_group: wgpu::BindGroup,
+    mesh_pipeline: wgpu::RenderPipeline,
+    /// Visible (≤), hidden (>) and always-drawn lines.
+    line_pipelines: [wgpu::RenderPipeline; 3],
+    labels: Labels,
+    /// The backend it was opened with (for [`another_device`](Self::another_device)).
+    choice: Backend,
+    /// Most recently used last.
+    targets: Vec<Targets>,
+    readback: Option<Readback>,
+    /// Whether targets hold only the part of the image a frame can touch (always, but in the
+    /// test that compares with the whole).
+    crop: bool,
+    /// The pixels the last frame submitted could touch (before rounding up to a crop).
+    touched: PixelRect,
+    /// The first device error wgpu reported outside any error scope (by default it would
+    /// panic, or log and draw nothing); collected frames check it.
+    device_error: Arc<Mutex<Option<String>>>,
+}
+
+/// A renderer's own uniform buffer and its binding.
+fn globals_binding(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+) -> (wgpu::Buffer, wgpu::BindGroup) {
+    let globals = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("globals"),
+        size: std::mem::size_of::<Globals>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("globals"),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: globals.as_entire_binding(),
+        }],
+    });
+    (globals, bind_group)
+}
+
+fn backends(choice: Backend) -> Vec<wgpu::Backends> {
+    match choice {
+        Backend::Auto => vec![wgpu::Backends::VULKAN, wgpu::Backends::GL],
+        Backend::Vulkan => vec![wgpu::Backends::VULKAN],
+        Backend::Gl => vec![wgpu::Backends::GL],
+    }
+}
+
+impl Renderer {
+    /// Opens an adapter of the chosen backend and builds the pipelines for `samples` (1 or 4).
+    ///
+    /// `None` chooses: 4× on a GPU; 1× on a software adapter (llvmpipe, lavapipe), where 4×
+    /// costs about 11 ms a 720p frame and adds nothing visible, since lines, arrowheads and
+    /// text are anti-aliased analytically and the box's silhouette is drawn over by its edges.
+    pub fn new(choice: Backend, samples: Option<u32>) -> Result<Self, RenderError> {
+        let mut renderer = Self::open(choice, samples)?;
+        renderer.choice = choice;
+        Ok(renderer)
+    }
+
+    /// How to open a second device of this adapter, with its own queue: lavapipe draws on
+    /// its queue's thread, so two devices draw two frames at once on two cores where one
+    /// device draws them one after the other. `None` for a GPU, and for llvmpipe through GL,
+    /// where every context of the process shares one rasteriser (measured: slower).
+    pub fn another_device(&self) -> Option<AnotherDevice> {
+        let lavapipe = self.info.device_type == wgpu::DeviceType::Cpu
+            && self.info.backend == wgpu::Backend::Vulkan;
+        lavapipe.then(|| AnotherDevice {
+            choice: self.choice,
+            samples: self.samples,
+            description: self.adapter_description(),
+        })
+    }
+
+    fn open(choice: Backend, samples: Option<u32>) -> Result<Self, RenderError> {
+        let mut tried = Vec::new();
+        let mut found = None;
+        for backends in backends(choice) {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+            desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            let options = wgpu::RequestAdapterOptions::default();
+            match pollster::block_on(instance.request_adapter(&options)) {
+                Ok(adapter) => {
+                    found = Some(adapter);
+                    break;
+                }
+                Err(e) => tried.push(format!("{backends:?}: {e}")),
+            }
+        }
+        let adapter = found.ok_or_else(|| RenderError::NoAdapter {
+            tried: tried.join("; "),
+        })?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let samples = samples.unwrap_or(if info.device_type == wgpu::DeviceType::Cpu {
+            1
+        } else {
+            4
+        });
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("rotviz"),
+            required_limits: limits.clone(),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(e.to_string()))?;
+        let device_error: Arc<Mutex<Option<String>>> = Arc::default();
+        let slot = device_error.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            let mut slot = slot.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            slot.get_or_insert_with(|| e.to_string());
+        }));
+        Ok(Self::on_device(
+            device,
+            queue,
+            info,
+            limits.max_texture_dimension_2d,
+            samples,
+            device_error,
+        ))
+    }
+
+    /// The same device with pipelines for `samples` (1 or 4) samples per pixel: for a caller
+    /// that keeps one adapter open and meets scenes that ask for either.
+    pub fn with_samples(&self, samples: u32) -> Self {
+        let mut renderer = Self::on_device(
+            self.device.clone(),
+            self.queue.clone(),
+            self.info.clone(),
+            self.max_side,
+            samples,
+            self.device_error.clone(),
+        );
+        renderer.choice = self.choice;
+        renderer
+    }
+
+    /// Builds the pipelines on an open device.
+    fn on_device(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        info: wgpu::AdapterInfo,
+        max_side: u32,
+        samples: u32,
+        device_error: Arc<Mutex<Option<String>>>,
+    ) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let (globals, bind_group) = globals_binding(&device, &layout);
+        let (overlay_globals, overlay_bind_group) = globals_binding(&device, &layout);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("rotviz"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../shaders/globals.wgsl"),
+                    include_str!("../shaders/mesh.wgsl")
+                )
+                .into(),
+            ),
+        });
+        let line_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("line.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../shaders/globals.wgsl"),
+                    include_str!("../shaders/line.wgsl")
+                )
+                .into(),
+            ),
+        });
+        let premultiplied = Some(wgpu::ColorTargetState {
+            format: COLOR_FORMAT,
+            blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+        });
+        let multisample = wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        };
+        let mesh_attributes =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("mesh"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &mesh_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &mesh_attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &mesh_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: std::slice::from_ref(&premultiplied),
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let line_attributes = wgpu::vertex_attr_array![
+            0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4
+        ];
+        let line_pipeline = |compare: wgpu::CompareFunction, label: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &line_shader,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<SegmentInstance>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &line_attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                // Depth-tested, never depth-writing: lines do not hide one another.
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(compare),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &line_shader,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: std::slice::from_ref(&premultiplied),
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let line_pipelines = [
+            line_pipeline(wgpu::CompareFunction::LessEqual, "lines visible"),
+            line_pipeline(wgpu::CompareFunction::Greater, "lines hidden"),
+            line_pipeline(wgpu::CompareFunction::Always, "lines always"),
+        ];
+        let labels = Labels::new(&device, &queue, COLOR_FORMAT, DEPTH_FORMAT, samples);
+        Self {
+            device,
+            queue,
+            max_side,
+            info,
+            samples,
+            globals,
+            globals_layout: layout,
+            bind_group,
+            overlay_globals,
+            overlay_bind_group,
+            mesh_pipeline,
+            line_pipelines,
+            labels,
+            choice: Backend::Auto,
+            targets: Vec::new(),
+            readback: None,
+            crop: true,
+            touched: PixelRect::full(0, 0),
+            device_error,
+        }
+    }
+
+    /// Another renderer on the same device: the adapter is opened and the pipelines built once,
+    /// and each sibling keeps its own uniforms, text atlas and targets, so siblings can draw
+    /// on separate threads at once (a service's workers).
+    pub fn sibling(&self) -> Self {
+        let (globals, bind_group) = globals_binding(&self.device, &self.globals_layout);
+        let (overlay_globals, overlay_bind_group) =
+            globals_binding(&self.device, &self.globals_layout);
+        Self {
+            device: self.device.clone(),
+            queue: self.queue.clone(),
+            info: self.info.clone(),
+            max_side: self.max_side,
+            samples: self.samples,
+            globals,
+            globals_layout: self.globals_layout.clone(),
+            bind_group,
+            overlay_globals,
+            overlay_bind_group,
+            mesh_pipeline: self.mesh_pipeline.clone(),
+            line_pipelines: self.line_pipelines.clone(),
+            labels: Labels::new(
+                &self.device,
+                &self.queue,
+                COLOR_FORMAT,
+                DEPTH_FORMAT,
+                self.samples,
+            ),
+            choice: self.choice,
+            targets: Vec::new(),
+            readback: None,
+            crop: self.crop,
+            touched: PixelRect::full(0, 0),
+            device_error: self.device_error.clone(),
+        }
+    }
+
+    /// The device error reported since the renderer was made, if any, as a `RenderError`.
+    fn check_device(&self) -> Result<(), RenderError> {
+        let slot = self
+            .device_error
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        match slot.as_ref() {
+            Some(message) => Err(RenderError::Device(message.clone())),
+            None => Ok(()),
+        }
+    }
+
+    /// The adapter, in words: name, backend and driver.
+    pub fn adapter_description(&self) -> String {
+        let i = &self.info;
+        let driver = if i.driver_info.is_empty() {
+            i.driver.clone()
+        } else {
+            format!("{} {}", i.driver, i.driver_info)
+        };
+        format!(
+            "{} ({:?}, {:?}; {})",
+            i.name,
+            i.backend,
+            i.device_type,
+            driver.trim()
+        )
+    }
+
+    /// The backend in use, lower case (`vulkan`, `gl`, …), for file names and manifests.
+    pub fn backend_name(&self) -> String {
+        format!("{:?}", self.info.backend).to_ascii_lowercase()
+    }
+
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// The readback buffers for `width`×`height` images, made when the size is new.
+    fn ensure_readback(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
+        if width > self.max_side || height > self.max_side {
+            return Err(RenderError::TooLarge {
+                width,
+                height,
+                limit: self.max_side,
+            });
+        }
+        if self
+            .readback
+            .as_ref()
+            .is_some_and(|r| r.width == width && r.height == height)
+        {
+            return Ok(());
+        }
+        // Buffers of the old size still held by images are dropped when they come back.
+        let (home, returned) = std::sync::mpsc::channel();
+        self.readback = Some(Readback {
+            width,
+            height,
+            free: Vec::new(),
+            home,
+            returned,
+        });
+        Ok(())
+    }
+
+    /// A readback buffer to copy a frame into: one that has come back, or a new one (as many
+    /// as there are images in flight: two being drawn and those queued for encoding).
+    fn take_readback(&mut self) -> wgpu::Buffer {
+        let r = self
+            .readback
+            .as_mut()
+            .expect("readback was made for this size");
+        let size = padded_row(r.width) as u64 * r.height as u64;
+        while let Ok(buffer) = r.returned.try_recv() {
+            buffer.unmap();
+            // One of the size before, collected after a frame of this size was submitted.
+            if buffer.size() == size {
+                r.free.push(buffer);
+            }
+        }
+        r.free.pop().unwrap_or_else(|| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        })
+    }
+
+    /// Puts targets of `width`×`height` last in `targets`, made when that size is not among
+    /// the last few used.
+    fn use_targets(&mut self, width: u32, height: u32) {
+        if let Some(i) = self
+            .targets
+            .iter()
+            .position(|t| t.width == width && t.height == height)
+        {
+            let found = self.targets.remove(i);
+            self.targets.push(found);
+        } else {
+            if self.targets.len() == TARGETS_KEPT {
+                self.targets.remove(0);
+            }
+            let made = self.make_targets(width, height);
+            self.targets.push(made);
+        }
+    }
+
+    fn make_targets(&self, width: u32, height: u32) -> Targets {
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label: &str, format, samples, usage| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let multisampled = (self.samples > 1).then(|| {
+            texture("color msaa", COLOR_FORMAT, self.samples, attachment)
+                .create_view(&Default::default())
+        });
+        let resolve = texture(
+            "color",
+            COLOR_FORMAT,
+            1,
+            attachment | wgpu::TextureUsages::COPY_SRC,
+        );
+        let resolve_view = resolve.create_view(&Default::default());
+        let depth = texture("depth", DEPTH_FORMAT, self.samples, attachment)
+            .create_view(&Default::default());
+        Targets {
+            width,
+            height,
+            multisampled,
+            resolve,
+            resolve_view,
+            depth,
+        }
+    }
+
+    /// Renders a frame to an RGBA8 image in memory.
+    pub fn render(&mut self, frame: &Frame, width: u32, height: u32) -> Result<Image, RenderError> {
+        let pending = self.submit(frame, width, height)?;
+        self.collect(pending)
+    }
+
+    /// Submits a frame and returns without waiting for it: submit frame k + 1, then
+    /// [`collect`](Self::collect) frame k, and the device works while the next frame is prepared.
+    /// At most two frames may be pending at once.
+    pub fn submit(
+        &mut self,
+        frame: &Frame,
+        width: u32,
+        height: u32,
+    ) -> Result<PendingImage, RenderError> {
+        self.ensure_readback(width, height)?;
+        let view_proj = frame.view_projection(width as f32 / height as f32);
+
+        let mut bounds = PixelBounds::default();
+        let mut vertices = Vec::new();
+        for mesh in &frame.meshes {
+            let color = mesh.color.linear();
+            for (i, (triangle, normal)) in mesh.triangles.iter().zip(&mesh.normals).enumerate() {
+                // A curved surface's own normals at the corners, else the face's.
+                let corners = mesh.vertex_normals.get(i).copied().unwrap_or([*normal; 3]);
+                for (p, n) in triangle.iter().zip(corners) {
+                    bounds.add_world(view_proj, width, height, *p, 1.0);
+                    vertices.push(MeshVertex {
+                        position: (*p).into(),
+                        normal: n.into(),
+                        color,
+                    });
+                }
+            }
+        }
+        let passes = tessellate_lines(&frame.lines, view_proj, width, height);
+        let mut instances: Vec<SegmentInstance> = Vec::new();
+        let mut ranges = Vec::new();
+        for list in [&passes.visible, &passes.hidden, &passes.always] {
+            bounds.add_segments(list, view_proj, width, height);
+            let start = instances.len() as u32;
+            instances.extend_from_slice(list);
+            ranges.push(start..instances.len() as u32);
+        }
+        // The overlay's lines are all "shown"; they follow in the same buffer.
+        let overlay_proj = overlay_projection(width, height);
+        let overlay_range = {
+            let passes = tessellate_lines(&frame.overlay, overlay_proj, width, height);
+            bounds.add_segments(&passes.always, overlay_proj, width, height);
+            let start = instances.len() as u32;
+            instances.extend_from_slice(&passes.always);
+            start..instances.len() as u32
+        };
+        rotviz_core::timings::time(rotviz_core::timings::Stage::Text, || {
+            self.labels.prepare(
+                &self.device,
+                &self.queue,
+                frame,
+                view_proj,
+                width,
+                height,
+                &mut bounds,
+            )
+        })?;
+        // Software adapters pay for every pixel they clear, resolve and copy, and most of a
+        // figure is background: the targets hold only the part of the image the frame can
+        // touch, and the rest is filled in on readback.
+        self.touched = bounds.rect(width, height);
+        let crop = if self.crop {
+            crop_size(self.touched, width, height)
+        } else {
+            PixelRect::full(width, height)
+        };
+        // The whole image's projection and viewport, moved by whole pixels onto the crop's
+        // target (set_viewport below): every pixel is drawn as in the whole image.
+        let globals = Globals {
+            view_proj: view_proj.to_cols_array_2d(),
+            light: frame.light.extend(0.0).into(),
+            viewport: [
+                width as f32,
+                height as f32,
+                height as f32 / REFERENCE_HEIGHT,
+                LINE_DEPTH_BIAS,
+            ],
+            origin: [crop.x as f32, crop.y as f32, 0.0, 0.0],
+        };
+        self.queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        if !overlay_range.is_empty() {
+            let overlay = Globals {
+                view_proj: overlay_proj.to_cols_array_2d(),
+                ..globals
+            };
+            self.queue
+                .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
+        }
+
+        // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
+        let vertex_buffer = (!vertices.is_empty()).then(|| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("mesh"),
+                    contents: bytemuck::cast_slice(&vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+        });
+        let instance_buffer = (!instances.is_empty()).then(|| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("segments"),
+                    contents: bytemuck::cast_slice(&instances),
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+        });
+
+        let readback = self.take_readback();
+        let [r, g, b, a] = frame.background.linear();
+        let clear = wgpu::Color {
+            r: (r * a) as f64,
+            g: (g * a) as f64,
+            b: (b * a) as f64,
+            a: a as f64,
+        };
+        self.use_targets(crop.width, crop.height);
+        let targets = self.targets.last().expect("targets were just put last");
+        let (view, resolve_target) = match &targets.multisampled {
+            Some(ms) => (ms, Some(&targets.resolve_view)),
+            None => (&targets.resolve_view, None),
+        };
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            // Outside the target's bounds, as WebGPU allows: the target is the crop.
+            pass.set_viewport(
+                -(crop.x as f32),
+                -(crop.y as f32),
+                width as f32,
+                height as f32,
+                0.0,
+                1.0,
+            );
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            if let Some(buffer) = &vertex_buffer {
+                pass.set_pipeline(&self.mesh_pipeline);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(0..vertices.len() as u32, 0..1);
+            }
+            if let Some(buffer) = &instance_buffer {
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                for (pipeline, range) in self.line_pipelines.iter().zip(ranges) {
+                    if !range.is_empty() {
+                        pass.set_pipeline(pipeline);
+                        pass.draw(0..6, range);
+                    }
+                }
+                if !overlay_range.is_empty() {
+                    pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+                    pass.set_pipeline(&self.line_pipelines[2]);
+                    pass.draw(0..6, overlay_range);
+                }
+            }
+            self.labels.render(&mut pass)?;
+        }
+        let padded_row = padded_row(crop.width);
+        encoder.copy_texture_to_buffer(
+            targets.resolve.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(crop.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: crop.width,
+                height: crop.height,
+                depth_or_array_layers: 1,
+            },
+        );
+        let submission =
+            rotviz_core::timings::time(rotviz_core::timings::Stage::QueueSubmit, || {
+                self.queue.submit(Some(encoder.finish()))
+            });
+        let (sender, mapped) = std::sync::mpsc::channel();
+        let copied = padded_row as u64 * crop.height as u64;
+        readback
+            .slice(..copied)
+            .map_async(wgpu::MapMode::Read, move |result| {
+                let _ = sender.send(result);
+            });
+        Ok(PendingImage {
+            buffer: readback,
+            padded_row,
+            width,
+            height,
+            drawn: crop,
+            transparent: a < 1.0,
+            submission,
+            mapped,
+        })
+    }
+
+    /// Waits for a submitted frame and reads its pixels back.
+    pub fn collect(&mut self, pending: PendingImage) -> Result<Image, RenderError> {
+        Ok(self.collect_drawn(pending)?.into_image())
+    }
+
+    /// Waits for a submitted frame and reads back the part that was drawn (in place, in its
+    /// mapped buffer, where the buffer's rows are not padded); the whole image is made from it
+    /// later ([`DrawnImage::into_image`]), on whichever thread needs it.
+    pub fn collect_drawn(&mut self, pending: PendingImage) -> Result<DrawnImage, RenderError> {
+        let PendingImage {
+            buffer,
+            padded_row,
+            width,
+            height,
+            drawn,
+            transparent,
+            submission,
+            mapped,
+        } = pending;
+        self.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(submission),
+                timeout: None,
+            })
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        mapped
+            .recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let copied = padded_row as u64 * drawn.height as u64;
+        let data = buffer
+            .slice(..copied)
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let row_bytes = drawn.width as usize * 4;
+        let pixels = if padded_row as usize == row_bytes {
+            // The rows as the buffer holds them: the image keeps the buffer mapped.
+            DrawnPixels::Mapped(MappedRows {
+                view: Some(data),
+                buffer: Some(buffer),
+                home: self
+                    .readback
+                    .as_ref()
+                    .expect("a frame was read back")
+                    .home
+                    .clone(),
+            })
+        } else {
+            let mut pixels = Vec::with_capacity(row_bytes * drawn.height as usize);
+            for row in data.chunks(padded_row as usize).take(drawn.height as usize) {
+                pixels.extend_from_slice(&row[..row_bytes]);
+            }
+            drop(data);
+            // Home as every buffer comes back, mapped (its renderer unmaps it before reuse).
+            if let Some(r) = self.readback.as_ref() {
+                let _ = r.home.send(buffer);
+            }
+            DrawnPixels::Copied(pixels)
+        };
+        // A frame drawn after a validation error may be empty or partial: never hand it on.
+        self.check_device()?;
+        Ok(DrawnImage {
+            width,
+            height,
+            drawn,
+            pixels,
+            transparent,
+        })
+    }
+}
+
+/// A frame as read back: the part of the image that was drawn; the rest is background.
+#[derive(Debug, Clone)]
+pub struct DrawnImage {
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+    pub(crate) drawn: PixelRect,
+    /// The drawn part's rows, premultiplied.
+    pub(crate) pixels: DrawnPixels,
+    /// Whether the background is translucent (then the pixels must be unpremultiplied).
+    pub(crate) transparent: bool,
+}
+
+impl DrawnImage {
+    /// The whole image's width.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// The whole image's height.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The part of the image that was drawn; the rest is [`background`](Self::background).
+    pub fn drawn(&self) -> PixelRect {
+        self.drawn
+    }
+
+    /// The drawn part's rows, top to bottom, `drawn().width` pixels each, premultiplied.
+    pub fn drawn_rows(&self) -> &[u8] {
+        &self.pixels
+    }
+
+    /// Whether the background is translucent (then the pixels must be unpremultiplied).
+    pub fn is_transparent(&self) -> bool {
+        self.transparent
+    }
+
+    /// The background's pixel, as the device drew it. It is taken from the drawn part's own
+    /// edge on a side that does not touch the image's border: the part reaches past what the
+    /// frame draws on every side, so that edge is background (and no second conversion of
+    /// the colour can disagree with the device's). Premultiplied, as drawn.
+    pub fn background(&self) -> [u8; 4] {
+        let row_bytes = self.drawn.width as usize * 4;
+        let at = if self.drawn.x > 0 || self.drawn.y > 0 {
+            0
+        } else if self.drawn.x + self.drawn.width < self.width {
+            row_bytes - 4
+        } else {
+            (self.drawn.height as usize - 1) * row_bytes
+        };
+        self.pixels[at..at + 4].try_into().expect("four bytes")
+    }
+
+    /// The whole image: the drawn part within the [`background`](Self::background).
+    pub fn into_image(self) -> Image {
+        let background = (!self.drawn.is_full(self.width, self.height)).then(|| self.background());
+        let DrawnImage {
+            width,
+            height,
+            drawn,
+            pixels: part,
+            transparent,
+        } = self;
+        let mut pixels = if let Some(background) = background {
+            let row_bytes = drawn.width as usize * 4;
+            let blank = background.repeat(width as usize);
+            let left = drawn.x as usize * 4;
+            let right = (width - drawn.x - drawn.width) as usize * 4;
+            let mut pixels = Vec::with_capacity(width as usize * height as usize * 4);
+            for _ in 0..drawn.y {
+                pixels.extend_from_slice(&blank);
+            }
+            for row in part.chunks_exact(row_bytes) {
+                pixels.extend_from_slice(&blank[..left]);
+                pixels.extend_from_slice(row);
+                pixels.extend_from_slice(&blank[..right]);
+            }
+            for _ in drawn.y + drawn.height..height {
+                pixels.extend_from_slice(&blank);
+            }
+            pixels
+        } else {
+            part.into_vec()
+        };
+        if transparent {
+            unpremultiply(&mut pixels);
+        }
+        Image {
+            width,
+            height,
+            pixels,
+        }
+    }
+}
+
+/// A drawn part's rows: in the readback buffer they were copied to, or copied out of it
+/// (where the buffer's rows are padded).
+pub(crate) enum DrawnPixels {
+    Mapped(MappedRows),
+    Copied(Vec<u8>),
+}
+
+/// A mapped readback buffer's rows; dropped, the buffer goes back to its renderer, which
+/// unmaps it (on its own thread, as GL needs) before using it again.
+pub(crate) struct MappedRows {
+    view: Option<wgpu::BufferView>,
+    buffer: Option<wgpu::Buffer>,
+    home: std::sync::mpsc::Sender<wgpu::Buffer>,
+}
+
+impl Drop for MappedRows {
+    fn drop(&mut self) {
+        drop(self.view.take());
+        if let Some(buffer) = self.buffer.take() {
+            // A renderer that is gone (or has moved on to another size) lets it drop.
+            let _ = self.home.send(buffer);
+        }
+    }
+}
+
+impl DrawnPixels {
+    /// The rows, owned.
+    fn into_vec(self) -> Vec<u8> {
+        match self {
+            DrawnPixels::Copied(pixels) => pixels,
+            DrawnPixels::Mapped(_) => self.to_vec(),
+        }
+    }
+}
+
+impl std::ops::Deref for DrawnPixels {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        match self {
+            DrawnPixels::Mapped(rows) => rows.view.as_deref().expect("mapped until dropped"),
+            DrawnPixels::Copied(pixels) => pixels,
+        }
+    }
+}
+
+impl Clone for DrawnPixels {
+    fn clone(&self) -> Self {
+        DrawnPixels::Copied(self.to_vec())
+    }
+}
+
+impl std::fmt::Debug for DrawnPixels {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = match self {
+            DrawnPixels::Mapped(_) => "mapped",
+            DrawnPixels::Copied(_) => "copied",
+        };
+        write!(f, "{} bytes, {kind}", self.len())
+    }
+}
+
+/// Premultiplied to straight alpha, for PNG: the target holds sRGB encodings of premultiplied
+/// linear values, so decode, divide by alpha and encode again.
+fn unpremultiply(pixels: &mut [u8]) {
+    let decode: Vec<f32> = (0..256)
+        .map(|i| rotviz_core::figure::Color([i as f32 / 255.0, 0.0, 0.0, 1.0]).linear()[0])
+        .collect();
+    let encode = |l: f32| {
+        let c = if l <= 0.003_130_8 {
+            12.92 * l
+        } else {
+            1.055 * l.powf(1.0 / 2.4) - 0.055
+        };
+        (c.clamp(0.0, 1.0) * 255.0).round() as u8
+    };
+    for px in pixels.chunks_exact_mut(4) {
+        let a = px[3];
+        if a > 0 && a < 255 {
+            let alpha = a as f32 / 255.0;
+            for c in &mut px[..3] {
+                *c = encode(decode[*c as usize] / alpha);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A validation error outside any error scope becomes a `RenderError`, not a panic or a
+    /// silently empty frame.
+    #[test]
+    fn device_errors_become_render_errors() {
+        let renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        assert!(renderer.check_device().is_ok());
+        // MAP_READ may only be combined with COPY_DST: a validation error.
+        let _bad = renderer.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("invalid on purpose"),
+            size: 16,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::VERTEX,
+            mapped_at_creation: false,
+        });
+        let e = renderer.check_device().unwrap_err();
+        assert!(matches!(e, RenderError::Device(_)), "{e}");
+        assert!(e.to_string().contains("invalid on purpose"), "{e}");
+    }
+
+    /// Drawing only the part of the image a frame can touch changes next to nothing: every
+    /// preset, at several instants and sizes, against the whole-image drawing. Lines and text
+    /// are the same pixels (the viewport moves by whole pixels); a face's edge may snap to the
+    /// rasteriser's sub-pixel grid differently at a pixel or two, since the window coordinate
+    /// is rounded once from the moved viewport. A bound that missed anything (a label's halo,
+    /// an arrowhead, a line's anti-aliased edge, a caption) would lose many pixels here.
+    #[test]
+    fn drawing_the_touched_part_only_matches_drawing_the_whole_image() {
+        let mut cropped = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut whole = cropped.sibling();
+        whole.crop = false;
+        let mut smaller = 0;
+        for preset in rotviz_core::scene::presets() {
+            let scene = rotviz_core::scene::preset(preset.name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            let figure = rotviz_core::figure::Figure::new(&scene, &motion);
+            let end = scene.frame_times().duration;
+            for (k, [w, h]) in [[640, 360], [1280, 720], [500, 500]]
+                .into_iter()
+                .enumerate()
+            {
+                let t = end * (k as f64 + 0.5) / 3.0;
+                let frame = figure.frame(&motion, t);
+                let a = cropped.render(&frame, w, h).unwrap();
+                let b = whole.render(&frame, w, h).unwrap();
+                let differ = a
+                    .pixels
+                    .chunks_exact(4)
+                    .zip(b.pixels.chunks_exact(4))
+                    .filter(|(p, q)| p != q)
+                    .count();
+                assert!(
+                    differ <= 8,
+                    "{} at t = {t} ({w}×{h}): {differ} pixels differ",
+                    preset.name
+                );
+                let last = cropped.targets.last().unwrap();
+                smaller += (last.width < w || last.height < h) as usize;
+                // And tighter: outside the touched part (before rounding up), the whole
+                // image's drawing is one colour, the background.
+                let r = whole.touched;
+                let inside = |x: u32, y: u32| {
+                    (r.x..r.x + r.width).contains(&x) && (r.y..r.y + r.height).contains(&y)
+                };
+                let at = |x: u32, y: u32| &b.pixels[(y * w + x) as usize * 4..][..4];
+                let mut background = None;
+                for y in 0..h {
+                    for x in (0..w).filter(|&x| !inside(x, y)) {
+                        assert_eq!(
+                            at(x, y),
+                            *background.get_or_insert(at(x, y)),
+                            "{} at t = {t} ({w}×{h}): ({x}, {y}) is drawn, outside {r:?}",
+                            preset.name
+                        );
+                    }
+                }
+            }
+        }
+        // The test means something only where the crop is smaller than the image.
+        assert!(smaller >= 20, "only {smaller} frames were cropped");
+    }
+
+    /// A label's halo drawn as one glyph covers what its eight shifted copies did: every
+    /// preset with halos, at two sizes, against the copies drawn one over another. Only the
+    /// rounding of eight blends against one differs, by a level or two where a halo's edge
+    /// lies over a line or another label.
+    #[test]
+    fn a_halo_drawn_as_one_glyph_matches_its_eight_copies() {
+        let mut one = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut copies = one.sibling();
+        copies.labels.halo_copies = true;
+        let (mut haloed, mut changed) = (0, 0);
+        for preset in rotviz_core::scene::presets() {
+            let scene = rotviz_core::scene::preset(preset.name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            let figure = rotviz_core::figure::Figure::new(&scene, &motion);
+            let t = scene.frame_times().duration * 0.4;
+            let frame = figure.frame(&motion, t);
+            if frame.label_halo.is_none() || frame.labels.is_empty() {
+                continue;
+            }
+            haloed += 1;
+            for [w, h] in [[1280, 720], [640, 360]] {
+                let a = one.render(&frame, w, h).unwrap();
+                let b = copies.render(&frame, w, h).unwrap();
+                let mut worst = 0;
+                for (p, q) in a.pixels.iter().zip(&b.pixels) {
+                    worst = worst.max(p.abs_diff(*q));
+                    changed += usize::from(p != q);
+                }
+                assert!(
+                    worst <= 2,
+                    "{} ({w}×{h}): a channel differs by {worst}",
+                    preset.name
+                );
+            }
+        }
+        assert!(haloed >= 5, "only {haloed} presets have halos");
+        // The copies were drawn: rounding shows somewhere.
+        assert!(changed > 0, "the two ways drew the same bytes");
+    }
+
+    /// Images read back keep their readback buffers mapped while they live, each its own, and
+    /// give them back when dropped: held images keep their pixels, and once they are dropped
+    /// their buffers are used again instead of new ones.
+    #[test]
+    fn readback_buffers_are_held_by_their_images_and_come_back() {
+        let mut renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let scene = rotviz_core::scene::preset("euler-sweep").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = rotviz_core::figure::Figure::new(&scene, &motion);
+        let end = scene.frame_times().duration;
+        let frames: Vec<_> = (0..5)
+            .map(|k| figure.frame(&motion, end * k as f64 / 5.0))
+            .collect();
+        let (w, h) = (1280, 720);
+        // Held at once (submitted two ahead, as a sequence does).
+        let mut held = Vec::new();
+        let mut pending = std::collections::VecDeque::new();
+        for frame in &frames {
+            pending.push_back(renderer.submit(frame, w, h).unwrap());
+            if pending.len() == 2 {
+                held.push(
+                    renderer
+                        .collect_drawn(pending.pop_front().unwrap())
+                        .unwrap(),
+                );
+            }
+        }
+        for p in pending {
+            held.push(renderer.collect_drawn(p).unwrap());
+        }
+        assert!(
+            held.iter()
+                .all(|image| matches!(image.pixels, DrawnPixels::Mapped(_))),
+            "whole-step crops are read in place"
+        );
+        // Each still holds its own frame, drawn again one at a time.
+        let mut again = renderer.sibling();
+        for (image, frame) in held.iter().zip(&frames) {
+            let fresh = again.render(frame, w, h).unwrap();
+            assert!(image.clone().into_image().pixels == fresh.pixels);
+        }
+        drop(held);
+        let before = renderer.readback.as_ref().unwrap().free.len();
+        let _ = renderer.take_readback();
+        let r = renderer.readback.as_ref().unwrap();
+        assert_eq!(before, 0, "held images' buffers are not free");
+        assert_eq!(r.free.len(), 4, "five came back, one taken again");
+    }
+
+    /// A frame collected after one of another size was submitted sends its buffer back to a
+    /// renderer whose buffers are now of that other size: it is not used for them.
+    #[test]
+    fn readback_buffers_of_another_size_are_not_used_again() {
+        let mut renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
+        let mut again = renderer.sibling();
+        let scene = rotviz_core::scene::preset("euler-sweep").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = rotviz_core::figure::Figure::new(&scene, &motion);
+        let frame = figure.frame(&motion, 1.0);
+        let small = renderer.submit(&frame, 640, 360).unwrap();
+        let large = renderer.submit(&frame, 1280, 720).unwrap();
+        // The small one back last, so that it would be the first taken.
+        drop(renderer.collect_drawn(large).unwrap());
+        drop(renderer.collect_drawn(small).unwrap());
+        for _ in 0..3 {
+            let image = renderer.render(&frame, 1280, 720).unwrap();
+            assert!(image.pixels == again.render(&frame, 1280, 720).unwrap().pixels);
+        }
+    }
+
+    #[test]
+    fn crops_are_whole_steps_inside_the_image_and_hold_what_was_drawn() {
+        let (w, h) = (1280, 720);
+        for drawn in [
+            PixelRect {
+                x: 432,
+                y: 39,
+                width: 560,
+                height: 531,
+            },
+            PixelRect {
+                x: 1200,
+                y: 700,
+                width: 80,
+                height: 20,
+            },
+            PixelRect {
+                x: 0,
+                y: 0,
+                width: 1,
+                height: 1,
+            },
+            PixelRect::full(w, h),
+        ] {
+            let crop = crop_size(drawn, w, h);
+            assert!(
+                crop.width.is_multiple_of(CROP_STEP) || crop.width == w,
+                "{crop:?}"
+            );
+            assert!(
+                crop.height.is_multiple_of(CROP_STEP) || crop.height == h,
+                "{crop:?}"
+            );
+            assert!(
+                crop.x + crop.width <= w && crop.y + crop.height <= h,
+                "{crop:?}"
+            );
+            assert!(crop.x <= drawn.x && crop.y <= drawn.y, "{crop:?}");
+            assert!(crop.x + crop.width >= drawn.x + drawn.width, "{crop:?}");
+            assert!(crop.y + crop.height >= drawn.y + drawn.height, "{crop:?}");
+        }
+    }
+}

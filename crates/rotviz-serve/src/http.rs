@@ -1,0 +1,584 @@
+//! Routes and handlers. Every answer that is not a render is JSON (`{"error": …}` for
+//! failures); bad input is a 4xx, never a 500.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use axum::Router;
+use axum::body::{Body, Bytes};
+use axum::extract::{Path, Query, Request, State};
+use axum::http::{HeaderMap, HeaderValue, StatusCode, Uri, header};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use http_body_util::BodyExt;
+use tokio::sync::oneshot;
+
+use super::workers::Job;
+use super::{Failure, Rendered, Service, log_line};
+use rotviz_core::scene::{Limits, Scene, presets};
+use rotviz_output::Format;
+use rotviz_pipeline::request::{Plan, RenderRequest, RequestError, Spelling};
+
+pub(crate) fn router(service: Arc<Service>) -> Router {
+    Router::new()
+        .route("/v1/render", post(render))
+        .route("/v1/presets", get(list_presets))
+        .route("/v1/presets/{name}", get(show_preset))
+        .route("/healthz", get(health))
+        .route("/metrics", get(metrics))
+        .fallback(|| async {
+            failure(&Failure::new(
+                404,
+                "no such route; see /v1/presets, POST /v1/render, /healthz, /metrics",
+            ))
+        })
+        .method_not_allowed_fallback(|| async {
+            failure(&Failure::new(405, "method not allowed on this route"))
+        })
+        .layer(middleware::from_fn_with_state(
+            service.clone(),
+            log_and_count,
+        ))
+        .with_state(service)
+}
+
+/// The routes as metric labels: a fixed set, so unknown paths cannot grow the metrics.
+fn route_label(path: &str) -> &'static str {
+    match path {
+        "/v1/render" => "/v1/render",
+        "/v1/presets" => "/v1/presets",
+        "/healthz" => "/healthz",
+        "/metrics" => "/metrics",
+        p if p.starts_with("/v1/presets/") => "/v1/presets/{name}",
+        _ => "other",
+    }
+}
+
+/// One log line per request (logfmt) and the request counter.
+async fn log_and_count(
+    State(service): State<Arc<Service>>,
+    request: Request,
+    next: Next,
+) -> Response {
+    let started = Instant::now();
+    let method = request.method().clone();
+    let path: String = request.uri().path().chars().take(200).collect();
+    let response = next.run(request).await;
+    let status = response.status().as_u16();
+    service
+        .metrics
+        .count_request(method.as_str(), route_label(&path), status);
+    let header = |name: &str| {
+        response
+            .headers()
+            .get(name)
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("-")
+            .to_string()
+    };
+    log_line(&format!(
+        "rotviz: method={method} path={path} status={status} ms={:.1} frames={} cache={}",
+        started.elapsed().as_secs_f64() * 1e3,
+        header("x-rotviz-frames"),
+        header("x-rotviz-cache"),
+    ));
+    response
+}
+
+fn json_response(status: u16, value: &serde_json::Value) -> Response {
+    let status = StatusCode::from_u16(status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+    let mut body = serde_json::to_vec_pretty(value).unwrap_or_default();
+    body.push(b'\n');
+    (status, [(header::CONTENT_TYPE, "application/json")], body).into_response()
+}
+
+fn failure(f: &Failure) -> Response {
+    let mut value = serde_json::json!({ "error": f.message });
+    if let Some((line, column)) = f.position {
+        value["line"] = line.into();
+        value["column"] = column.into();
+    }
+    json_response(f.status, &value)
+}
+
+/// What the query asks besides the render's knobs.
+struct Asked {
+    request: RenderRequest,
+    format: Option<Format>,
+    manifest: bool,
+}
+
+const KNOBS: [&str; 13] = [
+    "format",
+    "still",
+    "sheet",
+    "frames",
+    "size",
+    "fps",
+    "scale",
+    "hold",
+    "loop",
+    "quality",
+    "text_as_paths",
+    "msaa",
+    "manifest",
+];
+
+fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
+    let bad = |m: String| Failure::new(400, m);
+    let Query(pairs) = Query::<Vec<(String, String)>>::try_from_uri(uri)
+        .map_err(|e| bad(format!("the query cannot be read: {e}")))?;
+    let mut seen = std::collections::HashSet::new();
+    let mut q = Asked {
+        request: RenderRequest {
+            spelling: Spelling::Query,
+            ..Default::default()
+        },
+        format: None,
+        manifest: false,
+    };
+    for (key, value) in &pairs {
+        if !KNOBS.contains(&key.as_str()) {
+            let near = KNOBS
+                .iter()
+                .find(|k| strsim::jaro_winkler(k, key) > 0.85)
+                .map(|k| format!(" (did you mean {k}?)"))
+                .unwrap_or_default();
+            return Err(bad(format!(
+                "unknown query parameter {key:?}{near}; known: {}",
+                KNOBS.join(", ")
+            )));
+        }
+        if !seen.insert(key.as_str()) {
+            return Err(bad(format!("{key} is given twice")));
+        }
+        let number = |what: &str| -> Result<f64, Failure> {
+            value
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("{key} must be {what}, got {value:?}")))
+        };
+        let integer = || -> Result<u64, Failure> {
+            value
+                .parse::<u64>()
+                .map_err(|_| bad(format!("{key} must be a whole number, got {value:?}")))
+        };
+        let flag = || -> Result<bool, Failure> {
+            match value.as_str() {
+                "" | "1" | "true" | "yes" => Ok(true),
+                "0" | "false" | "no" => Ok(false),
+                _ => Err(bad(format!("{key} must be 1 or 0, got {value:?}"))),
+            }
+        };
+        let r = &mut q.request;
+        match key.as_str() {
+            "format" => q.format = Some(value.parse::<Format>().map_err(|_| {
+                bad(format!(
+                    "unknown format {value:?}; formats: png, svg, pdf (with still or sheet), apng, gif, mp4, webm, mov"
+                ))
+            })?),
+            "still" => r.still = Some(number("a time in seconds")?),
+            "sheet" => r.sheet = Some(rotviz_pipeline::request::parse_grid(value).map_err(bad)?),
+            "frames" => r.frames = Some(integer()?),
+            "size" => r.size = Some(rotviz_pipeline::request::parse_size(value).map_err(bad)?),
+            "fps" => r.fps = Some(number("a number of frames per second")?),
+            "scale" => r.scale = Some(number("a number")?),
+            "hold" => r.hold = Some(number("a number of seconds")?),
+            "loop" => {
+                r.loops = Some(u16::try_from(integer()?).map_err(|_| {
+                    bad(format!("loop must be 0 to 65535, got {value}"))
+                })?)
+            }
+            "quality" => {
+                r.quality = Some(
+                    u8::try_from(integer()?)
+                        .ok()
+                        .filter(|q| *q <= 100)
+                        .ok_or_else(|| bad(format!("quality must be 0 to 100, got {value}")))?,
+                )
+            }
+            "text_as_paths" => r.text_as_paths = flag()?,
+            "msaa" => {
+                r.msaa = Some(u32::try_from(integer()?).map_err(|_| {
+                    bad(format!("msaa must be 1 or 4, got {value}"))
+                })?)
+            }
+            "manifest" => q.manifest = flag()?,
+            _ => unreachable!("checked against KNOBS"),
+        }
+    }
+    Ok(q)
+}
+
+/// Reads the body up to `limit` bytes. Past the limit it reads on (discarding, up to 8×) so
+/// the client, which sends its whole body before it reads, gets the 413 and not a reset.
+async fn read_body(body: Body, limit: usize) -> Result<Vec<u8>, Failure> {
+    let mut body = body;
+    let mut bytes = Vec::new();
+    let mut seen = 0usize;
+    while let Some(frame) = body.frame().await {
+        let frame = frame
+            .map_err(|e| Failure::new(400, format!("the request body cannot be read: {e}")))?;
+        if let Ok(data) = frame.into_data() {
+            seen += data.len();
+            if seen <= limit {
+                bytes.extend_from_slice(&data);
+            } else if seen > limit.saturating_mul(8) {
+                break;
+            }
+        }
+    }
+    if seen > limit {
+        return Err(Failure::new(
+            413,
+            format!("the scene is larger than {limit} bytes, the limit (--max-body)"),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// A content-addressed key: the same scene text, the same plan, the same rotviz and adapter.
+fn cache_key(service: &Service, scene: &Scene, plan: &Plan, format: Format) -> String {
+    use sha2::Digest;
+    let mut hash = sha2::Sha256::new();
+    for part in [
+        env!("CARGO_PKG_VERSION"),
+        &service.adapter,
+        format.name(),
+        &format!(
+            "{:?}|{:?}|{:?}|{:?}",
+            plan.product, plan.size, plan.samples, plan.vector
+        ),
+        &scene.source,
+    ] {
+        hash.update((part.len() as u64).to_le_bytes());
+        hash.update(part.as_bytes());
+    }
+    rotviz_output::sequence::hex(&hash.finalize())
+}
+
+/// Everything a render request is checked for before it takes a worker.
+fn prepare(
+    service: &Service,
+    uri: &Uri,
+    body: Vec<u8>,
+) -> Result<(Scene, Plan, Format, bool), Failure> {
+    let source = String::from_utf8(body).map_err(|e| {
+        Failure::new(
+            400,
+            format!(
+                "the scene is not UTF-8 text (byte {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })?;
+    let query = parse_query(uri)?;
+    let mut scene = Scene::parse(&source, "scene", "scene").map_err(|e| Failure::bad_scene(&e))?;
+    // A scene may raise its own work limits on the command line; a service keeps its own.
+    let defaults = Limits::default();
+    scene.limits.max_steps = scene.limits.max_steps.min(defaults.max_steps);
+    scene.limits.max_trail_samples = scene
+        .limits
+        .max_trail_samples
+        .min(defaults.max_trail_samples);
+    scene
+        .check_work()
+        .map_err(|over| Failure::new(422, over.message))?;
+    let one_image = query.request.still.is_some() || query.request.sheet.is_some();
+    let format = query
+        .format
+        .unwrap_or(if one_image { Format::Png } else { Format::Apng });
+    if one_image && format.is_animation() {
+        return Err(Failure::new(
+            400,
+            format!(
+                "format={} is an animation; leave out still and sheet, or ask for png, svg or pdf",
+                format.name()
+            ),
+        ));
+    }
+    if !one_image && !format.is_animation() {
+        return Err(Failure::new(
+            400,
+            format!(
+                "format={} is one picture: give still=T or sheet=CxR, or ask for an animation (apng, gif, mp4)",
+                format.name()
+            ),
+        ));
+    }
+    format.availability().map_err(|m| Failure::new(422, m))?;
+    let plan = query
+        .request
+        .plan(&scene, Some(format))
+        .map_err(|e| match e {
+            RequestError::Invalid(m) => Failure::new(400, m),
+            RequestError::OverBudget(m) => Failure::new(422, m),
+        })?;
+    let o = &service.options;
+    let pixels = match plan.product {
+        rotviz_pipeline::job::Product::Sheet([c, r]) => {
+            plan.size[0] as u64 * plan.size[1] as u64 * c as u64 * r as u64
+        }
+        _ => plan.size[0] as u64 * plan.size[1] as u64,
+    };
+    if pixels > o.max_pixels {
+        return Err(Failure::new(
+            422,
+            format!(
+                "{pixels} pixels an image is over this service's limit of {} (--max-pixels)",
+                o.max_pixels
+            ),
+        ));
+    }
+    if plan.frames > o.max_frames {
+        return Err(Failure::new(
+            422,
+            format!(
+                "{} frames is over this service's limit of {} (--max-frames)",
+                plan.frames, o.max_frames
+            ),
+        ));
+    }
+    Ok((scene, plan, format, query.manifest))
+}
+
+async fn render(
+    State(service): State<Arc<Service>>,
+    headers: HeaderMap,
+    uri: Uri,
+    body: Body,
+) -> Response {
+    match render_inner(&service, &headers, &uri, body).await {
+        Ok(response) => response,
+        Err(f) => failure(&f),
+    }
+}
+
+async fn render_inner(
+    service: &Arc<Service>,
+    headers: &HeaderMap,
+    uri: &Uri,
+    body: Body,
+) -> Result<Response, Failure> {
+    let Ok(_admitted) = service.admission.try_acquire() else {
+        return Ok(busy(service));
+    };
+    if let Some(kind) = headers.get(header::CONTENT_TYPE) {
+        let kind = kind
+            .to_str()
+            .unwrap_or("")
+            .split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
+        // curl's --data-binary says x-www-form-urlencoded unless told; the body is read as is.
+        let plain = matches!(
+            kind.as_str(),
+            "application/toml"
+                | "application/octet-stream"
+                | "application/x-www-form-urlencoded"
+                | ""
+        ) || kind.starts_with("text/");
+        if !plain {
+            return Err(Failure::new(
+                415,
+                format!("the body is a scene, Content-Type application/toml, not {kind}"),
+            ));
+        }
+    }
+    let limit = service.options.max_body;
+    // A slow sender holds a place in the queue; it gets --body-seconds.
+    let seconds = service.options.body_seconds;
+    let body = tokio::time::timeout(Duration::from_secs_f64(seconds), read_body(body, limit))
+        .await
+        .map_err(|_| {
+            Failure::new(
+                408,
+                format!("the scene did not arrive within {seconds} s (--body-seconds)"),
+            )
+        })??;
+    let (scene, plan, format, manifest) = prepare(service, uri, body)?;
+    let key = cache_key(service, &scene, &plan, format);
+    let cached = service
+        .cache
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .get(&key);
+    if let Some(rendered) = cached {
+        service.metrics.cache_hits.inc();
+        return Ok(answer(&rendered, headers, manifest, "hit"));
+    }
+    service.metrics.cache_misses.inc();
+    let (reply, answer_rx) = oneshot::channel();
+    let job = Job {
+        scene,
+        plan,
+        format,
+        reply,
+    };
+    if service.pool.try_submit(job, &service.metrics).is_err() {
+        return Ok(busy(service));
+    }
+    let rendered = answer_rx
+        .await
+        .map_err(|_| Failure::new(503, "the service is stopping"))??;
+    let rendered = Arc::new(rendered);
+    {
+        let mut cache = service.cache.lock().unwrap_or_else(|p| p.into_inner());
+        cache.insert(key, rendered.clone());
+        service.metrics.cache_bytes.set(cache.used() as i64);
+    }
+    Ok(answer(&rendered, headers, manifest, "miss"))
+}
+
+/// 503: every worker busy and the queue full.
+fn busy(service: &Service) -> Response {
+    service.metrics.rejected.inc();
+    let mut response = failure(&Failure::new(
+        503,
+        format!(
+            "busy: {} renders are being drawn or waiting (--workers, --queue); try again shortly",
+            service.options.workers + service.options.queue
+        ),
+    ));
+    response
+        .headers_mut()
+        .insert(header::RETRY_AFTER, HeaderValue::from(retry_after(service)));
+    response
+}
+
+/// Seconds until a worker is likely free: the queue's renders at the mean render time.
+fn retry_after(service: &Service) -> u64 {
+    let mean = service.metrics.mean_render_seconds().unwrap_or(1.0);
+    let waiting = service.options.queue as f64 / service.pool.workers as f64;
+    (mean * waiting).ceil().clamp(1.0, 60.0) as u64
+}
+
+/// Header text: visible ASCII only.
+fn header_text(s: &str) -> HeaderValue {
+    let clean: String = s
+        .chars()
+        .map(|c| {
+            if c.is_ascii_graphic() || c == ' ' {
+                c
+            } else {
+                '?'
+            }
+        })
+        .collect();
+    HeaderValue::from_str(&clean).unwrap_or(HeaderValue::from_static("-"))
+}
+
+fn answer(
+    rendered: &Rendered,
+    request: &HeaderMap,
+    manifest: bool,
+    cache: &'static str,
+) -> Response {
+    let m = &rendered.manifest;
+    let mut headers = HeaderMap::new();
+    headers.insert(header::ETAG, header_text(&rendered.etag));
+    headers.insert("x-rotviz-cache", HeaderValue::from_static(cache));
+    headers.insert("x-rotviz-frames", HeaderValue::from(m.frame_count));
+    headers.insert(
+        "x-rotviz-size",
+        header_text(&format!("{}x{}", m.size[0], m.size[1])),
+    );
+    headers.insert("x-rotviz-fps", header_text(&format!("{}", m.fps)));
+    headers.insert("x-rotviz-adapter", header_text(&m.adapter));
+    headers.insert("x-rotviz-backend", header_text(&m.backend));
+    headers.insert("x-rotviz-scene-sha256", header_text(&m.scene_sha256));
+    headers.insert("x-rotviz-version", header_text(&m.rotviz_version));
+    headers.insert(
+        "x-rotviz-render-seconds",
+        header_text(&format!("{:.3}", rendered.seconds)),
+    );
+    if manifest {
+        let mut value = serde_json::to_value(m).unwrap_or_default();
+        value["etag"] = rendered.etag.clone().into();
+        let mut response = json_response(200, &value);
+        response.headers_mut().extend(headers);
+        return response;
+    }
+    let matches = request
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|tags| {
+            tags.split(',')
+                .any(|t| t.trim() == rendered.etag || t.trim() == "*")
+        });
+    if matches {
+        return (StatusCode::NOT_MODIFIED, headers).into_response();
+    }
+    headers.insert(header::CONTENT_TYPE, header_text(&m.content_type));
+    (
+        StatusCode::OK,
+        headers,
+        Body::from(Bytes::clone(&rendered.bytes)),
+    )
+        .into_response()
+}
+
+async fn list_presets() -> Response {
+    let list: Vec<serde_json::Value> = presets()
+        .iter()
+        .map(|p| {
+            serde_json::json!({
+                "name": p.name,
+                "summary": p.summary,
+                "scene": format!("/v1/presets/{}", p.name),
+            })
+        })
+        .collect();
+    json_response(200, &serde_json::Value::Array(list))
+}
+
+async fn show_preset(Path(name): Path<String>) -> Response {
+    match presets().iter().find(|p| p.name == name) {
+        Some(p) => (
+            StatusCode::OK,
+            [(header::CONTENT_TYPE, "application/toml")],
+            p.source,
+        )
+            .into_response(),
+        None => {
+            let names: Vec<&str> = presets().iter().map(|p| p.name).collect();
+            failure(&Failure::new(
+                404,
+                format!("no preset {name:?}; there are: {}", names.join(", ")),
+            ))
+        }
+    }
+}
+
+async fn health(State(service): State<Arc<Service>>) -> Response {
+    let m = &service.metrics;
+    json_response(
+        200,
+        &serde_json::json!({
+            "status": "ok",
+            "version": env!("CARGO_PKG_VERSION"),
+            "adapter": service.adapter,
+            "workers": service.pool.workers,
+            "queue": service.options.queue,
+            "queued": m.queue_depth.get(),
+            "in_flight": m.in_flight.get(),
+            "cache_entries": service.cache.lock().unwrap_or_else(|p| p.into_inner()).len(),
+        }),
+    )
+}
+
+async fn metrics(State(service): State<Arc<Service>>) -> Response {
+    (
+        StatusCode::OK,
+        [(
+            header::CONTENT_TYPE,
+            "application/openmetrics-text; version=1.0.0; charset=utf-8",
+        )],
+        service.metrics.text(),
+    )
+        .into_response()
+}

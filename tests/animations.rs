@@ -535,7 +535,7 @@ fn contact_sheets_tile_the_motion_with_captions() {
     ]);
     assert_eq!(code, 0, "{stderr}");
     let sheet = image::open(&path).unwrap().to_rgba8();
-    let gutter = rotviz::job::SHEET_GUTTER;
+    let gutter = rotviz::SHEET_GUTTER;
     assert_eq!(sheet.dimensions(), (3 * 320 + 2 * gutter, 2 * 180 + gutter));
     let tile = |col: u32, row: u32| {
         image::imageops::crop_imm(&sheet, col * (320 + gutter), row * (180 + gutter), 320, 180)

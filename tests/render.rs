@@ -6,16 +6,14 @@ use common::{rotviz, scratch};
 
 use std::process::Command;
 
-use rotviz::job::render_image;
-use rotviz::render::{Backend, Renderer};
-use rotviz::scene::{preset, presets};
+use rotviz::{Adapter, Image, Pipeline, preset, presets};
 
-fn renderer() -> Renderer {
-    Renderer::new(Backend::from_env().unwrap(), None).unwrap_or_else(|e| panic!("no adapter: {e}"))
+fn adapter() -> Adapter {
+    Adapter::from_env(None).unwrap_or_else(|e| panic!("no adapter: {e}"))
 }
 
 /// Share of pixels that differ from the background colour of the corner.
-fn ink(image: &rotviz::render::Image) -> f64 {
+fn ink(image: &Image) -> f64 {
     let bg = &image.pixels[..4];
     let differing = image.pixels.chunks_exact(4).filter(|p| p != &bg).count();
     differing as f64 / (image.width * image.height) as f64
@@ -23,13 +21,12 @@ fn ink(image: &rotviz::render::Image) -> f64 {
 
 #[test]
 fn every_preset_renders_something_and_deterministically() {
-    let mut r = renderer();
+    let mut r = adapter();
     for p in presets() {
-        let scene = preset(p.name).unwrap();
-        let motion = scene.build_motion().unwrap();
-        for t in [0.0, 0.5 * scene.duration, scene.duration * 0.99] {
-            let a = render_image(&scene, &motion, &mut r, t, [320, 180]).unwrap();
-            let b = render_image(&scene, &motion, &mut r, t, [320, 180]).unwrap();
+        let pipeline = Pipeline::new(preset(p.name).unwrap());
+        for t in [0.0, 0.5, 0.99].map(|f| f * pipeline.scene().duration) {
+            let a = pipeline.image(t, [320, 180], &mut r).unwrap();
+            let b = pipeline.image(t, [320, 180], &mut r).unwrap();
             assert_eq!(a, b, "{} at t={t} differs between two renders", p.name);
             assert_eq!(a.pixels.len(), 320 * 180 * 4);
             let share = ink(&a);
@@ -47,13 +44,12 @@ fn hidden_lines_are_dashed_not_lost() {
     // With the box drawn, the space axes inside it show as dashes; without hidden lines
     // ("omitted") those pixels vanish, so the two images differ.
     let src = include_str!("../scenes/euler-sweep.toml");
-    let mut r = renderer();
-    let render = |extra: &str, r: &mut Renderer| {
+    let mut r = adapter();
+    let render = |extra: &str, r: &mut Adapter| {
         let scene =
             rotviz::scene::Scene::parse(&format!("{src}\n[figure]\n{extra}\n"), "t.toml", "t")
                 .unwrap();
-        let motion = scene.build_motion().unwrap();
-        render_image(&scene, &motion, r, 2.0, [480, 270]).unwrap()
+        Pipeline::new(scene).image(2.0, [480, 270], r).unwrap()
     };
     let dashed = render("hidden = \"dashed\"", &mut r);
     let omitted = render("hidden = \"omitted\"", &mut r);
@@ -223,11 +219,10 @@ fn bad_render_options_exit_2() {
 
 #[test]
 fn oversized_images_are_a_clear_error() {
-    let mut r = renderer();
-    let scene = preset("euler-sweep").unwrap();
-    let motion = scene.build_motion().unwrap();
+    let mut r = adapter();
+    let pipeline = Pipeline::new(preset("euler-sweep").unwrap());
     // Beyond any adapter's limit (the scene format caps sizes at 16384; the library does not).
-    let e = render_image(&scene, &motion, &mut r, 0.0, [100_000, 10]).unwrap_err();
+    let e = pipeline.image(0.0, [100_000, 10], &mut r).unwrap_err();
     assert!(e.to_string().contains("texture limit"), "{e}");
 }
 

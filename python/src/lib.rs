@@ -2,22 +2,16 @@
 //! `__init__.py` turns these bytes and strings into numpy arrays, dicts and exceptions).
 //! Rendering releases the GIL; one renderer (adapter) per sample count serves the process.
 
-use std::sync::{Mutex, OnceLock};
+use std::sync::Mutex;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 use rotviz::convert::{RotationInput, summarize};
-use rotviz::dynamics::Motion;
-use rotviz::job::{
-    AnimationOptions, Product, VectorOptions, default_hold, render_animation, render_image,
-    render_vector,
-};
-use rotviz::output::Format;
-use rotviz::render::{Backend, Renderer};
 use rotviz::rotation::{Convention, EulerAngles};
-use rotviz::scene::{FrameTimes, Scene};
+use rotviz::scene::FrameTimes;
+use rotviz::{Adapter, Format, Pipeline, Plan, RenderRequest, Scene, Sink, Spelling};
 
 pyo3::create_exception!(
     _rotviz,
@@ -26,7 +20,7 @@ pyo3::create_exception!(
     "A scene that cannot be used; args are (message, line, column, origin)."
 );
 
-fn scene_error(e: rotviz::scene::SceneError) -> PyErr {
+fn scene_error(e: rotviz::SceneError) -> PyErr {
     let (line, column) = e.position.unzip();
     SceneError::new_err((e.to_string(), line, column, e.origin))
 }
@@ -35,20 +29,19 @@ fn runtime(e: impl std::fmt::Display) -> PyErr {
     PyRuntimeError::new_err(e.to_string())
 }
 
-/// Renderers by sample count, made on first use and kept for the process.
-static RENDERERS: Mutex<Vec<(Option<u32>, Renderer)>> = Mutex::new(Vec::new());
+/// Adapters by sample count, opened on first use and kept for the process.
+static ADAPTERS: Mutex<Vec<(Option<u32>, Adapter)>> = Mutex::new(Vec::new());
 
-fn with_renderer<T>(
+fn with_adapter<T>(
     samples: Option<u32>,
-    f: impl FnOnce(&mut Renderer) -> Result<T, String>,
+    f: impl FnOnce(&mut Adapter) -> Result<T, String>,
 ) -> Result<T, String> {
-    let mut all = RENDERERS.lock().unwrap_or_else(|p| p.into_inner());
+    let mut all = ADAPTERS.lock().unwrap_or_else(|p| p.into_inner());
     let index = match all.iter().position(|(s, _)| *s == samples) {
         Some(i) => i,
         None => {
-            let backend = Backend::from_env().map_err(|e| e.to_string())?;
-            let renderer = Renderer::new(backend, samples).map_err(|e| e.to_string())?;
-            all.push((samples, renderer));
+            let adapter = Adapter::from_env(samples).map_err(|e| e.to_string())?;
+            all.push((samples, adapter));
             all.len() - 1
         }
     };
@@ -106,47 +99,80 @@ fn convert_json(kind: &str, values: Vec<f64>, convention: &str, degrees: bool) -
         .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
-/// A validated scene, its motion built on first use.
+/// A validated scene, through the front door: its motion built on first use.
 #[pyclass(name = "SceneCore", frozen)]
 struct SceneCore {
-    scene: Scene,
-    motion: OnceLock<Result<Motion, String>>,
+    pipeline: Pipeline,
 }
 
 impl SceneCore {
     fn new(scene: Scene) -> Self {
         Self {
-            scene,
-            motion: OnceLock::new(),
+            pipeline: Pipeline::new(scene),
         }
     }
 
-    fn motion(&self) -> PyResult<&Motion> {
-        self.motion
-            .get_or_init(|| self.scene.build_motion().map_err(|e| e.to_string()))
-            .as_ref()
-            .map_err(|e| {
-                SceneError::new_err((
-                    e.clone(),
-                    None::<usize>,
-                    None::<usize>,
-                    self.scene.origin.clone(),
-                ))
+    fn scene(&self) -> &Scene {
+        self.pipeline.scene()
+    }
+
+    /// Builds the motion (once): its failure is a `SceneError` without a position.
+    fn check_motion(&self) -> PyResult<()> {
+        self.pipeline.motion().map(|_| ()).map_err(|e| {
+            SceneError::new_err((
+                e.to_string(),
+                None::<usize>,
+                None::<usize>,
+                self.scene().origin.clone(),
+            ))
+        })
+    }
+
+    /// `request` planned for `format`, its knobs named as Python's keywords.
+    fn plan(&self, request: RenderRequest, format: Format) -> PyResult<Plan> {
+        let request = RenderRequest {
+            spelling: Spelling::Query,
+            ..request
+        };
+        self.pipeline
+            .plan(&request, Some(format))
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The plan's file in memory, drawn with the GIL released.
+    fn bytes<'py>(&self, py: Python<'py>, plan: &Plan) -> PyResult<Bound<'py, PyBytes>> {
+        self.check_motion()?;
+        let pipeline = &self.pipeline;
+        let bytes = py
+            .detach(|| {
+                let render = |adapter: Option<&mut Adapter>| {
+                    pipeline
+                        .render(plan, &Sink::Memory, adapter)
+                        .map(|r| r.bytes)
+                        .map_err(|e| e.to_string())
+                };
+                if Pipeline::needs_adapter(plan) {
+                    with_adapter(plan.samples, |a| render(Some(a)))
+                } else {
+                    render(None)
+                }
             })
+            .map_err(runtime)?;
+        Ok(PyBytes::new(py, &bytes))
     }
 
     fn check_time(&self, t: f64) -> PyResult<()> {
-        if !(t.is_finite() && (0.0..=self.scene.duration).contains(&t)) {
+        if !(t.is_finite() && (0.0..=self.scene().duration).contains(&t)) {
             return Err(PyValueError::new_err(format!(
                 "t = {t}: the time must be within the scene's duration, 0 to {} s",
-                self.scene.duration
+                self.scene().duration
             )));
         }
         Ok(())
     }
 
     fn size(&self, width: Option<u32>, height: Option<u32>) -> PyResult<[u32; 2]> {
-        let [w, h] = self.scene.output.size;
+        let [w, h] = self.scene().output.size;
         let size = [width.unwrap_or(w), height.unwrap_or(h)];
         let max = rotviz::scene::MAX_IMAGE_SIDE;
         if size.iter().any(|&s| s == 0 || s > max) {
@@ -193,38 +219,38 @@ impl SceneCore {
 
     #[getter]
     fn name(&self) -> &str {
-        &self.scene.name
+        &self.scene().name
     }
 
     #[getter]
     fn duration(&self) -> f64 {
-        self.scene.duration
+        self.scene().duration
     }
 
     #[getter]
     fn fps(&self) -> f64 {
-        self.scene.output.fps
+        self.scene().output.fps
     }
 
     #[getter]
     fn size_default(&self) -> (u32, u32) {
-        (self.scene.output.size[0], self.scene.output.size[1])
+        (self.scene().output.size[0], self.scene().output.size[1])
     }
 
     #[getter]
     fn frame_count(&self) -> u64 {
-        self.scene.frame_count
+        self.scene().frame_count
     }
 
     #[getter]
     fn source(&self) -> &str {
-        &self.scene.source
+        &self.scene().source
     }
 
     /// The `rotviz simulate` CSV of the scene's frame times.
     fn simulate_csv(&self, py: Python<'_>) -> PyResult<String> {
-        let motion = self.motion()?;
-        let scene = &self.scene;
+        self.check_motion()?;
+        let (scene, motion) = (self.scene(), self.pipeline.motion().expect("checked"));
         py.detach(|| {
             let mut out = Vec::new();
             rotviz::simulate::write_csv(scene, motion, &mut out)
@@ -237,7 +263,7 @@ impl SceneCore {
     /// Frame k of n spanning the duration (n = None: the scene's own frame times): its time.
     #[pyo3(signature = (k, n = None))]
     fn frame_time(&self, k: u64, n: Option<u64>) -> PyResult<f64> {
-        let times = FrameTimes::for_run(&self.scene, n, None).map_err(PyValueError::new_err)?;
+        let times = FrameTimes::for_run(self.scene(), n, None).map_err(PyValueError::new_err)?;
         if k >= times.count {
             return Err(PyValueError::new_err(format!(
                 "frame {k} of {}",
@@ -258,12 +284,12 @@ impl SceneCore {
     ) -> PyResult<(Bound<'py, PyBytes>, u32, u32)> {
         self.check_time(t)?;
         let size = self.size(width, height)?;
-        let motion = self.motion()?;
-        let scene = &self.scene;
+        self.check_motion()?;
+        let pipeline = &self.pipeline;
         let image = py
             .detach(|| {
-                with_renderer(scene.figure.msaa_request(), |r| {
-                    render_image(scene, motion, r, t, size).map_err(|e| e.to_string())
+                with_adapter(self.scene().figure.msaa_request(), |a| {
+                    pipeline.image(t, size, a).map_err(|e| e.to_string())
                 })
             })
             .map_err(runtime)?;
@@ -279,14 +305,15 @@ impl SceneCore {
         width: Option<u32>,
         height: Option<u32>,
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let (pixels, w, h) = self.render(py, t, width, height)?;
-        let image = rotviz::render::Image {
-            width: w,
-            height: h,
-            pixels: pixels.as_bytes().to_vec(),
+        self.check_time(t)?;
+        let size = self.size(width, height)?;
+        let still = RenderRequest {
+            still: Some(t),
+            size: Some(size),
+            ..Default::default()
         };
-        let png = rotviz::output::sequence::encode_png(&image).map_err(runtime)?;
-        Ok(PyBytes::new(py, &png))
+        let plan = self.plan(still, Format::Png)?;
+        self.bytes(py, &plan)
     }
 
     /// The frame at t drawn by the vector backend: format "svg" or "pdf" (no adapter needed).
@@ -309,16 +336,18 @@ impl SceneCore {
         format.availability().map_err(PyValueError::new_err)?;
         self.check_time(t)?;
         let size = self.size(width, height)?;
-        let motion = self.motion()?;
-        let scene = &self.scene;
-        let options = VectorOptions { text_as_paths };
-        let bytes = py
-            .detach(|| render_vector(scene, motion, &Product::Still(t), size, format, options))
-            .map_err(runtime)?;
-        Ok(PyBytes::new(py, &bytes))
+        let still = RenderRequest {
+            still: Some(t),
+            size: Some(size),
+            text_as_paths,
+            ..Default::default()
+        };
+        let plan = self.plan(still, format)?;
+        self.bytes(py, &plan)
     }
 
-    /// An animation file's bytes: format "mp4", "apng", "gif" (or "webm", "mov" with ffmpeg).
+    /// An animation file's bytes: format "mp4", "apng", "gif" (or "webm", "mov" with ffmpeg),
+    /// planned as the command line plans `render --out FILE`.
     #[pyo3(signature = (format = "mp4", width = None, height = None, frames = None, fps = None, hold = None, loops = None, quality = None))]
     #[allow(clippy::too_many_arguments)]
     fn animate<'py>(
@@ -341,32 +370,17 @@ impl SceneCore {
         }
         format.availability().map_err(PyValueError::new_err)?;
         let size = self.size(width, height)?;
-        let scene = &self.scene;
-        let times = FrameTimes::for_run(scene, frames, fps).map_err(PyValueError::new_err)?;
-        scene
-            .check_run(times.count, size)
-            .map_err(|over| PyValueError::new_err(over.message))?;
-        let options = AnimationOptions {
-            times,
-            size,
-            format,
-            hold: hold.unwrap_or_else(|| default_hold(scene)),
-            loops: loops.filter(|&n| n > 0),
-            quality: quality.unwrap_or(rotviz::output::DEFAULT_QUALITY),
-            deadline: None,
+        let request = RenderRequest {
+            frames,
+            fps,
+            size: Some(size),
+            hold,
+            loops,
+            quality,
+            ..Default::default()
         };
-        let motion = self.motion()?;
-        let bytes = py
-            .detach(|| {
-                with_renderer(scene.figure.msaa_request(), |r| {
-                    let mut out = Vec::new();
-                    render_animation(scene, motion, r, &options, &mut out, &mut |_, _| {})
-                        .map(|_| out)
-                        .map_err(|e| e.to_string())
-                })
-            })
-            .map_err(runtime)?;
-        Ok(PyBytes::new(py, &bytes))
+        let plan = self.plan(request, format)?;
+        self.bytes(py, &plan)
     }
 }
 

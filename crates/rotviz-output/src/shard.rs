@@ -28,6 +28,14 @@ impl Shard {
         (index >= 1 && index <= count && count <= MAX_SHARDS).then_some(Shard { index, count })
     }
 
+    /// `--shard`'s value: `I/N`, or `auto` for the scheduler's variables (read by `var`).
+    pub fn from_flag(text: &str, var: &dyn Fn(&str) -> Option<String>) -> Result<Shard, String> {
+        match text {
+            "auto" => Shard::from_env(var),
+            text => Shard::parse(text),
+        }
+    }
+
     /// The shard the scheduler says this process is (`--shard auto`), from its variables:
     /// `ROTVIZ_SHARD=I/N`; Kubernetes' `JOB_COMPLETION_INDEX` (0-based) with the count in
     /// `ROTVIZ_SHARD_COUNT` (Kubernetes does not expose it); Slurm's `SLURM_ARRAY_TASK_ID`

@@ -1,6 +1,232 @@
-//! rotviz's front door: a scene and a request, drawn frame by frame by a backend (the wgpu
-//! raster or the vector one) into a sink (a folder, a file, standard output, memory).
+//! rotviz's front door: a scene and a request, drawn frame by frame by a backend (wgpu's
+//! raster, or the vector one for SVG and PDF) into a sink (a folder of PNG frames, a file,
+//! standard output, memory).
+//!
+//! ```no_run
+//! use rotviz_pipeline::{Format, Pipeline, RenderRequest, Sink, preset};
+//!
+//! let pipeline = Pipeline::new(preset("heavy-top")?);
+//! let request = RenderRequest { frames: Some(60), size: Some([640, 360]), ..Default::default() };
+//! let plan = pipeline.plan(&request, Some(Format::Mp4))?;
+//! pipeline.render(&plan, &Sink::File("top.mp4".into()), None)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Everything goes one way: the [`RenderRequest`] is checked against the scene into a
+//! [`Plan`]; [`Pipeline::render`] builds each instant's `Frame` (rotviz-core), draws it with
+//! the backend its format needs (rotviz-raster for PNG and animations, rotviz-vector for SVG
+//! and PDF) and hands it to the sink (rotviz-output's writers). The command line, `rotviz
+//! serve`, `rotviz assemble` and the Python package all come through here.
 
-pub mod job;
+#![warn(missing_docs)]
+
+mod animation;
+mod draw;
+mod error;
+mod picture;
 pub mod request;
+mod sequence;
 pub mod shard;
+mod sink;
+
+use std::sync::OnceLock;
+
+use rotviz_core::dynamics::Motion;
+use rotviz_core::figure::Figure;
+
+pub use animation::{AnimationOptions, default_hold};
+pub use draw::Deadline;
+pub use error::JobError;
+pub use picture::SHEET_GUTTER;
+pub use request::{
+    Plan, PlotRequest, Product, RenderRequest, RequestError, Spelling, VectorOptions,
+};
+pub use rotviz_core::scene::{Preset, Scene, SceneError, preset, presets};
+pub use rotviz_output::{FileManifest, Format, Shard};
+pub use rotviz_raster::{Backend, Image, RenderError};
+pub use sink::{Rendered, Sink};
+
+/// An open graphics adapter: the device, its pipelines and targets, which draw every raster
+/// output. Opening one takes tens of milliseconds; keep it for many renders.
+pub struct Adapter {
+    renderer: rotviz_raster::Renderer,
+}
+
+impl Adapter {
+    /// Opens `backend`'s adapter, drawing with `samples` per pixel (`None`: 4 on a GPU, 1 on
+    /// a software adapter).
+    pub fn open(backend: Backend, samples: Option<u32>) -> Result<Adapter, RenderError> {
+        rotviz_raster::Renderer::new(backend, samples).map(|renderer| Adapter { renderer })
+    }
+
+    /// The adapter `ROTVIZ_BACKEND` names (auto: Vulkan, then GL).
+    pub fn from_env(samples: Option<u32>) -> Result<Adapter, RenderError> {
+        Adapter::open(Backend::from_env()?, samples)
+    }
+
+    /// Another drawer on the same device, for another thread: pipelines shared, its own
+    /// targets and text.
+    pub fn sibling(&self) -> Adapter {
+        Adapter {
+            renderer: self.renderer.sibling(),
+        }
+    }
+
+    /// A drawer on the same device with another sample count.
+    pub fn with_samples(&self, samples: u32) -> Adapter {
+        Adapter {
+            renderer: self.renderer.with_samples(samples),
+        }
+    }
+
+    /// The adapter's name, driver and API, as manifests record it.
+    pub fn description(&self) -> String {
+        self.renderer.adapter_description()
+    }
+
+    /// The graphics API: "vulkan" or "gl".
+    pub fn backend_name(&self) -> String {
+        self.renderer.backend_name()
+    }
+
+    /// Samples per pixel.
+    pub fn samples(&self) -> u32 {
+        self.renderer.samples()
+    }
+}
+
+/// A scene ready to render: the scene, and its motion, built on first use (the heavy top's
+/// integration included) and kept.
+pub struct Pipeline {
+    scene: Scene,
+    motion: OnceLock<Result<Motion, SceneError>>,
+}
+
+impl Pipeline {
+    /// A pipeline for `scene` (from [`Scene::from_path`], [`Scene::parse`] or [`preset`]).
+    pub fn new(scene: Scene) -> Pipeline {
+        Pipeline {
+            scene,
+            motion: OnceLock::new(),
+        }
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The scene's motion, built the first time it is asked for.
+    pub fn motion(&self) -> Result<&Motion, SceneError> {
+        self.motion
+            .get_or_init(|| self.scene.build_motion())
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    /// Checks `request` against the scene for output in `format` (`None`: a folder of PNG
+    /// frames) and says what to draw.
+    pub fn plan(
+        &self,
+        request: &RenderRequest,
+        format: Option<Format>,
+    ) -> Result<Plan, RequestError> {
+        request.plan(&self.scene, format)
+    }
+
+    /// Checks a plot's request against the scene for output in `format` (PNG, SVG, PDF).
+    pub fn plan_plot(&self, request: &PlotRequest, format: Format) -> Result<Plan, RequestError> {
+        request.plan(&self.scene, format)
+    }
+
+    /// Checks that the camera shows something at the plan's size, before an adapter is
+    /// opened.
+    pub fn check_view(&self, plan: &Plan) -> Result<(), JobError> {
+        if matches!(plan.product, Product::Plot { .. }) {
+            return Ok(());
+        }
+        picture::sized_figure(&self.scene, self.motion()?, plan.size).map(|_| ())
+    }
+
+    /// One sentence when the view makes labels pile up or an arc lie edge-on over what the
+    /// plan shows, with a better view; `None` when the view reads well (or was chosen
+    /// automatically, which is the most readable found).
+    pub fn view_warning(&self, plan: &Plan) -> Result<Option<String>, JobError> {
+        if self.scene.figure.auto_view || matches!(plan.product, Product::Plot { .. }) {
+            return Ok(None);
+        }
+        let motion = self.motion()?;
+        let figure = Figure::sized(&self.scene, motion, plan.size);
+        let span = match plan.product {
+            Product::Still(t) => (t, t),
+            _ => (0.0, self.scene.duration),
+        };
+        let report = figure.view_report(motion, span);
+        if report.problems.is_empty() {
+            return Ok(None);
+        }
+        let (az, el) = figure.view_angles();
+        let advice = match report.suggestion {
+            Some((saz, sel)) => {
+                format!("; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} (or --auto-view)")
+            }
+            None => String::new(),
+        };
+        Ok(Some(format!(
+            "from azimuth {az:.0}°, elevation {el:.0}°, {}{advice}",
+            report.problems.join(", and ")
+        )))
+    }
+
+    /// Whether drawing `plan` needs a graphics adapter (everything but SVG and PDF does).
+    pub fn needs_adapter(plan: &Plan) -> bool {
+        !plan.format.is_some_and(Format::is_vector)
+    }
+
+    /// Renders `plan` into `sink`. Raster output is drawn by `adapter`, or by one opened for
+    /// the purpose (`ROTVIZ_BACKEND`, the plan's samples) when it is `None`.
+    pub fn render(
+        &self,
+        plan: &Plan,
+        sink: &Sink,
+        adapter: Option<&mut Adapter>,
+    ) -> Result<Rendered, JobError> {
+        self.render_with(plan, sink, adapter, &mut |_, _| {}, None)
+    }
+
+    /// [`render`](Self::render), calling `progress(done, total)` as frames finish and stopping
+    /// between frames once `deadline` passes ([`JobError::TimedOut`]).
+    pub fn render_with(
+        &self,
+        plan: &Plan,
+        sink: &Sink,
+        adapter: Option<&mut Adapter>,
+        progress: &mut dyn FnMut(u64, u64),
+        deadline: Option<Deadline>,
+    ) -> Result<Rendered, JobError> {
+        let motion = self.motion()?;
+        let mut opened = None;
+        let adapter = match adapter {
+            Some(adapter) => Some(adapter),
+            None if Self::needs_adapter(plan) => {
+                Some(opened.insert(Adapter::from_env(plan.samples)?))
+            }
+            None => None,
+        };
+        let renderer = adapter.map(|a| &mut a.renderer);
+        sink::run(
+            &self.scene,
+            motion,
+            renderer,
+            plan,
+            sink,
+            deadline,
+            progress,
+        )
+    }
+
+    /// The instant `t` at `size` as RGBA8 pixels, exactly as a still PNG holds them.
+    pub fn image(&self, t: f64, size: [u32; 2], adapter: &mut Adapter) -> Result<Image, JobError> {
+        picture::render_image(&self.scene, self.motion()?, &mut adapter.renderer, t, size)
+    }
+}

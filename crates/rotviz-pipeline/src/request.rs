@@ -1,51 +1,103 @@
 //! What a caller asks of a scene besides the scene itself — the command line's flags, the
-//! service's query — checked once, the same way for both, into a [`Plan`] the job runs.
+//! service's query, the Python keywords — checked once, the same way for all, into a [`Plan`]
+//! that the pipeline runs.
 
-use crate::job::{AnimationOptions, Product, SHEET_GUTTER, VectorOptions, default_hold};
-use rotviz_core::scene::{FrameTimes, MAX_IMAGE_SIDE, Scene};
+use std::path::Path;
+
+use rotviz_core::scene::{FrameTimes, MAX_IMAGE_SIDE, Scene, Series};
 use rotviz_output::{DEFAULT_QUALITY, Format};
 
-/// The knobs of one render. `None` takes the scene's own setting or the default.
-#[derive(Debug, Clone, Default, PartialEq)]
+use crate::animation::{AnimationOptions, default_hold};
+use crate::picture::SHEET_GUTTER;
+
+/// The knobs of one render. `None` takes the scene's own setting or the default. The doc
+/// comments are the command line's help (`rotviz render --help`).
+#[derive(Debug, Clone, Default, PartialEq, clap::Args)]
 pub struct RenderRequest {
-    /// One frame at this time (seconds).
+    /// Render one frame at time T (seconds) instead of the sequence
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub still: Option<f64>,
-    /// A contact sheet of COLS×ROWS tiles instead.
+    /// A contact sheet instead: COLSxROWS frames evenly spanning the motion in one PNG, each
+    /// tile --size (default 640 pixels wide) and captioned with its time (and φ θ ψ)
+    #[arg(long, value_name = "CxR", value_parser = parse_grid, conflicts_with = "still")]
     pub sheet: Option<[u32; 2]>,
-    /// Frames spanning the duration (animations and sequences).
+    /// Render N frames spanning the scene's duration, first and last frame included
+    #[arg(long, value_name = "N")]
     pub frames: Option<u64>,
-    /// Frames per second (animations and sequences).
+    /// Frames per second (frame k at t = k / fps)
+    #[arg(long, value_name = "F")]
     pub fps: Option<f64>,
-    /// The image (or a sheet's tile) size.
+    /// Image size, e.g. 1280x720
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<[u32; 2]>,
-    /// Multiplies the size, keeping the figure (a device-pixel ratio).
+    /// Multiply the image size, keeping the figure: line widths and text scale with it (a
+    /// device-pixel ratio; --size 1920x1080 --scale 2 is the 1080p figure at 4K)
+    #[arg(long, value_name = "S")]
     pub scale: Option<f64>,
-    /// Seconds the last frame of an animation is held.
+    /// Seconds the last frame of an animation is held before it loops (default 1 for sweeps,
+    /// 0 otherwise)
+    #[arg(long, value_name = "S")]
     pub hold: Option<f64>,
-    /// Plays of an APNG or GIF; 0 or `None` loops forever.
+    /// Plays of an APNG or GIF before it stops (default 0: forever)
+    #[arg(long = "loop", value_name = "N")]
     pub loops: Option<u16>,
-    /// Video quality 0–100.
+    /// Video quality for .mp4/.webm/.mov, 0 (smallest) to 100 (near lossless); default 65
+    #[arg(long, value_name = "Q", value_parser = clap::value_parser!(u8).range(0..=100))]
     pub quality: Option<u8>,
-    /// SVG and PDF: glyph outlines instead of text.
+    /// For .svg and .pdf: glyph outlines instead of text (for tools that lack DejaVu Sans;
+    /// the text is then no longer searchable)
+    #[arg(long)]
     pub text_as_paths: bool,
-    /// Samples per pixel, 1 or 4.
+    /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
+    /// adapter, where lines and text are anti-aliased without it)
+    #[arg(long, value_name = "N")]
     pub msaa: Option<u32>,
     /// How messages name the knobs.
+    #[arg(skip)]
     pub spelling: Spelling,
+}
+
+/// What one render makes.
+#[derive(Debug, Clone)]
+pub enum Product {
+    /// One frame at time t.
+    Still(f64),
+    /// A contact sheet of COLS×ROWS tiles.
+    Sheet([u32; 2]),
+    /// Every frame: a PNG sequence (into a folder) or an animation file.
+    Frames {
+        /// Which frames, and how the animation plays.
+        animation: AnimationOptions,
+    },
+    /// The time series of the run as a figure of their own (`rotviz plot`).
+    Plot {
+        /// The series, one panel each, top to bottom.
+        series: Vec<Series>,
+    },
+}
+
+/// How vector output (SVG, PDF) is written.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct VectorOptions {
+    /// Glyph outlines instead of text, for tools that lack the font.
+    pub text_as_paths: bool,
 }
 
 /// How a request's knobs are named in its messages: `--hold` on the command line, `hold` in
 /// a service's query.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum Spelling {
+    /// `--hold`.
     #[default]
     Flags,
+    /// `hold`.
     Query,
 }
 
 /// Why a request cannot be run: a value that makes no sense, or work over a limit.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RequestError {
+    /// A value that makes no sense, or one that changes nothing here.
     #[error("{0}")]
     Invalid(String),
     /// Well formed, but more work than the scene's limits allow.
@@ -56,7 +108,10 @@ pub enum RequestError {
 /// A checked request: what to draw, at which size, with which samples.
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// What to draw.
     pub product: Product,
+    /// The file's format; `None` for a folder of PNG frames.
+    pub format: Option<Format>,
     /// The image size (a sheet's tile size for sheets).
     pub size: [u32; 2],
     /// Frames drawn: 1 for a still, the tiles of a sheet, the sequence's otherwise.
@@ -64,6 +119,7 @@ pub struct Plan {
     /// Samples per pixel asked for (the request's, else the scene's), `None` to let the
     /// renderer choose.
     pub samples: Option<u32>,
+    /// How SVG and PDF are written.
     pub vector: VectorOptions,
 }
 
@@ -148,8 +204,6 @@ impl RenderRequest {
             (Some(t), _) => Product::Still(t),
             (None, Some(grid)) => Product::Sheet(grid),
             (None, None) => Product::Frames {
-                resume: false,
-                shard: None,
                 animation: AnimationOptions {
                     times,
                     size,
@@ -163,6 +217,7 @@ impl RenderRequest {
         };
         Ok(Plan {
             product,
+            format,
             size,
             frames,
             samples: self.msaa.or(scene.figure.msaa_request()),
@@ -243,6 +298,74 @@ fn scaled_size(size: [u32; 2], scale: Option<f64>, knob: &str) -> Result<[u32; 2
         ));
     }
     Ok([w as u32, h as u32])
+}
+
+/// The knobs of a plot (`rotviz plot`): a figure of the run's time series alone. The doc
+/// comments are the command line's help.
+#[derive(Debug, Clone, Default, PartialEq, clap::Args)]
+pub struct PlotRequest {
+    /// Comma-separated: omega, energy, euler, euler_parameters, cayley_klein
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub series: Option<Vec<String>>,
+    /// Image size (default 1280 wide, 250 high per series)
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<[u32; 2]>,
+    /// Text as glyph outlines in SVG or PDF, for tools without DejaVu Sans
+    #[arg(long)]
+    pub text_as_paths: bool,
+}
+
+impl PlotRequest {
+    /// The plot of `scene` in `format` (PNG, SVG or PDF): the series asked for, else the
+    /// scene's `[figure.panels]` series, else ω and the energy; 1280 pixels wide and 250 high
+    /// per series unless a size is given.
+    pub fn plan(&self, scene: &Scene, format: Format) -> Result<Plan, RequestError> {
+        if !matches!(format, Format::Png | Format::Svg | Format::Pdf) {
+            return Err(RequestError::Invalid(format!(
+                "a plot is one figure: png, svg or pdf, not {format:?}"
+            )));
+        }
+        let series = match &self.series {
+            Some(names) => Series::parse_list(names)
+                .map_err(|e| RequestError::Invalid(format!("--series: {e}")))?,
+            None => scene
+                .figure
+                .panels
+                .as_ref()
+                .map_or(vec![Series::Omega, Series::Energy], |p| p.series.clone()),
+        };
+        let size = self
+            .size
+            .unwrap_or([1280, (250 * series.len() as u32).clamp(300, 1400)]);
+        Ok(Plan {
+            product: Product::Plot { series },
+            format: Some(format),
+            size,
+            frames: 1,
+            samples: None,
+            vector: VectorOptions {
+                text_as_paths: self.text_as_paths,
+            },
+        })
+    }
+}
+
+/// A plot's format: `--format` if given, else the extension of `--out` (`-`, standard output,
+/// needs `--format`).
+pub fn plot_format(out: &Path, format: Option<&str>) -> Result<Format, String> {
+    if let Some(f) = format {
+        return f.parse();
+    }
+    if out.as_os_str() == "-" {
+        return Err("--out - needs --format png, svg or pdf".into());
+    }
+    match out.extension() {
+        Some(ext) => ext.to_string_lossy().to_ascii_lowercase().parse(),
+        None => Err(format!(
+            "--out {}: give the file an extension (.png, .svg, .pdf) or --format",
+            out.display()
+        )),
+    }
 }
 
 /// The last frame's hold of an animation: 0 to an hour. `name` is the knob as the caller spells it.

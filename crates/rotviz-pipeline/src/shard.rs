@@ -19,9 +19,12 @@ pub enum AssembleError {
     /// A frame missing or not what its shard recorded: exit 1.
     #[error("{0}")]
     Incomplete(String),
+    /// A file of the folder could not be read or written: exit 2.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// What went wrong.
         source: std::io::Error,
     },
 }
@@ -161,9 +164,13 @@ pub fn assemble(dir: &Path) -> Result<Manifest, AssembleError> {
 /// How `assemble` encodes the frames into one animation file.
 #[derive(Debug, Clone, Copy)]
 pub struct Encoding {
+    /// An animation format: APNG, GIF, MP4, WebM, MOV.
     pub format: rotviz_output::Format,
+    /// Seconds the last frame is held before the loop restarts.
     pub hold: f64,
+    /// Plays of an APNG or GIF before it stops; `None` loops forever.
     pub loops: Option<u16>,
+    /// Video quality 0–100.
     pub quality: u8,
 }
 

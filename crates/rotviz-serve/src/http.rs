@@ -16,9 +16,9 @@ use tokio::sync::oneshot;
 
 use super::workers::Job;
 use super::{Failure, Rendered, Service, log_line};
-use rotviz_core::scene::{Limits, Scene, presets};
-use rotviz_output::Format;
+use rotviz_core::scene::Limits;
 use rotviz_pipeline::request::{Plan, RenderRequest, RequestError, Spelling};
+use rotviz_pipeline::{Format, Pipeline, Scene, presets};
 
 pub(crate) fn router(service: Arc<Service>) -> Router {
     Router::new()
@@ -256,7 +256,7 @@ fn cache_key(service: &Service, scene: &Scene, plan: &Plan, format: Format) -> S
         hash.update((part.len() as u64).to_le_bytes());
         hash.update(part.as_bytes());
     }
-    rotviz_output::sequence::hex(&hash.finalize())
+    format!("{:x}", hash.finalize())
 }
 
 /// Everything a render request is checked for before it takes a worker.
@@ -318,7 +318,7 @@ fn prepare(
         })?;
     let o = &service.options;
     let pixels = match plan.product {
-        rotviz_pipeline::job::Product::Sheet([c, r]) => {
+        rotviz_pipeline::Product::Sheet([c, r]) => {
             plan.size[0] as u64 * plan.size[1] as u64 * c as u64 * r as u64
         }
         _ => plan.size[0] as u64 * plan.size[1] as u64,
@@ -414,9 +414,8 @@ async fn render_inner(
     service.metrics.cache_misses.inc();
     let (reply, answer_rx) = oneshot::channel();
     let job = Job {
-        scene,
+        pipeline: Pipeline::new(scene),
         plan,
-        format,
         reply,
     };
     if service.pool.try_submit(job, &service.metrics).is_err() {

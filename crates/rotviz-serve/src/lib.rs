@@ -1,7 +1,7 @@
 //! `rotviz serve`: the pipeline as an HTTP service. Around the pipeline, not inside it: a
 //! request becomes the same [`RenderRequest`](rotviz_pipeline::request::RenderRequest) and
 //! [`Plan`](rotviz_pipeline::request::Plan) as a command line, rendered to memory by
-//! [`render_bytes`](rotviz_pipeline::job::render_bytes) on a worker that shares the one device.
+//! [`Pipeline::render`](rotviz_pipeline::Pipeline::render) into memory on a worker that shares the one device.
 //!
 //! Routes: `POST /v1/render`, `GET /v1/presets`, `GET /v1/presets/{name}`, `GET /healthz`,
 //! `GET /metrics`. See the README's "rotviz as a service".
@@ -15,10 +15,7 @@ use std::net::SocketAddr;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use rotviz_core::scene::SceneError;
-use rotviz_output::FileManifest;
-use rotviz_pipeline::job::JobError;
-use rotviz_raster::{Backend, RenderError, Renderer};
+use rotviz_pipeline::{Adapter, Backend, FileManifest, JobError, RenderError, SceneError};
 
 /// How the service runs; each limit is a `rotviz serve` flag.
 #[derive(Debug, Clone)]
@@ -213,17 +210,17 @@ pub fn run(options: ServeOptions, on_listening: &dyn Fn(SocketAddr, &str)) -> Re
             options.shutdown_grace
         ));
     }
-    let renderer = Renderer::new(options.backend, None).map_err(|e| e.to_string())?;
-    let adapter = renderer.adapter_description();
+    let opened = Adapter::open(options.backend, None).map_err(|e| e.to_string())?;
+    let adapter = opened.description();
     let metrics = Arc::new(metrics::Metrics::new());
     let pool = workers::Pool::start(
-        &renderer,
+        &opened,
         options.workers,
         options.queue,
         options.max_seconds,
         metrics.clone(),
     );
-    drop(renderer);
+    drop(opened);
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .thread_name("rotviz-http")

@@ -12,17 +12,12 @@ use tokio::sync::oneshot;
 
 use super::metrics::Metrics;
 use super::{Failure, Rendered};
-use rotviz_core::scene::Scene;
-use rotviz_output::Format;
-use rotviz_pipeline::job::{Deadline, JobError, render_bytes};
-use rotviz_pipeline::request::Plan;
-use rotviz_raster::Renderer;
+use rotviz_pipeline::{Adapter, Deadline, JobError, Pipeline, Plan, Sink};
 
 /// One render to do, and where its answer goes.
 pub(crate) struct Job {
-    pub scene: Scene,
+    pub pipeline: Pipeline,
     pub plan: Plan,
-    pub format: Format,
     pub reply: oneshot::Sender<Result<Rendered, Failure>>,
 }
 
@@ -40,7 +35,7 @@ impl Pool {
     /// Starts `workers` threads, each on a sibling of `renderer`, with room for `queue` waiting
     /// jobs; a job runs for at most `max_seconds` (checked between frames).
     pub(crate) fn start(
-        renderer: &Renderer,
+        adapter: &Adapter,
         workers: usize,
         queue: usize,
         max_seconds: f64,
@@ -50,12 +45,12 @@ impl Pool {
         let receiver = Arc::new(Mutex::new(receiver));
         let threads = (0..workers)
             .map(|n| {
-                let renderer = renderer.sibling();
+                let adapter = adapter.sibling();
                 let receiver = receiver.clone();
                 let metrics = metrics.clone();
                 std::thread::Builder::new()
                     .name(format!("rotviz-render-{n}"))
-                    .spawn(move || work(renderer, &receiver, max_seconds, &metrics))
+                    .spawn(move || work(adapter, &receiver, max_seconds, &metrics))
                     .expect("a render thread")
             })
             .collect();
@@ -89,11 +84,11 @@ impl Pool {
     }
 }
 
-fn work(base: Renderer, receiver: &Mutex<Receiver<Job>>, max_seconds: f64, metrics: &Metrics) {
+fn work(base: Adapter, receiver: &Mutex<Receiver<Job>>, max_seconds: f64, metrics: &Metrics) {
     // Pipelines for the other sample count are built on the same device when a scene asks.
-    let mut renderers: HashMap<u32, Renderer> = HashMap::new();
+    let mut adapters: HashMap<u32, Adapter> = HashMap::new();
     let base_samples = base.samples();
-    renderers.insert(base_samples, base);
+    adapters.insert(base_samples, base);
     loop {
         let next = receiver
             .lock()
@@ -107,15 +102,15 @@ fn work(base: Renderer, receiver: &Mutex<Receiver<Job>>, max_seconds: f64, metri
         }
         metrics.in_flight.inc();
         let samples = job.plan.samples.unwrap_or(base_samples);
-        if !renderers.contains_key(&samples) {
-            let other = renderers[&base_samples].with_samples(samples);
-            renderers.insert(samples, other);
+        if !adapters.contains_key(&samples) {
+            let other = adapters[&base_samples].with_samples(samples);
+            adapters.insert(samples, other);
         }
-        let renderer = renderers.get_mut(&samples).expect("just made");
+        let adapter = adapters.get_mut(&samples).expect("just made");
         let started = Instant::now();
         // A panic is a bug, not the client's fault: it answers 500 and the worker lives on.
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            render(&job, renderer, Deadline::after(max_seconds))
+            render(&job, adapter, Deadline::after(max_seconds))
         }))
         .unwrap_or_else(|_| {
             Err(Failure::internal(
@@ -134,11 +129,9 @@ fn work(base: Renderer, receiver: &Mutex<Receiver<Job>>, max_seconds: f64, metri
     }
 }
 
-fn render(job: &Job, renderer: &mut Renderer, deadline: Deadline) -> Result<Rendered, Failure> {
-    let motion = job
-        .scene
-        .build_motion()
-        .map_err(|e| Failure::bad_scene(&e))?;
+fn render(job: &Job, adapter: &mut Adapter, deadline: Deadline) -> Result<Rendered, Failure> {
+    let pipeline = &job.pipeline;
+    pipeline.motion().map_err(|e| Failure::bad_scene(&e))?;
     // Building the motion (the heavy top's integration) counts against the time allowed.
     if Instant::now() >= deadline.at {
         return Err(Failure::from_job(JobError::TimedOut {
@@ -147,16 +140,15 @@ fn render(job: &Job, renderer: &mut Renderer, deadline: Deadline) -> Result<Rend
             seconds: deadline.seconds,
         }));
     }
-    let (bytes, manifest) = render_bytes(
-        &job.scene,
-        &motion,
-        (!job.format.is_vector()).then_some(renderer),
-        &job.plan.product,
-        job.plan.size,
-        job.format,
-        job.plan.vector,
-        Some(deadline),
-    )
-    .map_err(Failure::from_job)?;
-    Ok(Rendered::new(bytes, manifest))
+    let rendered = pipeline
+        .render_with(
+            &job.plan,
+            &Sink::Memory,
+            Some(adapter),
+            &mut |_, _| {},
+            Some(deadline),
+        )
+        .map_err(Failure::from_job)?;
+    let manifest = rendered.manifest.expect("a file's facts");
+    Ok(Rendered::new(rendered.bytes, manifest))
 }

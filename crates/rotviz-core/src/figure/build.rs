@@ -275,7 +275,14 @@ struct ViewPart {
 }
 
 impl Figure {
+    /// The figure of `scene` at its own output size.
     pub fn new(scene: &Scene, motion: &Motion) -> Self {
+        Self::sized(scene, motion, scene.output.size)
+    }
+
+    /// The figure of `scene` drawn at `size` pixels (the aspect and the pixel sizes follow it),
+    /// whatever the scene's own output size.
+    pub fn sized(scene: &Scene, motion: &Motion, size: [u32; 2]) -> Self {
         let body_offset = match scene.motion {
             MotionSpec::HeavyTop { com_distance, .. } => DVec3::Z * com_distance,
             _ => DVec3::ZERO,
@@ -292,7 +299,7 @@ impl Figure {
             max_l = max_l.max(s.angular_momentum.length());
         }
         let scale = |m: f64| if m > 0.0 { 0.95 * space_axis / m } else { 0.0 };
-        let aspect = scene.output.size[0] as f64 / scene.output.size[1] as f64;
+        let aspect = size[0] as f64 / size[1] as f64;
         let mut figure = Self {
             spec: scene.figure.clone(),
             motion_type: scene.motion.clone(),
@@ -304,7 +311,7 @@ impl Figure {
             omega_scale: scale(max_omega),
             momentum_scale: scale(max_l),
             aspect,
-            height: scene.output.size[1],
+            height: size[1],
             camera: camera_for(&scene.figure, space_axis, aspect),
             panels: None,
             velocity_scale: 0.0,
@@ -346,18 +353,18 @@ impl Figure {
             figure.camera = camera_for(&figure.spec, figure.space_axis, figure.aspect);
         }
         if !scene.figure.views.is_empty() {
-            figure.lay_out_views(scene);
+            figure.lay_out_views(scene, size);
         }
         figure
     }
 
     /// `[[figure.views]]`: a figure for each view, in a cell of a grid, all seen by one camera
     /// (the same viewpoint for each, so that they compare), which is fitted to the grid.
-    fn lay_out_views(&mut self, scene: &Scene) {
+    fn lay_out_views(&mut self, scene: &Scene, size: [u32; 2]) {
         let n = scene.figure.views.len() as u32;
         let columns = scene.figure.views_per_row.clamp(1, n);
         let rows = n.div_ceil(columns);
-        let [width, height] = scene.output.size;
+        let [width, height] = size;
         let cell = [(width / columns).max(1), (height / rows).max(1)];
         let easing = match &scene.motion {
             MotionSpec::Rotations { easing, .. } => *easing,

@@ -368,6 +368,19 @@ impl Scene {
         self.check_run(self.frame_count, self.output.size)
     }
 
+    /// Lets the figure choose its azimuth and elevation (`--auto-view`, as
+    /// `figure.view = "auto"`); refused where `figure.eye` places the eye itself.
+    pub fn use_auto_view(&mut self) -> Result<(), String> {
+        if self.figure.eye.is_some() {
+            return Err(format!(
+                "--auto-view chooses the azimuth and elevation; {} places the eye with `figure.eye`",
+                self.origin
+            ));
+        }
+        self.figure.auto_view = true;
+        Ok(())
+    }
+
     /// The scene's own frame times (its fps over its duration).
     pub fn frame_times(&self) -> FrameTimes {
         FrameTimes::at_fps(self.duration, self.output.fps)

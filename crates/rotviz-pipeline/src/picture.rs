@@ -1,0 +1,261 @@
+//! One picture: a still, a contact sheet or a plot, drawn by the raster or the vector backend.
+
+use rotviz_core::dynamics::Motion;
+use rotviz_core::figure::{Figure, Frame};
+use rotviz_core::scene::{FrameTimes, Scene};
+use rotviz_core::timings::{Stage, time};
+use rotviz_output::sequence::{encode_png, sha256_hex};
+use rotviz_output::{FileManifest, Format};
+use rotviz_raster::{DrawnImage, Image, Renderer};
+
+use crate::JobError;
+use crate::animation::file_manifest_of;
+use crate::draw::{Deadline, draw_frames};
+use crate::request::{Plan, Product, VectorOptions};
+
+/// Renders one instant to memory.
+pub(crate) fn render_image(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    t: f64,
+    size: [u32; 2],
+) -> Result<Image, JobError> {
+    use rotviz_core::timings::{Stage, time};
+    let figure = sized_figure(scene, motion, size)?;
+    let frame = time(Stage::FigureBuild, || figure.frame(motion, t));
+    let pending = time(Stage::Submit, || renderer.submit(&frame, size[0], size[1]))?;
+    Ok(time(Stage::Readback, || renderer.collect(pending))?)
+}
+
+/// A contact sheet: `cols`×`rows` frames evenly spanning the motion (first and last
+/// included), each `tile` pixels, row by row, each captioned with its time (and, for motions
+/// given by Euler angles, φ θ ψ), with a thin gutter between tiles.
+pub(crate) fn render_sheet(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    grid: [u32; 2],
+    tile: [u32; 2],
+    deadline: Option<Deadline>,
+) -> Result<Image, JobError> {
+    let [cols, rows] = grid;
+    let figure = sized_figure(scene, motion, tile)?;
+    let count = cols as u64 * rows as u64;
+    let times = FrameTimes::spanning(scene.duration, count, scene.output.fps);
+    let gutter = SHEET_GUTTER;
+    let width = cols * tile[0] + (cols - 1) * gutter;
+    let height = rows * tile[1] + (rows - 1) * gutter;
+    let mut sheet = Image {
+        width,
+        height,
+        pixels: [0xd0, 0xd0, 0xd0, 0xff].repeat(width as usize * height as usize),
+    };
+    let mut each = |k: u64, _t: f64, image: DrawnImage| -> Result<(), JobError> {
+        let image = image.into_image();
+        let (col, row) = ((k % cols as u64) as u32, (k / cols as u64) as u32);
+        let (x0, y0) = (col * (tile[0] + gutter), row * (tile[1] + gutter));
+        let row_bytes = tile[0] as usize * 4;
+        for y in 0..tile[1] as usize {
+            let from = &image.pixels[y * row_bytes..][..row_bytes];
+            let at = ((y0 as usize + y) * width as usize + x0 as usize) * 4;
+            sheet.pixels[at..at + row_bytes].copy_from_slice(from);
+        }
+        Ok(())
+    };
+    let mut frame_at = |_: u64, t: f64| sheet_tile(&figure, motion, t);
+    draw_frames(
+        renderer,
+        &mut frame_at,
+        &times,
+        tile,
+        0..count,
+        deadline,
+        &mut each,
+    )?;
+    Ok(sheet)
+}
+
+/// A contact sheet's tile at t: its own frame with its caption, drawn like any other.
+fn sheet_tile(figure: &Figure, motion: &Motion, t: f64) -> Frame {
+    use rotviz_core::figure::Caption;
+    let mut frame = figure.frame(motion, t);
+    frame.captions.push(Caption {
+        text: figure.instant_caption(motion, t),
+        position: [14.0, 10.0],
+        color: figure.ink(),
+        size: 26.0,
+    });
+    frame
+}
+
+/// The time series of a run as a figure of their own (`rotviz plot`), as PNG (drawn by
+/// `renderer`), SVG or PDF bytes.
+pub(crate) fn render_plot(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: Option<&mut Renderer>,
+    series: &[rotviz_core::scene::Series],
+    size: [u32; 2],
+    format: Format,
+    options: VectorOptions,
+) -> Result<Vec<u8>, JobError> {
+    let frame = Figure::sized(scene, motion, size).plot_frame(motion, series, scene.duration);
+    match format {
+        Format::Svg | Format::Pdf => vector_bytes(
+            rotviz_vector::frame_svg(&frame, size[0], size[1]),
+            format,
+            options,
+        ),
+        _ => {
+            let renderer = renderer.ok_or(JobError::NoRenderer)?;
+            let image = renderer.render(&frame, size[0], size[1])?;
+            rotviz_output::sequence::encode_png(&image).map_err(|source| JobError::Encode {
+                format: "PNG",
+                source,
+            })
+        }
+    }
+}
+
+/// A still or a contact sheet drawn by the vector backend, as SVG or PDF bytes.
+pub(crate) fn render_vector(
+    scene: &Scene,
+    motion: &Motion,
+    product: &Product,
+    size: [u32; 2],
+    format: Format,
+    options: VectorOptions,
+) -> Result<Vec<u8>, JobError> {
+    let started = std::time::Instant::now();
+    let figure = sized_figure(scene, motion, size)?;
+    let svg = match product {
+        Product::Still(t) => rotviz_vector::frame_svg(&figure.frame(motion, *t), size[0], size[1]),
+        Product::Sheet([cols, rows]) => {
+            let count = *cols as u64 * *rows as u64;
+            let times = FrameTimes::spanning(scene.duration, count, scene.output.fps);
+            let tiles: Vec<Frame> = (0..count)
+                .map(|k| sheet_tile(&figure, motion, times.time(k)))
+                .collect();
+            rotviz_vector::sheet_svg(&tiles, *cols, size, SHEET_GUTTER)
+        }
+        Product::Frames { .. } | Product::Plot { .. } => {
+            return Err(JobError::Sink(format!(
+                "a .{} file holds one figure: a still or a sheet",
+                format.name()
+            )));
+        }
+    };
+    let bytes = vector_bytes(svg, format, options)?;
+    rotviz_core::timings::record(rotviz_core::timings::Stage::Vector, started.elapsed());
+    Ok(bytes)
+}
+
+/// An SVG document as the bytes of `format`: the SVG itself (its text as outlines if asked), or
+/// a PDF made from it.
+fn vector_bytes(svg: String, format: Format, options: VectorOptions) -> Result<Vec<u8>, JobError> {
+    Ok(match format {
+        Format::Pdf => rotviz_vector::svg_to_pdf(&svg, options.text_as_paths)?,
+        _ if options.text_as_paths => rotviz_vector::svg_text_to_paths(&svg)?.into_bytes(),
+        _ => svg.into_bytes(),
+    })
+}
+
+/// A picture (a still, a sheet, a plot) in `format`, with the facts of its frames.
+/// `renderer` may be `None` for SVG and PDF.
+pub(crate) fn picture_bytes(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: Option<&mut Renderer>,
+    plan: &Plan,
+    format: Format,
+    deadline: Option<Deadline>,
+) -> Result<(Vec<u8>, FileManifest), JobError> {
+    let size = plan.size;
+    let times = match plan.product {
+        Product::Sheet([cols, rows]) => {
+            FrameTimes::spanning(scene.duration, cols as u64 * rows as u64, scene.output.fps)
+        }
+        _ => FrameTimes::spanning(scene.duration, 1, scene.output.fps),
+    };
+    let frame_times = match plan.product {
+        Product::Still(t) => vec![t],
+        _ => (0..times.count).map(|k| times.time(k)).collect(),
+    };
+    let (bytes, adapter, backend) = if format.is_vector() {
+        let bytes = match &plan.product {
+            Product::Plot { series } => {
+                render_plot(scene, motion, None, series, size, format, plan.vector)?
+            }
+            product => render_vector(scene, motion, product, size, format, plan.vector)?,
+        };
+        (bytes, "none (vector)".to_string(), "none".to_string())
+    } else {
+        let renderer = renderer.ok_or(JobError::NoRenderer)?;
+        let png = match &plan.product {
+            Product::Plot { series } => render_plot(
+                scene,
+                motion,
+                Some(&mut *renderer),
+                series,
+                size,
+                format,
+                plan.vector,
+            )?,
+            product => {
+                let image = match product {
+                    Product::Sheet(grid) => {
+                        render_sheet(scene, motion, renderer, *grid, size, deadline)?
+                    }
+                    Product::Still(t) => render_image(scene, motion, renderer, *t, size)?,
+                    Product::Frames { .. } | Product::Plot { .. } => {
+                        unreachable!("animations are streamed, plots drawn above")
+                    }
+                };
+                let png = time(Stage::Encode, || encode_png(&image));
+                png.map_err(|source| JobError::Encode {
+                    format: "png",
+                    source,
+                })?
+            }
+        };
+        (png, renderer.adapter_description(), renderer.backend_name())
+    };
+    let manifest = FileManifest {
+        adapter,
+        backend,
+        size,
+        fps: times.fps,
+        frame_count: frame_times.len() as u64,
+        frame_times,
+        bytes: bytes.len() as u64,
+        sha256: sha256_hex(&bytes),
+        ..file_manifest_of(scene, format)
+    };
+    Ok((bytes, manifest))
+}
+
+/// Pixels between the tiles of a contact sheet.
+pub const SHEET_GUTTER: u32 = 4;
+
+/// The figure of a scene drawn at `size`, unless its camera would show nothing.
+pub(crate) fn sized_figure(
+    scene: &Scene,
+    motion: &Motion,
+    size: [u32; 2],
+) -> Result<Figure, JobError> {
+    let figure = Figure::sized(scene, motion, size);
+    let first = figure.frame(motion, 0.0);
+    let problem = if first.meshes.is_empty() && first.lines.is_empty() && first.labels.is_empty() {
+        Some(
+            "nothing to draw: the box, the axes and every overlay are turned off in [figure]"
+                .into(),
+        )
+    } else {
+        figure.empty_view()
+    };
+    match problem {
+        Some(problem) => Err(JobError::EmptyView(format!("{}: {problem}", scene.origin))),
+        None => Ok(figure),
+    }
+}

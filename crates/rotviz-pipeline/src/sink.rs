@@ -1,0 +1,267 @@
+//! Where a render goes, and the one way there: every product, drawn by whichever backend its
+//! format needs, into a folder, a file, standard output or memory.
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use rotviz_core::dynamics::Motion;
+use rotviz_core::scene::Scene;
+use rotviz_output::{AtomicFile, Destination, FileManifest, Format, Shard, sidecar_path};
+use rotviz_raster::Renderer;
+
+use crate::JobError;
+use crate::animation::render_animation;
+use crate::draw::Deadline;
+use crate::picture::picture_bytes;
+use crate::request::{Plan, Product};
+use crate::sequence::{SequenceOptions, SequenceOutcome, render_sequence};
+
+/// Where a render goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Sink {
+    /// A folder of PNG frames (`frame_00000.png`, …) and `manifest.json`: a plan of every
+    /// frame with no format.
+    Folder {
+        /// The folder (made if missing).
+        dir: PathBuf,
+        /// Keep the intact frames of an earlier run with the same settings.
+        resume: bool,
+        /// Only this shard's block of frames, beside other shards in the same folder.
+        shard: Option<Shard>,
+    },
+    /// One file, written atomically; an animation gets a `FILE.json` sidecar of its facts.
+    File(PathBuf),
+    /// Standard output.
+    Stdout,
+    /// Bytes in memory, in [`Rendered::bytes`].
+    Memory,
+}
+
+impl Sink {
+    /// A folder of PNG frames, neither resumed nor sharded.
+    pub fn folder(dir: impl Into<PathBuf>) -> Sink {
+        Sink::Folder {
+            dir: dir.into(),
+            resume: false,
+            shard: None,
+        }
+    }
+
+    /// The sink `--out` and `--format` name (see [`destination`](rotviz_output::destination)),
+    /// and the format of its file (`None` for a folder). Resuming and sharding are about a
+    /// folder of frames: asked of a file, they are refused, since they would change nothing.
+    pub fn for_destination(
+        destination: Destination,
+        resume: bool,
+        shard: Option<Shard>,
+    ) -> Result<(Sink, Option<Format>), String> {
+        let (sink, format) = match destination {
+            Destination::Sequence(dir) => return Ok((Sink::Folder { dir, resume, shard }, None)),
+            Destination::File { path, format } => (Sink::File(path), format),
+            Destination::Stdout(format) => (Sink::Stdout, format),
+        };
+        for (given, flag) in [(shard.is_some(), "--shard"), (resume, "--resume")] {
+            if given {
+                return Err(format!(
+                    "{flag} is for PNG sequences (a folder); here it would change nothing"
+                ));
+            }
+        }
+        Ok((sink, Some(format)))
+    }
+
+    /// The path written, for a file or a folder.
+    pub fn path(&self) -> Option<&Path> {
+        match self {
+            Sink::Folder { dir, .. } => Some(dir),
+            Sink::File(path) => Some(path),
+            Sink::Stdout | Sink::Memory => None,
+        }
+    }
+}
+
+/// What a render made.
+#[derive(Debug, Clone, Default)]
+pub struct Rendered {
+    /// What was written, for a message: "120 frames to out/x", a path, "standard output".
+    pub summary: String,
+    /// The file's bytes, for [`Sink::Memory`] (empty otherwise).
+    pub bytes: Vec<u8>,
+    /// The file's facts (what an animation's sidecar records); `None` for a folder, whose
+    /// manifest is in the folder.
+    pub manifest: Option<FileManifest>,
+    /// Frames drawn; the rest of a folder's were kept from an earlier run.
+    pub drawn: u64,
+}
+
+/// Renders `plan` into `sink`. `renderer` may be `None` where the plan needs none (SVG, PDF).
+pub(crate) fn run(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: Option<&mut Renderer>,
+    plan: &Plan,
+    sink: &Sink,
+    deadline: Option<Deadline>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Rendered, JobError> {
+    let io_error = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| JobError::Io { path, source }
+    };
+    let Some(format) = plan.format else {
+        let Sink::Folder { dir, resume, shard } = sink else {
+            return Err(JobError::Sink(
+                "a plan without a format is a PNG sequence, written into a folder".into(),
+            ));
+        };
+        return sequence(
+            scene, motion, renderer, plan, dir, *resume, *shard, progress,
+        );
+    };
+    let file = |out: &mut dyn Write, path: &Path| {
+        one_file(
+            scene, motion, renderer, plan, format, out, path, deadline, progress,
+        )
+    };
+    match sink {
+        Sink::Folder { .. } => Err(JobError::Sink(format!(
+            "a .{} is one file, not a folder of frames",
+            format.name()
+        ))),
+        Sink::File(path) => {
+            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+                std::fs::create_dir_all(parent).map_err(io_error(parent))?;
+            }
+            // Made before anything is drawn, so that a path that cannot be written fails first.
+            let mut out = AtomicFile::create(path).map_err(io_error(path))?;
+            let manifest = file(&mut out, path)?;
+            out.commit().map_err(io_error(path))?;
+            if format.is_animation() {
+                let sidecar = sidecar_path(path);
+                let text = serde_json::to_string_pretty(&manifest).map_err(io::Error::other);
+                text.and_then(|text| {
+                    rotviz_output::write_atomically(&sidecar, |f| f.write_all(text.as_bytes()))
+                })
+                .map_err(io_error(&sidecar))?;
+            }
+            Ok(Rendered {
+                summary: path.display().to_string(),
+                drawn: manifest.frame_count,
+                manifest: Some(manifest),
+                bytes: Vec::new(),
+            })
+        }
+        Sink::Stdout => {
+            let name = Path::new("standard output");
+            let stdout = io::stdout();
+            let mut out = io::BufWriter::new(stdout.lock());
+            let manifest = file(&mut out, name)?;
+            out.flush().map_err(io_error(name))?;
+            Ok(Rendered {
+                summary: "standard output".into(),
+                drawn: manifest.frame_count,
+                manifest: Some(manifest),
+                bytes: Vec::new(),
+            })
+        }
+        Sink::Memory => {
+            let mut out = Vec::new();
+            let manifest = file(&mut out, Path::new("memory"))?;
+            Ok(Rendered {
+                summary: "memory".into(),
+                drawn: manifest.frame_count,
+                manifest: Some(manifest),
+                bytes: out,
+            })
+        }
+    }
+}
+
+/// One file's bytes into `out` (`path` names it in messages): a picture drawn whole and
+/// encoded, or an animation streamed frame by frame. Returns its facts.
+#[allow(clippy::too_many_arguments)]
+fn one_file(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: Option<&mut Renderer>,
+    plan: &Plan,
+    format: Format,
+    out: &mut dyn Write,
+    path: &Path,
+    deadline: Option<Deadline>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<FileManifest, JobError> {
+    if let Product::Frames { animation } = &plan.product {
+        let renderer = renderer.ok_or(JobError::NoRenderer)?;
+        let options = crate::animation::AnimationOptions {
+            format,
+            deadline,
+            ..animation.clone()
+        };
+        return render_animation(scene, motion, renderer, &options, out, progress);
+    }
+    let (bytes, manifest) = picture_bytes(scene, motion, renderer, plan, format, deadline)?;
+    out.write_all(&bytes).map_err(|source| JobError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(manifest)
+}
+
+/// Every frame of `plan` as a PNG sequence in `dir`, and what to say about it.
+#[allow(clippy::too_many_arguments)]
+fn sequence(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: Option<&mut Renderer>,
+    plan: &Plan,
+    dir: &Path,
+    resume: bool,
+    shard: Option<Shard>,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Rendered, JobError> {
+    let Product::Frames { animation } = &plan.product else {
+        return Err(JobError::Sink(
+            "a still, a sheet or a plot is one file (.png, .svg, .pdf), not a folder".into(),
+        ));
+    };
+    let options = SequenceOptions {
+        out_dir: dir.to_path_buf(),
+        times: animation.times,
+        size: plan.size,
+        resume,
+        workers: std::thread::available_parallelism()
+            .map_or(2, |n| n.get())
+            .clamp(1, 8),
+        shard,
+    };
+    let renderer = renderer.ok_or(JobError::NoRenderer)?;
+    let SequenceOutcome { manifest, drawn } =
+        render_sequence(scene, motion, renderer, &options, progress)?;
+    let count = manifest.frames.len() as u64;
+    let summary = if let Some(s) = shard {
+        let range = s.frames(animation.times.count);
+        format!(
+            "frames {}–{} of {} (shard {}/{}; drew {drawn}) to {}",
+            range.start,
+            range.end.saturating_sub(1),
+            animation.times.count,
+            s.index,
+            s.count,
+            dir.display()
+        )
+    } else if resume {
+        format!(
+            "{count} frames (drew {drawn}, kept {} from the earlier run) to {}",
+            count - drawn,
+            dir.display()
+        )
+    } else {
+        format!("{count} frames to {}", dir.display())
+    };
+    Ok(Rendered {
+        summary,
+        drawn,
+        ..Rendered::default()
+    })
+}

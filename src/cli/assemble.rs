@@ -1,0 +1,100 @@
+//! `rotviz assemble`: the frames that `render --shard I/N` runs wrote, checked and made whole.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use crate::shard::{AssembleError, Encoding};
+
+#[derive(Args)]
+#[command(
+    after_help = "Exit status: 0 assembled, 1 a frame or a shard is missing, unfinished or does not match its shard's manifest (named), 2 bad input.\n\n\
+Examples:\n  rotviz render --preset heavy-top --shard 2/4 --out frames/   (on each of 4 machines)\n  \
+rotviz assemble frames/\n  rotviz assemble frames/ --out top.mp4"
+)]
+pub struct AssembleArgs {
+    /// The folder the shards wrote into
+    pub dir: PathBuf,
+    /// Also encode the frames into this animation file (.apng .gif .mp4 .webm .mov)
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// The animation format, whatever the extension: apng, gif, mp4, webm, mov
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
+    /// Seconds the last frame is held before the loop restarts (default 0)
+    #[arg(long, value_name = "S")]
+    pub hold: Option<f64>,
+    /// Plays of an APNG or GIF before it stops (default 0: forever)
+    #[arg(long = "loop", value_name = "N")]
+    pub r#loop: Option<u16>,
+    /// Video quality for .mp4/.webm/.mov, 0 to 100; default 65
+    #[arg(long, value_name = "Q", value_parser = clap::value_parser!(u8).range(0..=100))]
+    pub quality: Option<u8>,
+    /// Print nothing but errors
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Checks every frame against its shard's manifest and writes the whole manifest (and, with
+/// `--out`, the animation): exit 0, 1 when a frame or a shard is missing or wrong, 2 for bad
+/// input.
+pub fn run(args: AssembleArgs) -> ExitCode {
+    use rotviz_output::{Destination, Format, destination};
+    let fail = |code: u8, message: String| {
+        note!("rotviz: {message}");
+        ExitCode::from(code)
+    };
+    let format = match args.format.as_deref().map(str::parse::<Format>).transpose() {
+        Ok(f) => f,
+        Err(e) => return fail(2, e),
+    };
+    // Checked before any frame is read: a wrong --out is a usage error.
+    let target = match &args.out {
+        None => None,
+        Some(out) => match destination(Some(out), format, false, PathBuf::new()) {
+            Ok(Destination::File { path, format }) => Some((path, format)),
+            Ok(_) => {
+                return fail(
+                    2,
+                    "--out for assemble is one animation file (.apng .gif .mp4 .webm .mov); the frames are already in the folder".into(),
+                );
+            }
+            Err(e) => return fail(2, e),
+        },
+    };
+    if let Some(Err(e)) = args.hold.map(|h| crate::request::check_hold(h, "--hold")) {
+        return fail(2, e);
+    }
+    let exit = |e: AssembleError| match e {
+        AssembleError::Incomplete(m) => fail(1, m),
+        other => fail(2, other.to_string()),
+    };
+    let manifest = match crate::shard::assemble(&args.dir) {
+        Ok(m) => m,
+        Err(e) => return exit(e),
+    };
+    if !args.quiet {
+        note!(
+            "rotviz: {} frames of {} checked; wrote {}",
+            manifest.frames.len(),
+            manifest.scene,
+            args.dir.join("manifest.json").display()
+        );
+    }
+    if let Some((path, format)) = target {
+        let encoding = Encoding {
+            format,
+            hold: args.hold.unwrap_or(0.0),
+            loops: args.r#loop.filter(|&n| n > 0),
+            quality: args.quality.unwrap_or(rotviz_output::DEFAULT_QUALITY),
+        };
+        if let Err(e) = crate::shard::encode_frames(&args.dir, &manifest, &path, encoding) {
+            return exit(e);
+        }
+        if !args.quiet {
+            note!("rotviz: wrote {}", path.display());
+        }
+    }
+    ExitCode::SUCCESS
+}

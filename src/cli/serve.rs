@@ -1,0 +1,83 @@
+//! `rotviz serve`: the pipeline as an HTTP service.
+
+use clap::Args;
+
+use super::backend;
+
+use rotviz_serve::ServeOptions;
+
+#[derive(Args)]
+#[command(
+    after_help = "Routes:\n  POST /v1/render?format=png&still=2&size=640x360   body: a scene (TOML); answers the file\n  \
+GET  /v1/presets, /v1/presets/NAME   the built-in scenes (NAME's TOML)\n  GET  /healthz, /metrics (Prometheus)\n\n\
+Query: format (png svg pdf with still or sheet; apng gif mp4 webm mov), still, sheet, frames, size, fps, scale, hold, loop, quality, \
+text_as_paths, msaa, manifest=1 (the facts as JSON instead of the file). Answers carry an ETag (SHA-256 of the bytes) and \
+X-Rotviz-* headers. A bad scene is 400 with {\"error\", \"line\", \"column\"}; work over a limit 422; a body over --max-body 413; \
+a full queue 503 with Retry-After; a render past --max-seconds 504. SIGTERM or SIGINT: stop accepting, finish what is in flight \
+(up to --shutdown-grace), exit 0.\n\n\
+Examples:\n  rotviz serve --listen 127.0.0.1:8080\n  \
+curl --data-binary @scenes/heavy-top.toml -H 'Content-Type: application/toml' 'http://127.0.0.1:8080/v1/render?format=apng&frames=30&size=320x180' -o top.apng"
+)]
+pub struct ServeArgs {
+    /// Address and port to listen on (port 0 picks a free one, printed on stderr)
+    #[arg(long, value_name = "ADDR:PORT", default_value = "127.0.0.1:8080")]
+    pub listen: String,
+    /// Renders drawn at once (default: the number of cores)
+    #[arg(long, value_name = "N")]
+    pub workers: Option<usize>,
+    /// Renders that may wait for a worker; beyond it, 503 with Retry-After (default: 4 per worker)
+    #[arg(long, value_name = "N")]
+    pub queue: Option<usize>,
+    /// Largest scene body, bytes
+    #[arg(long, value_name = "BYTES", default_value_t = ServeOptions::DEFAULT_MAX_BODY)]
+    pub max_body: usize,
+    /// Seconds a client has to send its scene, then 408
+    #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_BODY_SECONDS)]
+    pub body_seconds: f64,
+    /// Largest image, pixels (a contact sheet counts whole)
+    #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_MAX_PIXELS)]
+    pub max_pixels: u64,
+    /// Most frames one request may draw
+    #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_MAX_FRAMES)]
+    pub max_frames: u64,
+    /// Seconds one render may take (checked between frames), then 504
+    #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_MAX_SECONDS)]
+    pub max_seconds: f64,
+    /// Memory for finished renders answered again from the cache, MiB (0: no cache)
+    #[arg(long, value_name = "MIB", default_value_t = ServeOptions::DEFAULT_CACHE_MIB)]
+    pub cache_mib: u64,
+    /// Seconds in-flight requests get to finish after SIGTERM or SIGINT
+    #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_SHUTDOWN_GRACE)]
+    pub shutdown_grace: f64,
+    /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND
+    #[arg(long)]
+    pub backend: Option<String>,
+}
+
+/// Serves until SIGTERM or SIGINT.
+pub fn run(args: ServeArgs) -> Result<(), String> {
+    let mut options = ServeOptions::new(&args.listen);
+    if let Some(n) = args.workers {
+        options.workers = n;
+        options.queue = ServeOptions::QUEUE_PER_WORKER * n;
+    }
+    if let Some(n) = args.queue {
+        options.queue = n;
+    }
+    options.max_body = args.max_body;
+    options.body_seconds = args.body_seconds;
+    options.max_pixels = args.max_pixels;
+    options.max_frames = args.max_frames;
+    options.max_seconds = args.max_seconds;
+    options.cache_bytes = args.cache_mib.saturating_mul(1 << 20);
+    options.shutdown_grace = args.shutdown_grace;
+    options.backend = backend(args.backend.as_deref())?;
+    let (workers, queue) = (options.workers, options.queue);
+    rotviz_serve::run(options, &|address, adapter| {
+        note!(
+            "rotviz: listening on http://{address} (adapter {adapter}; {workers} workers, queue {queue})"
+        );
+    })?;
+    note!("rotviz: stopped");
+    Ok(())
+}

@@ -179,7 +179,7 @@ fn glam_rot(c: Convention) -> glam::EulerRot {
     use glam::EulerRot::*;
     let name = c.to_string();
     let axes = &name[..3];
-    let extrinsic = c.frame == Frame::Extrinsic;
+    let extrinsic = c.composition == Composition::Extrinsic;
     let table = [
         ("xyz", XYZ, XYZEx),
         ("xzy", XZY, XZYEx),

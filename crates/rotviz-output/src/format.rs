@@ -4,6 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+use rotviz_core::scene::Scene;
+
 use super::find_ffmpeg;
 
 /// An output format.
@@ -223,6 +225,29 @@ pub struct FileManifest {
     pub frame_times: Vec<f64>,
     pub bytes: u64,
     pub sha256: String,
+}
+
+impl FileManifest {
+    /// What every file's facts share: rotviz, the format, the scene. The rest is the caller's.
+    pub fn of_scene(scene: &Scene, format: Format) -> FileManifest {
+        FileManifest {
+            rotviz_version: env!("CARGO_PKG_VERSION").into(),
+            format: format.name().into(),
+            content_type: format.content_type().into(),
+            scene: scene.name.clone(),
+            scene_origin: scene.origin.clone(),
+            scene_sha256: crate::sequence::sha256_hex(scene.source.as_bytes()),
+            adapter: String::new(),
+            backend: String::new(),
+            size: [0, 0],
+            fps: 0.0,
+            frame_count: 0,
+            hold: 0.0,
+            frame_times: Vec::new(),
+            bytes: 0,
+            sha256: String::new(),
+        }
+    }
 }
 
 /// `FILE.json` beside `FILE`.

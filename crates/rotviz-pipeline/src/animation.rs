@@ -3,44 +3,15 @@
 use std::io::{self, Write};
 
 use rotviz_core::dynamics::Motion;
-use rotviz_core::scene::{FrameTimes, Scene};
+use rotviz_core::scene::Scene;
 use rotviz_output::animation::animation_writer;
-use rotviz_output::sequence::sha256_hex;
-use rotviz_output::{FileManifest, Format, HashingWriter, Playback};
+use rotviz_output::{FileManifest, HashingWriter, Playback};
 use rotviz_raster::{DrawnImage, Renderer};
 
 use crate::JobError;
-use crate::draw::{Deadline, draw_frames};
-use crate::picture::sized_figure;
-
-/// What an animation is made of.
-#[derive(Debug, Clone)]
-pub struct AnimationOptions {
-    /// Which frames: t_k for k = 0 … count − 1.
-    pub times: FrameTimes,
-    /// The image size.
-    pub size: [u32; 2],
-    /// The file's format (`Png` for a folder of frames).
-    pub format: Format,
-    /// Seconds the last frame is held before the loop restarts.
-    pub hold: f64,
-    /// Plays before stopping; `None` loops forever.
-    pub loops: Option<u16>,
-    /// Video quality 0–100 (MP4, WebM, MOV).
-    pub quality: u8,
-    /// Stop between frames once this passes.
-    pub deadline: Option<Deadline>,
-}
-
-/// The hold a motion's animations get by default: a second on the final frame of a sweep (it
-/// ends somewhere worth seeing); none for motions that go on.
-pub fn default_hold(scene: &Scene) -> f64 {
-    use rotviz_core::scene::MotionSpec;
-    match scene.motion {
-        MotionSpec::EulerSweep { .. } | MotionSpec::EulerTheorem { .. } => 1.0,
-        _ => 0.0,
-    }
-}
+use crate::draw::draw_frames;
+use crate::draw::sized_figure;
+use crate::request::AnimationOptions;
 
 /// Renders an animation into `out` (a file being written atomically, or standard output),
 /// streaming: each frame is encoded as it is read back. Returns what the sidecar records.
@@ -109,27 +80,6 @@ pub(crate) fn render_animation(
             .collect(),
         bytes,
         sha256,
-        ..file_manifest_of(scene, options.format)
+        ..FileManifest::of_scene(scene, options.format)
     })
-}
-
-/// What every file's facts share: rotviz, the format, the scene. The rest is the caller's.
-pub(crate) fn file_manifest_of(scene: &Scene, format: Format) -> FileManifest {
-    FileManifest {
-        rotviz_version: env!("CARGO_PKG_VERSION").into(),
-        format: format.name().into(),
-        content_type: format.content_type().into(),
-        scene: scene.name.clone(),
-        scene_origin: scene.origin.clone(),
-        scene_sha256: sha256_hex(scene.source.as_bytes()),
-        adapter: String::new(),
-        backend: String::new(),
-        size: [0, 0],
-        fps: 0.0,
-        frame_count: 0,
-        hold: 0.0,
-        frame_times: Vec::new(),
-        bytes: 0,
-        sha256: String::new(),
-    }
 }

@@ -4,8 +4,9 @@
 
 use std::time::{Duration, Instant};
 
-use rotviz_core::figure::Frame;
-use rotviz_core::scene::FrameTimes;
+use rotviz_core::dynamics::Motion;
+use rotviz_core::figure::{Figure, Frame};
+use rotviz_core::scene::{FrameTimes, Scene};
 use rotviz_raster::{DrawnImage, PendingImage, RenderError, Renderer};
 
 use crate::JobError;
@@ -199,6 +200,28 @@ pub(crate) fn draw_frames_on_two_devices(
         }
         Ok(second)
     })
+}
+
+/// The figure of a scene drawn at `size`, unless its camera would show nothing.
+pub(crate) fn sized_figure(
+    scene: &Scene,
+    motion: &Motion,
+    size: [u32; 2],
+) -> Result<Figure, JobError> {
+    let figure = Figure::sized(scene, motion, size);
+    let first = figure.frame(motion, 0.0);
+    let problem = if first.meshes.is_empty() && first.lines.is_empty() && first.labels.is_empty() {
+        Some(
+            "nothing to draw: the box, the axes and every overlay are turned off in [figure]"
+                .into(),
+        )
+    } else {
+        figure.empty_view()
+    };
+    match problem {
+        Some(problem) => Err(JobError::EmptyView(format!("{}: {problem}", scene.origin))),
+        None => Ok(figure),
+    }
 }
 
 #[cfg(test)]

@@ -34,10 +34,9 @@ use std::sync::OnceLock;
 use rotviz_core::dynamics::Motion;
 use rotviz_core::figure::Figure;
 
-pub use animation::{AnimationOptions, default_hold};
 pub use draw::Deadline;
 pub use error::JobError;
-pub use picture::SHEET_GUTTER;
+pub use request::{AnimationOptions, SHEET_GUTTER, default_hold};
 pub use request::{
     Plan, PlotRequest, Product, RenderRequest, RequestError, Spelling, VectorOptions,
 };
@@ -145,7 +144,7 @@ impl Pipeline {
         if matches!(plan.product, Product::Plot { .. }) {
             return Ok(());
         }
-        picture::sized_figure(&self.scene, self.motion()?, plan.size).map(|_| ())
+        draw::sized_figure(&self.scene, self.motion()?, plan.size).map(|_| ())
     }
 
     /// One sentence when the view makes labels pile up or an arc lie edge-on over what the

@@ -9,9 +9,8 @@ use rotviz_output::{FileManifest, Format};
 use rotviz_raster::{DrawnImage, Image, Renderer};
 
 use crate::JobError;
-use crate::animation::file_manifest_of;
-use crate::draw::{Deadline, draw_frames};
-use crate::request::{Plan, Product, VectorOptions};
+use crate::draw::{Deadline, draw_frames, sized_figure};
+use crate::request::{Plan, Product, SHEET_GUTTER, VectorOptions};
 
 /// Renders one instant to memory.
 pub(crate) fn render_image(
@@ -230,32 +229,7 @@ pub(crate) fn picture_bytes(
         frame_times,
         bytes: bytes.len() as u64,
         sha256: sha256_hex(&bytes),
-        ..file_manifest_of(scene, format)
+        ..FileManifest::of_scene(scene, format)
     };
     Ok((bytes, manifest))
-}
-
-/// Pixels between the tiles of a contact sheet.
-pub const SHEET_GUTTER: u32 = 4;
-
-/// The figure of a scene drawn at `size`, unless its camera would show nothing.
-pub(crate) fn sized_figure(
-    scene: &Scene,
-    motion: &Motion,
-    size: [u32; 2],
-) -> Result<Figure, JobError> {
-    let figure = Figure::sized(scene, motion, size);
-    let first = figure.frame(motion, 0.0);
-    let problem = if first.meshes.is_empty() && first.lines.is_empty() && first.labels.is_empty() {
-        Some(
-            "nothing to draw: the box, the axes and every overlay are turned off in [figure]"
-                .into(),
-        )
-    } else {
-        figure.empty_view()
-    };
-    match problem {
-        Some(problem) => Err(JobError::EmptyView(format!("{}: {problem}", scene.origin))),
-        None => Ok(figure),
-    }
 }

@@ -7,8 +7,7 @@ use std::path::Path;
 use rotviz_core::scene::{FrameTimes, MAX_IMAGE_SIDE, Scene, Series};
 use rotviz_output::{DEFAULT_QUALITY, Format};
 
-use crate::animation::{AnimationOptions, default_hold};
-use crate::picture::SHEET_GUTTER;
+use crate::draw::Deadline;
 
 /// The knobs of one render. `None` takes the scene's own setting or the default. The doc
 /// comments are the command line's help (`rotviz render --help`).
@@ -82,6 +81,38 @@ pub struct VectorOptions {
     /// Glyph outlines instead of text, for tools that lack the font.
     pub text_as_paths: bool,
 }
+
+/// What an animation is made of.
+#[derive(Debug, Clone)]
+pub struct AnimationOptions {
+    /// Which frames: t_k for k = 0 … count − 1.
+    pub times: FrameTimes,
+    /// The image size.
+    pub size: [u32; 2],
+    /// The file's format (`Png` for a folder of frames).
+    pub format: Format,
+    /// Seconds the last frame is held before the loop restarts.
+    pub hold: f64,
+    /// Plays before stopping; `None` loops forever.
+    pub loops: Option<u16>,
+    /// Video quality 0–100 (MP4, WebM, MOV).
+    pub quality: u8,
+    /// Stop between frames once this passes.
+    pub deadline: Option<Deadline>,
+}
+
+/// The hold a motion's animations get by default: a second on the final frame of a sweep (it
+/// ends somewhere worth seeing); none for motions that go on.
+pub fn default_hold(scene: &Scene) -> f64 {
+    use rotviz_core::scene::MotionSpec;
+    match scene.motion {
+        MotionSpec::EulerSweep { .. } | MotionSpec::EulerTheorem { .. } => 1.0,
+        _ => 0.0,
+    }
+}
+
+/// Pixels between the tiles of a contact sheet.
+pub const SHEET_GUTTER: u32 = 4;
 
 /// How a request's knobs are named in its messages: `--hold` on the command line, `hold` in
 /// a service's query.

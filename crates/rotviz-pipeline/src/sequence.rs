@@ -17,7 +17,7 @@ use rotviz_raster::{DrawnImage, Renderer};
 
 use crate::JobError;
 use crate::draw::draw_frames_on_two_devices;
-use crate::picture::sized_figure;
+use crate::draw::sized_figure;
 
 /// Which frames to make and where.
 #[derive(Debug, Clone)]

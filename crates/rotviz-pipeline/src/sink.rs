@@ -193,7 +193,7 @@ fn one_file(
 ) -> Result<FileManifest, JobError> {
     if let Product::Frames { animation } = &plan.product {
         let renderer = renderer.ok_or(JobError::NoRenderer)?;
-        let options = crate::animation::AnimationOptions {
+        let options = crate::request::AnimationOptions {
             format,
             deadline,
             ..animation.clone()

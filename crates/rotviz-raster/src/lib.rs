@@ -3,12 +3,16 @@
 //! or faded) and always-shown — then labels with glyphon, into a multisampled sRGB target that
 //! is resolved and read back as RGBA8.
 
+mod backend;
+mod drawn;
 mod gpu;
 mod text;
 
 use glam::{Mat4, Vec3};
 
-pub use gpu::{AnotherDevice, Backend, DrawnImage, PendingImage, Renderer};
+pub use backend::Backend;
+pub use drawn::DrawnImage;
+pub use gpu::{AnotherDevice, PendingImage, Renderer};
 
 use rotviz_core::figure::{Hidden, ScreenLine, pixel_projector};
 

@@ -177,7 +177,7 @@ pub(crate) struct Service {
     pub options: ServeOptions,
     pub pool: workers::Pool,
     pub cache: Mutex<cache::Cache>,
-    pub metrics: Arc<metrics::Metrics>,
+    pub metrics: Arc<metrics::ServiceMetrics>,
     /// The adapter in words, for the cache key and /healthz.
     pub adapter: String,
     /// Render requests admitted at once (workers + queue): one more is refused before its
@@ -212,7 +212,7 @@ pub fn run(options: ServeOptions, on_listening: &dyn Fn(SocketAddr, &str)) -> Re
     }
     let opened = Adapter::open(options.backend, None).map_err(|e| e.to_string())?;
     let adapter = opened.description();
-    let metrics = Arc::new(metrics::Metrics::new());
+    let metrics = Arc::new(metrics::ServiceMetrics::new());
     let pool = workers::Pool::start(
         &opened,
         options.workers,

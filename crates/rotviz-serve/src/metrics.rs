@@ -10,7 +10,7 @@ use prometheus_client::registry::Registry;
 
 type Labels = Vec<(String, String)>;
 
-pub(crate) struct Metrics {
+pub(crate) struct ServiceMetrics {
     registry: Registry,
     pub requests: Family<Labels, Counter>,
     pub render_seconds: Histogram,
@@ -27,7 +27,7 @@ pub(crate) struct Metrics {
     renders: AtomicU64,
 }
 
-impl Metrics {
+impl ServiceMetrics {
     pub(crate) fn new() -> Self {
         let mut registry = Registry::with_prefix("rotviz");
         let requests = Family::<Labels, Counter>::default();

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use tokio::sync::oneshot;
 
-use super::metrics::Metrics;
+use super::metrics::ServiceMetrics;
 use super::{Failure, Rendered};
 use rotviz_pipeline::{Adapter, Deadline, JobError, Pipeline, Plan, Sink};
 
@@ -39,7 +39,7 @@ impl Pool {
         workers: usize,
         queue: usize,
         max_seconds: f64,
-        metrics: Arc<Metrics>,
+        metrics: Arc<ServiceMetrics>,
     ) -> Self {
         let (sender, receiver) = sync_channel::<Job>(queue);
         let receiver = Arc::new(Mutex::new(receiver));
@@ -62,7 +62,7 @@ impl Pool {
     }
 
     /// Queues `job`; `Err` when the queue is full (the job is dropped, its caller answers 503).
-    pub(crate) fn try_submit(&self, job: Job, metrics: &Metrics) -> Result<(), QueueFull> {
+    pub(crate) fn try_submit(&self, job: Job, metrics: &ServiceMetrics) -> Result<(), QueueFull> {
         let sender = self.sender.as_ref().expect("the pool is running");
         // Counted before the send, so a worker that takes the job at once never sees -1.
         metrics.queue_depth.inc();
@@ -84,7 +84,12 @@ impl Pool {
     }
 }
 
-fn work(base: Adapter, receiver: &Mutex<Receiver<Job>>, max_seconds: f64, metrics: &Metrics) {
+fn work(
+    base: Adapter,
+    receiver: &Mutex<Receiver<Job>>,
+    max_seconds: f64,
+    metrics: &ServiceMetrics,
+) {
     // Pipelines for the other sample count are built on the same device when a scene asks.
     let mut adapters: HashMap<u32, Adapter> = HashMap::new();
     let base_samples = base.samples();

@@ -82,9 +82,9 @@ impl Axis {
     }
 }
 
-/// About which axes the second and third rotations turn.
+/// How the three rotations compose: about which axes the second and third turn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Frame {
+pub enum Composition {
     /// About the axes as moved by the rotations before (the book's: z, then the line of nodes,
     /// then the body z′).
     Intrinsic,
@@ -112,7 +112,7 @@ pub enum Sense {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Convention {
     pub axes: [Axis; 3],
-    pub frame: Frame,
+    pub composition: Composition,
     pub sense: Sense,
 }
 
@@ -126,7 +126,7 @@ impl Convention {
     /// The book's z-x-z intrinsic passive convention, `A = B(ψ)C(θ)D(φ)`.
     pub const TEXTBOOK: Convention = Convention {
         axes: [Axis::Z, Axis::X, Axis::Z],
-        frame: Frame::Intrinsic,
+        composition: Composition::Intrinsic,
         sense: Sense::Passive,
     };
 
@@ -145,11 +145,11 @@ impl Convention {
                     if a == b || b == c {
                         continue;
                     }
-                    for frame in [Frame::Intrinsic, Frame::Extrinsic] {
+                    for composition in [Composition::Intrinsic, Composition::Extrinsic] {
                         for sense in [Sense::Passive, Sense::Active] {
                             out.push(Convention {
                                 axes: [a, b, c],
-                                frame,
+                                composition,
                                 sense,
                             });
                         }
@@ -163,11 +163,11 @@ impl Convention {
     /// The active product `M` of the three elementary rotations.
     fn active_product(self, a: EulerAngles) -> DMat3 {
         let [i, j, k] = self.axes.map(Axis::index);
-        match self.frame {
-            Frame::Intrinsic => {
+        match self.composition {
+            Composition::Intrinsic => {
                 elementary(i, a.phi) * elementary(j, a.theta) * elementary(k, a.psi)
             }
-            Frame::Extrinsic => {
+            Composition::Extrinsic => {
                 elementary(k, a.psi) * elementary(j, a.theta) * elementary(i, a.phi)
             }
         }
@@ -195,9 +195,9 @@ impl Convention {
         let [i, j, k] = self.axes.map(Axis::index);
         let q = |axis: usize, angle: f64| EulerParameters::about_axis(axis, angle);
         // `M` as a quaternion; passive sense carries the body by M, active sense by Mᵀ.
-        let m = match self.frame {
-            Frame::Intrinsic => q(i, a.phi).then(q(j, a.theta)).then(q(k, a.psi)),
-            Frame::Extrinsic => q(k, a.psi).then(q(j, a.theta)).then(q(i, a.phi)),
+        let m = match self.composition {
+            Composition::Intrinsic => q(i, a.phi).then(q(j, a.theta)).then(q(k, a.psi)),
+            Composition::Extrinsic => q(k, a.psi).then(q(j, a.theta)).then(q(i, a.phi)),
         };
         match self.sense {
             Sense::Passive => m,
@@ -212,8 +212,8 @@ impl Convention {
             Sense::Active => -1.0,
         };
         // The body's active rotation, read as an intrinsic sequence, starts about `first`.
-        let (first, angle) = match (self.frame, self.sense) {
-            (Frame::Intrinsic, Sense::Passive) | (Frame::Extrinsic, Sense::Active) => {
+        let (first, angle) = match (self.composition, self.sense) {
+            (Composition::Intrinsic, Sense::Passive) | (Composition::Extrinsic, Sense::Active) => {
                 (self.axes[0], a.phi)
             }
             _ => (self.axes[2], a.psi),
@@ -239,9 +239,9 @@ impl Convention {
     fn decompose_active_quaternion(self, q: EulerParameters) -> EulerDecomposition {
         // The algorithm is for extrinsic sequences; an intrinsic sequence i-j-k is the
         // extrinsic k-j-i with the angles reversed.
-        let seq = match self.frame {
-            Frame::Extrinsic => self.axes,
-            Frame::Intrinsic => [self.axes[2], self.axes[1], self.axes[0]],
+        let seq = match self.composition {
+            Composition::Extrinsic => self.axes,
+            Composition::Intrinsic => [self.axes[2], self.axes[1], self.axes[0]],
         };
         let [i, j, mut k] = seq.map(Axis::index);
         let proper = i == k;
@@ -277,7 +277,7 @@ impl Convention {
         if gimbal_lock {
             // The user's third angle is set to 0: for an intrinsic sequence that is the
             // extrinsic `first`, for an extrinsic one the extrinsic `last`.
-            let zero_first = self.frame == Frame::Intrinsic;
+            let zero_first = self.composition == Composition::Intrinsic;
             if low {
                 // Only first + last = 2·half_sum is determined.
                 (first, last) = if zero_first {
@@ -298,9 +298,9 @@ impl Convention {
             last *= sign;
             middle -= FRAC_PI_2;
         }
-        let (phi, psi) = match self.frame {
-            Frame::Extrinsic => (first, last),
-            Frame::Intrinsic => (last, first),
+        let (phi, psi) = match self.composition {
+            Composition::Extrinsic => (first, last),
+            Composition::Intrinsic => (last, first),
         };
         EulerDecomposition {
             angles: EulerAngles::new(wrap_pi(phi), middle, wrap_pi(psi)),
@@ -338,9 +338,9 @@ pub fn wrap_pi(angle: f64) -> f64 {
 impl fmt::Display for Convention {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let axes: String = self.axes.iter().map(|a| a.letter()).collect();
-        let frame = match self.frame {
-            Frame::Intrinsic => "",
-            Frame::Extrinsic => "-extrinsic",
+        let frame = match self.composition {
+            Composition::Intrinsic => "",
+            Composition::Extrinsic => "-extrinsic",
         };
         let sense = match self.sense {
             Sense::Passive => "passive",
@@ -376,7 +376,7 @@ impl FromStr for Convention {
         }
         let mut convention = Convention {
             axes,
-            frame: Frame::Intrinsic,
+            composition: Composition::Intrinsic,
             sense: Sense::Passive,
         };
         let (mut frame_seen, mut sense_seen) = (false, false);
@@ -384,10 +384,10 @@ impl FromStr for Convention {
             match part {
                 "intrinsic" | "extrinsic" if !frame_seen => {
                     frame_seen = true;
-                    convention.frame = if part == "intrinsic" {
-                        Frame::Intrinsic
+                    convention.composition = if part == "intrinsic" {
+                        Composition::Intrinsic
                     } else {
-                        Frame::Extrinsic
+                        Composition::Extrinsic
                     };
                 }
                 "passive" | "active" if !sense_seen => {

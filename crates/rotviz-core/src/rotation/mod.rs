@@ -22,7 +22,7 @@ pub use angular_velocity::{
 };
 pub use axis_angle::AxisAngle;
 pub use cayley_klein::{CayleyKlein, Su2};
-pub use euler::{Axis, Convention, EulerAngles, EulerDecomposition, Frame, Sense};
+pub use euler::{Axis, Composition, Convention, EulerAngles, EulerDecomposition, Sense};
 pub use orthogonal::{
     OrthogonalityError, elementary, from_rows, infinitesimal, passive_elementary, rows, skew,
     validate_rotation,

@@ -1,0 +1,165 @@
+//! The themes' colours (Okabe–Ito, colour-blind safe), widths and dashes, and how one element
+//! is drawn once the scene's overrides are applied.
+
+use crate::figure::frame::*;
+use crate::scene::{Element, Theme};
+
+// Okabe–Ito colours (colour-blind safe); each body axis echoes its space axis in hue.
+pub(super) const X_HUE: [f32; 3] = [0.835, 0.369, 0.0];
+pub(super) const Y_HUE: [f32; 3] = [0.0, 0.620, 0.451];
+pub(super) const Z_HUE: [f32; 3] = [0.0, 0.447, 0.698];
+pub(super) const NODES: [f32; 3] = [0.800, 0.475, 0.655];
+pub(super) const OMEGA: [f32; 3] = [0.902, 0.624, 0.0];
+pub(super) const MOMENTUM: [f32; 3] = [0.337, 0.706, 0.914];
+pub(super) const INK: [f32; 3] = [0.2, 0.2, 0.2];
+/// The herpolhode's violet, apart from every axis hue.
+pub(super) const POLHODE_TRACE: [f32; 3] = [0.40, 0.27, 0.66];
+
+// Label placement order: the motion's vectors first, then the axes, arcs and lines.
+pub(super) const VECTOR: u8 = 0;
+pub(super) const BODY_AXIS: u8 = 1;
+pub(super) const SPACE_AXIS: u8 = 2;
+pub(super) const ARC: u8 = 3;
+pub(super) const LINE: u8 = 4;
+pub(super) const NOTE: u8 = 5;
+pub(super) const INTERMEDIATE: u8 = 6;
+
+/// The theme's colours, widths (pixels at 720p) and dashes for each element.
+pub(super) struct Palette {
+    pub(super) ink: Color,
+    pub(super) element: fn(Element) -> (Color, f32, Option<Dash>),
+}
+
+pub(super) fn palette(theme: Theme) -> Palette {
+    match theme {
+        Theme::Light => Palette {
+            ink: rgb(INK),
+            element: |e| {
+                let (c, w) = match e {
+                    Element::SpaceX => (darker(X_HUE), 2.2),
+                    Element::SpaceY => (darker(Y_HUE), 2.2),
+                    Element::SpaceZ => (darker(Z_HUE), 2.2),
+                    Element::BodyX => (rgb(X_HUE), 3.4),
+                    Element::BodyY => (rgb(Y_HUE), 3.4),
+                    Element::BodyZ => (rgb(Z_HUE), 3.4),
+                    Element::LineOfNodes => (rgb(NODES), 2.2),
+                    Element::Omega => (rgb(OMEGA), 3.0),
+                    Element::AngularMomentum => (rgb(MOMENTUM), 3.0),
+                    Element::Phi | Element::Theta | Element::Psi => (rgb(INK), 1.8),
+                    Element::EulerAxis | Element::Chi => (rgb(INK), 2.2),
+                    Element::Trail => (rgb(Z_HUE).with_alpha(0.55), 2.0),
+                    Element::Edges => (Color([0.25, 0.25, 0.25, 1.0]), 1.6),
+                    Element::Intermediate => (Color([0.45, 0.45, 0.45, 0.7]), 1.3),
+                    // Surfaces moving with the body in the box's sand; those fixed in space
+                    // in L's sky blue or grey.
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (Color([0.85, 0.74, 0.52, 0.42]), 0.0)
+                    }
+                    Element::SpaceCone => (paler(MOMENTUM, 0.35).with_alpha(0.42), 0.0),
+                    Element::InvariablePlane => (Color([0.55, 0.58, 0.62, 0.35]), 0.0),
+                    Element::Polhode => (rgb(NODES), 2.6),
+                    Element::Herpolhode => (rgb(POLHODE_TRACE), 2.6),
+                    Element::Position => (rgb(INK), 2.6),
+                    Element::BodyRate => (rgb(Y_HUE), 2.8),
+                    Element::Transport => (rgb(OMEGA), 2.8),
+                    Element::SpaceRate => (rgb(POLHODE_TRACE), 3.2),
+                };
+                (c, w, None)
+            },
+        },
+        // Lighter shades of the same hues on a dark slate; space axes paler than body axes.
+        Theme::Dark => Palette {
+            ink: Color([0.90, 0.90, 0.90, 1.0]),
+            element: |e| {
+                let (c, w) = match e {
+                    Element::SpaceX => (paler(X_HUE, 0.45), 2.2),
+                    Element::SpaceY => (paler(Y_HUE, 0.45), 2.2),
+                    Element::SpaceZ => (paler(Z_HUE, 0.45), 2.2),
+                    Element::BodyX => (paler(X_HUE, 0.15), 3.4),
+                    Element::BodyY => (paler(Y_HUE, 0.15), 3.4),
+                    Element::BodyZ => (paler(Z_HUE, 0.25), 3.4),
+                    Element::LineOfNodes => (paler(NODES, 0.3), 2.2),
+                    Element::Omega => (paler(OMEGA, 0.1), 3.0),
+                    Element::AngularMomentum => (paler(MOMENTUM, 0.2), 3.0),
+                    Element::Phi | Element::Theta | Element::Psi => {
+                        (Color([0.90, 0.90, 0.90, 1.0]), 1.8)
+                    }
+                    Element::EulerAxis | Element::Chi => (Color([0.90, 0.90, 0.90, 1.0]), 2.2),
+                    Element::Trail => (paler(Z_HUE, 0.35).with_alpha(0.65), 2.0),
+                    Element::Edges => (Color([0.80, 0.82, 0.86, 1.0]), 1.6),
+                    Element::Intermediate => (Color([0.65, 0.65, 0.65, 0.8]), 1.3),
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (Color([0.62, 0.56, 0.44, 0.45]), 0.0)
+                    }
+                    Element::SpaceCone => (paler(MOMENTUM, 0.1).with_alpha(0.38), 0.0),
+                    Element::InvariablePlane => (Color([0.60, 0.64, 0.70, 0.30]), 0.0),
+                    Element::Polhode => (paler(NODES, 0.2), 2.6),
+                    Element::Herpolhode => (paler(POLHODE_TRACE, 0.45), 2.6),
+                    Element::Position => (Color([0.90, 0.90, 0.90, 1.0]), 2.6),
+                    Element::BodyRate => (paler(Y_HUE, 0.15), 2.8),
+                    Element::Transport => (paler(OMEGA, 0.1), 2.8),
+                    Element::SpaceRate => (paler(POLHODE_TRACE, 0.45), 3.2),
+                };
+                (c, w, None)
+            },
+        },
+        // Black and greys: told apart by weight and dash, as in a printed book.
+        Theme::Print => Palette {
+            ink: Color([0.1, 0.1, 0.1, 1.0]),
+            element: |e| {
+                let grey = |g: f32| Color([g, g, g, 1.0]);
+                let dash = |on: f32, off: f32| Some(Dash { on, off });
+                match e {
+                    Element::SpaceX | Element::SpaceY | Element::SpaceZ => (grey(0.0), 1.8, None),
+                    Element::BodyX | Element::BodyY | Element::BodyZ => (grey(0.3), 3.4, None),
+                    Element::LineOfNodes => (grey(0.35), 2.0, dash(10.0, 6.0)),
+                    Element::Omega => (grey(0.1), 3.0, dash(12.0, 5.0)),
+                    Element::AngularMomentum => (grey(0.1), 3.0, dash(4.0, 4.0)),
+                    Element::Phi | Element::Theta | Element::Psi => (grey(0.1), 1.8, None),
+                    Element::EulerAxis | Element::Chi => (grey(0.1), 2.2, None),
+                    Element::Trail => (grey(0.55), 1.6, None),
+                    Element::Edges => (grey(0.15), 1.6, None),
+                    Element::Intermediate => (grey(0.55).with_alpha(0.8), 1.3, None),
+                    Element::Ellipsoid | Element::BodyCone => {
+                        (grey(0.75).with_alpha(0.45), 0.0, None)
+                    }
+                    Element::SpaceCone => (grey(0.55).with_alpha(0.4), 0.0, None),
+                    Element::InvariablePlane => (grey(0.85).with_alpha(0.6), 0.0, None),
+                    Element::Polhode => (grey(0.1), 2.4, None),
+                    Element::Herpolhode => (grey(0.1), 2.4, dash(7.0, 4.0)),
+                    Element::Position => (grey(0.1), 2.4, None),
+                    Element::BodyRate => (grey(0.35), 2.6, dash(8.0, 4.0)),
+                    Element::Transport => (grey(0.35), 2.6, dash(3.0, 3.0)),
+                    Element::SpaceRate => (grey(0.0), 3.2, None),
+                }
+            },
+        },
+    }
+}
+
+/// The hue mixed with white by `amount`.
+pub(super) fn paler(c: [f32; 3], amount: f32) -> Color {
+    let mix = |x: f32| x + (1.0 - x) * amount;
+    Color([mix(c[0]), mix(c[1]), mix(c[2]), 1.0])
+}
+
+/// How one element is drawn: its theme's look with the scene's overrides.
+pub(super) struct Look {
+    pub(super) color: Color,
+    /// Pixels at 720p, `figure.line_width` applied.
+    pub(super) width: f32,
+    pub(super) dash: Option<Dash>,
+    /// `None`: no label.
+    pub(super) label: Option<String>,
+    pub(super) label_size: f32,
+    pub(super) label_color: Color,
+}
+
+pub(super) fn rgb(c: [f32; 3]) -> Color {
+    Color([c[0], c[1], c[2], 1.0])
+}
+
+/// Space axes are a darker shade of the hue, so the two triads read apart.
+pub(super) fn darker(c: [f32; 3]) -> Color {
+    Color([c[0] * 0.62, c[1] * 0.62, c[2] * 0.62, 1.0])
+}

@@ -1,0 +1,263 @@
+//! The figure's elements (axes, vectors, arcs, curves) and `[figure.style]`: each element's
+//! colour, width, dash and label over its theme's.
+
+use serde::Deserialize;
+
+use super::*;
+
+/// The parts of a figure that can be styled one by one, by their `[figure.style.NAME]` name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Element {
+    SpaceX,
+    SpaceY,
+    SpaceZ,
+    BodyX,
+    BodyY,
+    BodyZ,
+    LineOfNodes,
+    Omega,
+    AngularMomentum,
+    Phi,
+    Theta,
+    Psi,
+    EulerAxis,
+    Chi,
+    Trail,
+    Edges,
+    Intermediate,
+    Ellipsoid,
+    InvariablePlane,
+    Polhode,
+    Herpolhode,
+    BodyCone,
+    SpaceCone,
+    Position,
+    BodyRate,
+    Transport,
+    SpaceRate,
+}
+
+impl Element {
+    pub const ALL: [Element; 27] = [
+        Element::SpaceX,
+        Element::SpaceY,
+        Element::SpaceZ,
+        Element::BodyX,
+        Element::BodyY,
+        Element::BodyZ,
+        Element::LineOfNodes,
+        Element::Omega,
+        Element::AngularMomentum,
+        Element::Phi,
+        Element::Theta,
+        Element::Psi,
+        Element::EulerAxis,
+        Element::Chi,
+        Element::Trail,
+        Element::Edges,
+        Element::Intermediate,
+        Element::Ellipsoid,
+        Element::InvariablePlane,
+        Element::Polhode,
+        Element::Herpolhode,
+        Element::BodyCone,
+        Element::SpaceCone,
+        Element::Position,
+        Element::BodyRate,
+        Element::Transport,
+        Element::SpaceRate,
+    ];
+
+    /// The name in `[figure.style.NAME]`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Element::SpaceX => "space_x",
+            Element::SpaceY => "space_y",
+            Element::SpaceZ => "space_z",
+            Element::BodyX => "body_x",
+            Element::BodyY => "body_y",
+            Element::BodyZ => "body_z",
+            Element::LineOfNodes => "line_of_nodes",
+            Element::Omega => "omega",
+            Element::AngularMomentum => "angular_momentum",
+            Element::Phi => "phi",
+            Element::Theta => "theta",
+            Element::Psi => "psi",
+            Element::EulerAxis => "euler_axis",
+            Element::Chi => "chi",
+            Element::Trail => "trail",
+            Element::Edges => "edges",
+            Element::Intermediate => "intermediate",
+            Element::Ellipsoid => "ellipsoid",
+            Element::InvariablePlane => "invariable_plane",
+            Element::Polhode => "polhode",
+            Element::Herpolhode => "herpolhode",
+            Element::BodyCone => "body_cone",
+            Element::SpaceCone => "space_cone",
+            Element::Position => "position",
+            Element::BodyRate => "body_rate",
+            Element::Transport => "transport",
+            Element::SpaceRate => "space_rate",
+        }
+    }
+}
+
+/// One element's overrides as written.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawElementStyle {
+    pub color: Option<String>,
+    pub width: Option<f64>,
+    pub label: Option<String>,
+    pub label_size: Option<f64>,
+    pub label_color: Option<String>,
+}
+
+/// `[figure.style]` as written: a theme and any element's overrides.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawStyle {
+    pub theme: Option<Theme>,
+    pub space_x: Option<RawElementStyle>,
+    pub space_y: Option<RawElementStyle>,
+    pub space_z: Option<RawElementStyle>,
+    pub body_x: Option<RawElementStyle>,
+    pub body_y: Option<RawElementStyle>,
+    pub body_z: Option<RawElementStyle>,
+    pub line_of_nodes: Option<RawElementStyle>,
+    pub omega: Option<RawElementStyle>,
+    pub angular_momentum: Option<RawElementStyle>,
+    pub phi: Option<RawElementStyle>,
+    pub theta: Option<RawElementStyle>,
+    pub psi: Option<RawElementStyle>,
+    pub euler_axis: Option<RawElementStyle>,
+    pub chi: Option<RawElementStyle>,
+    pub trail: Option<RawElementStyle>,
+    pub edges: Option<RawElementStyle>,
+    pub intermediate: Option<RawElementStyle>,
+    pub ellipsoid: Option<RawElementStyle>,
+    pub invariable_plane: Option<RawElementStyle>,
+    pub polhode: Option<RawElementStyle>,
+    pub herpolhode: Option<RawElementStyle>,
+    pub body_cone: Option<RawElementStyle>,
+    pub space_cone: Option<RawElementStyle>,
+    pub position: Option<RawElementStyle>,
+    pub body_rate: Option<RawElementStyle>,
+    pub transport: Option<RawElementStyle>,
+    pub space_rate: Option<RawElementStyle>,
+}
+
+impl RawStyle {
+    fn elements(self) -> [(Element, Option<RawElementStyle>); 27] {
+        [
+            (Element::SpaceX, self.space_x),
+            (Element::SpaceY, self.space_y),
+            (Element::SpaceZ, self.space_z),
+            (Element::BodyX, self.body_x),
+            (Element::BodyY, self.body_y),
+            (Element::BodyZ, self.body_z),
+            (Element::LineOfNodes, self.line_of_nodes),
+            (Element::Omega, self.omega),
+            (Element::AngularMomentum, self.angular_momentum),
+            (Element::Phi, self.phi),
+            (Element::Theta, self.theta),
+            (Element::Psi, self.psi),
+            (Element::EulerAxis, self.euler_axis),
+            (Element::Chi, self.chi),
+            (Element::Trail, self.trail),
+            (Element::Edges, self.edges),
+            (Element::Intermediate, self.intermediate),
+            (Element::Ellipsoid, self.ellipsoid),
+            (Element::InvariablePlane, self.invariable_plane),
+            (Element::Polhode, self.polhode),
+            (Element::Herpolhode, self.herpolhode),
+            (Element::BodyCone, self.body_cone),
+            (Element::SpaceCone, self.space_cone),
+            (Element::Position, self.position),
+            (Element::BodyRate, self.body_rate),
+            (Element::Transport, self.transport),
+            (Element::SpaceRate, self.space_rate),
+        ]
+    }
+}
+
+/// One element's overrides, checked. `None` keeps the theme's.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ElementStyle {
+    /// `#rrggbb[aa]`.
+    pub color: Option<String>,
+    /// Line width in pixels at 720 lines (before `figure.line_width`'s scale).
+    pub width: Option<f64>,
+    /// The label's text; empty hides the label.
+    pub label: Option<String>,
+    pub label_size: Option<f64>,
+    pub label_color: Option<String>,
+}
+
+/// The figure's style: a theme and overrides by element.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Style {
+    pub theme: Theme,
+    pub elements: std::collections::BTreeMap<Element, ElementStyle>,
+}
+
+impl Style {
+    pub fn element(&self, e: Element) -> Option<&ElementStyle> {
+        self.elements.get(&e)
+    }
+}
+
+pub(super) fn resolve_style(raw: Option<RawStyle>) -> Result<Style, String> {
+    let Some(raw) = raw else {
+        return Ok(Style::default());
+    };
+    let theme = raw.theme.unwrap_or_default();
+    let mut elements = std::collections::BTreeMap::new();
+    for (element, e) in raw.elements() {
+        let Some(e) = e else { continue };
+        let name = element.name();
+        let key = |k: &str| format!("`figure.style.{name}.{k}`");
+        for (k, c) in [("color", &e.color), ("label_color", &e.label_color)] {
+            if let Some(c) = c
+                && crate::scene::Color::from_hex(c).is_none()
+            {
+                return Err(format!(
+                    "{} must be #rrggbb or #rrggbbaa, got {c:?}",
+                    key(k)
+                ));
+            }
+        }
+        if let Some(w) = e.width
+            && !(w.is_finite() && w > 0.0 && w <= 50.0)
+        {
+            return Err(format!(
+                "{} must be above 0 and at most 50 pixels, got {w}",
+                key("width")
+            ));
+        }
+        if let Some(z) = e.label_size
+            && !(z.is_finite() && z > 0.0 && z <= 200.0)
+        {
+            return Err(format!(
+                "{} must be above 0 and at most 200 pixels, got {z}",
+                key("label_size")
+            ));
+        }
+        if let Some(l) = &e.label
+            && l.chars().count() > 64
+        {
+            return Err(format!("{} must be at most 64 characters", key("label")));
+        }
+        elements.insert(
+            element,
+            ElementStyle {
+                color: e.color,
+                width: e.width,
+                label: e.label,
+                label_size: e.label_size,
+                label_color: e.label_color,
+            },
+        );
+    }
+    Ok(Style { theme, elements })
+}

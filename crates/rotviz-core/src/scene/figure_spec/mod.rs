@@ -1,0 +1,375 @@
+//! The `[figure]` section: what to draw and how, every default settled by motion type.
+
+use serde::Deserialize;
+
+mod annotations;
+mod elements;
+mod panels;
+mod views;
+
+pub use annotations::*;
+pub use elements::*;
+pub use panels::*;
+pub use views::*;
+
+use super::MAX_LENGTH;
+use super::array::Array;
+
+/// Zoom factors beyond these draw nothing useful (a speck, or the inside of one edge).
+const ZOOM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e3;
+
+/// How parts of lines hidden behind the box are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HiddenStyle {
+    /// Dashed (the textbook's hidden lines).
+    Dashed,
+    /// Faded.
+    Faded,
+    /// Not drawn.
+    Omitted,
+    /// Drawn through the box as if visible.
+    Shown,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CameraKind {
+    Orthographic,
+    Perspective,
+}
+
+/// The `[figure]` section as written (every key optional).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFigure {
+    pub camera: Option<CameraKind>,
+    pub azimuth_deg: Option<f64>,
+    pub elevation_deg: Option<f64>,
+    pub distance: Option<f64>,
+    pub fov_deg: Option<f64>,
+    pub eye: Option<Array<f64, 3>>,
+    pub target: Option<Array<f64, 3>>,
+    pub zoom: Option<f64>,
+    pub background: Option<String>,
+    pub msaa: Option<u32>,
+    #[serde(rename = "box")]
+    pub show_box: Option<bool>,
+    pub box_color: Option<String>,
+    pub box_opacity: Option<f64>,
+    pub edges: Option<bool>,
+    pub space_axes: Option<bool>,
+    pub body_axes: Option<bool>,
+    pub line_of_nodes: Option<bool>,
+    pub angle_arcs: Option<bool>,
+    pub intermediate_axes: Option<bool>,
+    pub omega: Option<bool>,
+    pub angular_momentum: Option<bool>,
+    pub trail: Option<bool>,
+    pub trail_duration: Option<f64>,
+    pub euler_axis: Option<bool>,
+    pub labels: Option<bool>,
+    pub label_size: Option<f64>,
+    pub line_width: Option<f64>,
+    pub hidden: Option<HiddenStyle>,
+    pub style: Option<RawStyle>,
+    pub view: Option<ViewChoice>,
+    pub line_gaps: Option<bool>,
+    pub font: Option<String>,
+    pub vector: Option<Vec<RawVector>>,
+    pub point: Option<Vec<RawPoint>>,
+    pub text: Option<Vec<RawText>>,
+    pub trail_of: Option<RawTrailOf>,
+    pub poinsot: Option<bool>,
+    pub cones: Option<bool>,
+    pub panels: Option<RawPanels>,
+    pub moving_point: Option<RawMovingPoint>,
+    pub views: Option<Vec<RawView>>,
+    pub views_per_row: Option<u32>,
+}
+
+/// `figure.view`: the viewpoint as given, or chosen for readability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ViewChoice {
+    /// `azimuth_deg` and `elevation_deg` (or `eye`) as given.
+    Fixed,
+    /// The azimuth and elevation that keep every labelled direction and arc readable over the
+    /// motion.
+    Auto,
+}
+
+/// A colour scheme for the whole figure.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Theme {
+    /// Colour-blind-safe hues (Okabe–Ito) on white: screens and the web.
+    #[default]
+    Light,
+    /// Light lines on a dark slate: slides in a dark room.
+    Dark,
+    /// Black and greys, told apart by weight and dashes: print.
+    Print,
+}
+
+/// What to draw, settled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureSpec {
+    pub camera: CameraKind,
+    pub azimuth_deg: f64,
+    pub elevation_deg: f64,
+    /// Perspective camera distance; `None` fits the axes.
+    pub distance: Option<f64>,
+    pub fov_deg: f64,
+    pub eye: Option<[f64; 3]>,
+    pub target: Option<[f64; 3]>,
+    pub zoom: f64,
+    /// `#rrggbb[aa]` or `transparent`.
+    pub background: String,
+    /// Samples per pixel, 1 or 4; `None` lets the renderer choose (see [`FigureSpec::msaa_request`]).
+    pub msaa: Option<u32>,
+    pub show_box: bool,
+    pub box_color: String,
+    pub box_opacity: f64,
+    pub edges: bool,
+    pub space_axes: bool,
+    pub body_axes: bool,
+    pub line_of_nodes: bool,
+    pub angle_arcs: bool,
+    pub intermediate_axes: bool,
+    pub omega: bool,
+    pub angular_momentum: bool,
+    pub trail: bool,
+    pub trail_duration: f64,
+    pub euler_axis: bool,
+    pub labels: bool,
+    pub label_size: f64,
+    pub line_width: f64,
+    pub hidden: HiddenStyle,
+    pub style: Style,
+    /// Choose azimuth and elevation for readability (`figure.view = "auto"`, `--auto-view`).
+    pub auto_view: bool,
+    /// `[[figure.vector]]`: extra arrows from the origin.
+    pub vectors: Vec<Annotation>,
+    /// `[[figure.point]]`: marked points.
+    pub points: Vec<Annotation>,
+    /// `[[figure.text]]`: text on the image.
+    pub texts: Vec<TextNote>,
+    /// What the trail traces (default: the tip of z′).
+    pub trail_of: TrailOf,
+    /// A small gap in the line behind where two straight lines cross on the image.
+    pub line_gaps: bool,
+    /// The face of labels and captions.
+    pub typeface: super::Typeface,
+    /// Poinsot's construction (torque-free motion): the inertia ellipsoid rolling on the
+    /// invariable plane, with the polhode and herpolhode traced over the trail's time.
+    pub poinsot: bool,
+    /// The body and space cones of a symmetric body's torque-free motion.
+    pub cones: bool,
+    /// `[figure.panels]`: time series beside the view.
+    pub panels: Option<PanelSpec>,
+    /// `[figure.moving_point]`: a point moving through the body, with its velocities.
+    pub moving_point: Option<MovingPoint>,
+    /// `[[figure.views]]`: several bodies side by side, each with its own rotations.
+    pub views: Vec<ViewSpec>,
+    /// Views in a row before the next row starts.
+    pub views_per_row: u32,
+}
+
+impl FigureSpec {
+    /// The sample count to ask the renderer for: the scene's, or 4 where the box is drawn
+    /// without its (anti-aliased) edge lines, or `None` to let the renderer choose.
+    pub fn msaa_request(&self) -> Option<u32> {
+        self.msaa.or((self.show_box && !self.edges).then_some(4))
+    }
+
+    /// Fills in defaults: the Euler-angle constructions for prescribed motions, ω, L and the
+    /// z′ trail for dynamic ones.
+    pub(super) fn resolve(raw: RawFigure, motion_type: &str) -> Result<Self, String> {
+        // Keys drawn from one motion type's construction are mistakes on another.
+        if raw.euler_axis == Some(true) && motion_type != "euler_theorem" {
+            return Err(format!(
+                "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
+            ));
+        }
+        for (key, on) in [("poinsot", raw.poinsot), ("cones", raw.cones)] {
+            if on == Some(true) && motion_type != "torque_free" {
+                return Err(format!(
+                    "`figure.{key}` draws a construction of torque-free motion; it does not apply to {motion_type}"
+                ));
+            }
+        }
+        let construction = raw.poinsot == Some(true) || raw.cones == Some(true);
+        let dynamic = matches!(motion_type, "torque_free" | "heavy_top");
+        let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
+        let Annotations {
+            vectors,
+            points,
+            texts,
+            trail_of,
+        } = resolve_annotations(&raw)?;
+        let (views, views_per_row) = resolve_views(&raw, motion_type)?;
+        let style = resolve_style(raw.style)?;
+        let (background, box_color) = match style.theme {
+            Theme::Light => ("#ffffff", "#e9e4d8"),
+            Theme::Dark => ("#17191e", "#5d6470"),
+            Theme::Print => ("#ffffff", "#f0f0f0"),
+        };
+        let spec = FigureSpec {
+            camera: raw.camera.unwrap_or(CameraKind::Orthographic),
+            azimuth_deg: raw.azimuth_deg.unwrap_or(28.0),
+            elevation_deg: raw.elevation_deg.unwrap_or(20.0),
+            distance: raw.distance,
+            fov_deg: raw.fov_deg.unwrap_or(30.0),
+            eye: raw.eye.map(|a| a.0),
+            target: raw.target.map(|a| a.0),
+            zoom: raw.zoom.unwrap_or(1.0),
+            background: raw.background.unwrap_or_else(|| background.into()),
+            msaa: raw.msaa,
+            show_box: raw.show_box.unwrap_or(true),
+            box_color: raw.box_color.unwrap_or_else(|| box_color.into()),
+            box_opacity: raw.box_opacity.unwrap_or(1.0),
+            edges: raw.edges.unwrap_or(true),
+            space_axes: raw.space_axes.unwrap_or(true),
+            body_axes: raw.body_axes.unwrap_or(true),
+            line_of_nodes: raw.line_of_nodes.unwrap_or(euler_figure),
+            angle_arcs: raw.angle_arcs.unwrap_or(euler_figure),
+            intermediate_axes: raw.intermediate_axes.unwrap_or(false),
+            omega: raw.omega.unwrap_or(dynamic),
+            angular_momentum: raw.angular_momentum.unwrap_or(dynamic),
+            // The constructions trace their own curves.
+            trail: raw.trail.unwrap_or(dynamic && !construction),
+            trail_duration: raw.trail_duration.unwrap_or(3.0),
+            euler_axis: raw.euler_axis.unwrap_or(motion_type == "euler_theorem"),
+            labels: raw.labels.unwrap_or(true),
+            label_size: raw.label_size.unwrap_or(22.0),
+            line_width: raw.line_width.unwrap_or(1.0),
+            hidden: raw.hidden.unwrap_or(HiddenStyle::Dashed),
+            style,
+            auto_view: raw.view == Some(ViewChoice::Auto),
+            vectors,
+            points,
+            texts,
+            trail_of,
+            line_gaps: raw.line_gaps.unwrap_or(true),
+            poinsot: raw.poinsot.unwrap_or(false),
+            cones: raw.cones.unwrap_or(false),
+            moving_point: resolve_moving_point(&raw.moving_point)?,
+            views,
+            views_per_row,
+            panels: resolve_panels(raw.panels)?,
+            typeface: match raw.font.as_deref() {
+                None | Some("sans") => super::Typeface::Sans,
+                Some("serif") => super::Typeface::Serif,
+                Some(other) => {
+                    return Err(format!(
+                        "`figure.font` is \"sans\" (DejaVu Sans) or \"serif\" (DejaVu Serif), both embedded so the output is the same everywhere; got {other:?} (font files are not read)"
+                    ));
+                }
+            },
+        };
+        if spec.auto_view && spec.eye.is_some() {
+            return Err(
+                "`figure.view = \"auto\"` chooses the azimuth and elevation; it cannot move an eye placed by `figure.eye`".into(),
+            );
+        }
+        let finite = [
+            ("azimuth_deg", spec.azimuth_deg),
+            ("elevation_deg", spec.elevation_deg),
+            ("fov_deg", spec.fov_deg),
+            ("zoom", spec.zoom),
+            ("box_opacity", spec.box_opacity),
+            ("trail_duration", spec.trail_duration),
+            ("label_size", spec.label_size),
+            ("line_width", spec.line_width),
+        ];
+        for (key, v) in finite {
+            if !v.is_finite() {
+                return Err(format!("`figure.{key}` must be finite, got {v:?}"));
+            }
+        }
+        if !(spec.fov_deg > 1.0 && spec.fov_deg < 170.0) {
+            return Err(format!(
+                "`figure.fov_deg` must be between 1 and 170, got {}",
+                spec.fov_deg
+            ));
+        }
+        if spec.elevation_deg.abs() >= 90.0 {
+            return Err(format!(
+                "`figure.elevation_deg` must be strictly between −90 and 90, got {}",
+                spec.elevation_deg
+            ));
+        }
+        for (key, v) in [
+            ("zoom", spec.zoom),
+            ("label_size", spec.label_size),
+            ("line_width", spec.line_width),
+        ] {
+            if v <= 0.0 {
+                return Err(format!("`figure.{key}` must be positive, got {v}"));
+            }
+        }
+        if !ZOOM_RANGE.contains(&spec.zoom) {
+            return Err(format!(
+                "`figure.zoom` must be between {} and {}, got {:?}",
+                ZOOM_RANGE.start(),
+                ZOOM_RANGE.end(),
+                spec.zoom
+            ));
+        }
+        if spec.trail_duration < 0.0 {
+            return Err(format!(
+                "`figure.trail_duration` must not be negative, got {}",
+                spec.trail_duration
+            ));
+        }
+        if !(0.0..=1.0).contains(&spec.box_opacity) {
+            return Err(format!(
+                "`figure.box_opacity` must be in [0, 1], got {}",
+                spec.box_opacity
+            ));
+        }
+        if let Some(d) = spec.distance
+            && !(d.is_finite() && d > 0.0 && d <= MAX_LENGTH)
+        {
+            return Err(format!(
+                "`figure.distance` must be positive and at most {MAX_LENGTH:e}, got {d}"
+            ));
+        }
+        for (key, v) in [("eye", spec.eye), ("target", spec.target)] {
+            if let Some(v) = v
+                && v.iter().any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH))
+            {
+                return Err(format!(
+                    "`figure.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"
+                ));
+            }
+        }
+        if let Some(e) = spec.eye
+            && e == spec.target.unwrap_or([0.0; 3])
+        {
+            return Err("`figure.eye` must differ from `figure.target`".into());
+        }
+        if let Some(m) = spec.msaa
+            && !matches!(m, 1 | 4)
+        {
+            return Err(format!(
+                "`figure.msaa` must be 1 or 4 (the sample counts every adapter has), got {}",
+                m
+            ));
+        }
+        if spec.background != "transparent" && super::Color::from_hex(&spec.background).is_none() {
+            return Err(format!(
+                "`figure.background` must be #rrggbb, #rrggbbaa or \"transparent\", got {:?}",
+                spec.background
+            ));
+        }
+        if super::Color::from_hex(&spec.box_color).is_none() {
+            return Err(format!(
+                "`figure.box_color` must be #rrggbb or #rrggbbaa, got {:?}",
+                spec.box_color
+            ));
+        }
+        Ok(spec)
+    }
+}

@@ -1,0 +1,143 @@
+//! `[[figure.views]]` (several views of one idea in one figure) and `[figure.moving_point]`
+//! (Example 11's point moving in the body).
+
+use serde::Deserialize;
+
+use super::*;
+
+/// One of `[[figure.views]]` as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawView {
+    pub caption: Option<String>,
+    pub steps: Option<Vec<(String, f64)>>,
+    pub azimuth_deg: Option<f64>,
+    pub elevation_deg: Option<f64>,
+}
+
+/// One of several views in one figure: its own rotations and caption.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewSpec {
+    pub caption: String,
+    /// The view's own `steps` (else the motion's).
+    pub steps: Option<Vec<crate::dynamics::RotationStep>>,
+    /// The view's own viewpoint (else the figure's).
+    pub azimuth_deg: Option<f64>,
+    pub elevation_deg: Option<f64>,
+}
+
+/// Most views in one figure.
+pub const MAX_VIEWS: usize = 16;
+
+pub(super) fn resolve_views(
+    raw: &RawFigure,
+    motion_type: &str,
+) -> Result<(Vec<ViewSpec>, u32), String> {
+    let Some(list) = &raw.views else {
+        if raw.views_per_row.is_some() {
+            return Err(
+                "`figure.views_per_row` lays out `[[figure.views]]`; there are none".into(),
+            );
+        }
+        return Ok((Vec::new(), 1));
+    };
+    if motion_type != "rotations" {
+        return Err(format!(
+            "`figure.views` shows several `rotations` motions side by side; it does not apply to {motion_type}"
+        ));
+    }
+    if list.is_empty() || list.len() > MAX_VIEWS {
+        return Err(format!(
+            "`figure.views`: 1 to {MAX_VIEWS} views, got {}",
+            list.len()
+        ));
+    }
+    if raw.panels.is_some() {
+        return Err("`figure.views` and `figure.panels` cannot be combined yet: give one".into());
+    }
+    let mut views = Vec::new();
+    for (i, v) in list.iter().enumerate() {
+        let caption = v.caption.clone().unwrap_or_default();
+        if caption.chars().count() > 120 {
+            return Err(format!(
+                "`figure.views[{i}].caption` must be at most 120 characters"
+            ));
+        }
+        let steps = v
+            .steps
+            .as_ref()
+            .map(|s| {
+                crate::scene::rotation_steps(s)
+                    .map_err(|e| format!("`figure.views[{i}].steps`: {e}"))
+            })
+            .transpose()?;
+        for (key, v) in [
+            ("azimuth_deg", v.azimuth_deg),
+            ("elevation_deg", v.elevation_deg),
+        ] {
+            if let Some(x) = v
+                && !x.is_finite()
+            {
+                return Err(format!("`figure.views[{i}].{key}` must be finite, got {x}"));
+            }
+        }
+        if let Some(e) = v.elevation_deg
+            && e.abs() >= 90.0
+        {
+            return Err(format!(
+                "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {e}"
+            ));
+        }
+        if (v.azimuth_deg.is_some() || v.elevation_deg.is_some()) && raw.eye.is_some() {
+            return Err(format!(
+                "`figure.views[{i}]` sets its own viewpoint, which `figure.eye` fixes for all"
+            ));
+        }
+        views.push(ViewSpec {
+            caption,
+            steps,
+            azimuth_deg: v.azimuth_deg,
+            elevation_deg: v.elevation_deg,
+        });
+    }
+    let per_row = raw.views_per_row.unwrap_or(views.len() as u32);
+    if !(1..=8).contains(&per_row) {
+        return Err(format!(
+            "`figure.views_per_row` must be 1 to 8, got {per_row}"
+        ));
+    }
+    Ok((views, per_row))
+}
+
+/// `[figure.moving_point]` as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawMovingPoint {
+    pub start: Array<f64, 3>,
+    pub velocity: Array<f64, 3>,
+}
+
+/// A point moving at a constant velocity through the body (Example 11): r in body axes is
+/// `start + velocity · t`, in scene lengths and per second.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MovingPoint {
+    pub start: [f64; 3],
+    pub velocity: [f64; 3],
+}
+
+pub(super) fn resolve_moving_point(
+    raw: &Option<RawMovingPoint>,
+) -> Result<Option<MovingPoint>, String> {
+    let Some(raw) = raw else { return Ok(None) };
+    for (key, v) in [("start", raw.start.0), ("velocity", raw.velocity.0)] {
+        if v.iter().any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH)) {
+            return Err(format!(
+                "`figure.moving_point.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"
+            ));
+        }
+    }
+    Ok(Some(MovingPoint {
+        start: raw.start.0,
+        velocity: raw.velocity.0,
+    }))
+}

@@ -63,6 +63,8 @@ pub use rotviz_raster as render;
 pub use rotviz_serve as serve;
 pub use rotviz_vector as vector;
 
-// The binary's subcommands, public only so that `main.rs` (another crate) can call them.
+// The binary's subcommands, public only so that `main.rs` (another crate) can call them. Their
+// doc comments are the command line's help, where `<scene name>` is text, not HTML.
 #[doc(hidden)]
+#[allow(rustdoc::invalid_html_tags)]
 pub mod cli;

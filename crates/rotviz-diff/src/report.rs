@@ -140,7 +140,7 @@ pub fn read_png(path: &Path, max_pixels: u64) -> Result<DecodedPng, InputError> 
     })
 }
 
-/// Compares two decoded PNGs: [`compare`], and for an exact comparison of 16-bit images, the
+/// Compares two decoded PNGs: [`compare`](crate::compare), and for an exact comparison of 16-bit images, the
 /// 16-bit samples too (8-bit values count as v·257, as PNG widens them).
 pub fn compare_decoded(
     expected: &DecodedPng,

@@ -1,4 +1,4 @@
-//! Offscreen rendering of a [`Frame`] with wgpu: the body's faces (lit, depth-writing), then
+//! Offscreen rendering of a [`Frame`](rotviz_core::figure::Frame) with wgpu: the body's faces (lit, depth-writing), then
 //! lines in three passes by depth test — visible (≤), hidden behind the body (>, drawn dashed
 //! or faded) and always-shown — then labels with glyphon, into a multisampled sRGB target that
 //! is resolved and read back as RGBA8.

@@ -2,7 +2,7 @@
 //! torque N = r × F, Theorem 6), for any principal moments about the fixed point.
 //!
 //! Integrated with the classical fourth-order Runge–Kutta method on (ω, q) at a fixed step on
-//! a global time grid; checkpoints every [`CHECKPOINT_EVERY`] steps make the state at any time
+//! a global time grid; checkpoints every `CHECKPOINT_EVERY` steps make the state at any time
 //! cheap and identical however it is reached.
 
 use glam::{DMat3, DQuat, DVec3};

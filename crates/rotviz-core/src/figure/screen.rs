@@ -16,7 +16,7 @@ pub const MIN_LINE_WIDTH: f32 = 1.0;
 pub const MIN_DASH: f32 = 3.0;
 pub const MIN_GAP: f32 = 2.5;
 
-/// The matrix that takes a [`Frame::overlay`] point (pixels at 720 lines, from the top-left)
+/// The matrix that takes a [`Frame::overlay`](super::Frame::overlay) point (pixels at 720 lines, from the top-left)
 /// to clip space, in front of everything.
 pub fn overlay_projection(width: u32, height: u32) -> Mat4 {
     let per_pixel = height as f32 / REFERENCE_HEIGHT;

@@ -71,14 +71,14 @@ pub struct DiffArgs {
     #[arg(long, requires = "accept")]
     pub force: bool,
     /// Refuse images of more pixels than this (checked from the PNG header, before decoding)
-    #[arg(long, value_name = "N", default_value_t = rotviz_diff::report::DEFAULT_MAX_PIXELS)]
+    #[arg(long, value_name = "N", default_value_t = rotviz_diff::DEFAULT_MAX_PIXELS)]
     pub max_pixels: u64,
 }
 
 /// Compares, writes what was asked, and says by the exit status whether the two agree (0),
 /// differ (1), or could not be compared (2).
 pub fn run(args: DiffArgs) -> ExitCode {
-    let request = rotviz_diff::run::DiffRequest {
+    let request = rotviz_diff::DiffRequest {
         expected: args.expected,
         actual: args.actual,
         tolerance: rotviz_diff::Tolerance {
@@ -101,7 +101,7 @@ pub fn run(args: DiffArgs) -> ExitCode {
         force: args.force,
         in_ci: std::env::var("CI").is_ok_and(|v| v == "true" || v == "1"),
     };
-    let outcome = rotviz_diff::run::run(&request).and_then(|outcome| {
+    let outcome = rotviz_diff::run(&request).and_then(|outcome| {
         for line in &outcome.notes {
             note(&format!("rotviz: {line}"));
         }

@@ -20,40 +20,40 @@ use serde::Deserialize;
 use super::{Rect, Tolerance};
 
 /// The file's name, looked for in the expected directory.
-pub const CONFIG_FILE: &str = "diff.toml";
+pub(crate) const CONFIG_FILE: &str = "diff.toml";
 
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct DiffConfig {
+pub(crate) struct DiffConfig {
     #[serde(default)]
-    pub mask: Vec<MaskEntry>,
+    pub(crate) mask: Vec<MaskEntry>,
     #[serde(default)]
-    pub tolerance: Vec<ToleranceEntry>,
+    pub(crate) tolerance: Vec<ToleranceEntry>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct MaskEntry {
+pub(crate) struct MaskEntry {
     /// A glob (`*`, `?`) of file names; every file when absent.
-    pub files: Option<String>,
-    pub rect: Option<[u32; 4]>,
-    pub fraction: Option<[f64; 4]>,
+    pub(crate) files: Option<String>,
+    pub(crate) rect: Option<[u32; 4]>,
+    pub(crate) fraction: Option<[f64; 4]>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ToleranceEntry {
-    pub files: String,
-    pub flip_mean: Option<f64>,
-    pub flip_level: Option<f64>,
-    pub flip_pixels: Option<u64>,
-    pub threshold: Option<u8>,
-    pub exact: Option<bool>,
+pub(crate) struct ToleranceEntry {
+    pub(crate) files: String,
+    pub(crate) flip_mean: Option<f64>,
+    pub(crate) flip_level: Option<f64>,
+    pub(crate) flip_pixels: Option<u64>,
+    pub(crate) threshold: Option<u8>,
+    pub(crate) exact: Option<bool>,
 }
 
 impl DiffConfig {
     /// Reads `path`, checking every entry.
-    pub fn read(path: &Path) -> Result<Self, String> {
+    pub(crate) fn read(path: &Path) -> Result<Self, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
         let config: DiffConfig = toml::from_str(&text).map_err(|e| {
@@ -94,7 +94,7 @@ impl DiffConfig {
     }
 
     /// The tolerance for `name`: the first matching entry over `base`.
-    pub fn tolerance_for(&self, name: &str, base: &Tolerance) -> Tolerance {
+    pub(crate) fn tolerance_for(&self, name: &str, base: &Tolerance) -> Tolerance {
         let Some(t) = self.tolerance.iter().find(|t| glob_match(&t.files, name)) else {
             return *base;
         };
@@ -108,7 +108,7 @@ impl DiffConfig {
     }
 
     /// The masked rectangles of `name`, in pixels of an image `size`.
-    pub fn mask_for(&self, name: &str, size: (u32, u32)) -> Vec<Rect> {
+    pub(crate) fn mask_for(&self, name: &str, size: (u32, u32)) -> Vec<Rect> {
         let (w, h) = (size.0 as f64, size.1 as f64);
         self.mask
             .iter()
@@ -128,7 +128,7 @@ impl DiffConfig {
 }
 
 /// Whether `name` matches `pattern`, where `*` is any run of characters and `?` any one.
-pub fn glob_match(pattern: &str, name: &str) -> bool {
+pub(crate) fn glob_match(pattern: &str, name: &str) -> bool {
     let (p, n): (Vec<char>, Vec<char>) = (pattern.chars().collect(), name.chars().collect());
     // Greedy with one backtrack point: the classic linear wildcard match.
     let (mut i, mut j, mut star, mut mark) = (0, 0, None, 0);

@@ -9,7 +9,7 @@ use super::html::{anchor, escape};
 use super::report::PairResult;
 
 /// One line per failing pair, then the count: what `rotviz diff` prints for directories.
-pub fn text_summary(results: &[PairResult]) -> String {
+pub(crate) fn text_summary(results: &[PairResult]) -> String {
     let mut text = String::new();
     for r in results.iter().filter(|r| !r.passed()) {
         let _ = writeln!(
@@ -43,7 +43,7 @@ fn metrics_line(r: &PairResult) -> String {
 
 /// JUnit XML: a suite named `rotviz diff` with one test case per pair; failures carry the
 /// reason as their message and the metrics as their text.
-pub fn junit(results: &[PairResult], suite: &str) -> String {
+pub(crate) fn junit(results: &[PairResult], suite: &str) -> String {
     let failed = results.iter().filter(|r| !r.passed()).count();
     let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
@@ -84,7 +84,11 @@ pub fn junit(results: &[PairResult], suite: &str) -> String {
 
 /// A Markdown summary: the verdict, the tolerance, and the worst ten failures with links into
 /// the HTML report (`report` is the report's `index.html` as the reader will reach it).
-pub fn markdown(results: &[PairResult], tolerance: &Tolerance, report: Option<&str>) -> String {
+pub(crate) fn markdown(
+    results: &[PairResult],
+    tolerance: &Tolerance,
+    report: Option<&str>,
+) -> String {
     let failed: Vec<&PairResult> = results.iter().filter(|r| !r.passed()).collect();
     let mut md = String::new();
     let icon = if failed.is_empty() { "✅" } else { "❌" };

@@ -14,7 +14,7 @@ use super::Tolerance;
 use super::report::PairResult;
 
 /// Writes `dir/index.html` for `results` (sorted for review), streaming.
-pub fn write_report(
+pub(crate) fn write_report(
     dir: &Path,
     expected: &Path,
     actual: &Path,
@@ -45,12 +45,12 @@ pub fn write_report(
 }
 
 /// Escapes text for HTML (and XML) content and attributes.
-pub fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     rotviz_core::text::escape_xml(s)
 }
 
 /// An `id` for a pair: its name with anything outside `[A-Za-z0-9._-]` as `_`.
-pub fn anchor(name: &str) -> String {
+pub(crate) fn anchor(name: &str) -> String {
     format!("pair-{}", rotviz_core::text::safe_chars(name))
 }
 

@@ -2,11 +2,14 @@
 //! implementation, through `nv-flip`), a tolerance that decides pass or fail, and the
 //! three-panel diff image (expected | FLIP heatmap | actual).
 
-pub mod config;
-pub mod formats;
-pub mod html;
-pub mod report;
-pub mod run;
+mod config;
+mod formats;
+mod html;
+mod report;
+mod run;
+
+pub use report::DEFAULT_MAX_PIXELS;
+pub use run::{DiffOutcome, DiffRequest, run};
 
 use image::RgbaImage;
 use serde::Serialize;

@@ -13,35 +13,35 @@ use super::{Criterion, Metrics, Tolerance, compare_masked, heatmap};
 
 /// One frame pair of a comparison.
 #[derive(Debug, Clone, Serialize)]
-pub struct PairResult {
-    pub name: String,
+pub(crate) struct PairResult {
+    pub(crate) name: String,
     /// `None` when the file is missing on one side (see `missing`).
-    pub metrics: Option<Metrics>,
+    pub(crate) metrics: Option<Metrics>,
     /// "expected" or "actual": the side the file is missing from.
-    pub missing: Option<&'static str>,
+    pub(crate) missing: Option<&'static str>,
     /// The tolerance applied to this pair (`diff.toml` can change it per file).
-    pub tolerance: Tolerance,
+    pub(crate) tolerance: Tolerance,
     /// The report's images of this pair, relative to the report folder.
     #[serde(skip)]
-    pub images: PairImages,
+    pub(crate) images: PairImages,
 }
 
 /// Report images of a pair (paths relative to the report folder), where written.
 #[derive(Debug, Clone, Default)]
-pub struct PairImages {
-    pub expected: Option<String>,
-    pub actual: Option<String>,
+pub(crate) struct PairImages {
+    pub(crate) expected: Option<String>,
+    pub(crate) actual: Option<String>,
     /// The FLIP error as a heatmap.
-    pub heat: Option<String>,
+    pub(crate) heat: Option<String>,
 }
 
 impl PairResult {
-    pub fn passed(&self) -> bool {
+    pub(crate) fn passed(&self) -> bool {
         self.missing.is_none() && self.metrics.as_ref().is_some_and(|m| m.passed)
     }
 
     /// The test this pair failed, if any.
-    pub fn failed(&self) -> Option<Criterion> {
+    pub(crate) fn failed(&self) -> Option<Criterion> {
         match (&self.missing, &self.metrics) {
             (Some(_), _) | (None, None) => Some(Criterion::Missing),
             (None, Some(m)) => m.failed,
@@ -49,7 +49,7 @@ impl PairResult {
     }
 
     /// Why it failed, in words.
-    pub fn reason(&self) -> Option<String> {
+    pub(crate) fn reason(&self) -> Option<String> {
         match (&self.missing, &self.metrics) {
             (Some(side), _) => Some(format!("missing in {side}")),
             (None, Some(m)) => m.reason.clone(),
@@ -60,7 +60,7 @@ impl PairResult {
 
 /// Failures first, by the test that failed (missing, size, pixels over the FLIP level, FLIP
 /// mean, exact), then the worst against its limit first; passing pairs after, by name.
-pub fn sort_for_review(results: &mut [PairResult]) {
+pub(crate) fn sort_for_review(results: &mut [PairResult]) {
     results.sort_by(|a, b| match (a.failed(), b.failed()) {
         (Some(x), Some(y)) => x.cmp(&y).then_with(|| {
             let severity =
@@ -77,11 +77,9 @@ pub fn sort_for_review(results: &mut [PairResult]) {
 
 /// Why two inputs could not be compared at all.
 #[derive(Debug, thiserror::Error)]
-pub enum InputError {
+pub(crate) enum InputError {
     #[error("{}: {message}", path.display())]
     Unreadable { path: PathBuf, message: String },
-    #[error("{} and {} must both be PNG files or both be directories", .0.display(), .1.display())]
-    Mixed(PathBuf, PathBuf),
     #[error(
         "{}: no PNG files to compare (an empty side is an error, so that a broken render step cannot pass)",
         .0.display()
@@ -96,14 +94,14 @@ pub const DEFAULT_MAX_PIXELS: u64 = 40_000_000;
 /// A decoded PNG: RGBA8 for the metrics, and its 16-bit samples when it has them (so that an
 /// exact comparison is exact at the file's own depth).
 #[derive(Debug, Clone)]
-pub struct DecodedPng {
-    pub image: RgbaImage,
-    pub wide: Option<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>>,
+pub(crate) struct DecodedPng {
+    pub(crate) image: RgbaImage,
+    pub(crate) wide: Option<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>>,
 }
 
 /// Reads a PNG as RGBA8, refusing one of more than `max_pixels` before decoding it (its
 /// header says its size; a 20000×20000 PNG can be a few hundred kilobytes).
-pub fn read_png(path: &Path, max_pixels: u64) -> Result<DecodedPng, InputError> {
+pub(crate) fn read_png(path: &Path, max_pixels: u64) -> Result<DecodedPng, InputError> {
     let unreadable = |message: String| InputError::Unreadable {
         path: path.into(),
         message,
@@ -142,7 +140,7 @@ pub fn read_png(path: &Path, max_pixels: u64) -> Result<DecodedPng, InputError> 
 
 /// Compares two decoded PNGs: [`compare`](crate::compare), and for an exact comparison of 16-bit images, the
 /// 16-bit samples too (8-bit values count as v·257, as PNG widens them).
-pub fn compare_decoded(
+pub(crate) fn compare_decoded(
     expected: &DecodedPng,
     actual: &DecodedPng,
     tolerance: &Tolerance,
@@ -194,7 +192,7 @@ fn png_names(dir: &Path) -> Result<BTreeSet<String>, InputError> {
     Ok(names)
 }
 
-pub fn encode(image: &RgbaImage) -> Vec<u8> {
+pub(crate) fn encode(image: &RgbaImage) -> Vec<u8> {
     let mut out = std::io::Cursor::new(Vec::new());
     image
         .write_to(&mut out, image::ImageFormat::Png)
@@ -204,11 +202,11 @@ pub fn encode(image: &RgbaImage) -> Vec<u8> {
 
 /// Where and what a comparison writes for a report.
 #[derive(Debug, Clone, Copy)]
-pub struct ReportImages<'a> {
+pub(crate) struct ReportImages<'a> {
     /// The report folder; images go into its `img/`.
-    pub dir: &'a Path,
+    pub(crate) dir: &'a Path,
     /// Images of passing pairs too (thumbnails), not only of failures.
-    pub all: bool,
+    pub(crate) all: bool,
 }
 
 /// A name safe in a file name and a URL, without its `.png`.
@@ -308,7 +306,7 @@ fn compare_pair(
 }
 
 /// Compares two PNG files as one pair named after the actual file.
-pub fn compare_files(
+pub(crate) fn compare_files(
     expected: &Path,
     actual: &Path,
     tolerance: &Tolerance,
@@ -337,7 +335,7 @@ pub fn compare_files(
 /// Compares two directories of frames, paired by file name, pairs in parallel, sorted for
 /// review. With `report`, each failing pair's images (every pair's with `all`) are written to
 /// the report's `img/` as it is compared.
-pub fn compare_dirs(
+pub(crate) fn compare_dirs(
     expected: &Path,
     actual: &Path,
     tolerance: &Tolerance,
@@ -382,7 +380,7 @@ pub fn compare_dirs(
 /// Copies the actual frames that differ (or are new) over the expected ones, atomically, and
 /// returns what it replaced or added. Frames missing from the actual side are left alone (a
 /// reference is never deleted by accepting).
-pub fn accept(
+pub(crate) fn accept(
     expected: &Path,
     actual: &Path,
     results: &[PairResult],

@@ -30,7 +30,7 @@ pub fn animation_writer<'a>(
 
 /// The best fraction `num/den` (both u16) of `seconds`, for APNG frame delays: exact for
 /// 1/fps at any integer fps, and within a microsecond otherwise.
-pub fn delay_fraction(seconds: f64) -> (u16, u16) {
+pub(crate) fn delay_fraction(seconds: f64) -> (u16, u16) {
     if !(seconds.is_finite() && seconds > 0.0) {
         return (0, 1);
     }

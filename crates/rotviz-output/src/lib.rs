@@ -117,7 +117,7 @@ impl AtomicFile {
     /// readers check them (a sequence's frames, which resume verifies), and which are synced
     /// together at the end ([`sync_filesystem`]); two fsyncs per frame were 40 % of a 720p
     /// sequence's time on a 2-core machine.
-    pub fn commit_unsynced(self) -> io::Result<()> {
+    pub(crate) fn commit_unsynced(self) -> io::Result<()> {
         self.finish(false)
     }
 
@@ -168,7 +168,7 @@ fn parent_dir(path: &Path) -> &Path {
 }
 
 /// Errors unless `path` is absent or a regular file.
-pub fn check_replaceable(path: &Path) -> io::Result<()> {
+pub(crate) fn check_replaceable(path: &Path) -> io::Result<()> {
     match fs::symlink_metadata(path) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
         Err(e) => Err(e),

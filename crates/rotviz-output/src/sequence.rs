@@ -104,7 +104,7 @@ fn png_encoder(out: &mut Vec<u8>, width: u32, height: u32) -> png::Encoder<'stat
 /// the Up filter the background's rows and margins are zeros, so only the drawn part is
 /// filtered and no whole image is assembled. A translucent background (unpremultiplied pixel
 /// by pixel) and a frame drawn whole take the long way.
-pub fn encode_png_drawn(image: DrawnImage) -> io::Result<Vec<u8>> {
+pub(crate) fn encode_png_drawn(image: DrawnImage) -> io::Result<Vec<u8>> {
     let part = image.drawn();
     if image.is_transparent() || part.is_full(image.width(), image.height()) {
         return encode_png(&image.into_image());

@@ -41,7 +41,7 @@ pub(crate) struct Occluders {
 
 impl Occluders {
     /// The front faces of the frame's meshes, as the camera at `view_proj` sees them.
-    pub fn of_frame(frame: &Frame, view_proj: Mat4) -> Occluders {
+    pub(crate) fn of_frame(frame: &Frame, view_proj: Mat4) -> Occluders {
         let eye = frame.camera.eye.as_dvec3();
         let view_dir = (frame.camera.target - frame.camera.eye)
             .as_dvec3()
@@ -92,7 +92,7 @@ impl Occluders {
 
     /// The parts of the segment a→b that are hidden, as sorted, disjoint intervals of its
     /// parameter t ∈ [0, 1] (p = a + t·(b − a)).
-    pub fn hidden_intervals(&self, a: DVec3, b: DVec3) -> Vec<(f64, f64)> {
+    pub(crate) fn hidden_intervals(&self, a: DVec3, b: DVec3) -> Vec<(f64, f64)> {
         let mut intervals: Vec<(f64, f64)> = self
             .shadows
             .iter()

@@ -45,7 +45,7 @@ pub(crate) fn font_metrics(face: rotviz_core::figure::Typeface) -> FontMetrics {
 /// The fonts a figure's text uses (DejaVu Sans, embedded in the binary), for reading the SVG
 /// back: PDF conversion, text to outlines, and tests that rasterise it.
 #[cfg(feature = "pdf")]
-pub fn font_database() -> std::sync::Arc<usvg::fontdb::Database> {
+pub(crate) fn font_database() -> std::sync::Arc<usvg::fontdb::Database> {
     static DB: OnceLock<std::sync::Arc<usvg::fontdb::Database>> = OnceLock::new();
     DB.get_or_init(|| {
         let mut db = usvg::fontdb::Database::new();
@@ -70,7 +70,7 @@ pub fn parse_svg(svg: &str) -> Result<usvg::Tree, VectorError> {
 
 /// Pixels per inch of the PDF page: a 1280×720 figure becomes a 960×540 pt (13.33×7.5 in) page,
 /// the size of a 16:9 slide.
-pub const PDF_DPI: f32 = 96.0;
+pub(crate) const PDF_DPI: f32 = 96.0;
 
 /// The SVG as a one-page PDF, the page the figure's size at [`PDF_DPI`], vector all through.
 /// Text stays text, with DejaVu Sans embedded as a subset, unless `text_as_paths`.

@@ -3,13 +3,13 @@
 use std::sync::OnceLock;
 
 /// Nodes and weights of the 10-point Gauss–Legendre rule on [−1, 1].
-pub struct GaussLegendre {
+pub(crate) struct GaussLegendre {
     nodes: [f64; 10],
     weights: [f64; 10],
 }
 
 impl GaussLegendre {
-    pub fn get() -> &'static GaussLegendre {
+    pub(crate) fn get() -> &'static GaussLegendre {
         static RULE: OnceLock<GaussLegendre> = OnceLock::new();
         RULE.get_or_init(|| Self::new(10))
     }
@@ -42,7 +42,7 @@ impl GaussLegendre {
     }
 
     /// ∫ f over [a, b] with `panels` equal panels.
-    pub fn integrate(&self, f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
+    pub(crate) fn integrate(&self, f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
         let width = (b - a) / panels as f64;
         let half = 0.5 * width;
         let mut total = 0.0;
@@ -65,7 +65,7 @@ const CHEBYSHEV_NODES: usize = 20;
 /// the antiderivative on each of `panels` equal panels: evaluation costs one short Clenshaw sum,
 /// with the accuracy of a degree-19 fit on each panel.
 #[derive(Debug, Clone)]
-pub struct PiecewiseIntegral {
+pub(crate) struct PiecewiseIntegral {
     start: f64,
     width: f64,
     /// The integral up to each panel's start, and the antiderivative's coefficients on it.
@@ -73,7 +73,7 @@ pub struct PiecewiseIntegral {
 }
 
 impl PiecewiseIntegral {
-    pub fn new(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> Self {
+    pub(crate) fn new(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> Self {
         let n = CHEBYSHEV_NODES;
         let width = (b - a) / panels as f64;
         let mut table = Vec::with_capacity(panels);
@@ -117,7 +117,7 @@ impl PiecewiseIntegral {
     }
 
     /// ∫ₐᵗ f, for t in [a, b].
-    pub fn at(&self, t: f64) -> f64 {
+    pub(crate) fn at(&self, t: f64) -> f64 {
         let position = (t - self.start) / self.width;
         let index = (position.floor().max(0.0) as usize).min(self.panels.len() - 1);
         let x = 2.0 * (position - index as f64) - 1.0;
@@ -126,7 +126,7 @@ impl PiecewiseIntegral {
     }
 
     /// ∫ₐᵇ f.
-    pub fn total(&self) -> f64 {
+    pub(crate) fn total(&self) -> f64 {
         self.at(self.start + self.width * self.panels.len() as f64)
     }
 }

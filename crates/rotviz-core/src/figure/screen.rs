@@ -12,9 +12,9 @@ use super::{Caption, Dash, Hidden, Label, Line};
 pub const REFERENCE_HEIGHT: f32 = 720.0;
 
 /// Narrowest line, shortest dash and gap, in pixels, whatever the image size.
-pub const MIN_LINE_WIDTH: f32 = 1.0;
-pub const MIN_DASH: f32 = 3.0;
-pub const MIN_GAP: f32 = 2.5;
+pub(crate) const MIN_LINE_WIDTH: f32 = 1.0;
+pub(crate) const MIN_DASH: f32 = 3.0;
+pub(crate) const MIN_GAP: f32 = 2.5;
 
 /// The matrix that takes a [`Frame::overlay`](super::Frame::overlay) point (pixels at 720 lines, from the top-left)
 /// to clip space, in front of everything.

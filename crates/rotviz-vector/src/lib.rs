@@ -70,7 +70,7 @@ pub fn parse_svg(svg: &str) -> Result<usvg::Tree, VectorError> {
 
 /// Pixels per inch of the PDF page: a 1280×720 figure becomes a 960×540 pt (13.33×7.5 in) page,
 /// the size of a 16:9 slide.
-pub(crate) const PDF_DPI: f32 = 96.0;
+pub const PDF_DPI: f32 = 96.0;
 
 /// The SVG as a one-page PDF, the page the figure's size at [`PDF_DPI`], vector all through.
 /// Text stays text, with DejaVu Sans embedded as a subset, unless `text_as_paths`.

@@ -30,6 +30,16 @@ fn draw(renderer: &mut Renderer, frame: &Frame) -> RgbaImage {
     RgbaImage::from_raw(image.width, image.height, image.pixels).unwrap()
 }
 
+/// Writes a reference whole, through a temporary file and a rename, so that a test reading the
+/// references meanwhile (`references_are_small`) never sees one half written.
+fn bless(image: &RgbaImage, reference: &Path) {
+    let partial = reference.with_extension("png.partial");
+    image
+        .save_with_format(&partial, image::ImageFormat::Png)
+        .unwrap();
+    std::fs::rename(&partial, reference).unwrap();
+}
+
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
@@ -88,13 +98,13 @@ fn golden_images() {
         let actual = draw(&mut r, &frame);
         let reference = golden_dir().join(format!("{}.png", case.name));
         if mode == Bless::All {
-            actual.save(&reference).unwrap();
+            bless(&actual, &reference);
             continue;
         }
         let expected = match image::open(&reference) {
             Ok(img) => img.to_rgba8(),
             Err(_) if mode == Bless::Failing => {
-                actual.save(&reference).unwrap();
+                bless(&actual, &reference);
                 continue;
             }
             Err(e) => {
@@ -111,7 +121,7 @@ fn golden_images() {
             continue;
         }
         if mode == Bless::Failing {
-            actual.save(&reference).unwrap();
+            bless(&actual, &reference);
             continue;
         }
         std::fs::create_dir_all(diffs_dir()).unwrap();

@@ -8,10 +8,10 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
-use rotviz::convert::{RotationInput, summarize};
-use rotviz::rotation::{Convention, EulerAngles};
-use rotviz::scene::FrameTimes;
-use rotviz::{Adapter, Format, Pipeline, Plan, RenderRequest, Scene, Sink, Spelling};
+use rotviz_core::convert::{RotationInput, summarize};
+use rotviz_core::rotation::{Convention, EulerAngles};
+use rotviz_core::scene::FrameTimes;
+use rotviz_pipeline::{Adapter, Format, Pipeline, Plan, RenderRequest, Scene, Sink, Spelling};
 
 pyo3::create_exception!(
     _rotviz,
@@ -20,7 +20,7 @@ pyo3::create_exception!(
     "A scene that cannot be used; args are (message, line, column, origin)."
 );
 
-fn scene_error(e: rotviz::SceneError) -> PyErr {
+fn scene_error(e: rotviz_pipeline::SceneError) -> PyErr {
     let (line, column) = e.position.unzip();
     SceneError::new_err((e.to_string(), line, column, e.origin))
 }
@@ -55,7 +55,7 @@ fn with_adapter<T>(
 fn convert_json(kind: &str, values: Vec<f64>, convention: &str, degrees: bool) -> PyResult<String> {
     let convention: Convention = convention
         .parse()
-        .map_err(|e: rotviz::rotation::RotationError| PyValueError::new_err(e.to_string()))?;
+        .map_err(|e: rotviz_core::rotation::RotationError| PyValueError::new_err(e.to_string()))?;
     let want = |n: usize| {
         if values.len() == n {
             Ok(())
@@ -174,7 +174,7 @@ impl SceneCore {
     fn size(&self, width: Option<u32>, height: Option<u32>) -> PyResult<[u32; 2]> {
         let [w, h] = self.scene().output.size;
         let size = [width.unwrap_or(w), height.unwrap_or(h)];
-        let max = rotviz::scene::MAX_IMAGE_SIDE;
+        let max = rotviz_core::scene::MAX_IMAGE_SIDE;
         if size.iter().any(|&s| s == 0 || s > max) {
             return Err(PyValueError::new_err(format!(
                 "width and height must be 1 to {max}, got {}×{}",
@@ -204,14 +204,14 @@ impl SceneCore {
 
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
-        rotviz::scene::preset(name)
+        rotviz_core::scene::preset(name)
             .map(Self::new)
             .map_err(scene_error)
     }
 
     #[staticmethod]
     fn presets() -> Vec<(String, String)> {
-        rotviz::scene::presets()
+        rotviz_core::scene::presets()
             .iter()
             .map(|p| (p.name.to_string(), p.summary.to_string()))
             .collect()
@@ -253,7 +253,7 @@ impl SceneCore {
         let (scene, motion) = (self.scene(), self.pipeline.motion().expect("checked"));
         py.detach(|| {
             let mut out = Vec::new();
-            rotviz::simulate::write_csv(scene, motion, &mut out)
+            rotviz_core::simulate::write_csv(scene, motion, &mut out)
                 .map_err(|e| e.to_string())
                 .and_then(|()| String::from_utf8(out).map_err(|e| e.to_string()))
         })

@@ -1,6 +1,7 @@
 //! The `rotviz` command: parses the arguments and hands each subcommand to the library's
 //! `cli` (ripgrep's `main → run(flags::parse())`); maps the outcome to an exit status: 0 ok,
-//! 1 "differs" (diff, assemble), 2 bad input or usage.
+//! 1 "differs" (diff, assemble), 2 bad input or usage, 3 `serve` cut short at its shutdown
+//! grace.
 
 use std::process::ExitCode;
 
@@ -77,7 +78,7 @@ fn main() -> ExitCode {
         Command::Diff(args) => return cli::diff::run(args),
         Command::Assemble(args) => return cli::assemble::run(args),
         #[cfg(feature = "serve")]
-        Command::Serve(args) => cli::serve::run(args),
+        Command::Serve(args) => return cli::serve::run(args),
         Command::Presets => cli::list_presets(),
         Command::Completions { shell } => {
             let mut script = Vec::new();

@@ -22,7 +22,8 @@ pub struct AssembleArgs {
     /// The animation format, whatever the extension: apng, gif, mp4, webm, mov
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,
-    /// Seconds the last frame is held before the loop restarts (default 0)
+    /// Seconds the last frame is held before the loop restarts (default: what `render --out` holds
+    /// for this scene, from the manifest: 1 for a sweep, else 0)
     #[arg(long, value_name = "S")]
     pub hold: Option<f64>,
     /// Plays of an APNG or GIF before it stops (default 0: forever)
@@ -85,7 +86,8 @@ pub fn run(args: AssembleArgs) -> ExitCode {
     if let Some((path, format)) = target {
         let encoding = Encoding {
             format,
-            hold: args.hold.unwrap_or(0.0),
+            // The same file `render --out` would have written, unless told otherwise.
+            hold: args.hold.or(manifest.hold).unwrap_or(0.0),
             loops: args.r#loop.filter(|&n| n > 0),
             quality: args.quality.unwrap_or(rotviz_output::DEFAULT_QUALITY),
         };

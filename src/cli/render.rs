@@ -90,6 +90,11 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         .as_deref()
         .map(|text| Shard::from_flag(text, &|name| std::env::var(name).ok()))
         .transpose()?;
+    if let (Some(shard), Some("auto"), rotviz_output::Destination::Sequence(dir)) =
+        (shard, args.shard.as_deref(), &destination)
+    {
+        shard.check_same_split(dir)?;
+    }
     let (sink, format) = Sink::for_destination(destination, args.resume, shard)?;
     let pipeline = Pipeline::new(scene);
     let plan = pipeline

@@ -1,10 +1,12 @@
 //! `rotviz serve`: the pipeline as an HTTP service.
 
+use std::process::ExitCode;
+
 use clap::Args;
 
 use super::backend;
 
-use rotviz_serve::ServeOptions;
+use rotviz_serve::{ServeOptions, Stopped};
 
 #[derive(Args)]
 #[command(
@@ -14,7 +16,7 @@ Query: format (png svg pdf with still or sheet; apng gif mp4 webm mov), still, s
 text_as_paths, msaa, manifest=1 (the facts as JSON instead of the file). Answers carry an ETag (SHA-256 of the bytes) and \
 X-Rotviz-* headers. A bad scene is 400 with {\"error\", \"line\", \"column\"}; work over a limit 422; a body over --max-body 413; \
 a full queue 503 with Retry-After; a render past --max-seconds 504. SIGTERM or SIGINT: stop accepting, finish what is in flight \
-(up to --shutdown-grace), exit 0.\n\n\
+(up to --shutdown-grace), exit 0; when the grace runs out, what is left is answered 503, its renders and ffmpeg stopped, exit 3.\n\n\
 Examples:\n  rotviz serve --listen 127.0.0.1:8080\n  \
 curl --data-binary @scenes/heavy-top.toml -H 'Content-Type: application/toml' 'http://127.0.0.1:8080/v1/render?format=apng&frames=30&size=320x180' -o top.apng"
 )]
@@ -25,15 +27,26 @@ pub struct ServeArgs {
     /// Renders drawn at once (default: the number of cores)
     #[arg(long, value_name = "N")]
     pub workers: Option<usize>,
-    /// Renders that may wait for a worker; beyond it, 503 with Retry-After (default: 4 per worker)
-    #[arg(long, value_name = "N")]
-    pub queue: Option<usize>,
+    /// Renders that may wait for a worker; beyond it, 503 with Retry-After
+    #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_QUEUE)]
+    pub queue: usize,
+    /// Work the renders drawn and waiting may add up to, in megapixel-frames (width × height ×
+    /// frames / 10^6); beyond it, 503 with Retry-After. A render alone is always taken
+    #[arg(long, value_name = "MPF", default_value_t = ServeOptions::DEFAULT_QUEUE_WORK / 1_000_000)]
+    pub queue_work: u64,
+    /// Request bodies received at once (a slow or idle upload holds one, not a render); beyond it, 503
+    #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_UPLOADS)]
+    pub uploads: usize,
     /// Largest scene body, bytes
     #[arg(long, value_name = "BYTES", default_value_t = ServeOptions::DEFAULT_MAX_BODY)]
     pub max_body: usize,
     /// Seconds a client has to send its scene, then 408
     #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_BODY_SECONDS)]
     pub body_seconds: f64,
+    /// Seconds a connection has to send a whole request line and headers (idle keep-alive
+    /// connections too), then it is closed
+    #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_HEADER_SECONDS)]
+    pub header_seconds: f64,
     /// Largest image, pixels (a contact sheet counts whole)
     #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_MAX_PIXELS)]
     pub max_pixels: u64,
@@ -54,18 +67,38 @@ pub struct ServeArgs {
     pub backend: Option<String>,
 }
 
-/// Serves until SIGTERM or SIGINT.
-pub fn run(args: ServeArgs) -> Result<(), String> {
+/// Serves until SIGTERM or SIGINT: exit 0 when every request finished, 3 when the shutdown
+/// grace cut some off, 2 when the service cannot start.
+pub fn run(args: ServeArgs) -> ExitCode {
+    match serve(args) {
+        Ok(Stopped::Drained) => {
+            note!("rotviz: stopped");
+            ExitCode::SUCCESS
+        }
+        Ok(Stopped::CutOff { requests }) => {
+            note!(
+                "rotviz: stopped, cut short: {requests} requests were still open when the shutdown grace ran out (answered 503)"
+            );
+            ExitCode::from(3)
+        }
+        Err(message) => {
+            note!("rotviz: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn serve(args: ServeArgs) -> Result<Stopped, String> {
     let mut options = ServeOptions::new(&args.listen);
     if let Some(n) = args.workers {
         options.workers = n;
-        options.queue = ServeOptions::QUEUE_PER_WORKER * n;
     }
-    if let Some(n) = args.queue {
-        options.queue = n;
-    }
+    options.queue = args.queue;
+    options.queue_work = args.queue_work.saturating_mul(1_000_000);
+    options.uploads = args.uploads;
     options.max_body = args.max_body;
     options.body_seconds = args.body_seconds;
+    options.header_seconds = args.header_seconds;
     options.max_pixels = args.max_pixels;
     options.max_frames = args.max_frames;
     options.max_seconds = args.max_seconds;
@@ -77,7 +110,5 @@ pub fn run(args: ServeArgs) -> Result<(), String> {
         note!(
             "rotviz: listening on http://{address} (adapter {adapter}; {workers} workers, queue {queue})"
         );
-    })?;
-    note!("rotviz: stopped");
-    Ok(())
+    })
 }

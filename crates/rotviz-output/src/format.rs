@@ -198,6 +198,22 @@ pub fn destination(
             path: out.to_path_buf(),
             format: check(f)?,
         }),
+        // No extension: a folder. Something else already there (a device such as
+        // /dev/full, a file) cannot be one.
+        None if out.exists() && !out.is_dir() => Err(format!(
+            "--out {} exists and is not a folder: without an extension --out names a folder ({}); name a file with its extension ({}), or use --out - for standard output",
+            out.display(),
+            if one_image {
+                "the still goes to FOLDER/still.png"
+            } else {
+                "the PNG sequence goes into it"
+            },
+            if one_image {
+                ".png, .svg or .pdf"
+            } else {
+                ".apng, .gif, .mp4, .webm or .mov"
+            }
+        )),
         None if one_image => Ok(Destination::File {
             path: out.join("still.png"),
             format: Format::Png,

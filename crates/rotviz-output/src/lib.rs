@@ -100,7 +100,19 @@ impl AtomicFile {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(fs::Permissions::from_mode(0o666));
         }
-        let temporary = builder.tempfile_in(parent_dir(path))?;
+        let folder = parent_dir(path);
+        let temporary = builder.tempfile_in(folder).map_err(|e| {
+            // tempfile names its random temporary; the user named the file and its folder.
+            let text = e.to_string();
+            let reason = text.split(" at path ").next().unwrap_or(&text);
+            io::Error::new(
+                e.kind(),
+                format!(
+                    "cannot create a file in {} ({reason}); rotviz writes a temporary file beside the output and renames it into place",
+                    folder.display()
+                ),
+            )
+        })?;
         Ok(Self {
             path: path.to_path_buf(),
             out: BufWriter::new(temporary),
@@ -186,6 +198,33 @@ pub(crate) fn check_replaceable(path: &Path) -> io::Result<()> {
                 format!("{what}; rotviz replaces only regular files"),
             ))
         }
+    }
+}
+
+/// Whether standard output was open when rotviz started. Rust's runtime opens /dev/null,
+/// read-write, on a standard descriptor the parent left closed (`rotviz render --out - >&-`),
+/// so a render written there would be lost with exit 0. A shell's `> /dev/null` opens it
+/// write-only, which stays allowed.
+pub fn stdout_is_open() -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let (Ok(null), Ok(out)) = (
+            fs::metadata("/dev/null"),
+            fs::metadata("/proc/self/fd/1").or_else(|_| fs::metadata("/dev/fd/1")),
+        ) else {
+            return true;
+        };
+        if out.rdev() != null.rdev() || out.dev() != null.dev() || out.ino() != null.ino() {
+            return true;
+        }
+        // SAFETY: F_GETFL only reads the descriptor's flags (-1 if it is not open).
+        let flags = unsafe { libc::fcntl(1, libc::F_GETFL) };
+        flags != -1 && flags & libc::O_ACCMODE != libc::O_RDWR
+    }
+    #[cfg(not(unix))]
+    {
+        true
     }
 }
 

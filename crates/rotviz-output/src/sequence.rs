@@ -35,6 +35,11 @@ pub struct Manifest {
     pub msaa: u32,
     pub adapter: String,
     pub backend: String,
+    /// Seconds `render --out FILE` would hold the last frame of an animation of this scene
+    /// (1 for a sweep, else 0): what `assemble --out` holds unless told. Absent in manifests
+    /// written before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold: Option<f64>,
     pub complete: bool,
     pub frames: Vec<FrameRecord>,
     /// The shard this manifest part describes (`--shard I/N`); absent in a whole run's.
@@ -64,6 +69,31 @@ impl Manifest {
                 .and_then(|()| out.write_all(b"\n"))
         })
     }
+}
+
+/// Removes the manifests in `dir`, other than the file `own`, that describe another render than
+/// `this` (an earlier run with other frames, size or scene): they would claim frames this run
+/// changes. Manifests of the same render (other shards of it) stay. Returns what it removed.
+pub fn remove_other_manifests(dir: &Path, own: &str, this: &Manifest) -> io::Result<Vec<String>> {
+    let mut removed = Vec::new();
+    for entry in fs::read_dir(dir)? {
+        let name = entry?.file_name().to_string_lossy().into_owned();
+        let is_manifest = name == "manifest.json"
+            || (name.starts_with("manifest.shard-") && name.ends_with(".json"));
+        if !is_manifest || name == own {
+            continue;
+        }
+        let path = dir.join(&name);
+        if Manifest::read(&path).is_some_and(|other| other.same_render(this)) {
+            continue;
+        }
+        match fs::remove_file(&path) {
+            Ok(()) => removed.push(name),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(removed)
 }
 
 pub fn sha256_hex(bytes: &[u8]) -> String {

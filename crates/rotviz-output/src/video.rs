@@ -141,6 +141,19 @@ pub(crate) struct FfmpegWriter<'a> {
     chunks: std::sync::mpsc::Receiver<io::Result<Vec<u8>>>,
     playback: Playback,
     last: Option<Vec<u8>>,
+    /// ffmpeg has been waited for (by `finish`).
+    reaped: bool,
+}
+
+/// A render stopped part-way (an error, a deadline, a service shutting down) drops its writer
+/// unfinished: ffmpeg is killed and reaped, not left running on its own.
+impl Drop for FfmpegWriter<'_> {
+    fn drop(&mut self) {
+        if !self.reaped {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
 }
 
 impl<'a> FfmpegWriter<'a> {
@@ -267,6 +280,7 @@ impl<'a> FfmpegWriter<'a> {
             chunks,
             playback,
             last: None,
+            reaped: false,
         })
     }
 
@@ -319,6 +333,7 @@ impl AnimationWriter for FfmpegWriter<'_> {
             let _ = e.read_to_string(&mut stderr);
         }
         let status = self.child.wait()?;
+        self.reaped = true;
         if !status.success() {
             return Err(io::Error::other(format!(
                 "ffmpeg failed ({status}): {}",

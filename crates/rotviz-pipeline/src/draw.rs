@@ -2,6 +2,7 @@
 //! the next frame submitted before the last is read back; on a software adapter with cores to
 //! spare, on two devices at once.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use rotviz_core::dynamics::Motion;
@@ -12,12 +13,14 @@ use rotviz_raster::{DrawnImage, PendingImage, RenderError, Renderer};
 use crate::JobError;
 
 /// When a job must stop: checked between frames, so one frame is the most it overruns.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct Deadline {
     /// The instant.
     pub at: Instant,
     /// The time allowed, for the message.
     pub seconds: f64,
+    /// Set by whoever runs the job to stop it early (a service cut off at shutdown).
+    pub stop: Option<&'static AtomicBool>,
 }
 
 impl Deadline {
@@ -26,18 +29,33 @@ impl Deadline {
         Self {
             at: Instant::now() + Duration::from_secs_f64(seconds.clamp(0.0, 1e9)),
             seconds,
+            stop: None,
         }
     }
 
-    fn check(deadline: Option<Deadline>, frames: u64, total: u64) -> Result<(), JobError> {
-        match deadline {
-            Some(d) if Instant::now() >= d.at => Err(JobError::TimedOut {
+    /// The same deadline, and also stop as soon as `flag` is set
+    /// ([`JobError::Stopped`]).
+    pub fn or_when(self, flag: &'static AtomicBool) -> Self {
+        Self {
+            stop: Some(flag),
+            ..self
+        }
+    }
+
+    /// `Err` when the job must stop before its next frame.
+    pub fn check(deadline: Option<Deadline>, frames: u64, total: u64) -> Result<(), JobError> {
+        let Some(d) = deadline else { return Ok(()) };
+        if d.stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
+            return Err(JobError::Stopped { frames, total });
+        }
+        if Instant::now() >= d.at {
+            return Err(JobError::TimedOut {
                 frames,
                 total,
                 seconds: d.seconds,
-            }),
-            _ => Ok(()),
+            });
         }
+        Ok(())
     }
 }
 

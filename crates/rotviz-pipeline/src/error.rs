@@ -57,4 +57,12 @@ pub enum JobError {
         /// The time allowed.
         seconds: f64,
     },
+    /// Whoever ran the job stopped it between two frames (a service shutting down).
+    #[error("stopped after {frames} of {total} frames: the service is shutting down")]
+    Stopped {
+        /// Frames drawn.
+        frames: u64,
+        /// Frames asked for.
+        total: u64,
+    },
 }

@@ -8,6 +8,7 @@ use rotviz_core::scene::{FrameTimes, MAX_IMAGE_SIDE, Scene, Series};
 use rotviz_output::{DEFAULT_QUALITY, Format};
 
 use crate::draw::Deadline;
+use rotviz_core::text::short_number;
 
 /// The knobs of one render. `None` takes the scene's own setting or the default. The doc
 /// comments are the command line's help (`rotviz render --help`).
@@ -182,8 +183,9 @@ impl RenderRequest {
             (Some(0), _) => return Err(invalid(format!("{} must be at least 1", knob("frames")))),
             (_, Some(f)) if !(f.is_finite() && f > 0.0) => {
                 return Err(invalid(format!(
-                    "{} must be a positive number, got {f}",
-                    knob("fps")
+                    "{} must be a positive number, got {}",
+                    knob("fps"),
+                    short_number(f)
                 )));
             }
             _ => {}
@@ -218,8 +220,9 @@ impl RenderRequest {
             && !(t.is_finite() && (0.0..=scene.duration).contains(&t))
         {
             return Err(invalid(format!(
-                "{} {t}: the time must be within the scene's duration, 0 to {} s",
+                "{} {}: the time must be within the scene's duration, 0 to {} s",
                 knob("still"),
+                short_number(t),
                 scene.duration
             )));
         }
@@ -319,7 +322,10 @@ fn scaled_size(size: [u32; 2], scale: Option<f64>, knob: &str) -> Result<[u32; 2
         return Ok(size);
     };
     if !(s.is_finite() && s > 0.0 && s <= 8.0) {
-        return Err(format!("{knob} must be above 0 and at most 8, got {s}"));
+        return Err(format!(
+            "{knob} must be above 0 and at most 8, got {}",
+            short_number(s)
+        ));
     }
     let side = |v: u32| (v as f64 * s).round().max(1.0);
     let (w, h) = (side(size[0]), side(size[1]));
@@ -405,7 +411,8 @@ pub fn check_hold(seconds: f64, name: &str) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!(
-            "{name} must be between 0 and 3600 seconds, got {seconds}"
+            "{name} must be between 0 and 3600 seconds, got {}",
+            short_number(seconds)
         ))
     }
 }

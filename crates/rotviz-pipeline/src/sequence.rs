@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 use rotviz_core::dynamics::Motion;
 use rotviz_core::scene::{FrameTimes, Scene};
 use rotviz_output::sequence::{
-    FrameRecord, Manifest, SequenceWriter, frame_file_name, frame_index, reusable_frames,
-    sha256_hex,
+    FrameRecord, Manifest, SequenceWriter, frame_file_name, frame_index, remove_other_manifests,
+    reusable_frames, sha256_hex,
 };
 use rotviz_output::{DirLock, Shard, remove_stale_temporaries};
 use rotviz_raster::{DrawnImage, Renderer};
@@ -94,6 +94,7 @@ pub(crate) fn render_sequence(
         msaa: renderer.samples(),
         adapter: renderer.adapter_description(),
         backend: renderer.backend_name(),
+        hold: Some(crate::request::default_hold(scene)),
         complete: false,
         frames: Vec::new(),
         shard: options.shard,
@@ -128,6 +129,13 @@ pub(crate) fn render_sequence(
     if options.shard.is_none() {
         remove_other_frames(dir, &reused).map_err(io_error(dir))?;
     }
+    // A manifest of another render, left here by an earlier run (a whole run of 240 frames
+    // before this 120-frame shard), would claim frames this run rewrites: it goes.
+    let own = manifest_path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    remove_other_manifests(dir, &own, &manifest).map_err(io_error(dir))?;
     // Written before the first frame, so a run killed at once can still be resumed.
     manifest.frames = reused.values().cloned().collect();
     manifest

@@ -153,6 +153,12 @@ pub(crate) fn run(
         }
         Sink::Stdout => {
             let name = Path::new("standard output");
+            if !rotviz_output::stdout_is_open() {
+                return Err(io_error(name)(io::Error::new(
+                    io::ErrorKind::BrokenPipe,
+                    "it is closed, so the output would be lost; give --out FILE, or leave standard output open",
+                )));
+            }
             let stdout = io::stdout();
             let mut out = io::BufWriter::new(stdout.lock());
             let manifest = file(&mut out, name)?;

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use axum::Router;
 use axum::body::{Body, Bytes};
+use axum::extract::rejection::PathRejection;
 use axum::extract::{Path, Query, Request, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, Uri, header};
 use axum::middleware::{self, Next};
@@ -55,20 +56,52 @@ fn route_label(path: &str) -> &'static str {
     }
 }
 
-/// One log line per request (logfmt) and the request counter.
+/// Methods as metric labels: a closed set, so invented methods cannot grow the metrics.
+fn method_label(method: &axum::http::Method) -> &'static str {
+    use axum::http::Method;
+    match *method {
+        Method::GET => "GET",
+        Method::POST => "POST",
+        Method::HEAD => "HEAD",
+        Method::PUT => "PUT",
+        Method::DELETE => "DELETE",
+        Method::OPTIONS => "OPTIONS",
+        Method::PATCH => "PATCH",
+        _ => "other",
+    }
+}
+
+/// A client's text in a message or log line: at most `max` characters, control characters
+/// shown as `?`, and an ellipsis with the full length when clipped.
+pub(crate) fn clip(text: &str, max: usize) -> String {
+    let mut out: String = text
+        .chars()
+        .take(max)
+        .map(|c| if c.is_control() { '?' } else { c })
+        .collect();
+    let length = text.chars().count();
+    if length > max {
+        out.push_str(&format!("… ({length} characters)"));
+    }
+    out
+}
+
+/// One log line per request (logfmt), the request counter, and the request counted as being
+/// answered until its response's body is dropped (sent, or the client gone).
 async fn log_and_count(
     State(service): State<Arc<Service>>,
     request: Request,
     next: Next,
 ) -> Response {
+    let answering = service.requests.enter();
     let started = Instant::now();
     let method = request.method().clone();
-    let path: String = request.uri().path().chars().take(200).collect();
+    let path = clip(request.uri().path(), 200);
     let response = next.run(request).await;
     let status = response.status().as_u16();
     service
         .metrics
-        .count_request(method.as_str(), route_label(&path), status);
+        .count_request(method_label(&method), route_label(&path), status);
     let header = |name: &str| {
         response
             .headers()
@@ -78,12 +111,18 @@ async fn log_and_count(
             .to_string()
     };
     log_line(&format!(
-        "rotviz: method={method} path={path} status={status} ms={:.1} frames={} cache={}",
+        "rotviz: method={} path={path} status={status} ms={:.1} frames={} cache={}",
+        clip(method.as_str(), 20),
         started.elapsed().as_secs_f64() * 1e3,
         header("x-rotviz-frames"),
         header("x-rotviz-cache"),
     ));
-    response
+    response.map(|body| {
+        Body::new(body.map_frame(move |frame| {
+            let _held = &answering;
+            frame
+        }))
+    })
 }
 
 fn json_response(status: u16, value: &serde_json::Value) -> Response {
@@ -146,37 +185,40 @@ fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
                 .map(|k| format!(" (did you mean {k}?)"))
                 .unwrap_or_default();
             return Err(bad(format!(
-                "unknown query parameter {key:?}{near}; known: {}",
+                "unknown query parameter {:?}{near}; known: {}",
+                clip(key, 40),
                 KNOBS.join(", ")
             )));
         }
         if !seen.insert(key.as_str()) {
             return Err(bad(format!("{key} is given twice")));
         }
+        // What the client sent, as far as a message should echo it.
+        let shown = clip(value, 40);
         let number = |what: &str| -> Result<f64, Failure> {
             value
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(format!("{key} must be {what}, got {value:?}")))
+                .ok_or_else(|| bad(format!("{key} must be {what}, got {shown:?}")))
         };
         let integer = || -> Result<u64, Failure> {
             value
                 .parse::<u64>()
-                .map_err(|_| bad(format!("{key} must be a whole number, got {value:?}")))
+                .map_err(|_| bad(format!("{key} must be a whole number, got {shown:?}")))
         };
         let flag = || -> Result<bool, Failure> {
             match value.as_str() {
                 "" | "1" | "true" | "yes" => Ok(true),
                 "0" | "false" | "no" => Ok(false),
-                _ => Err(bad(format!("{key} must be 1 or 0, got {value:?}"))),
+                _ => Err(bad(format!("{key} must be 1 or 0, got {shown:?}"))),
             }
         };
         let r = &mut q.request;
         match key.as_str() {
             "format" => q.format = Some(value.parse::<Format>().map_err(|_| {
                 bad(format!(
-                    "unknown format {value:?}; formats: png, svg, pdf (with still or sheet), apng, gif, mp4, webm, mov"
+                    "unknown format {shown:?}; formats: png, svg, pdf (with still or sheet), apng, gif, mp4, webm, mov"
                 ))
             })?),
             "still" => r.still = Some(number("a time in seconds")?),
@@ -188,7 +230,7 @@ fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
             "hold" => r.hold = Some(number("a number of seconds")?),
             "loop" => {
                 r.loops = Some(u16::try_from(integer()?).map_err(|_| {
-                    bad(format!("loop must be 0 to 65535, got {value}"))
+                    bad(format!("loop must be 0 to 65535, got {shown}"))
                 })?)
             }
             "quality" => {
@@ -196,13 +238,13 @@ fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
                     u8::try_from(integer()?)
                         .ok()
                         .filter(|q| *q <= 100)
-                        .ok_or_else(|| bad(format!("quality must be 0 to 100, got {value}")))?,
+                        .ok_or_else(|| bad(format!("quality must be 0 to 100, got {shown}")))?,
                 )
             }
             "text_as_paths" => r.text_as_paths = flag()?,
             "msaa" => {
                 r.msaa = Some(u32::try_from(integer()?).map_err(|_| {
-                    bad(format!("msaa must be 1 or 4, got {value}"))
+                    bad(format!("msaa must be 1 or 4, got {shown}"))
                 })?)
             }
             "manifest" => q.manifest = flag()?,
@@ -233,7 +275,7 @@ async fn read_body(body: Body, limit: usize) -> Result<Vec<u8>, Failure> {
     if seen > limit {
         return Err(Failure::new(
             413,
-            format!("the scene is larger than {limit} bytes, the limit (--max-body)"),
+            format!("the scene is more than {limit} bytes, the limit (--max-body)"),
         ));
     }
     Ok(bytes)
@@ -259,12 +301,18 @@ fn cache_key(service: &Service, scene: &Scene, plan: &Plan, format: Format) -> S
     format!("{:x}", hash.finalize())
 }
 
+/// A render request checked and planned.
+struct Prepared {
+    scene: Scene,
+    plan: Plan,
+    format: Format,
+    manifest: bool,
+    /// Pixel-frames: what admission weighs.
+    work: u64,
+}
+
 /// Everything a render request is checked for before it takes a worker.
-fn prepare(
-    service: &Service,
-    uri: &Uri,
-    body: Vec<u8>,
-) -> Result<(Scene, Plan, Format, bool), Failure> {
+fn prepare(service: &Service, uri: &Uri, body: Vec<u8>) -> Result<Prepared, Failure> {
     let source = String::from_utf8(body).map_err(|e| {
         Failure::new(
             400,
@@ -341,7 +389,14 @@ fn prepare(
             ),
         ));
     }
-    Ok((scene, plan, format, query.manifest))
+    let work = pixels.saturating_mul(plan.frames.max(1));
+    Ok(Prepared {
+        scene,
+        plan,
+        format,
+        manifest: query.manifest,
+        work,
+    })
 }
 
 async fn render(
@@ -350,10 +405,56 @@ async fn render(
     uri: Uri,
     body: Body,
 ) -> Response {
-    match render_inner(&service, &headers, &uri, body).await {
-        Ok(response) => response,
-        Err(f) => failure(&f),
+    let mut cut_off = service.cut_off.subscribe();
+    tokio::select! {
+        answered = render_inner(&service, &headers, &uri, body) => match answered {
+            Ok(response) => response,
+            Err(Refusal { failure: f, close }) => {
+                let response = failure(&f);
+                if close { closing(response) } else { response }
+            }
+        },
+        _ = cut_off.wait_for(|&c| c) => closing(failure(&Failure::new(
+            503,
+            format!(
+                "the service is shutting down and its grace period ({} s, --shutdown-grace) ran out before this request finished; send it again to another instance",
+                service.options.shutdown_grace
+            ),
+        ))),
     }
+}
+
+/// A failure, and whether the connection must close after it: when the request's body was
+/// not (or not wholly) read, the client is told so instead of finding a dead connection.
+struct Refusal {
+    failure: Failure,
+    close: bool,
+}
+
+impl From<Failure> for Refusal {
+    fn from(failure: Failure) -> Self {
+        Self {
+            failure,
+            close: false,
+        }
+    }
+}
+
+impl Failure {
+    /// This failure, answered before the body was read: the connection closes after it.
+    fn closing(self) -> Refusal {
+        Refusal {
+            failure: self,
+            close: true,
+        }
+    }
+}
+
+fn closing(mut response: Response) -> Response {
+    response
+        .headers_mut()
+        .insert(header::CONNECTION, HeaderValue::from_static("close"));
+    response
 }
 
 async fn render_inner(
@@ -361,10 +462,7 @@ async fn render_inner(
     headers: &HeaderMap,
     uri: &Uri,
     body: Body,
-) -> Result<Response, Failure> {
-    let Ok(_admitted) = service.admission.try_acquire() else {
-        return Ok(busy(service));
-    };
+) -> Result<Response, Refusal> {
     if let Some(kind) = headers.get(header::CONTENT_TYPE) {
         let kind = kind
             .to_str()
@@ -385,12 +483,56 @@ async fn render_inner(
         if !plain {
             return Err(Failure::new(
                 415,
-                format!("the body is a scene, Content-Type application/toml, not {kind}"),
-            ));
+                format!(
+                    "the body is a scene, Content-Type application/toml, not {}",
+                    clip(&kind, 60)
+                ),
+            )
+            .closing());
+        }
+    }
+    if let Some(coding) = headers.get(header::CONTENT_ENCODING) {
+        let coding = coding.to_str().unwrap_or("?").trim().to_ascii_lowercase();
+        if coding != "identity" {
+            return Err(Failure::new(
+                415,
+                format!(
+                    "Content-Encoding {} is not accepted: send the scene uncompressed (scenes are small; the limit is {} bytes)",
+                    clip(&coding, 40),
+                    service.options.max_body
+                ),
+            )
+            .closing());
         }
     }
     let limit = service.options.max_body;
-    // A slow sender holds a place in the queue; it gets --body-seconds.
+    let over = |what: String| {
+        Failure::new(
+            413,
+            format!("the scene is {what}, over the limit of {limit} bytes (--max-body)"),
+        )
+    };
+    if let Some(length) = headers.get(header::CONTENT_LENGTH) {
+        // hyper has already refused a Content-Length that is not a number.
+        let length: u64 = length.to_str().unwrap_or("").trim().parse().unwrap_or(0);
+        if length > limit as u64 {
+            return Err(over(format!("{length} bytes")).closing());
+        }
+    }
+    // A body being received holds an upload place, not a render: idle or slow uploads can
+    // delay only each other.
+    let Ok(upload) = service.uploads.try_acquire() else {
+        service.metrics.rejected.inc();
+        return Err(Failure::new(
+            503,
+            format!(
+                "busy: {} request bodies are being received (--uploads); try again shortly",
+                service.options.uploads
+            ),
+        )
+        .closing());
+    };
+    // A slow sender gets --body-seconds.
     let seconds = service.options.body_seconds;
     let body = tokio::time::timeout(Duration::from_secs_f64(seconds), read_body(body, limit))
         .await
@@ -399,9 +541,12 @@ async fn render_inner(
                 408,
                 format!("the scene did not arrive within {seconds} s (--body-seconds)"),
             )
-        })??;
-    let (scene, plan, format, manifest) = prepare(service, uri, body)?;
-    let key = cache_key(service, &scene, &plan, format);
+            .closing()
+        })?
+        .map_err(Failure::closing)?;
+    drop(upload);
+    let prepared = prepare(service, uri, body)?;
+    let key = cache_key(service, &prepared.scene, &prepared.plan, prepared.format);
     let cached = service
         .cache
         .lock()
@@ -409,13 +554,16 @@ async fn render_inner(
         .get(&key);
     if let Some(rendered) = cached {
         service.metrics.cache_hits.inc();
-        return Ok(answer(&rendered, headers, manifest, "hit"));
+        return Ok(answer(&rendered, headers, prepared.manifest, "hit"));
     }
+    let Some(_admitted) = service.admission.try_admit(prepared.work) else {
+        return Ok(busy(service));
+    };
     service.metrics.cache_misses.inc();
     let (reply, answer_rx) = oneshot::channel();
     let job = Job {
-        pipeline: Pipeline::new(scene),
-        plan,
+        pipeline: Pipeline::new(prepared.scene),
+        plan: prepared.plan,
         reply,
     };
     if service.pool.try_submit(job, &service.metrics).is_err() {
@@ -430,17 +578,19 @@ async fn render_inner(
         cache.insert(key, rendered.clone());
         service.metrics.cache_bytes.set(cache.used() as i64);
     }
-    Ok(answer(&rendered, headers, manifest, "miss"))
+    Ok(answer(&rendered, headers, prepared.manifest, "miss"))
 }
 
-/// 503: every worker busy and the queue full.
+/// 503: every worker busy and the queue full (by count or by work).
 fn busy(service: &Service) -> Response {
     service.metrics.rejected.inc();
     let mut response = failure(&Failure::new(
         503,
         format!(
-            "busy: {} renders are being drawn or waiting (--workers, --queue); try again shortly",
-            service.options.workers + service.options.queue
+            "busy: the renders being drawn or waiting fill this service (--workers {}, --queue {}, --queue-work {} megapixel-frames); try again shortly",
+            service.options.workers,
+            service.options.queue,
+            service.options.queue_work / 1_000_000,
         ),
     ));
     response
@@ -449,10 +599,11 @@ fn busy(service: &Service) -> Response {
     response
 }
 
-/// Seconds until a worker is likely free: the queue's renders at the mean render time.
+/// Seconds until a worker is likely free: the renders admitted at the mean render time.
 fn retry_after(service: &Service) -> u64 {
     let mean = service.metrics.mean_render_seconds().unwrap_or(1.0);
-    let waiting = service.options.queue as f64 / service.pool.workers as f64;
+    let (admitted, _) = service.admission.held();
+    let waiting = admitted as f64 / service.pool.workers as f64;
     (mean * waiting).ceil().clamp(1.0, 60.0) as u64
 }
 
@@ -535,7 +686,19 @@ async fn list_presets() -> Response {
     json_response(200, &serde_json::Value::Array(list))
 }
 
-async fn show_preset(Path(name): Path<String>) -> Response {
+async fn show_preset(name: Result<Path<String>, PathRejection>) -> Response {
+    let name = match name {
+        Ok(Path(name)) => name,
+        Err(e) => {
+            return failure(&Failure::new(
+                400,
+                format!(
+                    "the preset name cannot be read: {}",
+                    clip(&e.body_text(), 100)
+                ),
+            ));
+        }
+    };
     match presets().iter().find(|p| p.name == name) {
         Some(p) => (
             StatusCode::OK,
@@ -547,7 +710,11 @@ async fn show_preset(Path(name): Path<String>) -> Response {
             let names: Vec<&str> = presets().iter().map(|p| p.name).collect();
             failure(&Failure::new(
                 404,
-                format!("no preset {name:?}; there are: {}", names.join(", ")),
+                format!(
+                    "no preset {:?}; there are: {}",
+                    clip(&name, 40),
+                    names.join(", ")
+                ),
             ))
         }
     }

@@ -6,16 +6,20 @@
 //! Routes: `POST /v1/render`, `GET /v1/presets`, `GET /v1/presets/{name}`, `GET /healthz`,
 //! `GET /metrics`. See the README's "rotviz as a service".
 
+mod admission;
 mod cache;
 mod http;
 mod metrics;
 mod workers;
 
 use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use rotviz_pipeline::{Adapter, Backend, FileManifest, JobError, RenderError, SceneError};
+use rotviz_pipeline::{
+    Adapter, Backend, Deadline, FileManifest, JobError, RenderError, SceneError,
+};
 
 /// How the service runs; each limit is a `rotviz serve` flag.
 #[derive(Debug, Clone)]
@@ -25,10 +29,20 @@ pub struct ServeOptions {
     pub workers: usize,
     /// Renders waiting for a worker before new ones are refused with 503.
     pub queue: usize,
-    /// Largest request body, bytes (413 above).
+    /// Pixel-frames (width × height × frames, a sheet whole) of the renders admitted at once:
+    /// bounds the wait in the queue by work, not only by count. A render alone is always
+    /// admitted.
+    pub queue_work: u64,
+    /// Request bodies received at once; one more is refused with 503 before it is read.
+    pub uploads: usize,
+    /// Largest request body, bytes (413 above; a larger Content-Length is refused at once).
     pub max_body: usize,
     /// Seconds a client has to send its body (408 after).
     pub body_seconds: f64,
+    /// Seconds a connection has to send a whole request head (request line and headers)
+    /// from the moment the server waits for one; then it is closed. Idle keep-alive
+    /// connections are closed after this time too.
+    pub header_seconds: f64,
     /// Largest image, pixels (a sheet counts whole).
     pub max_pixels: u64,
     /// Most frames one request may draw.
@@ -46,13 +60,20 @@ impl ServeOptions {
     // The defaults, also the `rotviz serve` flags' (one place for both).
     pub const DEFAULT_MAX_BODY: usize = 1 << 20;
     pub const DEFAULT_BODY_SECONDS: f64 = 10.0;
+    pub const DEFAULT_HEADER_SECONDS: f64 = 10.0;
     pub const DEFAULT_MAX_PIXELS: u64 = 3840 * 2160;
     pub const DEFAULT_MAX_FRAMES: u64 = 1000;
     pub const DEFAULT_MAX_SECONDS: f64 = 60.0;
     pub const DEFAULT_CACHE_MIB: u64 = 256;
     pub const DEFAULT_SHUTDOWN_GRACE: f64 = 30.0;
-    /// Places in the queue per worker.
-    pub const QUEUE_PER_WORKER: usize = 4;
+    /// Renders that may wait: a burst of a few dozen small renders is absorbed. A waiting
+    /// render holds its scene (at most `--max-body`), so 64 of them hold at most 64 MiB.
+    pub const DEFAULT_QUEUE: usize = 64;
+    /// One largest render's work (3840 × 2160 × 1000 frames): about 25 s of drawing on a
+    /// 2-core software adapter, so no render waits much longer than that behind the others.
+    pub const DEFAULT_QUEUE_WORK: u64 = Self::DEFAULT_MAX_PIXELS * Self::DEFAULT_MAX_FRAMES;
+    /// Bodies in flight at once: 64 × `--max-body` (1 MiB) = 64 MiB at most.
+    pub const DEFAULT_UPLOADS: usize = 64;
 
     /// The defaults of `rotviz serve`, listening on `listen`: a worker per core.
     pub fn new(listen: &str) -> Self {
@@ -60,9 +81,12 @@ impl ServeOptions {
         Self {
             listen: listen.to_string(),
             workers: cores,
-            queue: Self::QUEUE_PER_WORKER * cores,
+            queue: Self::DEFAULT_QUEUE,
+            queue_work: Self::DEFAULT_QUEUE_WORK,
+            uploads: Self::DEFAULT_UPLOADS,
             max_body: Self::DEFAULT_MAX_BODY,
             body_seconds: Self::DEFAULT_BODY_SECONDS,
+            header_seconds: Self::DEFAULT_HEADER_SECONDS,
             max_pixels: Self::DEFAULT_MAX_PIXELS,
             max_frames: Self::DEFAULT_MAX_FRAMES,
             max_seconds: Self::DEFAULT_MAX_SECONDS,
@@ -71,6 +95,16 @@ impl ServeOptions {
             backend: Backend::Auto,
         }
     }
+}
+
+/// How serving ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stopped {
+    /// Every request in flight finished.
+    Drained,
+    /// The shutdown grace passed with `requests` still open: they were answered 503 and their
+    /// renders (and any ffmpeg they ran) stopped.
+    CutOff { requests: usize },
 }
 
 /// A finished render, shared by the cache and the responses that send it.
@@ -161,6 +195,7 @@ impl Failure {
     pub(crate) fn from_job(e: JobError) -> Self {
         let status = match &e {
             JobError::TimedOut { .. } => 504,
+            JobError::Stopped { .. } => 503,
             // The camera shows nothing, or the image is over the adapter's limit: the request.
             JobError::EmptyView(_) | JobError::Render(RenderError::TooLarge { .. }) => 422,
             _ => 500,
@@ -180,44 +215,63 @@ pub(crate) struct Service {
     pub metrics: Arc<metrics::ServiceMetrics>,
     /// The adapter in words, for the cache key and /healthz.
     pub adapter: String,
-    /// Render requests admitted at once (workers + queue): one more is refused before its
-    /// body is read, so bodies and results in memory are bounded by this count.
-    pub admission: tokio::sync::Semaphore,
+    /// Render requests admitted at once, by count and work: one more is refused with 503
+    /// after its body is read (so the connection stays usable), before it takes a worker.
+    pub admission: admission::Admission,
+    /// Request bodies being received: a slow or idle upload holds one of these, not a render.
+    pub uploads: tokio::sync::Semaphore,
+    /// Requests being answered (handler running or response being sent).
+    pub requests: Arc<admission::InFlight>,
+    /// Set when the shutdown grace has passed: handlers answer 503, renders stop.
+    pub cut_off: tokio::sync::watch::Sender<bool>,
+    /// The same, for the render workers (checked between frames).
+    pub stop_renders: &'static AtomicBool,
 }
 
 /// Opens the adapter, starts the workers and serves until SIGTERM or SIGINT; then stops
-/// accepting, gives in-flight requests `shutdown_grace` seconds, and returns. `on_listening`
-/// is told the bound address (port 0 picks a free one).
-pub fn run(options: ServeOptions, on_listening: &dyn Fn(SocketAddr, &str)) -> Result<(), String> {
-    if options.workers == 0 || options.queue == 0 {
-        return Err("--workers and --queue must be at least 1".into());
+/// accepting, gives in-flight requests `shutdown_grace` seconds, cuts off what is left
+/// (503, renders stopped, ffmpeg killed and reaped), and says which. `on_listening` is told
+/// the bound address (port 0 picks a free one).
+pub fn run(
+    options: ServeOptions,
+    on_listening: &dyn Fn(SocketAddr, &str),
+) -> Result<Stopped, String> {
+    if options.workers == 0 || options.queue == 0 || options.uploads == 0 {
+        return Err("--workers, --queue and --uploads must be at least 1".into());
     }
-    if !(options.max_seconds.is_finite() && options.max_seconds > 0.0) {
-        return Err(format!(
-            "--max-seconds must be a positive number, got {}",
-            options.max_seconds
-        ));
+    if options.queue_work == 0 {
+        return Err("--queue-work must be at least 1 (megapixel-frames)".into());
     }
-    if !(options.body_seconds.is_finite() && options.body_seconds > 0.0) {
-        return Err(format!(
-            "--body-seconds must be a positive number, got {}",
-            options.body_seconds
-        ));
+    for (flag, value) in [
+        ("--max-seconds", options.max_seconds),
+        ("--body-seconds", options.body_seconds),
+        ("--header-seconds", options.header_seconds),
+    ] {
+        if !(value.is_finite() && value > 0.0 && value <= 1e6) {
+            return Err(format!(
+                "{flag} must be a number of seconds above 0 (at most 1e6), got {value}"
+            ));
+        }
     }
-    if !(options.shutdown_grace.is_finite() && options.shutdown_grace >= 0.0) {
+    if !(options.shutdown_grace.is_finite()
+        && options.shutdown_grace >= 0.0
+        && options.shutdown_grace <= 1e6)
+    {
         return Err(format!(
-            "--shutdown-grace must be 0 or more seconds, got {}",
+            "--shutdown-grace must be 0 to 1e6 seconds, got {}",
             options.shutdown_grace
         ));
     }
     let opened = Adapter::open(options.backend, None).map_err(|e| e.to_string())?;
     let adapter = opened.description();
     let metrics = Arc::new(metrics::ServiceMetrics::new());
+    // One flag per server run, for the renders' deadlines (which are Copy and 'static).
+    let stop_renders: &'static AtomicBool = Box::leak(Box::new(AtomicBool::new(false)));
     let pool = workers::Pool::start(
         &opened,
         options.workers,
         options.queue,
-        options.max_seconds,
+        Deadline::after(options.max_seconds).or_when(stop_renders),
         metrics.clone(),
     );
     drop(opened);
@@ -228,7 +282,11 @@ pub fn run(options: ServeOptions, on_listening: &dyn Fn(SocketAddr, &str)) -> Re
         .build()
         .map_err(|e| format!("cannot start the HTTP runtime: {e}"))?;
     let service = Arc::new(Service {
-        admission: tokio::sync::Semaphore::new(options.workers + options.queue),
+        admission: admission::Admission::new(options.workers + options.queue, options.queue_work),
+        uploads: tokio::sync::Semaphore::new(options.uploads),
+        requests: Arc::default(),
+        cut_off: tokio::sync::watch::Sender::new(false),
+        stop_renders,
         cache: Mutex::new(cache::Cache::new(options.cache_bytes)),
         options,
         pool,
@@ -236,27 +294,21 @@ pub fn run(options: ServeOptions, on_listening: &dyn Fn(SocketAddr, &str)) -> Re
         adapter,
     });
     let served = runtime.block_on(serve(service.clone(), on_listening));
+    // Every task (and its hold on the service) ends with the runtime.
     drop(runtime);
-    // After a clean stop the workers have nothing left and are joined; after the grace
-    // period cut requests off, a worker may still be drawing, and ends with the process.
-    if let (Ok(Finish::Drained), Ok(service)) = (&served, Arc::try_unwrap(service)) {
-        service.pool.stop();
-    }
-    served.map(|_| ())
-}
-
-/// How serving ended.
-enum Finish {
-    /// Every request finished.
-    Drained,
-    /// The grace period passed with requests still open.
-    CutOff,
+    let service = Arc::try_unwrap(service)
+        .map_err(|_| "the service is still in use after its runtime stopped (a bug)".to_string())?;
+    // The workers finish the frame they are on (after a cut-off their renders stop there,
+    // and an ffmpeg they ran is killed and reaped), then are joined.
+    service.pool.stop();
+    served
 }
 
 async fn serve(
     service: Arc<Service>,
     on_listening: &dyn Fn(SocketAddr, &str),
-) -> Result<Finish, String> {
+) -> Result<Stopped, String> {
+    use hyper_util::rt::{TokioIo, TokioTimer};
     let listen = service.options.listen.clone();
     let listener = tokio::net::TcpListener::bind(&listen)
         .await
@@ -271,28 +323,65 @@ async fn serve(
         let _ = stop.send(true);
     });
     let grace = Duration::from_secs_f64(service.options.shutdown_grace);
-    let app = http::router(service);
+    let app = http::router(service.clone());
+    // hyper's own HTTP/1 connection, not axum::serve: axum sets no timer, so a client that
+    // sends half a request head would hold its connection (and a shutdown) forever.
+    let mut builder = hyper::server::conn::http1::Builder::new();
+    builder
+        .timer(TokioTimer::new())
+        .header_read_timeout(Duration::from_secs_f64(service.options.header_seconds));
     let mut on_stop = stopped.clone();
-    let server = axum::serve(listener, app).with_graceful_shutdown(async move {
-        let _ = on_stop.wait_for(|&s| s).await;
-    });
-    let mut on_stop = stopped;
-    let cut_off = async move {
-        let _ = on_stop.wait_for(|&s| s).await;
-        tokio::time::sleep(grace).await;
-    };
-    tokio::select! {
-        result = server => result
-            .map(|()| Finish::Drained)
-            .map_err(|e| format!("the server failed: {e}")),
-        () = cut_off => {
-            log_line(&format!(
-                "rotviz: shutdown grace of {} s passed; cutting off the requests still open",
-                grace.as_secs_f64()
-            ));
-            Ok(Finish::CutOff)
-        }
+    loop {
+        let (stream, _) = tokio::select! {
+            accepted = listener.accept() => match accepted {
+                Ok(accepted) => accepted,
+                Err(e) => {
+                    // Out of file descriptors, or a connection reset before it was taken:
+                    // wait a moment rather than spin.
+                    log_line(&format!("rotviz: cannot accept a connection: {e}"));
+                    tokio::time::sleep(Duration::from_millis(50)).await;
+                    continue;
+                }
+            },
+            _ = on_stop.wait_for(|&s| s) => break,
+        };
+        let _ = stream.set_nodelay(true);
+        let app = app.clone();
+        let handler = hyper::service::service_fn(move |request: axum::http::Request<_>| {
+            let mut app = app.clone();
+            async move {
+                tower_service::Service::call(&mut app, request.map(axum::body::Body::new)).await
+            }
+        });
+        let connection = builder.serve_connection(TokioIo::new(stream), handler);
+        let mut on_stop = stopped.clone();
+        tokio::spawn(async move {
+            let mut connection = std::pin::pin!(connection);
+            tokio::select! {
+                _ = connection.as_mut() => return,
+                _ = on_stop.wait_for(|&s| s) => connection.as_mut().graceful_shutdown(),
+            }
+            let _ = connection.await;
+        });
     }
+    drop(listener);
+    // Requests, not connections, are waited for: an idle or half-sent one holds nothing.
+    if tokio::time::timeout(grace, service.requests.idle())
+        .await
+        .is_ok()
+    {
+        return Ok(Stopped::Drained);
+    }
+    let requests = service.requests.count();
+    log_line(&format!(
+        "rotviz: shutdown grace of {} s passed with {requests} requests open; answering them 503 and stopping their renders",
+        grace.as_secs_f64()
+    ));
+    service.stop_renders.store(true, Ordering::Relaxed);
+    let _ = service.cut_off.send(true);
+    // Time for the 503s to be written.
+    let _ = tokio::time::timeout(Duration::from_secs(2), service.requests.idle()).await;
+    Ok(Stopped::CutOff { requests })
 }
 
 /// SIGTERM (Kubernetes, systemd) or SIGINT (Ctrl-C).

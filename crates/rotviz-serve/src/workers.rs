@@ -12,7 +12,7 @@ use tokio::sync::oneshot;
 
 use super::metrics::ServiceMetrics;
 use super::{Failure, Rendered};
-use rotviz_pipeline::{Adapter, Deadline, JobError, Pipeline, Plan, Sink};
+use rotviz_pipeline::{Adapter, Deadline, Pipeline, Plan, Sink};
 
 /// One render to do, and where its answer goes.
 pub(crate) struct Job {
@@ -33,12 +33,13 @@ pub(crate) struct Pool {
 
 impl Pool {
     /// Starts `workers` threads, each on a sibling of `renderer`, with room for `queue` waiting
-    /// jobs; a job runs for at most `max_seconds` (checked between frames).
+    /// jobs; a job runs until `limit` (its seconds counted from the job's start, checked
+    /// between frames, and its stop flag).
     pub(crate) fn start(
         adapter: &Adapter,
         workers: usize,
         queue: usize,
-        max_seconds: f64,
+        limit: Deadline,
         metrics: Arc<ServiceMetrics>,
     ) -> Self {
         let (sender, receiver) = sync_channel::<Job>(queue);
@@ -50,7 +51,7 @@ impl Pool {
                 let metrics = metrics.clone();
                 std::thread::Builder::new()
                     .name(format!("rotviz-render-{n}"))
-                    .spawn(move || work(adapter, &receiver, max_seconds, &metrics))
+                    .spawn(move || work(adapter, &receiver, limit, &metrics))
                     .expect("a render thread")
             })
             .collect();
@@ -84,12 +85,7 @@ impl Pool {
     }
 }
 
-fn work(
-    base: Adapter,
-    receiver: &Mutex<Receiver<Job>>,
-    max_seconds: f64,
-    metrics: &ServiceMetrics,
-) {
+fn work(base: Adapter, receiver: &Mutex<Receiver<Job>>, limit: Deadline, metrics: &ServiceMetrics) {
     // Pipelines for the other sample count are built on the same device when a scene asks.
     let mut adapters: HashMap<u32, Adapter> = HashMap::new();
     let base_samples = base.samples();
@@ -115,7 +111,11 @@ fn work(
         let started = Instant::now();
         // A panic is a bug, not the client's fault: it answers 500 and the worker lives on.
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            render(&job, adapter, Deadline::after(max_seconds))
+            let deadline = Deadline {
+                stop: limit.stop,
+                ..Deadline::after(limit.seconds)
+            };
+            render(&job, adapter, deadline)
         }))
         .unwrap_or_else(|_| {
             Err(Failure::internal(
@@ -138,13 +138,7 @@ fn render(job: &Job, adapter: &mut Adapter, deadline: Deadline) -> Result<Render
     let pipeline = &job.pipeline;
     pipeline.motion().map_err(|e| Failure::bad_scene(&e))?;
     // Building the motion (the heavy top's integration) counts against the time allowed.
-    if Instant::now() >= deadline.at {
-        return Err(Failure::from_job(JobError::TimedOut {
-            frames: 0,
-            total: job.plan.frames,
-            seconds: deadline.seconds,
-        }));
-    }
+    Deadline::check(Some(deadline), 0, job.plan.frames).map_err(Failure::from_job)?;
     let rendered = pipeline
         .render_with(
             &job.plan,

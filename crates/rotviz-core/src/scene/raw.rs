@@ -79,6 +79,9 @@ struct Context<'a> {
     origin: &'a str,
 }
 
+/// Longest scene `name`: with a frame's or a sidecar's suffix it stays a legal file name.
+const MAX_NAME_CHARS: usize = 100;
+
 /// Longest message kept whole: a 50 MB string value must not be echoed back in full.
 const MAX_MESSAGE_CHARS: usize = 2000;
 
@@ -169,6 +172,52 @@ fn key_offset(source: &str, table_start: usize, key: &str) -> Option<usize> {
     None
 }
 
+/// The byte offset of a key a figure message names: `zoom` in `[figure]`; `panels.size` in
+/// `[figure.panels]`; `vector[3].direction` in the fourth `[[figure.vector]]` table (or, for
+/// vectors written inline, the `vector = …` line of `[figure]`); `vector` alone at its first
+/// table.
+fn figure_key_offset(source: &str, figure_start: usize, path: &str) -> Option<usize> {
+    let name_end = path.find(['[', '.']).unwrap_or(path.len());
+    let (name, rest) = path.split_at(name_end);
+    let header_offsets = |header: &str| {
+        let mut offsets = Vec::new();
+        let mut offset = 0;
+        for line in source.split_inclusive('\n') {
+            let trimmed = line.trim_start();
+            if trimmed.strip_prefix(header).is_some_and(|after| {
+                after.trim_start().is_empty() || after.trim_start().starts_with('#')
+            }) {
+                offsets.push(offset + (line.len() - trimmed.len()));
+            }
+            offset += line.len();
+        }
+        offsets
+    };
+    let in_figure = || key_offset(source, figure_start, name);
+    if let Some(indexed) = rest.strip_prefix('[') {
+        let (index, key) = indexed.split_once(']')?;
+        let index: usize = index.parse().ok()?;
+        let key = key.strip_prefix('.').unwrap_or("");
+        let headers = header_offsets(&format!("[[figure.{name}]]"));
+        return match headers.get(index) {
+            Some(&start) if key.is_empty() => Some(start),
+            Some(&start) => key_offset(source, start, key).or(Some(start)),
+            None => in_figure(),
+        };
+    }
+    if let Some(key) = rest.strip_prefix('.') {
+        if let Some(&start) = header_offsets(&format!("[figure.{name}]")).first() {
+            return key_offset(source, start, key).or(Some(start));
+        }
+        return in_figure();
+    }
+    in_figure().or_else(|| {
+        header_offsets(&format!("[[figure.{name}]]"))
+            .first()
+            .copied()
+    })
+}
+
 /// Adds "did you mean" to serde's "unknown field `x`, expected one of `a`, `b`" messages.
 fn suggest(message: &str) -> String {
     let first_line = message.lines().next().unwrap_or(message).trim();
@@ -214,6 +263,17 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                 return Err(cx.spanned(
                     n,
                     "`name` names the output folder: use letters, digits, '-', '_' and '.' only",
+                ));
+            }
+            // A file name has at most 255 bytes, and the name becomes files' names with
+            // suffixes; a longer name would fail only when the first file is written.
+            let length = n.get_ref().len();
+            if length > MAX_NAME_CHARS {
+                return Err(cx.spanned(
+                    n,
+                    format!(
+                        "`name` is {length} characters; at most {MAX_NAME_CHARS} (it names the output folder and files)"
+                    ),
                 ));
             }
             n.get_ref().clone()
@@ -511,7 +571,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             let offset = m
                 .strip_prefix("`figure.")
                 .and_then(|rest| rest.split('`').next())
-                .and_then(|key| key_offset(source, figure_start, key))
+                .and_then(|key| figure_key_offset(source, figure_start, key))
                 .unwrap_or(figure_start);
             cx.at(offset, m)
         })?,

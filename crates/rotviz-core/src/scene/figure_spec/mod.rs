@@ -309,6 +309,25 @@ impl FigureSpec {
                 return Err(format!("`figure.{key}` must be positive, got {v}"));
             }
         }
+        // Upper bounds, as every numeric key has one: a label of 1e30 pixels would ask the
+        // text renderer for an atlas no memory holds.
+        for (key, v, max, unit) in [
+            ("label_size", spec.label_size, 200.0, " pixels"),
+            (
+                "line_width",
+                spec.line_width,
+                20.0,
+                " (a scale of the default widths)",
+            ),
+            ("trail_duration", spec.trail_duration, 1e6, " seconds"),
+        ] {
+            if v > max {
+                return Err(format!(
+                    "`figure.{key}` must be at most {max}{unit}, got {}",
+                    crate::text::short_number(v)
+                ));
+            }
+        }
         if !ZOOM_RANGE.contains(&spec.zoom) {
             return Err(format!(
                 "`figure.zoom` must be between {} and {}, got {:?}",

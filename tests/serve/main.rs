@@ -1,7 +1,10 @@
-//! `rotviz serve`, for real: the binary on an ephemeral port, spoken to by a plain HTTP client.
+//! `rotviz serve`, for real: the binary on an ephemeral port, spoken to by a plain HTTP client
+//! (and, in `hostile`, by raw sockets that misbehave as a client library never would).
 #![cfg(feature = "serve")]
 
+#[path = "../common/mod.rs"]
 mod common;
+mod hostile;
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;

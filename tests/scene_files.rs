@@ -151,11 +151,6 @@ fn bad_values_name_their_line() {
             "not both",
         ),
         (
-            GOOD.replace("duration = 10.0", "duration = 1e6"),
-            "test.toml:10:",
-            "max_frames",
-        ),
-        (
             GOOD.replace("duration = 10.0", "duration = 10.0\ngravity = 9.81"),
             "test.toml:11:",
             "does not apply",
@@ -193,25 +188,41 @@ fn bad_values_name_their_line() {
     }
 }
 
+/// A long run needs an explicit limit when it is planned; a still of the same scene is one
+/// frame, and is not refused for the frames the whole run would have.
 #[test]
 fn long_runs_need_an_explicit_limit() {
+    use rotviz::request::{RenderRequest, RequestError};
+    let plan = |src: &str, request: RenderRequest| {
+        let scene = parse(src).unwrap();
+        match request.plan(&scene, None) {
+            Ok(_) => Ok(()),
+            Err(RequestError::OverBudget(m)) => Err(m),
+            Err(RequestError::Invalid(m)) => panic!("invalid, not over budget: {m}"),
+        }
+    };
     let long = GOOD.replace("duration = 10.0", "duration = 40000.0");
-    assert!(error(&long).contains("max_frames"));
+    let e = plan(&long, RenderRequest::default()).unwrap_err();
+    assert!(e.contains("max_frames"), "{e}");
+    assert!(e.starts_with("test.toml:"), "at the duration's line: {e}");
+    let still = RenderRequest {
+        still: Some(1.0),
+        ..Default::default()
+    };
+    plan(&long, still).expect("a still is one frame");
     let more_frames = long.replace(
         "size = [1280, 720]",
         "size = [1280, 720]\nmax_frames = 2000000",
     );
     // 1.2 million 720p frames are also over the pixel budget, which has its own key.
-    let e = error(&more_frames);
-    assert!(
-        e.starts_with("test.toml:10:") && e.contains("output.max_pixels"),
-        "{e}"
-    );
+    let e = plan(&more_frames, RenderRequest::default()).unwrap_err();
+    assert!(e.contains("output.max_pixels"), "{e}");
     let allowed = more_frames.replace(
         "max_frames = 2000000",
         "max_frames = 2000000\nmax_pixels = 2000000000000",
     );
     assert_eq!(parse(&allowed).unwrap().frame_count, 1_200_001);
+    plan(&allowed, RenderRequest::default()).expect("allowed explicitly");
 }
 
 #[test]

@@ -250,6 +250,9 @@ impl SceneCore {
     /// The `rotviz simulate` CSV of the scene's frame times.
     fn simulate_csv(&self, py: Python<'_>) -> PyResult<String> {
         self.check_motion()?;
+        self.scene().check_frames().map_err(|m| {
+            SceneError::new_err((m, None::<usize>, None::<usize>, self.scene().origin.clone()))
+        })?;
         let (scene, motion) = (self.scene(), self.pipeline.motion().expect("checked"));
         py.detach(|| {
             let mut out = Vec::new();

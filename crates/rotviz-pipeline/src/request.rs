@@ -214,7 +214,11 @@ impl RenderRequest {
             (None, None) => times.count,
         };
         scene.check_run(frames, size).map_err(|over| {
-            RequestError::OverBudget(format!("{}: {}", scene.origin, over.message))
+            RequestError::OverBudget(format!(
+                "{}: {}",
+                scene.locate_limit(over.key),
+                over.message
+            ))
         })?;
         if let Some(t) = self.still
             && !(t.is_finite() && (0.0..=scene.duration).contains(&t))

@@ -117,9 +117,10 @@ impl FrameTimes {
             (Some(_), Some(_)) => Err("give --frames or --fps, not both".into()),
             (Some(0), _) => Err("--frames must be at least 1".into()),
             (Some(n), None) => Ok(Self::spanning(scene.duration, n, scene.output.fps)),
-            (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
-                Err(format!("--fps must be a positive number, got {f}"))
-            }
+            (None, Some(f)) if !(f.is_finite() && f > 0.0) => Err(format!(
+                "--fps must be a positive number, got {}",
+                crate::text::short_number(f)
+            )),
             (None, Some(f)) => Ok(Self::at_fps(scene.duration, f)),
             (None, None) => Ok(scene.frame_times()),
         }
@@ -365,7 +366,26 @@ impl Scene {
                 });
             }
         }
-        self.check_run(self.frame_count, self.output.size)
+        // The frames and pixels are the run's, not the scene's: a still of a long scene is one
+        // frame. They are checked when a run is planned (`check_run`).
+        Ok(())
+    }
+
+    /// The scene's own frames against its frame limit, for what samples every frame
+    /// (`rotviz simulate`): `Err` is the whole message, at its line.
+    pub fn check_frames(&self) -> Result<(), String> {
+        self.check_run(self.frame_count, [0, 0])
+            .map_err(|over| format!("{}: {}", self.locate_limit(over.key), over.message))
+    }
+
+    /// Where a message about the `[output]` limit `key` should point: `origin:line:col` of
+    /// `output.KEY` where the scene sets it, else of the motion's `duration` (what asks for the
+    /// work), else the origin alone.
+    pub fn locate_limit(&self, key: &str) -> String {
+        match raw::limit_position(&self.source, key) {
+            Some((line, column)) => format!("{}:{line}:{column}", self.origin),
+            None => self.origin.clone(),
+        }
     }
 
     /// Lets the figure choose its azimuth and elevation (`--auto-view`, as
@@ -505,8 +525,8 @@ pub(crate) fn rotation_steps(list: &[(String, f64)]) -> Result<Vec<RotationStep>
             };
             if !(degrees.is_finite() && degrees.abs() <= 36_000.0) {
                 return Err(format!(
-                    "a step's angle is in degrees, finite and at most 36000 in size, got {degrees}"
-                ));
+                    "a step's angle is in degrees, finite and at most 36000 in size, got {}"
+                , crate::text::short_number(*degrees)));
             }
             Ok(RotationStep {
                 axis: DVec3::AXES[index],

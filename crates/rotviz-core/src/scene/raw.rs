@@ -114,7 +114,13 @@ impl Context<'_> {
     ) -> Result<[f64; N], SceneError> {
         for v in &value.get_ref().0 {
             if !v.is_finite() {
-                return Err(self.spanned(value, format!("`{key}` must be finite, got {v}")));
+                return Err(self.spanned(
+                    value,
+                    format!(
+                        "`{key}` must be finite, got {}",
+                        crate::text::short_number(*v)
+                    ),
+                ));
             }
         }
         Ok(value.get_ref().0)
@@ -173,7 +179,7 @@ fn key_offset(source: &str, table_start: usize, key: &str) -> Option<usize> {
 }
 
 /// The byte offset of a key a figure message names: `zoom` in `[figure]`; `panels.size` in
-/// `[figure.panels]`; `vector[3].direction` in the fourth `[[figure.vector]]` table (or, for
+/// `[figure.panels]`, `style.body_z.width` in `[figure.style.body_z]`; `vector[3].direction` in the fourth `[[figure.vector]]` table (or, for
 /// vectors written inline, the `vector = …` line of `[figure]`); `vector` alone at its first
 /// table.
 fn figure_key_offset(source: &str, figure_start: usize, path: &str) -> Option<usize> {
@@ -205,8 +211,10 @@ fn figure_key_offset(source: &str, figure_start: usize, path: &str) -> Option<us
             None => in_figure(),
         };
     }
-    if let Some(key) = rest.strip_prefix('.') {
-        if let Some(&start) = header_offsets(&format!("[figure.{name}]")).first() {
+    if rest.starts_with('.') {
+        // `style.body_z.width`: the key `width` in `[figure.style.body_z]`.
+        let (table, key) = path.rsplit_once('.')?;
+        if let Some(&start) = header_offsets(&format!("[figure.{table}]")).first() {
             return key_offset(source, start, key).or(Some(start));
         }
         return in_figure();
@@ -216,6 +224,25 @@ fn figure_key_offset(source: &str, figure_start: usize, path: &str) -> Option<us
             .first()
             .copied()
     })
+}
+
+/// Line and column of `output.KEY` in `source`, else of the motion's `duration`.
+pub(super) fn limit_position(source: &str, key: &str) -> Option<(usize, usize)> {
+    let table = |header: &str| {
+        let mut offset = 0;
+        for line in source.split_inclusive('\n') {
+            let trimmed = line.trim_start();
+            if trimmed.starts_with(header) {
+                return Some(offset + (line.len() - trimmed.len()));
+            }
+            offset += line.len();
+        }
+        None
+    };
+    let at = |header: &str, key: &str| table(header).and_then(|t| key_offset(source, t, key));
+    at("[output]", key)
+        .or_else(|| at("[motion]", "duration"))
+        .map(|offset| line_col(source, offset))
 }
 
 /// Adds "did you mean" to serde's "unknown field `x`, expected one of `a`, `b`" messages.
@@ -426,7 +453,10 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                     if !(v.is_finite() && v >= 0.0) {
                         return Err(cx.spanned(
                             g,
-                            format!("`gravity` must be finite and non-negative, got {v}"),
+                            format!(
+                                "`gravity` must be finite and non-negative, got {}",
+                                crate::text::short_number(v)
+                            ),
                         ));
                     }
                     v
@@ -439,7 +469,7 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                     if v > MAX_LENGTH {
                         return Err(cx.spanned(
                             l,
-                            format!("`com_distance` must be at most {MAX_LENGTH:e}, got {v}"),
+                            format!("`com_distance` must be at most {MAX_LENGTH:e}, got {}", crate::text::short_number(v)),
                         ));
                     }
                     v

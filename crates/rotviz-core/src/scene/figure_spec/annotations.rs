@@ -133,8 +133,9 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String
         let length = r.length.unwrap_or(1.0);
         if !(length.is_finite() && length > 0.0 && length <= 10.0) {
             return Err(format!(
-                "{} must be above 0 and at most 10 (body-axis lengths), got {length}",
-                key("length")
+                "{} must be above 0 and at most 10 (body-axis lengths), got {}",
+                key("length"),
+                crate::text::short_number(length)
             ));
         }
         colour(key("color"), &r.color)?;
@@ -195,8 +196,9 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String
         let size = r.size.unwrap_or(22.0);
         if !(size.is_finite() && size > 0.0 && size <= 200.0) {
             return Err(format!(
-                "{} must be above 0 and at most 200 pixels, got {size}",
-                key("size")
+                "{} must be above 0 and at most 200 pixels, got {}",
+                key("size"),
+                crate::text::short_number(size)
             ));
         }
         colour(key("color"), &r.color)?;

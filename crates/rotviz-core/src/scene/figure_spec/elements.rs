@@ -231,16 +231,18 @@ pub(super) fn resolve_style(raw: Option<RawStyle>) -> Result<Style, String> {
             && !(w.is_finite() && w > 0.0 && w <= 50.0)
         {
             return Err(format!(
-                "{} must be above 0 and at most 50 pixels, got {w}",
-                key("width")
+                "{} must be above 0 and at most 50 pixels, got {}",
+                key("width"),
+                crate::text::short_number(w)
             ));
         }
         if let Some(z) = e.label_size
             && !(z.is_finite() && z > 0.0 && z <= 200.0)
         {
             return Err(format!(
-                "{} must be above 0 and at most 200 pixels, got {z}",
-                key("label_size")
+                "{} must be above 0 and at most 200 pixels, got {}",
+                key("label_size"),
+                crate::text::short_number(z)
             ));
         }
         if let Some(l) = &e.label

@@ -306,7 +306,10 @@ impl FigureSpec {
             ("line_width", spec.line_width),
         ] {
             if v <= 0.0 {
-                return Err(format!("`figure.{key}` must be positive, got {v}"));
+                return Err(format!(
+                    "`figure.{key}` must be positive, got {}",
+                    crate::text::short_number(v)
+                ));
             }
         }
         // Upper bounds, as every numeric key has one: a label of 1e30 pixels would ask the
@@ -352,7 +355,8 @@ impl FigureSpec {
             && !(d.is_finite() && d > 0.0 && d <= MAX_LENGTH)
         {
             return Err(format!(
-                "`figure.distance` must be positive and at most {MAX_LENGTH:e}, got {d}"
+                "`figure.distance` must be positive and at most {MAX_LENGTH:e}, got {}",
+                crate::text::short_number(d)
             ));
         }
         for (key, v) in [("eye", spec.eye), ("target", spec.target)] {

@@ -114,7 +114,8 @@ pub(super) fn resolve_panels(raw: Option<RawPanels>) -> Result<Option<PanelSpec>
     });
     if !(size.is_finite() && (0.15..=0.7).contains(&size)) {
         return Err(format!(
-            "`figure.panels.size` is the panels' share of the image, from 0.15 to 0.7; got {size}"
+            "`figure.panels.size` is the panels' share of the image, from 0.15 to 0.7; got {}",
+            crate::text::short_number(size)
         ));
     }
     Ok(Some(PanelSpec {

@@ -85,7 +85,8 @@ pub(super) fn resolve_views(
             && e.abs() >= 90.0
         {
             return Err(format!(
-                "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {e}"
+                "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {}",
+                crate::text::short_number(e)
             ));
         }
         if (v.azimuth_deg.is_some() || v.elevation_deg.is_some()) && raw.eye.is_some() {

@@ -196,3 +196,99 @@ fn a_scene_named_dot_dot_stays_in_its_folder() {
     assert!(!work.join("manifest.json").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Each careless command line gets one short line that names the right thing.
+#[test]
+fn messages_name_the_right_thing_briefly() {
+    let out = scratch("hostile-messages");
+    let still = |extra: &[&str]| {
+        let mut args = vec!["render", "--preset", "euler-sweep", "--size", "160x90"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = rotviz(&args);
+        (code, err.lines().last().unwrap_or("").to_string())
+    };
+    let (code, err) = still(&["--still", "1e308", "--out", "x.png"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--still 1e308:") && err.len() < 200, "{err}");
+    let (code, err) = still(&["--still", "1", "--out", "/dev/full"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("exists and is not a folder"), "{err}");
+    let (code, err) = still(&["--still", "1", "--format", "png", "--out", "/proc/version"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("cannot create a file in /proc") && !err.contains(".partial"),
+        "{err}"
+    );
+    // Standard output closed by the caller: an error, not exit 0 with the PNG lost.
+    let closed = Command::new("sh")
+        .arg("-c")
+        .arg("exec \"$0\" render --preset euler-sweep --size 160x90 --still 1 --out - >&-")
+        .arg(env!("CARGO_BIN_EXE_rotviz"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&closed.stderr);
+    assert_eq!(closed.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("standard output") && err.contains("closed"),
+        "{err}"
+    );
+    // A name the file system cannot take is refused at its line, clipped in the message.
+    for length in [300, 500_000] {
+        let scene = out.join(format!("name-{length}.toml"));
+        let preset = rotviz::scene::presets()
+            .iter()
+            .find(|p| p.name == "euler-sweep")
+            .unwrap()
+            .source;
+        let text = format!("name = \"{}\"\n{}", "a".repeat(length), strip_name(preset));
+        std::fs::write(&scene, text).unwrap();
+        let (code, _, err) = rotviz(&["render", scene.to_str().unwrap(), "--still", "1"]);
+        assert_eq!(code, 2, "{err}");
+        let line = err.lines().last().unwrap();
+        assert!(
+            line.contains(":1:8:") && line.contains("at most 100"),
+            "{line}"
+        );
+        assert!(line.len() < 400, "{} bytes", line.len());
+    }
+    // Figure keys in [[figure.vector]] tables are reported at their line, not at 1:1.
+    let vector = |body: &str| {
+        let scene = out.join("vector.toml");
+        let text = format!(
+            "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"torque_free\"\neuler = [0.0, 0.3, 0.0]\nomega = [0.6, -0.2, 2.0]\nduration = 2.0\n{body}"
+        );
+        std::fs::write(&scene, text).unwrap();
+        let (code, _, err) = rotviz(&["render", scene.to_str().unwrap(), "--still", "1"]);
+        assert_eq!(code, 2, "{err}");
+        err.lines().last().unwrap().to_string()
+    };
+    let err = vector(
+        "[[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\n[[figure.vector]]\ndirection = [0.0, 0.0, 0.0]\n",
+    );
+    assert!(
+        err.contains("vector.toml:12:1:") && err.contains("non-zero"),
+        "{err}"
+    );
+    let err = vector(&"[[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\n".repeat(65));
+    assert!(
+        err.contains("vector.toml:9:1:") && err.contains("at most 64"),
+        "{err}"
+    );
+    let err = vector(&format!(
+        "[[figure.text]]\nposition = [1.0, 1.0]\ntext = \"{}\"\n",
+        "t".repeat(300)
+    ));
+    assert!(
+        err.contains("vector.toml:11:1:") && err.contains("at most 200 characters"),
+        "{err}"
+    );
+}
+
+/// A preset's text without its `name` line.
+fn strip_name(source: &str) -> String {
+    source
+        .lines()
+        .filter(|l| !l.starts_with("name ="))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}

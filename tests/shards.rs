@@ -265,3 +265,127 @@ fn shard_auto_reads_the_schedulers_variables_and_refuses_disagreement() {
     assert_eq!(code, 2);
     assert!(err.contains("--shard is for PNG sequences"), "{err}");
 }
+
+/// A whole run of 24 frames, then a 12-frame shard into the same folder: the old manifest no
+/// longer says "24 frames, complete" over frames the shard rewrote, and assemble names the
+/// frames the shorter run does not have.
+#[test]
+fn a_shard_over_another_run_leaves_no_stale_manifest_and_assemble_names_strays() {
+    let scene = ["--preset", "heavy-top", "--size", "160x90"];
+    let dir = scratch("shards-stale");
+    let mut whole = vec!["render"];
+    whole.extend_from_slice(&scene);
+    whole.extend(["--frames", "24", "--out", dir.to_str().unwrap()]);
+    let (code, _, err) = rotviz(&whole);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("manifest.json").exists());
+    let twelve = [&scene[..], &["--frames", "12"]].concat();
+    assert_eq!(render_shard(&twelve, "1/4", &dir).0, 0);
+    if let Ok(text) = std::fs::read_to_string(dir.join("manifest.json")) {
+        let manifest: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(manifest["frame_count"], 12, "a stale manifest: {text}");
+    }
+    for i in 2..=4 {
+        assert_eq!(render_shard(&twelve, &format!("{i}/4"), &dir).0, 0);
+    }
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("frame_00012.png and 11 more are not a frame of this 12-frame run"),
+        "{err}"
+    );
+    for k in 12..24 {
+        std::fs::remove_file(dir.join(format!("frame_{k:05}.png"))).unwrap();
+    }
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let manifest = manifest_frames(&dir);
+    assert_eq!(manifest.as_array().unwrap().len(), 12);
+}
+
+/// `assemble --out x.mp4` writes the file `render --out x.mp4` writes: a sweep holds its last
+/// frame a second in both.
+#[test]
+fn assemble_writes_the_mp4_render_writes() {
+    let scene = [
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "8",
+        "--size",
+        "160x90",
+    ];
+    let dir = scratch("shards-mp4");
+    let frames = dir.join("frames");
+    for i in 1..=2 {
+        assert_eq!(render_shard(&scene, &format!("{i}/2"), &frames).0, 0);
+    }
+    let assembled = dir.join("assembled.mp4");
+    let (code, _, err) = rotviz(&[
+        "assemble",
+        frames.to_str().unwrap(),
+        "--out",
+        assembled.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rendered = dir.join("rendered.mp4");
+    let mut args = vec!["render"];
+    args.extend_from_slice(&scene);
+    args.extend(["--out", rendered.to_str().unwrap()]);
+    let (code, _, err) = rotviz(&args);
+    assert_eq!(code, 0, "{err}");
+    let (a, r) = (
+        std::fs::read(&assembled).unwrap(),
+        std::fs::read(&rendered).unwrap(),
+    );
+    assert!(a == r, "{} bytes assembled, {} rendered", a.len(), r.len());
+    let sidecar = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p.with_extension("mp4.json")).unwrap())
+            .unwrap()
+    };
+    assert_eq!(sidecar(&assembled)["hold"], 1.0);
+    assert_eq!(sidecar(&assembled)["hold"], sidecar(&rendered)["hold"]);
+}
+
+/// Rerunning task 2 of a 4-task Slurm array as a new one-task array (`sbatch --array=2`) makes
+/// Slurm say "task 1 of 1": `--shard auto` refuses it in a folder split four ways, naming the
+/// fix, instead of re-rendering every frame.
+#[test]
+fn shard_auto_refuses_a_one_task_array_in_a_folder_split_four_ways() {
+    let scene = [
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "8",
+        "--size",
+        "160x90",
+    ];
+    let dir = scratch("shards-slurm-rerun");
+    for i in 1..=4 {
+        assert_eq!(render_shard(&scene, &format!("{i}/4"), &dir).0, 0);
+    }
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rotviz"));
+    cmd.arg("render")
+        .args(scene)
+        .args(["--shard", "auto", "--out", dir.to_str().unwrap()]);
+    for name in ["ROTVIZ_SHARD", "JOB_COMPLETION_INDEX", "ROTVIZ_SHARD_COUNT"] {
+        cmd.env_remove(name);
+    }
+    cmd.envs([
+        ("SLURM_ARRAY_TASK_ID", "2"),
+        ("SLURM_ARRAY_TASK_MIN", "2"),
+        ("SLURM_ARRAY_TASK_MAX", "2"),
+        ("SLURM_ARRAY_TASK_COUNT", "1"),
+    ]);
+    let out = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("4-way split")
+            && err.contains("--shard I/4")
+            && err.contains("scontrol requeue"),
+        "{err}"
+    );
+    assert!(!dir.join("manifest.shard-1-of-1.json").exists());
+    assert_eq!(rotviz(&["assemble", dir.to_str().unwrap()]).0, 0);
+}

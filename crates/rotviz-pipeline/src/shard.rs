@@ -150,6 +150,34 @@ pub fn assemble(dir: &Path) -> Result<Manifest, AssembleError> {
         }
         records.push(record.clone());
     }
+    // A frame file that is not one of this run's (left by a longer run) would be taken for
+    // one by whoever reads the folder next: say so rather than bless the folder.
+    let expected: std::collections::BTreeSet<&str> =
+        records.iter().map(|r| r.file.as_str()).collect();
+    let mut strays: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|source| AssembleError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|name| {
+            rotviz_output::sequence::frame_index(name).is_some()
+                && !expected.contains(name.as_str())
+        })
+        .collect();
+    strays.sort();
+    if let Some(first) = strays.first() {
+        return Err(AssembleError::Incomplete(format!(
+            "{}: {first}{} not a frame of this {total}-frame run (left by another run?); remove {}",
+            dir.display(),
+            match strays.len() {
+                1 => " is".to_string(),
+                n => format!(" and {} more are", n - 1),
+            },
+            if strays.len() == 1 { "it" } else { "them" }
+        )));
+    }
     let mut manifest = parts[0].1.clone();
     manifest.frames = records;
     manifest.complete = true;

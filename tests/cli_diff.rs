@@ -376,7 +376,7 @@ fn report_junit_and_summary_parse_and_agree() {
         .filter(|n| n.has_tag_name("option"))
         .filter_map(|n| n.attribute("value"))
         .collect();
-    for wanted in ["side", "slider", "blink", "heat", "1", "8"] {
+    for wanted in ["side", "slider", "blink", "heat", "fit", "1", "8"] {
         assert!(modes.contains(&wanted), "{wanted} in {modes:?}");
     }
     assert!(
@@ -608,15 +608,16 @@ fn masks_and_per_file_tolerances_from_diff_toml() {
     std::fs::remove_dir_all(&root).unwrap();
 }
 
-/// The report in a real browser: the page's script runs (it sizes every image for the zoom)
+/// The report in a real browser: the page's script runs (it sizes every image for the zoom:
+/// "fit", so that a 480×270 pair's three panels sit side by side in a laptop's 1280-px window)
 /// and a screenshot shows the boosted heatmap. Needs `chromium` (`apt-get install chromium`);
 /// run with `cargo test --test cli_diff -- --ignored`.
 #[test]
 #[ignore = "needs chromium, which a fresh machine and CI do not have"]
 fn the_report_works_in_a_browser() {
     let (root, expected, actual) = two_dirs("browser");
-    save(&expected, "f.png", &picture(200, 120, 40, [0, 0, 0, 255]));
-    save(&actual, "f.png", &picture(200, 120, 48, [0, 0, 0, 255]));
+    save(&expected, "f.png", &picture(480, 270, 40, [0, 0, 0, 255]));
+    save(&actual, "f.png", &picture(480, 270, 48, [0, 0, 0, 255]));
     let report = root.join("report");
     rotviz(&[
         "diff",
@@ -637,6 +638,7 @@ fn the_report_works_in_a_browser() {
                 "--disable-background-networking",
                 "--disable-component-update",
                 "--disable-sync",
+                "--window-size=1280,900",
             ])
             .arg(format!(
                 "--user-data-dir={}",
@@ -648,19 +650,24 @@ fn the_report_works_in_a_browser() {
             .expect("chromium runs")
     };
     let dom = String::from_utf8_lossy(&chromium(&["--dump-dom"]).stdout).into_owned();
-    // 200 px wide frames start at 2× zoom: the script set every image to 400 px.
+    // The script set each panel's width: three of them and their gaps within the window.
+    let widths: Vec<u32> = dom
+        .split("style=\"width: ")
+        .skip(1)
+        .filter_map(|rest| rest.split("px").next()?.parse().ok())
+        .collect();
+    assert_eq!(widths.len(), 3, "the script did not run: {dom}");
     assert!(
-        dom.contains("width: 400px"),
-        "the script did not run: {dom}"
+        widths.iter().all(|&w| (300..=420).contains(&w)),
+        "{widths:?}"
     );
+    assert!(widths.iter().sum::<u32>() + 12 < 1280 - 60, "{widths:?}");
     let shot = root.join("shot.png");
-    chromium(&[
-        "--window-size=1400,900",
-        &format!("--screenshot={}", shot.display()),
-    ]);
+    chromium(&[&format!("--screenshot={}", shot.display())]);
     let image = image::open(&shot).unwrap().to_rgba8();
-    // The heatmap is shown at 2× (400 × 240 px, nearly all of it magma's near-black), and the
-    // moved bar glows in it (magenta edges around the boosted-to-white bars).
+    // The heatmap is shown beside the two images (about 390 × 220 px, nearly all of it
+    // magma's near-black), and the moved bar glows in it (magenta edges around the
+    // boosted-to-white bars).
     let dark = image
         .pixels()
         .filter(|p| p[0] < 12 && p[1] < 12 && (4..24).contains(&p[2]))

@@ -82,15 +82,18 @@ const SCRIPT: &str = "\
 document.querySelectorAll('.pair').forEach(function(p){\
 var f=p.querySelector('.frame'),a=p.querySelector('img.actual'),s=p.querySelector('input.slider'),\
 m=p.querySelector('select.mode'),z=p.querySelector('select.zoom'),b=p.querySelector('input.boost');\
-if(!f)return;var w=+f.dataset.w,timer=null;\
-function zoom(){f.querySelectorAll('img').forEach(function(i){i.style.width=(w*z.value)+'px'})}\
+if(!f)return;var w=+f.dataset.w,st=p.querySelector('.stage'),timer=null;\
+function zoom(){var im=f.querySelectorAll('img'),k=+z.value;\
+if(z.value==='fit'){var n=p.classList.contains('side')?im.length:1;\
+k=Math.max(0.05,Math.min(8,(st.clientWidth-2-(n-1)*6)/(n*w)))}\
+im.forEach(function(i){i.style.width=Math.floor(w*k)+'px'})}\
 function slide(){if(a)a.style.clipPath='inset(0 0 0 '+s.value+'%)'}\
 function mode(){p.classList.remove('heat','side');if(timer){clearInterval(timer);timer=null;}\
 if(a){a.style.visibility='';}s.disabled=m.value!=='slider';\
 if(m.value==='slider'){slide()}else if(a){a.style.clipPath='none'}\
 if(m.value==='heat'||m.value==='side'){p.classList.add(m.value)}\
-if(m.value==='blink'){if(a){timer=setInterval(function(){a.style.visibility=a.style.visibility==='hidden'?'':'hidden'},600)}}}\
-z.addEventListener('change',zoom);s.addEventListener('input',slide);m.addEventListener('change',mode);\
+if(m.value==='blink'){if(a){timer=setInterval(function(){a.style.visibility=a.style.visibility==='hidden'?'':'hidden'},600)}}zoom()}\
+window.addEventListener('resize',zoom);z.addEventListener('change',zoom);s.addEventListener('input',slide);m.addEventListener('change',mode);\
 b.addEventListener('change',function(){p.classList.toggle('boost',b.checked)});\
 p.classList.toggle('boost',b.checked);zoom();mode();});";
 
@@ -193,19 +196,16 @@ max {:.3}; largest channel difference {}; {} px ({:.3} %) over channel threshold
             continue;
         };
         let heat = src(&r.images.heat)?;
-        // Start at a zoom that makes small frames large on the page.
-        let zoom = if m.width <= 400 { 2 } else { 1 };
-        let options: String = [1, 2, 4, 8]
-            .iter()
-            .map(|z| {
-                let selected = if *z == zoom {
-                    " selected=\"selected\""
-                } else {
-                    ""
-                };
-                format!("<option value=\"{z}\"{selected}>{z}×</option>")
-            })
-            .collect();
+        // "fit" first and chosen: the three panels side by side fill the window's width, on a
+        // laptop's 1280 px as on a wide screen; 1×–8× show the pixels.
+        let options: String =
+            std::iter::once("<option value=\"fit\" selected=\"selected\">fit</option>".to_string())
+                .chain(
+                    [1, 2, 4, 8]
+                        .iter()
+                        .map(|z| format!("<option value=\"{z}\">{z}×</option>")),
+                )
+                .collect();
         write!(
             out,
             "<div class=\"controls\"><label>view <select class=\"mode\">\

@@ -383,7 +383,7 @@ fn bad_input_is_a_4xx_with_a_json_reason_and_never_a_500() {
     refused(
         post(&agent, &url("still=0"), &big),
         413,
-        "larger than 65536 bytes",
+        "over the limit of 65536 bytes",
     );
     // A scene that asks for more than the defaults of its own accord stays capped.
     let greedy = String::from_utf8(top.clone())

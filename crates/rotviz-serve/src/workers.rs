@@ -42,7 +42,9 @@ impl Pool {
         limit: Deadline,
         metrics: Arc<ServiceMetrics>,
     ) -> Self {
-        let (sender, receiver) = sync_channel::<Job>(queue);
+        // Room for every admitted render: admission bounds them (workers + queue), and a job
+        // sent while every worker is still picking up the one before must not be refused.
+        let (sender, receiver) = sync_channel::<Job>(queue + workers);
         let receiver = Arc::new(Mutex::new(receiver));
         let threads = (0..workers)
             .map(|n| {

@@ -2,7 +2,8 @@
 """A burst against `rotviz serve`: CLIENTS clients at once send REQUESTS small renders in all
 (a 20-frame 160x90 APNG of the heavy top, each scene text new so the cache answers none), on
 their own connections, without retrying a 503 (a careless client) or honouring Retry-After
-(--retry). Prints how many were drawn and refused, the wall time and the renders a second.
+(--retry). Prints how many were drawn and refused, the wall time, the renders a second and
+the server's peak resident memory.
 
     python3 benches/serve_burst.py [--binary target/release/rotviz] [--clients 24]
         [--requests 220] [--retry] [-- SERVE FLAGS...]
@@ -84,6 +85,12 @@ def main():
     for t in threads:
         t.join()
     seconds = time.perf_counter() - started
+    peak = "?"
+    try:
+        with open(f"/proc/{server.pid}/status") as f:
+            peak = next(l.split()[1] for l in f if l.startswith("VmHWM")) + " KiB"
+    except (OSError, StopIteration):
+        pass
     server.terminate()
     server.wait(timeout=60)
 
@@ -94,6 +101,7 @@ def main():
         f"{args.clients} clients, {len(statuses)} requests: {drawn} drawn, {refused} refused (503), "
         f"{other} other; {seconds:.2f} s, {drawn / seconds:.1f} renders/s"
         + (f"; {retries[0]} retries after 503" if args.retry else "")
+        + f"; server peak RSS {peak}"
     )
 
 

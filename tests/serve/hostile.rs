@@ -341,6 +341,33 @@ fn odd_requests_get_short_json_reasons() {
         message.contains("1e308") && message.len() < 200,
         "{message}"
     );
+    // A scene whose whole run is over its frame limit: a still of it is one frame (drawn), the
+    // run is work over a limit (422, at the duration's line), not a bad scene (400).
+    let long = String::from_utf8(scene("ex14-symmetric-box.toml"))
+        .unwrap()
+        .replace("duration = 10.0", "duration = 40000.0");
+    let answer = post(
+        &agent,
+        &server.url("/v1/render?still=1&size=160x90"),
+        long.as_bytes(),
+    );
+    assert_eq!(
+        answer.status,
+        200,
+        "{}",
+        String::from_utf8_lossy(&answer.body)
+    );
+    let answer = post(
+        &agent,
+        &server.url("/v1/render?format=apng&size=160x90"),
+        long.as_bytes(),
+    );
+    assert_eq!(answer.status, 422);
+    let message = json(&answer);
+    assert!(
+        message.contains("max_frames") && message.contains("scene:13:"),
+        "{message}"
+    );
     // A compressed body is refused, not read as a scene.
     let mut s = connect(&server);
     s.write_all(b"POST /v1/render?still=0 HTTP/1.1\r\nHost: x\r\nContent-Encoding: gzip\r\nContent-Length: 4\r\n\r\n\x1f\x8b\x08\x00")

@@ -15,6 +15,20 @@ fn render_shard(scene: &[&str], shard: &str, out: &Path) -> (i32, String) {
     (code, err)
 }
 
+/// Renders `scene` in `n` shards into `dir`, then assembles them into the animation `out`.
+fn render_in_shards_and_assemble(scene: &[&str], n: u32, dir: &Path, out: &Path) {
+    for i in 1..=n {
+        assert_eq!(render_shard(scene, &format!("{i}/{n}"), dir).0, 0);
+    }
+    let (code, _, err) = rotviz(&[
+        "assemble",
+        dir.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
+
 fn frames_of(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
         .unwrap()
@@ -160,17 +174,8 @@ fn assemble_encodes_the_animation() {
         "160x90",
     ];
     let dir = scratch("shards-encode");
-    for i in 1..=2 {
-        assert_eq!(render_shard(&scene, &format!("{i}/2"), &dir).0, 0);
-    }
     let apng = dir.join("racket.apng");
-    let (code, _, err) = rotviz(&[
-        "assemble",
-        dir.to_str().unwrap(),
-        "--out",
-        apng.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
+    render_in_shards_and_assemble(&scene, 2, &dir, &apng);
     let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&apng).unwrap()));
     let reader = decoder.read_info().unwrap();
     assert_eq!(reader.info().animation_control().unwrap().num_frames, 10);
@@ -316,18 +321,8 @@ fn assemble_writes_the_mp4_render_writes() {
         "160x90",
     ];
     let dir = scratch("shards-mp4");
-    let frames = dir.join("frames");
-    for i in 1..=2 {
-        assert_eq!(render_shard(&scene, &format!("{i}/2"), &frames).0, 0);
-    }
     let assembled = dir.join("assembled.mp4");
-    let (code, _, err) = rotviz(&[
-        "assemble",
-        frames.to_str().unwrap(),
-        "--out",
-        assembled.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
+    render_in_shards_and_assemble(&scene, 2, &dir.join("frames"), &assembled);
     let rendered = dir.join("rendered.mp4");
     let mut args = vec!["render"];
     args.extend_from_slice(&scene);

@@ -22,7 +22,7 @@ import json
 import math
 import os
 import tempfile
-from typing import Any, Iterator, Mapping, Optional, Sequence
+from typing import Any, Iterator, Mapping, Optional, Sequence, TypedDict
 
 import numpy as np
 
@@ -33,14 +33,21 @@ os.environ.setdefault("XDG_RUNTIME_DIR", tempfile.gettempdir())
 from . import _rotviz  # noqa: E402
 
 __version__ = _rotviz.__version__
-__all__ = ["Animation", "Scene", "SceneError", "Svg", "convert", "presets"]
+__all__ = ["Animation", "Conversion", "Scene", "SceneError", "Svg", "convert", "presets"]
 
 
 class Svg(str):
-    """SVG text of one figure; Jupyter shows it inline."""
+    """SVG text of one figure; Jupyter shows it inline (once: as an image, with a one-line
+    text form, not the whole SVG again as text)."""
 
     def _repr_svg_(self) -> str:
         return str(self)
+
+    def __repr__(self) -> str:
+        return f"<rotviz.Svg, {len(self)} characters>"
+
+    def _repr_pretty_(self, printer: Any, cycle: bool) -> None:
+        printer.text(repr(self))
 
 
 class SceneError(ValueError):
@@ -78,13 +85,26 @@ def _array_or_value(key: str, value: Any) -> Any:
     return value
 
 
+class Conversion(TypedDict):
+    """What :func:`convert` returns: the keys of ``rotviz convert --json``."""
+
+    euler: np.ndarray
+    gimbal_lock: bool
+    matrix: np.ndarray
+    euler_parameters: np.ndarray
+    cayley_klein: dict
+    angle: float
+    axis: np.ndarray
+    line_of_nodes: Optional[np.ndarray]
+
+
 def convert(
     euler: Optional[Sequence[float]] = None,
     matrix: Optional[Any] = None,
     quaternion: Optional[Sequence[float]] = None,
     convention: str = "zxz-passive",
     degrees: bool = False,
-) -> dict:
+) -> Conversion:
     """One rotation in every representation, with the keys of ``rotviz convert --json``:
     ``euler``, ``gimbal_lock``, ``matrix`` (3×3 ndarray, the passive A), ``euler_parameters``,
     ``cayley_klein`` (complex alpha, beta, gamma, delta), ``angle`` and ``axis`` (Euler's
@@ -104,7 +124,17 @@ def presets() -> dict:
     return dict(_rotviz.SceneCore.presets())
 
 
+def _plain(value: Any) -> Any:
+    """numpy scalars and arrays as the Python values they hold (np.float64(3) → 3.0)."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value
+
+
 def _toml_value(value: Any) -> str:
+    value = _plain(value)
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, (int, float)):
@@ -113,11 +143,41 @@ def _toml_value(value: Any) -> str:
         return repr(value)
     if isinstance(value, str):
         return json.dumps(value)
-    if isinstance(value, np.ndarray):
-        return _toml_value(value.tolist())
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"cannot write {value!r} into a scene")
+    raise TypeError(f"cannot write {value!r} ({type(value).__name__}) into a scene")
+
+
+def _toml_key(key: str) -> str:
+    return key if key and all(c.isalnum() or c in "-_" for c in key) else json.dumps(key)
+
+
+def _is_table(value: Any) -> bool:
+    return isinstance(value, Mapping)
+
+
+def _is_array_of_tables(value: Any) -> bool:
+    value = _plain(value)
+    return isinstance(value, (list, tuple)) and len(value) > 0 and all(map(_is_table, value))
+
+
+def _emit_table(header: str, path: str, keys: Mapping[str, Any], lines: list) -> None:
+    """``keys`` as TOML under ``header``: plain keys first, then nested tables
+    (``[path.sub]``) and arrays of tables (``[[path.sub]]``)."""
+    lines.append(header)
+    nested = []
+    for key, value in keys.items():
+        if _is_table(value) or _is_array_of_tables(value):
+            nested.append((key, value))
+        else:
+            lines.append(f"{_toml_key(key)} = {_toml_value(value)}")
+    for key, value in nested:
+        sub = f"{path}.{_toml_key(key)}"
+        if _is_table(value):
+            _emit_table(f"[{sub}]", sub, value, lines)
+        else:
+            for item in _plain(value):
+                _emit_table(f"[[{sub}]]", sub, item, lines)
 
 
 def _toml(tables: Mapping[str, Optional[Mapping[str, Any]]], name: Optional[str]) -> str:
@@ -125,10 +185,12 @@ def _toml(tables: Mapping[str, Optional[Mapping[str, Any]]], name: Optional[str]
     for table, keys in tables.items():
         if keys is None:
             continue
-        lines.append(f"[{table}]")
-        for key, value in keys.items():
-            lines.append(f"{key} = {_toml_value(value)}")
+        _emit_table(f"[{table}]", table, keys, lines)
     return "\n".join(lines) + "\n"
+
+
+def _scene_from_pickle(text: str, origin: str, name: str) -> "Scene":
+    return Scene(_core=_scene_errors(lambda: _rotviz.SceneCore.from_toml(text, origin, name)))
 
 
 class Animation:
@@ -242,15 +304,38 @@ class Scene:
         """The scene's source text."""
         return self._core.source
 
-    def simulate(self) -> dict:
-        """The state at every frame time, as ``rotviz simulate`` writes it: ``t``, ``phi``,
-        ``theta``, ``psi`` (z-x-z, phi and psi continuous), ``omega`` (N, 3; body axes), ``L``
-        (N, 3; space axes), ``energy``, ``A`` (N, 3, 3; the passive matrix), and the CSV's
-        scalar columns under their own names (``omega_x``, ``L_z``, ``a11`` …)."""
-        csv = _scene_errors(self._core.simulate_csv)
+    @property
+    def origin(self) -> str:
+        """Where it came from: a path, ``preset:NAME``, or the origin given with its text."""
+        return self._core.origin
+
+    def __reduce__(self):
+        # A scene is its text, origin and name: pickling (multiprocessing, joblib, Dask) and
+        # copy.deepcopy parse it again on the other side.
+        return (_scene_from_pickle, (self.toml, self.origin, self.name))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scene) and (self.toml, self.origin) == (other.toml, other.origin)
+
+    def __hash__(self) -> int:
+        return hash((self.toml, self.origin))
+
+    def _table(self, times: Optional[Sequence[float]], fps: Optional[float]) -> tuple:
+        if times is not None:
+            times = [float(t) for t in np.asarray(times, dtype=float).reshape(-1)]
+        csv = _scene_errors(lambda: self._core.simulate_csv(times, None if fps is None else float(fps)))
         header, _, body = csv.partition("\n")
         names = header.split(",")
-        data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2)
+        data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2).reshape(-1, len(names))
+        return names, data
+
+    def simulate(self, times: Optional[Sequence[float]] = None, fps: Optional[float] = None) -> dict:
+        """The state at every frame time, as ``rotviz simulate`` writes it — or at ``times``
+        (seconds, in order, within the duration) or at ``fps`` over the duration: ``t``,
+        ``phi``, ``theta``, ``psi`` (z-x-z, phi and psi continuous), ``omega`` (N, 3; body
+        axes), ``L`` (N, 3; space axes), ``energy``, ``A`` (N, 3, 3; the passive matrix), and
+        the CSV's scalar columns under their own names (``omega_x``, ``L_z``, ``a11`` …)."""
+        names, data = self._table(times, fps)
         columns = {n: data[:, i].copy() for i, n in enumerate(names)}
         out = dict(columns)
         out["omega"] = data[:, [names.index(f"omega_{c}") for c in "xyz"]]
@@ -259,21 +344,44 @@ class Scene:
         out["A"] = data[:, a].reshape(-1, 3, 3)
         return out
 
+    def to_pandas(self, times: Optional[Sequence[float]] = None, fps: Optional[float] = None):
+        """The same states as a pandas DataFrame with the CSV's flat columns (``t``, ``phi`` …
+        ``a33``), one row per time; ``times`` and ``fps`` as in :meth:`simulate`. Needs pandas
+        (not a dependency of rotviz)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("to_pandas needs pandas: pip install pandas") from None
+        names, data = self._table(times, fps)
+        return pd.DataFrame(data, columns=names)
+
+    def size_for(self, width: Optional[int] = None, height: Optional[int] = None) -> tuple:
+        """The image size a call with ``width`` and ``height`` draws: the scene's size, or one
+        side given and the other in the scene's aspect (``width=640`` of 1280×720 is 640×360)."""
+        return _scene_errors(lambda: self._core.size_for(width, height))
+
     def render(self, t: float, width: Optional[int] = None, height: Optional[int] = None) -> np.ndarray:
         """The frame at time ``t`` (seconds) as an (H, W, 4) uint8 array, RGBA, rows top to
-        bottom; the same pixels as ``rotviz render --still t``."""
+        bottom, writable and the caller's own; the same pixels as ``rotviz render --still t``.
+        Give ``width`` or ``height`` alone to keep the scene's aspect."""
         pixels, w, h = _scene_errors(lambda: self._core.render(float(t), width, height))
-        return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 4)
+        return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 4).copy()
 
     def frames(
         self, n: Optional[int] = None, width: Optional[int] = None, height: Optional[int] = None
     ) -> Iterator[np.ndarray]:
-        """The frames one by one: the scene's own frame times, or ``n`` spanning the duration
-        (first and last included)."""
+        """The frames one by one, as (H, W, 4) uint8 arrays: the scene's own frame times, or
+        ``n`` spanning the duration (first and last included). The same pixels as
+        ``rotviz render`` writes into its PNG sequence (labels keep their places from frame to
+        frame, as there). Ctrl-C stops it between frames with KeyboardInterrupt."""
         count = self.frame_count if n is None else int(n)
-        for k in range(count):
-            t = self._core.frame_time(k, n)
-            yield self.render(t, width, height)
+        chunk = 8
+        for start in range(0, count, chunk):
+            images, w, h = _scene_errors(
+                lambda: self._core.frames_chunk(start, chunk, n, width, height)
+            )
+            for pixels in images:
+                yield np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 4).copy()
 
     def still(
         self,
@@ -322,8 +430,16 @@ class Scene:
         data = _scene_errors(
             lambda: self._core.animate(format, width, height, frames, fps, hold, loops, quality)
         )
-        w, h = self.size
-        return Animation(data, format.lower(), width or w, height or h)
+        w, h = self.size_for(width, height)
+        return Animation(data, format.lower(), w, h)
+
+    def _repr_png_(self) -> Optional[bytes]:
+        """A still in the middle of the motion, 640 pixels wide, for Jupyter (None where no
+        graphics adapter can be opened: Jupyter then shows the text form)."""
+        try:
+            return self._core.still_png(self.duration / 2, 640, None)
+        except Exception:
+            return None
 
     def __repr__(self) -> str:
         return f"<rotviz.Scene {self.name!r}, {self.duration} s, {self.frame_count} frames>"

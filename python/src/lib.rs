@@ -3,15 +3,18 @@
 //! Rendering releases the GIL; one renderer (adapter) per sample count serves the process.
 
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 use rotviz_core::convert::{RotationInput, summarize};
 use rotviz_core::rotation::{Convention, EulerAngles};
 use rotviz_core::scene::FrameTimes;
-use rotviz_pipeline::{Adapter, Format, Pipeline, Plan, RenderRequest, Scene, Sink, Spelling};
+use rotviz_pipeline::{
+    Adapter, Deadline, Format, JobError, Pipeline, Plan, RenderRequest, Scene, Sink, Spelling,
+};
 
 pyo3::create_exception!(
     _rotviz,
@@ -32,15 +35,19 @@ fn runtime(e: impl std::fmt::Display) -> PyErr {
 /// Adapters by sample count, opened on first use and kept for the process.
 static ADAPTERS: Mutex<Vec<(Option<u32>, Adapter)>> = Mutex::new(Vec::new());
 
-fn with_adapter<T>(
+/// Set between frames when Ctrl-C arrived during a render (which then stops). Python delivers
+/// the interrupt to the main thread only, so one flag serves the process.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+fn with_adapter<T, E: From<String>>(
     samples: Option<u32>,
-    f: impl FnOnce(&mut Adapter) -> Result<T, String>,
-) -> Result<T, String> {
+    f: impl FnOnce(&mut Adapter) -> Result<T, E>,
+) -> Result<T, E> {
     let mut all = ADAPTERS.lock().unwrap_or_else(|p| p.into_inner());
     let index = match all.iter().position(|(s, _)| *s == samples) {
         Some(i) => i,
         None => {
-            let adapter = Adapter::from_env(samples).map_err(|e| e.to_string())?;
+            let adapter = Adapter::from_env(samples).map_err(|e| E::from(e.to_string()))?;
             all.push((samples, adapter));
             all.len() - 1
         }
@@ -117,10 +124,17 @@ impl SceneCore {
     }
 
     /// Builds the motion (once): its failure is a `SceneError` without a position.
-    fn check_motion(&self) -> PyResult<()> {
-        self.pipeline.motion().map(|_| ()).map_err(|e| {
+    /// The heavy top's integration can take a second: it runs with the GIL released.
+    fn check_motion(&self, py: Python<'_>) -> PyResult<()> {
+        py.detach(|| {
+            self.pipeline
+                .motion()
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        })
+        .map_err(|message| {
             SceneError::new_err((
-                e.to_string(),
+                message,
                 None::<usize>,
                 None::<usize>,
                 self.scene().origin.clone(),
@@ -139,26 +153,45 @@ impl SceneCore {
             .map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
-    /// The plan's file in memory, drawn with the GIL released.
+    /// The plan's file in memory, drawn with the GIL released. Between frames the GIL is
+    /// taken for a moment to look for Ctrl-C (Jupyter's interrupt): it stops the render at the
+    /// next frame and raises `KeyboardInterrupt`.
     fn bytes<'py>(&self, py: Python<'py>, plan: &Plan) -> PyResult<Bound<'py, PyBytes>> {
-        self.check_motion()?;
+        self.check_motion(py)?;
         let pipeline = &self.pipeline;
-        let bytes = py
-            .detach(|| {
-                let render = |adapter: Option<&mut Adapter>| {
-                    pipeline
-                        .render(plan, &Sink::Memory, adapter)
-                        .map(|r| r.bytes)
-                        .map_err(|e| e.to_string())
+        let outcome = py.detach(|| {
+            let render = |adapter: Option<&mut Adapter>| {
+                INTERRUPTED.store(false, Ordering::Relaxed);
+                let mut look_for_interrupt = |_: u64, _: u64| {
+                    if Python::attach(|py| py.check_signals()).is_err() {
+                        INTERRUPTED.store(true, Ordering::Relaxed);
+                    }
                 };
-                if Pipeline::needs_adapter(plan) {
-                    with_adapter(plan.samples, |a| render(Some(a)))
-                } else {
-                    render(None)
-                }
-            })
-            .map_err(runtime)?;
-        Ok(PyBytes::new(py, &bytes))
+                pipeline
+                    .render_with(
+                        plan,
+                        &Sink::Memory,
+                        adapter,
+                        &mut look_for_interrupt,
+                        Some(Deadline::after(f64::INFINITY).or_when(&INTERRUPTED)),
+                    )
+                    .map(|r| r.bytes)
+                    .map_err(|e| match e {
+                        JobError::Stopped { .. } => None,
+                        other => Some(other.to_string()),
+                    })
+            };
+            if Pipeline::needs_adapter(plan) {
+                with_adapter(plan.samples, |a| render(Some(a)))
+            } else {
+                render(None)
+            }
+        });
+        match outcome {
+            Ok(bytes) => Ok(PyBytes::new(py, &bytes)),
+            Err(None) => Err(PyKeyboardInterrupt::new_err("the render was interrupted")),
+            Err(Some(message)) => Err(runtime(message)),
+        }
     }
 
     fn check_time(&self, t: f64) -> PyResult<()> {
@@ -171,9 +204,19 @@ impl SceneCore {
         Ok(())
     }
 
+    /// The size asked for: the scene's, or one side given and the other kept in the scene's
+    /// aspect (`width=640` of a 1280×720 scene is 640×360).
     fn size(&self, width: Option<u32>, height: Option<u32>) -> PyResult<[u32; 2]> {
         let [w, h] = self.scene().output.size;
-        let size = [width.unwrap_or(w), height.unwrap_or(h)];
+        let scaled = |side: u32, of: u32, by: u32| {
+            ((side as f64 * of as f64 / by as f64).round() as u32).max(1)
+        };
+        let size = match (width, height) {
+            (Some(x), Some(y)) => [x, y],
+            (Some(x), None) => [x, scaled(x, h, w)],
+            (None, Some(y)) => [scaled(y, w, h), y],
+            (None, None) => [w, h],
+        };
         let max = rotviz_core::scene::MAX_IMAGE_SIDE;
         if size.iter().any(|&s| s == 0 || s > max) {
             return Err(PyValueError::new_err(format!(
@@ -190,9 +233,9 @@ impl SceneCore {
     /// Scene text; `origin` names it in errors, and the scene is called "scene" unless its
     /// `name` key says otherwise.
     #[staticmethod]
-    #[pyo3(signature = (text, origin = "<string>"))]
-    fn from_toml(text: &str, origin: &str) -> PyResult<Self> {
-        Scene::parse(text, origin, "scene")
+    #[pyo3(signature = (text, origin = "<string>", default_name = "scene"))]
+    fn from_toml(text: &str, origin: &str, default_name: &str) -> PyResult<Self> {
+        Scene::parse(text, origin, default_name)
             .map(Self::new)
             .map_err(scene_error)
     }
@@ -247,16 +290,57 @@ impl SceneCore {
         &self.scene().source
     }
 
-    /// The `rotviz simulate` CSV of the scene's frame times.
-    fn simulate_csv(&self, py: Python<'_>) -> PyResult<String> {
-        self.check_motion()?;
-        self.scene().check_frames().map_err(|m| {
-            SceneError::new_err((m, None::<usize>, None::<usize>, self.scene().origin.clone()))
-        })?;
-        let (scene, motion) = (self.scene(), self.pipeline.motion().expect("checked"));
+    /// The image size for `width` and `height` (either or both None: the scene's, in its
+    /// aspect).
+    #[pyo3(signature = (width = None, height = None))]
+    fn size_for(&self, width: Option<u32>, height: Option<u32>) -> PyResult<(u32, u32)> {
+        self.size(width, height).map(|[w, h]| (w, h))
+    }
+
+    /// Where the scene came from: a path, `preset:NAME`, or the origin given with its text.
+    #[getter]
+    fn origin(&self) -> &str {
+        &self.scene().origin
+    }
+
+    /// The `rotviz simulate` CSV: at the scene's frame times, at `times` (seconds, in order),
+    /// or at `fps` over the duration.
+    #[pyo3(signature = (times = None, fps = None))]
+    fn simulate_csv(
+        &self,
+        py: Python<'_>,
+        times: Option<Vec<f64>>,
+        fps: Option<f64>,
+    ) -> PyResult<String> {
+        use rotviz_core::simulate::{FrameStates, check_times, write_csv_rows};
+        self.check_motion(py)?;
+        let scene = self.scene();
+        let times = match (times, fps) {
+            (Some(_), Some(_)) => return Err(PyValueError::new_err("give times or fps, not both")),
+            (Some(times), None) => Some(times),
+            (None, Some(fps)) => {
+                let grid = FrameTimes::for_run(scene, None, Some(fps))
+                    .map_err(|m| PyValueError::new_err(m.replace("--fps", "fps")))?;
+                Some((0..grid.count).map(|k| grid.time(k)).collect())
+            }
+            (None, None) => {
+                scene.check_frames().map_err(|m| {
+                    SceneError::new_err((m, None::<usize>, None::<usize>, scene.origin.clone()))
+                })?;
+                None
+            }
+        };
+        if let Some(times) = &times {
+            check_times(scene, times).map_err(PyValueError::new_err)?;
+        }
+        let motion = self.pipeline.motion().expect("checked");
         py.detach(|| {
+            let states = match times {
+                Some(times) => FrameStates::at_times(scene, motion, times),
+                None => FrameStates::new(scene, motion),
+            };
             let mut out = Vec::new();
-            rotviz_core::simulate::write_csv(scene, motion, &mut out)
+            write_csv_rows(states, &mut out)
                 .map_err(|e| e.to_string())
                 .and_then(|()| String::from_utf8(out).map_err(|e| e.to_string()))
         })
@@ -287,7 +371,7 @@ impl SceneCore {
     ) -> PyResult<(Bound<'py, PyBytes>, u32, u32)> {
         self.check_time(t)?;
         let size = self.size(width, height)?;
-        self.check_motion()?;
+        self.check_motion(py)?;
         let pipeline = &self.pipeline;
         let image = py
             .detach(|| {
@@ -297,6 +381,62 @@ impl SceneCore {
             })
             .map_err(runtime)?;
         Ok((PyBytes::new(py, &image.pixels), image.width, image.height))
+    }
+
+    /// Frames `start` … `start + count − 1` of a run of `n` frames spanning the duration (the
+    /// scene's own frame times when `n` is None) as RGBA8 pixels, drawn as `rotviz render`
+    /// draws the sequence: `([bytes, …], width, height)`. Ctrl-C stops it between frames.
+    #[pyo3(signature = (start, count, n = None, width = None, height = None))]
+    fn frames_chunk<'py>(
+        &self,
+        py: Python<'py>,
+        start: u64,
+        count: u64,
+        n: Option<u64>,
+        width: Option<u32>,
+        height: Option<u32>,
+    ) -> PyResult<(Vec<Bound<'py, PyBytes>>, u32, u32)> {
+        let times = FrameTimes::for_run(self.scene(), n, None)
+            .map_err(|m| PyValueError::new_err(m.replace("--frames", "n")))?;
+        let end = start.saturating_add(count).min(times.count);
+        let size = self.size(width, height)?;
+        self.check_motion(py)?;
+        let pipeline = &self.pipeline;
+        let outcome = py.detach(|| {
+            with_adapter(self.scene().figure.msaa_request(), |adapter| {
+                INTERRUPTED.store(false, Ordering::Relaxed);
+                let mut images = Vec::new();
+                pipeline
+                    .frame_images(
+                        times,
+                        start..end,
+                        size,
+                        adapter,
+                        Some(Deadline::after(f64::INFINITY).or_when(&INTERRUPTED)),
+                        &mut |_, image| {
+                            images.push(image.pixels);
+                            if Python::attach(|py| py.check_signals()).is_err() {
+                                INTERRUPTED.store(true, Ordering::Relaxed);
+                            }
+                            Ok(())
+                        },
+                    )
+                    .map(|()| images)
+                    .map_err(|e| match e {
+                        JobError::Stopped { .. } => None,
+                        other => Some(other.to_string()),
+                    })
+            })
+        });
+        match outcome {
+            Ok(images) => Ok((
+                images.iter().map(|p| PyBytes::new(py, p)).collect(),
+                size[0],
+                size[1],
+            )),
+            Err(None) => Err(PyKeyboardInterrupt::new_err("the render was interrupted")),
+            Err(Some(message)) => Err(runtime(message)),
+        }
     }
 
     /// The still at t as PNG bytes, exactly as `rotviz render --still` writes it.

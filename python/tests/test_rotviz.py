@@ -115,7 +115,6 @@ def test_render_is_the_still_of_the_command_line(tmp_path):
     # Frames: the scene's own times, or n spanning the duration.
     frames = list(scene.frames(3, 64, 36))
     assert len(frames) == 3 and not np.array_equal(frames[0], frames[2])
-    assert np.array_equal(frames[2], scene.render(4.0, 64, 36))
     with pytest.raises(ValueError):
         scene.render(99.0)
     with pytest.raises(ValueError):

@@ -16,6 +16,8 @@ pub const CSV_HEADER: &str = "t,phi,theta,psi,omega_x,omega_y,omega_z,L_x,L_y,L_
 pub struct FrameStates<'a> {
     scene: &'a Scene,
     motion: &'a Motion,
+    /// Times of the caller's own, in order; `None`: the scene's frame times.
+    times: Option<Vec<f64>>,
     next: u64,
     previous: Option<(f64, f64)>,
     unwrap: bool,
@@ -31,11 +33,49 @@ impl<'a> FrameStates<'a> {
         Self {
             scene,
             motion,
+            times: None,
             next: 0,
             previous: None,
             unwrap,
         }
     }
+
+    /// The states at `times` instead of the frame times: checked with [`check_times`].
+    pub fn at_times(scene: &'a Scene, motion: &'a Motion, times: Vec<f64>) -> Self {
+        Self {
+            times: Some(times),
+            ..Self::new(scene, motion)
+        }
+    }
+}
+
+/// `times` for [`FrameStates::at_times`]: finite, within the scene's duration, in order (φ and
+/// ψ are made continuous from one to the next), at most the scene's frame limit.
+pub fn check_times(scene: &Scene, times: &[f64]) -> Result<(), String> {
+    let max = scene.limits.max_frames;
+    if times.len() as u64 > max {
+        return Err(format!(
+            "{} times are over the limit of {max} (output.max_frames)",
+            times.len()
+        ));
+    }
+    for (i, &t) in times.iter().enumerate() {
+        if !(t.is_finite() && (0.0..=scene.duration).contains(&t)) {
+            return Err(format!(
+                "times[{i}] = {}: the times must be within the scene's duration, 0 to {} s",
+                crate::text::short_number(t),
+                scene.duration
+            ));
+        }
+        if i > 0 && t < times[i - 1] {
+            return Err(format!(
+                "times[{i}] = {t} comes before times[{}] = {}: give the times in order",
+                i - 1,
+                times[i - 1]
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The multiple of 2π that brings `angle` closest to `reference`.
@@ -47,10 +87,12 @@ impl Iterator for FrameStates<'_> {
     type Item = State;
 
     fn next(&mut self) -> Option<State> {
-        if self.next >= self.scene.frame_count {
-            return None;
-        }
-        let mut state = self.motion.state(self.scene.frame_time(self.next));
+        let t = match &self.times {
+            Some(times) => *times.get(self.next as usize)?,
+            None if self.next >= self.scene.frame_count => return None,
+            None => self.scene.frame_time(self.next),
+        };
+        let mut state = self.motion.state(t);
         self.next += 1;
         if self.unwrap {
             if let Some((phi, psi)) = self.previous {
@@ -92,8 +134,13 @@ fn fields(s: &State) -> [f64; 20] {
 
 /// Writes one CSV row per frame (shortest round-trip number formatting).
 pub fn write_csv(scene: &Scene, motion: &Motion, out: &mut dyn Write) -> io::Result<()> {
+    write_csv_rows(FrameStates::new(scene, motion), out)
+}
+
+/// Writes one CSV row per state of `states` (frame times, or the caller's own).
+pub fn write_csv_rows(states: FrameStates<'_>, out: &mut dyn Write) -> io::Result<()> {
     writeln!(out, "{CSV_HEADER}")?;
-    for state in FrameStates::new(scene, motion) {
+    for state in states {
         let row: Vec<String> = fields(&state).iter().map(|v| format!("{v:?}")).collect();
         writeln!(out, "{}", row.join(","))?;
     }

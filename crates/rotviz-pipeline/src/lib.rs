@@ -228,4 +228,31 @@ impl Pipeline {
     pub fn image(&self, t: f64, size: [u32; 2], adapter: &mut Adapter) -> Result<Image, JobError> {
         picture::render_image(&self.scene, self.motion()?, &mut adapter.renderer, t, size)
     }
+
+    /// Frames `ks` of a run at `times` and `size`, as RGBA8 pixels handed to `each` in order,
+    /// drawn as a PNG sequence or an animation draws them (labels keep their places from frame
+    /// to frame, so frame k is the same whichever frames are drawn with it). Stops at
+    /// `deadline`.
+    pub fn frame_images(
+        &self,
+        times: rotviz_core::scene::FrameTimes,
+        ks: std::ops::Range<u64>,
+        size: [u32; 2],
+        adapter: &mut Adapter,
+        deadline: Option<Deadline>,
+        each: &mut dyn FnMut(u64, Image) -> Result<(), JobError>,
+    ) -> Result<(), JobError> {
+        let motion = self.motion()?;
+        let figure = draw::sized_figure(&self.scene, motion, size)?;
+        let mut sequence = rotviz_core::figure::FrameSequence::new(&figure, motion, times);
+        draw::draw_frames(
+            &mut adapter.renderer,
+            &mut |k, _| sequence.frame(k),
+            &times,
+            size,
+            ks,
+            deadline,
+            &mut |k, _, drawn| each(k, drawn.into_image()),
+        )
+    }
 }

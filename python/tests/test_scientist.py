@@ -1,0 +1,168 @@
+"""What a scientist reaches for (issue 27): numpy values in keyword scenes, the CLI's own
+frames from frames(), Ctrl-C, the GIL released while a motion is built, pickling and process
+pools, pandas, and the small things (aspect, writable arrays, one inline SVG, previews)."""
+
+import copy
+import os
+import pickle
+import signal
+import struct
+import threading
+import time
+from concurrent.futures import ProcessPoolExecutor
+import multiprocessing
+
+import numpy as np
+import pytest
+
+import rotviz
+from test_rotviz import cli, decode_png
+
+
+def test_numpy_values_and_nested_tables_make_keyword_scenes():
+    scene = rotviz.Scene(
+        body={"half_extents": np.array([1.0, 1.0, 0.5]), "mass": np.float64(3)},
+        motion={
+            "type": "torque_free",
+            "euler": list(np.array([0.0, 0.3, 0.0])),
+            "omega": np.array([0.6, -0.2, 2.0]),
+            "duration": np.int64(10),
+        },
+        output={"fps": np.float32(30), "size": (np.int64(1280), np.int32(720))},
+        name="ex14-symmetric-box",
+    )
+    preset = rotviz.Scene.preset("ex14-symmetric-box")
+    assert np.array_equal(scene.simulate()["A"], preset.simulate()["A"])
+    # Sub-tables and arrays of tables, as the TOML has them.
+    panels = rotviz.Scene(
+        body={"half_extents": [1, 1, 0.5], "mass": 3},
+        motion={"type": "torque_free", "omega": [0.6, -0.2, 2.0], "duration": 2},
+        figure={
+            "panels": {"series": ["omega"]},
+            "vector": [{"direction": np.array([1, 0, 0]), "label": "n"}],
+            "style": {"theme": "dark", "body_z": {"width": np.float64(3)}},
+        },
+    )
+    assert "[figure.panels]" in panels.toml and "[[figure.vector]]" in panels.toml
+    assert "[figure.style.body_z]" in panels.toml
+    with pytest.raises(TypeError, match="object"):
+        rotviz.Scene(body={"half_extents": [1, 1, 1], "mass": object()}, motion={"type": "torque_free", "duration": 1})
+
+
+def test_frames_are_the_command_lines_sequence(tmp_path):
+    scene = rotviz.Scene.preset("euler-sweep")
+    out = tmp_path / "seq"
+    cli("render", "--preset", "euler-sweep", "--frames", "24", "--size", "160x90", "--quiet", "--out", str(out))
+    theirs = [decode_png((out / f"frame_{k:05}.png").read_bytes()) for k in range(24)]
+    ours = list(scene.frames(24, 160, 90))
+    same = sum(np.array_equal(a, b) for a, b in zip(ours, theirs))
+    assert len(ours) == 24 and same == 24, f"{same} of 24 frames match the CLI's"
+    # animate() draws the same frames: its APNG's first frame is frame 0.
+    apng = scene.animate("apng", 160, 90, frames=24, hold=0)
+    assert np.array_equal(decode_png(apng.data), ours[0])
+
+
+def test_ctrl_c_stops_a_long_animation_within_a_frame_or_two():
+    scene = rotviz.Scene.preset("tennis-racket")
+    # A tenth of the work, timed, says how long the whole would take (over 10 s here).
+    started = time.monotonic()
+    scene.animate("mp4", 640, 360, frames=60)
+    whole = 10 * (time.monotonic() - started)
+    assert whole > 3.0, f"the render is too quick ({whole:.1f} s) to test an interrupt"
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    started = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        scene.animate("mp4", 640, 360, frames=600)
+    stopped = time.monotonic() - started
+    timer.join()
+    # Stopped within a frame or two of the interrupt, not when the whole was done.
+    assert stopped < min(2.5, whole / 2), f"stopped {stopped:.2f} s after the start (whole: {whole:.1f} s)"
+    # The renderer is fine afterwards.
+    assert scene.render(1.0, 64, 36).shape == (36, 64, 4)
+    with pytest.raises(KeyboardInterrupt):
+        timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+        timer.start()
+        for _ in scene.frames(600, 640, 360):
+            pass
+    timer.join()
+
+
+def test_the_gil_is_released_while_a_heavy_top_is_integrated():
+    text = rotviz.Scene.preset("heavy-top").toml.replace("duration = 8.0", "duration = 400.0")
+    assert "duration = 400.0" in text
+    scene = rotviz.Scene.from_toml(text)
+    done = threading.Event()
+    ticks = 0
+
+    def work():
+        scene.simulate(times=[0.0, 1.0])
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    assert ticks > 20, f"the main thread ran {ticks} times while the motion was built"
+
+
+def _render_in_child(scene):
+    return scene.render(2.0, 96, 54)
+
+
+def test_scenes_pickle_and_render_in_a_process_pool():
+    scene = rotviz.Scene.preset("euler-sweep")
+    again = pickle.loads(pickle.dumps(scene))
+    assert again == scene and again.name == scene.name and again.origin == "preset:euler-sweep"
+    assert copy.deepcopy(scene).toml == scene.toml
+    named = rotviz.Scene.from_toml(rotviz.Scene.preset("heavy-top").toml.replace('name = "heavy-top"\n', ""), "top.toml")
+    assert pickle.loads(pickle.dumps(named)).name == named.name
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=2, mp_context=context) as pool:
+        images = list(pool.map(_render_in_child, [scene, scene]))
+    here = scene.render(2.0, 96, 54)
+    assert all(np.array_equal(image, here) for image in images)
+
+
+def test_to_pandas_and_a_time_grid_of_ones_own():
+    import pandas as pd  # .ci/run installs it; rotviz itself does not need it
+    scene = rotviz.Scene.preset("ex14-symmetric-box")
+    frame = scene.to_pandas()
+    csv = cli("simulate", "--preset", "ex14-symmetric-box").decode()
+    header = csv.split("\n", 1)[0].split(",")
+    assert list(frame.columns) == header and len(frame) == scene.frame_count
+    assert np.array_equal(frame["omega_z"].to_numpy(), scene.simulate()["omega_z"])
+    times = np.linspace(0.0, 10.0, 7)
+    at = scene.simulate(times=times)
+    assert np.array_equal(at["t"], times) and at["A"].shape == (7, 3, 3)
+    assert np.array_equal(scene.to_pandas(times=times)["t"].to_numpy(), times)
+    assert len(scene.simulate(fps=2.0)["t"]) == 21
+    assert isinstance(pd.DataFrame(scene.simulate(times=[0.0])["t"]), pd.DataFrame)
+    with pytest.raises(ValueError, match="in order"):
+        scene.simulate(times=[2.0, 1.0])
+    with pytest.raises(ValueError, match="duration"):
+        scene.simulate(times=[11.0])
+
+
+def test_the_small_things():
+    scene = rotviz.Scene.preset("euler-sweep")
+    # One side keeps the scene's aspect.
+    assert scene.render(1.0, width=640).shape == (360, 640, 4)
+    assert scene.render(1.0, height=90).shape == (90, 160, 4)
+    assert scene.size_for(width=320) == (320, 180)
+    anim = scene.animate("gif", width=96, frames=3)
+    assert (anim.width, anim.height) == (96, 54)
+    # A writable array of the caller's own.
+    pixels = scene.render(1.0, 64, 36)
+    pixels[0, 0] = 0
+    # The SVG is shown once: as an image, with a one-line text form.
+    svg = scene.svg(1.0, 320, 180)
+    assert repr(svg).startswith("<rotviz.Svg") and len(repr(svg)) < 60
+    # A scene previews itself in Jupyter: a 640-pixel-wide PNG.
+    png = scene._repr_png_()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", png[16:24]) == (640, 360)
+    # convert's result is typed, and Animation can be made by hand.
+    assert set(rotviz.Conversion.__annotations__) <= set(rotviz.convert(euler=(1, 2, 3)))
+    assert rotviz.Animation(b"GIF89a", "gif", 1, 1).content_type == "image/gif"

@@ -33,7 +33,17 @@ os.environ.setdefault("XDG_RUNTIME_DIR", tempfile.gettempdir())
 from . import _rotviz  # noqa: E402
 
 __version__ = _rotviz.__version__
-__all__ = ["Animation", "Conversion", "Scene", "SceneError", "Svg", "convert", "presets"]
+__all__ = [
+    "Animation",
+    "Conversion",
+    "Rotation",
+    "Scene",
+    "SceneError",
+    "Svg",
+    "convert",
+    "nearest_rotation",
+    "presets",
+]
 
 
 class Svg(str):
@@ -88,7 +98,7 @@ def _array_or_value(key: str, value: Any) -> Any:
 class Conversion(TypedDict):
     """What :func:`convert` returns: the keys of ``rotviz convert --json``."""
 
-    euler: np.ndarray
+    euler: dict
     gimbal_lock: bool
     matrix: np.ndarray
     euler_parameters: np.ndarray
@@ -104,19 +114,49 @@ def convert(
     quaternion: Optional[Sequence[float]] = None,
     convention: str = "zxz-passive",
     degrees: bool = False,
+    orthonormalize: bool = False,
 ) -> Conversion:
     """One rotation in every representation, with the keys of ``rotviz convert --json``:
     ``euler``, ``gimbal_lock``, ``matrix`` (3×3 ndarray, the passive A), ``euler_parameters``,
     ``cayley_klein`` (complex alpha, beta, gamma, delta), ``angle`` and ``axis`` (Euler's
     theorem), ``line_of_nodes``. Give exactly one of ``euler`` (phi, theta, psi; radians unless
-    ``degrees``), ``matrix`` (3×3) or ``quaternion`` (e0, e1, e2, e3)."""
+    ``degrees``), ``matrix`` (3×3) or ``quaternion`` (e0, e1, e2, e3). A matrix must be
+    orthogonal to 1e-9; ``orthonormalize=True`` takes the nearest rotation instead (the polar
+    decomposition's orthogonal factor), for a rounded or float32 matrix."""
     given = [(k, v) for k, v in (("euler", euler), ("matrix", matrix), ("quaternion", quaternion)) if v is not None]
     if len(given) != 1:
         raise ValueError("give exactly one of euler=, matrix= or quaternion=")
     kind, values = given[0]
+    if orthonormalize:
+        if kind != "matrix":
+            raise ValueError("orthonormalize applies to matrix= only")
+        values = nearest_rotation(values)
     flat = [float(x) for x in np.asarray(values, dtype=float).reshape(-1)]
-    raw = json.loads(_rotviz.convert_json(kind, flat, convention, degrees))
+    try:
+        raw = json.loads(_rotviz.convert_json(kind, flat, convention, degrees))
+    except ValueError as e:
+        if kind == "matrix" and "exceeds" in str(e):
+            raise ValueError(
+                f"{e}; pass orthonormalize=True to use the nearest rotation (polar decomposition)"
+            ) from None
+        raise
     return {k: _array_or_value(k, v) for k, v in raw.items()}
+
+
+def nearest_rotation(matrix: Any) -> np.ndarray:
+    """The rotation matrix nearest to ``matrix`` (3×3) in the Frobenius norm: the orthogonal
+    factor U·Vᵀ of its polar decomposition, from the SVD M = U·S·Vᵀ. Refuses a matrix whose
+    nearest orthogonal matrix is a reflection (determinant −1) or that is singular."""
+    m = np.asarray(matrix, dtype=float).reshape(3, 3)
+    if not np.all(np.isfinite(m)):
+        raise ValueError("the matrix has NaN or infinite entries")
+    u, singular, vt = np.linalg.svd(m)
+    if singular[-1] <= 1e-12 * max(singular[0], 1e-300):
+        raise ValueError("the matrix is singular: no rotation is near it")
+    r = u @ vt
+    if np.linalg.det(r) < 0:
+        raise ValueError("the matrix is nearest a reflection (determinant −1), not a rotation")
+    return r
 
 
 def presets() -> dict:
@@ -443,3 +483,6 @@ class Scene:
 
     def __repr__(self) -> str:
         return f"<rotviz.Scene {self.name!r}, {self.duration} s, {self.frame_count} frames>"
+
+
+from .rotation import Rotation  # noqa: E402  (it converts through convert above)

@@ -166,3 +166,48 @@ def test_the_small_things():
     # convert's result is typed, and Animation can be made by hand.
     assert set(rotviz.Conversion.__annotations__) <= set(rotviz.convert(euler=(1, 2, 3)))
     assert rotviz.Animation(b"GIF89a", "gif", 1, 1).content_type == "image/gif"
+
+
+def test_a_rounded_or_float32_matrix_converts_with_orthonormalize():
+    a = rotviz.convert(euler=(60, 40, 75), degrees=True)["matrix"]
+    for rough in (a.round(6), a.astype(np.float32)):
+        with pytest.raises(ValueError, match="orthonormalize=True"):
+            rotviz.convert(matrix=rough)
+        fixed = rotviz.convert(matrix=rough, orthonormalize=True)
+        assert np.allclose(fixed["matrix"], a, atol=2e-6)
+        assert np.allclose(fixed["matrix"] @ fixed["matrix"].T, np.eye(3), atol=1e-14)
+    with pytest.raises(ValueError, match="reflection"):
+        rotviz.convert(matrix=np.diag([1.0, 1.0, -1.0]), orthonormalize=True)
+
+
+def test_rotation_in_the_spirit_of_scipys():
+    R = rotviz.Rotation
+    angles = np.radians([60.0, 40.0, 75.0])
+    r = R.from_euler(angles)
+    # The chapter's passive A = B(psi) C(theta) D(phi), as convert gives it.
+    assert np.array_equal(r.as_matrix(), rotviz.convert(euler=angles)["matrix"])
+    assert np.allclose(r.as_euler(), angles, atol=1e-15)
+    assert np.allclose(R.from_euler((60, 40, 75), degrees=True).as_matrix(), r.as_matrix(), atol=1e-15)
+    # Composition: r2 * r1 is r1 then r2; the inverse undoes; apply gives body components.
+    r1, r2 = R.from_euler((0.3, 0.0, 0.0)), R.from_euler((0.5, 0.0, 0.0))
+    assert np.allclose((r2 * r1).as_euler(), (0.8, 0.0, 0.0), atol=1e-15)
+    assert np.allclose((r.inv() * r).as_matrix(), np.eye(3), atol=1e-15)
+    v = np.array([1.0, 2.0, 3.0])
+    assert np.allclose(r.apply(v), r.as_matrix() @ v)
+    assert np.allclose(r.inv().apply(r.apply(np.stack([v, 2 * v]))), np.stack([v, 2 * v]))
+    # Axis–angle, Euler parameters and Cayley–Klein round trips.
+    axis, chi = r.as_axis_angle()
+    assert np.allclose(R.from_axis_angle(axis, chi).as_matrix(), r.as_matrix(), atol=1e-14)
+    assert np.allclose(R.from_euler_parameters(r.as_euler_parameters()).as_matrix(), r.as_matrix(), atol=1e-14)
+    ck = r.as_cayley_klein()
+    assert abs(ck["alpha"] * ck["delta"] - ck["beta"] * ck["gamma"] - 1) < 1e-14
+    # Another convention, and scipy (active: its matrix is A transposed).
+    zyx = r.as_euler("zyx-active")
+    assert np.allclose(R.from_euler(zyx, "zyx-active").as_matrix(), r.as_matrix(), atol=1e-14)
+    from scipy.spatial.transform import Rotation as scipy_rotation  # .ci/run installs scipy
+    theirs = scipy_rotation.from_euler("ZXZ", angles)
+    assert np.allclose(r.to_scipy().as_matrix(), theirs.as_matrix(), atol=1e-15)
+    assert np.allclose(R.from_scipy(theirs).as_matrix(), r.as_matrix(), atol=1e-15)
+    assert np.allclose(r.to_scipy().apply(v), r.inv().apply(v), atol=1e-14)
+    assert pickle.loads(pickle.dumps(r)) == r
+    assert "φ=60°" in repr(r)

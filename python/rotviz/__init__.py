@@ -26,16 +26,13 @@ from typing import Any, Iterator, Mapping, Optional, Sequence, TypedDict
 
 import numpy as np
 
-# Mesa's Vulkan drivers look for a Wayland socket and complain on stderr without a runtime
-# folder; a headless renderer has no use for the message (the command line does the same).
-os.environ.setdefault("XDG_RUNTIME_DIR", tempfile.gettempdir())
-
-from . import _rotviz  # noqa: E402
+from . import _rotviz
 
 __version__ = _rotviz.__version__
 __all__ = [
     "Animation",
     "Conversion",
+    "Png",
     "Rotation",
     "Scene",
     "SceneError",
@@ -60,6 +57,56 @@ class Svg(str):
         printer.text(repr(self))
 
 
+class Png(bytes):
+    """A PNG file in memory (a contact sheet, a plot): Jupyter shows it inline; ``save(path)``
+    writes it."""
+
+    def _repr_png_(self) -> bytes:
+        return bytes(self)
+
+    def save(self, path: str) -> None:
+        with open(path, "wb") as f:
+            f.write(self)
+
+    def __repr__(self) -> str:
+        return f"<rotviz.Png, {len(self)} bytes>"
+
+
+def _progress_bar(progress: Any, total: int, what: str) -> Any:
+    """What ``progress=`` asks for, as a callable (done, total) and a close(), or None.
+    None (the default): a tqdm bar (notebook-aware) when tqdm is installed and the work is 50
+    frames or more; True: tqdm, else a line on stderr; False: nothing; a callable: itself."""
+    if progress is False or (progress is None and total < 50):
+        return None
+    if callable(progress):
+        return progress
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        if progress is None:
+            return None
+        tqdm = None
+    if tqdm is not None:
+        bar = tqdm(total=total, desc=what, unit="frame")
+
+        def update(done: int, _total: int) -> None:
+            bar.n = done
+            bar.refresh()
+            if done >= _total:
+                bar.close()
+
+        return update
+    import sys
+
+    def line(done: int, _total: int) -> None:
+        sys.stderr.write(f"\r{what}: {done}/{_total} frames")
+        if done >= _total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return line
+
+
 class SceneError(ValueError):
     """A scene that cannot be used: the same message as the command line's, with the
     1-based ``line`` and ``column`` where a key is to blame (else ``None``)."""
@@ -78,11 +125,22 @@ class SceneError(ValueError):
 
 
 def _scene_errors(call):
-    """Runs ``call``, turning the extension's SceneError into :class:`SceneError`."""
+    """Runs ``call``, turning the extension's SceneError into :class:`SceneError`.
+
+    Mesa's Vulkan drivers look for a Wayland socket when an adapter is opened and complain on
+    stderr without a runtime folder; a headless renderer has no use for the message (the
+    command line does the same). The folder is set for the call only, where the process has
+    none: the rest of the program's environment is left as it was."""
+    unset = "XDG_RUNTIME_DIR" not in os.environ
+    if unset:
+        os.environ["XDG_RUNTIME_DIR"] = tempfile.gettempdir()
     try:
         return call()
     except _rotviz.SceneError as e:
         raise SceneError(*e.args) from None
+    finally:
+        if unset:
+            os.environ.pop("XDG_RUNTIME_DIR", None)
 
 
 def _array_or_value(key: str, value: Any) -> Any:
@@ -408,19 +466,29 @@ class Scene:
         return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 4).copy()
 
     def frames(
-        self, n: Optional[int] = None, width: Optional[int] = None, height: Optional[int] = None
+        self,
+        n: Optional[int] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        progress: Any = None,
     ) -> Iterator[np.ndarray]:
         """The frames one by one, as (H, W, 4) uint8 arrays: the scene's own frame times, or
         ``n`` spanning the duration (first and last included). The same pixels as
         ``rotviz render`` writes into its PNG sequence (labels keep their places from frame to
-        frame, as there). Ctrl-C stops it between frames with KeyboardInterrupt."""
+        frame, as there). Ctrl-C stops it between frames with KeyboardInterrupt. ``progress``:
+        a bar as for :meth:`animate`."""
         count = self.frame_count if n is None else int(n)
         chunk = 8
+        report = _progress_bar(progress, count, self.name)
+        done = 0
         for start in range(0, count, chunk):
             images, w, h = _scene_errors(
                 lambda: self._core.frames_chunk(start, chunk, n, width, height)
             )
             for pixels in images:
+                done += 1
+                if report is not None:
+                    report(done, count)
                 yield np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 4).copy()
 
     def still(
@@ -464,20 +532,70 @@ class Scene:
         hold: Optional[float] = None,
         loops: Optional[int] = None,
         quality: Optional[int] = None,
+        progress: Any = None,
     ) -> Animation:
         """The whole motion as an :class:`Animation` ("mp4", "apng", "gif"; "webm" and "mov"
-        need ffmpeg), as ``rotviz render --out FILE`` makes it."""
+        need ffmpeg), as ``rotviz render --out FILE`` makes it. ``progress``: None (default) a
+        tqdm bar, notebook-aware, when tqdm is installed and there are 50 frames or more; True
+        a bar always (tqdm, else a line on stderr); False none; or a callable(done, total).
+        Ctrl-C stops it at the next frame with KeyboardInterrupt."""
+        total = int(frames) if frames is not None else (
+            self.frame_count if fps is None else int(round(self.duration * float(fps))) + 1
+        )
+        report = _progress_bar(progress, total, self.name)
         data = _scene_errors(
-            lambda: self._core.animate(format, width, height, frames, fps, hold, loops, quality)
+            lambda: self._core.animate(
+                format, width, height, frames, fps, hold, loops, quality, report
+            )
         )
         w, h = self.size_for(width, height)
         return Animation(data, format.lower(), w, h)
+
+    def sheet(
+        self,
+        cols: int,
+        rows: int,
+        path: Optional[str] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+    ) -> Optional[Png]:
+        """A contact sheet of ``cols``×``rows`` frames evenly spanning the motion (first and
+        last included), each tile ``width``×``height``, as ``rotviz render --sheet CxR`` makes
+        it: written to ``path`` (.png, .svg or .pdf), or returned as a :class:`Png` that
+        Jupyter shows inline."""
+        kind = "png" if path is None else str(path).lower().rsplit(".", 1)[-1]
+        data = _scene_errors(lambda: self._core.sheet(int(cols), int(rows), kind, width, height))
+        if path is None:
+            return Png(data)
+        with open(path, "wb") as f:
+            f.write(data)
+        return None
+
+    def plot(
+        self,
+        series: Optional[Sequence[str]] = None,
+        path: Optional[str] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+    ) -> Optional[Png]:
+        """The motion's time series as ``rotviz plot`` draws them: ``series`` among "omega",
+        "energy", "euler", "euler_parameters", "cayley_klein" (default: the scene's panels',
+        else ω and the energy); written to ``path`` (.png, .svg, .pdf) or returned as a
+        :class:`Png`."""
+        kind = "png" if path is None else str(path).lower().rsplit(".", 1)[-1]
+        names = None if series is None else [str(x) for x in series]
+        data = _scene_errors(lambda: self._core.plot(names, kind, width, height))
+        if path is None:
+            return Png(data)
+        with open(path, "wb") as f:
+            f.write(data)
+        return None
 
     def _repr_png_(self) -> Optional[bytes]:
         """A still in the middle of the motion, 640 pixels wide, for Jupyter (None where no
         graphics adapter can be opened: Jupyter then shows the text form)."""
         try:
-            return self._core.still_png(self.duration / 2, 640, None)
+            return _scene_errors(lambda: self._core.still_png(self.duration / 2, 640, None))
         except Exception:
             return None
 

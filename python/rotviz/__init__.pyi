@@ -9,6 +9,10 @@ class Svg(str):
     def _repr_svg_(self) -> str: ...
     def _repr_pretty_(self, printer: Any, cycle: bool) -> None: ...
 
+class Png(bytes):
+    def _repr_png_(self) -> bytes: ...
+    def save(self, path: str) -> None: ...
+
 class SceneError(ValueError):
     line: Optional[int]
     column: Optional[int]
@@ -98,8 +102,27 @@ class Scene:
         self, t: float, width: Optional[int] = ..., height: Optional[int] = ...
     ) -> npt.NDArray[np.uint8]: ...
     def frames(
-        self, n: Optional[int] = ..., width: Optional[int] = ..., height: Optional[int] = ...
+        self,
+        n: Optional[int] = ...,
+        width: Optional[int] = ...,
+        height: Optional[int] = ...,
+        progress: Any = ...,
     ) -> Iterator[npt.NDArray[np.uint8]]: ...
+    def sheet(
+        self,
+        cols: int,
+        rows: int,
+        path: Optional[str] = ...,
+        width: Optional[int] = ...,
+        height: Optional[int] = ...,
+    ) -> Optional[Png]: ...
+    def plot(
+        self,
+        series: Optional[Sequence[str]] = ...,
+        path: Optional[str] = ...,
+        width: Optional[int] = ...,
+        height: Optional[int] = ...,
+    ) -> Optional[Png]: ...
     def still(
         self,
         t: float,
@@ -119,6 +142,7 @@ class Scene:
         hold: Optional[float] = ...,
         loops: Optional[int] = ...,
         quality: Optional[int] = ...,
+        progress: Any = ...,
     ) -> Animation: ...
 
 class Rotation:

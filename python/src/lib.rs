@@ -154,25 +154,39 @@ impl SceneCore {
     }
 
     /// The plan's file in memory, drawn with the GIL released. Between frames the GIL is
-    /// taken for a moment to look for Ctrl-C (Jupyter's interrupt): it stops the render at the
-    /// next frame and raises `KeyboardInterrupt`.
-    fn bytes<'py>(&self, py: Python<'py>, plan: &Plan) -> PyResult<Bound<'py, PyBytes>> {
+    /// taken for a moment to look for Ctrl-C (Jupyter's interrupt), which stops the render at
+    /// the next frame and raises `KeyboardInterrupt`, and to call `progress(done, total)` if
+    /// given (an exception from it stops the render too, and is raised).
+    fn bytes<'py>(
+        &self,
+        py: Python<'py>,
+        plan: &Plan,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
         self.check_motion(py)?;
         let pipeline = &self.pipeline;
+        let mut raised: Option<PyErr> = None;
         let outcome = py.detach(|| {
-            let render = |adapter: Option<&mut Adapter>| {
+            let mut render = |adapter: Option<&mut Adapter>| {
                 INTERRUPTED.store(false, Ordering::Relaxed);
-                let mut look_for_interrupt = |_: u64, _: u64| {
-                    if Python::attach(|py| py.check_signals()).is_err() {
-                        INTERRUPTED.store(true, Ordering::Relaxed);
-                    }
+                let mut between_frames = |done: u64, total: u64| {
+                    Python::attach(|py| {
+                        let called = match &progress {
+                            Some(callback) => callback.call1(py, (done, total)).map(|_| ()),
+                            None => Ok(()),
+                        };
+                        if let Err(e) = called.and_then(|()| py.check_signals()) {
+                            raised.get_or_insert(e);
+                            INTERRUPTED.store(true, Ordering::Relaxed);
+                        }
+                    });
                 };
                 pipeline
                     .render_with(
                         plan,
                         &Sink::Memory,
                         adapter,
-                        &mut look_for_interrupt,
+                        &mut between_frames,
                         Some(Deadline::after(f64::INFINITY).or_when(&INTERRUPTED)),
                     )
                     .map(|r| r.bytes)
@@ -189,7 +203,8 @@ impl SceneCore {
         });
         match outcome {
             Ok(bytes) => Ok(PyBytes::new(py, &bytes)),
-            Err(None) => Err(PyKeyboardInterrupt::new_err("the render was interrupted")),
+            Err(None) => Err(raised
+                .unwrap_or_else(|| PyKeyboardInterrupt::new_err("the render was interrupted"))),
             Err(Some(message)) => Err(runtime(message)),
         }
     }
@@ -456,7 +471,7 @@ impl SceneCore {
             ..Default::default()
         };
         let plan = self.plan(still, Format::Png)?;
-        self.bytes(py, &plan)
+        self.bytes(py, &plan, None)
     }
 
     /// The frame at t drawn by the vector backend: format "svg" or "pdf" (no adapter needed).
@@ -486,12 +501,71 @@ impl SceneCore {
             ..Default::default()
         };
         let plan = self.plan(still, format)?;
-        self.bytes(py, &plan)
+        self.bytes(py, &plan, None)
+    }
+
+    /// A contact sheet, `cols`×`rows` frames evenly spanning the motion, each tile `width`×
+    /// `height` (default: the scene's size), as `rotviz render --sheet CxR` writes it: format
+    /// "png", "svg" or "pdf".
+    #[pyo3(signature = (cols, rows, format = "png", width = None, height = None))]
+    fn sheet<'py>(
+        &self,
+        py: Python<'py>,
+        cols: u32,
+        rows: u32,
+        format: &str,
+        width: Option<u32>,
+        height: Option<u32>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
+        let format: Format = format.parse().map_err(PyValueError::new_err)?;
+        if format.is_animation() {
+            return Err(PyValueError::new_err("a sheet is one picture: png, svg or pdf"));
+        }
+        format.availability().map_err(PyValueError::new_err)?;
+        let grid = rotviz_pipeline::request::parse_grid(&format!("{cols}x{rows}"))
+            .map_err(PyValueError::new_err)?;
+        let request = RenderRequest {
+            sheet: Some(grid),
+            size: Some(self.size(width, height)?),
+            ..Default::default()
+        };
+        let plan = self.plan(request, format)?;
+        self.bytes(py, &plan, None)
+    }
+
+    /// Time series of the motion as `rotviz plot` draws them: `series` among "omega",
+    /// "energy", "euler", "euler_parameters", "cayley_klein" (default: the scene's panels', else
+    /// ω and the energy); format "png", "svg" or "pdf".
+    #[pyo3(signature = (series = None, format = "png", width = None, height = None))]
+    fn plot<'py>(
+        &self,
+        py: Python<'py>,
+        series: Option<Vec<String>>,
+        format: &str,
+        width: Option<u32>,
+        height: Option<u32>,
+    ) -> PyResult<Bound<'py, PyBytes>> {
+        let format: Format = format.parse().map_err(PyValueError::new_err)?;
+        let size = match (width, height) {
+            (None, None) => None,
+            (Some(w), Some(h)) => Some([w, h]),
+            _ => return Err(PyValueError::new_err("give both width and height of a plot, or neither")),
+        };
+        let request = rotviz_pipeline::request::PlotRequest {
+            series,
+            size,
+            text_as_paths: false,
+        };
+        let plan = self
+            .pipeline
+            .plan_plot(&request, format)
+            .map_err(|e| PyValueError::new_err(e.to_string().replace("--series", "series")))?;
+        self.bytes(py, &plan, None)
     }
 
     /// An animation file's bytes: format "mp4", "apng", "gif" (or "webm", "mov" with ffmpeg),
     /// planned as the command line plans `render --out FILE`.
-    #[pyo3(signature = (format = "mp4", width = None, height = None, frames = None, fps = None, hold = None, loops = None, quality = None))]
+    #[pyo3(signature = (format = "mp4", width = None, height = None, frames = None, fps = None, hold = None, loops = None, quality = None, progress = None))]
     #[allow(clippy::too_many_arguments)]
     fn animate<'py>(
         &self,
@@ -504,6 +578,7 @@ impl SceneCore {
         hold: Option<f64>,
         loops: Option<u16>,
         quality: Option<u8>,
+        progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyBytes>> {
         let format: Format = format.parse().map_err(PyValueError::new_err)?;
         if !format.is_animation() {
@@ -523,7 +598,7 @@ impl SceneCore {
             ..Default::default()
         };
         let plan = self.plan(request, format)?;
-        self.bytes(py, &plan)
+        self.bytes(py, &plan, progress)
     }
 }
 

@@ -211,3 +211,70 @@ def test_rotation_in_the_spirit_of_scipys():
     assert np.allclose(r.to_scipy().apply(v), r.inv().apply(v), atol=1e-14)
     assert pickle.loads(pickle.dumps(r)) == r
     assert "φ=60°" in repr(r)
+
+
+def test_progress_sheets_and_plots(tmp_path, capsys):
+    scene = rotviz.Scene.preset("euler-sweep")
+    calls = []
+    scene.animate("gif", 96, 54, frames=12, progress=lambda done, total: calls.append((done, total)))
+    assert calls and calls[-1] == (12, 12) and [d for d, _ in calls] == sorted(d for d, _ in calls)
+    seen = []
+    list(scene.frames(10, 64, 36, progress=lambda done, total: seen.append(done)))
+    assert seen == list(range(1, 11))
+    # progress=True without tqdm: one line on stderr; False: nothing.
+    scene.animate("gif", 96, 54, frames=4, progress=True)
+    assert "4/4 frames" in capsys.readouterr().err or __import__("importlib").util.find_spec("tqdm")
+    scene.animate("gif", 96, 54, frames=60, progress=False)
+    assert capsys.readouterr().err == ""
+    # An exception from the callback stops the render and is raised.
+    def stop(done, total):
+        if done == 3:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        scene.animate("gif", 96, 54, frames=40, progress=stop)
+    # Contact sheets and plots: the CLI's bytes.
+    sheet = scene.sheet(3, 2, width=160, height=90)
+    path = tmp_path / "cli-sheet.png"
+    cli("render", "--preset", "euler-sweep", "--sheet", "3x2", "--size", "160x90", "--quiet", "--out", str(path))
+    assert bytes(sheet) == path.read_bytes() and sheet._repr_png_()[:4] == b"\x89PNG"
+    scene.sheet(3, 2, str(tmp_path / "ours-sheet.svg"), 160, 90)
+    cli("render", "--preset", "euler-sweep", "--sheet", "3x2", "--size", "160x90", "--quiet", "--out", str(tmp_path / "cli-sheet.svg"))
+    assert (tmp_path / "ours-sheet.svg").read_bytes() == (tmp_path / "cli-sheet.svg").read_bytes()
+    box = rotviz.Scene.preset("ex14-symmetric-box")
+    plot = box.plot(["omega", "energy"])
+    cli("plot", "--preset", "ex14-symmetric-box", "--series", "omega,energy", "--out", str(tmp_path / "cli-plot.png"))
+    assert bytes(plot) == (tmp_path / "cli-plot.png").read_bytes()
+    with pytest.raises(ValueError, match="series"):
+        box.plot(["spin"])
+
+
+def test_the_example_notebook_runs():
+    # .ci/run installs nbclient and ipykernel; the notebook asserts what it shows.
+    import nbclient
+    import nbformat
+
+    from test_rotviz import ROOT
+
+    notebook = nbformat.read(str(ROOT / "examples" / "scientist.ipynb"), as_version=4)
+    nbclient.NotebookClient(notebook, timeout=600, kernel_name="python3").execute()
+    outputs = [o for c in notebook.cells if c.cell_type == "code" for o in c.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    kinds = {k for o in outputs for k in o.get("data", {})}
+    assert {"image/png", "text/html"} <= kinds, kinds
+
+
+def test_importing_and_rendering_leave_the_environment_alone():
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "XDG_RUNTIME_DIR"}
+    code = (
+        "import os, rotviz\n"
+        "assert 'XDG_RUNTIME_DIR' not in os.environ, 'set by import'\n"
+        "rotviz.Scene.preset('euler-sweep').render(1.0, 64, 36)\n"
+        "assert 'XDG_RUNTIME_DIR' not in os.environ, 'set by a render'\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "XDG_RUNTIME_DIR" not in out.stderr, out.stderr

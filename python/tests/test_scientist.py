@@ -52,13 +52,13 @@ def test_numpy_values_and_nested_tables_make_keyword_scenes():
 def test_frames_are_the_command_lines_sequence(tmp_path):
     scene = rotviz.Scene.preset("euler-sweep")
     out = tmp_path / "seq"
-    cli("render", "--preset", "euler-sweep", "--frames", "24", "--size", "160x90", "--quiet", "--out", str(out))
-    theirs = [decode_png((out / f"frame_{k:05}.png").read_bytes()) for k in range(24)]
-    ours = list(scene.frames(24, 160, 90))
+    cli("render", "--preset", "euler-sweep", "--frames", "120", "--size", "96x54", "--quiet", "--out", str(out))
+    theirs = [decode_png((out / f"frame_{k:05}.png").read_bytes()) for k in range(120)]
+    ours = list(scene.frames(120, 96, 54))
     same = sum(np.array_equal(a, b) for a, b in zip(ours, theirs))
-    assert len(ours) == 24 and same == 24, f"{same} of 24 frames match the CLI's"
+    assert len(ours) == 120 and same == 120, f"{same} of 120 frames match the CLI's"
     # animate() draws the same frames: its APNG's first frame is frame 0.
-    apng = scene.animate("apng", 160, 90, frames=24, hold=0)
+    apng = scene.animate("apng", 96, 54, frames=120, hold=0)
     assert np.array_equal(decode_png(apng.data), ours[0])
 
 

@@ -7,6 +7,16 @@ use std::process::Command;
 
 use common::{rotviz, scratch};
 
+/// An 8-frame sweep at 160×90: small, and a sweep holds its last frame in animations.
+const SMALL_SWEEP: [&str; 6] = [
+    "--preset",
+    "euler-sweep",
+    "--frames",
+    "8",
+    "--size",
+    "160x90",
+];
+
 fn render_shard(scene: &[&str], shard: &str, out: &Path) -> (i32, String) {
     let mut args = vec!["render"];
     args.extend_from_slice(scene);
@@ -312,14 +322,7 @@ fn a_shard_over_another_run_leaves_no_stale_manifest_and_assemble_names_strays()
 /// frame a second in both.
 #[test]
 fn assemble_writes_the_mp4_render_writes() {
-    let scene = [
-        "--preset",
-        "euler-sweep",
-        "--frames",
-        "8",
-        "--size",
-        "160x90",
-    ];
+    let scene = SMALL_SWEEP;
     let dir = scratch("shards-mp4");
     let assembled = dir.join("assembled.mp4");
     render_in_shards_and_assemble(&scene, 2, &dir.join("frames"), &assembled);
@@ -347,14 +350,7 @@ fn assemble_writes_the_mp4_render_writes() {
 /// fix, instead of re-rendering every frame.
 #[test]
 fn shard_auto_refuses_a_one_task_array_in_a_folder_split_four_ways() {
-    let scene = [
-        "--preset",
-        "euler-sweep",
-        "--frames",
-        "8",
-        "--size",
-        "160x90",
-    ];
+    let scene = SMALL_SWEEP;
     let dir = scratch("shards-slurm-rerun");
     for i in 1..=4 {
         assert_eq!(render_shard(&scene, &format!("{i}/4"), &dir).0, 0);

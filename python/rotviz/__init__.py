@@ -72,6 +72,15 @@ class Png(bytes):
         return f"<rotviz.Png, {len(self)} bytes>"
 
 
+def _png_or_file(data: bytes, path: Optional[str]) -> Optional[Png]:
+    """The picture as an inline :class:`Png`, or written to ``path`` (then None)."""
+    if path is None:
+        return Png(data)
+    with open(path, "wb") as f:
+        f.write(data)
+    return None
+
+
 def _progress_bar(progress: Any, total: int, what: str) -> Any:
     """What ``progress=`` asks for, as a callable (done, total) and a close(), or None.
     None (the default): a tqdm bar (notebook-aware) when tqdm is installed and the work is 50
@@ -565,11 +574,7 @@ class Scene:
         Jupyter shows inline."""
         kind = "png" if path is None else str(path).lower().rsplit(".", 1)[-1]
         data = _scene_errors(lambda: self._core.sheet(int(cols), int(rows), kind, width, height))
-        if path is None:
-            return Png(data)
-        with open(path, "wb") as f:
-            f.write(data)
-        return None
+        return _png_or_file(data, path)
 
     def plot(
         self,
@@ -585,11 +590,7 @@ class Scene:
         kind = "png" if path is None else str(path).lower().rsplit(".", 1)[-1]
         names = None if series is None else [str(x) for x in series]
         data = _scene_errors(lambda: self._core.plot(names, kind, width, height))
-        if path is None:
-            return Png(data)
-        with open(path, "wb") as f:
-            f.write(data)
-        return None
+        return _png_or_file(data, path)
 
     def _repr_png_(self) -> Optional[bytes]:
         """A still in the middle of the motion, 640 pixels wide, for Jupyter (None where no

@@ -519,7 +519,9 @@ impl SceneCore {
     ) -> PyResult<Bound<'py, PyBytes>> {
         let format: Format = format.parse().map_err(PyValueError::new_err)?;
         if format.is_animation() {
-            return Err(PyValueError::new_err("a sheet is one picture: png, svg or pdf"));
+            return Err(PyValueError::new_err(
+                "a sheet is one picture: png, svg or pdf",
+            ));
         }
         format.availability().map_err(PyValueError::new_err)?;
         let grid = rotviz_pipeline::request::parse_grid(&format!("{cols}x{rows}"))
@@ -549,7 +551,11 @@ impl SceneCore {
         let size = match (width, height) {
             (None, None) => None,
             (Some(w), Some(h)) => Some([w, h]),
-            _ => return Err(PyValueError::new_err("give both width and height of a plot, or neither")),
+            _ => {
+                return Err(PyValueError::new_err(
+                    "give both width and height of a plot, or neither",
+                ));
+            }
         };
         let request = rotviz_pipeline::request::PlotRequest {
             series,

@@ -217,21 +217,30 @@ def test_rendering_releases_the_gil():
     import time
 
     scene = rotviz.Scene.preset("tennis-racket")
+    ticks = ticks_while(lambda: scene.animate("apng", 320, 180, frames=40))
+    assert ticks > 20, f"the main thread ran {ticks} times while rendering"
+
+
+def ticks_while(work) -> int:
+    """How often this thread ran Python code (every millisecond at most) while ``work`` ran on
+    another: many times if ``work`` released the GIL."""
+    import threading
+    import time
+
     done = threading.Event()
     ticks = 0
 
-    def work():
-        scene.animate("apng", 320, 180, frames=40)
+    def run():
+        work()
         done.set()
 
-    worker = threading.Thread(target=work)
+    worker = threading.Thread(target=run)
     worker.start()
-    # While the animation renders, this thread keeps running Python code.
     while not done.is_set():
         ticks += 1
         time.sleep(0.001)
     worker.join()
-    assert ticks > 20, f"the main thread ran {ticks} times while rendering"
+    return ticks
 
 
 def test_vector_stills_are_the_command_lines(tmp_path):

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import rotviz
-from test_rotviz import cli, decode_png
+from test_rotviz import cli, decode_png, ticks_while
 
 
 def test_numpy_values_and_nested_tables_make_keyword_scenes():
@@ -92,19 +92,7 @@ def test_the_gil_is_released_while_a_heavy_top_is_integrated():
     text = rotviz.Scene.preset("heavy-top").toml.replace("duration = 8.0", "duration = 400.0")
     assert "duration = 400.0" in text
     scene = rotviz.Scene.from_toml(text)
-    done = threading.Event()
-    ticks = 0
-
-    def work():
-        scene.simulate(times=[0.0, 1.0])
-        done.set()
-
-    worker = threading.Thread(target=work)
-    worker.start()
-    while not done.is_set():
-        ticks += 1
-        time.sleep(0.001)
-    worker.join()
+    ticks = ticks_while(lambda: scene.simulate(times=[0.0, 1.0]))
     assert ticks > 20, f"the main thread ran {ticks} times while the motion was built"
 
 

@@ -201,6 +201,12 @@ impl SceneCore {
                 render(None)
             }
         });
+        // An interrupt (or a failed callback) after the last frame finished the render, but the
+        // exception it carries must still be raised, not swallowed with the result.
+        let outcome = match outcome {
+            Ok(_) if INTERRUPTED.load(Ordering::Relaxed) => Err(None),
+            other => other,
+        };
         match outcome {
             Ok(bytes) => Ok(PyBytes::new(py, &bytes)),
             Err(None) => Err(raised
@@ -443,6 +449,11 @@ impl SceneCore {
                     })
             })
         });
+        // The interrupt may come with the chunk's last frame: raised all the same.
+        let outcome = match outcome {
+            Ok(_) if INTERRUPTED.load(Ordering::Relaxed) => Err(None),
+            other => other,
+        };
         match outcome {
             Ok(images) => Ok((
                 images.iter().map(|p| PyBytes::new(py, p)).collect(),

@@ -80,6 +80,13 @@ def test_ctrl_c_stops_a_long_animation_within_a_frame_or_two():
     assert stopped < min(2.5, whole / 2), f"stopped {stopped:.2f} s after the start (whole: {whole:.1f} s)"
     # The renderer is fine afterwards.
     assert scene.render(1.0, 64, 36).shape == (36, 64, 4)
+    # An interrupt with the last frame is raised too, not swallowed with the finished file.
+    def interrupt_at_the_end(done, total):
+        if done == total:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        scene.animate("gif", 64, 36, frames=5, progress=interrupt_at_the_end)
     with pytest.raises(KeyboardInterrupt):
         timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
         timer.start()

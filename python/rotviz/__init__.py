@@ -81,11 +81,12 @@ def _png_or_file(data: bytes, path: Optional[str]) -> Optional[Png]:
     return None
 
 
-def _progress_bar(progress: Any, total: int, what: str) -> Any:
-    """What ``progress=`` asks for, as a callable (done, total) and a close(), or None.
-    None (the default): a tqdm bar (notebook-aware) when tqdm is installed and the work is 50
-    frames or more; True: tqdm, else a line on stderr; False: nothing; a callable: itself."""
-    if progress is False or (progress is None and total < 50):
+def _progress_bar(progress: Any, what: str) -> Any:
+    """What ``progress=`` asks for, as a callable (done, total), or None. None (the default): a
+    tqdm bar (notebook-aware) when tqdm is installed and the work is 50 frames or more; True:
+    tqdm, else a line on stderr; False: nothing; a callable: itself. The bar is made at the
+    first frame, when the total is known."""
+    if progress is False:
         return None
     if callable(progress):
         return progress
@@ -95,25 +96,26 @@ def _progress_bar(progress: Any, total: int, what: str) -> Any:
         if progress is None:
             return None
         tqdm = None
-    if tqdm is not None:
-        bar = tqdm(total=total, desc=what, unit="frame")
+    bar = None
 
-        def update(done: int, _total: int) -> None:
-            bar.n = done
-            bar.refresh()
-            if done >= _total:
-                bar.close()
+    def update(done: int, total: int) -> None:
+        nonlocal bar
+        if progress is None and total < 50:
+            return
+        if tqdm is None:
+            import sys
 
-        return update
-    import sys
+            sys.stderr.write(f"\r{what}: {done}/{total} frames" + ("\n" if done >= total else ""))
+            sys.stderr.flush()
+            return
+        if bar is None:
+            bar = tqdm(total=total, desc=what, unit="frame")
+        bar.n = done
+        bar.refresh()
+        if done >= total:
+            bar.close()
 
-    def line(done: int, _total: int) -> None:
-        sys.stderr.write(f"\r{what}: {done}/{_total} frames")
-        if done >= _total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-    return line
+    return update
 
 
 class SceneError(ValueError):
@@ -488,7 +490,7 @@ class Scene:
         a bar as for :meth:`animate`."""
         count = self.frame_count if n is None else int(n)
         chunk = 8
-        report = _progress_bar(progress, count, self.name)
+        report = _progress_bar(progress, self.name)
         done = 0
         for start in range(0, count, chunk):
             images, w, h = _scene_errors(
@@ -548,10 +550,7 @@ class Scene:
         tqdm bar, notebook-aware, when tqdm is installed and there are 50 frames or more; True
         a bar always (tqdm, else a line on stderr); False none; or a callable(done, total).
         Ctrl-C stops it at the next frame with KeyboardInterrupt."""
-        total = int(frames) if frames is not None else (
-            self.frame_count if fps is None else int(round(self.duration * float(fps))) + 1
-        )
-        report = _progress_bar(progress, total, self.name)
+        report = _progress_bar(progress, self.name)
         data = _scene_errors(
             lambda: self._core.animate(
                 format, width, height, frames, fps, hold, loops, quality, report

@@ -39,6 +39,71 @@ static ADAPTERS: Mutex<Vec<(Option<u32>, Adapter)>> = Mutex::new(Vec::new());
 /// the interrupt to the main thread only, so one flag serves the process.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
+/// Why a render run from Python did not finish: the pipeline said so, or no adapter opened.
+enum Failed {
+    Job(JobError),
+    Adapter(String),
+}
+
+impl From<String> for Failed {
+    fn from(message: String) -> Self {
+        Self::Adapter(message)
+    }
+}
+
+impl From<JobError> for Failed {
+    fn from(e: JobError) -> Self {
+        Self::Job(e)
+    }
+}
+
+/// A render that Ctrl-C (and a failing progress callback) can stop between frames: the
+/// deadline it gives the pipeline, what it does between frames, and the outcome as Python
+/// sees it.
+struct Interruptible {
+    /// The first exception met between frames (KeyboardInterrupt, or the callback's).
+    raised: Option<PyErr>,
+}
+
+impl Interruptible {
+    fn start() -> (Self, Deadline) {
+        INTERRUPTED.store(false, Ordering::Relaxed);
+        let deadline = Deadline::after(f64::INFINITY).or_when(&INTERRUPTED);
+        (Self { raised: None }, deadline)
+    }
+
+    /// Takes the GIL for a moment: calls `progress(done, total)` if given, then looks for
+    /// Ctrl-C; either's exception stops the render at the next frame.
+    fn between_frames(&mut self, progress: Option<&Py<PyAny>>, done: u64, total: u64) {
+        Python::attach(|py| {
+            let called = match progress {
+                Some(callback) => callback.call1(py, (done, total)).map(|_| ()),
+                None => Ok(()),
+            };
+            if let Err(e) = called.and_then(|()| py.check_signals()) {
+                self.raised.get_or_insert(e);
+                INTERRUPTED.store(true, Ordering::Relaxed);
+            }
+        });
+    }
+
+    /// The render's outcome: an interrupt is raised even when it came with the last frame
+    /// (the render then finished, but the exception must not be swallowed with the result).
+    fn finish<T>(self, outcome: Result<T, Failed>) -> PyResult<T> {
+        if INTERRUPTED.load(Ordering::Relaxed)
+            && matches!(outcome, Ok(_) | Err(Failed::Job(JobError::Stopped { .. })))
+        {
+            return Err(self
+                .raised
+                .unwrap_or_else(|| PyKeyboardInterrupt::new_err("the render was interrupted")));
+        }
+        outcome.map_err(|e| match e {
+            Failed::Job(e) => runtime(e),
+            Failed::Adapter(message) => runtime(message),
+        })
+    }
+}
+
 fn with_adapter<T, E: From<String>>(
     samples: Option<u32>,
     f: impl FnOnce(&mut Adapter) -> Result<T, E>,
@@ -165,35 +230,20 @@ impl SceneCore {
     ) -> PyResult<Bound<'py, PyBytes>> {
         self.check_motion(py)?;
         let pipeline = &self.pipeline;
-        let mut raised: Option<PyErr> = None;
+        let (mut interruptible, deadline) = Interruptible::start();
         let outcome = py.detach(|| {
-            let mut render = |adapter: Option<&mut Adapter>| {
-                INTERRUPTED.store(false, Ordering::Relaxed);
-                let mut between_frames = |done: u64, total: u64| {
-                    Python::attach(|py| {
-                        let called = match &progress {
-                            Some(callback) => callback.call1(py, (done, total)).map(|_| ()),
-                            None => Ok(()),
-                        };
-                        if let Err(e) = called.and_then(|()| py.check_signals()) {
-                            raised.get_or_insert(e);
-                            INTERRUPTED.store(true, Ordering::Relaxed);
-                        }
-                    });
-                };
-                pipeline
+            let mut render = |adapter: Option<&mut Adapter>| -> Result<Vec<u8>, Failed> {
+                let mut between_frames =
+                    |done, total| interruptible.between_frames(progress.as_ref(), done, total);
+                Ok(pipeline
                     .render_with(
                         plan,
                         &Sink::Memory,
                         adapter,
                         &mut between_frames,
-                        Some(Deadline::after(f64::INFINITY).or_when(&INTERRUPTED)),
-                    )
-                    .map(|r| r.bytes)
-                    .map_err(|e| match e {
-                        JobError::Stopped { .. } => None,
-                        other => Some(other.to_string()),
-                    })
+                        Some(deadline),
+                    )?
+                    .bytes)
             };
             if Pipeline::needs_adapter(plan) {
                 with_adapter(plan.samples, |a| render(Some(a)))
@@ -201,18 +251,8 @@ impl SceneCore {
                 render(None)
             }
         });
-        // An interrupt (or a failed callback) after the last frame finished the render, but the
-        // exception it carries must still be raised, not swallowed with the result.
-        let outcome = match outcome {
-            Ok(_) if INTERRUPTED.load(Ordering::Relaxed) => Err(None),
-            other => other,
-        };
-        match outcome {
-            Ok(bytes) => Ok(PyBytes::new(py, &bytes)),
-            Err(None) => Err(raised
-                .unwrap_or_else(|| PyKeyboardInterrupt::new_err("the render was interrupted"))),
-            Err(Some(message)) => Err(runtime(message)),
-        }
+        let bytes = interruptible.finish(outcome)?;
+        Ok(PyBytes::new(py, &bytes))
     }
 
     fn check_time(&self, t: f64) -> PyResult<()> {
@@ -423,46 +463,31 @@ impl SceneCore {
         let size = self.size(width, height)?;
         self.check_motion(py)?;
         let pipeline = &self.pipeline;
+        let (mut interruptible, deadline) = Interruptible::start();
         let outcome = py.detach(|| {
             with_adapter(self.scene().figure.msaa_request(), |adapter| {
-                INTERRUPTED.store(false, Ordering::Relaxed);
                 let mut images = Vec::new();
-                pipeline
-                    .frame_images(
-                        times,
-                        start..end,
-                        size,
-                        adapter,
-                        Some(Deadline::after(f64::INFINITY).or_when(&INTERRUPTED)),
-                        &mut |_, image| {
-                            images.push(image.pixels);
-                            if Python::attach(|py| py.check_signals()).is_err() {
-                                INTERRUPTED.store(true, Ordering::Relaxed);
-                            }
-                            Ok(())
-                        },
-                    )
-                    .map(|()| images)
-                    .map_err(|e| match e {
-                        JobError::Stopped { .. } => None,
-                        other => Some(other.to_string()),
-                    })
+                pipeline.frame_images(
+                    times,
+                    start..end,
+                    size,
+                    adapter,
+                    Some(deadline),
+                    &mut |k, image| {
+                        images.push(image.pixels);
+                        interruptible.between_frames(None, k + 1 - start, end - start);
+                        Ok(())
+                    },
+                )?;
+                Ok::<_, Failed>(images)
             })
         });
-        // The interrupt may come with the chunk's last frame: raised all the same.
-        let outcome = match outcome {
-            Ok(_) if INTERRUPTED.load(Ordering::Relaxed) => Err(None),
-            other => other,
-        };
-        match outcome {
-            Ok(images) => Ok((
-                images.iter().map(|p| PyBytes::new(py, p)).collect(),
-                size[0],
-                size[1],
-            )),
-            Err(None) => Err(PyKeyboardInterrupt::new_err("the render was interrupted")),
-            Err(Some(message)) => Err(runtime(message)),
-        }
+        let images = interruptible.finish(outcome)?;
+        Ok((
+            images.iter().map(|p| PyBytes::new(py, p)).collect(),
+            size[0],
+            size[1],
+        ))
     }
 
     /// The still at t as PNG bytes, exactly as `rotviz render --still` writes it.

@@ -69,9 +69,10 @@ pub fn check_times(scene: &Scene, times: &[f64]) -> Result<(), String> {
         }
         if i > 0 && t < times[i - 1] {
             return Err(format!(
-                "times[{i}] = {t} comes before times[{}] = {}: give the times in order",
+                "times[{i}] = {} comes before times[{}] = {}: give the times in order",
+                crate::text::short_number(t),
                 i - 1,
-                times[i - 1]
+                crate::text::short_number(times[i - 1])
             ));
         }
     }

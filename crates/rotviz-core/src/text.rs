@@ -1,5 +1,6 @@
 //! Small text helpers every writer shares: XML escaping, the characters safe in a file
-//! name, and numbers as messages show them. Below the scene, so that scenes, drawings and reports all take them from here.
+//! name, and numbers and users' text as messages show them. Below the scene, so that scenes,
+//! drawings, reports and the service all take them from here.
 
 /// Text for XML (and HTML) content and attributes: `& < > "` escaped, and control characters,
 /// which XML 1.0 does not allow, dropped (tabs and line breaks kept).
@@ -30,6 +31,24 @@ pub fn short_number(v: f64) -> String {
     }
 }
 
+/// Text a user gave, as a message echoes it: at most `max` characters, control characters
+/// shown as `?`, and where cut, how long the whole was (a 50 MB value must not come back whole).
+pub fn clip(text: &str, max: usize) -> String {
+    let mut out: String = text
+        .chars()
+        .take(max)
+        .map(|c| if c.is_control() { '?' } else { c })
+        .collect();
+    let length = text.chars().count();
+    if length > max {
+        out.push_str(&format!(
+            "… ({length} characters, {} bytes in all)",
+            text.len()
+        ));
+    }
+    out
+}
+
 /// `name` with every character but ASCII letters, digits, `-`, `_` and `.` replaced by `_`:
 /// safe in a file name, a URL and an HTML id.
 pub fn safe_chars(name: &str) -> String {
@@ -47,6 +66,13 @@ pub fn safe_chars(name: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::short_number;
+
+    #[test]
+    fn long_text_is_clipped_with_its_length() {
+        assert_eq!(super::clip("short", 10), "short");
+        assert_eq!(super::clip("a\u{7}b", 10), "a?b");
+        assert_eq!(super::clip("ééé", 2), "éé… (3 characters, 6 bytes in all)");
+    }
 
     #[test]
     fn numbers_in_messages_are_short() {

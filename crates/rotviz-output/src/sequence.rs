@@ -73,13 +73,12 @@ impl Manifest {
 
 /// Removes the manifests in `dir`, other than the file `own`, that describe another render than
 /// `this` (an earlier run with other frames, size or scene): they would claim frames this run
-/// changes. Manifests of the same render (other shards of it) stay. Returns what it removed.
-pub fn remove_other_manifests(dir: &Path, own: &str, this: &Manifest) -> io::Result<Vec<String>> {
-    let mut removed = Vec::new();
+/// changes. Manifests of the same render (other shards of it) stay.
+pub fn remove_other_manifests(dir: &Path, own: &str, this: &Manifest) -> io::Result<()> {
     for entry in fs::read_dir(dir)? {
         let name = entry?.file_name().to_string_lossy().into_owned();
-        let is_manifest = name == "manifest.json"
-            || (name.starts_with("manifest.shard-") && name.ends_with(".json"));
+        let is_manifest =
+            name == "manifest.json" || super::Shard::of_manifest_name(&name).is_some();
         if !is_manifest || name == own {
             continue;
         }
@@ -88,12 +87,11 @@ pub fn remove_other_manifests(dir: &Path, own: &str, this: &Manifest) -> io::Res
             continue;
         }
         match fs::remove_file(&path) {
-            Ok(()) => removed.push(name),
-            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
-            Err(e) => return Err(e),
+            Err(e) if e.kind() != io::ErrorKind::NotFound => return Err(e),
+            _ => {}
         }
     }
-    Ok(removed)
+    Ok(())
 }
 
 pub fn sha256_hex(bytes: &[u8]) -> String {

@@ -137,14 +137,8 @@ impl Shard {
             return Ok(());
         };
         let mut counts: Vec<u64> = entries
-            .filter_map(|e| e.ok())
-            .filter_map(|e| {
-                let name = e.file_name().to_string_lossy().into_owned();
-                let rest = name
-                    .strip_prefix("manifest.shard-")?
-                    .strip_suffix(".json")?;
-                rest.split_once("-of-")?.1.parse().ok()
-            })
+            .filter_map(|e| Shard::of_manifest_name(&e.ok()?.file_name().to_string_lossy()))
+            .map(|shard| shard.count)
             .filter(|&count| count != self.count)
             .collect();
         counts.sort_unstable();
@@ -165,6 +159,15 @@ impl Shard {
     /// The file of this shard's manifest part.
     pub fn manifest_name(&self) -> String {
         format!("manifest.shard-{}-of-{}.json", self.index, self.count)
+    }
+
+    /// The shard whose manifest part a file `name` is ([`Shard::manifest_name`] read back).
+    pub fn of_manifest_name(name: &str) -> Option<Shard> {
+        let spec = name
+            .strip_prefix("manifest.shard-")?
+            .strip_suffix(".json")?;
+        let (index, count) = spec.split_once("-of-")?;
+        Shard::new(index.parse().ok()?, count.parse().ok()?)
     }
 
     /// A lock file of this shard's own, so that shards share a folder but a shard never runs

@@ -33,6 +33,14 @@ impl Deadline {
         }
     }
 
+    /// The same time allowed (and stop flag), counted from now: one limit for many jobs.
+    pub fn restarted(self) -> Self {
+        Self {
+            stop: self.stop,
+            ..Self::after(self.seconds)
+        }
+    }
+
     /// The same deadline, and also stop as soon as `flag` is set
     /// ([`JobError::Stopped`]).
     pub fn or_when(self, flag: &'static AtomicBool) -> Self {

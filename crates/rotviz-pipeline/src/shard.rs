@@ -39,16 +39,7 @@ fn read_parts(dir: &Path) -> Result<Vec<(Shard, Manifest)>, AssembleError> {
     let mut counts = std::collections::BTreeSet::new();
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        let Some(spec) = name
-            .strip_prefix("manifest.shard-")
-            .and_then(|rest| rest.strip_suffix(".json"))
-        else {
-            continue;
-        };
-        let Some(shard) = spec
-            .split_once("-of-")
-            .and_then(|(i, n)| Shard::new(i.parse().ok()?, n.parse().ok()?))
-        else {
+        let Some(shard) = Shard::of_manifest_name(&name) else {
             continue;
         };
         let manifest = Manifest::read(&entry.path()).ok_or_else(|| {

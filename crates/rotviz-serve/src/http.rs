@@ -18,6 +18,7 @@ use tokio::sync::oneshot;
 use super::workers::Job;
 use super::{Failure, Rendered, Service, log_line};
 use rotviz_core::scene::Limits;
+use rotviz_core::text::clip;
 use rotviz_pipeline::request::{Plan, RenderRequest, RequestError, Spelling};
 use rotviz_pipeline::{Format, Pipeline, Scene, presets};
 
@@ -69,21 +70,6 @@ fn method_label(method: &axum::http::Method) -> &'static str {
         Method::PATCH => "PATCH",
         _ => "other",
     }
-}
-
-/// A client's text in a message or log line: at most `max` characters, control characters
-/// shown as `?`, and an ellipsis with the full length when clipped.
-pub(crate) fn clip(text: &str, max: usize) -> String {
-    let mut out: String = text
-        .chars()
-        .take(max)
-        .map(|c| if c.is_control() { '?' } else { c })
-        .collect();
-    let length = text.chars().count();
-    if length > max {
-        out.push_str(&format!("… ({length} characters)"));
-    }
-    out
 }
 
 /// One log line per request (logfmt), the request counter, and the request counted as being
@@ -506,17 +492,17 @@ async fn render_inner(
         }
     }
     let limit = service.options.max_body;
-    let over = |what: String| {
-        Failure::new(
-            413,
-            format!("the scene is {what}, over the limit of {limit} bytes (--max-body)"),
-        )
-    };
     if let Some(length) = headers.get(header::CONTENT_LENGTH) {
         // hyper has already refused a Content-Length that is not a number.
         let length: u64 = length.to_str().unwrap_or("").trim().parse().unwrap_or(0);
         if length > limit as u64 {
-            return Err(over(format!("{length} bytes")).closing());
+            return Err(Failure::new(
+                413,
+                format!(
+                    "the scene is {length} bytes, over the limit of {limit} bytes (--max-body)"
+                ),
+            )
+            .closing());
         }
     }
     // A body being received holds an upload place, not a render: idle or slow uploads can

@@ -113,11 +113,7 @@ fn work(base: Adapter, receiver: &Mutex<Receiver<Job>>, limit: Deadline, metrics
         let started = Instant::now();
         // A panic is a bug, not the client's fault: it answers 500 and the worker lives on.
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            let deadline = Deadline {
-                stop: limit.stop,
-                ..Deadline::after(limit.seconds)
-            };
-            render(&job, adapter, deadline)
+            render(&job, adapter, limit.restarted())
         }))
         .unwrap_or_else(|_| {
             Err(Failure::internal(

@@ -525,8 +525,9 @@ pub(crate) fn rotation_steps(list: &[(String, f64)]) -> Result<Vec<RotationStep>
             };
             if !(degrees.is_finite() && degrees.abs() <= 36_000.0) {
                 return Err(format!(
-                    "a step's angle is in degrees, finite and at most 36000 in size, got {}"
-                , crate::text::short_number(*degrees)));
+                    "a step's angle is in degrees, finite and at most 36000 in size, got {}",
+                    crate::text::short_number(*degrees)
+                ));
             }
             Ok(RotationStep {
                 axis: DVec3::AXES[index],

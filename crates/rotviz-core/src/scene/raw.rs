@@ -85,13 +85,9 @@ const MAX_NAME_CHARS: usize = 100;
 /// Longest message kept whole: a 50 MB string value must not be echoed back in full.
 const MAX_MESSAGE_CHARS: usize = 2000;
 
-/// `message`, cut short (on a character boundary) if it is very long.
+/// `message`, cut short if it is very long.
 pub(super) fn clip(message: String) -> String {
-    if message.chars().count() <= MAX_MESSAGE_CHARS {
-        return message;
-    }
-    let kept: String = message.chars().take(MAX_MESSAGE_CHARS).collect();
-    format!("{kept}… ({} bytes in all)", message.len())
+    crate::text::clip(&message, MAX_MESSAGE_CHARS)
 }
 
 impl Context<'_> {
@@ -146,21 +142,25 @@ fn line_col(source: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-/// The byte offset of `key = …` in the table that starts at `table_start`, if it is written
-/// there on a line of its own.
-/// Where the `[figure]` table (or the first `[figure.…]` one) starts, 0 if nowhere.
-fn figure_table_start(source: &str) -> usize {
-    let mut offset = 0;
-    for line in source.split_inclusive('\n') {
+/// Each line of `source` without its indentation, with the byte offset where that starts.
+fn indented_lines(source: &str) -> impl Iterator<Item = (usize, &str)> {
+    source.split_inclusive('\n').scan(0, |offset, line| {
         let trimmed = line.trim_start();
-        if trimmed.starts_with("[figure]") || trimmed.starts_with("[figure.") {
-            return offset + (line.len() - trimmed.len());
-        }
-        offset += line.len();
-    }
-    0
+        let start = *offset + (line.len() - trimmed.len());
+        *offset += line.len();
+        Some((start, trimmed))
+    })
 }
 
+/// Where the `[figure]` table (or the first `[figure.…]` one) starts, 0 if nowhere.
+fn figure_table_start(source: &str) -> usize {
+    indented_lines(source)
+        .find(|(_, line)| line.starts_with("[figure]") || line.starts_with("[figure."))
+        .map_or(0, |(offset, _)| offset)
+}
+
+/// The byte offset of `key = …` in the table that starts at `table_start`, if it is written
+/// there on a line of its own.
 fn key_offset(source: &str, table_start: usize, key: &str) -> Option<usize> {
     let mut offset = table_start;
     for line in source.get(table_start..)?.split_inclusive('\n') {
@@ -179,25 +179,23 @@ fn key_offset(source: &str, table_start: usize, key: &str) -> Option<usize> {
 }
 
 /// The byte offset of a key a figure message names: `zoom` in `[figure]`; `panels.size` in
-/// `[figure.panels]`, `style.body_z.width` in `[figure.style.body_z]`; `vector[3].direction` in the fourth `[[figure.vector]]` table (or, for
-/// vectors written inline, the `vector = …` line of `[figure]`); `vector` alone at its first
-/// table.
+/// `[figure.panels]`; `style.body_z.width` in `[figure.style.body_z]`; `vector[3].direction`
+/// in the fourth `[[figure.vector]]` table (or, for vectors written inline, the `vector = …`
+/// line of `[figure]`); `vector` alone at its first table.
 fn figure_key_offset(source: &str, figure_start: usize, path: &str) -> Option<usize> {
     let name_end = path.find(['[', '.']).unwrap_or(path.len());
     let (name, rest) = path.split_at(name_end);
-    let header_offsets = |header: &str| {
-        let mut offsets = Vec::new();
-        let mut offset = 0;
-        for line in source.split_inclusive('\n') {
-            let trimmed = line.trim_start();
-            if trimmed.strip_prefix(header).is_some_and(|after| {
-                after.trim_start().is_empty() || after.trim_start().starts_with('#')
-            }) {
-                offsets.push(offset + (line.len() - trimmed.len()));
-            }
-            offset += line.len();
-        }
-        offsets
+    // The offsets of the lines that are exactly `header` (a comment may follow).
+    let header_offsets = |header: &str| -> Vec<usize> {
+        indented_lines(source)
+            .filter(|(_, line)| {
+                line.strip_prefix(header).is_some_and(|after| {
+                    let after = after.trim_start();
+                    after.is_empty() || after.starts_with('#')
+                })
+            })
+            .map(|(offset, _)| offset)
+            .collect()
     };
     let in_figure = || key_offset(source, figure_start, name);
     if let Some(indexed) = rest.strip_prefix('[') {
@@ -229,15 +227,9 @@ fn figure_key_offset(source: &str, figure_start: usize, path: &str) -> Option<us
 /// Line and column of `output.KEY` in `source`, else of the motion's `duration`.
 pub(super) fn limit_position(source: &str, key: &str) -> Option<(usize, usize)> {
     let table = |header: &str| {
-        let mut offset = 0;
-        for line in source.split_inclusive('\n') {
-            let trimmed = line.trim_start();
-            if trimmed.starts_with(header) {
-                return Some(offset + (line.len() - trimmed.len()));
-            }
-            offset += line.len();
-        }
-        None
+        indented_lines(source)
+            .find(|(_, line)| line.starts_with(header))
+            .map(|(offset, _)| offset)
     };
     let at = |header: &str, key: &str| table(header).and_then(|t| key_offset(source, t, key));
     at("[output]", key)
@@ -469,7 +461,10 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
                     if v > MAX_LENGTH {
                         return Err(cx.spanned(
                             l,
-                            format!("`com_distance` must be at most {MAX_LENGTH:e}, got {}", crate::text::short_number(v)),
+                            format!(
+                                "`com_distance` must be at most {MAX_LENGTH:e}, got {}",
+                                crate::text::short_number(v)
+                            ),
                         ));
                     }
                     v

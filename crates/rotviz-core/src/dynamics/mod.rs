@@ -4,8 +4,10 @@
 pub mod elliptic;
 pub mod heavy_top;
 pub mod inertia;
+pub mod mass;
 pub mod prescribed;
 mod quadrature;
+pub mod rigid_body;
 pub mod torque_free;
 
 use glam::{DMat3, DVec3};
@@ -15,9 +17,11 @@ pub use inertia::{
     InertiaError, box_moments, check_moments, kinetic_energy, parallel_axis, principal_axes,
     symmetry_axis,
 };
+pub use mass::{BodyFrame, MassProperties, Primitive};
 pub use prescribed::{
     ConstantRates, Easing, EulerSweep, EulerTheorem, RotationStep, RotationSteps,
 };
+pub use rigid_body::{Impulse, RigidBody, RigidBodyError, Torques};
 pub use torque_free::TorqueFree;
 
 use crate::rotation::{Convention, EulerAngles, body_omega};
@@ -44,6 +48,7 @@ pub struct State {
 pub enum Motion {
     TorqueFree(Box<TorqueFree>),
     HeavyTop(HeavyTop),
+    RigidBody(Box<RigidBody>),
     EulerSweep {
         sweep: EulerSweep,
         moments: DVec3,
@@ -68,6 +73,7 @@ impl Motion {
         match self {
             Motion::TorqueFree(m) => m.moments(),
             Motion::HeavyTop(top) => top.parameters().moments,
+            Motion::RigidBody(body) => body.moments(),
             Motion::EulerSweep { moments, .. }
             | Motion::EulerRates { moments, .. }
             | Motion::EulerTheorem { moments, .. }
@@ -89,6 +95,7 @@ impl Motion {
         match self {
             Motion::TorqueFree(m) => m.orientation(t),
             Motion::HeavyTop(top) => top.omega_orientation(t).1,
+            Motion::RigidBody(body) => body.omega_orientation(t).1,
             Motion::EulerSweep { sweep, .. } => sweep.angles_rates(t).0.matrix(),
             Motion::EulerRates { rates, .. } => rates.angles(t).matrix(),
             Motion::EulerTheorem { theorem, .. } => theorem.state(t).1,
@@ -102,6 +109,7 @@ impl Motion {
         match self {
             Motion::TorqueFree(m) => m.omega_orientation(t),
             Motion::HeavyTop(top) => top.omega_orientation(t),
+            Motion::RigidBody(body) => body.omega_orientation(t),
             _ => {
                 let s = self.state(t);
                 (s.omega, s.orientation)
@@ -119,6 +127,10 @@ impl Motion {
             Motion::HeavyTop(top) => {
                 let (omega, a) = top.omega_orientation(t);
                 (None, a, omega, top.potential_energy(a))
+            }
+            Motion::RigidBody(body) => {
+                let (omega, a) = body.omega_orientation(t);
+                (None, a, omega, body.potential_energy(a))
             }
             Motion::EulerSweep { sweep, .. } => {
                 let (angles, rates) = sweep.angles_rates(t);

@@ -3,7 +3,9 @@
 //! The format is documented in `docs/scene-format.md`.
 
 mod array;
+mod body;
 mod figure_spec;
+pub mod mesh_file;
 mod presets;
 mod raw;
 mod style;
@@ -14,8 +16,8 @@ use std::path::Path;
 use glam::DVec3;
 
 use crate::dynamics::{
-    ConstantRates, Easing, EulerSweep, EulerTheorem, HeavyTop, Motion, RotationStep, RotationSteps,
-    TopParameters, TorqueFree, box_moments, check_moments,
+    ConstantRates, Easing, EulerSweep, EulerTheorem, HeavyTop, Motion, RigidBody, RigidBodyError,
+    RotationStep, RotationSteps, TopParameters, TorqueFree, Torques, box_moments,
 };
 use crate::rotation::{EulerAngles, EulerRates, body_omega};
 
@@ -23,6 +25,7 @@ pub use figure_spec::{
     Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, MovingPoint,
     PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
 };
+pub use body::{Inertia, MAX_PARTS, Part, Shape};
 pub use presets::{Preset, preset, presets};
 pub use style::{Color, Typeface};
 
@@ -168,15 +171,50 @@ impl fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-/// The body: a homogeneous box and its principal moments.
+/// The body: its shape, mass and principal moments about the point it turns about.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Body {
-    /// a, b, c: edges 2a, 2b, 2c along body x′, y′, z′.
+    /// a, b, c: edges 2a, 2b, 2c along body x′, y′, z′ for a box; for parts and meshes, half
+    /// the model-axes bounding box.
     pub half_extents: DVec3,
     pub mass: f64,
-    /// Principal moments used by the motion: about the centre of mass, or about the fixed
-    /// point for the heavy top.
+    /// Principal moments used by the motion, about x′ y′ z′: about the centre of mass, or
+    /// about the fixed point for the heavy top and a rigid body on a pivot.
     pub moments: DVec3,
+    /// What is drawn.
+    pub shape: Shape,
+    /// Mass properties in model axes and the body axes.
+    pub inertia: Inertia,
+    /// The centre of mass in body axes, from the fixed point.
+    pub center_of_mass: DVec3,
+}
+
+impl Body {
+    /// The farthest point of the body from the fixed point, body axes (for the figure's scale).
+    pub fn reach(&self, box_offset: DVec3) -> f64 {
+        match &self.shape {
+            Shape::Box => (box_offset.abs() + self.half_extents).length(),
+            Shape::Parts(parts) => parts
+                .iter()
+                .map(|p| {
+                    let own = match p.primitive {
+                        crate::dynamics::Primitive::Box { half_extents } => half_extents.length(),
+                        crate::dynamics::Primitive::Cylinder { radius, half_length } => {
+                            radius.hypot(half_length)
+                        }
+                        crate::dynamics::Primitive::Sphere { radius } => radius,
+                        crate::dynamics::Primitive::Ellipsoid { semi_axes } => semi_axes.max_element(),
+                    };
+                    p.position.length() + own
+                })
+                .fold(0.0, f64::max),
+            Shape::Mesh(triangles) => triangles
+                .iter()
+                .flatten()
+                .map(|p| p.length())
+                .fold(0.0, f64::max),
+        }
+    }
 }
 
 /// The motion, with every default filled in.
@@ -205,6 +243,21 @@ pub enum MotionSpec {
         steps: Vec<RotationStep>,
         easing: Easing,
     },
+    /// Euler's equations with applied torques (`type = "rigid_body"`), about the centre of
+    /// mass or, with gravity, a pivot.
+    RigidBody {
+        initial: EulerAngles,
+        omega: DVec3,
+        /// A constant torque, in body axes or (`torque_in_space`) space axes.
+        torque: DVec3,
+        torque_in_space: bool,
+        /// g about the pivot (0 without one).
+        gravity: f64,
+        /// The fixed point, model coordinates; `None`: the centre of mass.
+        pivot: Option<DVec3>,
+        damping: f64,
+        impulses: Vec<crate::dynamics::Impulse>,
+    },
     /// The sweep to `target` in the first half, then the single rotation of Euler's theorem
     /// from the space axes to the same orientation in the second.
     EulerTheorem {
@@ -219,6 +272,7 @@ impl MotionSpec {
         match self {
             MotionSpec::TorqueFree { .. } => "torque_free",
             MotionSpec::HeavyTop { .. } => "heavy_top",
+            MotionSpec::RigidBody { .. } => "rigid_body",
             MotionSpec::EulerSweep { .. } => "euler_sweep",
             MotionSpec::EulerRates { .. } => "euler_rates",
             MotionSpec::EulerTheorem { .. } => "euler_theorem",
@@ -286,13 +340,27 @@ impl Scene {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        Self::parse(&source, &origin, &folder_name(&stem))
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => std::path::PathBuf::from("."),
+        };
+        Self::parse_in(&source, &origin, &folder_name(&stem), &folder)
     }
 
     /// Parses scene text; `origin` names it in errors, `default_name` is used when the file has
     /// no `name`.
     pub fn parse(source: &str, origin: &str, default_name: &str) -> Result<Self, SceneError> {
-        raw::parse(source, origin, default_name)
+        raw::parse(source, origin, default_name, None)
+    }
+
+    /// Parses scene text that lives in `folder` (a `mesh` is read from there).
+    pub fn parse_in(
+        source: &str,
+        origin: &str,
+        default_name: &str,
+        folder: &Path,
+    ) -> Result<Self, SceneError> {
+        raw::parse(source, origin, default_name, Some(folder))
     }
 
     /// Checks a run of `frames` frames of `size` against the scene's limits (the CLI's
@@ -445,6 +513,56 @@ impl Scene {
                     .map_err(|e| self.error(e.to_string()))?;
                 Motion::HeavyTop(top)
             }
+            MotionSpec::RigidBody {
+                initial,
+                omega,
+                torque,
+                torque_in_space,
+                gravity,
+                pivot,
+                damping,
+                impulses,
+            } => {
+                let torques = Torques {
+                    body: if *torque_in_space { DVec3::ZERO } else { *torque },
+                    space: if *torque_in_space { *torque } else { DVec3::ZERO },
+                    gravity: if pivot.is_some() { *gravity } else { 0.0 },
+                    mass: self.body.mass,
+                    center_of_mass: self.body.center_of_mass,
+                    damping: *damping,
+                };
+                if torques.is_zero() && impulses.is_empty() {
+                    // No torque: the exact solution, for any inertia.
+                    return Scene {
+                        motion: MotionSpec::TorqueFree {
+                            initial: *initial,
+                            omega: *omega,
+                        },
+                        ..self.clone()
+                    }
+                    .build_motion();
+                }
+                let body = RigidBody::new(
+                    moments,
+                    torques,
+                    initial.matrix(),
+                    *omega,
+                    impulses,
+                    self.duration,
+                    self.limits.max_steps,
+                )
+                .map_err(|e| match e {
+                    RigidBodyError::TooManySteps { .. } => SceneError {
+                        origin: self.locate_limit("max_steps"),
+                        position: None,
+                        message: format!(
+                            "{e}; shorten `duration`, or raise `output.max_steps` to ask for it explicitly"
+                        ),
+                    },
+                    other => self.error(other.to_string()),
+                })?;
+                Motion::RigidBody(Box::new(body))
+            }
             MotionSpec::EulerSweep { target, easing } => Motion::EulerSweep {
                 sweep: EulerSweep {
                     target: *target,
@@ -590,8 +708,4 @@ fn resolve_moments(
         Some(l) => cm + DVec3::new(1.0, 1.0, 0.0) * (mass * l * l),
         None => cm,
     }
-}
-
-fn validate_moments(moments: DVec3) -> Result<(), String> {
-    check_moments(moments).map_err(|e| e.to_string())
 }

@@ -7,8 +7,8 @@ use toml::Spanned;
 use super::array::Array;
 use super::figure_spec::{FigureSpec, RawFigure};
 use super::{
-    Body, Limits, MAX_IMAGE_SIDE, MAX_LENGTH, MIN_LENGTH, MotionSpec, Output, Scene, SceneError,
-    initial_omega, is_folder_name, resolve_moments, validate_moments,
+    Body, Limits, MAX_IMAGE_SIDE, MAX_LENGTH, MotionSpec, Shape, Output, Scene, SceneError,
+    initial_omega, is_folder_name, resolve_moments,
 };
 use crate::dynamics::Easing;
 use crate::rotation::{EulerAngles, EulerRates};
@@ -21,19 +21,11 @@ type F3 = Array<f64, 3>;
 #[serde(deny_unknown_fields)]
 struct RawScene {
     name: Option<S<String>>,
-    body: S<RawBody>,
+    body: S<super::body::RawBody>,
     motion: S<RawMotion>,
     output: Option<S<RawOutput>>,
     // Not spanned: toml's spans fail on a table that only `[figure.style]` opens.
     figure: Option<RawFigure>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawBody {
-    half_extents: S<F3>,
-    mass: S<f64>,
-    inertia: Option<S<F3>>,
 }
 
 #[derive(Deserialize)]
@@ -52,6 +44,19 @@ struct RawMotion {
     euler_deg_target: Option<S<F3>>,
     easing: Option<S<Easing>>,
     steps: Option<S<Vec<(String, f64)>>>,
+    torque: Option<S<F3>>,
+    torque_frame: Option<S<String>>,
+    pivot: Option<S<F3>>,
+    damping: Option<S<f64>>,
+    impulse: Option<S<Vec<S<RawImpulse>>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawImpulse {
+    at: S<f64>,
+    angular_impulse: S<F3>,
+    frame: Option<S<String>>,
 }
 
 #[derive(Deserialize)]
@@ -65,8 +70,9 @@ struct RawOutput {
     max_trail_samples: Option<S<u64>>,
 }
 
-const MOTION_TYPES: [&str; 6] = [
+const MOTION_TYPES: [&str; 7] = [
     "torque_free",
+    "rigid_body",
     "heavy_top",
     "euler_sweep",
     "euler_rates",
@@ -77,6 +83,8 @@ const MOTION_TYPES: [&str; 6] = [
 struct Context<'a> {
     source: &'a str,
     origin: &'a str,
+    /// The scene file's folder (meshes are read beside it).
+    folder: Option<&'a std::path::Path>,
 }
 
 /// Longest scene `name`: with a frame's or a sidecar's suffix it stays a legal file name.
@@ -238,7 +246,7 @@ pub(super) fn limit_position(source: &str, key: &str) -> Option<(usize, usize)> 
 }
 
 /// Adds "did you mean" to serde's "unknown field `x`, expected one of `a`, `b`" messages.
-fn suggest(message: &str) -> String {
+pub(super) fn suggest(message: &str) -> String {
     let first_line = message.lines().next().unwrap_or(message).trim();
     let unknown = first_line
         .strip_prefix("unknown field `")
@@ -262,8 +270,17 @@ fn degrees(v: [f64; 3]) -> [f64; 3] {
     v.map(f64::to_radians)
 }
 
-pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Scene, SceneError> {
-    let cx = Context { source, origin };
+pub(super) fn parse(
+    source: &str,
+    origin: &str,
+    default_name: &str,
+    folder: Option<&std::path::Path>,
+) -> Result<Scene, SceneError> {
+    let cx = Context {
+        source,
+        origin,
+        folder,
+    };
     let raw: RawScene = toml::from_str(source).map_err(|e| {
         let message = suggest(e.message());
         match e.span() {
@@ -301,32 +318,13 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
     };
 
     // [body]
-    let body = raw.body.get_ref();
-    let half_extents = cx.finite("half_extents", &body.half_extents)?;
-    if half_extents.iter().any(|&v| v <= 0.0) {
-        return Err(cx.spanned(
-            &body.half_extents,
-            format!("`half_extents` must all be positive, got {half_extents:?}"),
-        ));
+    let at = |offset: usize, message: String| cx.at(offset, message);
+    let model = super::body::Reader {
+        at: &at,
+        folder: cx.folder,
     }
-    if half_extents
-        .iter()
-        .any(|&v| !(MIN_LENGTH..=MAX_LENGTH).contains(&v))
-    {
-        return Err(cx.spanned(
-            &body.half_extents,
-            format!("`half_extents` must be between {MIN_LENGTH:e} and {MAX_LENGTH:e}, got {half_extents:?}"),
-        ));
-    }
-    let mass = cx.positive("mass", &body.mass)?;
-    let inertia = match &body.inertia {
-        Some(i) => {
-            let v = DVec3::from_array(cx.finite("inertia", i)?);
-            validate_moments(v).map_err(|m| cx.spanned(i, m))?;
-            Some(v)
-        }
-        None => None,
-    };
+    .read(&raw.body)?;
+    let mass = model.props.mass;
 
     // [motion]
     let m = raw.motion.get_ref();
@@ -384,7 +382,28 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
     };
     let span_of = |v: &Option<S<f64>>| v.as_ref().map(|s| s.span().start);
     let span3 = |v: &Option<S<F3>>| v.as_ref().map(|s| s.span().start);
-    if kind != "heavy_top" {
+    if kind != "rigid_body" {
+        not_for(m.torque.is_some(), "torque", span3(&m.torque))?;
+        not_for(
+            m.torque_frame.is_some(),
+            "torque_frame",
+            m.torque_frame.as_ref().map(|s| s.span().start),
+        )?;
+        not_for(m.pivot.is_some(), "pivot", span3(&m.pivot))?;
+        not_for(m.damping.is_some(), "damping", span_of(&m.damping))?;
+        not_for(
+            m.impulse.is_some(),
+            "impulse",
+            m.impulse.as_ref().map(|s| s.span().start),
+        )?;
+    }
+    if kind == "heavy_top" && !model.is_box() {
+        return Err(cx.spanned(
+            &m.kind,
+            "a heavy_top is a box on its axis; for a body of parts or a mesh on a pivot write `type = \"rigid_body\"` with `pivot = [x, y, z]`",
+        ));
+    }
+    if kind != "heavy_top" && kind != "rigid_body" {
         not_for(m.gravity.is_some(), "gravity", span_of(&m.gravity))?;
         not_for(
             m.com_distance.is_some(),
@@ -438,23 +457,9 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
             initial,
             omega: initial_omega(initial, omega, rates),
         },
+        "rigid_body" => rigid_body(&cx, m, initial, initial_omega(initial, omega, rates), duration)?,
         "heavy_top" => {
-            let gravity = match &m.gravity {
-                Some(g) => {
-                    let v = *g.get_ref();
-                    if !(v.is_finite() && v >= 0.0) {
-                        return Err(cx.spanned(
-                            g,
-                            format!(
-                                "`gravity` must be finite and non-negative, got {}",
-                                crate::text::short_number(v)
-                            ),
-                        ));
-                    }
-                    v
-                }
-                None => 9.81,
-            };
+            let gravity = gravity_of(&cx, &m.gravity)?;
             let com_distance = match &m.com_distance {
                 Some(l) => {
                     let v = cx.positive("com_distance", l)?;
@@ -543,7 +548,25 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         MotionSpec::HeavyTop { com_distance, .. } => Some(*com_distance),
         _ => None,
     };
-    let moments = resolve_moments(mass, DVec3::from_array(half_extents), inertia, com);
+    let half_extents = model.half_extents;
+    // The point the body turns about: the heavy top's below the box, the rigid body's pivot,
+    // else the centre of mass.
+    let fixed_point = match (&motion, com) {
+        (_, Some(l)) => DVec3::new(0.0, 0.0, -l),
+        (MotionSpec::RigidBody { pivot: Some(p), .. }, _) => *p,
+        _ => model.props.center_of_mass,
+    };
+    let given_moments = model.given_moments;
+    let (shape, inertia, center_of_mass) = model.about(fixed_point).map_err(|(at, m)| {
+        let at = if at == 0 { raw.body.span().start } else { at };
+        cx.at(at, m)
+    })?;
+    let (shape, moments) = match shape {
+        // The box keeps its own axes and its moments in closed form (as before parts).
+        Shape::Box => (Shape::Box, resolve_moments(mass, half_extents, given_moments, None)),
+        _ if com.is_some() => (Shape::Box, resolve_moments(mass, half_extents, given_moments, com)),
+        other => (other, inertia.frame.moments),
+    };
 
     // [output]
     let mut limits = Limits::default();
@@ -615,9 +638,12 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         name,
         figure,
         body: Body {
-            half_extents: DVec3::from_array(half_extents),
+            half_extents,
             mass,
             moments,
+            shape,
+            inertia,
+            center_of_mass,
         },
         motion,
         duration,
@@ -643,4 +669,134 @@ pub(super) fn parse(source: &str, origin: &str, default_name: &str) -> Result<Sc
         cx.at(offset, over.message)
     })?;
     Ok(scene)
+}
+
+/// `gravity`: finite, not negative; 9.81 m/s² unless given.
+fn gravity_of(cx: &Context, gravity: &Option<S<f64>>) -> Result<f64, SceneError> {
+    match gravity {
+        Some(g) => {
+            let v = *g.get_ref();
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(cx.spanned(
+                    g,
+                    format!(
+                        "`gravity` must be finite and non-negative, got {}",
+                        crate::text::short_number(v)
+                    ),
+                ));
+            }
+            Ok(v)
+        }
+        None => Ok(9.81),
+    }
+}
+
+/// `body` or `space` for a torque's or an impulse's `frame` key.
+fn in_space(cx: &Context, key: &str, value: &Option<S<String>>) -> Result<bool, SceneError> {
+    match value.as_ref().map(|v| (v, v.get_ref().as_str())) {
+        None | Some((_, "body")) => Ok(false),
+        Some((_, "space")) => Ok(true),
+        Some((v, other)) => Err(cx.spanned(
+            v,
+            format!("`{key}` is \"body\" (the axes x′ y′ z′) or \"space\" (x y z), got {other:?}"),
+        )),
+    }
+}
+
+/// Most `[[motion.impulse]]` tables.
+const MAX_IMPULSES: usize = 1000;
+
+/// `type = "rigid_body"`: Euler's equations with the torques the scene names.
+fn rigid_body(
+    cx: &Context,
+    m: &RawMotion,
+    initial: EulerAngles,
+    omega: DVec3,
+    duration: f64,
+) -> Result<MotionSpec, SceneError> {
+    let finite3 = |key: &str, v: &S<F3>| cx.finite(key, v).map(DVec3::from_array);
+    let torque = m
+        .torque
+        .as_ref()
+        .map(|t| finite3("torque", t))
+        .transpose()?
+        .unwrap_or(DVec3::ZERO);
+    if m.torque_frame.is_some() && m.torque.is_none() {
+        let at = m.torque_frame.as_ref().map_or(0, |s| s.span().start);
+        return Err(cx.at(at, "`torque_frame` says which axes `torque` is in; give `torque` too"));
+    }
+    let torque_in_space = in_space(cx, "torque_frame", &m.torque_frame)?;
+    let pivot = m
+        .pivot
+        .as_ref()
+        .map(|p| {
+            let v = finite3("pivot", p)?;
+            if v.abs().max_element() > MAX_LENGTH {
+                return Err(cx.spanned(p, format!("`pivot` must be within {MAX_LENGTH:e} of the origin")));
+            }
+            Ok(v)
+        })
+        .transpose()?;
+    if let (Some(g), None) = (&m.gravity, &pivot) {
+        return Err(cx.spanned(
+            g,
+            "`gravity` acts about a `pivot` (the fixed point, model coordinates); without one the body turns about its centre of mass, where gravity has no torque",
+        ));
+    }
+    let gravity = if pivot.is_some() {
+        gravity_of(cx, &m.gravity)?
+    } else {
+        0.0
+    };
+    let damping = match &m.damping {
+        Some(d) => {
+            let v = *d.get_ref();
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(cx.spanned(
+                    d,
+                    format!(
+                        "`damping` (c in the torque −c ω) must be finite and non-negative, got {}",
+                        crate::text::short_number(v)
+                    ),
+                ));
+            }
+            v
+        }
+        None => 0.0,
+    };
+    let mut impulses = Vec::new();
+    if let Some(list) = &m.impulse {
+        if list.get_ref().len() > MAX_IMPULSES {
+            return Err(cx.spanned(list, format!("at most {MAX_IMPULSES} impulses")));
+        }
+        for i in list.get_ref() {
+            let r = i.get_ref();
+            let at = *r.at.get_ref();
+            if !(at.is_finite() && (0.0..=duration).contains(&at)) {
+                return Err(cx.spanned(
+                    &r.at,
+                    format!(
+                        "an impulse's `at` is a time within the motion, 0 to {} s, got {}",
+                        crate::text::short_number(duration),
+                        crate::text::short_number(at)
+                    ),
+                ));
+            }
+            impulses.push(crate::dynamics::Impulse {
+                at,
+                angular_impulse: finite3("angular_impulse", &r.angular_impulse)?,
+                in_space: in_space(cx, "frame", &r.frame)?,
+            });
+        }
+    }
+    Ok(MotionSpec::RigidBody {
+        initial,
+        omega,
+        torque,
+        torque_in_space,
+        gravity,
+        pivot,
+        damping,
+        impulses,
+    })
 }

@@ -23,6 +23,8 @@ enum Command {
     Convert(cli::ConvertArgs),
     /// Simulate a scene and print its state at every frame time (CSV or JSON).
     Simulate(cli::SimulateArgs),
+    /// Print the body's mass, centre of mass, inertia tensor and principal axes.
+    Inertia(cli::InertiaArgs),
     /// Render a scene (or a preset): a PNG sequence with a manifest, a still, a contact sheet,
     /// or an animation (APNG, GIF, MP4, WebM, MOV).
     Render(cli::RenderArgs),
@@ -73,6 +75,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Convert(args) => cli::convert::run(args),
         Command::Simulate(args) => cli::simulate::run(args),
+        Command::Inertia(args) => cli::inertia::run(args),
         Command::Render(args) => cli::render::run(args),
         Command::Plot(args) => cli::plot::run(args),
         Command::Diff(args) => return cli::diff::run(args),

@@ -18,6 +18,7 @@ pub mod render;
 #[cfg(feature = "serve")]
 pub mod serve;
 pub mod simulate;
+pub mod inertia;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -32,6 +33,7 @@ pub use render::RenderArgs;
 #[cfg(feature = "serve")]
 pub use serve::ServeArgs;
 pub use simulate::SimulateArgs;
+pub use inertia::InertiaArgs;
 
 /// Where a subcommand's scene comes from: a file, or one of the built-in scenes.
 #[derive(Debug, Clone, clap::Args)]

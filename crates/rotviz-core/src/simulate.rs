@@ -188,3 +188,57 @@ pub fn write_json(scene: &Scene, motion: &Motion, out: &mut dyn Write) -> io::Re
     }
     writeln!(out, "]}}")
 }
+
+/// The body's mass properties as `rotviz inertia --json` prints them: model axes, the tensor
+/// about the fixed point with the chapter's signs (`I_xy = −Σ m x y`), the principal moments
+/// ascending with their axes as rows (right-handed), and the body axes x′ y′ z′ the figure and
+/// the motion use (principal, as near the model axes as the body allows) with their moments.
+pub fn inertia_json(scene: &Scene) -> serde_json::Value {
+    let i = &scene.body.inertia;
+    let rows = |m: glam::DMat3| -> Vec<[f64; 3]> { (0..3).map(|r| m.row(r).to_array()).collect() };
+    let (ascending, axes) = i.frame.ascending();
+    json!({
+        "name": scene.name,
+        "mass": i.mass,
+        "center_of_mass": i.center_of_mass.to_array(),
+        "fixed_point": i.fixed_point.to_array(),
+        "inertia_at_fixed_point": rows(i.inertia_at_fixed_point),
+        "principal_moments": ascending.to_array(),
+        "principal_axes": axes.map(|a| a.to_array()),
+        "body_axes": rows(i.frame.axes),
+        "body_moments": scene.body.moments.to_array(),
+    })
+}
+
+/// The same, for people.
+pub fn inertia_text(scene: &Scene) -> String {
+    use std::fmt::Write as _;
+    let i = &scene.body.inertia;
+    let v = |x: glam::DVec3| format!("[{:>12.6e}, {:>12.6e}, {:>12.6e}]", x.x, x.y, x.z);
+    let (ascending, axes) = i.frame.ascending();
+    let mut out = String::new();
+    let _ = writeln!(out, "{} (model axes)", scene.name);
+    let _ = writeln!(out, "mass                  {:.6e}", i.mass);
+    let _ = writeln!(out, "centre of mass        {}", v(i.center_of_mass));
+    let _ = writeln!(out, "fixed point           {}", v(i.fixed_point));
+    let _ = writeln!(out, "inertia tensor there  {}", v(i.inertia_at_fixed_point.row(0)));
+    let _ = writeln!(out, "  (I_xy = −Σ m x y)   {}", v(i.inertia_at_fixed_point.row(1)));
+    let _ = writeln!(out, "                      {}", v(i.inertia_at_fixed_point.row(2)));
+    for (k, name) in ["I1", "I2", "I3"].iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "principal {name}          {:.6e}  along {}",
+            ascending[k],
+            v(axes[k])
+        );
+    }
+    for (k, name) in ["x′", "y′", "z′"].iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "body axis {name}          {}  moment {:.6e}",
+            v(i.frame.axes.row(k)),
+            scene.body.moments[k]
+        );
+    }
+    out
+}

@@ -237,6 +237,7 @@ mod tests {
                 normals,
                 vertex_normals: vec![],
                 color: Color::WHITE,
+                convex: true,
             }],
             lines: vec![],
             labels: vec![],

@@ -192,6 +192,10 @@ fn draw_faces(out: &mut String, frame: &Frame, to_px: &dyn Fn(Vec3) -> Vec2) {
             curved_face(&mut faces, frame, mesh, to_px);
             continue;
         }
+        if !mesh.convex {
+            facets(&mut faces, frame, mesh, to_px);
+            continue;
+        }
         let mut planes: Vec<(Vec3, f32, Vec<Vec2>)> = Vec::new();
         for (triangle, normal) in mesh.triangles.iter().zip(&mesh.normals) {
             let [a, b, c] = triangle.map(to_px);
@@ -221,6 +225,43 @@ fn draw_faces(out: &mut String, frame: &Frame, to_px: &dyn Fn(Vec3) -> Vec2) {
         out.push_str("<g class=\"faces\">\n");
         out.push_str(&faces);
         out.push_str("</g>\n");
+    }
+}
+
+/// A solid of any shape: its front triangles painted one by one, farthest first, each
+/// stroked in its own fill so that no seam shows between neighbours.
+fn facets(
+    out: &mut String,
+    frame: &Frame,
+    mesh: &rotviz_core::figure::Mesh,
+    to_px: &dyn Fn(Vec3) -> Vec2,
+) {
+    let eye = frame.camera.eye;
+    let mut front: Vec<(f32, usize)> = Vec::new();
+    for (i, triangle) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = triangle.map(to_px);
+        if (b - a).perp_dot(c - a) >= -1e-6 {
+            continue;
+        }
+        let centre = (triangle[0] + triangle[1] + triangle[2]) / 3.0;
+        front.push(((centre - eye).length(), i));
+    }
+    front.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    for (_, i) in front {
+        let diffuse = mesh.normals[i].normalize_or_zero().dot(frame.light).max(0.0);
+        let shade = 0.5 + 0.5 * diffuse;
+        let [r, g, b, a] = mesh.color.linear();
+        let (fill, alpha) = over_background([r * shade, g * shade, b * shade, a], frame.background);
+        let points = mesh.triangles[i].map(to_px);
+        let _ = write!(
+            out,
+            r#"<path d="{}Z" fill="{}" stroke="{}" stroke-width="0.6" stroke-linejoin="round""#,
+            path_data(&points),
+            hex(fill),
+            hex(fill)
+        );
+        out.push_str(&opacity_attr("fill-opacity", alpha));
+        out.push_str("/>\n");
     }
 }
 

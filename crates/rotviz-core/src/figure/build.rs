@@ -4,6 +4,7 @@ mod body;
 mod constructions;
 mod euler;
 mod palette;
+mod solid;
 mod views;
 pub use constructions::{Poinsot, PointVelocities, cone_angles, point_velocities};
 
@@ -80,6 +81,8 @@ pub struct Figure {
     spec: FigureSpec,
     motion_type: MotionSpec,
     half_extents: DVec3,
+    /// A body of parts or a mesh, tessellated (empty for the box).
+    pieces: std::sync::Arc<Vec<solid::Piece>>,
     /// Principal moments (Poinsot's ellipsoid, the cones' axis).
     moments: DVec3,
     /// The body's centre in body axes (the heavy top turns about a point below it).
@@ -118,7 +121,7 @@ impl Figure {
             _ => DVec3::ZERO,
         };
         let h = scene.body.half_extents;
-        let reach = (body_offset.abs() + h).length();
+        let reach = scene.body.reach(body_offset);
         let space_axis = 1.55 * reach + 0.25;
         let body_axis = 1.3 * reach + 0.15;
         // ω and L arrows are scaled so that their longest over the run is about an axis long.
@@ -134,6 +137,7 @@ impl Figure {
             spec: scene.figure.clone(),
             motion_type: scene.motion.clone(),
             half_extents: h,
+            pieces: std::sync::Arc::new(solid::pieces(&scene.body.shape)),
             moments: scene.body.moments,
             body_offset,
             space_axis,
@@ -527,14 +531,23 @@ impl Figure {
         let a = state.orientation;
         let to_space = a.transpose();
 
-        if s.show_box {
+        if s.show_box && !self.pieces.is_empty() {
             let color = Color::from_hex(&s.box_color)
                 .unwrap_or(Color::WHITE)
                 .with_alpha(s.box_opacity as f32);
-            meshes.push(self.box_mesh(to_space, color));
-        }
-        if s.show_box && s.edges {
-            lines.extend(self.box_edges(to_space));
+            let (solid, edges) = self.solid(to_space, color, s.edges);
+            meshes.extend(solid);
+            lines.extend(edges);
+        } else {
+            if s.show_box {
+                let color = Color::from_hex(&s.box_color)
+                    .unwrap_or(Color::WHITE)
+                    .with_alpha(s.box_opacity as f32);
+                meshes.push(self.box_mesh(to_space, color));
+            }
+            if s.show_box && s.edges {
+                lines.extend(self.box_edges(to_space));
+            }
         }
         if s.space_axes {
             let axes = [

@@ -58,8 +58,8 @@ pub struct Line {
     pub arrow: Option<(f32, f32)>,
 }
 
-/// A triangle mesh (the body, an ellipsoid, a cone). The vector backend takes each mesh to be
-/// a convex body when it works out what hides a line; the raster renderer's depth test does
+/// A triangle mesh (the body or a part of it, an ellipsoid, a cone). What hides a line is
+/// worked out from its front faces, whatever its shape; the raster renderer's depth test does
 /// not care. Translucent meshes are drawn in order, so the farther comes first.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
@@ -71,6 +71,9 @@ pub struct Mesh {
     /// fills its outline once rather than each facet.
     pub vertex_normals: Vec<[Vec3; 3]>,
     pub color: Color,
+    /// False for a solid of any shape (a mesh read from a file): the vector backend then
+    /// paints its front triangles one by one, farthest first, rather than one outline a plane.
+    pub convex: bool,
 }
 
 /// Text centred on a point in space, moved by `offset` pixels (at 720p, y down) on the screen.

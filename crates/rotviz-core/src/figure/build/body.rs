@@ -45,6 +45,7 @@ impl Figure {
             normals,
             vertex_normals: Vec::new(),
             color,
+            convex: true,
         }
     }
 
@@ -70,20 +71,25 @@ impl Figure {
                         color: edges.color,
                         width: edges.width,
                         dash: None,
-                        hidden: match self.spec.hidden {
-                            HiddenStyle::Shown => Hidden::Shown,
-                            HiddenStyle::Omitted => Hidden::Omitted,
-                            HiddenStyle::Faded => Hidden::Faded { opacity: 0.25 },
-                            HiddenStyle::Dashed => Hidden::Dashed {
-                                dash: Dash { on: 5.0, off: 4.0 },
-                                opacity: 0.55,
-                            },
-                        },
+                        hidden: self.edge_hidden(),
                         arrow: None,
                     });
                 }
             }
         }
         out
+    }
+
+    /// How the body's hidden edges are drawn.
+    pub(super) fn edge_hidden(&self) -> Hidden {
+        match self.spec.hidden {
+            HiddenStyle::Shown => Hidden::Shown,
+            HiddenStyle::Omitted => Hidden::Omitted,
+            HiddenStyle::Faded => Hidden::Faded { opacity: 0.25 },
+            HiddenStyle::Dashed => Hidden::Dashed {
+                dash: Dash { on: 5.0, off: 4.0 },
+                opacity: 0.55,
+            },
+        }
     }
 }

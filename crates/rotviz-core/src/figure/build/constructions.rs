@@ -391,6 +391,7 @@ fn disc_mesh(centre: DVec3, normal: DVec3, radius: f64, color: crate::figure::Co
         normals: Vec::new(),
         vertex_normals: Vec::new(),
         color,
+        convex: true,
     };
     for k in 0..ROUND {
         let (p, q) = (at(k), at(k + 1));
@@ -416,6 +417,7 @@ impl Mesh {
             normals: Vec::new(),
             vertex_normals: Vec::new(),
             color,
+            convex: true,
         }
     }
 

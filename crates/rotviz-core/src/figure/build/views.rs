@@ -45,6 +45,14 @@ impl Figure {
                     easing,
                 };
             }
+            if let Some(w) = view.omega {
+                match &mut sub.motion {
+                    MotionSpec::TorqueFree { omega, .. } | MotionSpec::RigidBody { omega, .. } => {
+                        *omega = DVec3::from_array(w)
+                    }
+                    _ => {}
+                }
+            }
             sub.figure.views.clear();
             sub.figure.texts.clear();
             sub.figure.auto_view = false;

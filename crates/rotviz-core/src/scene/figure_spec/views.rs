@@ -11,16 +11,19 @@ use super::*;
 pub(crate) struct RawView {
     pub caption: Option<String>,
     pub steps: Option<Vec<(String, f64)>>,
+    pub omega: Option<Array<f64, 3>>,
     pub azimuth_deg: Option<f64>,
     pub elevation_deg: Option<f64>,
 }
 
-/// One of several views in one figure: its own rotations and caption.
+/// One of several views in one figure: its own rotations (or initial ω) and caption.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewSpec {
     pub caption: String,
     /// The view's own `steps` (else the motion's).
     pub steps: Option<Vec<crate::dynamics::RotationStep>>,
+    /// The view's own initial ω, body axes (else the motion's), for spins side by side.
+    pub omega: Option<[f64; 3]>,
     /// The view's own viewpoint (else the figure's).
     pub azimuth_deg: Option<f64>,
     pub elevation_deg: Option<f64>,
@@ -41,9 +44,9 @@ pub(super) fn resolve_views(
         }
         return Ok((Vec::new(), 1));
     };
-    if motion_type != "rotations" {
+    if !matches!(motion_type, "rotations" | "torque_free" | "rigid_body") {
         return Err(format!(
-            "`figure.views` shows several `rotations` motions side by side; it does not apply to {motion_type}"
+            "`figure.views` shows several `rotations`, `torque_free` or `rigid_body` motions side by side; it does not apply to {motion_type}"
         ));
     }
     if list.is_empty() || list.len() > MAX_VIEWS {
@@ -71,6 +74,25 @@ pub(super) fn resolve_views(
                     .map_err(|e| format!("`figure.views[{i}].steps`: {e}"))
             })
             .transpose()?;
+        if steps.is_some() && motion_type != "rotations" {
+            return Err(format!(
+                "`figure.views[{i}].steps` gives a `rotations` motion its own steps; for {motion_type} give `omega`"
+            ));
+        }
+        let omega = match &v.omega {
+            Some(_) if motion_type == "rotations" => {
+                return Err(format!(
+                    "`figure.views[{i}].omega` gives a spin its own ω; for rotations give `steps`"
+                ));
+            }
+            Some(w) if w.0.iter().any(|c| !(c.is_finite() && c.abs() <= 1e6)) => {
+                return Err(format!(
+                    "`figure.views[{i}].omega` must be finite and within ±1e6 rad/s, got {:?}",
+                    w.0
+                ));
+            }
+            w => w.map(|w| w.0),
+        };
         for (key, v) in [
             ("azimuth_deg", v.azimuth_deg),
             ("elevation_deg", v.elevation_deg),
@@ -97,6 +119,7 @@ pub(super) fn resolve_views(
         views.push(ViewSpec {
             caption,
             steps,
+            omega,
             azimuth_deg: v.azimuth_deg,
             elevation_deg: v.elevation_deg,
         });

@@ -22,6 +22,8 @@ pub enum Source {
     /// The Euler sweep with this `[figure]` section.
     SweepWith(&'static str),
     Toml(&'static str),
+    /// A scene file, relative to the repository (its mesh beside it).
+    File(&'static str),
 }
 
 pub fn cases() -> Vec<Case> {
@@ -51,6 +53,12 @@ pub fn cases() -> Vec<Case> {
             Preset("finite-rotations-do-not-commute"),
             6.0,
         ),
+        c("dzhanibekov", Preset("dzhanibekov"), 4.6),
+        c("book-toss", Preset("book-toss"), 4.0),
+        c("gyroscope", Preset("gyroscope"), 5.1),
+        c("satellite-spin-up", Preset("satellite-spin-up"), 3.0),
+        c("kovalevskaya-top", Preset("kovalevskaya-top"), 4.3),
+        c("mesh-l-bracket", File("examples/l-bracket/l-bracket.toml"), 2.5),
         c(
             "panels-below",
             Toml(
@@ -182,6 +190,7 @@ pub fn scene_of(case: &Case) -> Scene {
             case.name,
         ),
         Source::Toml(text) => Scene::parse(text, case.name, case.name),
+        Source::File(path) => Scene::from_path(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)),
     };
     let mut scene = scene.unwrap_or_else(|e| panic!("{}: {e}", case.name));
     scene.output.size = SIZE;

@@ -278,7 +278,8 @@ impl BodyFrame {
         order.sort_by(|&a, &b| m[a].total_cmp(&m[b]));
         let mut rows = order.map(|k| self.axes.row(k));
         if rows[0].cross(rows[1]).dot(rows[2]) < 0.0 {
-            rows[2] = -rows[2];
+            // Flipped for handedness; + 0.0 prints a zero as 0, not −0.
+            rows[2] = -rows[2] + DVec3::ZERO;
         }
         (DVec3::from_array(order.map(|k| m[k])), rows)
     }

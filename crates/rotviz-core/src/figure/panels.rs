@@ -79,7 +79,10 @@ impl Panels {
         let plots = spec
             .series
             .iter()
-            .map(|s| plot_of(*s, &states, is_heavy_top, &colors))
+            .map(|s| {
+                let torqued = matches!(motion, Motion::RigidBody(_));
+                plot_of(*s, &states, is_heavy_top || torqued, torqued, &colors)
+            })
             .collect();
         let (time_ticks, time_decimals) = nice_ticks(0.0, duration.max(1e-9), 5);
         Panels {
@@ -344,6 +347,7 @@ fn plot_of(
     series: Series,
     states: &[crate::dynamics::State],
     is_heavy_top: bool,
+    torqued: bool,
     colors: &PanelColors,
 ) -> Plot {
     let [x, y, z] = colors.axes;
@@ -368,10 +372,20 @@ fn plot_of(
         Series::Energy => {
             let energy: Vec<f64> = states.iter().map(|s| s.energy).collect();
             let momentum: Vec<f64> = states.iter().map(|s| s.angular_momentum.length()).collect();
-            let (e, e_name) = relative(&energy, if is_heavy_top { "E" } else { "T" });
-            let (l, l_name) = relative(&momentum, "|L|");
+            let (e, mut e_name) = relative(&energy, if is_heavy_top { "E" } else { "T" });
+            let (l, mut l_name) = relative(&momentum, "|L|");
+            if torqued {
+                // Torques change both: a "drift" would read as the integrator's error.
+                for name in [&mut e_name, &mut l_name] {
+                    *name = name.replace("  drift ", "  change ");
+                }
+            }
             (
-                "conserved quantities",
+                if torqued {
+                    "E and |L| (torques act)"
+                } else {
+                    "conserved quantities"
+                },
                 vec![
                     curve(&e_name, colors.ink, e),
                     curve(&l_name, colors.momentum, l),

@@ -66,6 +66,31 @@ const PRESETS: &[Preset] = &[
         summary: "Examples 5 and 8: 90° about x then y, beside y then x: two different orientations",
         source: include_str!("../../../../scenes/finite-rotations-do-not-commute.toml"),
     },
+    Preset {
+        name: "dzhanibekov",
+        summary: "a T-handle of two cylinders spun about its intermediate axis flips every few turns (the Dzhanibekov effect)",
+        source: include_str!("../../../../scenes/dzhanibekov.toml"),
+    },
+    Preset {
+        name: "book-toss",
+        summary: "a book spun about each principal axis, side by side: steady, tumbling, steady",
+        source: include_str!("../../../../scenes/book-toss.toml"),
+    },
+    Preset {
+        name: "gyroscope",
+        summary: "a disc and axle on a pivot, spun fast: precession under gravity's torque",
+        source: include_str!("../../../../scenes/gyroscope.toml"),
+    },
+    Preset {
+        name: "satellite-spin-up",
+        summary: "a satellite with solar panels spun up by a constant body torque",
+        source: include_str!("../../../../scenes/satellite-spin-up.toml"),
+    },
+    Preset {
+        name: "kovalevskaya-top",
+        summary: "Kovalevskaya's top (I1 = I2 = 2 I3, centre of mass in the equator): the third integrable heavy top",
+        source: include_str!("../../../../scenes/kovalevskaya-top.toml"),
+    },
 ];
 
 /// All presets, in a fixed order.

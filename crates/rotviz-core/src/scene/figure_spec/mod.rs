@@ -200,7 +200,7 @@ impl FigureSpec {
             }
         }
         let construction = raw.poinsot == Some(true) || raw.cones == Some(true);
-        let dynamic = matches!(motion_type, "torque_free" | "heavy_top");
+        let dynamic = matches!(motion_type, "torque_free" | "heavy_top" | "rigid_body");
         let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
         let Annotations {
             vectors,

@@ -39,6 +39,9 @@ fn main() {
         "ex14-symmetric-box",
         "tennis-racket",
         "heavy-top",
+        "gyroscope",
+        "kovalevskaya-top",
+        "satellite-spin-up",
     ] {
         let scene = preset(name).unwrap();
         let build = Instant::now();
@@ -58,6 +61,23 @@ fn main() {
             println!(
                 "{name:<20} {N} RK4 integration steps: median {:.3} s (scene build {built:.3} s)",
                 median(runs)
+            );
+        }
+        if let Motion::RigidBody(body) = &motion {
+            // The adaptive Gauss–Legendre integration itself: accepted steps a second.
+            let runs: Vec<f64> = (0..5)
+                .map(|_| {
+                    let start = Instant::now();
+                    black_box(scene.build_motion().unwrap());
+                    start.elapsed().as_secs_f64()
+                })
+                .collect();
+            let m = median(runs);
+            println!(
+                "{name:<20} {} Gauss–Legendre steps for {} s: median {m:.4} s ({:.0} steps/s)",
+                body.steps(),
+                scene.duration,
+                body.steps() as f64 / m
             );
         }
         time_states(name, &motion, scene.duration, N);

@@ -28,6 +28,7 @@ const TOP: &str = "heavy_top";
 const SWEEP: &str = "euler_sweep";
 const RATES: &str = "euler_rates";
 const ROT: &str = "rotations";
+const RB: &str = "rigid_body";
 
 const CASES: &[Case] = &[
     case(TF, "body", "half_extents", 3),
@@ -75,6 +76,14 @@ const CASES: &[Case] = &[
     case(TF, "figure.style.body_z", "label_size", 0),
     case(ROT, "[[figure.views]]", "azimuth_deg", 0),
     case(ROT, "[[figure.views]]", "elevation_deg", 0),
+    case(TF, "[[figure.views]]", "omega", 3),
+    case(RB, "motion", "omega", 3),
+    case(RB, "motion", "torque", 3),
+    case(RB, "motion", "pivot", 3),
+    case(RB, "motion", "gravity", 0),
+    case(RB, "motion", "damping", 0),
+    case(RB, "[[motion.impulse]]", "at", 0),
+    case(RB, "[[motion.impulse]]", "angular_impulse", 3),
 ];
 
 const VALUES: &[&str] = &[
@@ -112,6 +121,12 @@ fn tables(motion: &str) -> Vec<(String, Vec<(String, String)>)> {
             ("euler_rates", "[0.8, 0.0, 3.0]"),
         ],
         ROT => vec![("steps", "[[\"x\", 90.0], [\"y\", 90.0]]")],
+        RB => vec![
+            ("omega", "[0.1, 0.2, 3.0]"),
+            ("torque", "[0.0, 0.0, 0.5]"),
+            ("pivot", "[0.0, 0.0, -0.5]"),
+            ("damping", "0.1"),
+        ],
         other => panic!("no base scene for {other}"),
     };
     let mut motion_table = vec![("type", format!("\"{motion}\""))];
@@ -152,7 +167,9 @@ fn scene_text(case: &Case, value: &str) -> String {
             ("start", "[0.5, 0.0, 0.0]"),
             ("velocity", "[0.1, 0.0, 0.0]"),
         ],
-        "[[figure.views]]" => &[("steps", "[[\"y\", 90.0]]")],
+        "[[figure.views]]" if case.motion == ROT => &[("steps", "[[\"y\", 90.0]]")],
+        "[[figure.views]]" => &[("omega", "[0.0, 1.0, 0.0]")],
+        "[[motion.impulse]]" => &[("at", "1.0"), ("angular_impulse", "[0.1, 0.0, 0.0]")],
         _ => &[],
     };
     let name = case.table.to_string();

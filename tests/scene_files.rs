@@ -71,7 +71,9 @@ fn unknown_keys_are_errors_with_a_suggestion_and_position() {
         "{e}"
     );
     let e = error(&GOOD.replace("mass = 3.0", "mass = 3.0\ndensity = 1.0"));
-    assert!(e.contains("unknown field `density`"), "{e}");
+    assert!(e.contains("a box body takes `mass`"), "{e}");
+    let e = error(&GOOD.replace("mass = 3.0", "mass = 3.0\ndensty = 1.0"));
+    assert!(e.contains("did you mean `density`?"), "{e}");
     let e = error(&GOOD.replace("torque_free", "torque_fre"));
     assert!(
         e.contains("did you mean `torque_free`?") && e.starts_with("test.toml:7:"),
@@ -286,8 +288,13 @@ fn motion_types_need_their_keys() {
         "{sweep}euler_deg_target = [60, 40, 75]\nsteps = [[\"x\", 90.0]]\n"
     ));
     assert!(e.contains("`steps` does not apply"), "{e}");
-    let e = error(&format!("{GOOD}[[figure.views]]\ncaption = \"a\"\n"));
-    assert!(e.contains("does not apply to torque_free"), "{e}");
+    let e = error(&format!(
+        "{sweep}euler_deg_target = [60, 40, 75]\n[[figure.views]]\ncaption = \"a\"\n"
+    ));
+    assert!(e.contains("does not apply to euler_sweep"), "{e}");
+    // Spins side by side take their own ω, not steps.
+    let e = error(&format!("{GOOD}[[figure.views]]\nsteps = [[\"x\", 90.0]]\n"));
+    assert!(e.contains("for torque_free give `omega`"), "{e}");
     let two = parse(&format!(
         "{turns}steps = [[\"x\", 90.0]]\n[figure]\nviews_per_row = 1\n[[figure.views]]\ncaption = \"a\"\n[[figure.views]]\nsteps = [[\"y\", 90.0]]\n"
     ))

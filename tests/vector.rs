@@ -37,7 +37,9 @@ fn cross_tolerance(case: &str) -> Tolerance {
     // (2 606–3 862 px over 0.2 at 320×180).
     // rotating-frame: a half-transparent trail over a translucent plate, and a line of text
     // (2 123 px); finite-rotations-do-not-commute: two figures and three lines of text
-    // (2 279 px).
+    // (2 279 px); book-toss: three figures and three captions (1 517 px); the bodies of
+    // cylinders, shaded smoothly in wgpu and in one tone in SVG: kovalevskaya-top (2 068 px),
+    // dzhanibekov and gyroscope (under 1 440).
     let curved = matches!(
         case,
         "poinsot"
@@ -45,12 +47,16 @@ fn cross_tolerance(case: &str) -> Tolerance {
             | "body-space-cones-oblate"
             | "rotating-frame"
             | "finite-rotations-do-not-commute"
+            | "book-toss"
+            | "kovalevskaya-top"
+            | "dzhanibekov"
+            | "gyroscope"
     );
     // Panels: many thin lines and small text, where linear-light and sRGB anti-aliasing differ
     // most (FLIP mean 0.043 and 0.053, 3 729 and 5 397 px over 0.2, at 320×180 where the text
     // is at its 8-pixel least); their geometry, text removed, passes the tight test below
-    // unchanged.
-    let panels = matches!(case, "spinor-turn" | "panels-below");
+    // unchanged. satellite-spin-up: 4 023 px.
+    let panels = matches!(case, "spinor-turn" | "panels-below" | "satellite-spin-up");
     let k: f64 = if panels {
         8.0
     } else if case == "theme-dark" || curved {
@@ -151,13 +157,21 @@ const GEOMETRY_SIZE: [u32; 2] = [960, 540];
 /// over the golden cases on lavapipe and llvmpipe: 0–110 such pixels of 518 400 for the right
 /// clip (ex14's translucent trail, whose segments overlap in the raster drawing), 310–2500 for
 /// hidden parts drawn solid. The limit, 0.04 % (207 pixels), sits between the two.
-/// Curved surfaces (ellipsoid, cones) made fully transparent: they still hide what is behind
-/// them, in both backends, but their fills (shaded smoothly in wgpu, filled once in SVG) do
-/// not hide differences in the lines, which are what this test is about.
+/// Translucent curved surfaces (ellipsoid, cones) made fully transparent: they still hide what
+/// is behind them, in both backends, but their fills (shaded smoothly in wgpu, filled once in
+/// SVG) do not hide differences in the lines, which are what this test is about. Opaque curved
+/// parts of a body (cylinders) are made black instead, which no shading changes: their outlines
+/// lie on them, where a fully transparent surface and the depth test disagree about what is in
+/// front.
 fn clear_curved_surfaces(mut frame: Frame) -> Frame {
     for mesh in &mut frame.meshes {
-        if !mesh.vertex_normals.is_empty() {
+        if mesh.vertex_normals.is_empty() {
+            continue;
+        }
+        if mesh.color.0[3] < 1.0 {
             mesh.color = mesh.color.with_alpha(0.0);
+        } else {
+            mesh.color = rotviz::figure::Color([0.0, 0.0, 0.0, 1.0]);
         }
     }
     frame
@@ -188,6 +202,13 @@ fn the_clip_matches_the_depth_test_and_a_wrong_clip_fails() {
     for case in cases() {
         let name = case.name;
         let (frame, _, _) = frame_of(&case);
+        // Opaque curved parts are blackened below, and a hidden line drawn solid over black
+        // differs from its dashes by too few pixels to tell: the wrong clip is tried on the
+        // other cases (the flat parts and the non-convex mesh among them).
+        let blackened = frame
+            .meshes
+            .iter()
+            .any(|m| !m.vertex_normals.is_empty() && m.color.0[3] >= 1.0);
         let frame = clear_curved_surfaces(without_text(frame));
         let raster = renderer.render(&frame, w, h).unwrap();
         let raster = RgbaImage::from_raw(raster.width, raster.height, raster.pixels).unwrap();
@@ -201,7 +222,7 @@ fn the_clip_matches_the_depth_test_and_a_wrong_clip_fails() {
                 c.metrics.reason.as_deref().unwrap_or("differs")
             ));
         }
-        if !right_svg.contains(r#"class="lines hidden""#) {
+        if blackened || !right_svg.contains(r#"class="lines hidden""#) {
             // Nothing of this figure is hidden (no box, or nothing behind it).
             continue;
         }

@@ -53,7 +53,7 @@ pub fn cases() -> Vec<Case> {
             Preset("finite-rotations-do-not-commute"),
             6.0,
         ),
-        c("dzhanibekov", Preset("dzhanibekov"), 4.6),
+        c("dzhanibekov", Preset("dzhanibekov"), 2.3),
         c("book-toss", Preset("book-toss"), 4.0),
         c("gyroscope", Preset("gyroscope"), 5.1),
         c("satellite-spin-up", Preset("satellite-spin-up"), 3.0),

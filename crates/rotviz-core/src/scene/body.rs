@@ -146,7 +146,7 @@ impl Reader<'_> {
             return Err(self.spanned(
                 v,
                 format!(
-                    "`{key}` must all be between {MIN_LENGTH:e} and {MAX_LENGTH:e}, got {:?}",
+                    "`{key}` must be between {MIN_LENGTH:e} and {MAX_LENGTH:e}, got {:?}",
                     a.to_array()
                 ),
             ));
@@ -191,9 +191,8 @@ impl Reader<'_> {
         }
     }
 
-    pub(super) fn read(&self, raw: &S<RawBody>) -> Result<BodyModel, SceneError> {
-        let b = raw.get_ref();
-        let whole = raw.span().start;
+    /// Reads the body table, which starts at byte `whole` (for errors about all of it).
+    pub(super) fn read(&self, b: &RawBody, whole: usize) -> Result<BodyModel, SceneError> {
         let given = [
             b.half_extents.is_some(),
             b.part.is_some(),

@@ -418,6 +418,21 @@ impl Scene {
                 });
             }
         }
+        if let (Some(torques), MotionSpec::RigidBody { omega, impulses, .. }) =
+            (self.torques(), &self.motion)
+        {
+            let steps =
+                RigidBody::least_steps(self.body.moments, &torques, *omega, impulses, self.duration);
+            if steps > l.max_steps && !(torques.is_zero() && impulses.is_empty()) {
+                return Err(OverBudget {
+                    key: "max_steps",
+                    message: format!(
+                        "this rigid body turns fast enough to need at least {steps} integration steps for {} s, over the limit of {}; shorten `duration`, or raise `output.max_steps` to ask for it explicitly",
+                        self.duration, l.max_steps
+                    ),
+                });
+            }
+        }
         let f = &self.figure;
         // The trail, Poinsot's polhode and herpolhode and the moving point's path are sampled
         // alike, over `trail_duration`.
@@ -516,21 +531,10 @@ impl Scene {
             MotionSpec::RigidBody {
                 initial,
                 omega,
-                torque,
-                torque_in_space,
-                gravity,
-                pivot,
-                damping,
                 impulses,
+                ..
             } => {
-                let torques = Torques {
-                    body: if *torque_in_space { DVec3::ZERO } else { *torque },
-                    space: if *torque_in_space { *torque } else { DVec3::ZERO },
-                    gravity: if pivot.is_some() { *gravity } else { 0.0 },
-                    mass: self.body.mass,
-                    center_of_mass: self.body.center_of_mass,
-                    damping: *damping,
-                };
+                let torques = self.torques().expect("a rigid_body motion");
                 if torques.is_zero() && impulses.is_empty() {
                     // No torque: the exact solution, for any inertia.
                     return Scene {
@@ -602,6 +606,29 @@ impl Scene {
             }
         }
         Ok(motion)
+    }
+
+    /// The torques of a `rigid_body` motion, in its body axes.
+    fn torques(&self) -> Option<Torques> {
+        let MotionSpec::RigidBody {
+            torque,
+            torque_in_space,
+            gravity,
+            pivot,
+            damping,
+            ..
+        } = &self.motion
+        else {
+            return None;
+        };
+        Some(Torques {
+            body: if *torque_in_space { DVec3::ZERO } else { *torque },
+            space: if *torque_in_space { *torque } else { DVec3::ZERO },
+            gravity: if pivot.is_some() { *gravity } else { 0.0 },
+            mass: self.body.mass,
+            center_of_mass: self.body.center_of_mass,
+            damping: *damping,
+        })
     }
 
     fn error(&self, message: String) -> SceneError {

@@ -21,7 +21,8 @@ type F3 = Array<f64, 3>;
 #[serde(deny_unknown_fields)]
 struct RawScene {
     name: Option<S<String>>,
-    body: S<super::body::RawBody>,
+    // Not spanned: toml's spans fail on a table that only `[[body.part]]` opens.
+    body: super::body::RawBody,
     motion: S<RawMotion>,
     output: Option<S<RawOutput>>,
     // Not spanned: toml's spans fail on a table that only `[figure.style]` opens.
@@ -158,6 +159,15 @@ fn indented_lines(source: &str) -> impl Iterator<Item = (usize, &str)> {
         *offset += line.len();
         Some((start, trimmed))
     })
+}
+
+/// Where the `[NAME]` table (or the first `[NAME.…]` or `[[NAME.…]]` one) starts, 0 if
+/// nowhere.
+fn table_start(source: &str, name: &str) -> usize {
+    let (plain, sub, array) = (format!("[{name}]"), format!("[{name}."), format!("[[{name}."));
+    indented_lines(source)
+        .find(|(_, line)| line.starts_with(&plain) || line.starts_with(&sub) || line.starts_with(&array))
+        .map_or(0, |(offset, _)| offset)
 }
 
 /// Where the `[figure]` table (or the first `[figure.…]` one) starts, 0 if nowhere.
@@ -323,7 +333,7 @@ pub(super) fn parse(
         at: &at,
         folder: cx.folder,
     }
-    .read(&raw.body)?;
+    .read(&raw.body, table_start(source, "body"))?;
     let mass = model.props.mass;
 
     // [motion]
@@ -558,7 +568,7 @@ pub(super) fn parse(
     };
     let given_moments = model.given_moments;
     let (shape, inertia, center_of_mass) = model.about(fixed_point).map_err(|(at, m)| {
-        let at = if at == 0 { raw.body.span().start } else { at };
+        let at = if at == 0 { table_start(source, "body") } else { at };
         cx.at(at, m)
     })?;
     let (shape, moments) = match shape {

@@ -453,6 +453,16 @@ class Scene:
         out["A"] = data[:, a].reshape(-1, 3, 3)
         return out
 
+    def inertia(self) -> dict:
+        """The body's mass properties, as ``rotviz inertia --json`` gives them (model axes):
+        ``mass``, ``center_of_mass`` and ``fixed_point`` (3,), ``inertia_at_fixed_point``
+        (3, 3; products of inertia with the chapter's sign, ``I_xy = −Σ m x y``),
+        ``principal_moments`` (3, ascending) with ``principal_axes`` (3, 3; unit rows,
+        right-handed), and ``body_axes`` (rows x′ y′ z′) with ``body_moments``, the frame the
+        motion and the figure use."""
+        raw = json.loads(self._core.inertia_json())
+        return {k: (v if isinstance(v, (str, float, int)) else np.array(v, dtype=float)) for k, v in raw.items()}
+
     def to_pandas(self, times: Optional[Sequence[float]] = None, fps: Optional[float] = None):
         """The same states as a pandas DataFrame with the CSV's flat columns (``t``, ``phi`` …
         ``a33``), one row per time; ``times`` and ``fps`` as in :meth:`simulate`. Needs pandas

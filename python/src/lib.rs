@@ -326,6 +326,11 @@ impl SceneCore {
         &self.scene().name
     }
 
+    /// The body's mass properties as `rotviz inertia --json` prints them.
+    fn inertia_json(&self) -> String {
+        rotviz_core::simulate::inertia_json(self.scene()).to_string()
+    }
+
     #[getter]
     fn duration(&self) -> f64 {
         self.scene().duration

@@ -101,6 +101,23 @@ def test_simulate_matches_the_csv():
     assert ours["t"][-1] == 10.0
 
 
+def test_inertia_matches_the_command_line(tmp_path):
+    ours = rotviz.Scene.preset("dzhanibekov").inertia()
+    theirs = json.loads(cli("inertia", "--preset", "dzhanibekov", "--json"))
+    assert set(ours) == set(theirs)
+    for key, value in theirs.items():
+        if isinstance(value, str):
+            assert ours[key] == value
+        else:
+            assert np.array_equal(ours[key], np.array(value)), key
+    assert ours["inertia_at_fixed_point"].shape == (3, 3)
+    # A mesh beside a scene file is read; the same scene as text is refused (no folder).
+    bracket = str(ROOT / "examples" / "l-bracket" / "l-bracket.toml")
+    assert rotviz.Scene.from_file(bracket).inertia()["mass"] > 0
+    with pytest.raises(rotviz.SceneError, match="reads no files"):
+        rotviz.Scene.from_toml(open(bracket).read())
+
+
 def test_render_is_the_still_of_the_command_line(tmp_path):
     scene = rotviz.Scene.preset("euler-sweep")
     pixels = scene.render(2.5, 320, 180)

@@ -10,7 +10,10 @@ use std::path::Path;
 use glam::{DMat3, DVec3};
 use serde_json::Value;
 
-const L_BRACKET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/l-bracket/l-bracket.toml");
+const L_BRACKET: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/examples/l-bracket/l-bracket.toml"
+);
 
 fn inertia_of(scene: &Path) -> Value {
     let (code, out, err) = rotviz(&["inertia", "--json", scene.to_str().unwrap()]);
@@ -26,7 +29,11 @@ fn inertia_of_text(name: &str, text: &str) -> Value {
 }
 
 fn vec3(v: &Value) -> DVec3 {
-    DVec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+    DVec3::new(
+        v[0].as_f64().unwrap(),
+        v[1].as_f64().unwrap(),
+        v[2].as_f64().unwrap(),
+    )
 }
 
 fn mat3(v: &Value) -> DMat3 {
@@ -35,8 +42,14 @@ fn mat3(v: &Value) -> DMat3 {
 
 /// |a − b| ≤ tol · max |b| over every entry.
 fn close(a: DMat3, b: DMat3, tol: f64) -> bool {
-    let scale = b.to_cols_array().iter().fold(1e-300f64, |m, x| m.max(x.abs()));
-    (a - b).to_cols_array().iter().all(|x| x.abs() <= tol * scale)
+    let scale = b
+        .to_cols_array()
+        .iter()
+        .fold(1e-300f64, |m, x| m.max(x.abs()));
+    (a - b)
+        .to_cols_array()
+        .iter()
+        .all(|x| x.abs() <= tol * scale)
 }
 
 const MOTION: &str = "[motion]\ntype = \"torque_free\"\nomega = [0.1, 0.2, 1.0]\nduration = 1.0\n";
@@ -46,10 +59,26 @@ fn primitives_have_their_closed_forms() {
     use std::f64::consts::PI;
     // (the part's keys, its volume, its moments per unit mass about its centre, own axes)
     let cases = [
-        ("shape = \"box\"\nhalf_extents = [0.5, 0.3, 0.2]", 8.0 * 0.5 * 0.3 * 0.2, DVec3::new(0.13, 0.29, 0.34) / 3.0),
-        ("shape = \"cylinder\"\nradius = 0.4\nhalf_length = 0.9", 2.0 * PI * 0.16 * 0.9, DVec3::new(0.04 + 0.27, 0.04 + 0.27, 0.08)),
-        ("shape = \"sphere\"\nradius = 0.7", 4.0 / 3.0 * PI * 0.343, DVec3::splat(0.4 * 0.49)),
-        ("shape = \"ellipsoid\"\nsemi_axes = [0.3, 0.5, 0.9]", 4.0 / 3.0 * PI * 0.135, DVec3::new(1.06, 0.9, 0.34) / 5.0),
+        (
+            "shape = \"box\"\nhalf_extents = [0.5, 0.3, 0.2]",
+            8.0 * 0.5 * 0.3 * 0.2,
+            DVec3::new(0.13, 0.29, 0.34) / 3.0,
+        ),
+        (
+            "shape = \"cylinder\"\nradius = 0.4\nhalf_length = 0.9",
+            2.0 * PI * 0.16 * 0.9,
+            DVec3::new(0.04 + 0.27, 0.04 + 0.27, 0.08),
+        ),
+        (
+            "shape = \"sphere\"\nradius = 0.7",
+            4.0 / 3.0 * PI * 0.343,
+            DVec3::splat(0.4 * 0.49),
+        ),
+        (
+            "shape = \"ellipsoid\"\nsemi_axes = [0.3, 0.5, 0.9]",
+            4.0 / 3.0 * PI * 0.135,
+            DVec3::new(1.06, 0.9, 0.34) / 5.0,
+        ),
     ];
     for (i, (keys, volume, per_mass)) in cases.iter().enumerate() {
         let text = format!(
@@ -57,7 +86,10 @@ fn primitives_have_their_closed_forms() {
         );
         let got = inertia_of_text(&format!("primitive-{i}"), &text);
         let mass = 800.0 * volume;
-        assert!((got["mass"].as_f64().unwrap() - mass).abs() <= 1e-12 * mass, "{keys}: {got}");
+        assert!(
+            (got["mass"].as_f64().unwrap() - mass).abs() <= 1e-12 * mass,
+            "{keys}: {got}"
+        );
         assert!((vec3(&got["center_of_mass"]) - DVec3::new(0.2, -0.1, 0.3)).length() < 1e-15);
         let tensor = mat3(&got["inertia_at_fixed_point"]);
         let want = DMat3::from_diagonal(*per_mass * mass);
@@ -86,7 +118,10 @@ fn a_compound_body_has_the_parallel_axis_sum_and_its_principal_axes() {
     assert!((got["mass"].as_f64().unwrap() - m).abs() <= 1e-12 * m);
     assert!((vec3(&got["center_of_mass"]) - DVec3::new(0.0, 0.0, zc)).length() <= 1e-12);
     let want = DMat3::from_diagonal(DVec3::new(ixx, iyy, izz));
-    assert!(close(mat3(&got["inertia_at_fixed_point"]), want, 1e-12), "{got}");
+    assert!(
+        close(mat3(&got["inertia_at_fixed_point"]), want, 1e-12),
+        "{got}"
+    );
     // Principal moments ascending, with unit, right-handed axes; the body axes are the model's
     // (the parts are already aligned) and z′, the stem, is the intermediate axis.
     let mut sorted = [ixx, iyy, izz];
@@ -97,7 +132,10 @@ fn a_compound_body_has_the_parallel_axis_sum_and_its_principal_axes() {
     assert!((axes.determinant() - 1.0).abs() < 1e-13);
     assert!(close(mat3(&got["body_axes"]), DMat3::IDENTITY, 1e-14));
     let body = vec3(&got["body_moments"]);
-    assert!(body.z > body.min_element() && body.z < body.max_element(), "{body}");
+    assert!(
+        body.z > body.min_element() && body.z < body.max_element(),
+        "{body}"
+    );
 }
 
 #[test]
@@ -114,7 +152,10 @@ fn a_mesh_has_the_exact_mass_properties_of_its_polyhedron() {
     }
     assert!((vec3(&mesh["center_of_mass"]) - vec3(&want["center_of_mass"])).length() <= 1e-12);
     for key in ["inertia_at_fixed_point", "body_axes"] {
-        assert!(close(mat3(&mesh[key]), mat3(&want[key]), 1e-12), "{key}: {mesh} vs {want}");
+        assert!(
+            close(mat3(&mesh[key]), mat3(&want[key]), 1e-12),
+            "{key}: {mesh} vs {want}"
+        );
     }
     // The chapter's sign of a product of inertia: from the centre of mass the two arms lie where
     // (x − xc)(z − zc) < 0, so I_xz = −Σ m (x − xc)(z − zc) > 0.
@@ -122,17 +163,26 @@ fn a_mesh_has_the_exact_mass_properties_of_its_polyhedron() {
 
     // The same solid as ASCII STL gives the same numbers; as binary STL too, to the rounding of
     // its corners to f32 (0.2 is not a binary fraction: 1.5e-8 of the mass).
-    let obj = std::fs::read_to_string(Path::new(L_BRACKET).with_file_name("l-bracket.obj")).unwrap();
+    let obj =
+        std::fs::read_to_string(Path::new(L_BRACKET).with_file_name("l-bracket.obj")).unwrap();
     let triangles = obj_triangles(&obj);
     let dir = scratch("l-stl");
     std::fs::write(dir.join("binary.stl"), binary_stl(&triangles)).unwrap();
     std::fs::write(dir.join("ascii.stl"), ascii_stl(&triangles)).unwrap();
     for (file, tolerance) in [("ascii.stl", 1e-12), ("binary.stl", 1e-7)] {
         let scene = dir.join(format!("{file}.toml"));
-        std::fs::write(&scene, format!("[body]\nmesh = \"{file}\"\ndensity = 2700.0\n{MOTION}")).unwrap();
+        std::fs::write(
+            &scene,
+            format!("[body]\nmesh = \"{file}\"\ndensity = 2700.0\n{MOTION}"),
+        )
+        .unwrap();
         let got = inertia_of(&scene);
         assert!(
-            close(mat3(&got["inertia_at_fixed_point"]), mat3(&want["inertia_at_fixed_point"]), tolerance),
+            close(
+                mat3(&got["inertia_at_fixed_point"]),
+                mat3(&want["inertia_at_fixed_point"]),
+                tolerance
+            ),
             "{file}: {got}"
         );
     }
@@ -144,7 +194,11 @@ fn obj_triangles(obj: &str) -> Vec<[[f64; 3]; 3]> {
     for line in obj.lines() {
         let w: Vec<&str> = line.split_whitespace().collect();
         match w.first() {
-            Some(&"v") => v.push([w[1].parse().unwrap(), w[2].parse().unwrap(), w[3].parse().unwrap()]),
+            Some(&"v") => v.push([
+                w[1].parse().unwrap(),
+                w[2].parse().unwrap(),
+                w[3].parse().unwrap(),
+            ]),
             Some(&"f") => {
                 let i = |k: usize| v[w[k].parse::<usize>().unwrap() - 1];
                 t.push([i(1), i(2), i(3)]);
@@ -188,14 +242,19 @@ fn with_mesh(test: &str, name: &str, mesh: &[u8]) -> (i32, String) {
     let dir = scratch(test);
     std::fs::write(dir.join(name), mesh).unwrap();
     let scene = dir.join("scene.toml");
-    std::fs::write(&scene, format!("[body]\nmesh = \"{name}\"\nmass = 2.0\n{MOTION}")).unwrap();
+    std::fs::write(
+        &scene,
+        format!("[body]\nmesh = \"{name}\"\nmass = 2.0\n{MOTION}"),
+    )
+    .unwrap();
     let (code, _, err) = rotviz(&["inertia", scene.to_str().unwrap()]);
     (code, err)
 }
 
 #[test]
 fn bad_meshes_are_refused_naming_the_file_and_the_first_bad_triangle() {
-    let obj = std::fs::read_to_string(Path::new(L_BRACKET).with_file_name("l-bracket.obj")).unwrap();
+    let obj =
+        std::fs::read_to_string(Path::new(L_BRACKET).with_file_name("l-bracket.obj")).unwrap();
     let good = obj_triangles(&obj);
     let obj_of = |t: &[[[f64; 3]; 3]]| -> Vec<u8> {
         let mut s = String::new();
@@ -218,11 +277,31 @@ fn bad_meshes_are_refused_naming_the_file_and_the_first_bad_triangle() {
     let mut nan = good.clone();
     nan[3][1][0] = f64::NAN;
     let cases: Vec<(&str, Vec<u8>, Vec<&str>)> = vec![
-        ("open.obj", obj_of(&open), vec!["open.obj", "the mesh is open", "no neighbour"]),
-        ("flipped.obj", obj_of(&flipped), vec!["flipped.obj", "triangle 8", "same direction"]),
-        ("inward.stl", binary_stl(&inward), vec!["inward.stl", "volume of -", "wound inward"]),
-        ("nan.stl", ascii_stl(&nan).into_bytes(), vec!["nan.stl", "triangle 4: a coordinate is not finite"]),
-        ("short.stl", b"solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0\n".to_vec(), vec!["line 4: `vertex` needs three numbers"]),
+        (
+            "open.obj",
+            obj_of(&open),
+            vec!["open.obj", "the mesh is open", "no neighbour"],
+        ),
+        (
+            "flipped.obj",
+            obj_of(&flipped),
+            vec!["flipped.obj", "triangle 8", "same direction"],
+        ),
+        (
+            "inward.stl",
+            binary_stl(&inward),
+            vec!["inward.stl", "volume of -", "wound inward"],
+        ),
+        (
+            "nan.stl",
+            ascii_stl(&nan).into_bytes(),
+            vec!["nan.stl", "triangle 4: a coordinate is not finite"],
+        ),
+        (
+            "short.stl",
+            b"solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0\n".to_vec(),
+            vec!["line 4: `vertex` needs three numbers"],
+        ),
         ("shape.ply", obj_of(&good), vec!["STL (.stl", "OBJ (.obj)"]),
         ("missing.obj", Vec::new(), vec!["at least 4 triangles"]),
     ];
@@ -243,9 +322,16 @@ fn bad_meshes_are_refused_naming_the_file_and_the_first_bad_triangle() {
     assert!(err.contains("over the limit of 1000000"), "{err}");
     // Over the file size limit (a sparse file: nothing is written).
     let dir = scratch("bad-huge");
-    std::fs::File::create(dir.join("huge.stl")).unwrap().set_len(65 << 20).unwrap();
+    std::fs::File::create(dir.join("huge.stl"))
+        .unwrap()
+        .set_len(65 << 20)
+        .unwrap();
     let scene = dir.join("scene.toml");
-    std::fs::write(&scene, format!("[body]\nmesh = \"huge.stl\"\nmass = 2.0\n{MOTION}")).unwrap();
+    std::fs::write(
+        &scene,
+        format!("[body]\nmesh = \"huge.stl\"\nmass = 2.0\n{MOTION}"),
+    )
+    .unwrap();
     let (code, _, err) = rotviz(&["inertia", scene.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("larger than 64 MiB"), "{err}");
@@ -253,7 +339,11 @@ fn bad_meshes_are_refused_naming_the_file_and_the_first_bad_triangle() {
     let (code, err) = with_mesh("bad-none", "present.obj", &obj_of(&good));
     assert_eq!(code, 0, "{err}");
     let dir = scratch("bad-absent");
-    std::fs::write(dir.join("scene.toml"), format!("[body]\nmesh = \"absent.obj\"\nmass = 2.0\n{MOTION}")).unwrap();
+    std::fs::write(
+        dir.join("scene.toml"),
+        format!("[body]\nmesh = \"absent.obj\"\nmass = 2.0\n{MOTION}"),
+    )
+    .unwrap();
     let (code, _, err) = rotviz(&["inertia", dir.join("scene.toml").to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("absent.obj: cannot read the mesh"), "{err}");
@@ -288,7 +378,10 @@ fn bad_bodies_and_torques_are_exit_2_at_their_key() {
         // Every one names a line and column of the scene.
         assert!(err.contains("scene.toml:"), "case {i}: {err}");
         assert!(
-            err.split("scene.toml:").nth(1).and_then(|r| r.split(':').next()).is_some_and(|l| l.parse::<usize>().is_ok()),
+            err.split("scene.toml:")
+                .nth(1)
+                .and_then(|r| r.split(':').next())
+                .is_some_and(|l| l.parse::<usize>().is_ok()),
             "case {i}: no line in {err}"
         );
     }
@@ -298,9 +391,15 @@ fn bad_bodies_and_torques_are_exit_2_at_their_key() {
 fn scenes_without_a_folder_read_no_mesh() {
     // The service and presets parse text: a mesh by path is refused, not read from the
     // server's working folder.
-    let text = format!("[body]\nmesh = \"{}\"\nmass = 1.0\n{MOTION}", L_BRACKET.replace(".toml", ".obj"));
+    let text = format!(
+        "[body]\nmesh = \"{}\"\nmass = 1.0\n{MOTION}",
+        L_BRACKET.replace(".toml", ".obj")
+    );
     let err = rotviz::scene::Scene::parse(&text, "request", "request").unwrap_err();
-    assert!(err.to_string().contains("reads no files of its own"), "{err}");
+    assert!(
+        err.to_string().contains("reads no files of its own"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -317,8 +416,18 @@ fn a_rigid_body_on_a_pivot_keeps_its_energy_frame_by_frame() {
     assert_eq!(rows.len(), 361);
     let (e0, lz0) = (rows[0][10], rows[0][9]);
     for r in &rows {
-        assert!((r[10] - e0).abs() <= 1e-10 * e0.abs(), "t = {}: E {} vs {e0}", r[0], r[10]);
-        assert!((r[9] - lz0).abs() <= 1e-10 * lz0.abs(), "t = {}: Lz {} vs {lz0}", r[0], r[9]);
+        assert!(
+            (r[10] - e0).abs() <= 1e-10 * e0.abs(),
+            "t = {}: E {} vs {e0}",
+            r[0],
+            r[10]
+        );
+        assert!(
+            (r[9] - lz0).abs() <= 1e-10 * lz0.abs(),
+            "t = {}: Lz {} vs {lz0}",
+            r[0],
+            r[9]
+        );
     }
     // And it precesses: φ, the axle's azimuth, turns by more than a radian over the run.
     let turned = (rows[360][1] - rows[0][1]).abs();

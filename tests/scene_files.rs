@@ -293,7 +293,9 @@ fn motion_types_need_their_keys() {
     ));
     assert!(e.contains("does not apply to euler_sweep"), "{e}");
     // Spins side by side take their own ω, not steps.
-    let e = error(&format!("{GOOD}[[figure.views]]\nsteps = [[\"x\", 90.0]]\n"));
+    let e = error(&format!(
+        "{GOOD}[[figure.views]]\nsteps = [[\"x\", 90.0]]\n"
+    ));
     assert!(e.contains("for torque_free give `omega`"), "{e}");
     let two = parse(&format!(
         "{turns}steps = [[\"x\", 90.0]]\n[figure]\nviews_per_row = 1\n[[figure.views]]\ncaption = \"a\"\n[[figure.views]]\nsteps = [[\"y\", 90.0]]\n"

@@ -44,7 +44,9 @@ fn the_free_asymmetric_body_keeps_energy_and_momentum_over_100_periods() {
     let moments = DVec3::new(1.0, 2.0, 3.0);
     let initial = EulerAngles::new(0.2, 0.7, 0.1).matrix();
     let omega = DVec3::new(0.9, 0.3, 1.5);
-    let period = TorqueFree::new(moments, initial, omega).omega_period().unwrap();
+    let period = TorqueFree::new(moments, initial, omega)
+        .omega_period()
+        .unwrap();
     let duration = 100.0 * period;
     let body = RigidBody::new(
         moments,
@@ -60,7 +62,13 @@ fn the_free_asymmetric_body_keeps_energy_and_momentum_over_100_periods() {
         let l = a.transpose() * (moments * w);
         vec![0.5 * w.dot(moments * w), l.x, l.y, l.z, l.length()]
     });
-    report("free body", &body, duration, &worst, &["T", "Lx", "Ly", "Lz", "|L|"]);
+    report(
+        "free body",
+        &body,
+        duration,
+        &worst,
+        &["T", "Lx", "Ly", "Lz", "|L|"],
+    );
     assert!(worst.iter().all(|w| *w < 1e-10), "{worst:?}");
 }
 

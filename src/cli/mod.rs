@@ -13,12 +13,12 @@ macro_rules! note {
 pub mod assemble;
 pub mod convert;
 pub mod diff;
+pub mod inertia;
 pub mod plot;
 pub mod render;
 #[cfg(feature = "serve")]
 pub mod serve;
 pub mod simulate;
-pub mod inertia;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -28,12 +28,12 @@ use crate::{Scene, preset, presets};
 pub use assemble::AssembleArgs;
 pub use convert::ConvertArgs;
 pub use diff::DiffArgs;
+pub use inertia::InertiaArgs;
 pub use plot::PlotArgs;
 pub use render::RenderArgs;
 #[cfg(feature = "serve")]
 pub use serve::ServeArgs;
 pub use simulate::SimulateArgs;
-pub use inertia::InertiaArgs;
 
 /// Where a subcommand's scene comes from: a file, or one of the built-in scenes.
 #[derive(Debug, Clone, clap::Args)]

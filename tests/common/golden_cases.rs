@@ -58,7 +58,11 @@ pub fn cases() -> Vec<Case> {
         c("gyroscope", Preset("gyroscope"), 5.1),
         c("satellite-spin-up", Preset("satellite-spin-up"), 3.0),
         c("kovalevskaya-top", Preset("kovalevskaya-top"), 4.3),
-        c("mesh-l-bracket", File("examples/l-bracket/l-bracket.toml"), 2.5),
+        c(
+            "mesh-l-bracket",
+            File("examples/l-bracket/l-bracket.toml"),
+            2.5,
+        ),
         c(
             "panels-below",
             Toml(
@@ -190,7 +194,9 @@ pub fn scene_of(case: &Case) -> Scene {
             case.name,
         ),
         Source::Toml(text) => Scene::parse(text, case.name, case.name),
-        Source::File(path) => Scene::from_path(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)),
+        Source::File(path) => {
+            Scene::from_path(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        }
     };
     let mut scene = scene.unwrap_or_else(|e| panic!("{}: {e}", case.name));
     scene.output.size = SIZE;

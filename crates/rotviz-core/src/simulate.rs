@@ -221,9 +221,21 @@ pub fn inertia_text(scene: &Scene) -> String {
     let _ = writeln!(out, "mass                  {:.6e}", i.mass);
     let _ = writeln!(out, "centre of mass        {}", v(i.center_of_mass));
     let _ = writeln!(out, "fixed point           {}", v(i.fixed_point));
-    let _ = writeln!(out, "inertia tensor there  {}", v(i.inertia_at_fixed_point.row(0)));
-    let _ = writeln!(out, "  (I_xy = −Σ m x y)   {}", v(i.inertia_at_fixed_point.row(1)));
-    let _ = writeln!(out, "                      {}", v(i.inertia_at_fixed_point.row(2)));
+    let _ = writeln!(
+        out,
+        "inertia tensor there  {}",
+        v(i.inertia_at_fixed_point.row(0))
+    );
+    let _ = writeln!(
+        out,
+        "  (I_xy = −Σ m x y)   {}",
+        v(i.inertia_at_fixed_point.row(1))
+    );
+    let _ = writeln!(
+        out,
+        "                      {}",
+        v(i.inertia_at_fixed_point.row(2))
+    );
     for (k, name) in ["I1", "I2", "I3"].iter().enumerate() {
         let _ = writeln!(
             out,

@@ -248,7 +248,10 @@ fn facets(
     }
     front.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     for (_, i) in front {
-        let diffuse = mesh.normals[i].normalize_or_zero().dot(frame.light).max(0.0);
+        let diffuse = mesh.normals[i]
+            .normalize_or_zero()
+            .dot(frame.light)
+            .max(0.0);
         let shade = 0.5 + 0.5 * diffuse;
         let [r, g, b, a] = mesh.color.linear();
         let (fill, alpha) = over_background([r * shade, g * shade, b * shade, a], frame.background);

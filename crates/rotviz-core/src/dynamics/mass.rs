@@ -27,12 +27,21 @@ fn unit_primitive(volume: f64, moments_per_mass: DVec3) -> (f64, DMat3) {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Primitive {
     /// Half-extents (a, b, c): edges 2a, 2b, 2c.
-    Box { half_extents: DVec3 },
+    Box {
+        half_extents: DVec3,
+    },
     /// A solid circular cylinder about its own z, from −half_length to +half_length.
-    Cylinder { radius: f64, half_length: f64 },
-    Sphere { radius: f64 },
+    Cylinder {
+        radius: f64,
+        half_length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
     /// Semi-axes (a, b, c) along its own x, y, z.
-    Ellipsoid { semi_axes: DVec3 },
+    Ellipsoid {
+        semi_axes: DVec3,
+    },
 }
 
 impl Primitive {
@@ -52,10 +61,7 @@ impl Primitive {
                 half_length: h,
             } => {
                 let side = r * r / 4.0 + h * h / 3.0;
-                unit_primitive(
-                    2.0 * PI * r * r * h,
-                    DVec3::new(side, side, r * r / 2.0),
-                )
+                unit_primitive(2.0 * PI * r * r * h, DVec3::new(side, side, r * r / 2.0))
             }
             Primitive::Sphere { radius: r } => {
                 unit_primitive(4.0 / 3.0 * PI * r.powi(3), DVec3::splat(0.4 * r * r))
@@ -302,7 +308,10 @@ mod tests {
     use crate::rotation::EulerAngles;
 
     fn close(a: DMat3, b: DMat3, tol: f64) -> bool {
-        let scale = b.to_cols_array().iter().fold(1e-300f64, |m, x| m.max(x.abs()));
+        let scale = b
+            .to_cols_array()
+            .iter()
+            .fold(1e-300f64, |m, x| m.max(x.abs()));
         (a - b)
             .to_cols_array()
             .iter()
@@ -339,10 +348,14 @@ mod tests {
         let (p, volume) = MassProperties::of_polyhedron(&box_triangles(lo, hi), density);
         let h = (hi - lo) / 2.0;
         assert!((volume - 8.0 * h.x * h.y * h.z).abs() < 1e-14 * volume);
-        let want = Primitive::Box { half_extents: h }.placed(p.mass, DMat3::IDENTITY, (lo + hi) / 2.0);
+        let want =
+            Primitive::Box { half_extents: h }.placed(p.mass, DMat3::IDENTITY, (lo + hi) / 2.0);
         assert!((p.mass - density * volume).abs() < 1e-14 * p.mass);
         assert!((p.center_of_mass - want.center_of_mass).length() < 1e-14 * 3.0);
-        assert!(close(p.inertia_cm, want.inertia_cm, 1e-13), "{p:?} vs {want:?}");
+        assert!(
+            close(p.inertia_cm, want.inertia_cm, 1e-13),
+            "{p:?} vs {want:?}"
+        );
         // Inward winding gives a negative volume.
         let flipped: Vec<_> = box_triangles(lo, hi)
             .into_iter()
@@ -394,7 +407,12 @@ mod tests {
         let frame = BodyFrame::of_tensor(p.inertia_cm);
         let (ascending, rows) = frame.ascending();
         let want = crate::dynamics::box_moments(2.0, h);
-        assert!((ascending - DVec3::new(want.x, want.y, want.z)).abs().max_element() < 1e-14);
+        assert!(
+            (ascending - DVec3::new(want.x, want.y, want.z))
+                .abs()
+                .max_element()
+                < 1e-14
+        );
         // The smallest moment's axis is the box's long side, turned.
         assert!((rows[0].dot(r * DVec3::X)).abs() > 1.0 - 1e-13);
         assert!((frame.axes.determinant() - 1.0).abs() < 1e-14);
@@ -429,11 +447,22 @@ mod tests {
         let turn = crate::rotation::EulerAngles::new(0.0, 0.0, 30f64.to_radians()).matrix();
         let top = turn * DMat3::from_diagonal(DVec3::new(2.0, 2.0, 1.0)) * turn.transpose();
         let frame = BodyFrame::of_tensor(top);
-        assert!(close(frame.axes, DMat3::IDENTITY, 1e-14), "{:?}", frame.axes);
+        assert!(
+            close(frame.axes, DMat3::IDENTITY, 1e-14),
+            "{:?}",
+            frame.axes
+        );
         assert_eq!(frame.moments.x, frame.moments.y);
-        assert!((frame.moments - DVec3::new(2.0, 2.0, 1.0)).abs().max_element() < 1e-14);
+        assert!(
+            (frame.moments - DVec3::new(2.0, 2.0, 1.0))
+                .abs()
+                .max_element()
+                < 1e-14
+        );
         // Tilted, the distinct axis follows the tilt and the frame stays right-handed.
-        let tilt = crate::rotation::EulerAngles::new(0.3, 0.5, 0.0).matrix().transpose();
+        let tilt = crate::rotation::EulerAngles::new(0.3, 0.5, 0.0)
+            .matrix()
+            .transpose();
         let top = tilt * DMat3::from_diagonal(DVec3::new(2.0, 2.0, 1.0)) * tilt.transpose();
         let frame = BodyFrame::of_tensor(top);
         assert!((frame.axes.row(2).dot(tilt * DVec3::Z) - 1.0).abs() < 1e-13);

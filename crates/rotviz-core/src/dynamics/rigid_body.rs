@@ -113,9 +113,21 @@ const SQRT15: f64 = 3.872_983_346_207_417;
 const GAUSS_C: [f64; 3] = [0.5 - SQRT15 / 10.0, 0.5, 0.5 + SQRT15 / 10.0];
 const GAUSS_B: [f64; 3] = [5.0 / 18.0, 4.0 / 9.0, 5.0 / 18.0];
 const GAUSS_A: [[f64; 3]; 3] = [
-    [5.0 / 36.0, 2.0 / 9.0 - SQRT15 / 15.0, 5.0 / 36.0 - SQRT15 / 30.0],
-    [5.0 / 36.0 + SQRT15 / 24.0, 2.0 / 9.0, 5.0 / 36.0 - SQRT15 / 24.0],
-    [5.0 / 36.0 + SQRT15 / 30.0, 2.0 / 9.0 + SQRT15 / 15.0, 5.0 / 36.0],
+    [
+        5.0 / 36.0,
+        2.0 / 9.0 - SQRT15 / 15.0,
+        5.0 / 36.0 - SQRT15 / 30.0,
+    ],
+    [
+        5.0 / 36.0 + SQRT15 / 24.0,
+        2.0 / 9.0,
+        5.0 / 36.0 - SQRT15 / 24.0,
+    ],
+    [
+        5.0 / 36.0 + SQRT15 / 30.0,
+        2.0 / 9.0 + SQRT15 / 15.0,
+        5.0 / 36.0,
+    ],
 ];
 
 impl RigidBody {
@@ -169,7 +181,9 @@ impl RigidBody {
                 });
             }
             let full = body.gauss(y, step);
-            let half = body.gauss(y, 0.5 * step).and_then(|m| body.gauss(m, 0.5 * step));
+            let half = body
+                .gauss(y, 0.5 * step)
+                .and_then(|m| body.gauss(m, 0.5 * step));
             let (Some(full), Some(half)) = (full, half) else {
                 h *= 0.25;
                 if !(h > 1e-12 * duration.max(1.0) / omega_scale) {
@@ -230,8 +244,13 @@ impl RigidBody {
         impulses: &[Impulse],
         duration: f64,
     ) -> u64 {
-        let steps = (duration.max(0.0) * Self::rate(moments, torques, omega0, impulses) / 0.1).ceil();
-        if steps.is_finite() { steps as u64 } else { u64::MAX }
+        let steps =
+            (duration.max(0.0) * Self::rate(moments, torques, omega0, impulses) / 0.1).ceil();
+        if steps.is_finite() {
+            steps as u64
+        } else {
+            u64::MAX
+        }
     }
 
     pub fn moments(&self) -> DVec3 {
@@ -305,7 +324,9 @@ impl RigidBody {
             let mut change = 0.0f64;
             for (i, zi) in z.iter_mut().enumerate() {
                 let new = Y(std::array::from_fn(|n| {
-                    h * (GAUSS_A[i][0] * k[0].0[n] + GAUSS_A[i][1] * k[1].0[n] + GAUSS_A[i][2] * k[2].0[n])
+                    h * (GAUSS_A[i][0] * k[0].0[n]
+                        + GAUSS_A[i][1] * k[1].0[n]
+                        + GAUSS_A[i][2] * k[2].0[n])
                 }));
                 for n in 0..7 {
                     change = change.max((new.0[n] - zi.0[n]).abs());
@@ -450,8 +471,16 @@ mod tests {
             center_of_mass: DVec3::Z * 0.5,
             ..Torques::default()
         };
-        let body = RigidBody::new(params.moments, torques, initial, omega0, &[], 3.0, 10_000_000)
-            .unwrap();
+        let body = RigidBody::new(
+            params.moments,
+            torques,
+            initial,
+            omega0,
+            &[],
+            3.0,
+            10_000_000,
+        )
+        .unwrap();
         let (mut da, mut dw) = (0.0f64, 0.0f64);
         for k in 0..=60 {
             let t = 3.0 * k as f64 / 60.0;
@@ -501,9 +530,16 @@ mod tests {
             angular_impulse: DVec3::Z * 1.5,
             in_space: true,
         };
-        let body =
-            RigidBody::new(moments, torques, DMat3::IDENTITY, DVec3::ZERO, &[kick], 4.0, 1_000_000)
-                .unwrap();
+        let body = RigidBody::new(
+            moments,
+            torques,
+            DMat3::IDENTITY,
+            DVec3::ZERO,
+            &[kick],
+            4.0,
+            1_000_000,
+        )
+        .unwrap();
         let (w, a) = body.omega_orientation(1.5);
         assert!((w.z - 0.6 * 1.5 / 3.0).abs() < 1e-13, "{w}");
         let angle = 0.6 * 1.5 * 1.5 / 6.0;

@@ -178,7 +178,9 @@ impl Reader<'_> {
         whole: usize,
     ) -> Result<f64, SceneError> {
         match (mass, density) {
-            (Some(_), Some(d)) => Err(self.spanned(d, format!("give {what} `mass` or `density`, not both"))),
+            (Some(_), Some(d)) => {
+                Err(self.spanned(d, format!("give {what} `mass` or `density`, not both")))
+            }
             (Some(m), None) => self.positive("mass", m),
             (None, Some(d)) => {
                 let m = self.positive("density", d)? * volume;
@@ -187,20 +189,19 @@ impl Reader<'_> {
                 }
                 Ok(m)
             }
-            (None, None) => Err((self.at)(whole, format!("{what} needs `mass` or `density`"))),
+            (None, None) => Err((self.at)(
+                whole,
+                format!("{what} needs `mass` or `density`"),
+            )),
         }
     }
 
     /// Reads the body table, which starts at byte `whole` (for errors about all of it).
     pub(super) fn read(&self, b: &RawBody, whole: usize) -> Result<BodyModel, SceneError> {
-        let given = [
-            b.half_extents.is_some(),
-            b.part.is_some(),
-            b.mesh.is_some(),
-        ]
-        .iter()
-        .filter(|x| **x)
-        .count();
+        let given = [b.half_extents.is_some(), b.part.is_some(), b.mesh.is_some()]
+            .iter()
+            .filter(|x| **x)
+            .count();
         if given != 1 {
             return Err((self.at)(
                 whole,
@@ -209,7 +210,10 @@ impl Reader<'_> {
             ));
         }
         if let (Some(_), Some(t)) = (&b.inertia, &b.inertia_tensor) {
-            return Err(self.spanned(t, "give `inertia` (principal moments) or `inertia_tensor`, not both"));
+            return Err(self.spanned(
+                t,
+                "give `inertia` (principal moments) or `inertia_tensor`, not both",
+            ));
         }
         let given_tensor = b
             .inertia_tensor
@@ -219,22 +223,32 @@ impl Reader<'_> {
         let (shape, props, half_extents) = if let Some(h) = &b.half_extents {
             let h = self.lengths("half_extents", h)?;
             if let Some(d) = &b.density {
-                return Err(self.spanned(d, "a box body takes `mass` (its density would be mass / 8abc)"));
+                return Err(self.spanned(
+                    d,
+                    "a box body takes `mass` (its density would be mass / 8abc)",
+                ));
             }
             let mass = match &b.mass {
                 Some(m) => self.positive("mass", m)?,
                 None => return Err((self.at)(whole, "the box body needs `mass`".into())),
             };
-            let props = Primitive::Box { half_extents: h }.placed(mass, DMat3::IDENTITY, DVec3::ZERO);
+            let props =
+                Primitive::Box { half_extents: h }.placed(mass, DMat3::IDENTITY, DVec3::ZERO);
             (ModelShape::Box, props, h)
         } else {
             if let Some(i) = &b.inertia {
                 return Err(self.spanned(i, "`inertia` gives the principal moments of a box; for parts or a mesh give `inertia_tensor` (about the fixed point) or none, to have it computed"));
             }
             if let Some(parts) = &b.part {
-                for (key, present) in [("mass", b.mass.as_ref().map(|m| m.span().start)), ("density", b.density.as_ref().map(|d| d.span().start))] {
+                for (key, present) in [
+                    ("mass", b.mass.as_ref().map(|m| m.span().start)),
+                    ("density", b.density.as_ref().map(|d| d.span().start)),
+                ] {
                     if let Some(at) = present {
-                        return Err((self.at)(at, format!("a body of parts takes `{key}` in each `[[body.part]]`")));
+                        return Err((self.at)(
+                            at,
+                            format!("a body of parts takes `{key}` in each `[[body.part]]`"),
+                        ));
                     }
                 }
                 self.parts(parts)?
@@ -294,7 +308,13 @@ impl Reader<'_> {
         );
         let moments = BodyFrame::of_tensor(tensor).moments;
         check_moments(moments).map_err(|e| {
-            self.spanned(t, format!("`inertia_tensor` has principal moments {:?}: {e}", moments.to_array()))
+            self.spanned(
+                t,
+                format!(
+                    "`inertia_tensor` has principal moments {:?}: {e}",
+                    moments.to_array()
+                ),
+            )
         })?;
         Ok(tensor)
     }
@@ -305,7 +325,10 @@ impl Reader<'_> {
     ) -> Result<(ModelShape, MassProperties, DVec3), SceneError> {
         let list = parts.get_ref();
         if list.is_empty() || list.len() > MAX_PARTS {
-            return Err(self.spanned(parts, format!("a body has 1 to {MAX_PARTS} parts, got {}", list.len())));
+            return Err(self.spanned(
+                parts,
+                format!("a body has 1 to {MAX_PARTS} parts, got {}", list.len()),
+            ));
         }
         let mut placed = Vec::with_capacity(list.len());
         let mut props: Option<MassProperties> = None;
@@ -316,19 +339,26 @@ impl Reader<'_> {
             let kind = p.shape.get_ref().as_str();
             let no = |key: &str, present: Option<usize>| -> Result<(), SceneError> {
                 match present {
-                    Some(at) => Err((self.at)(at, format!("`{key}` does not apply to a {kind} part"))),
+                    Some(at) => Err((self.at)(
+                        at,
+                        format!("`{key}` does not apply to a {kind} part"),
+                    )),
                     None => Ok(()),
                 }
             };
             let at3 = |v: &Option<S<F3>>| v.as_ref().map(|v| v.span().start);
             let at1 = |v: &Option<S<f64>>| v.as_ref().map(|v| v.span().start);
-            let need = |key: &str| (self.at)(raw.span().start, format!("a {kind} part needs `{key}`"));
+            let need =
+                |key: &str| (self.at)(raw.span().start, format!("a {kind} part needs `{key}`"));
             let primitive = match kind {
                 "box" => {
                     no("radius", at1(&p.radius))?;
                     no("half_length", at1(&p.half_length))?;
                     no("semi_axes", at3(&p.semi_axes))?;
-                    let h = p.half_extents.as_ref().ok_or_else(|| need("half_extents"))?;
+                    let h = p
+                        .half_extents
+                        .as_ref()
+                        .ok_or_else(|| need("half_extents"))?;
                     Primitive::Box {
                         half_extents: self.lengths("half_extents", h)?,
                     }
@@ -374,7 +404,10 @@ impl Reader<'_> {
                 Some(v) => {
                     let x = self.finite3("position", v)?;
                     if x.abs().max_element() > MAX_LENGTH {
-                        return Err(self.spanned(v, format!("`position` must be within {MAX_LENGTH:e} of the origin")));
+                        return Err(self.spanned(
+                            v,
+                            format!("`position` must be within {MAX_LENGTH:e} of the origin"),
+                        ));
                     }
                     x
                 }
@@ -384,7 +417,10 @@ impl Reader<'_> {
             // A(φ, θ, ψ), so its own axes in model axes are the rows of A.
             let rotation = match &p.euler_deg {
                 Some(e) => {
-                    let [phi, theta, psi] = self.finite3("euler_deg", e)?.to_array().map(f64::to_radians);
+                    let [phi, theta, psi] = self
+                        .finite3("euler_deg", e)?
+                        .to_array()
+                        .map(f64::to_radians);
                     EulerAngles::new(phi, theta, psi).matrix().transpose()
                 }
                 None => DMat3::IDENTITY,
@@ -437,7 +473,12 @@ impl Reader<'_> {
             |(lo, hi), p| (lo.min(*p), hi.max(*p)),
         );
         if (hi - lo).max_element() > 2.0 * MAX_LENGTH || (hi - lo).min_element() < MIN_LENGTH {
-            return Err(self.spanned(path, format!("the mesh's size must be between {MIN_LENGTH:e} and {MAX_LENGTH:e} on each axis")));
+            return Err(self.spanned(
+                path,
+                format!(
+                    "the mesh's size must be between {MIN_LENGTH:e} and {MAX_LENGTH:e} on each axis"
+                ),
+            ));
         }
         Ok((ModelShape::Mesh(triangles), props, (hi - lo) / 2.0))
     }
@@ -447,7 +488,10 @@ impl Reader<'_> {
 fn bounding_half_extents(primitive: &Primitive, rotation: DMat3) -> DVec3 {
     let own = match *primitive {
         Primitive::Box { half_extents } => half_extents,
-        Primitive::Cylinder { radius, half_length } => DVec3::new(radius, radius, half_length),
+        Primitive::Cylinder {
+            radius,
+            half_length,
+        } => DVec3::new(radius, radius, half_length),
         Primitive::Sphere { radius } => DVec3::splat(radius),
         Primitive::Ellipsoid { semi_axes } => semi_axes,
     };
@@ -509,9 +553,9 @@ impl BodyModel {
                     })
                     .collect(),
             ),
-            ModelShape::Mesh(triangles) => {
-                Shape::Mesh(Arc::new(triangles.into_iter().map(|t| t.map(to_body)).collect()))
-            }
+            ModelShape::Mesh(triangles) => Shape::Mesh(Arc::new(
+                triangles.into_iter().map(|t| t.map(to_body)).collect(),
+            )),
         };
         let com_body = to_body(self.props.center_of_mass);
         Ok((shape, inertia, com_body))

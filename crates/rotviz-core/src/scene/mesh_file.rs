@@ -114,12 +114,8 @@ fn too_many(count: usize) -> String {
 /// Wavefront OBJ: `v x y z` and `f i j k …` (1-based or negative indices, `i/t/n` forms);
 /// polygons are split into triangles as fans.
 pub fn parse_obj(bytes: &[u8]) -> Result<Vec<[DVec3; 3]>, String> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        format!(
-            "an OBJ file is text; byte {} is not UTF-8",
-            e.valid_up_to()
-        )
-    })?;
+    let text = std::str::from_utf8(bytes)
+        .map_err(|e| format!("an OBJ file is text; byte {} is not UTF-8", e.valid_up_to()))?;
     let mut vertices: Vec<DVec3> = Vec::new();
     let mut triangles = Vec::new();
     for (number, line) in text.lines().enumerate() {
@@ -156,7 +152,9 @@ pub fn parse_obj(bytes: &[u8]) -> Result<Vec<[DVec3; 3]>, String> {
                     })
                     .collect::<Result<_, _>>()?;
                 if corners.len() < 3 {
-                    return Err(format!("line {line_no}: a face needs at least three vertices"));
+                    return Err(format!(
+                        "line {line_no}: a face needs at least three vertices"
+                    ));
                 }
                 for k in 1..corners.len() - 1 {
                     triangles.push([corners[0], corners[k], corners[k + 1]]);
@@ -259,7 +257,10 @@ fn point_text(p: DVec3) -> String {
 }
 
 fn corners_text(t: &[DVec3; 3]) -> String {
-    t.iter().map(|p| point_text(*p)).collect::<Vec<_>>().join(", ")
+    t.iter()
+        .map(|p| point_text(*p))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[cfg(test)]
@@ -297,7 +298,10 @@ mod tests {
                     .iter()
                     .map(|p| format!("vertex {} {} {}\n", p.x, p.y, p.z))
                     .collect();
-                format!("facet normal 0 0 0\nouter loop\n{}endloop\nendfacet\n", v.concat())
+                format!(
+                    "facet normal 0 0 0\nouter loop\n{}endloop\nendfacet\n",
+                    v.concat()
+                )
             }))
             .chain(std::iter::once("endsolid t\n".to_string()))
             .collect();
@@ -314,18 +318,27 @@ mod tests {
         let mut flipped = good.clone();
         flipped[2] = [good[2][0], good[2][2], good[2][1]];
         let err = check_solid(&flipped).unwrap_err();
-        assert!(err.contains("triangle 3") && err.contains("same direction"), "{err}");
+        assert!(
+            err.contains("triangle 3") && err.contains("same direction"),
+            "{err}"
+        );
         let inward: Vec<_> = good.iter().map(|t| [t[0], t[2], t[1]]).collect();
         let err = check_solid(&inward).unwrap_err();
         assert!(err.contains("volume of -0.1666"), "{err}");
         let mut nan = good.clone();
         nan[1][2].y = f64::NAN;
-        assert_eq!(check_solid(&nan).unwrap_err(), "triangle 2: a coordinate is not finite");
+        assert_eq!(
+            check_solid(&nan).unwrap_err(),
+            "triangle 2: a coordinate is not finite"
+        );
         // A hole: one face replaced by a smaller one.
         let mut holed = good.clone();
         holed[3] = [good[3][0], good[3][1], (good[3][1] + good[3][2]) * 0.5];
         let err = check_solid(&holed).unwrap_err();
-        assert!(err.contains("open") && err.contains("no neighbour"), "{err}");
+        assert!(
+            err.contains("open") && err.contains("no neighbour"),
+            "{err}"
+        );
         let err = parse_obj(b"v 0 0 0\nf 1 2 3\n").unwrap_err();
         assert!(err.starts_with("line 2: vertex 2 does not exist"), "{err}");
     }

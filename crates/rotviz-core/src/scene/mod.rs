@@ -21,11 +21,11 @@ use crate::dynamics::{
 };
 use crate::rotation::{EulerAngles, EulerRates, body_omega};
 
+pub use body::{Inertia, MAX_PARTS, Part, Shape};
 pub use figure_spec::{
     Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, MovingPoint,
     PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
 };
-pub use body::{Inertia, MAX_PARTS, Part, Shape};
 pub use presets::{Preset, preset, presets};
 pub use style::{Color, Typeface};
 
@@ -199,11 +199,14 @@ impl Body {
                 .map(|p| {
                     let own = match p.primitive {
                         crate::dynamics::Primitive::Box { half_extents } => half_extents.length(),
-                        crate::dynamics::Primitive::Cylinder { radius, half_length } => {
-                            radius.hypot(half_length)
-                        }
+                        crate::dynamics::Primitive::Cylinder {
+                            radius,
+                            half_length,
+                        } => radius.hypot(half_length),
                         crate::dynamics::Primitive::Sphere { radius } => radius,
-                        crate::dynamics::Primitive::Ellipsoid { semi_axes } => semi_axes.max_element(),
+                        crate::dynamics::Primitive::Ellipsoid { semi_axes } => {
+                            semi_axes.max_element()
+                        }
                     };
                     p.position.length() + own
                 })
@@ -418,11 +421,20 @@ impl Scene {
                 });
             }
         }
-        if let (Some(torques), MotionSpec::RigidBody { omega, impulses, .. }) =
-            (self.torques(), &self.motion)
+        if let (
+            Some(torques),
+            MotionSpec::RigidBody {
+                omega, impulses, ..
+            },
+        ) = (self.torques(), &self.motion)
         {
-            let steps =
-                RigidBody::least_steps(self.body.moments, &torques, *omega, impulses, self.duration);
+            let steps = RigidBody::least_steps(
+                self.body.moments,
+                &torques,
+                *omega,
+                impulses,
+                self.duration,
+            );
             if steps > l.max_steps && !(torques.is_zero() && impulses.is_empty()) {
                 return Err(OverBudget {
                     key: "max_steps",
@@ -622,8 +634,16 @@ impl Scene {
             return None;
         };
         Some(Torques {
-            body: if *torque_in_space { DVec3::ZERO } else { *torque },
-            space: if *torque_in_space { *torque } else { DVec3::ZERO },
+            body: if *torque_in_space {
+                DVec3::ZERO
+            } else {
+                *torque
+            },
+            space: if *torque_in_space {
+                *torque
+            } else {
+                DVec3::ZERO
+            },
             gravity: if pivot.is_some() { *gravity } else { 0.0 },
             mass: self.body.mass,
             center_of_mass: self.body.center_of_mass,

@@ -7,7 +7,7 @@ use toml::Spanned;
 use super::array::Array;
 use super::figure_spec::{FigureSpec, RawFigure};
 use super::{
-    Body, Limits, MAX_IMAGE_SIDE, MAX_LENGTH, MotionSpec, Shape, Output, Scene, SceneError,
+    Body, Limits, MAX_IMAGE_SIDE, MAX_LENGTH, MotionSpec, Output, Scene, SceneError, Shape,
     initial_omega, is_folder_name, resolve_moments,
 };
 use crate::dynamics::Easing;
@@ -164,9 +164,15 @@ fn indented_lines(source: &str) -> impl Iterator<Item = (usize, &str)> {
 /// Where the `[NAME]` table (or the first `[NAME.…]` or `[[NAME.…]]` one) starts, 0 if
 /// nowhere.
 fn table_start(source: &str, name: &str) -> usize {
-    let (plain, sub, array) = (format!("[{name}]"), format!("[{name}."), format!("[[{name}."));
+    let (plain, sub, array) = (
+        format!("[{name}]"),
+        format!("[{name}."),
+        format!("[[{name}."),
+    );
     indented_lines(source)
-        .find(|(_, line)| line.starts_with(&plain) || line.starts_with(&sub) || line.starts_with(&array))
+        .find(|(_, line)| {
+            line.starts_with(&plain) || line.starts_with(&sub) || line.starts_with(&array)
+        })
         .map_or(0, |(offset, _)| offset)
 }
 
@@ -467,7 +473,13 @@ pub(super) fn parse(
             initial,
             omega: initial_omega(initial, omega, rates),
         },
-        "rigid_body" => rigid_body(&cx, m, initial, initial_omega(initial, omega, rates), duration)?,
+        "rigid_body" => rigid_body(
+            &cx,
+            m,
+            initial,
+            initial_omega(initial, omega, rates),
+            duration,
+        )?,
         "heavy_top" => {
             let gravity = gravity_of(&cx, &m.gravity)?;
             let com_distance = match &m.com_distance {
@@ -568,13 +580,23 @@ pub(super) fn parse(
     };
     let given_moments = model.given_moments;
     let (shape, inertia, center_of_mass) = model.about(fixed_point).map_err(|(at, m)| {
-        let at = if at == 0 { table_start(source, "body") } else { at };
+        let at = if at == 0 {
+            table_start(source, "body")
+        } else {
+            at
+        };
         cx.at(at, m)
     })?;
     let (shape, moments) = match shape {
         // The box keeps its own axes and its moments in closed form (as before parts).
-        Shape::Box => (Shape::Box, resolve_moments(mass, half_extents, given_moments, None)),
-        _ if com.is_some() => (Shape::Box, resolve_moments(mass, half_extents, given_moments, com)),
+        Shape::Box => (
+            Shape::Box,
+            resolve_moments(mass, half_extents, given_moments, None),
+        ),
+        _ if com.is_some() => (
+            Shape::Box,
+            resolve_moments(mass, half_extents, given_moments, com),
+        ),
         other => (other, inertia.frame.moments),
     };
 
@@ -733,7 +755,10 @@ fn rigid_body(
         .unwrap_or(DVec3::ZERO);
     if m.torque_frame.is_some() && m.torque.is_none() {
         let at = m.torque_frame.as_ref().map_or(0, |s| s.span().start);
-        return Err(cx.at(at, "`torque_frame` says which axes `torque` is in; give `torque` too"));
+        return Err(cx.at(
+            at,
+            "`torque_frame` says which axes `torque` is in; give `torque` too",
+        ));
     }
     let torque_in_space = in_space(cx, "torque_frame", &m.torque_frame)?;
     let pivot = m
@@ -742,7 +767,10 @@ fn rigid_body(
         .map(|p| {
             let v = finite3("pivot", p)?;
             if v.abs().max_element() > MAX_LENGTH {
-                return Err(cx.spanned(p, format!("`pivot` must be within {MAX_LENGTH:e} of the origin")));
+                return Err(cx.spanned(
+                    p,
+                    format!("`pivot` must be within {MAX_LENGTH:e} of the origin"),
+                ));
             }
             Ok(v)
         })

@@ -221,7 +221,12 @@ fn mesh_piece(triangles: &[[DVec3; 3]]) -> Piece {
 impl Figure {
     /// The body's pieces in space, farthest from the eye first (the vector backend paints in
     /// that order), and their edges: feature edges and the outlines of curved parts.
-    pub(super) fn solid(&self, to_space: DMat3, color: Color, edges: bool) -> (Vec<Mesh>, Vec<Line>) {
+    pub(super) fn solid(
+        &self,
+        to_space: DMat3,
+        color: Color,
+        edges: bool,
+    ) -> (Vec<Mesh>, Vec<Line>) {
         let eye = self.camera.eye.as_dvec3();
         let mut order: Vec<(f64, usize)> = self
             .pieces
@@ -283,7 +288,12 @@ fn outlines(part: &Part, d: DVec3) -> Vec<Vec<DVec3>> {
             let n = n.normalize() * radius;
             [n, -n]
                 .iter()
-                .map(|s| vec![place(*s - DVec3::Z * half_length), place(*s + DVec3::Z * half_length)])
+                .map(|s| {
+                    vec![
+                        place(*s - DVec3::Z * half_length),
+                        place(*s + DVec3::Z * half_length),
+                    ]
+                })
                 .collect()
         }
         Primitive::Sphere { radius } => vec![ellipse_outline(DVec3::splat(radius), d, &place)],

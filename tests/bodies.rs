@@ -146,10 +146,11 @@ fn a_mesh_has_the_exact_mass_properties_of_its_polyhedron() {
                  half_extents = [0.125, 0.2, 0.375]\nposition = [0.125, 0.0, 0.625]\ndensity = 2700.0\n";
     let want = inertia_of_text("l-parts", &format!("{parts}{MOTION}"));
     let mesh = inertia_of(Path::new(L_BRACKET));
-    for key in ["mass"] {
-        let (a, b) = (mesh[key].as_f64().unwrap(), want[key].as_f64().unwrap());
-        assert!((a - b).abs() <= 1e-12 * b, "{key}: {a} vs {b}");
-    }
+    let (a, b) = (
+        mesh["mass"].as_f64().unwrap(),
+        want["mass"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() <= 1e-12 * b, "mass: {a} vs {b}");
     assert!((vec3(&mesh["center_of_mass"]) - vec3(&want["center_of_mass"])).length() <= 1e-12);
     for key in ["inertia_at_fixed_point", "body_axes"] {
         assert!(

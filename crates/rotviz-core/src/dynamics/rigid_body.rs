@@ -186,7 +186,8 @@ impl RigidBody {
                 .and_then(|m| body.gauss(m, 0.5 * step));
             let (Some(full), Some(half)) = (full, half) else {
                 h *= 0.25;
-                if !(h > 1e-12 * duration.max(1.0) / omega_scale) {
+                // (NaN counts as too small.)
+                if h.is_nan() || h <= 1e-12 * duration.max(1.0) / omega_scale {
                     return Err(RigidBodyError::BlowUp { time: t });
                 }
                 continue;

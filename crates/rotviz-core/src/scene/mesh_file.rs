@@ -191,7 +191,7 @@ pub fn check_solid(triangles: &[[DVec3; 3]]) -> Result<(), String> {
             return Err(format!("triangle {}: a coordinate is not finite", i + 1));
         }
         let area = (t[1] - t[0]).cross(t[2] - t[0]).length();
-        if !(area > 1e-24 * scale * scale) {
+        if area.is_nan() || area <= 1e-24 * scale * scale {
             return Err(format!(
                 "triangle {} has zero area ({})",
                 i + 1,
@@ -238,7 +238,7 @@ pub fn check_solid(triangles: &[[DVec3; 3]]) -> Result<(), String> {
         }
     }
     let (_, volume) = crate::dynamics::MassProperties::of_polyhedron(triangles, 1.0);
-    if !(volume > 0.0) {
+    if volume.is_nan() || volume <= 0.0 {
         return Err(format!(
             "the mesh encloses a volume of {} (zero or negative: its faces are wound inward, clockwise seen from outside?)",
             crate::text::short_number(volume)

@@ -182,7 +182,9 @@ fn mesh_piece(triangles: &[[DVec3; 3]]) -> Piece {
     let mut piece = Piece::flat(false, centre);
     let normal = |t: &[DVec3; 3]| (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero();
     let key = |p: DVec3| p.to_array().map(|c| (c + 0.0).to_bits());
-    let mut faces_of: HashMap<([u64; 3], [u64; 3]), (DVec3, DVec3, Vec<DVec3>)> = HashMap::new();
+    // Each undirected edge (by its welded ends): its corners and the normals of its faces.
+    type Faces = (DVec3, DVec3, Vec<DVec3>);
+    let mut faces_of: HashMap<([u64; 3], [u64; 3]), Faces> = HashMap::new();
     for t in triangles {
         let n = normal(t);
         piece.triangles.push(*t);

@@ -434,3 +434,46 @@ fn a_rigid_body_on_a_pivot_keeps_its_energy_frame_by_frame() {
     let turned = (rows[360][1] - rows[0][1]).abs();
     assert!(turned > 1.0, "φ turned by {turned}");
 }
+
+#[test]
+fn the_inertia_ellipsoid_of_any_body_has_semi_axes_as_one_over_root_i() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dzhanibekov.toml"),
+    )
+    .unwrap()
+    .replace("[figure]\n", "[figure]\ninertia_ellipsoid = true\n");
+    let scene = rotviz::scene::Scene::parse(&text, "t.toml", "t").unwrap();
+    let motion = scene.build_motion().unwrap();
+    let t = 1.3;
+    let frame = rotviz::figure::Figure::new(&scene, &motion).frame(&motion, t);
+    let plain = rotviz::scene::preset("dzhanibekov").unwrap();
+    let plain_frame = rotviz::figure::Figure::new(&plain, &motion).frame(&motion, t);
+    assert_eq!(frame.meshes.len(), plain_frame.meshes.len() + 1);
+    // The one mesh more: its reach along each body axis goes as 1/√I.
+    let ellipsoid = frame
+        .meshes
+        .iter()
+        .find(|m| !plain_frame.meshes.contains(m))
+        .unwrap();
+    let a = motion.state(t).orientation;
+    let reach: Vec<f64> = (0..3)
+        .map(|k| {
+            let axis = a.row(k).as_vec3();
+            ellipsoid
+                .triangles
+                .iter()
+                .flatten()
+                .map(|p| p.dot(axis) as f64)
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let i = scene.body.moments;
+    for k in 1..3 {
+        let want = (i[0] / i[k]).sqrt();
+        let got = reach[k] / reach[0];
+        assert!(
+            (got - want).abs() < 0.02 * want,
+            "axis {k}: {got} vs {want}"
+        );
+    }
+}

@@ -333,6 +333,20 @@ fn bad_input_is_a_4xx_with_a_json_reason_and_never_a_500() {
         (Some(2), Some(16))
     );
     refused(post(&agent, &url("still=0"), b"[body\n"), 400, "");
+    // A mesh by path is never read from the server's files, even one that exists there.
+    let mesh = format!(
+        "[body]\nmesh = \"{}/examples/l-bracket/l-bracket.obj\"\nmass = 1.0\n[motion]\ntype = \"torque_free\"\nomega = [0.1, 0.2, 1.0]\nduration = 1.0\n",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let json = refused(
+        post(&agent, &url("still=0"), mesh.as_bytes()),
+        400,
+        "reads no files of its own",
+    );
+    assert_eq!(json["line"].as_u64(), Some(2));
+    // A body of parts is fine.
+    let parts = post(&agent, &url("still=0"), &scene("dzhanibekov.toml"));
+    assert_eq!(parts.status, 200);
     refused(
         post(&agent, &url("still=0"), &[0xff, 0xfe, 0x00]),
         400,

@@ -360,15 +360,15 @@ impl RigidBody {
         let after = self.checkpoints.partition_point(|(tk, _)| *tk <= t);
         let (tk, y) = self.checkpoints[after.max(1) - 1];
         let rest = t - tk;
-        if rest > 0.0 {
-            // Past the last checkpoint (t beyond the duration) this may be a long step: split
-            // it into pieces no longer than the last step.
-            match self.gauss(y, rest) {
-                Some(s) if after < self.checkpoints.len() => s,
-                _ => self.coast(tk, y, t),
-            }
-        } else {
-            y
+        if rest <= 0.0 {
+            return y;
+        }
+        // Within the run the rest is shorter than the accepted step after tk; past its end
+        // (t beyond the duration) it may be long, and goes in pieces no longer than the last.
+        let within = after < self.checkpoints.len();
+        match within.then(|| self.gauss(y, rest)).flatten() {
+            Some(s) => s,
+            None => self.coast(tk, y, t),
         }
     }
 

@@ -576,6 +576,9 @@ impl Figure {
             }
         }
         self.euler_construction(&state, motion, t, &mut lines, &mut labels);
+        if s.inertia_ellipsoid && !s.poinsot {
+            self.inertia_ellipsoid(to_space, &mut meshes);
+        }
         if s.poinsot {
             self.poinsot(&state, motion, t, &mut meshes, &mut lines, &mut labels);
         }
@@ -754,6 +757,18 @@ impl Figure {
             arrow: None,
         }
     }
+}
+
+/// The unit vector at polar row `row` of `rows` (from +z) and azimuth column `column` of
+/// `columns`: the grid an ellipsoid is tessellated on.
+fn on_unit_sphere(row: usize, rows: usize, column: usize, columns: usize) -> DVec3 {
+    let polar = PI * row as f64 / rows as f64;
+    let azimuth = std::f64::consts::TAU * column as f64 / columns as f64;
+    DVec3::new(
+        polar.sin() * azimuth.cos(),
+        polar.sin() * azimuth.sin(),
+        polar.cos(),
+    )
 }
 
 fn any_perpendicular(n: DVec3) -> DVec3 {

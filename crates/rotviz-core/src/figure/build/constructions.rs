@@ -3,7 +3,7 @@
 
 use glam::{DMat3, DVec3};
 
-use super::{Figure, LINE, Look, NOTE, VECTOR, any_perpendicular, v};
+use super::{Figure, LINE, Look, NOTE, VECTOR, any_perpendicular, on_unit_sphere, v};
 use crate::dynamics::{Motion, State, symmetry_axis};
 use crate::figure::frame::{Label, Line, Mesh};
 use crate::scene::{Element, MovingPoint};
@@ -110,6 +110,17 @@ impl Figure {
             return p.contact;
         }
         to_space * state.omega * self.omega_scale
+    }
+
+    /// The inertia ellipsoid of any body (`figure.inertia_ellipsoid`), translucent, turning with
+    /// it: x′ᵀ I x′ = const, its longest semi-axis (about the least moment) 0.8 of a body axis.
+    pub(super) fn inertia_ellipsoid(&self, to_space: DMat3, meshes: &mut Vec<Mesh>) {
+        let ellipsoid = self.look(Element::Ellipsoid, "");
+        meshes.push(ellipsoid_mesh(
+            self.poinsot_scale() / self.moments.map(f64::sqrt),
+            to_space,
+            ellipsoid.color,
+        ));
     }
 
     /// κ: the ellipsoid's longest semi-axis is 0.8 of a body axis.
@@ -321,13 +332,7 @@ fn surface_label(mut look: Look) -> Look {
 /// The ellipsoid with these semi-axes (body axes), turned into space; smooth normals.
 fn ellipsoid_mesh(semi_axes: DVec3, to_space: DMat3, color: crate::figure::Color) -> Mesh {
     let point = |row: usize, column: usize| {
-        let polar = std::f64::consts::PI * row as f64 / ELLIPSOID_ROWS as f64;
-        let azimuth = std::f64::consts::TAU * column as f64 / ELLIPSOID_COLUMNS as f64;
-        let unit = DVec3::new(
-            polar.sin() * azimuth.cos(),
-            polar.sin() * azimuth.sin(),
-            polar.cos(),
-        );
+        let unit = on_unit_sphere(row, ELLIPSOID_ROWS, column, ELLIPSOID_COLUMNS);
         let p = unit * semi_axes;
         // The gradient of xᵀ diag(1/s²) x.
         let n = (unit / semi_axes).normalize();

@@ -141,13 +141,7 @@ fn part_pieces(part: &Part) -> Vec<Piece> {
 
 fn ellipsoid_piece(part: &Part, semi_axes: DVec3) -> Piece {
     let point = |row: usize, column: usize| {
-        let polar = std::f64::consts::PI * row as f64 / ROWS as f64;
-        let azimuth = std::f64::consts::TAU * column as f64 / AROUND as f64;
-        let unit = DVec3::new(
-            polar.sin() * azimuth.cos(),
-            polar.sin() * azimuth.sin(),
-            polar.cos(),
-        );
+        let unit = on_unit_sphere(row, ROWS, column, AROUND);
         (
             part.rotation * (unit * semi_axes) + part.position,
             (part.rotation * (unit / semi_axes)).normalize(),

@@ -81,6 +81,7 @@ pub(crate) struct RawFigure {
     pub text: Option<Vec<RawText>>,
     pub trail_of: Option<RawTrailOf>,
     pub poinsot: Option<bool>,
+    pub inertia_ellipsoid: Option<bool>,
     pub cones: Option<bool>,
     pub panels: Option<RawPanels>,
     pub moving_point: Option<RawMovingPoint>,
@@ -164,6 +165,8 @@ pub struct FigureSpec {
     /// Poinsot's construction (torque-free motion): the inertia ellipsoid rolling on the
     /// invariable plane, with the polhode and herpolhode traced over the trail's time.
     pub poinsot: bool,
+    /// The body's inertia ellipsoid about the fixed point (semi-axes ∝ 1/√I), in the body.
+    pub inertia_ellipsoid: bool,
     /// The body and space cones of a symmetric body's torque-free motion.
     pub cones: bool,
     /// `[figure.panels]`: time series beside the view.
@@ -253,6 +256,7 @@ impl FigureSpec {
             trail_of,
             line_gaps: raw.line_gaps.unwrap_or(true),
             poinsot: raw.poinsot.unwrap_or(false),
+            inertia_ellipsoid: raw.inertia_ellipsoid.unwrap_or(false),
             cones: raw.cones.unwrap_or(false),
             moving_point: resolve_moving_point(&raw.moving_point)?,
             views,

@@ -394,7 +394,7 @@ impl Reader<'_> {
                 other => {
                     return Err(self.spanned(
                         &p.shape,
-                        super::raw::suggest(&format!(
+                        super::suggest(&format!(
                             "unknown variant `{other}`, expected one of `box`, `cylinder`, `sphere`, `ellipsoid`"
                         )),
                     ));

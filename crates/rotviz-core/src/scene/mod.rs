@@ -5,7 +5,8 @@
 mod array;
 mod body;
 mod figure_spec;
-pub mod mesh_file;
+mod mesh_file;
+pub use mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
 mod presets;
 mod raw;
 mod style;
@@ -754,5 +755,26 @@ fn resolve_moments(
     match com_distance {
         Some(l) => cm + DVec3::new(1.0, 1.0, 0.0) * (mass * l * l),
         None => cm,
+    }
+}
+
+/// Adds "did you mean" to serde's "unknown field `x`, expected one of `a`, `b`" messages.
+pub(crate) fn suggest(message: &str) -> String {
+    let first_line = message.lines().next().unwrap_or(message).trim();
+    let unknown = first_line
+        .strip_prefix("unknown field `")
+        .or_else(|| first_line.strip_prefix("unknown variant `"))
+        .and_then(|rest| rest.split('`').next());
+    let Some(unknown) = unknown else {
+        return first_line.to_string();
+    };
+    let candidates: Vec<&str> = first_line.split('`').skip(3).step_by(2).collect();
+    let best = candidates
+        .iter()
+        .map(|c| (strsim::jaro_winkler(unknown, c), *c))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        Some((score, name)) if score > 0.7 => format!("{first_line}; did you mean `{name}`?"),
+        _ => first_line.to_string(),
     }
 }

@@ -8,7 +8,7 @@ use super::array::Array;
 use super::figure_spec::{FigureSpec, RawFigure};
 use super::{
     Body, Limits, MAX_IMAGE_SIDE, MAX_LENGTH, MotionSpec, Output, Scene, SceneError, Shape,
-    initial_omega, is_folder_name, resolve_moments,
+    initial_omega, is_folder_name, resolve_moments, suggest,
 };
 use crate::dynamics::Easing;
 use crate::rotation::{EulerAngles, EulerRates};
@@ -259,27 +259,6 @@ pub(super) fn limit_position(source: &str, key: &str) -> Option<(usize, usize)> 
     at("[output]", key)
         .or_else(|| at("[motion]", "duration"))
         .map(|offset| line_col(source, offset))
-}
-
-/// Adds "did you mean" to serde's "unknown field `x`, expected one of `a`, `b`" messages.
-pub(super) fn suggest(message: &str) -> String {
-    let first_line = message.lines().next().unwrap_or(message).trim();
-    let unknown = first_line
-        .strip_prefix("unknown field `")
-        .or_else(|| first_line.strip_prefix("unknown variant `"))
-        .and_then(|rest| rest.split('`').next());
-    let Some(unknown) = unknown else {
-        return first_line.to_string();
-    };
-    let candidates: Vec<&str> = first_line.split('`').skip(3).step_by(2).collect();
-    let best = candidates
-        .iter()
-        .map(|c| (strsim::jaro_winkler(unknown, c), *c))
-        .max_by(|a, b| a.0.total_cmp(&b.0));
-    match best {
-        Some((score, name)) if score > 0.7 => format!("{first_line}; did you mean `{name}`?"),
-        _ => first_line.to_string(),
-    }
 }
 
 fn degrees(v: [f64; 3]) -> [f64; 3] {

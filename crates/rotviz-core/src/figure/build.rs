@@ -771,6 +771,34 @@ fn on_unit_sphere(row: usize, rows: usize, column: usize, columns: usize) -> DVe
     )
 }
 
+/// The triangles of a surface on the grid of [`on_unit_sphere`], each corner a point and its
+/// normal from `point(row, column)`: counter-clockwise seen from outside, the poles' degenerate
+/// triangles skipped.
+fn sphere_grid(
+    rows: usize,
+    columns: usize,
+    point: impl Fn(usize, usize) -> (DVec3, DVec3),
+) -> Vec<[(DVec3, DVec3); 3]> {
+    let mut out = Vec::with_capacity(2 * rows * columns);
+    for row in 0..rows {
+        for column in 0..columns {
+            let [a, b, c, d] = [
+                point(row, column),
+                point(row + 1, column),
+                point(row + 1, column + 1),
+                point(row, column + 1),
+            ];
+            if row > 0 {
+                out.push([a, b, d]);
+            }
+            if row + 1 < rows {
+                out.push([b, c, d]);
+            }
+        }
+    }
+    out
+}
+
 fn any_perpendicular(n: DVec3) -> DVec3 {
     let helper = if n.z.abs() < 0.9 { DVec3::Z } else { DVec3::X };
     (helper - n * helper.dot(n)).normalize()

@@ -3,7 +3,7 @@
 
 use glam::{DMat3, DVec3};
 
-use super::{Figure, LINE, Look, NOTE, VECTOR, any_perpendicular, on_unit_sphere, v};
+use super::{Figure, LINE, Look, NOTE, VECTOR, any_perpendicular, on_unit_sphere, sphere_grid, v};
 use crate::dynamics::{Motion, State, symmetry_axis};
 use crate::figure::frame::{Label, Line, Mesh};
 use crate::scene::{Element, MovingPoint};
@@ -339,22 +339,8 @@ fn ellipsoid_mesh(semi_axes: DVec3, to_space: DMat3, color: crate::figure::Color
         (to_space * p, to_space * n)
     };
     let mut mesh = Mesh::smooth(color);
-    for row in 0..ELLIPSOID_ROWS {
-        for column in 0..ELLIPSOID_COLUMNS {
-            let [a, b, c, d] = [
-                point(row, column),
-                point(row + 1, column),
-                point(row + 1, column + 1),
-                point(row, column + 1),
-            ];
-            // Counter-clockwise seen from outside; the poles' degenerate triangles skipped.
-            if row > 0 {
-                mesh.push_smooth([a, b, d]);
-            }
-            if row + 1 < ELLIPSOID_ROWS {
-                mesh.push_smooth([b, c, d]);
-            }
-        }
+    for corners in sphere_grid(ELLIPSOID_ROWS, ELLIPSOID_COLUMNS, point) {
+        mesh.push_smooth(corners);
     }
     mesh
 }

@@ -148,23 +148,9 @@ fn ellipsoid_piece(part: &Part, semi_axes: DVec3) -> Piece {
         )
     };
     let mut piece = Piece::flat(true, part.position);
-    for row in 0..ROWS {
-        for column in 0..AROUND {
-            let [a, b, c, d] = [
-                point(row, column),
-                point(row + 1, column),
-                point(row + 1, column + 1),
-                point(row, column + 1),
-            ];
-            if row > 0 {
-                piece.triangles.push([a.0, b.0, d.0]);
-                piece.corner_normals.push([a.1, b.1, d.1]);
-            }
-            if row + 1 < ROWS {
-                piece.triangles.push([b.0, c.0, d.0]);
-                piece.corner_normals.push([b.1, c.1, d.1]);
-            }
-        }
+    for [a, b, c] in sphere_grid(ROWS, AROUND, point) {
+        piece.triangles.push([a.0, b.0, c.0]);
+        piece.corner_normals.push([a.1, b.1, c.1]);
     }
     piece.curved = Some(*part);
     piece

@@ -477,3 +477,29 @@ fn the_inertia_ellipsoid_of_any_body_has_semi_axes_as_one_over_root_i() {
         );
     }
 }
+
+#[test]
+fn a_rigid_body_without_torque_is_the_exact_torque_free_motion() {
+    let free = rotviz::scene::preset("dzhanibekov").unwrap();
+    let text = free
+        .source
+        .replace("type = \"torque_free\"", "type = \"rigid_body\"");
+    let rigid = rotviz::scene::Scene::parse(&text, "t.toml", "t").unwrap();
+    let (a, b) = (free.build_motion().unwrap(), rigid.build_motion().unwrap());
+    assert!(matches!(b, rotviz::dynamics::Motion::TorqueFree(_)));
+    for t in [0.0, 3.3, 16.0] {
+        assert_eq!(a.state(t), b.state(t));
+    }
+    // What simulate says is conserved follows the torques.
+    let conserved = |preset: &str| {
+        let (code, out, err) = rotviz(&["simulate", "--format", "json", "--preset", preset]);
+        assert_eq!(code, 0, "{err}");
+        let json: Value = serde_json::from_str(&out).unwrap();
+        json["header"]["invariants"]["conserved"].clone()
+    };
+    assert_eq!(
+        conserved("gyroscope"),
+        serde_json::json!(["energy", "angular_momentum_z"])
+    );
+    assert_eq!(conserved("satellite-spin-up"), serde_json::json!([]));
+}

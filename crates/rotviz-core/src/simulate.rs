@@ -151,9 +151,24 @@ pub fn write_csv_rows(states: FrameStates<'_>, out: &mut dyn Write) -> io::Resul
 /// Writes one JSON object: a header (principal moments, invariants, period) and the frames.
 pub fn write_json(scene: &Scene, motion: &Motion, out: &mut dyn Write) -> io::Result<()> {
     let first = motion.state(0.0);
-    let conserved: &[&str] = match scene.motion {
+    let conserved: &[&str] = match &scene.motion {
         MotionSpec::TorqueFree { .. } => &["energy", "angular_momentum"],
         MotionSpec::HeavyTop { .. } => &["energy", "angular_momentum_z"],
+        // No applied torque: the free body's two, or with gravity about a pivot the top's.
+        MotionSpec::RigidBody {
+            torque,
+            damping,
+            impulses,
+            gravity,
+            pivot,
+            ..
+        } if *torque == glam::DVec3::ZERO && *damping == 0.0 && impulses.is_empty() => {
+            if pivot.is_some() && *gravity != 0.0 {
+                &["energy", "angular_momentum_z"]
+            } else {
+                &["energy", "angular_momentum"]
+            }
+        }
         _ => &[],
     };
     let header = json!({

@@ -55,8 +55,8 @@ pub fn cases() -> Vec<Case> {
         ),
         c("dzhanibekov", Preset("dzhanibekov"), 2.3),
         c("book-toss", Preset("book-toss"), 4.0),
-        c("gyroscope", Preset("gyroscope"), 5.1),
-        c("satellite-spin-up", Preset("satellite-spin-up"), 3.0),
+        c("gyroscope", Preset("gyroscope"), 6.0),
+        c("satellite-spin-up", Preset("satellite-spin-up"), 5.0),
         c("kovalevskaya-top", Preset("kovalevskaya-top"), 4.3),
         c(
             "mesh-l-bracket",

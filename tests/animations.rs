@@ -176,7 +176,8 @@ fn gif_has_every_frame_its_timing_and_transparency() {
     .unwrap();
     std::fs::write(
         &scene,
-        format!("{text}\n[figure]\nbackground = \"transparent\"\n"),
+        // Its `[figure]` table comes last: keys added at the end belong to it.
+        format!("{text}\nbackground = \"transparent\"\n"),
     )
     .unwrap();
     let clear = dir.join("clear.gif");
@@ -463,7 +464,7 @@ fn scale_keeps_the_figure_in_proportion() {
     let hairlines = dir.join("hairlines.toml");
     std::fs::write(
         &hairlines,
-        format!("{sweep_text}\n[figure]\nline_width = 0.5\nlabel_size = 11.0\n"),
+        format!("{sweep_text}\nline_width = 0.5\nlabel_size = 11.0\n"),
     )
     .unwrap();
     let render = |name: &str, scene: &[&str], extra: &[&str]| {

@@ -293,13 +293,25 @@ fn the_presets_views_raise_no_warning_and_auto_view_fixes_a_bad_one() {
     for p in presets() {
         let scene = preset(p.name).unwrap();
         let motion = scene.build_motion().unwrap();
-        let report = Figure::new(&scene, &motion).view_report(&motion, (0.0, scene.duration));
+        let figure = Figure::new(&scene, &motion);
+        let report = figure.view_report(&motion, (0.0, scene.duration));
         assert!(
             report.problems.is_empty(),
             "{}: {:?}",
             p.name,
             report.problems
         );
+        // Stilled where a lecturer stills a motion: at its quarters.
+        for q in [0.25, 0.5, 0.75] {
+            let t = q * scene.duration;
+            let still = figure.view_report(&motion, (t, t));
+            assert!(
+                still.problems.is_empty(),
+                "{} at t = {t}: {:?}",
+                p.name,
+                still.problems
+            );
+        }
     }
     let auto = EDGE_ON_VIEW.replace("[figure]", "[figure]\nview = \"auto\"");
     let scene = Scene::parse(&auto, "auto", "auto").unwrap();
@@ -312,6 +324,21 @@ fn the_presets_views_raise_no_warning_and_auto_view_fixes_a_bad_one() {
     );
     let report = figure.view_report(&motion, (0.0, scene.duration));
     assert!(report.problems.is_empty(), "{:?}", report.problems);
+    // For a still, the automatic view is the most readable at that instant: none of the
+    // pairs the fixed view draws along one line (body axis on space axis included).
+    let fixed = Scene::parse(EDGE_ON_VIEW, "fixed", "fixed").unwrap();
+    for t in [1.5, 3.0, 4.5, 5.9] {
+        let mut still = fixed.clone();
+        still.use_auto_view_at(Some(t)).unwrap();
+        let figure = Figure::new(&still, &motion);
+        let report = figure.view_report(&motion, (t, t));
+        assert!(
+            report.problems.is_empty(),
+            "auto view {:?} at t = {t}: {:?}",
+            figure.view_angles(),
+            report.problems
+        );
+    }
     // An eye placed by hand cannot be moved.
     let placed = auto.replace("[figure]", "[figure]\neye = [5.0, 1.0, 2.0]");
     let e = Scene::parse(&placed, "placed", "placed")

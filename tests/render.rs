@@ -43,12 +43,12 @@ fn every_preset_renders_something_and_deterministically() {
 fn hidden_lines_are_dashed_not_lost() {
     // With the box drawn, the space axes inside it show as dashes; without hidden lines
     // ("omitted") those pixels vanish, so the two images differ.
+    // Its `[figure]` table comes last: keys added at the end belong to it.
     let src = include_str!("../scenes/euler-sweep.toml");
     let mut r = adapter();
     let render = |extra: &str, r: &mut Adapter| {
         let scene =
-            rotviz::scene::Scene::parse(&format!("{src}\n[figure]\n{extra}\n"), "t.toml", "t")
-                .unwrap();
+            rotviz::scene::Scene::parse(&format!("{src}\n{extra}\n"), "t.toml", "t").unwrap();
         Pipeline::new(scene).image(2.0, [480, 270], r).unwrap()
     };
     let dashed = render("hidden = \"dashed\"", &mut r);

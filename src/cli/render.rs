@@ -78,7 +78,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
 fn render(args: &RenderArgs) -> Result<(), String> {
     let mut scene = args.source.load()?;
     if args.auto_view {
-        scene.use_auto_view()?;
+        scene.use_auto_view_at(args.request.still)?;
     }
     let format = args.format.as_deref().map(str::parse).transpose()?;
     let one_image = args.request.still.is_some() || args.request.sheet.is_some();

@@ -64,6 +64,16 @@ pub fn cases() -> Vec<Case> {
             2.5,
         ),
         c(
+            "omega-components",
+            Toml(
+                "[body]\nhalf_extents = [0.5, 0.5, 0.2]\nmass = 1.0\n[motion]\ntype = \"heavy_top\"\n\
+                 euler_deg = [0.0, 50.0, 0.0]\nomega = [0.0, 0.0, 6.0]\ngravity = 9.81\n\
+                 com_distance = 0.6\nduration = 6.0\n[figure]\nomega = true\n\
+                 omega_components = true\nangular_momentum = false\n",
+            ),
+            2.9,
+        ),
+        c(
             "panels-below",
             Toml(
                 "[body]\nhalf_extents = [1.0, 1.0, 0.5]\nmass = 3.0\n[motion]\ntype = \"torque_free\"\n\
@@ -185,11 +195,20 @@ pub fn cases() -> Vec<Case> {
     ]
 }
 
+/// The Euler sweep's scene text up to its `[figure]` table.
+fn sweep_without_figure() -> &'static str {
+    SWEEP
+        .split("\n[figure]")
+        .next()
+        .expect("split gives one part at least")
+}
+
 pub fn scene_of(case: &Case) -> Scene {
     let scene = match &case.scene {
         Source::Preset(name) => preset(name),
+        // In the view these cases were made in (the preset's own `[figure]` left out).
         Source::SweepWith(figure) => Scene::parse(
-            &format!("{SWEEP}\n[figure]\n{figure}\n"),
+            &format!("{}\n[figure]\n{figure}\n", sweep_without_figure()),
             case.name,
             case.name,
         ),

@@ -179,9 +179,14 @@ impl Figure {
                 colors,
             ));
         }
-        // `figure.view = "auto"`: the most readable viewpoint over the motion.
+        // `figure.view = "auto"`: the most readable viewpoint over the motion (or at the
+        // still's instant).
         if figure.spec.auto_view && figure.spec.eye.is_none() {
-            let (az, el) = figure.auto_view(motion, scene.duration);
+            let span = match figure.spec.auto_view_at {
+                Some(t) => (t, t),
+                None => (0.0, scene.duration),
+            };
+            let (az, el) = figure.auto_view(motion, span);
             figure.spec.azimuth_deg = az;
             figure.spec.elevation_deg = el;
             figure.camera = camera_for(&figure.spec, figure.space_axis, figure.aspect);
@@ -600,6 +605,9 @@ impl Figure {
                 lines.push(arrow);
                 self.label_as(&mut labels, w, &look, self.beyond(w, 3.0), VECTOR);
             }
+        }
+        if s.omega_components && self.omega_scale > 0.0 {
+            self.omega_components(&state, &mut lines, &mut labels);
         }
         if s.angular_momentum && self.momentum_scale > 0.0 {
             let l = state.angular_momentum * self.momentum_scale;

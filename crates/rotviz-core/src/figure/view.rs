@@ -41,9 +41,17 @@ struct Instant_ {
 /// The instants from `start` to `end` looked at (one, for a still).
 fn sample(figure: &Figure, motion: &Motion, (start, end): (f64, f64)) -> Vec<Instant_> {
     let count = if end > start { SAMPLES } else { 1 };
-    (0..count)
-        .map(|k| {
-            let t = start + (end - start) * k as f64 / (count.max(2) - 1) as f64;
+    let times: Vec<f64> = (0..count)
+        .map(|k| start + (end - start) * k as f64 / (count.max(2) - 1) as f64)
+        .collect();
+    sample_at(figure, motion, &times)
+}
+
+/// The instants at `times`.
+fn sample_at(figure: &Figure, motion: &Motion, times: &[f64]) -> Vec<Instant_> {
+    times
+        .iter()
+        .map(|&t| {
             let frame = figure.frame(motion, t);
             let tips = frame
                 .labels
@@ -73,6 +81,8 @@ struct Score {
     /// (problem, instants it occurs at, first time).
     problems: Vec<(Problem, usize, f64)>,
     instants: usize,
+    /// The instants with any problem at all.
+    troubled: usize,
     /// The mean over the instants of each one's readability (higher is better).
     value: f64,
 }
@@ -85,12 +95,17 @@ fn score(figure: &Figure, instants: &[Instant_]) -> Score {
         .as_dvec3();
     let origin = screen.project(glam::Vec3::ZERO);
     let mut problems: Vec<(Problem, usize, f64)> = Vec::new();
-    let mut note = |what: Problem, t: f64| match problems.iter_mut().find(|p| p.0 == what) {
-        Some(p) => p.1 += 1,
-        None => problems.push((what, 1, t)),
-    };
+    let mut troubled = 0;
     let mut total = 0.0;
     for instant in instants {
+        let mut here = false;
+        let mut note = |what: Problem, t: f64| {
+            here = true;
+            match problems.iter_mut().find(|p| p.0 == what) {
+                Some(p) => p.1 += 1,
+                None => problems.push((what, 1, t)),
+            }
+        };
         let points: Vec<Option<Vec2>> = instant
             .tips
             .iter()
@@ -133,12 +148,14 @@ fn score(figure: &Figure, instants: &[Instant_]) -> Score {
                 note(Problem::EdgeOn(name), instant.t);
             }
         }
+        troubled += usize::from(here);
         let (apart, spread, open) = (apart.min(1.0), spread.min(1.0), open.min(1.0));
         total += apart.min(spread).min(open) + 0.25 * (apart + spread + open);
     }
     Score {
         problems,
         instants: instants.len(),
+        troubled,
         value: total / instants.len().max(1) as f64,
     }
 }
@@ -220,6 +237,24 @@ impl Figure {
     /// instant for a still), with a better view when there are problems (and the camera is
     /// not placed by `figure.eye`).
     pub fn view_report(&self, motion: &Motion, span: (f64, f64)) -> ViewReport {
+        // Side-by-side views: each is read in its own place, as its own camera sees it (one
+        // view's x′ beside another's y′ is not a problem).
+        if self.view_parts().next().is_some() {
+            let problems = self
+                .view_parts()
+                .flat_map(|(figure, motion, caption)| {
+                    let report = figure.view_report(motion, span);
+                    report.problems.into_iter().map(move |p| match caption {
+                        "" => p,
+                        caption => format!("{p} in \"{caption}\""),
+                    })
+                })
+                .collect();
+            return ViewReport {
+                problems,
+                suggestion: None,
+            };
+        }
         let instants = sample(self, motion, span);
         let problems = score(self, &instants).problems();
         let suggestion = (!problems.is_empty() && self.spec().eye.is_none())
@@ -231,18 +266,26 @@ impl Figure {
         }
     }
 
-    /// The most readable azimuth and elevation over the motion (degrees), near the figure's
-    /// own when that is as good.
-    pub fn auto_view(&self, motion: &Motion, duration: f64) -> (f64, f64) {
-        let instants = sample(self, motion, (0.0, duration));
+    /// The most readable azimuth and elevation between the times `span` (degrees; one
+    /// instant for a still), near the figure's own when that is as good. Over a motion the
+    /// instants looked at include its quarters, where a figure is most often stilled.
+    pub fn auto_view(&self, motion: &Motion, span: (f64, f64)) -> (f64, f64) {
+        let (start, end) = span;
+        let mut instants = sample(self, motion, span);
+        if end > start {
+            let quarters = [0.25, 0.5, 0.75].map(|q| start + q * (end - start));
+            instants.extend(sample_at(self, motion, &quarters));
+        }
         best_view(self, &instants).unwrap_or((self.spec().azimuth_deg, self.spec().elevation_deg))
     }
 }
 
-/// A grid search over azimuth (every 10°) and elevation (−10° … 60°, every 5°), preferring
-/// views near the default (28°, 20°) among equally readable ones.
+/// A grid search over azimuth (every 10°) and elevation (−10° … 60°, every 5°): the view
+/// with the fewest instants that have any problem (a pair of directions on one line, body
+/// axis on space axis included, or an arc edge-on), then the most readable, preferring views
+/// near the default (28°, 20°) among equally readable ones.
 fn best_view(figure: &Figure, instants: &[Instant_]) -> Option<(f64, f64)> {
-    let mut best: Option<(f64, f64, f64)> = None;
+    let mut best: Option<(usize, f64, f64, f64)> = None;
     for az in (0..36).map(|k| k as f64 * 10.0) {
         for el in (0..15).map(|k| -10.0 + k as f64 * 5.0) {
             let mut spec = figure.spec().clone();
@@ -255,11 +298,12 @@ fn best_view(figure: &Figure, instants: &[Instant_]) -> Option<(f64, f64)> {
                 let del = (el - 20.0).abs() / 70.0;
                 0.05 * (daz + del)
             };
-            let value = score(&candidate, instants).value() - near_default;
-            if best.is_none_or(|b| value > b.0) {
-                best = Some((value, az, el));
+            let score = score(&candidate, instants);
+            let value = score.value() - near_default;
+            if best.is_none_or(|b| score.troubled < b.0 || (score.troubled == b.0 && value > b.1)) {
+                best = Some((score.troubled, value, az, el));
             }
         }
     }
-    best.map(|(_, az, el)| (az, el))
+    best.map(|(_, _, az, el)| (az, el))
 }

@@ -487,6 +487,13 @@ impl Scene {
     /// Lets the figure choose its azimuth and elevation (`--auto-view`, as
     /// `figure.view = "auto"`); refused where `figure.eye` places the eye itself.
     pub fn use_auto_view(&mut self) -> Result<(), String> {
+        self.use_auto_view_at(None)
+    }
+
+    /// [`use_auto_view`](Self::use_auto_view) for one instant (a still at `t` seconds): the
+    /// view is the most readable at that instant rather than over the motion.
+    pub fn use_auto_view_at(&mut self, t: Option<f64>) -> Result<(), String> {
+        self.figure.auto_view_at = t;
         if self.figure.eye.is_some() {
             return Err(format!(
                 "--auto-view chooses the azimuth and elevation; {} places the eye with `figure.eye`",

@@ -6,7 +6,7 @@ use glam::{DVec3, Vec3};
 use super::*;
 use crate::dynamics::{Motion, State};
 use crate::figure::frame::*;
-use crate::rotation::{EulerAngles, elementary};
+use crate::rotation::{EulerAngles, elementary, rates_from_body_omega};
 use crate::scene::{Element, MotionSpec};
 
 impl Figure {
@@ -133,6 +133,64 @@ impl Figure {
     }
 }
 
+/// The width of ω's component arrows (pixels at 720p): between the space axes' and ω's.
+const COMPONENT_WIDTH: f32 = 2.6;
+
+impl Figure {
+    /// The Euler angular velocity construction (`figure.omega_components`): ω = φ̇ ẑ + θ̇ N̂ +
+    /// ψ̇ ẑ′, three arrows tip to tail along z, the line of nodes and z′ (each in that
+    /// direction's colour, labelled φ̇, θ̇, ψ̇), at ω's scale, so that the last ends at ω's tip.
+    /// Nothing at gimbal lock (sin θ ≈ 0), where φ̇ and ψ̇ are not defined one by one.
+    pub(super) fn omega_components(
+        &self,
+        state: &State,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let e = state.euler;
+        let Ok(rates) = rates_from_body_omega(e, state.omega) else {
+            return;
+        };
+        let scale = self.omega_scale;
+        let parts = [
+            (Element::SpaceZ, "φ\u{307}", DVec3::Z * rates.phi_dot),
+            (
+                Element::LineOfNodes,
+                "θ\u{307}",
+                e.line_of_nodes() * rates.theta_dot,
+            ),
+            (
+                Element::BodyZ,
+                "ψ\u{307}",
+                e.matrix().row(2) * rates.psi_dot,
+            ),
+        ];
+        let mut from = DVec3::ZERO;
+        for (element, name, part) in parts {
+            let to = from + part * scale;
+            // A rate too small to draw as an arrow (a head longer than the shaft) is left out.
+            if (to - from).length() < 0.08 * self.body_axis {
+                from = to;
+                continue;
+            }
+            let base = self.look(element, name);
+            let look = Look {
+                width: self.width(COMPONENT_WIDTH),
+                dash: None,
+                ..base
+            };
+            lines.push(self.arrow_line(from, to, &look, 0.8));
+            let mid = 0.5 * (from + to);
+            let beside = glam::Vec2::from(self.beyond(to - from, 0.0))
+                .perp()
+                .normalize_or(glam::Vec2::Y)
+                * (0.8 * look.label_size as f32 + 4.0);
+            self.label_as(labels, mid, &look, beside.into(), VECTOR);
+            from = to;
+        }
+    }
+}
+
 /// How far the single rotation of Euler's theorem has turned at t.
 fn theorem_progress(motion: &Motion, t: f64) -> f64 {
     if let Motion::EulerTheorem { theorem, .. } = motion {
@@ -141,4 +199,84 @@ fn theorem_progress(motion: &Motion, t: f64) -> f64 {
         return theorem.axis.angle * f;
     }
     0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+
+    /// The heavy top's precession, nutation and spin as the chapter adds them (Example 13):
+    /// three arrows tip to tail along z, N and z′, whose sum is ω's arrow.
+    #[test]
+    fn the_omega_components_run_along_z_n_and_z_prime_and_sum_to_omega() {
+        // Spun slowly enough that precession and nutation are not lost beside the spin; no
+        // gaps where lines cross, so that each arrow stays one line.
+        let text = "[body]\nhalf_extents = [0.5, 0.5, 0.2]\nmass = 1.0\n[motion]\n\
+                    type = \"heavy_top\"\neuler_deg = [0.0, 50.0, 0.0]\nomega = [0.0, 0.0, 6.0]\n\
+                    gravity = 9.81\ncom_distance = 0.6\nduration = 6.0\n\
+                    [figure]\nomega = true\nomega_components = true\nline_gaps = false\n";
+        let scene = Scene::parse(&text, "top", "top").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = Figure::new(&scene, &motion);
+        for t in [0.7, 2.9, 5.3] {
+            let frame = figure.frame(&motion, t);
+            let state = motion.state(t);
+            let e = state.euler;
+            let omega_look = figure.look(Element::Omega, "");
+            let omega = frame
+                .lines
+                .iter()
+                .find(|l| l.color == omega_look.color && l.arrow.is_some())
+                .expect("ω's arrow");
+            let drawn: Vec<&Line> = frame
+                .lines
+                .iter()
+                .filter(|l| l.arrow.is_some() && l.width == figure.width(COMPONENT_WIDTH))
+                .collect();
+            // The chapter's rates, each along its direction at ω's scale; a rate too short to
+            // draw is left out and the chain goes on from where it ends.
+            let rates = rates_from_body_omega(e, state.omega).unwrap();
+            let parts = [
+                (Element::SpaceZ, "φ\u{307}", DVec3::Z * rates.phi_dot),
+                (
+                    Element::LineOfNodes,
+                    "θ\u{307}",
+                    e.line_of_nodes() * rates.theta_dot,
+                ),
+                (
+                    Element::BodyZ,
+                    "ψ\u{307}",
+                    e.matrix().row(2) * rates.psi_dot,
+                ),
+            ];
+            let labels: Vec<&str> = frame.labels.iter().map(|l| l.text.as_str()).collect();
+            let mut lines = drawn.iter();
+            let mut at = DVec3::ZERO;
+            let mut count = 0;
+            for (element, name, part) in parts {
+                let next = at + part * figure.omega_scale;
+                if (next - at).length() >= 0.08 * figure.body_axis {
+                    let line = lines.next().expect("a drawn component");
+                    assert_eq!(line.color, figure.look(element, "").color);
+                    assert!(
+                        (line.points[0].as_dvec3() - at).length() < 1e-5,
+                        "tip to tail: {:?} vs {at} ({element:?}, t = {t})",
+                        line.points
+                    );
+                    assert!(
+                        (line.points[1].as_dvec3() - next).length() < 1e-5,
+                        "{element:?}"
+                    );
+                    assert!(labels.contains(&name), "{name} in {labels:?}");
+                    count += 1;
+                }
+                at = next;
+            }
+            assert_eq!(count, drawn.len(), "nothing else drawn at t = {t}");
+            assert!(count >= 2, "at t = {t}");
+            let tip = omega.points.last().unwrap().as_dvec3();
+            assert!((at - tip).length() < 1e-5, "the sum {at} is ω's tip {tip}");
+        }
+    }
 }

@@ -130,6 +130,13 @@ impl Figure {
         self.camera = camera;
     }
 
+    /// `[[figure.views]]`: each view's figure, motion and caption.
+    pub(in crate::figure) fn view_parts(&self) -> impl Iterator<Item = (&Figure, &Motion, &str)> {
+        self.views
+            .iter()
+            .map(|v| (&v.figure, &v.motion, v.caption.as_str()))
+    }
+
     /// `[[figure.views]]`: each view's figure at t, moved to its place beside the others, with
     /// its caption above it; one camera sees them all.
     pub(super) fn views_contents(&self, t: f64) -> Frame {

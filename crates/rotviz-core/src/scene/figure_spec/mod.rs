@@ -63,6 +63,7 @@ pub(crate) struct RawFigure {
     pub line_of_nodes: Option<bool>,
     pub angle_arcs: Option<bool>,
     pub intermediate_axes: Option<bool>,
+    pub omega_components: Option<bool>,
     pub omega: Option<bool>,
     pub angular_momentum: Option<bool>,
     pub trail: Option<bool>,
@@ -138,6 +139,8 @@ pub struct FigureSpec {
     pub line_of_nodes: bool,
     pub angle_arcs: bool,
     pub intermediate_axes: bool,
+    /// ω = φ̇ ẑ + θ̇ N̂ + ψ̇ ẑ′ drawn as three arrows, tip to tail, along z, N and z′.
+    pub omega_components: bool,
     pub omega: bool,
     pub angular_momentum: bool,
     pub trail: bool,
@@ -150,6 +153,8 @@ pub struct FigureSpec {
     pub style: Style,
     /// Choose azimuth and elevation for readability (`figure.view = "auto"`, `--auto-view`).
     pub auto_view: bool,
+    /// The one instant an automatic view is chosen for (a still); `None`: the whole motion.
+    pub auto_view_at: Option<f64>,
     /// `[[figure.vector]]`: extra arrows from the origin.
     pub vectors: Vec<Annotation>,
     /// `[[figure.point]]`: marked points.
@@ -238,6 +243,7 @@ impl FigureSpec {
             line_of_nodes: raw.line_of_nodes.unwrap_or(euler_figure),
             angle_arcs: raw.angle_arcs.unwrap_or(euler_figure),
             intermediate_axes: raw.intermediate_axes.unwrap_or(false),
+            omega_components: raw.omega_components.unwrap_or(false),
             omega: raw.omega.unwrap_or(dynamic),
             angular_momentum: raw.angular_momentum.unwrap_or(dynamic),
             // The constructions trace their own curves.
@@ -250,6 +256,7 @@ impl FigureSpec {
             hidden: raw.hidden.unwrap_or(HiddenStyle::Dashed),
             style,
             auto_view: raw.view == Some(ViewChoice::Auto),
+            auto_view_at: None,
             vectors,
             points,
             texts,

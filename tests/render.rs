@@ -313,3 +313,114 @@ fn an_interrupted_render_leaves_only_whole_frames() {
     }));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--crop`: the PNG is the part of the whole image that holds what is drawn (pixel for
+/// pixel the same drawing), nothing drawn is cut off, the margin is what was asked, and the SVG
+/// and PDF show the same part.
+#[test]
+fn a_cropped_still_is_the_drawn_part_of_the_whole_in_png_svg_and_pdf() {
+    let dir = scratch("crop");
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "render",
+            "--preset",
+            "heavy-top",
+            "--still",
+            "2",
+            "--size",
+            "640x360",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let (code, _, stderr) = rotviz(&args);
+        assert_eq!(code, 0, "{stderr}");
+        out
+    };
+    let load = |path: &std::path::Path| image::open(path).unwrap().to_rgba8();
+    let whole = load(&render("whole.png", &[]));
+    let cropped = load(&render("cropped.png", &["--crop"]));
+    let svg = std::fs::read_to_string(render("cropped.svg", &["--crop"])).unwrap();
+    // <svg ... width="W" height="H" viewBox="X Y W H">
+    let attr = |name: &str| {
+        let at = svg.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        svg[at..].split('"').next().unwrap().to_string()
+    };
+    let view: Vec<u32> = attr("viewBox")
+        .split(' ')
+        .map(|n| n.parse().unwrap())
+        .collect();
+    let [x, y, w, h] = [view[0], view[1], view[2], view[3]];
+    assert_eq!(
+        [attr("width"), attr("height")],
+        [w.to_string(), h.to_string()]
+    );
+    assert_eq!(
+        cropped.dimensions(),
+        (w, h),
+        "the PNG and the SVG show one part"
+    );
+    assert!(w < 640 && h < 360, "a {w}×{h} crop of 640×360");
+    // The same drawing, pixel for pixel.
+    for (cx, cy, p) in cropped.enumerate_pixels() {
+        assert_eq!(p, whole.get_pixel(x + cx, y + cy), "at {cx}, {cy}");
+    }
+    // Nothing drawn lies outside the part.
+    let background = *whole.get_pixel(0, 0);
+    for (px, py, p) in whole.enumerate_pixels() {
+        let inside = (x..x + w).contains(&px) && (y..y + h).contains(&py);
+        assert!(
+            inside || *p == background,
+            "drawn at {px}, {py}, outside the crop"
+        );
+    }
+    // The margin (12 px at 720 lines: 6 here) is what lies between the ink and each side, give
+    // or take what a glyph's box holds beyond its ink.
+    let drawn: Vec<(u32, u32)> = cropped
+        .enumerate_pixels()
+        .filter(|(_, _, p)| **p != background)
+        .map(|(px, py, _)| (px, py))
+        .collect();
+    let left = drawn.iter().map(|p| p.0).min().unwrap();
+    let right = w - 1 - drawn.iter().map(|p| p.0).max().unwrap();
+    let top = drawn.iter().map(|p| p.1).min().unwrap();
+    let bottom = h - 1 - drawn.iter().map(|p| p.1).max().unwrap();
+    for (side, gap) in [
+        ("left", left),
+        ("right", right),
+        ("top", top),
+        ("bottom", bottom),
+    ] {
+        assert!((5..=14).contains(&gap), "{gap} px {side} of the ink");
+    }
+    // The PDF's page is that part at 96 dpi.
+    let pdf =
+        lopdf::Document::load_mem(&std::fs::read(render("cropped.pdf", &["--crop"])).unwrap())
+            .unwrap();
+    let page = pdf
+        .get_dictionary(*pdf.get_pages().values().next().unwrap())
+        .unwrap();
+    let media: Vec<f32> = page
+        .get(b"MediaBox")
+        .unwrap()
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_float().unwrap())
+        .collect();
+    assert_eq!(media, vec![0.0, 0.0, 0.75 * w as f32, 0.75 * h as f32]);
+    // Crop is for stills.
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "heavy-top",
+        "--frames",
+        "2",
+        "--crop",
+        "--out",
+        dir.join("frames").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("crop"), "{stderr}");
+}

@@ -12,6 +12,61 @@ use crate::JobError;
 use crate::draw::{Deadline, draw_frames, sized_figure};
 use crate::request::{Plan, Product, SHEET_GUTTER, VectorOptions};
 
+/// The part `[x, y, w, h]` of a `size` image that holds what `frame` draws, `margin` pixels at
+/// 720 lines round it, in whole pixels within the image: the same for the raster and the vector
+/// backends, so that a cropped PNG, SVG and PDF show one figure.
+pub(crate) fn crop_rect(frame: &Frame, size: [u32; 2], margin: f32) -> [u32; 4] {
+    let [width, height] = size;
+    let aspect = width as f32 / height as f32;
+    let Some(bounds) = rotviz_core::figure::content_bounds(frame, aspect) else {
+        return [0, 0, width, height];
+    };
+    let px = height as f32 / rotviz_core::figure::REFERENCE_HEIGHT;
+    let bounds = bounds.inflate(margin);
+    let x0 = (bounds.min.x * px).floor().clamp(0.0, width as f32 - 1.0) as u32;
+    let y0 = (bounds.min.y * px).floor().clamp(0.0, height as f32 - 1.0) as u32;
+    let x1 = (bounds.max.x * px)
+        .ceil()
+        .clamp(x0 as f32 + 1.0, width as f32) as u32;
+    let y1 = (bounds.max.y * px)
+        .ceil()
+        .clamp(y0 as f32 + 1.0, height as f32) as u32;
+    [x0, y0, x1 - x0, y1 - y0]
+}
+
+/// The part `[x, y, w, h]` of `image`.
+fn crop_image(image: &Image, [x, y, w, h]: [u32; 4]) -> Image {
+    let row = image.width as usize * 4;
+    let mut pixels = Vec::with_capacity(w as usize * h as usize * 4);
+    for r in y as usize..(y + h) as usize {
+        pixels.extend_from_slice(&image.pixels[r * row + x as usize * 4..][..w as usize * 4]);
+    }
+    Image {
+        width: w,
+        height: h,
+        pixels,
+    }
+}
+
+/// Renders one instant to memory, cut to what it draws when `crop` gives a margin.
+pub(crate) fn render_cropped_image(
+    scene: &Scene,
+    motion: &Motion,
+    renderer: &mut Renderer,
+    t: f64,
+    size: [u32; 2],
+    crop: Option<f32>,
+) -> Result<Image, JobError> {
+    let image = render_image(scene, motion, renderer, t, size)?;
+    Ok(match crop {
+        Some(margin) => {
+            let figure = sized_figure(scene, motion, size)?;
+            crop_image(&image, crop_rect(&figure.frame(motion, t), size, margin))
+        }
+        None => image,
+    })
+}
+
 /// Renders one instant to memory.
 pub(crate) fn render_image(
     scene: &Scene,
@@ -125,11 +180,23 @@ pub(crate) fn render_vector(
     size: [u32; 2],
     format: Format,
     options: VectorOptions,
+    crop: Option<f32>,
 ) -> Result<Vec<u8>, JobError> {
     let started = std::time::Instant::now();
     let figure = sized_figure(scene, motion, size)?;
     let svg = match product {
-        Product::Still(t) => rotviz_vector::frame_svg(&figure.frame(motion, *t), size[0], size[1]),
+        Product::Still(t) => {
+            let frame = figure.frame(motion, *t);
+            match crop {
+                Some(margin) => rotviz_vector::frame_svg_part(
+                    &frame,
+                    size[0],
+                    size[1],
+                    crop_rect(&frame, size, margin),
+                ),
+                None => rotviz_vector::frame_svg(&frame, size[0], size[1]),
+            }
+        }
         Product::Sheet([cols, rows]) => {
             let count = *cols as u64 * *rows as u64;
             let times = FrameTimes::spanning(scene.duration, count, scene.output.fps);
@@ -186,7 +253,7 @@ pub(crate) fn picture_bytes(
             Product::Plot { series } => {
                 render_plot(scene, motion, None, series, size, format, plan.vector)?
             }
-            product => render_vector(scene, motion, product, size, format, plan.vector)?,
+            product => render_vector(scene, motion, product, size, format, plan.vector, plan.crop)?,
         };
         (bytes, "none (vector)".to_string(), "none".to_string())
     } else {
@@ -206,7 +273,9 @@ pub(crate) fn picture_bytes(
                     Product::Sheet(grid) => {
                         render_sheet(scene, motion, renderer, *grid, size, deadline)?
                     }
-                    Product::Still(t) => render_image(scene, motion, renderer, *t, size)?,
+                    Product::Still(t) => {
+                        render_cropped_image(scene, motion, renderer, *t, size, plan.crop)?
+                    }
                     Product::Frames { .. } | Product::Plot { .. } => {
                         unreachable!("animations are streamed, plots drawn above")
                     }
@@ -219,6 +288,15 @@ pub(crate) fn picture_bytes(
             }
         };
         (png, renderer.adapter_description(), renderer.backend_name())
+    };
+    // A cropped still is the size of its part.
+    let size = match (&plan.product, plan.crop) {
+        (Product::Still(t), Some(margin)) => {
+            let frame = sized_figure(scene, motion, size)?.frame(motion, *t);
+            let [_, _, w, h] = crop_rect(&frame, size, margin);
+            [w, h]
+        }
+        _ => size,
     };
     let manifest = FileManifest {
         adapter,

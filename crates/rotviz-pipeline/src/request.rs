@@ -48,6 +48,10 @@ pub struct RenderRequest {
     /// the text is then no longer searchable)
     #[arg(long)]
     pub text_as_paths: bool,
+    /// With --still: cut the image to what it draws, with a margin of M pixels at 720 lines
+    /// (default 12): PNG, SVG and PDF alike (the scene's `[output] crop = "content"`)
+    #[arg(long, value_name = "M", num_args = 0..=1, default_missing_value = "12")]
+    pub crop: Option<f32>,
     /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
     /// adapter, where lines and text are anti-aliased without it)
     #[arg(long, value_name = "N")]
@@ -153,6 +157,8 @@ pub struct Plan {
     pub samples: Option<u32>,
     /// How SVG and PDF are written.
     pub vector: VectorOptions,
+    /// A still cut to what it draws, with this margin (pixels at 720 lines); `None`: whole.
+    pub crop: Option<f32>,
 }
 
 impl RenderRequest {
@@ -238,6 +244,14 @@ impl RenderRequest {
         {
             return Err(invalid(format!("{} must be 1 or 4, got {m}", knob("msaa"))));
         }
+        if let Some(m) = self.crop
+            && !(m.is_finite() && (0.0..=1000.0).contains(&m))
+        {
+            return Err(invalid(format!(
+                "{} is a margin in pixels at 720 lines, 0 to 1000, got {m}",
+                knob("crop")
+            )));
+        }
         let product = match (self.still, self.sheet) {
             (Some(t), _) => Product::Still(t),
             (None, Some(grid)) => Product::Sheet(grid),
@@ -253,6 +267,11 @@ impl RenderRequest {
                 },
             },
         };
+        // The scene's own crop is for its stills; a sequence keeps the whole image.
+        let crop = match product {
+            Product::Still(_) => self.crop.or(scene.output.crop),
+            _ => None,
+        };
         Ok(Plan {
             product,
             format,
@@ -262,6 +281,7 @@ impl RenderRequest {
             vector: VectorOptions {
                 text_as_paths: self.text_as_paths,
             },
+            crop,
         })
     }
 
@@ -290,6 +310,11 @@ impl RenderRequest {
                 self.text_as_paths && !format.is_some_and(Format::is_vector),
                 "text-as-paths",
                 ".svg and .pdf",
+            ),
+            (
+                self.crop.is_some() && self.still.is_none(),
+                "crop",
+                "a still (--still T)",
             ),
             (
                 one_image && (self.frames.is_some() || self.fps.is_some()),
@@ -387,6 +412,7 @@ impl PlotRequest {
             vector: VectorOptions {
                 text_as_paths: self.text_as_paths,
             },
+            crop: None,
         })
     }
 }

@@ -134,7 +134,7 @@ struct Asked {
     manifest: bool,
 }
 
-const KNOBS: [&str; 13] = [
+const KNOBS: [&str; 14] = [
     "format",
     "still",
     "sheet",
@@ -147,6 +147,7 @@ const KNOBS: [&str; 13] = [
     "quality",
     "text_as_paths",
     "msaa",
+    "crop",
     "manifest",
 ];
 
@@ -233,6 +234,9 @@ fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
                     bad(format!("msaa must be 1 or 4, got {shown}"))
                 })?)
             }
+            // `crop` alone is the default margin, `crop=20` a margin of its own.
+            "crop" if value.is_empty() => r.crop = Some(rotviz_core::scene::DEFAULT_CROP_MARGIN),
+            "crop" => r.crop = Some(number("a margin in pixels at 720 lines")? as f32),
             "manifest" => q.manifest = flag()?,
             _ => unreachable!("checked against KNOBS"),
         }

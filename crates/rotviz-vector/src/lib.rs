@@ -5,7 +5,7 @@
 mod hidden;
 mod svg;
 
-pub use svg::{frame_svg, sheet_svg};
+pub use svg::{frame_svg, frame_svg_part, sheet_svg};
 
 #[cfg(feature = "pdf")]
 use std::sync::OnceLock;

@@ -30,6 +30,19 @@ pub fn frame_svg(frame: &Frame, width: u32, height: u32) -> String {
     out
 }
 
+/// The part `[x, y, w, h]` (pixels) of the frame drawn at `width`×`height`, as a standalone SVG
+/// document `w`×`h` pixels large (a cropped still: the same drawing, a smaller view box).
+pub fn frame_svg_part(frame: &Frame, width: u32, height: u32, part: [u32; 4]) -> String {
+    let [x, y, w, h] = part;
+    let mut out = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+         <svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{w}\" height=\"{h}\" viewBox=\"{x} {y} {w} {h}\">\n"
+    );
+    draw(&mut out, frame, width, height);
+    out.push_str("</svg>\n");
+    out
+}
+
 /// Frames as the tiles of a contact sheet, `cols` across, each `tile` pixels, `gutter` pixels
 /// apart, in the sheet's grey.
 pub fn sheet_svg(frames: &[Frame], cols: u32, tile: [u32; 2], gutter: u32) -> String {

@@ -16,7 +16,7 @@ use std::sync::OnceLock;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use super::frame::{Color, Frame, Hidden, Label, Line, Typeface};
+use super::frame::{Color, Frame, HALO_RADIUS, Hidden, Label, Line, Typeface};
 
 /// The search for a free spot: rings this far apart (pixels) round the preferred one, this many.
 const SEARCH_STEP: f32 = 2.0;
@@ -219,6 +219,61 @@ pub fn label_rects(frame: &Frame, aspect: f32) -> Vec<Option<ScreenRect>> {
             })
         })
         .collect()
+}
+
+/// The box on the screen (pixels at 720 lines, from the top-left) that holds everything the
+/// frame draws: its lines with their widths and arrowheads, its meshes, its labels with their
+/// halos, its captions and its overlay; `None` for a frame that draws nothing. The background
+/// is not content. `--crop` cuts the image to it.
+pub fn content_bounds(frame: &Frame, aspect: f32) -> Option<ScreenRect> {
+    let screen = Screen::new(frame, aspect);
+    let mut bounds: Option<ScreenRect> = None;
+    let mut take = |rect: ScreenRect| {
+        bounds = Some(match bounds {
+            None => rect,
+            Some(b) => ScreenRect {
+                min: b.min.min(rect.min),
+                max: b.max.max(rect.max),
+            },
+        });
+    };
+    for line in frame.lines.iter().filter(|l| l.color.0[3] > 0.0) {
+        // An arrowhead reaches its half-width beside the tip.
+        let reach = 0.5 * line.width + line.arrow.map_or(0.0, |(_, half)| half);
+        for p in line.points.iter().filter_map(|&p| screen.project(p)) {
+            take(ScreenRect::around(p, Vec2::splat(reach)));
+        }
+    }
+    for mesh in frame.meshes.iter().filter(|m| m.color.0[3] > 0.0) {
+        for p in mesh
+            .triangles
+            .iter()
+            .flatten()
+            .filter_map(|&p| screen.project(p))
+        {
+            take(ScreenRect::around(p, Vec2::ZERO));
+        }
+    }
+    for rect in label_rects(frame, aspect).into_iter().flatten() {
+        take(rect.inflate(HALO_RADIUS));
+    }
+    for caption in &frame.captions {
+        let size = Vec2::new(text_advance(&caption.text, frame.typeface), 1.2) * caption.size;
+        let min = Vec2::from(caption.position);
+        take(ScreenRect {
+            min,
+            max: min + size,
+        });
+    }
+    for line in &frame.overlay {
+        for p in &line.points {
+            take(ScreenRect::around(
+                p.truncate(),
+                Vec2::splat(0.5 * line.width),
+            ));
+        }
+    }
+    bounds
 }
 
 /// Where the labels of the frame before went, as displacements from their preferred spots (along

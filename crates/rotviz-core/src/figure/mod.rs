@@ -16,7 +16,8 @@ mod view;
 pub use build::{Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities};
 pub use layout::convex_hull;
 pub use layout::{
-    LabelMemory, ScreenRect, ScreenSegment, label_rects, memory_keys, screen_segments,
+    LabelMemory, ScreenRect, ScreenSegment, content_bounds, label_rects, memory_keys,
+    screen_segments,
 };
 pub(crate) use panels::{PanelColors, Panels};
 pub use screen::{

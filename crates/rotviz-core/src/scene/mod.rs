@@ -290,7 +290,13 @@ impl MotionSpec {
 pub struct Output {
     pub fps: f64,
     pub size: [u32; 2],
+    /// `crop = "content"`: a still is cut to what it draws, with this margin (pixels at 720
+    /// lines); `None`: the whole image.
+    pub crop: Option<f32>,
 }
+
+/// The margin round a cropped still (pixels at 720 lines).
+pub const DEFAULT_CROP_MARGIN: f32 = 12.0;
 
 /// A validated scene.
 #[derive(Debug, Clone, PartialEq)]

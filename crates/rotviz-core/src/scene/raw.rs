@@ -69,6 +69,8 @@ struct RawOutput {
     max_pixels: Option<S<u64>>,
     max_steps: Option<S<u64>>,
     max_trail_samples: Option<S<u64>>,
+    crop: Option<S<String>>,
+    crop_margin: Option<S<f64>>,
 }
 
 const MOTION_TYPES: [&str; 7] = [
@@ -583,7 +585,7 @@ pub(super) fn parse(
     let mut limits = Limits::default();
     // Where each limit's key is written, for errors about it.
     let mut limit_offsets: Vec<(&str, usize)> = Vec::new();
-    let (fps, size) = match &raw.output {
+    let (fps, size, crop) = match &raw.output {
         Some(o) => {
             let o = o.get_ref();
             let fps = o
@@ -617,9 +619,32 @@ pub(super) fn parse(
                     limit_offsets.push((key, v.span().start));
                 }
             }
-            (fps, size)
+            let margin = match &o.crop_margin {
+                Some(m) => {
+                    let value = *m.get_ref();
+                    if !(0.0..=1000.0).contains(&value) {
+                        return Err(cx.spanned(
+                            m,
+                            format!("`crop_margin` is pixels at 720 lines, 0 to 1000, got {value}"),
+                        ));
+                    }
+                    value as f32
+                }
+                None => super::DEFAULT_CROP_MARGIN,
+            };
+            let crop = match o.crop.as_ref().map(|c| (c, c.get_ref().as_str())) {
+                None | Some((_, "none")) => None,
+                Some((_, "content")) => Some(margin),
+                Some((c, other)) => {
+                    return Err(cx.spanned(
+                        c,
+                        format!("`crop` is \"content\" (cut a still to what is drawn) or \"none\", got \"{other}\""),
+                    ));
+                }
+            };
+            (fps, size, crop)
         }
-        None => (30.0, [1280, 720]),
+        None => (30.0, [1280, 720], None),
     };
     let duration_offset = raw.motion.get_ref().duration.span().start;
     let frames = super::FrameTimes::at_fps(duration, fps).count;
@@ -658,7 +683,7 @@ pub(super) fn parse(
         },
         motion,
         duration,
-        output: Output { fps, size },
+        output: Output { fps, size, crop },
         frame_count: frames,
         limits,
         source: source.to_string(),

@@ -148,7 +148,8 @@ impl Figure {
         let longest = scale / self.moments.min_element().sqrt();
         // Drawn before the ellipsoid: the translucent ellipsoid then blends over it.
         let foot = now.normal * now.distance;
-        let plane = surface_label(self.look(Element::InvariablePlane, "invariable plane"));
+        let plane =
+            surface_label(self.look(Element::InvariablePlane, named(Element::InvariablePlane)));
         let radius = 1.25 * longest;
         meshes.push(disc_mesh(foot, now.normal, radius, plane.color));
         let rim = foot + any_perpendicular(now.normal) * radius;
@@ -174,11 +175,11 @@ impl Figure {
             herpolhode.push(p.contact - now.normal * (1e-4 * scale));
         }
         if t > start {
-            let look = self.look(Element::Polhode, "polhode");
+            let look = self.look(Element::Polhode, named(Element::Polhode));
             let first = polhode[0];
             lines.push(self.curve(polhode, &look, 0.7));
             self.label_as(labels, first, &look, self.beyond(first, 4.0), LINE);
-            let look = self.look(Element::Herpolhode, "herpolhode");
+            let look = self.look(Element::Herpolhode, named(Element::Herpolhode));
             // Labelled at its front right on the screen, away from the crowd of ω and L at
             // the foot and from the ellipsoid above.
             let forward = (self.camera.target - self.camera.eye)
@@ -211,8 +212,8 @@ impl Figure {
         }
         let body_axis = to_space * (DVec3::AXES[axis] * state.omega[axis].signum());
         let l = state.angular_momentum.normalize();
-        let body = surface_label(self.look(Element::BodyCone, "body cone"));
-        let space = surface_label(self.look(Element::SpaceCone, "space cone"));
+        let body = surface_label(self.look(Element::BodyCone, named(Element::BodyCone)));
+        let space = surface_label(self.look(Element::SpaceCone, named(Element::SpaceCone)));
         let body_mesh = cone_mesh(body_axis, body_half, slant, body.color);
         let space_mesh = cone_mesh(l, space_half, slant, space.color);
         // The inner cone first, so that the outer one blends over it (an oblate body's cone
@@ -316,6 +317,33 @@ impl Figure {
             hidden: self.hidden(hidden_opacity),
             arrow: None,
         }
+    }
+}
+
+/// The curves and surfaces the constructions label, by their default names: things drawn, not
+/// directions from the origin (the view check leaves them to the label layout).
+const CURVES_AND_SURFACES: [(Element, &str); 5] = [
+    (Element::InvariablePlane, "invariable plane"),
+    (Element::Polhode, "polhode"),
+    (Element::Herpolhode, "herpolhode"),
+    (Element::BodyCone, "body cone"),
+    (Element::SpaceCone, "space cone"),
+];
+
+fn named(element: Element) -> &'static str {
+    CURVES_AND_SURFACES
+        .iter()
+        .find(|(e, _)| *e == element)
+        .map_or("", |(_, name)| name)
+}
+
+impl Figure {
+    /// The label texts of the curves and surfaces drawn (as the scene names them).
+    pub(in crate::figure) fn curve_labels(&self) -> Vec<String> {
+        CURVES_AND_SURFACES
+            .iter()
+            .filter_map(|&(e, name)| self.look(e, name).label)
+            .collect()
     }
 }
 

@@ -65,12 +65,7 @@ pub fn cases() -> Vec<Case> {
         ),
         c(
             "omega-components",
-            Toml(
-                "[body]\nhalf_extents = [0.5, 0.5, 0.2]\nmass = 1.0\n[motion]\ntype = \"heavy_top\"\n\
-                 euler_deg = [0.0, 50.0, 0.0]\nomega = [0.0, 0.0, 6.0]\ngravity = 9.81\n\
-                 com_distance = 0.6\nduration = 6.0\n[figure]\nomega = true\n\
-                 omega_components = true\nangular_momentum = false\n",
-            ),
+            File("examples/omega-components.toml"),
             2.9,
         ),
         c(

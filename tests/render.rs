@@ -424,3 +424,138 @@ fn a_cropped_still_is_the_drawn_part_of_the_whole_in_png_svg_and_pdf() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("crop"), "{stderr}");
 }
+
+/// `label_size_pt` with `--width`: a figure included at its natural size has labels of that
+/// many points — measured in the PDF from its text operators (font size × text matrix ×
+/// transformation), in the SVG from its font size and page, and the PNG says its resolution.
+#[test]
+fn labels_measure_their_points_on_a_page_of_the_width_asked() {
+    let dir = scratch("points");
+    let scene = dir.join("print.toml");
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/omega-components.toml"),
+    )
+    .unwrap();
+    // Its `[figure]` table comes last: keys added at the end belong to it.
+    std::fs::write(&scene, format!("{text}label_size_pt = 9.0\n")).unwrap();
+    let render = |name: &str| {
+        let out = dir.join(name);
+        let (code, _, stderr) = rotviz(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--still",
+            "2.9",
+            "--crop",
+            "--width",
+            "8cm",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        out
+    };
+    let eight_cm = 8.0 / 2.54 * 72.0;
+    // The PDF.
+    let pdf = lopdf::Document::load_mem(&std::fs::read(render("print.pdf")).unwrap()).unwrap();
+    let (_, &page_id) = pdf.get_pages().iter().next().unwrap();
+    let page = pdf.get_dictionary(page_id).unwrap();
+    let media: Vec<f32> = page
+        .get(b"MediaBox")
+        .unwrap()
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_float().unwrap())
+        .collect();
+    assert!((media[2] as f64 - eight_cm).abs() < 0.01, "{media:?}");
+    let content = lopdf::content::Content::decode(&pdf.get_page_content(page_id)).unwrap();
+    let scale = |m: [f64; 6]| (m[0] * m[3] - m[1] * m[2]).abs().sqrt();
+    let times = |m: [f64; 6], n: [f64; 6]| {
+        // m × n, PDF's row-vector convention: [a b 0; c d 0; e f 1].
+        [
+            m[0] * n[0] + m[1] * n[2],
+            m[0] * n[1] + m[1] * n[3],
+            m[2] * n[0] + m[3] * n[2],
+            m[2] * n[1] + m[3] * n[3],
+            m[4] * n[0] + m[5] * n[2] + n[4],
+            m[4] * n[1] + m[5] * n[3] + n[5],
+        ]
+    };
+    let numbers = |op: &lopdf::content::Operation| -> Vec<f64> {
+        op.operands
+            .iter()
+            .filter_map(|o| o.as_float().ok().map(f64::from))
+            .collect()
+    };
+    let mut ctm = [1.0, 0.0, 0.0, 1.0, 0.0, 0.0];
+    let mut stack = Vec::new();
+    let mut text_matrix = ctm;
+    let mut sizes = Vec::new();
+    for op in &content.operations {
+        match op.operator.as_str() {
+            "q" => stack.push(ctm),
+            "Q" => ctm = stack.pop().unwrap(),
+            "cm" => {
+                let m = numbers(op);
+                ctm = times([m[0], m[1], m[2], m[3], m[4], m[5]], ctm);
+            }
+            "Tm" => {
+                let m = numbers(op);
+                text_matrix = [m[0], m[1], m[2], m[3], m[4], m[5]];
+            }
+            "Tf" => sizes.push(numbers(op)[0] * scale(text_matrix) * scale(ctm)),
+            _ => {}
+        }
+    }
+    assert!(sizes.len() >= 8, "{} texts", sizes.len());
+    for size in &sizes {
+        assert!((size - 9.0).abs() < 0.02, "a label of {size} pt in the PDF");
+    }
+    // The SVG: font size in view-box units, the page in points.
+    let svg = std::fs::read_to_string(render("print.svg")).unwrap();
+    let attr = |name: &str| {
+        let at = svg.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        svg[at..].split('"').next().unwrap().to_string()
+    };
+    let page_width: f64 = attr("width").strip_suffix("pt").unwrap().parse().unwrap();
+    assert!((page_width - eight_cm).abs() < 0.01, "{page_width}");
+    let view_width: f64 = attr("viewBox").split(' ').nth(2).unwrap().parse().unwrap();
+    let font: f64 = svg
+        .split("font-size=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let points = font * page_width / view_width;
+    assert!((points - 9.0).abs() < 0.02, "{points} pt in the SVG");
+    // The PNG: its pixels per metre make it 8 cm wide.
+    let png = std::fs::File::open(render("print.png")).unwrap();
+    let reader = png::Decoder::new(std::io::BufReader::new(png))
+        .read_info()
+        .unwrap();
+    let info = reader.info();
+    let dims = info.pixel_dims.expect("a pHYs chunk");
+    assert_eq!(dims.unit, png::Unit::Meter);
+    let printed = info.width as f64 / dims.xppu as f64;
+    assert!((printed - 0.08).abs() < 1e-4, "{printed} m wide");
+    // Width is for stills.
+    let (code, _, stderr) = rotviz(&["render", "--preset", "heavy-top", "--width", "8cm"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("width"), "{stderr}");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "heavy-top",
+        "--still",
+        "1",
+        "--width",
+        "8",
+        "--out",
+        "x.png",
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("mm, cm, in or pt"), "{stderr}");
+}

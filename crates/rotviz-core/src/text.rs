@@ -85,3 +85,50 @@ mod tests {
         assert!(short_number(f64::MAX).len() < 30);
     }
 }
+
+/// A printed length — `8cm`, `80mm`, `3.15in`, `226.8pt` — in PostScript points (1/72 in).
+pub fn parse_length_pt(text: &str) -> Result<f64, String> {
+    let text = text.trim();
+    let units = [
+        ("mm", 72.0 / 25.4),
+        ("cm", 72.0 / 2.54),
+        ("in", 72.0),
+        ("pt", 1.0),
+    ];
+    let Some((number, per_unit)) = units
+        .iter()
+        .find_map(|(unit, per)| text.strip_suffix(unit).map(|n| (n.trim(), *per)))
+    else {
+        return Err(format!(
+            "{text:?} is not a length: a number with mm, cm, in or pt, e.g. 8cm"
+        ));
+    };
+    match number.parse::<f64>() {
+        // Up to a metre: a poster, not a typo's 1e30.
+        Ok(v) if v.is_finite() && v > 0.0 && v * per_unit <= 2835.0 => Ok(v * per_unit),
+        Ok(_) => Err(format!("{text:?}: a length is positive and at most 1 m")),
+        Err(_) => Err(format!(
+            "{text:?} is not a length: a number with mm, cm, in or pt, e.g. 8cm"
+        )),
+    }
+}
+
+#[cfg(test)]
+mod length_tests {
+    use super::parse_length_pt;
+
+    #[test]
+    fn lengths_are_read_in_their_units() {
+        let close = |text: &str, pt: f64| {
+            let v = parse_length_pt(text).unwrap();
+            assert!((v - pt).abs() < 1e-9, "{text}: {v} pt, not {pt}");
+        };
+        close("8cm", 226.771_653_543_307_1);
+        close("80 mm", 226.771_653_543_307_1);
+        close("1in", 72.0);
+        close("100pt", 100.0);
+        for bad in ["8", "cm", "-1cm", "0mm", "2m", "1e9in", "NaNpt"] {
+            assert!(parse_length_pt(bad).is_err(), "{bad}");
+        }
+    }
+}

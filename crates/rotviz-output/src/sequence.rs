@@ -118,6 +118,26 @@ pub fn encode_png(image: &Image) -> io::Result<Vec<u8>> {
     Ok(out)
 }
 
+/// [`encode_png`] with the image's resolution recorded (a pHYs chunk, pixels per metre), so
+/// that it prints `printed_width` points wide.
+pub fn encode_png_printed(image: &Image, printed_width: f64) -> io::Result<Vec<u8>> {
+    let mut out = Vec::with_capacity(image.pixels.len() / 16);
+    let mut encoder = png_encoder(&mut out, image.width, image.height);
+    let metres = printed_width / 72.0 * 0.0254;
+    let per_metre = (image.width as f64 / metres).round() as u32;
+    encoder.set_pixel_dims(Some(png::PixelDimensions {
+        xppu: per_metre,
+        yppu: per_metre,
+        unit: png::Unit::Meter,
+    }));
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    writer
+        .write_image_data(&image.pixels)
+        .map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)?;
+    Ok(out)
+}
+
 /// A frame's PNG settings: RGBA8, fast deflate, the Up filter.
 fn png_encoder(out: &mut Vec<u8>, width: u32, height: u32) -> png::Encoder<'static, &mut Vec<u8>> {
     let mut encoder = png::Encoder::new(out, width, height);

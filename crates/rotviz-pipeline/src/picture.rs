@@ -4,7 +4,7 @@ use rotviz_core::dynamics::Motion;
 use rotviz_core::figure::{Figure, Frame};
 use rotviz_core::scene::{FrameTimes, Scene};
 use rotviz_core::timings::{Stage, time};
-use rotviz_output::sequence::{encode_png, sha256_hex};
+use rotviz_output::sequence::{encode_png, encode_png_printed, sha256_hex};
 use rotviz_output::{FileManifest, Format};
 use rotviz_raster::{DrawnImage, Image, Renderer};
 
@@ -32,6 +32,41 @@ pub(crate) fn crop_rect(frame: &Frame, size: [u32; 2], margin: f32) -> [u32; 4] 
         .ceil()
         .clamp(y0 as f32 + 1.0, height as f32) as u32;
     [x0, y0, x1 - x0, y1 - y0]
+}
+
+/// `scene` with its labels sized so that they measure `figure.label_size_pt` points on the
+/// printed still: the still (cropped, if asked) printed `--width` wide, else at 96 dpi. A
+/// crop's width follows the labels a little, so the size is found by a few rounds of
+/// fixed-point iteration (each changes the crop by a pixel or less).
+fn labels_in_points(
+    scene: &Scene,
+    motion: &Motion,
+    plan: &Plan,
+    t: f64,
+) -> Result<Scene, JobError> {
+    let mut scene = scene.clone();
+    let Some(points) = scene.figure.label_size_pt else {
+        return Ok(scene);
+    };
+    let [width, height] = plan.size;
+    let pixels_per_reference = height as f64 / rotviz_core::figure::REFERENCE_HEIGHT as f64;
+    for _ in 0..6 {
+        let part_width = match plan.crop {
+            Some(margin) => {
+                let frame = sized_figure(&scene, motion, plan.size)?.frame(motion, t);
+                crop_rect(&frame, plan.size, margin)[2]
+            }
+            None => width,
+        } as f64;
+        let points_per_pixel = plan.print_width_pt.map_or(0.75, |w| w / part_width);
+        let size = points / (points_per_pixel * pixels_per_reference);
+        let settled = (size - scene.figure.label_size).abs() < 1e-6 * size;
+        scene.figure.label_size = size;
+        if settled || plan.crop.is_none() {
+            break;
+        }
+    }
+    Ok(scene)
 }
 
 /// The part `[x, y, w, h]` of `image`.
@@ -180,22 +215,18 @@ pub(crate) fn render_vector(
     size: [u32; 2],
     format: Format,
     options: VectorOptions,
-    crop: Option<f32>,
+    (crop, printed_width): (Option<f32>, Option<f64>),
 ) -> Result<Vec<u8>, JobError> {
     let started = std::time::Instant::now();
     let figure = sized_figure(scene, motion, size)?;
     let svg = match product {
         Product::Still(t) => {
             let frame = figure.frame(motion, *t);
-            match crop {
-                Some(margin) => rotviz_vector::frame_svg_part(
-                    &frame,
-                    size[0],
-                    size[1],
-                    crop_rect(&frame, size, margin),
-                ),
-                None => rotviz_vector::frame_svg(&frame, size[0], size[1]),
-            }
+            let part = match crop {
+                Some(margin) => crop_rect(&frame, size, margin),
+                None => [0, 0, size[0], size[1]],
+            };
+            rotviz_vector::frame_svg_part(&frame, size[0], size[1], part, printed_width)
         }
         Product::Sheet([cols, rows]) => {
             let count = *cols as u64 * *rows as u64;
@@ -238,6 +269,14 @@ pub(crate) fn picture_bytes(
     deadline: Option<Deadline>,
 ) -> Result<(Vec<u8>, FileManifest), JobError> {
     let size = plan.size;
+    let sized;
+    let scene = match plan.product {
+        Product::Still(t) if scene.figure.label_size_pt.is_some() => {
+            sized = labels_in_points(scene, motion, plan, t)?;
+            &sized
+        }
+        _ => scene,
+    };
     let times = match plan.product {
         Product::Sheet([cols, rows]) => {
             FrameTimes::spanning(scene.duration, cols as u64 * rows as u64, scene.output.fps)
@@ -253,7 +292,15 @@ pub(crate) fn picture_bytes(
             Product::Plot { series } => {
                 render_plot(scene, motion, None, series, size, format, plan.vector)?
             }
-            product => render_vector(scene, motion, product, size, format, plan.vector, plan.crop)?,
+            product => render_vector(
+                scene,
+                motion,
+                product,
+                size,
+                format,
+                plan.vector,
+                (plan.crop, plan.print_width_pt),
+            )?,
         };
         (bytes, "none (vector)".to_string(), "none".to_string())
     } else {
@@ -280,7 +327,10 @@ pub(crate) fn picture_bytes(
                         unreachable!("animations are streamed, plots drawn above")
                     }
                 };
-                let png = time(Stage::Encode, || encode_png(&image));
+                let png = time(Stage::Encode, || match plan.print_width_pt {
+                    Some(width) => encode_png_printed(&image, width),
+                    None => encode_png(&image),
+                });
                 png.map_err(|source| JobError::Encode {
                     format: "png",
                     source,

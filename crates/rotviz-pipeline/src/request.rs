@@ -52,6 +52,11 @@ pub struct RenderRequest {
     /// (default 12): PNG, SVG and PDF alike (the scene's `[output] crop = "content"`)
     #[arg(long, value_name = "M", num_args = 0..=1, default_missing_value = "12")]
     pub crop: Option<f32>,
+    /// With --still: the printed width, e.g. 8cm (mm, cm, in, pt): the SVG's and PDF's page,
+    /// the PNG's resolution; `label_size_pt` in the scene is then points on that page (at
+    /// 96 dpi without it)
+    #[arg(long, value_name = "LENGTH", value_parser = rotviz_core::text::parse_length_pt)]
+    pub width: Option<f64>,
     /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
     /// adapter, where lines and text are anti-aliased without it)
     #[arg(long, value_name = "N")]
@@ -159,6 +164,8 @@ pub struct Plan {
     pub vector: VectorOptions,
     /// A still cut to what it draws, with this margin (pixels at 720 lines); `None`: whole.
     pub crop: Option<f32>,
+    /// A still's printed width in points; `None`: 96 dpi.
+    pub print_width_pt: Option<f64>,
 }
 
 impl RenderRequest {
@@ -282,6 +289,7 @@ impl RenderRequest {
                 text_as_paths: self.text_as_paths,
             },
             crop,
+            print_width_pt: self.width,
         })
     }
 
@@ -314,6 +322,11 @@ impl RenderRequest {
             (
                 self.crop.is_some() && self.still.is_none(),
                 "crop",
+                "a still (--still T)",
+            ),
+            (
+                self.width.is_some() && self.still.is_none(),
+                "width",
                 "a still (--still T)",
             ),
             (
@@ -413,6 +426,7 @@ impl PlotRequest {
                 text_as_paths: self.text_as_paths,
             },
             crop: None,
+            print_width_pt: None,
         })
     }
 }

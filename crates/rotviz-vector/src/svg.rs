@@ -31,12 +31,26 @@ pub fn frame_svg(frame: &Frame, width: u32, height: u32) -> String {
 }
 
 /// The part `[x, y, w, h]` (pixels) of the frame drawn at `width`×`height`, as a standalone SVG
-/// document `w`×`h` pixels large (a cropped still: the same drawing, a smaller view box).
-pub fn frame_svg_part(frame: &Frame, width: u32, height: u32, part: [u32; 4]) -> String {
+/// document (a cropped still: the same drawing, a smaller view box), `w`×`h` pixels large or,
+/// given `printed_width` in points, that wide on the page.
+pub fn frame_svg_part(
+    frame: &Frame,
+    width: u32,
+    height: u32,
+    part: [u32; 4],
+    printed_width: Option<f64>,
+) -> String {
     let [x, y, w, h] = part;
+    let (page_w, page_h) = match printed_width {
+        Some(pt) => (
+            format!("{}pt", trim(format!("{pt:.3}"))),
+            format!("{}pt", trim(format!("{:.3}", pt * h as f64 / w as f64))),
+        ),
+        None => (w.to_string(), h.to_string()),
+    };
     let mut out = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-         <svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{w}\" height=\"{h}\" viewBox=\"{x} {y} {w} {h}\">\n"
+         <svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{page_w}\" height=\"{page_h}\" viewBox=\"{x} {y} {w} {h}\">\n"
     );
     draw(&mut out, frame, width, height);
     out.push_str("</svg>\n");

@@ -184,7 +184,7 @@ impl Figure {
             let beside = glam::Vec2::from(self.beyond(to - from, 0.0))
                 .perp()
                 .normalize_or(glam::Vec2::Y)
-                * (0.8 * look.label_size as f32 + 4.0);
+                * (0.8 * look.label_size + 4.0);
             self.label_as(labels, mid, &look, beside.into(), VECTOR);
             from = to;
         }
@@ -216,7 +216,7 @@ mod tests {
                     type = \"heavy_top\"\neuler_deg = [0.0, 50.0, 0.0]\nomega = [0.0, 0.0, 6.0]\n\
                     gravity = 9.81\ncom_distance = 0.6\nduration = 6.0\n\
                     [figure]\nomega = true\nomega_components = true\nline_gaps = false\n";
-        let scene = Scene::parse(&text, "top", "top").unwrap();
+        let scene = Scene::parse(text, "top", "top").unwrap();
         let motion = scene.build_motion().unwrap();
         let figure = Figure::new(&scene, &motion);
         for t in [0.7, 2.9, 5.3] {

@@ -71,6 +71,7 @@ pub(crate) struct RawFigure {
     pub euler_axis: Option<bool>,
     pub labels: Option<bool>,
     pub label_size: Option<f64>,
+    pub label_size_pt: Option<f64>,
     pub line_width: Option<f64>,
     pub hidden: Option<HiddenStyle>,
     pub style: Option<RawStyle>,
@@ -148,6 +149,9 @@ pub struct FigureSpec {
     pub euler_axis: bool,
     pub labels: bool,
     pub label_size: f64,
+    /// `label_size_pt`: labels sized in points on the printed still (its `--width`, else
+    /// 96 dpi), which sets `label_size` when the still is drawn.
+    pub label_size_pt: Option<f64>,
     pub line_width: f64,
     pub hidden: HiddenStyle,
     pub style: Style,
@@ -194,6 +198,7 @@ impl FigureSpec {
     /// Fills in defaults: the Euler-angle constructions for prescribed motions, ω, L and the
     /// z′ trail for dynamic ones.
     pub(super) fn resolve(raw: RawFigure, motion_type: &str) -> Result<Self, String> {
+        let raw_label_size_given = raw.label_size.is_some();
         // Keys drawn from one motion type's construction are mistakes on another.
         if raw.euler_axis == Some(true) && motion_type != "euler_theorem" {
             return Err(format!(
@@ -252,6 +257,7 @@ impl FigureSpec {
             euler_axis: raw.euler_axis.unwrap_or(motion_type == "euler_theorem"),
             labels: raw.labels.unwrap_or(true),
             label_size: raw.label_size.unwrap_or(22.0),
+            label_size_pt: raw.label_size_pt,
             line_width: raw.line_width.unwrap_or(1.0),
             hidden: raw.hidden.unwrap_or(HiddenStyle::Dashed),
             style,
@@ -283,6 +289,20 @@ impl FigureSpec {
             return Err(
                 "`figure.view = \"auto\"` chooses the azimuth and elevation; it cannot move an eye placed by `figure.eye`".into(),
             );
+        }
+        if let Some(pt) = spec.label_size_pt {
+            if raw_label_size_given {
+                return Err(
+                    "`figure.label_size_pt` sizes the labels in points; `figure.label_size` in pixels: give one"
+                        .to_string(),
+                );
+            }
+            if !(pt.is_finite() && (1.0..=144.0).contains(&pt)) {
+                return Err(format!(
+                    "`figure.label_size_pt` must be 1 to 144 points, got {}",
+                    crate::text::short_number(pt)
+                ));
+            }
         }
         let finite = [
             ("azimuth_deg", spec.azimuth_deg),

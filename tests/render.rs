@@ -559,3 +559,163 @@ fn labels_measure_their_points_on_a_page_of_the_width_asked() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("mm, cm, in or pt"), "{stderr}");
 }
+
+/// WCAG 2's relative luminance and contrast ratio, for the pixels read back.
+fn wcag_contrast(a: [u8; 3], b: [u8; 3]) -> f64 {
+    let luminance = |c: [u8; 3]| {
+        let linear = |v: u8| {
+            let v = v as f64 / 255.0;
+            if v <= 0.04045 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        0.2126 * linear(c[0]) + 0.7152 * linear(c[1]) + 0.0722 * linear(c[2])
+    };
+    let (la, lb) = (luminance(a), luminance(b));
+    (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
+}
+
+/// Every preset in every theme, measured on the raster at 1280×720 (¾ of its motion): each
+/// label's strokes against what lies right round them (its halo, whatever it sits on), and each
+/// line against the background where it crosses it, stand at WCAG's 4.5:1 at least.
+#[test]
+fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
+    use rotviz::figure::{Figure, REFERENCE_HEIGHT, label_rects};
+    let mut r = adapter();
+    let size = [1280u32, 720u32];
+    let px = size[1] as f32 / REFERENCE_HEIGHT;
+    let mut worst: Vec<(f64, String)> = Vec::new();
+    let (mut labels_measured, mut lines_measured) = (0, 0);
+    let mut on_surfaces: Vec<f64> = Vec::new();
+    for theme in ["light", "dark", "print"] {
+        for p in presets() {
+            let text = format!("{}\n[figure.style]\ntheme = \"{theme}\"\n", p.source);
+            let scene = rotviz::scene::Scene::parse(&text, p.name, p.name).unwrap();
+            let t = 0.75 * scene.duration;
+            let motion = scene.build_motion().unwrap();
+            let frame = Figure::sized(&scene, &motion, size).frame(&motion, t);
+            let image = Pipeline::new(scene).image(t, size, &mut r).unwrap();
+            let pixel = |x: i64, y: i64| -> Option<[u8; 3]> {
+                (x >= 0 && y >= 0 && x < size[0] as i64 && y < size[1] as i64).then(|| {
+                    let i = (y as usize * size[0] as usize + x as usize) * 4;
+                    [image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]]
+                })
+            };
+            let background = pixel(0, 0).unwrap();
+            let rgb = |c: rotviz::figure::Color| {
+                [c.0[0], c.0[1], c.0[2]].map(|v| (v * 255.0).round() as u8)
+            };
+            let far = |a: [u8; 3], b: [u8; 3]| {
+                (0..3)
+                    .map(|i| (a[i] as i32 - b[i] as i32).abs())
+                    .max()
+                    .unwrap()
+            };
+            // Labels: the pixels nearest the label's colour are its strokes; what lies round
+            // them (2 px off, not strokes: the halo, or what it sits on) is what they are read
+            // against.
+            for (label, rect) in frame.labels.iter().zip(label_rects(&frame, 16.0 / 9.0)) {
+                let Some(rect) = rect else { continue };
+                let ink = rgb(label.color);
+                let (x0, y0) = ((rect.min.x * px) as i64, (rect.min.y * px) as i64);
+                let (x1, y1) = ((rect.max.x * px) as i64, (rect.max.y * px) as i64);
+                let mut strokes = Vec::new();
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        if let Some(c) = pixel(x, y)
+                            && far(c, ink) <= 40
+                        {
+                            strokes.push((x, y, c));
+                        }
+                    }
+                }
+                if strokes.len() < 4 {
+                    continue; // off the image or under another label's halo
+                }
+                let mut round: Vec<[u8; 3]> = Vec::new();
+                for &(x, y, _) in strokes.iter().step_by(3) {
+                    for (dx, dy) in [(2, 0), (-2, 0), (0, 2), (0, -2)] {
+                        if let Some(c) = pixel(x + dx, y + dy)
+                            && far(c, ink) > 40
+                        {
+                            round.push(c);
+                        }
+                    }
+                }
+                round.sort_by_key(|c| c.iter().map(|&v| v as u32).sum::<u32>());
+                let behind = round[round.len() / 2];
+                let stroke = strokes
+                    .iter()
+                    .map(|s| s.2)
+                    .max_by(|a, b| wcag_contrast(*a, behind).total_cmp(&wcag_contrast(*b, behind)))
+                    .unwrap();
+                let ratio = wcag_contrast(stroke, behind);
+                labels_measured += 1;
+                worst.push((ratio, format!("{theme} {}: label {:?}", p.name, label.text)));
+            }
+            // Lines: at the middle of each straight piece of an opaque line, where the
+            // pixel is the line's own colour and the pixels beside it are the background.
+            for line in frame.lines.iter().filter(|l| l.color.0[3] >= 0.99) {
+                let colour = rgb(line.color);
+                let view = frame.view_projection(16.0 / 9.0);
+                let to_px = rotviz::figure::pixel_projector(view, size[0], size[1]);
+                for pair in line.points.windows(2) {
+                    let (a, b) = (to_px(pair[0]), to_px(pair[1]));
+                    if (b - a).length() < 30.0 {
+                        continue;
+                    }
+                    let mid = 0.5 * (a + b);
+                    let across = (b - a).perp().normalize() * (line.width * px * 0.5 + 4.0);
+                    // The pixel nearest the line's colour round its middle: a thin line's
+                    // centre falls between pixels.
+                    let on = (-1..=1)
+                        .flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)))
+                        .filter_map(|(dx, dy)| {
+                            pixel(mid.x.round() as i64 + dx, mid.y.round() as i64 + dy)
+                        })
+                        .min_by_key(|c| far(*c, colour));
+                    let (Some(on), Some(left), Some(right)) = (
+                        on,
+                        pixel((mid + across).x as i64, (mid + across).y as i64),
+                        pixel((mid - across).x as i64, (mid - across).y as i64),
+                    ) else {
+                        continue;
+                    };
+                    if far(on, colour) > 24 || left != right {
+                        continue;
+                    }
+                    if left != background {
+                        // Over a surface: reported, not held to 4.5:1 (see the README).
+                        on_surfaces.push(wcag_contrast(on, left));
+                        continue;
+                    }
+                    lines_measured += 1;
+                    worst.push((
+                        wcag_contrast(on, background),
+                        format!("{theme} {}: a line of {colour:?}", p.name),
+                    ));
+                }
+            }
+        }
+    }
+    worst.sort_by(|a, b| a.0.total_cmp(&b.0));
+    eprintln!(
+        "{labels_measured} labels and {lines_measured} line pieces; least: {:?}",
+        &worst[..5.min(worst.len())]
+    );
+    on_surfaces.sort_by(f64::total_cmp);
+    if !on_surfaces.is_empty() {
+        eprintln!(
+            "{} line pieces over surfaces: least {:.2}, median {:.2}, {} under 3:1",
+            on_surfaces.len(),
+            on_surfaces[0],
+            on_surfaces[on_surfaces.len() / 2],
+            on_surfaces.iter().filter(|&&c| c < 3.0).count()
+        );
+    }
+    assert!(labels_measured > 300 && lines_measured > 150);
+    let failing: Vec<&(f64, String)> = worst.iter().filter(|w| w.0 < 4.5).collect();
+    assert!(failing.is_empty(), "under 4.5:1: {failing:?}");
+}

@@ -324,6 +324,11 @@ impl Figure {
 
     fn hidden(&self, opacity: f32) -> Hidden {
         match self.spec.hidden {
+            // In print, "hidden" is dotted, a pattern no element of the theme uses.
+            HiddenStyle::Dashed if self.spec.style.theme == Theme::Print => Hidden::Dashed {
+                dash: Dash { on: 1.5, off: 3.5 },
+                opacity,
+            },
             HiddenStyle::Dashed => Hidden::Dashed {
                 dash: Dash { on: 6.0, off: 5.0 },
                 opacity,
@@ -341,7 +346,21 @@ impl Figure {
         let (color, width, dash) = (palette(self.spec.style.theme).element)(element);
         let over = self.spec.style.element(element);
         let hex = |c: &Option<String>| c.as_deref().and_then(Color::from_hex);
-        let color = over.and_then(|o| hex(&o.color)).unwrap_or(color);
+        // The theme's lines and every label it colours stand at WCAG's 4.5:1 against the
+        // background (a surface keeps its pale tint, its label does not); colours the scene
+        // gives are its own.
+        let backdrop = self.backdrop();
+        let themed_line = if width > 0.0 {
+            palette::readable(color, backdrop)
+        } else {
+            color
+        };
+        let given = over.and_then(|o| hex(&o.color));
+        let label_color = over
+            .and_then(|o| hex(&o.label_color))
+            .or(given)
+            .unwrap_or_else(|| palette::readable(color.with_alpha(1.0), backdrop));
+        let color = given.unwrap_or(themed_line);
         let width = over.and_then(|o| o.width).map_or(width, |w| w as f32);
         let label = over
             .and_then(|o| o.label.clone())
@@ -354,7 +373,17 @@ impl Figure {
             label_size: over
                 .and_then(|o| o.label_size)
                 .unwrap_or(self.spec.label_size) as f32,
-            label_color: over.and_then(|o| hex(&o.label_color)).unwrap_or(color),
+            label_color,
+        }
+    }
+
+    /// What lines and labels are read against: the background, or the theme's own where the
+    /// background is transparent (the page it will be laid on).
+    fn backdrop(&self) -> Color {
+        match self.background() {
+            c if c.0[3] > 0.0 => c.with_alpha(1.0),
+            _ if self.spec.style.theme == Theme::Dark => Color::from_hex("#17191e").unwrap(),
+            _ => Color::WHITE,
         }
     }
 

@@ -155,7 +155,6 @@ impl Panels {
         captions: &mut Vec<Caption>,
     ) {
         let ink = self.colors.ink;
-        let faint = ink.with_alpha(0.35);
         // Small images draw text at no less than 8 pixels: the layout grows with it.
         let k = (8.0 / (TEXT * height as f32 / REFERENCE_HEIGHT)).max(1.0);
         let text_size = TEXT * k;
@@ -281,7 +280,7 @@ impl Panels {
                 px1 - w,
                 py1 + 26.0 * k,
                 text_size,
-                faint,
+                ink,
             );
         }
         overlay.push(flat(

@@ -148,8 +148,7 @@ impl Figure {
         let longest = scale / self.moments.min_element().sqrt();
         // Drawn before the ellipsoid: the translucent ellipsoid then blends over it.
         let foot = now.normal * now.distance;
-        let plane =
-            surface_label(self.look(Element::InvariablePlane, named(Element::InvariablePlane)));
+        let plane = self.look(Element::InvariablePlane, named(Element::InvariablePlane));
         let radius = 1.25 * longest;
         meshes.push(disc_mesh(foot, now.normal, radius, plane.color));
         let rim = foot + any_perpendicular(now.normal) * radius;
@@ -212,8 +211,8 @@ impl Figure {
         }
         let body_axis = to_space * (DVec3::AXES[axis] * state.omega[axis].signum());
         let l = state.angular_momentum.normalize();
-        let body = surface_label(self.look(Element::BodyCone, named(Element::BodyCone)));
-        let space = surface_label(self.look(Element::SpaceCone, named(Element::SpaceCone)));
+        let body = self.look(Element::BodyCone, named(Element::BodyCone));
+        let space = self.look(Element::SpaceCone, named(Element::SpaceCone));
         let body_mesh = cone_mesh(body_axis, body_half, slant, body.color);
         let space_mesh = cone_mesh(l, space_half, slant, space.color);
         // The inner cone first, so that the outer one blends over it (an oblate body's cone
@@ -345,16 +344,6 @@ impl Figure {
             .filter_map(|&(e, name)| self.look(e, name).label)
             .collect()
     }
-}
-
-/// A surface's label: its pale, translucent colour darkened and made opaque, so that it reads
-/// (unless the scene gave the label its own colour).
-fn surface_label(mut look: Look) -> Look {
-    if look.label_color == look.color {
-        let [r, g, b, _] = look.color.0;
-        look.label_color = crate::figure::Color([r * 0.6, g * 0.6, b * 0.6, 1.0]);
-    }
-    look
 }
 
 /// The ellipsoid with these semi-axes (body axes), turned into space; smooth normals.

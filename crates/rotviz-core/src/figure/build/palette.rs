@@ -12,6 +12,7 @@ pub(super) const NODES: [f32; 3] = [0.800, 0.475, 0.655];
 pub(super) const OMEGA: [f32; 3] = [0.902, 0.624, 0.0];
 pub(super) const MOMENTUM: [f32; 3] = [0.337, 0.706, 0.914];
 pub(super) const INK: [f32; 3] = [0.2, 0.2, 0.2];
+pub(super) const YELLOW: [f32; 3] = [0.941, 0.894, 0.259];
 /// The herpolhode's violet, apart from every axis hue.
 pub(super) const POLHODE_TRACE: [f32; 3] = [0.40, 0.27, 0.66];
 
@@ -80,7 +81,9 @@ pub(super) fn palette(theme: Theme) -> Palette {
                     Element::BodyZ => (paler(Z_HUE, 0.25), 3.4),
                     Element::LineOfNodes => (paler(NODES, 0.3), 2.2),
                     Element::Omega => (paler(OMEGA, 0.1), 3.0),
-                    Element::AngularMomentum => (paler(MOMENTUM, 0.2), 3.0),
+                    // Yellow rather than sky blue: on the slate, three blues (z, z′, L) would
+                    // not tell apart.
+                    Element::AngularMomentum => (paler(YELLOW, 0.1), 3.0),
                     Element::Phi | Element::Theta | Element::Psi => {
                         (Color([0.90, 0.90, 0.90, 1.0]), 1.8)
                     }
@@ -126,7 +129,8 @@ pub(super) fn palette(theme: Theme) -> Palette {
                     Element::SpaceCone => (grey(0.55).with_alpha(0.4), 0.0, None),
                     Element::InvariablePlane => (grey(0.85).with_alpha(0.6), 0.0, None),
                     Element::Polhode => (grey(0.1), 2.4, None),
-                    Element::Herpolhode => (grey(0.1), 2.4, dash(7.0, 4.0)),
+                    // Solid and lighter: a dash would read as "hidden".
+                    Element::Herpolhode => (grey(0.45), 1.5, None),
                     Element::Position => (grey(0.1), 2.4, None),
                     Element::BodyRate => (grey(0.35), 2.6, dash(8.0, 4.0)),
                     Element::Transport => (grey(0.35), 2.6, dash(3.0, 3.0)),
@@ -162,4 +166,55 @@ pub(super) fn rgb(c: [f32; 3]) -> Color {
 /// Space axes are a darker shade of the hue, so the two triads read apart.
 pub(super) fn darker(c: [f32; 3]) -> Color {
     Color([c[0] * 0.62, c[1] * 0.62, c[2] * 0.62, 1.0])
+}
+
+/// WCAG 2's least contrast for text, which every label and line of a theme meets against the
+/// background.
+pub(super) const LEAST_CONTRAST: f32 = 4.5;
+
+/// Aimed above [`LEAST_CONTRAST`] by this much: anti-aliasing lightens the thin strokes of
+/// glyphs and lines a little on the raster.
+const READABLE_MARGIN: f32 = 0.4;
+
+/// WCAG 2's relative luminance of an sRGB colour (alpha ignored).
+pub(crate) fn luminance(c: Color) -> f32 {
+    let linear = |v: f32| {
+        if v <= 0.04045 {
+            v / 12.92
+        } else {
+            ((v + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * linear(c.0[0]) + 0.7152 * linear(c.0[1]) + 0.0722 * linear(c.0[2])
+}
+
+/// WCAG 2's contrast ratio of two colours, 1 to 21.
+pub(crate) fn contrast(a: Color, b: Color) -> f32 {
+    let (la, lb) = (luminance(a), luminance(b));
+    (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
+}
+
+/// `c` mixed towards black on a light `backdrop` (towards white on a dark one) just enough
+/// that, laid over the backdrop at its own opacity, it stands at [`LEAST_CONTRAST`] against
+/// it: the hue stays, the shade deepens, the opacity is kept.
+pub(super) fn readable(c: Color, backdrop: Color) -> Color {
+    let alpha = c.0[3];
+    let toward = if luminance(backdrop) > 0.18 {
+        [0.0, 0.0, 0.0]
+    } else {
+        [1.0, 1.0, 1.0]
+    };
+    let mix = |k: f32| {
+        let m = |i: usize| c.0[i] + (toward[i] - c.0[i]) * k;
+        Color([m(0), m(1), m(2), alpha])
+    };
+    let seen = |m: Color| {
+        let over = |i: usize| backdrop.0[i] + (m.0[i] - backdrop.0[i]) * alpha;
+        Color([over(0), over(1), over(2), 1.0])
+    };
+    // The least mix that reads, to a hundredth.
+    (0..=100)
+        .map(|k| mix(k as f32 / 100.0))
+        .find(|m| contrast(seen(*m), backdrop) >= LEAST_CONTRAST + READABLE_MARGIN)
+        .unwrap_or(mix(1.0))
 }

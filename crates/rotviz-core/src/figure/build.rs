@@ -350,8 +350,10 @@ impl Figure {
         // background (a surface keeps its pale tint, its label does not); colours the scene
         // gives are its own.
         let backdrop = self.backdrop();
+        // A translucent theme line is drawn opaque in the shade it had over the background:
+        // overlapping pieces of a trail then look alike in every backend.
         let themed_line = if width > 0.0 {
-            palette::readable(color, backdrop)
+            palette::readable(palette::over(color, backdrop), backdrop)
         } else {
             color
         };
@@ -673,9 +675,13 @@ impl Figure {
                     .element(Element::Trail)
                     .is_some_and(|e| e.color.is_some());
                 if let (TrailOf::Axis(i @ 0..=1), false) = (s.trail_of, coloured) {
+                    // The axis's hue at the theme's trail opacity, made readable as every
+                    // theme line is.
                     let axis = [Element::BodyX, Element::BodyY][i];
-                    let alpha = look.color.0[3];
-                    look.color = self.look(axis, "").color.with_alpha(alpha);
+                    let alpha = (palette(s.style.theme).element)(Element::Trail).0.0[3];
+                    let backdrop = self.backdrop();
+                    let faint = self.look(axis, "").color.with_alpha(alpha);
+                    look.color = readable(over(faint, backdrop), backdrop);
                 }
                 lines.push(Line {
                     points,

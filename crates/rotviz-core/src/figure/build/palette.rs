@@ -194,6 +194,13 @@ pub(crate) fn contrast(a: Color, b: Color) -> f32 {
     (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
 }
 
+/// `c` laid over the opaque `backdrop` at its own opacity: the opaque colour seen.
+pub(super) fn over(c: Color, backdrop: Color) -> Color {
+    let a = c.0[3];
+    let m = |i: usize| backdrop.0[i] + (c.0[i] - backdrop.0[i]) * a;
+    Color([m(0), m(1), m(2), 1.0])
+}
+
 /// `c` mixed towards black on a light `backdrop` (towards white on a dark one) just enough
 /// that, laid over the backdrop at its own opacity, it stands at [`LEAST_CONTRAST`] against
 /// it: the hue stays, the shade deepens, the opacity is kept.
@@ -208,10 +215,7 @@ pub(super) fn readable(c: Color, backdrop: Color) -> Color {
         let m = |i: usize| c.0[i] + (toward[i] - c.0[i]) * k;
         Color([m(0), m(1), m(2), alpha])
     };
-    let seen = |m: Color| {
-        let over = |i: usize| backdrop.0[i] + (m.0[i] - backdrop.0[i]) * alpha;
-        Color([over(0), over(1), over(2), 1.0])
-    };
+    let seen = |m: Color| over(m, backdrop);
     // The least mix that reads, to a hundredth.
     (0..=100)
         .map(|k| mix(k as f32 / 100.0))

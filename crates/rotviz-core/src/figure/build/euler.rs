@@ -9,6 +9,16 @@ use crate::figure::frame::*;
 use crate::rotation::{EulerAngles, elementary, rates_from_body_omega};
 use crate::scene::{Element, MotionSpec};
 
+// The arcs' radii, as fractions of a body axis (1.3 × the body's reach + 0.15, so the reach
+// is at most 0.77 of it): φ and θ beyond the body's reach, ψ beyond its extent in its own
+// x′y′ plane for the usual boxes, so that they and their labels are seen rather than hidden
+// inside the body; apart from one another (φ in xy and ψ in x′y′ coincide at θ = 0); short of
+// the axes' tips and their labels.
+const ARC_PSI: f64 = 0.7;
+const ARC_PHI: f64 = 0.8;
+const ARC_THETA: f64 = 0.9;
+const ARC_CHI: f64 = 0.8;
+
 impl Figure {
     /// Line of nodes, angle arcs, intermediate axes and Euler's axis, as the motion has them.
     pub(super) fn euler_construction(
@@ -47,14 +57,14 @@ impl Figure {
             let min = 0.5f64.to_radians();
             if e.phi.abs() > min {
                 let look = self.look(Element::Phi, "φ");
-                let r = 0.5 * self.body_axis;
+                let r = ARC_PHI * self.body_axis;
                 lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, &look));
                 let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r;
                 self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
             }
             if e.theta.abs() > min {
                 let look = self.look(Element::Theta, "θ");
-                let r = 0.62 * self.body_axis;
+                let r = ARC_THETA * self.body_axis;
                 lines.push(self.arc(nodes, DVec3::Z, e.theta, r, &look));
                 let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r;
                 self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
@@ -62,7 +72,7 @@ impl Figure {
             if e.psi.abs() > min {
                 let look = self.look(Element::Psi, "ψ");
                 let z_body = e.matrix().row(2);
-                let r = 0.42 * self.body_axis;
+                let r = ARC_PSI * self.body_axis;
                 lines.push(self.arc(z_body, nodes, e.psi, r, &look));
                 let mid = rotate(nodes, z_body, 0.5 * e.psi) * r;
                 self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
@@ -105,7 +115,8 @@ impl Figure {
             let chi = theorem.axis.angle.to_degrees();
             let at_tip = self.beyond(n, 3.0);
             self.label_as(labels, n * r, &look, at_tip, LINE);
-            // χ beside the axis, a little below n's tip, on the right of it as it is drawn.
+            // χ beside the axis just below n's tip, on the right of it as it is drawn (clear of
+            // the θ arc, which lies further in).
             let chi_look = self.look(Element::Chi, &format!("χ = {chi:.1}°"));
             let size = chi_look.label_size;
             let text = chi_look.label.clone().unwrap_or_default();
@@ -116,7 +127,7 @@ impl Figure {
                 -along.perp()
             };
             let beside = side * (0.3 * size * text.chars().count() as f32 + 8.0);
-            self.label_as(labels, n * (0.8 * r), &chi_look, beside.into(), NOTE);
+            self.label_as(labels, n * (0.95 * r), &chi_look, beside.into(), NOTE);
             if single_rotation {
                 // The turn so far, as an arc about n, in χ's colour.
                 let so_far = theorem_progress(motion, t);
@@ -126,7 +137,7 @@ impl Figure {
                         width: self.width(1.8),
                         ..chi_look
                     };
-                    lines.push(self.arc(n, perp, so_far, 0.35 * self.body_axis, &arc));
+                    lines.push(self.arc(n, perp, so_far, ARC_CHI * self.body_axis, &arc));
                 }
             }
         }

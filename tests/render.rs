@@ -398,17 +398,7 @@ fn a_cropped_still_is_the_drawn_part_of_the_whole_in_png_svg_and_pdf() {
     let pdf =
         lopdf::Document::load_mem(&std::fs::read(render("cropped.pdf", &["--crop"])).unwrap())
             .unwrap();
-    let page = pdf
-        .get_dictionary(*pdf.get_pages().values().next().unwrap())
-        .unwrap();
-    let media: Vec<f32> = page
-        .get(b"MediaBox")
-        .unwrap()
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n.as_float().unwrap())
-        .collect();
+    let media = common::pdf_media_box(&pdf);
     assert_eq!(media, vec![0.0, 0.0, 0.75 * w as f32, 0.75 * h as f32]);
     // Crop is for stills.
     let (code, _, stderr) = rotviz(&[
@@ -458,15 +448,7 @@ fn labels_measure_their_points_on_a_page_of_the_width_asked() {
     // The PDF.
     let pdf = lopdf::Document::load_mem(&std::fs::read(render("print.pdf")).unwrap()).unwrap();
     let (_, &page_id) = pdf.get_pages().iter().next().unwrap();
-    let page = pdf.get_dictionary(page_id).unwrap();
-    let media: Vec<f32> = page
-        .get(b"MediaBox")
-        .unwrap()
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n.as_float().unwrap())
-        .collect();
+    let media = common::pdf_media_box(&pdf);
     assert!((media[2] as f64 - eight_cm).abs() < 0.01, "{media:?}");
     let content = lopdf::content::Content::decode(&pdf.get_page_content(page_id)).unwrap();
     let scale = |m: [f64; 6]| (m[0] * m[3] - m[1] * m[2]).abs().sqrt();

@@ -304,17 +304,7 @@ fn the_pdf_opens_at_the_figures_size_and_embeds_its_font() {
     let (frame, _, _) = frame_of(&case);
     let svg = frame_svg(&frame, 1280, 720);
     let pdf = lopdf::Document::load_mem(&svg_to_pdf(&svg, false).unwrap()).expect("PDF opens");
-    let pages = pdf.get_pages();
-    assert_eq!(pages.len(), 1);
-    let page = pdf.get_dictionary(*pages.values().next().unwrap()).unwrap();
-    let media: Vec<f32> = page
-        .get(b"MediaBox")
-        .unwrap()
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n.as_float().unwrap())
-        .collect();
+    let media = common::pdf_media_box(&pdf);
     // 1280×720 px at 96 dpi: 960×540 pt, 16:9.
     assert_eq!(media, vec![0.0, 0.0, 960.0, 540.0]);
     let fonts = embedded_fonts(&pdf);

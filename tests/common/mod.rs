@@ -24,3 +24,17 @@ pub fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("temporary folder");
     dir
 }
+
+/// The MediaBox of a one-page PDF: [x0, y0, x1, y1] in points.
+pub fn pdf_media_box(pdf: &lopdf::Document) -> Vec<f32> {
+    let pages = pdf.get_pages();
+    assert_eq!(pages.len(), 1, "one page");
+    let page = pdf.get_dictionary(*pages.values().next().unwrap()).unwrap();
+    page.get(b"MediaBox")
+        .unwrap()
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_float().unwrap())
+        .collect()
+}

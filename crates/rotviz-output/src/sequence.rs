@@ -108,28 +108,27 @@ pub fn hex(digest: &[u8]) -> String {
 /// every row (adaptive) took twice as long for files 12 % smaller (`cargo bench --bench
 /// render`).
 pub fn encode_png(image: &Image) -> io::Result<Vec<u8>> {
-    let mut out = Vec::with_capacity(image.pixels.len() / 16);
-    let encoder = png_encoder(&mut out, image.width, image.height);
-    let mut writer = encoder.write_header().map_err(io::Error::other)?;
-    writer
-        .write_image_data(&image.pixels)
-        .map_err(io::Error::other)?;
-    writer.finish().map_err(io::Error::other)?;
-    Ok(out)
+    encode_png_at(image, None)
 }
 
 /// [`encode_png`] with the image's resolution recorded (a pHYs chunk, pixels per metre), so
 /// that it prints `printed_width` points wide.
 pub fn encode_png_printed(image: &Image, printed_width: f64) -> io::Result<Vec<u8>> {
+    encode_png_at(image, Some(printed_width))
+}
+
+fn encode_png_at(image: &Image, printed_width: Option<f64>) -> io::Result<Vec<u8>> {
     let mut out = Vec::with_capacity(image.pixels.len() / 16);
     let mut encoder = png_encoder(&mut out, image.width, image.height);
-    let metres = printed_width / 72.0 * 0.0254;
-    let per_metre = (image.width as f64 / metres).round() as u32;
-    encoder.set_pixel_dims(Some(png::PixelDimensions {
-        xppu: per_metre,
-        yppu: per_metre,
-        unit: png::Unit::Meter,
-    }));
+    if let Some(points) = printed_width {
+        let metres = points / 72.0 * 0.0254;
+        let per_metre = (image.width as f64 / metres).round() as u32;
+        encoder.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: per_metre,
+            yppu: per_metre,
+            unit: png::Unit::Meter,
+        }));
+    }
     let mut writer = encoder.write_header().map_err(io::Error::other)?;
     writer
         .write_image_data(&image.pixels)

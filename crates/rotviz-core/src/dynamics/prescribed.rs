@@ -159,6 +159,27 @@ pub struct RotationSteps {
 }
 
 impl RotationSteps {
+    /// The steps begun by t, each as its axis in space (a body axis where the body had turned
+    /// it when the step began) and the angle turned about it so far (the whole once it is done).
+    pub fn turns(&self, t: f64) -> Vec<(DVec3, f64)> {
+        let share = self.duration / self.steps.len().max(1) as f64;
+        let mut out = Vec::new();
+        for (i, step) in self.steps.iter().enumerate() {
+            let start = share * i as f64;
+            if t < start {
+                break;
+            }
+            let before = self.state(start).0;
+            let axis = if step.body {
+                before.transpose() * step.axis
+            } else {
+                step.axis
+            };
+            out.push((axis, step.angle * self.easing.eval((t - start) / share).0));
+        }
+        out
+    }
+
     /// The passive A and ω in body axes at t.
     pub fn state(&self, t: f64) -> (DMat3, DVec3) {
         let n = self.steps.len().max(1) as f64;
@@ -226,6 +247,31 @@ mod tests {
             .map(|c| c.length_squared())
             .sum::<f64>()
             .sqrt()
+    }
+
+    /// Each turn's axis and angle rebuild the orientation: the steps' rotations about the axes
+    /// `turns` gives, in order, are the state's A (body steps included, whose axes have turned).
+    #[test]
+    fn the_turns_so_far_compose_to_the_orientation() {
+        use std::f64::consts::FRAC_PI_2;
+        let run = steps(&[(0, FRAC_PI_2, false), (1, 0.7, true), (2, -1.1, false)]);
+        for t in [0.3, 0.9, 1.4, 2.0] {
+            let mut rotation = DMat3::IDENTITY;
+            for (axis, angle) in run.turns(t) {
+                // Active rotations about space axes compose on the left.
+                let r = AxisAngle {
+                    axis: Some(axis),
+                    angle,
+                }
+                .matrix()
+                .transpose();
+                rotation = r * rotation;
+            }
+            let a = run.state(t).0;
+            assert!(distance(rotation.transpose(), a) < 1e-12, "t = {t}");
+        }
+        assert_eq!(run.turns(0.0).len(), 1);
+        assert_eq!(run.turns(2.0).len(), 3);
     }
 
     /// Examples 5 and 8: 90° about x then y is not y then x; for small angles δ, ε the two

@@ -241,6 +241,11 @@ impl Figure {
     /// The planes of the angle arcs drawn at t, by name, as unit normals.
     pub(super) fn arc_normals(&self, motion: &Motion, t: f64) -> Vec<(&'static str, DVec3)> {
         let mut out = Vec::new();
+        if self.spec.turn_arrows
+            && let Motion::Rotations { steps, .. } = motion
+        {
+            out.extend(steps.turns(t).into_iter().map(|(axis, _)| ("turn", axis)));
+        }
         if !self.spec.angle_arcs {
             return out;
         }
@@ -612,6 +617,9 @@ impl Figure {
             }
         }
         self.euler_construction(&state, motion, t, &mut lines, &mut labels);
+        if s.turn_arrows {
+            self.turn_arrows(motion, t, &mut lines, &mut labels);
+        }
         if s.inertia_ellipsoid && !s.poinsot {
             self.inertia_ellipsoid(to_space, &mut meshes);
         }

@@ -337,11 +337,19 @@ fn named(element: Element) -> &'static str {
 }
 
 impl Figure {
-    /// The label texts of the curves and surfaces drawn (as the scene names them).
+    /// The label texts that mark things rather than directions from the origin: the curves
+    /// and surfaces drawn (as the scene names them), and the finite rotations' numbers.
     pub(in crate::figure) fn curve_labels(&self) -> Vec<String> {
+        let turns = match &self.motion_type {
+            crate::scene::MotionSpec::Rotations { steps, .. } if self.spec.turn_arrows => {
+                steps.len()
+            }
+            _ => 0,
+        };
         CURVES_AND_SURFACES
             .iter()
             .filter_map(|&(e, name)| self.look(e, name).label)
+            .chain((1..=turns).filter_map(|i| self.look(Element::Chi, &i.to_string()).label))
             .collect()
     }
 }

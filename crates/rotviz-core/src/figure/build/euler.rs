@@ -18,6 +18,7 @@ const ARC_PSI: f64 = 0.7;
 const ARC_PHI: f64 = 0.8;
 const ARC_THETA: f64 = 0.9;
 const ARC_CHI: f64 = 0.8;
+const ARC_TURN: f64 = 0.85;
 
 impl Figure {
     /// Line of nodes, angle arcs, intermediate axes and Euler's axis, as the motion has them.
@@ -140,6 +141,46 @@ impl Figure {
                     lines.push(self.arc(n, perp, so_far, ARC_CHI * self.body_axis, &arc));
                 }
             }
+        }
+    }
+}
+
+impl Figure {
+    /// `figure.turn_arrows`: each finite rotation of a `rotations` motion begun by t as a
+    /// curved arrow about its axis (in space; a body axis as the body had turned it), as far as
+    /// it has turned (whole once done), at the arcs' distance and facing the viewer, numbered
+    /// in order so that "x then y" reads apart from "y then x".
+    pub(super) fn turn_arrows(
+        &self,
+        motion: &Motion,
+        t: f64,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let Motion::Rotations { steps, .. } = motion else {
+            return;
+        };
+        let toward_eye = (self.camera.eye - self.camera.target)
+            .normalize()
+            .as_dvec3();
+        let r = ARC_TURN * self.body_axis;
+        for (i, (axis, turned)) in steps.turns(t).into_iter().enumerate() {
+            if turned.abs() < 1e-3 {
+                continue;
+            }
+            // Centred on the side of the axis that faces the eye.
+            let facing =
+                (toward_eye - axis * toward_eye.dot(axis)).normalize_or(any_perpendicular(axis));
+            let from = rotate(facing, axis, -0.5 * turned);
+            let number = (i + 1).to_string();
+            let base = self.look(Element::Chi, &number);
+            let look = Look {
+                width: self.width(2.0),
+                ..base
+            };
+            lines.push(self.arc(axis, from, turned, r, &look));
+            let mid = rotate(from, axis, 0.5 * turned) * r;
+            self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
         }
     }
 }
@@ -288,6 +329,49 @@ mod tests {
             assert!(count >= 2, "at t = {t}");
             let tip = omega.points.last().unwrap().as_dvec3();
             assert!((at - tip).length() < 1e-5, "the sum {at} is ω's tip {tip}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod turn_tests {
+    use super::*;
+    use crate::scene::Scene;
+
+    /// Examples 5 and 8's turns as curved arrows: x then y gives an arc about x and one about y,
+    /// each turning as far as its step has (all of 90° once done), numbered 1 and 2.
+    #[test]
+    fn each_finite_rotation_is_an_arc_about_its_axis_as_far_as_it_has_turned() {
+        let text = "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\n\
+                    type = \"rotations\"\nsteps = [[\"x\", 90.0], [\"y\", 60.0]]\n\
+                    duration = 4.0\n[figure]\nline_gaps = false\n";
+        let scene = Scene::parse(text, "turns", "turns").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let figure = Figure::new(&scene, &motion);
+        let ink = figure.look(Element::Chi, "").color;
+        for (t, expected) in [(1.0, vec![45.0]), (4.0, vec![90.0, 60.0])] {
+            let frame = figure.frame(&motion, t);
+            let arcs: Vec<&Line> = frame
+                .lines
+                .iter()
+                .filter(|l| l.color == ink && l.arrow.is_some() && l.points.len() > 2)
+                .collect();
+            assert_eq!(arcs.len(), expected.len(), "at t = {t}");
+            for ((arc, degrees), axis) in arcs.iter().zip(&expected).zip([DVec3::X, DVec3::Y]) {
+                let (a, b) = (
+                    arc.points[0].as_dvec3(),
+                    arc.points.last().unwrap().as_dvec3(),
+                );
+                assert!(
+                    a.dot(axis).abs() < 1e-5 && b.dot(axis).abs() < 1e-5,
+                    "about {axis}"
+                );
+                let turned = a.angle_between(b).to_degrees();
+                assert!((turned - degrees).abs() < 0.01, "{turned}° of {degrees}°");
+            }
+            let labels: Vec<&str> = frame.labels.iter().map(|l| l.text.as_str()).collect();
+            assert!(labels.contains(&"1"), "{labels:?}");
+            assert_eq!(labels.contains(&"2"), expected.len() == 2, "{labels:?}");
         }
     }
 }

@@ -64,6 +64,7 @@ pub(crate) struct RawFigure {
     pub angle_arcs: Option<bool>,
     pub intermediate_axes: Option<bool>,
     pub omega_components: Option<bool>,
+    pub turn_arrows: Option<bool>,
     pub omega: Option<bool>,
     pub angular_momentum: Option<bool>,
     pub trail: Option<bool>,
@@ -142,6 +143,8 @@ pub struct FigureSpec {
     pub intermediate_axes: bool,
     /// ω = φ̇ ẑ + θ̇ N̂ + ψ̇ ẑ′ drawn as three arrows, tip to tail, along z, N and z′.
     pub omega_components: bool,
+    /// `rotations` only: each finite rotation as a curved arrow about its axis, numbered.
+    pub turn_arrows: bool,
     pub omega: bool,
     pub angular_momentum: bool,
     pub trail: bool,
@@ -200,6 +203,11 @@ impl FigureSpec {
     pub(super) fn resolve(raw: RawFigure, motion_type: &str) -> Result<Self, String> {
         let raw_label_size_given = raw.label_size.is_some();
         // Keys drawn from one motion type's construction are mistakes on another.
+        if raw.turn_arrows == Some(true) && motion_type != "rotations" {
+            return Err(format!(
+                "`figure.turn_arrows` draws the finite rotations of a rotations motion; it does not apply to {motion_type}"
+            ));
+        }
         if raw.euler_axis == Some(true) && motion_type != "euler_theorem" {
             return Err(format!(
                 "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
@@ -249,6 +257,7 @@ impl FigureSpec {
             angle_arcs: raw.angle_arcs.unwrap_or(euler_figure),
             intermediate_axes: raw.intermediate_axes.unwrap_or(false),
             omega_components: raw.omega_components.unwrap_or(false),
+            turn_arrows: raw.turn_arrows.unwrap_or(motion_type == "rotations"),
             omega: raw.omega.unwrap_or(dynamic),
             angular_momentum: raw.angular_momentum.unwrap_or(dynamic),
             // The constructions trace their own curves.

@@ -389,3 +389,42 @@ fn the_command_line_warns_once_and_auto_view_silences_it() {
     assert_eq!(code, 2);
     assert!(err.contains("figure.eye"), "{err}");
 }
+
+/// The measure of the layout from any side: every preset at ¾ of its motion from a
+/// grid of 12 azimuths (off the axes: 15°, 45°, … 345°) × 3 elevations (10°, 30°, 50°): no
+/// label overlaps another, and at most 3 of all the labels are crossed by a line.
+#[test]
+fn from_a_grid_of_views_no_label_overlaps_and_few_are_crossed() {
+    let (mut labels, mut overlaps, mut crossed) = (0, Vec::new(), Vec::new());
+    for p in presets() {
+        let base = preset(p.name).unwrap();
+        let motion = base.build_motion().unwrap();
+        let t = 0.75 * base.duration;
+        for az in (0..12).map(|k| 15.0 + 30.0 * k as f64) {
+            for el in [10.0, 30.0, 50.0] {
+                let mut scene = base.clone();
+                scene.figure.azimuth_deg = az;
+                scene.figure.elevation_deg = el;
+                let frame = Figure::new(&scene, &motion).frame(&motion, t);
+                labels += frame.labels.len();
+                let aspect = scene.output.size[0] as f32 / scene.output.size[1] as f32;
+                for clash in clashes(&frame, aspect) {
+                    let at = format!("{} from {az}°/{el}°: {clash}", p.name);
+                    if clash.contains(" overlaps ") {
+                        overlaps.push(at);
+                    } else {
+                        crossed.push(at);
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{labels} labels from {} views: {} overlaps, {} crossed",
+        presets().len() * 36,
+        overlaps.len(),
+        crossed.len()
+    );
+    assert!(overlaps.is_empty(), "{}", overlaps.join("\n"));
+    assert!(crossed.len() <= 3, "{}", crossed.join("\n"));
+}

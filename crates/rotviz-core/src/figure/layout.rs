@@ -18,9 +18,11 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::frame::{Color, Frame, HALO_RADIUS, Hidden, Label, Line, Typeface};
 
-/// The search for a free spot: rings this far apart (pixels) round the preferred one, this many.
+/// The search for a free spot: rings this far apart (pixels) round the preferred one, this many
+/// (out to 140 px: from a grid of 576 views, 40 rings left 11 labels crossed by a line, 70 leave
+/// 3; `tests/layout.rs`).
 const SEARCH_STEP: f32 = 2.0;
-const SEARCH_RINGS: usize = 40;
+const SEARCH_RINGS: usize = 70;
 /// Where nothing near is free: gaps (pixels) between the anchor and the label's box, ring by
 /// ring, of the candidates that are weighed.
 const RINGS: [f32; 5] = [3.0, 8.0, 14.0, 24.0, 40.0];

@@ -519,19 +519,29 @@ class Scene:
         width: Optional[int] = None,
         height: Optional[int] = None,
         text_as_paths: bool = False,
+        crop: Optional[float] = None,
+        print_width: Optional[str] = None,
     ) -> None:
         """Writes the frame at ``t`` to ``path``, the format by its extension: ``.png``, or
         ``.svg`` / ``.pdf`` drawn as vectors with exact hidden lines (for print and LaTeX);
         byte-identical to ``rotviz render --still T --out path``. ``text_as_paths`` writes glyph
-        outlines instead of text (SVG and PDF only)."""
+        outlines instead of text (SVG and PDF only). ``crop`` cuts the figure to what it draws
+        with that margin (pixels at 720 lines; ``--crop M``); ``print_width`` (``"8cm"``,
+        ``"80mm"``, ``"3in"``, ``"226pt"``) is its printed width (``--width``), where the scene's
+        ``label_size_pt`` is measured. ``width`` and ``height`` are pixels."""
         kind = str(path).lower().rsplit(".", 1)[-1]
+        crop = None if crop is None else float(crop)
         if kind == "png":
             if text_as_paths:
                 raise ValueError("text_as_paths is for .svg and .pdf")
-            data = _scene_errors(lambda: self._core.still_png(float(t), width, height))
+            data = _scene_errors(
+                lambda: self._core.still_png(float(t), width, height, crop, print_width)
+            )
         elif kind in ("svg", "pdf"):
             data = _scene_errors(
-                lambda: self._core.still_vector(float(t), kind, width, height, text_as_paths)
+                lambda: self._core.still_vector(
+                    float(t), kind, width, height, text_as_paths, crop, print_width
+                )
             )
         else:
             raise ValueError(f"{path}: still() writes .png, .svg or .pdf")

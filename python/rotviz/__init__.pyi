@@ -131,6 +131,8 @@ class Scene:
         width: Optional[int] = ...,
         height: Optional[int] = ...,
         text_as_paths: bool = ...,
+        crop: Optional[float] = ...,
+        print_width: Optional[str] = ...,
     ) -> None: ...
     def svg(self, t: float, width: Optional[int] = ..., height: Optional[int] = ...) -> Svg: ...
     def animate(

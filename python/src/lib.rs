@@ -495,20 +495,25 @@ impl SceneCore {
         ))
     }
 
-    /// The still at t as PNG bytes, exactly as `rotviz render --still` writes it.
-    #[pyo3(signature = (t, width = None, height = None))]
+    /// The still at t as PNG bytes, exactly as `rotviz render --still` writes it (with
+    /// `--crop M` and `--width LENGTH` where `crop` and `print_width` are given).
+    #[pyo3(signature = (t, width = None, height = None, crop = None, print_width = None))]
     fn still_png<'py>(
         &self,
         py: Python<'py>,
         t: f64,
         width: Option<u32>,
         height: Option<u32>,
+        crop: Option<f32>,
+        print_width: Option<&str>,
     ) -> PyResult<Bound<'py, PyBytes>> {
         self.check_time(t)?;
         let size = self.size(width, height)?;
         let still = RenderRequest {
             still: Some(t),
             size: Some(size),
+            crop,
+            width: printed_width(print_width)?,
             ..Default::default()
         };
         let plan = self.plan(still, Format::Png)?;
@@ -516,7 +521,8 @@ impl SceneCore {
     }
 
     /// The frame at t drawn by the vector backend: format "svg" or "pdf" (no adapter needed).
-    #[pyo3(signature = (t, format = "svg", width = None, height = None, text_as_paths = false))]
+    #[pyo3(signature = (t, format = "svg", width = None, height = None, text_as_paths = false, crop = None, print_width = None))]
+    #[allow(clippy::too_many_arguments)] // the keywords of Scene.still
     fn still_vector<'py>(
         &self,
         py: Python<'py>,
@@ -525,6 +531,8 @@ impl SceneCore {
         width: Option<u32>,
         height: Option<u32>,
         text_as_paths: bool,
+        crop: Option<f32>,
+        print_width: Option<&str>,
     ) -> PyResult<Bound<'py, PyBytes>> {
         let format: Format = format.parse().map_err(PyValueError::new_err)?;
         if !format.is_vector() {
@@ -539,6 +547,8 @@ impl SceneCore {
             still: Some(t),
             size: Some(size),
             text_as_paths,
+            crop,
+            width: printed_width(print_width)?,
             ..Default::default()
         };
         let plan = self.plan(still, format)?;
@@ -656,4 +666,10 @@ fn _rotviz(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SceneError", m.py().get_type::<SceneError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
+}
+
+/// A printed width as `--width` reads it ("8cm", "80mm", "3in", "226pt"), in points.
+fn printed_width(text: Option<&str>) -> PyResult<Option<f64>> {
+    text.map(|t| rotviz_core::text::parse_length_pt(t).map_err(PyValueError::new_err))
+        .transpose()
 }

@@ -279,3 +279,21 @@ def test_vector_stills_are_the_command_lines(tmp_path):
         scene.still(3.0, str(tmp_path / "x.gif"))
     with pytest.raises(ValueError):
         scene.still(3.0, str(tmp_path / "x.png"), text_as_paths=True)
+
+
+def test_cropped_and_sized_stills_are_the_command_lines(tmp_path):
+    """``crop`` and ``print_width`` are ``--crop`` and ``--width``: the same bytes, with the
+    scene's labels in points."""
+    source = (ROOT / "examples" / "omega-components.toml").read_text() + "label_size_pt = 9.0\n"
+    path = tmp_path / "print.toml"
+    path.write_text(source)
+    scene = rotviz.Scene.from_toml(source)
+    for kind in ("png", "svg", "pdf"):
+        theirs = tmp_path / f"cli.{kind}"
+        cli("render", str(path), "--still", "2.9", "--crop", "20", "--width", "8cm", "--quiet", "--out", str(theirs))
+        ours = tmp_path / f"ours.{kind}"
+        scene.still(2.9, str(ours), crop=20, print_width="8cm")
+        assert ours.read_bytes() == theirs.read_bytes(), kind
+    assert 'width="226.772pt"' in (tmp_path / "ours.svg").read_text()
+    with pytest.raises(ValueError, match="mm, cm, in or pt"):
+        scene.still(2.9, str(tmp_path / "x.pdf"), print_width="8")

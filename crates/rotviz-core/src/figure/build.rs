@@ -389,8 +389,7 @@ impl Figure {
     fn backdrop(&self) -> Color {
         match self.background() {
             c if c.0[3] > 0.0 => c.with_alpha(1.0),
-            _ if self.spec.style.theme == Theme::Dark => Color::from_hex("#17191e").unwrap(),
-            _ => Color::WHITE,
+            _ => Color::from_hex(self.spec.style.theme.background()).unwrap_or(Color::WHITE),
         }
     }
 

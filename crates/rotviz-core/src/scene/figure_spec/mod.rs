@@ -116,6 +116,16 @@ pub enum Theme {
     Print,
 }
 
+impl Theme {
+    /// The theme's background, "#rrggbb" (what `figure.background` defaults to).
+    pub fn background(self) -> &'static str {
+        match self {
+            Theme::Light | Theme::Print => "#ffffff",
+            Theme::Dark => "#17191e",
+        }
+    }
+}
+
 /// What to draw, settled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FigureSpec {
@@ -231,10 +241,11 @@ impl FigureSpec {
         } = resolve_annotations(&raw)?;
         let (views, views_per_row) = resolve_views(&raw, motion_type)?;
         let style = resolve_style(raw.style)?;
-        let (background, box_color) = match style.theme {
-            Theme::Light => ("#ffffff", "#e9e4d8"),
-            Theme::Dark => ("#17191e", "#5d6470"),
-            Theme::Print => ("#ffffff", "#f0f0f0"),
+        let background = style.theme.background();
+        let box_color = match style.theme {
+            Theme::Light => "#e9e4d8",
+            Theme::Dark => "#5d6470",
+            Theme::Print => "#f0f0f0",
         };
         let spec = FigureSpec {
             camera: raw.camera.unwrap_or(CameraKind::Orthographic),

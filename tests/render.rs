@@ -523,6 +523,23 @@ fn labels_measure_their_points_on_a_page_of_the_width_asked() {
     assert_eq!(dims.unit, png::Unit::Meter);
     let printed = info.width as f64 / dims.xppu as f64;
     assert!((printed - 0.08).abs() < 1e-4, "{printed} m wide");
+    // Labels too big for the page are refused before drawing.
+    let tiny = dir.join("tiny.pdf");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--still",
+        "1",
+        "--width",
+        "3mm",
+        "--out",
+        tiny.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("label_size_pt") && !tiny.exists(),
+        "{stderr}"
+    );
     // Width is for stills.
     let (code, _, stderr) = rotviz(&["render", "--preset", "heavy-top", "--width", "8cm"]);
     assert_eq!(code, 2, "{stderr}");

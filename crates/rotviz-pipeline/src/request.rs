@@ -66,6 +66,9 @@ pub struct RenderRequest {
     pub spelling: Spelling,
 }
 
+/// The largest label `label_size_pt` may ask for (pixels at 720 lines), as `label_size` has.
+const MAX_LABEL_PIXELS: f64 = 200.0;
+
 /// What one render makes.
 #[derive(Debug, Clone)]
 pub enum Product {
@@ -274,6 +277,20 @@ impl RenderRequest {
                 },
             },
         };
+        // Labels in points on a page of the width asked: the whole image's width gives the
+        // largest size (a crop is narrower, so its labels are smaller in pixels).
+        if let (Product::Still(_), Some(points)) = (&product, scene.figure.label_size_pt) {
+            let points_per_pixel = self.width.map_or(0.75, |w| w / size[0] as f64);
+            let pixels = points / (points_per_pixel * size[1] as f64 / 720.0);
+            if pixels > MAX_LABEL_PIXELS {
+                return Err(invalid(format!(
+                    "`figure.label_size_pt` = {} on a page {:.1} pt wide makes labels of {:.0} pixels at 720 lines, over {MAX_LABEL_PIXELS}; print it wider or the labels smaller",
+                    short_number(points),
+                    self.width.unwrap_or(0.75 * size[0] as f64),
+                    pixels
+                )));
+            }
+        }
         // The scene's own crop is for its stills; a sequence keeps the whole image.
         let crop = match product {
             Product::Still(_) => self.crop.or(scene.output.crop),

@@ -50,7 +50,7 @@ fn sample(figure: &Figure, motion: &Motion, (start, end): (f64, f64)) -> Vec<Ins
 /// The instants at `times`.
 fn sample_at(figure: &Figure, motion: &Motion, times: &[f64]) -> Vec<Instant_> {
     // Directions only: a curve's or a surface's label marks a thing, not a direction.
-    let curves = figure.curve_labels();
+    let things = figure.labels_of_things();
     times
         .iter()
         .map(|&t| {
@@ -58,7 +58,7 @@ fn sample_at(figure: &Figure, motion: &Motion, times: &[f64]) -> Vec<Instant_> {
             let tips = frame
                 .labels
                 .iter()
-                .filter(|l| !curves.contains(&l.text))
+                .filter(|l| !things.contains(&l.text))
                 .map(|l| (l.text.clone(), l.anchor.as_dvec3()))
                 .collect();
             Instant_ {

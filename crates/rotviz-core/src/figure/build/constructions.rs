@@ -339,7 +339,7 @@ fn named(element: Element) -> &'static str {
 impl Figure {
     /// The label texts that mark things rather than directions from the origin: the curves
     /// and surfaces drawn (as the scene names them), and the finite rotations' numbers.
-    pub(in crate::figure) fn curve_labels(&self) -> Vec<String> {
+    pub(in crate::figure) fn labels_of_things(&self) -> Vec<String> {
         let turns = match &self.motion_type {
             crate::scene::MotionSpec::Rotations { steps, .. } if self.spec.turn_arrows => {
                 steps.len()

@@ -168,14 +168,7 @@ pub fn cases() -> Vec<Case> {
         ),
         c(
             "annotations",
-            Toml(
-                "[body]\nhalf_extents = [1.0, 0.6, 0.15]\nmass = 1.0\n[motion]\ntype = \"torque_free\"\n\
-                 euler = [0.0, 0.0, 0.0]\nomega = [0.02, 3.0, 0.02]\nduration = 8.0\n[figure]\n\
-                 trail_of = \"y′\"\ntrail_duration = 8.0\n[[figure.vector]]\ndirection = [1.0, 1.0, 0.0]\n\
-                 frame = \"body\"\nlabel = \"r\"\ncolor = \"#aa3377\"\nlength = 0.8\n[[figure.point]]\n\
-                 position = [1.0, 0.6, 0.15]\nframe = \"body\"\nlabel = \"P\"\n[[figure.text]]\n\
-                 text = \"the flip about y′\"\nposition = [24.0, 20.0]\nsize = 40.0\n",
-            ),
+            File("examples/annotations.toml"),
             5.0,
         ),
         c(

@@ -166,11 +166,7 @@ pub fn cases() -> Vec<Case> {
             SweepWith("font = \"serif\"\nlabel_size = 30.0"),
             3.99,
         ),
-        c(
-            "annotations",
-            File("examples/annotations.toml"),
-            5.0,
-        ),
+        c("annotations", File("examples/annotations.toml"), 5.0),
         c(
             "crowded-view",
             Toml(

@@ -83,25 +83,6 @@ fn crop_image(image: &Image, [x, y, w, h]: [u32; 4]) -> Image {
     }
 }
 
-/// Renders one instant to memory, cut to what it draws when `crop` gives a margin.
-pub(crate) fn render_cropped_image(
-    scene: &Scene,
-    motion: &Motion,
-    renderer: &mut Renderer,
-    t: f64,
-    size: [u32; 2],
-    crop: Option<f32>,
-) -> Result<Image, JobError> {
-    let image = render_image(scene, motion, renderer, t, size)?;
-    Ok(match crop {
-        Some(margin) => {
-            let figure = sized_figure(scene, motion, size)?;
-            crop_image(&image, crop_rect(&figure.frame(motion, t), size, margin))
-        }
-        None => image,
-    })
-}
-
 /// Renders one instant to memory.
 pub(crate) fn render_image(
     scene: &Scene,
@@ -207,6 +188,15 @@ pub(crate) fn render_plot(
     }
 }
 
+/// What of a still's image its file holds and how large it prints.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Page {
+    /// `[x, y, w, h]` of the image (`--crop`); `None`: all of it.
+    part: Option<[u32; 4]>,
+    /// Points (`--width`); `None`: 96 dpi.
+    printed_width: Option<f64>,
+}
+
 /// A still or a contact sheet drawn by the vector backend, as SVG or PDF bytes.
 pub(crate) fn render_vector(
     scene: &Scene,
@@ -215,19 +205,18 @@ pub(crate) fn render_vector(
     size: [u32; 2],
     format: Format,
     options: VectorOptions,
-    (crop, printed_width): (Option<f32>, Option<f64>),
+    page: Page,
 ) -> Result<Vec<u8>, JobError> {
     let started = std::time::Instant::now();
     let figure = sized_figure(scene, motion, size)?;
     let svg = match product {
-        Product::Still(t) => {
-            let frame = figure.frame(motion, *t);
-            let part = match crop {
-                Some(margin) => crop_rect(&frame, size, margin),
-                None => [0, 0, size[0], size[1]],
-            };
-            rotviz_vector::frame_svg_part(&frame, size[0], size[1], part, printed_width)
-        }
+        Product::Still(t) => rotviz_vector::frame_svg_part(
+            &figure.frame(motion, *t),
+            size[0],
+            size[1],
+            page.part.unwrap_or([0, 0, size[0], size[1]]),
+            page.printed_width,
+        ),
         Product::Sheet([cols, rows]) => {
             let count = *cols as u64 * *rows as u64;
             let times = FrameTimes::spanning(scene.duration, count, scene.output.fps);
@@ -277,6 +266,17 @@ pub(crate) fn picture_bytes(
         }
         _ => scene,
     };
+    // The crop, found once for every backend and the manifest.
+    let page = Page {
+        part: match (&plan.product, plan.crop) {
+            (Product::Still(t), Some(margin)) => {
+                let frame = sized_figure(scene, motion, size)?.frame(motion, *t);
+                Some(crop_rect(&frame, size, margin))
+            }
+            _ => None,
+        },
+        printed_width: plan.print_width_pt,
+    };
     let times = match plan.product {
         Product::Sheet([cols, rows]) => {
             FrameTimes::spanning(scene.duration, cols as u64 * rows as u64, scene.output.fps)
@@ -292,15 +292,7 @@ pub(crate) fn picture_bytes(
             Product::Plot { series } => {
                 render_plot(scene, motion, None, series, size, format, plan.vector)?
             }
-            product => render_vector(
-                scene,
-                motion,
-                product,
-                size,
-                format,
-                plan.vector,
-                (plan.crop, plan.print_width_pt),
-            )?,
+            product => render_vector(scene, motion, product, size, format, plan.vector, page)?,
         };
         (bytes, "none (vector)".to_string(), "none".to_string())
     } else {
@@ -321,13 +313,17 @@ pub(crate) fn picture_bytes(
                         render_sheet(scene, motion, renderer, *grid, size, deadline)?
                     }
                     Product::Still(t) => {
-                        render_cropped_image(scene, motion, renderer, *t, size, plan.crop)?
+                        let image = render_image(scene, motion, renderer, *t, size)?;
+                        match page.part {
+                            Some(part) => crop_image(&image, part),
+                            None => image,
+                        }
                     }
                     Product::Frames { .. } | Product::Plot { .. } => {
                         unreachable!("animations are streamed, plots drawn above")
                     }
                 };
-                let png = time(Stage::Encode, || match plan.print_width_pt {
+                let png = time(Stage::Encode, || match page.printed_width {
                     Some(width) => encode_png_printed(&image, width),
                     None => encode_png(&image),
                 });
@@ -340,14 +336,7 @@ pub(crate) fn picture_bytes(
         (png, renderer.adapter_description(), renderer.backend_name())
     };
     // A cropped still is the size of its part.
-    let size = match (&plan.product, plan.crop) {
-        (Product::Still(t), Some(margin)) => {
-            let frame = sized_figure(scene, motion, size)?.frame(motion, *t);
-            let [_, _, w, h] = crop_rect(&frame, size, margin);
-            [w, h]
-        }
-        _ => size,
-    };
+    let size = page.part.map_or(size, |[_, _, w, h]| [w, h]);
     let manifest = FileManifest {
         adapter,
         backend,

@@ -329,13 +329,8 @@ impl Figure {
 
     fn hidden(&self, opacity: f32) -> Hidden {
         match self.spec.hidden {
-            // In print, "hidden" is dotted, a pattern no element of the theme uses.
-            HiddenStyle::Dashed if self.spec.style.theme == Theme::Print => Hidden::Dashed {
-                dash: Dash { on: 1.5, off: 3.5 },
-                opacity,
-            },
             HiddenStyle::Dashed => Hidden::Dashed {
-                dash: Dash { on: 6.0, off: 5.0 },
+                dash: palette(self.spec.style.theme).hidden_dash,
                 opacity,
             },
             HiddenStyle::Faded => Hidden::Faded {
@@ -358,7 +353,7 @@ impl Figure {
         // A translucent theme line is drawn opaque in the shade it had over the background:
         // overlapping pieces of a trail then look alike in every backend.
         let themed_line = if width > 0.0 {
-            palette::readable(palette::over(color, backdrop), backdrop)
+            readable_line(color, backdrop)
         } else {
             color
         };
@@ -366,7 +361,7 @@ impl Figure {
         let label_color = over
             .and_then(|o| hex(&o.label_color))
             .or(given)
-            .unwrap_or_else(|| palette::readable(color.with_alpha(1.0), backdrop));
+            .unwrap_or_else(|| readable(color.with_alpha(1.0), backdrop));
         let color = given.unwrap_or(themed_line);
         let width = over.and_then(|o| o.width).map_or(width, |w| w as f32);
         let label = over
@@ -686,9 +681,8 @@ impl Figure {
                     // theme line is.
                     let axis = [Element::BodyX, Element::BodyY][i];
                     let alpha = (palette(s.style.theme).element)(Element::Trail).0.0[3];
-                    let backdrop = self.backdrop();
                     let faint = self.look(axis, "").color.with_alpha(alpha);
-                    look.color = readable(over(faint, backdrop), backdrop);
+                    look.color = readable_line(faint, self.backdrop());
                 }
                 lines.push(Line {
                     points,

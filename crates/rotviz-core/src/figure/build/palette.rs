@@ -28,6 +28,9 @@ pub(super) const INTERMEDIATE: u8 = 6;
 /// The theme's colours, widths (pixels at 720p) and dashes for each element.
 pub(super) struct Palette {
     pub(super) ink: Color,
+    /// How hidden parts are dashed (`hidden = "dashed"`): a pattern no element of the theme
+    /// uses, so that "hidden" reads as nothing else.
+    pub(super) hidden_dash: Dash,
     pub(super) element: fn(Element) -> (Color, f32, Option<Dash>),
 }
 
@@ -35,6 +38,7 @@ pub(super) fn palette(theme: Theme) -> Palette {
     match theme {
         Theme::Light => Palette {
             ink: rgb(INK),
+            hidden_dash: Dash { on: 6.0, off: 5.0 },
             element: |e| {
                 let (c, w) = match e {
                     Element::SpaceX => (darker(X_HUE), 2.2),
@@ -71,6 +75,7 @@ pub(super) fn palette(theme: Theme) -> Palette {
         // Lighter shades of the same hues on a dark slate; space axes paler than body axes.
         Theme::Dark => Palette {
             ink: Color([0.90, 0.90, 0.90, 1.0]),
+            hidden_dash: Dash { on: 6.0, off: 5.0 },
             element: |e| {
                 let (c, w) = match e {
                     Element::SpaceX => (paler(X_HUE, 0.45), 2.2),
@@ -107,8 +112,10 @@ pub(super) fn palette(theme: Theme) -> Palette {
             },
         },
         // Black and greys: told apart by weight and dash, as in a printed book.
+        // Hidden parts dotted: the theme's dashes tell N, ω and L apart.
         Theme::Print => Palette {
             ink: Color([0.1, 0.1, 0.1, 1.0]),
+            hidden_dash: Dash { on: 1.5, off: 3.5 },
             element: |e| {
                 let grey = |g: f32| Color([g, g, g, 1.0]);
                 let dash = |on: f32, off: f32| Some(Dash { on, off });
@@ -195,7 +202,7 @@ pub(crate) fn contrast(a: Color, b: Color) -> f32 {
 }
 
 /// `c` laid over the opaque `backdrop` at its own opacity: the opaque colour seen.
-pub(super) fn over(c: Color, backdrop: Color) -> Color {
+fn over(c: Color, backdrop: Color) -> Color {
     let a = c.0[3];
     let m = |i: usize| backdrop.0[i] + (c.0[i] - backdrop.0[i]) * a;
     Color([m(0), m(1), m(2), 1.0])
@@ -221,4 +228,10 @@ pub(super) fn readable(c: Color, backdrop: Color) -> Color {
         .map(|k| mix(k as f32 / 100.0))
         .find(|m| contrast(seen(*m), backdrop) >= LEAST_CONTRAST + READABLE_MARGIN)
         .unwrap_or(mix(1.0))
+}
+
+/// A theme line's colour as drawn: opaque, in the shade it has over the backdrop at its own
+/// opacity, then [`readable`].
+pub(super) fn readable_line(c: Color, backdrop: Color) -> Color {
+    readable(over(c, backdrop), backdrop)
 }

@@ -19,6 +19,8 @@ const ARC_PHI: f64 = 0.8;
 const ARC_THETA: f64 = 0.9;
 const ARC_CHI: f64 = 0.8;
 const ARC_TURN: f64 = 0.85;
+/// The width of ω's component arrows (pixels at 720p): between the space axes' and ω's.
+const COMPONENT_WIDTH: f32 = 2.6;
 
 impl Figure {
     /// Line of nodes, angle arcs, intermediate axes and Euler's axis, as the motion has them.
@@ -143,9 +145,7 @@ impl Figure {
             }
         }
     }
-}
 
-impl Figure {
     /// `figure.turn_arrows`: each finite rotation of a `rotations` motion begun by t as a
     /// curved arrow about its axis (in space; a body axis as the body had turned it), as far as
     /// it has turned (whole once done), at the arcs' distance and facing the viewer, numbered
@@ -183,12 +183,7 @@ impl Figure {
             self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
         }
     }
-}
 
-/// The width of ω's component arrows (pixels at 720p): between the space axes' and ω's.
-const COMPONENT_WIDTH: f32 = 2.6;
-
-impl Figure {
     /// The Euler angular velocity construction (`figure.omega_components`): ω = φ̇ ẑ + θ̇ N̂ +
     /// ψ̇ ẑ′, three arrows tip to tail along z, the line of nodes and z′ (each in that
     /// direction's colour, labelled φ̇, θ̇, ψ̇), at ω's scale, so that the last ends at ω's tip.
@@ -199,24 +194,10 @@ impl Figure {
         lines: &mut Vec<Line>,
         labels: &mut Vec<Label>,
     ) {
-        let e = state.euler;
-        let Ok(rates) = rates_from_body_omega(e, state.omega) else {
+        let Some(parts) = omega_parts(state) else {
             return;
         };
         let scale = self.omega_scale;
-        let parts = [
-            (Element::SpaceZ, "φ\u{307}", DVec3::Z * rates.phi_dot),
-            (
-                Element::LineOfNodes,
-                "θ\u{307}",
-                e.line_of_nodes() * rates.theta_dot,
-            ),
-            (
-                Element::BodyZ,
-                "ψ\u{307}",
-                e.matrix().row(2) * rates.psi_dot,
-            ),
-        ];
         let mut from = DVec3::ZERO;
         for (element, name, part) in parts {
             let to = from + part * scale;
@@ -241,6 +222,26 @@ impl Figure {
             from = to;
         }
     }
+}
+
+/// ω = φ̇ ẑ + θ̇ N̂ + ψ̇ ẑ′ (rad/s, in space), each part with the element whose colour it takes
+/// and its label; `None` at gimbal lock (sin θ ≈ 0), where the rates are not defined one by one.
+fn omega_parts(state: &State) -> Option<[(Element, &'static str, DVec3); 3]> {
+    let e = state.euler;
+    let rates = rates_from_body_omega(e, state.omega).ok()?;
+    Some([
+        (Element::SpaceZ, "φ\u{307}", DVec3::Z * rates.phi_dot),
+        (
+            Element::LineOfNodes,
+            "θ\u{307}",
+            e.line_of_nodes() * rates.theta_dot,
+        ),
+        (
+            Element::BodyZ,
+            "ψ\u{307}",
+            e.matrix().row(2) * rates.psi_dot,
+        ),
+    ])
 }
 
 /// How far the single rotation of Euler's theorem has turned at t.
@@ -286,22 +287,16 @@ mod tests {
                 .iter()
                 .filter(|l| l.arrow.is_some() && l.width == figure.width(COMPONENT_WIDTH))
                 .collect();
-            // The chapter's rates, each along its direction at ω's scale; a rate too short to
-            // draw is left out and the chain goes on from where it ends.
-            let rates = rates_from_body_omega(e, state.omega).unwrap();
-            let parts = [
-                (Element::SpaceZ, "φ\u{307}", DVec3::Z * rates.phi_dot),
-                (
-                    Element::LineOfNodes,
-                    "θ\u{307}",
-                    e.line_of_nodes() * rates.theta_dot,
-                ),
-                (
-                    Element::BodyZ,
-                    "ψ\u{307}",
-                    e.matrix().row(2) * rates.psi_dot,
-                ),
-            ];
+            // Each part along its direction (z, N, z′); a rate too short to draw is left out
+            // and the chain goes on from where it ends.
+            let parts = omega_parts(&state).unwrap();
+            for ((_, _, part), direction) in
+                parts
+                    .iter()
+                    .zip([DVec3::Z, e.line_of_nodes(), e.matrix().row(2)])
+            {
+                assert!(part.cross(direction).length() < 1e-9 * (1.0 + part.length()));
+            }
             let labels: Vec<&str> = frame.labels.iter().map(|l| l.text.as_str()).collect();
             let mut lines = drawn.iter();
             let mut at = DVec3::ZERO;
@@ -331,12 +326,6 @@ mod tests {
             assert!((at - tip).length() < 1e-5, "the sum {at} is ω's tip {tip}");
         }
     }
-}
-
-#[cfg(test)]
-mod turn_tests {
-    use super::*;
-    use crate::scene::Scene;
 
     /// Examples 5 and 8's turns as curved arrows: x then y gives an arc about x and one about y,
     /// each turning as far as its step has (all of 90° once done), numbered 1 and 2.

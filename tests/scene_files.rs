@@ -517,3 +517,38 @@ fn annotations_are_checked() {
     .unwrap();
     assert_eq!(ok.figure.vectors.len(), 1);
 }
+
+/// `[output] crop`: "content" with its margin, and mistakes named at their lines.
+#[test]
+fn crop_keys_are_read_and_mistakes_named() {
+    let with = |keys: &str| {
+        GOOD.replace(
+            "size = [1280, 720]\n",
+            &format!("size = [1280, 720]\n{keys}\n"),
+        )
+    };
+    assert_eq!(
+        parse(&with("crop = \"content\"")).unwrap().output.crop,
+        Some(12.0)
+    );
+    assert_eq!(
+        parse(&with("crop = \"content\"\ncrop_margin = 30.0"))
+            .unwrap()
+            .output
+            .crop,
+        Some(30.0)
+    );
+    assert_eq!(parse(&with("crop = \"none\"")).unwrap().output.crop, None);
+    let e = error(&with("crop = \"contents\""));
+    assert!(
+        e.starts_with("test.toml:14:") && e.contains("\"content\""),
+        "{e}"
+    );
+    let e = error(&with("crop_margin = 5.0"));
+    assert!(
+        e.starts_with("test.toml:14:") && e.contains("crop_margin"),
+        "{e}"
+    );
+    let e = error(&with("crop = \"content\"\ncrop_margin = -1.0"));
+    assert!(e.starts_with("test.toml:15:"), "{e}");
+}

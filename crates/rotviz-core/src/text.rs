@@ -63,9 +63,33 @@ pub fn safe_chars(name: &str) -> String {
         .collect()
 }
 
+/// A printed length — `8cm`, `80mm`, `3.15in`, `226.8pt` — in PostScript points (1/72 in).
+pub fn parse_length_pt(text: &str) -> Result<f64, String> {
+    let text = text.trim();
+    let units = [
+        ("mm", 72.0 / 25.4),
+        ("cm", 72.0 / 2.54),
+        ("in", 72.0),
+        ("pt", 1.0),
+    ];
+    let not_a_length =
+        || format!("{text:?} is not a length: a number with mm, cm, in or pt, e.g. 8cm");
+    let (number, per_unit) = units
+        .iter()
+        .find_map(|(unit, per)| text.strip_suffix(unit).map(|n| (n.trim(), *per)))
+        .ok_or_else(not_a_length)?;
+    let v: f64 = number.parse().map_err(|_| not_a_length())?;
+    // Up to a metre: a poster, not a typo's 1e30.
+    if v.is_finite() && v > 0.0 && v * per_unit <= 2835.0 {
+        Ok(v * per_unit)
+    } else {
+        Err(format!("{text:?}: a length is positive and at most 1 m"))
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::short_number;
+    use super::{parse_length_pt, short_number};
 
     #[test]
     fn long_text_is_clipped_with_its_length() {
@@ -84,38 +108,6 @@ mod tests {
         assert_eq!(short_number(f64::NAN), "NaN");
         assert!(short_number(f64::MAX).len() < 30);
     }
-}
-
-/// A printed length — `8cm`, `80mm`, `3.15in`, `226.8pt` — in PostScript points (1/72 in).
-pub fn parse_length_pt(text: &str) -> Result<f64, String> {
-    let text = text.trim();
-    let units = [
-        ("mm", 72.0 / 25.4),
-        ("cm", 72.0 / 2.54),
-        ("in", 72.0),
-        ("pt", 1.0),
-    ];
-    let Some((number, per_unit)) = units
-        .iter()
-        .find_map(|(unit, per)| text.strip_suffix(unit).map(|n| (n.trim(), *per)))
-    else {
-        return Err(format!(
-            "{text:?} is not a length: a number with mm, cm, in or pt, e.g. 8cm"
-        ));
-    };
-    match number.parse::<f64>() {
-        // Up to a metre: a poster, not a typo's 1e30.
-        Ok(v) if v.is_finite() && v > 0.0 && v * per_unit <= 2835.0 => Ok(v * per_unit),
-        Ok(_) => Err(format!("{text:?}: a length is positive and at most 1 m")),
-        Err(_) => Err(format!(
-            "{text:?} is not a length: a number with mm, cm, in or pt, e.g. 8cm"
-        )),
-    }
-}
-
-#[cfg(test)]
-mod length_tests {
-    use super::parse_length_pt;
 
     #[test]
     fn lengths_are_read_in_their_units() {

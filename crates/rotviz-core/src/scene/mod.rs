@@ -499,7 +499,6 @@ impl Scene {
     /// [`use_auto_view`](Self::use_auto_view) for one instant (a still at `t` seconds): the
     /// view is the most readable at that instant rather than over the motion.
     pub fn use_auto_view_at(&mut self, t: Option<f64>) -> Result<(), String> {
-        self.figure.auto_view_at = t;
         if self.figure.eye.is_some() {
             return Err(format!(
                 "--auto-view chooses the azimuth and elevation; {} places the eye with `figure.eye`",
@@ -507,6 +506,7 @@ impl Scene {
             ));
         }
         self.figure.auto_view = true;
+        self.figure.auto_view_at = t;
         Ok(())
     }
 

@@ -633,6 +633,14 @@ pub(super) fn parse(
                 None => super::DEFAULT_CROP_MARGIN,
             };
             let crop = match o.crop.as_ref().map(|c| (c, c.get_ref().as_str())) {
+                // A margin round nothing cut is a mistake worth saying.
+                None | Some((_, "none")) if o.crop_margin.is_some() => {
+                    let m = o.crop_margin.as_ref().expect("matched");
+                    return Err(cx.spanned(
+                        m,
+                        "`crop_margin` is the margin of `crop = \"content\"`, which this scene does not ask".to_string(),
+                    ));
+                }
                 None | Some((_, "none")) => None,
                 Some((_, "content")) => Some(margin),
                 Some((c, other)) => {

@@ -281,7 +281,8 @@ impl RenderRequest {
         // largest size (a crop is narrower, so its labels are smaller in pixels).
         if let (Product::Still(_), Some(points)) = (&product, scene.figure.label_size_pt) {
             let points_per_pixel = self.width.map_or(0.75, |w| w / size[0] as f64);
-            let pixels = points / (points_per_pixel * size[1] as f64 / 720.0);
+            let reference = rotviz_core::figure::REFERENCE_HEIGHT as f64;
+            let pixels = points / (points_per_pixel * size[1] as f64 / reference);
             if pixels > MAX_LABEL_PIXELS {
                 return Err(invalid(format!(
                     "`figure.label_size_pt` = {} on a page {:.1} pt wide makes labels of {:.0} pixels at 720 lines, over {MAX_LABEL_PIXELS}; print it wider or the labels smaller",
@@ -517,6 +518,22 @@ mod tests {
 
     fn sweep() -> Scene {
         rotviz_core::scene::preset("euler-sweep").unwrap()
+    }
+
+    /// `--crop` alone is the scene format's default margin (clap needs the number as text).
+    #[test]
+    fn a_bare_crop_flag_is_the_default_margin() {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct Flags {
+            #[command(flatten)]
+            request: RenderRequest,
+        }
+        let flags = Flags::try_parse_from(["rotviz", "--still", "1", "--crop"]).unwrap();
+        assert_eq!(
+            flags.request.crop,
+            Some(rotviz_core::scene::DEFAULT_CROP_MARGIN)
+        );
     }
 
     #[test]

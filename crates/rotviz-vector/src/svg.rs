@@ -24,10 +24,7 @@ const SHORTEST_PIECE: f32 = 0.05;
 
 /// One frame as a standalone SVG document of `width`×`height` pixels.
 pub fn frame_svg(frame: &Frame, width: u32, height: u32) -> String {
-    let mut out = header(width, height);
-    draw(&mut out, frame, width, height);
-    out.push_str("</svg>\n");
-    out
+    frame_svg_part(frame, width, height, [0, 0, width, height], None)
 }
 
 /// The part `[x, y, w, h]` (pixels) of the frame drawn at `width`×`height`, as a standalone SVG
@@ -40,18 +37,10 @@ pub fn frame_svg_part(
     part: [u32; 4],
     printed_width: Option<f64>,
 ) -> String {
-    let [x, y, w, h] = part;
-    let (page_w, page_h) = match printed_width {
-        Some(pt) => (
-            format!("{}pt", trim(format!("{pt:.3}"))),
-            format!("{}pt", trim(format!("{:.3}", pt * h as f64 / w as f64))),
-        ),
-        None => (w.to_string(), h.to_string()),
-    };
-    let mut out = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-         <svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{page_w}\" height=\"{page_h}\" viewBox=\"{x} {y} {w} {h}\">\n"
-    );
+    let [_, _, w, h] = part;
+    let page = printed_width
+        .map(|pt| [pt, pt * h as f64 / w as f64].map(|v| format!("{}pt", trim(format!("{v:.3}")))));
+    let mut out = header(page, part);
     draw(&mut out, frame, width, height);
     out.push_str("</svg>\n");
     out
@@ -64,7 +53,7 @@ pub fn sheet_svg(frames: &[Frame], cols: u32, tile: [u32; 2], gutter: u32) -> St
     let rows = (frames.len() as u32).div_ceil(cols).max(1);
     let width = cols * tile[0] + (cols - 1) * gutter;
     let height = rows * tile[1] + (rows - 1) * gutter;
-    let mut out = header(width, height);
+    let mut out = header(None, [0, 0, width, height]);
     let _ = writeln!(
         out,
         r##"<rect width="{width}" height="{height}" fill="#d0d0d0"/>"##
@@ -89,10 +78,13 @@ pub fn sheet_svg(frames: &[Frame], cols: u32, tile: [u32; 2], gutter: u32) -> St
     out
 }
 
-fn header(width: u32, height: u32) -> String {
+/// The document's start: the view box `[x, y, w, h]` (pixels), on a page of `page`
+/// (width and height with their unit) or, without one, `w`×`h` pixels.
+fn header(page: Option<[String; 2]>, [x, y, w, h]: [u32; 4]) -> String {
+    let [page_w, page_h] = page.unwrap_or_else(|| [w.to_string(), h.to_string()]);
     format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-         <svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{width}\" height=\"{height}\" viewBox=\"0 0 {width} {height}\">\n"
+         <svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{page_w}\" height=\"{page_h}\" viewBox=\"{x} {y} {w} {h}\">\n"
     )
 }
 

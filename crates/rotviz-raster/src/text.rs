@@ -31,6 +31,10 @@ pub(crate) struct Labels {
     /// Each label's halo is one glyph of its own (see [`Labels::halo`]), by text and radius (in
     /// 1/64 px), placed from the text's top-left corner; its id is its mask's index.
     halos: HashMap<(TextKey, u32), CustomGlyph>,
+    /// Math labels are glyphs of their own too: by text, size and halo radius (1/64 px; 0 for
+    /// the label itself).
+    math: HashMap<(String, u32, u32), CustomGlyph>,
+    /// The custom glyphs' coverage, halos and math alike; a glyph's id is its index.
     halo_masks: Vec<Vec<u8>>,
     /// Holds no text: the text area that carries a halo's glyph.
     empty: Buffer,
@@ -80,6 +84,7 @@ impl Labels {
             renderer,
             buffers: HashMap::new(),
             halos: HashMap::new(),
+            math: HashMap::new(),
             halo_masks: Vec::new(),
             empty: Buffer::new_empty(Metrics::new(1.0, 1.0)),
             halo_copies: false,
@@ -109,7 +114,9 @@ impl Labels {
         }
         // Halo glyph ids are never reused while the atlas may still hold the old glyph: when
         // they run out (or too many labels have come and gone), the atlas starts afresh.
-        if self.halos.len() > 512 || self.halo_masks.len() >= usize::from(u16::MAX) {
+        if self.halos.len() + self.math.len() > 512
+            || self.halo_masks.len() >= usize::from(u16::MAX)
+        {
             self.atlas = TextAtlas::new(device, queue, &self.cache, self.format);
             self.renderer = TextRenderer::new(
                 &mut self.atlas,
@@ -118,6 +125,7 @@ impl Labels {
                 Some(self.depth.clone()),
             );
             self.halos.clear();
+            self.math.clear();
             self.halo_masks.clear();
         }
         let mut placed = Vec::with_capacity(2 * frame.labels.len() + frame.captions.len());
@@ -125,11 +133,10 @@ impl Labels {
             let size = rotviz_core::figure::caption_size(caption, height);
             let key = self.shape(&caption.text, size, frame.typeface);
             placed.push(Placed {
-                key,
+                what: What::Text(key),
                 left: (caption.position[0] * scale).round(),
                 top: (caption.position[1] * scale).round(),
                 color: caption.color.to_rgba8(),
-                halo: None,
             });
         }
         for label in &frame.labels {
@@ -138,6 +145,28 @@ impl Labels {
             else {
                 continue;
             };
+            if let Some(Ok(math)) = rotviz_core::figure::math_text(&label.text) {
+                // Drawn as its outlines, from the baseline's rounded start (the SVG's too).
+                let origin = math.origin(centre, size);
+                if let Some(halo) = frame.label_halo {
+                    let r = (rotviz_core::figure::HALO_RADIUS * scale).max(1.0);
+                    let glyph = self.math_glyph(&label.text, &math, size, r);
+                    placed.push(Placed {
+                        what: What::Glyph(glyph),
+                        left: origin.x,
+                        top: origin.y,
+                        color: halo.to_rgba8(),
+                    });
+                }
+                let glyph = self.math_glyph(&label.text, &math, size, 0.0);
+                placed.push(Placed {
+                    what: What::Glyph(glyph),
+                    left: origin.x,
+                    top: origin.y,
+                    color: label.color.to_rgba8(),
+                });
+                continue;
+            }
             let key = self.shape(&label.text, size, frame.typeface);
             let (x, y) = (centre.x, centre.y);
             // Centre the text on the point; glyphon wants its top-left corner.
@@ -158,52 +187,58 @@ impl Labels {
                     for k in 0..8 {
                         let (dy, dx) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
                         placed.push(Placed {
-                            key: key.clone(),
+                            what: What::Text(key.clone()),
                             left: left + r * dx,
                             top: top + r * dy,
                             color: halo.to_rgba8(),
-                            halo: None,
                         });
                     }
                 } else {
                     let glyph = self.halo(&key, r);
                     placed.push(Placed {
-                        key: key.clone(),
+                        what: What::Glyph(glyph),
                         left,
                         top,
                         color: halo.to_rgba8(),
-                        halo: Some((glyph, r)),
                     });
                 }
             }
             placed.push(Placed {
-                key,
+                what: What::Text(key),
                 left,
                 top,
                 color: label.color.to_rgba8(),
-                halo: None,
             });
         }
         for text in &placed {
-            // The layout's lines, and a font size round them for glyphs that reach past
-            // their advance or line (accents, primes, italic overhang), and a halo's radius.
-            let buffer = &self.buffers[&text.key];
-            let margin = buffer.metrics().font_size + text.halo.map_or(0.0, |(_, r)| r);
-            let line_height = buffer.metrics().line_height;
-            let (mut text_width, mut lines) = (0.0f32, 0);
-            for run in buffer.layout_runs() {
-                text_width = text_width.max(run.line_w);
-                lines += 1;
-            }
             let corner = glam::Vec2::new(text.left, text.top);
-            let extent = glam::Vec2::new(text_width, lines.max(1) as f32 * line_height);
-            bounds.add_box(corner - margin, corner + extent + margin);
+            match &text.what {
+                What::Text(key) => {
+                    // The layout's lines, and a font size round them for glyphs that reach
+                    // past their advance or line (accents, primes, italic overhang).
+                    let buffer = &self.buffers[key];
+                    let margin = buffer.metrics().font_size;
+                    let line_height = buffer.metrics().line_height;
+                    let (mut text_width, mut lines) = (0.0f32, 0);
+                    for run in buffer.layout_runs() {
+                        text_width = text_width.max(run.line_w);
+                        lines += 1;
+                    }
+                    let extent = glam::Vec2::new(text_width, lines.max(1) as f32 * line_height);
+                    bounds.add_box(corner - margin, corner + extent + margin);
+                }
+                What::Glyph(glyph) => {
+                    let min = corner + glam::Vec2::new(glyph.left, glyph.top);
+                    let extent = glam::Vec2::new(glyph.width, glyph.height);
+                    bounds.add_box(min - 1.0, min + extent + 1.0);
+                }
+            }
         }
         let areas = placed.iter().map(|text| {
             let [r, g, b, a] = text.color;
-            let (buffer, custom_glyphs) = match &text.halo {
-                Some((glyph, _)) => (&self.empty, std::slice::from_ref(glyph)),
-                None => (&self.buffers[&text.key], &[][..]),
+            let (buffer, custom_glyphs) = match &text.what {
+                What::Glyph(glyph) => (&self.empty, std::slice::from_ref(glyph)),
+                What::Text(key) => (&self.buffers[key], &[][..]),
             };
             TextArea {
                 buffer,
@@ -315,6 +350,56 @@ impl Labels {
         halo
     }
 
+    /// A math label at `size` pixels as one glyph placed from its baseline's start (made once;
+    /// kept): its outlines filled, or with `r` > 0 its halo — the outlines filled and stroked
+    /// `2r` wide with round joins, the band a shifted copy would sweep.
+    fn math_glyph(
+        &mut self,
+        text: &str,
+        math: &rotviz_core::figure::MathText,
+        size: f32,
+        r: f32,
+    ) -> CustomGlyph {
+        let key = (
+            text.to_string(),
+            (size * 64.0).round() as u32,
+            (r * 64.0).round() as u32,
+        );
+        if let Some(glyph) = self.math.get(&key) {
+            return *glyph;
+        }
+        let commands = math_commands(math, size);
+        // The stroke's bounds hold the fill's: both are drawn into the same rectangle.
+        let mut stroke = zeno::Stroke::new(2.0 * r.max(0.5));
+        stroke.join(zeno::Join::Round);
+        let (outline, placement) = zeno::Mask::new(&commands).style(stroke).render();
+        let (fill, _) = zeno::Mask::new(&commands)
+            .size(placement.width, placement.height)
+            .offset(zeno::Vector::new(
+                -placement.left as f32,
+                -placement.top as f32,
+            ))
+            .render();
+        let mask = if r > 0.0 {
+            fill.iter().zip(&outline).map(|(f, o)| *f.max(o)).collect()
+        } else {
+            fill
+        };
+        let glyph = CustomGlyph {
+            id: self.halo_masks.len() as u16,
+            left: placement.left as f32,
+            top: placement.top as f32,
+            width: placement.width as f32,
+            height: placement.height as f32,
+            color: None,
+            snap_to_physical_pixel: true,
+            metadata: 0,
+        };
+        self.halo_masks.push(mask);
+        self.math.insert(key, glyph);
+        glyph
+    }
+
     /// Shapes `text` at `size` pixels (once; kept for later frames) and returns its key.
     fn shape(&mut self, text: &str, size: f32, face: Typeface) -> TextKey {
         let key = (text.to_string(), (size * 64.0).round() as u32, face);
@@ -340,11 +425,32 @@ impl Labels {
     }
 }
 
-/// A text to draw at its top-left corner, or its halo (the glyph and its radius).
+/// A text to draw at its top-left corner, or a glyph of ours (a halo, a math label) placed
+/// from that corner.
 struct Placed {
-    key: TextKey,
+    what: What,
     left: f32,
     top: f32,
     color: [u8; 4],
-    halo: Option<(CustomGlyph, f32)>,
+}
+
+enum What {
+    Text(TextKey),
+    Glyph(CustomGlyph),
+}
+
+/// A math label's outline in pixels from its baseline's start, as `zeno` takes it.
+fn math_commands(math: &rotviz_core::figure::MathText, size: f32) -> Vec<zeno::Command> {
+    use rotviz_core::figure::PathOp;
+    let p = |v: glam::Vec2| zeno::Point::new(v.x * size, v.y * size);
+    math.outline
+        .iter()
+        .map(|op| match *op {
+            PathOp::Move(a) => zeno::Command::MoveTo(p(a)),
+            PathOp::Line(a) => zeno::Command::LineTo(p(a)),
+            PathOp::Quad(c, a) => zeno::Command::QuadTo(p(c), p(a)),
+            PathOp::Cubic(c1, c2, a) => zeno::Command::CurveTo(p(c1), p(c2), p(a)),
+            PathOp::Close => zeno::Command::Close,
+        })
+        .collect()
 }

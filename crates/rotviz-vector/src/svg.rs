@@ -391,6 +391,27 @@ fn draw_text(out: &mut String, frame: &Frame, view_proj: glam::Mat4, width: u32,
         let Some((centre, size)) = label_placement(label, view_proj, width, height) else {
             continue;
         };
+        if let Some(Ok(math)) = rotviz_core::figure::math_text(&label.text) {
+            // Outlines, as the raster renderer fills them: paths need no math font.
+            let d = math_path(&math, math.origin(centre, size), size);
+            if let Some(halo) = frame.label_halo {
+                let r = (rotviz_core::figure::HALO_RADIUS * scale).max(1.0);
+                let _ = writeln!(
+                    out,
+                    r#"<path class="halo" d="{d}" fill="{c}" stroke="{c}" stroke-width="{}" stroke-linejoin="round"/>"#,
+                    num(2.0 * r),
+                    c = hex(halo),
+                );
+            }
+            let _ = write!(
+                out,
+                r#"<path class="math" d="{d}" fill="{}""#,
+                hex(label.color)
+            );
+            out.push_str(&opacity_attr("fill-opacity", label.color.0[3]));
+            out.push_str("/>\n");
+            continue;
+        }
         let baseline = centre.y + size * metrics.baseline_from_centre;
         // The halo: the text outlined in the background colour, beneath (a separate element,
         // which every viewer and the PDF draw alike).
@@ -418,6 +439,26 @@ fn draw_text(out: &mut String, frame: &Frame, view_proj: glam::Mat4, width: u32,
         );
     }
     out.push_str("</g>\n");
+}
+
+/// A math label's outline as path data, from its baseline's start at `origin` (pixels).
+fn math_path(math: &rotviz_core::figure::MathText, origin: Vec2, size: f32) -> String {
+    use rotviz_core::figure::PathOp;
+    let mut d = String::new();
+    let p = |v: Vec2| {
+        let q = origin + v * size;
+        format!("{} {}", num(q.x), num(q.y))
+    };
+    for op in &math.outline {
+        let _ = match *op {
+            PathOp::Move(a) => write!(d, "M{}", p(a)),
+            PathOp::Line(a) => write!(d, "L{}", p(a)),
+            PathOp::Quad(c, a) => write!(d, "Q{} {}", p(c), p(a)),
+            PathOp::Cubic(c1, c2, a) => write!(d, "C{} {} {}", p(c1), p(c2), p(a)),
+            PathOp::Close => write!(d, "Z"),
+        };
+    }
+    d
 }
 
 fn text_element(

@@ -366,7 +366,7 @@ impl Figure {
         let width = over.and_then(|o| o.width).map_or(width, |w| w as f32);
         let label = over
             .and_then(|o| o.label.clone())
-            .unwrap_or_else(|| text.to_string());
+            .unwrap_or_else(|| self.built_in_label(text));
         Look {
             color,
             width: self.width(width),
@@ -376,6 +376,15 @@ impl Figure {
                 .and_then(|o| o.label_size)
                 .unwrap_or(self.spec.label_size) as f32,
             label_color,
+        }
+    }
+
+    /// A label of the figure's own (not the scene's): in a figure set in the math face, a
+    /// symbol is math as the book sets it (italic x′, φ̇ with its dot).
+    fn built_in_label(&self, text: &str) -> String {
+        match self.spec.typeface {
+            Typeface::Tex => super::math::symbol_as_tex(text).unwrap_or_else(|| text.to_string()),
+            _ => text.to_string(),
         }
     }
 

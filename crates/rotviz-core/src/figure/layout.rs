@@ -42,6 +42,9 @@ const AMBIGUITY_MARGIN: f32 = 6.0;
 
 /// The text's ink box at 720p in `typeface`: width, height.
 pub(crate) fn label_extent(label: &Label, typeface: Typeface) -> Vec2 {
+    if let Some(Ok(math)) = super::math_text(&label.text) {
+        return math.extent(label.size);
+    }
     Vec2::new(
         text_advance(&label.text, typeface) * label.size,
         1.0 * label.size,
@@ -50,7 +53,7 @@ pub(crate) fn label_extent(label: &Label, typeface: Typeface) -> Vec2 {
 
 /// The advance of `text` in `typeface`, in font sizes.
 pub(crate) fn text_advance(text: &str, typeface: Typeface) -> f32 {
-    static FACES: OnceLock<[ttf_parser::Face<'static>; 2]> = OnceLock::new();
+    static FACES: OnceLock<[ttf_parser::Face<'static>; Typeface::ALL.len()]> = OnceLock::new();
     let faces = FACES.get_or_init(|| {
         Typeface::ALL
             .map(|t| ttf_parser::Face::parse(t.data(), 0).expect("the embedded fonts parse"))

@@ -9,6 +9,7 @@ pub use frame::{
 };
 mod build;
 mod layout;
+mod math;
 mod panels;
 mod screen;
 mod view;
@@ -19,6 +20,8 @@ pub use layout::{
     LabelMemory, ScreenRect, ScreenSegment, content_bounds, label_rects, memory_keys,
     screen_segments,
 };
+pub(crate) use math::check_label;
+pub use math::{MathText, PathOp, math_font, math_text};
 pub(crate) use panels::{PanelColors, Panels};
 pub use screen::{
     REFERENCE_HEIGHT, ScreenLine, caption_size, label_placement, overlay_projection,

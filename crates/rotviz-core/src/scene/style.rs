@@ -62,12 +62,14 @@ impl Color {
 }
 
 /// The typeface of a figure's text, embedded in the binary so that output is the same
-/// everywhere: DejaVu Sans, or DejaVu Serif for figures beside a serif (LaTeX) text.
+/// everywhere: DejaVu Sans, DejaVu Serif for figures beside a serif text, or STIX Two Math's
+/// letters (`tex`: the face math labels are set in, a Times-like face beside a LaTeX text).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub enum Typeface {
     #[default]
     Sans,
     Serif,
+    Tex,
 }
 
 impl Typeface {
@@ -76,6 +78,7 @@ impl Typeface {
         match self {
             Typeface::Sans => "DejaVu Sans",
             Typeface::Serif => "DejaVu Serif",
+            Typeface::Tex => "STIX Two Math",
         }
     }
 
@@ -83,7 +86,7 @@ impl Typeface {
     pub fn generic(self) -> &'static str {
         match self {
             Typeface::Sans => "sans-serif",
-            Typeface::Serif => "serif",
+            Typeface::Serif | Typeface::Tex => "serif",
         }
     }
 
@@ -92,8 +95,9 @@ impl Typeface {
         match self {
             Typeface::Sans => dejavu::sans::regular(),
             Typeface::Serif => dejavu::serif::regular(),
+            Typeface::Tex => latex_rust::STIX_TWO_MATH_OTF,
         }
     }
 
-    pub const ALL: [Typeface; 2] = [Typeface::Sans, Typeface::Serif];
+    pub const ALL: [Typeface; 3] = [Typeface::Sans, Typeface::Serif, Typeface::Tex];
 }

@@ -207,9 +207,12 @@ impl Figure {
                 continue;
             }
             let base = self.look(element, name);
+            // The direction's colour and label size; the rate's own name (a label given to z,
+            // N or z′ names that direction, not this part of ω).
             let look = Look {
                 width: self.width(COMPONENT_WIDTH),
                 dash: None,
+                label: base.label.is_some().then(|| self.built_in_label(name)),
                 ..base
             };
             lines.push(self.arrow_line(from, to, &look, 0.8));

@@ -106,7 +106,8 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String
     };
     let text = |key: String, t: &Option<String>| match t {
         Some(t) if t.chars().count() > 64 => Err(format!("{key} must be at most 64 characters")),
-        _ => Ok(()),
+        Some(t) => crate::figure::check_label(&key, t),
+        None => Ok(()),
     };
     let count = |key: &str, n: usize| {
         if n > MAX_ANNOTATIONS {

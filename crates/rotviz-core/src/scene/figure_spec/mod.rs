@@ -298,9 +298,10 @@ impl FigureSpec {
             typeface: match raw.font.as_deref() {
                 None | Some("sans") => super::Typeface::Sans,
                 Some("serif") => super::Typeface::Serif,
+                Some("tex") => super::Typeface::Tex,
                 Some(other) => {
                     return Err(format!(
-                        "`figure.font` is \"sans\" (DejaVu Sans) or \"serif\" (DejaVu Serif), both embedded so the output is the same everywhere; got {other:?} (font files are not read)"
+                        "`figure.font` is \"sans\" (DejaVu Sans), \"serif\" (DejaVu Serif) or \"tex\" (STIX Two Math's letters, as math labels are set), all embedded so the output is the same everywhere; got {other:?} (font files are not read)"
                     ));
                 }
             },

@@ -469,3 +469,183 @@ fn cli_refuses_vector_output_for_a_sequence_and_misplaced_flags() {
     assert!(err.contains("--text-as-paths"), "{err}");
     assert!(!out.exists() && !png.exists());
 }
+
+/// A PDF's first page drawn by hayro at `width` pixels across, on white.
+fn rasterise_pdf(pdf: &[u8], width: u32) -> RgbaImage {
+    use hayro::hayro_syntax::Pdf;
+    let pdf = Pdf::new(pdf.to_vec()).expect("rotviz's PDF parses");
+    let page = &pdf.pages()[0];
+    let scale = width as f32 / page.render_dimensions().0;
+    let pixmap = hayro::render(
+        page,
+        &hayro::RenderCache::new(),
+        &Default::default(),
+        &Default::default(),
+        &hayro::PixmapSettings {
+            x_scale: scale,
+            y_scale: scale,
+            bg_color: hayro::vello_cpu::color::palette::css::WHITE,
+        },
+    );
+    let (w, h) = (u32::from(pixmap.width()), u32::from(pixmap.height()));
+    let mut image = RgbaImage::new(w, h);
+    for (out, p) in image.pixels_mut().zip(pixmap.data()) {
+        // Opaque on white: premultiplied is the colour.
+        *out = image::Rgba([p.r, p.g, p.b, 255]);
+    }
+    image
+}
+
+/// A label's ink in a crop of a text-only image on white: the darkness-weighted centre, the
+/// box of the pixels at least a quarter dark, and the total darkness (pixels of full ink).
+struct Ink {
+    centre: [f64; 2],
+    min: [f64; 2],
+    max: [f64; 2],
+    mass: f64,
+}
+
+fn ink(i: &RgbaImage, rect: [u32; 4]) -> Ink {
+    let (mut mass, mut sx, mut sy) = (0.0, 0.0, 0.0);
+    let (mut min, mut max) = ([f64::MAX; 2], [f64::MIN; 2]);
+    for y in rect[1]..rect[1] + rect[3] {
+        for x in rect[0]..rect[0] + rect[2] {
+            let p = i.get_pixel(x, y).0;
+            let dark = 1.0 - (f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2])) / (3.0 * 255.0);
+            mass += dark;
+            sx += dark * f64::from(x);
+            sy += dark * f64::from(y);
+            if dark >= 0.25 {
+                min = [min[0].min(f64::from(x)), min[1].min(f64::from(y))];
+                max = [max[0].max(f64::from(x)), max[1].max(f64::from(y))];
+            }
+        }
+    }
+    Ink {
+        centre: [sx / mass.max(1e-9), sy / mass.max(1e-9)],
+        min,
+        max,
+        mass,
+    }
+}
+
+/// Math labels are outlines laid out once in the core: the wgpu image, the SVG (rasterised by
+/// resvg) and the PDF made from it (rasterised by hayro) must put each label's ink in the same
+/// place at the same size. Drawn alone (no lines, no body) so that a crop holds the label only.
+/// Drawn a pixel and a half off, or 10 % large, in the vector output, it fails.
+#[test]
+fn math_labels_render_alike_in_png_svg_and_pdf() {
+    let scene = rotviz::scene::Scene::from_path(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/math-labels.toml"),
+    )
+    .unwrap();
+    let motion = scene.build_motion().unwrap();
+    let mut frame = rotviz::figure::Figure::new(&scene, &motion).frame(&motion, 2.0);
+    frame.meshes.clear();
+    frame.lines.clear();
+    frame.overlay.clear();
+    let (w, h) = (1280, 720);
+    let backend = rotviz::render::Backend::from_env().unwrap();
+    let mut renderer = rotviz::render::Renderer::new(backend, None).unwrap_or_else(|e| {
+        panic!("this test draws the wgpu side live and needs an adapter: {e}. It never skips.")
+    });
+    let raster = renderer.render(&frame, w, h).unwrap();
+    let png = RgbaImage::from_raw(raster.width, raster.height, raster.pixels).unwrap();
+    let svg_of = |frame: &Frame| frame_svg(frame, w, h);
+    let svg = rasterise(&svg_of(&frame));
+    let pdf = rasterise_pdf(&svg_to_pdf(&svg_of(&frame), false).unwrap(), w);
+    assert_eq!(pdf.dimensions(), (w, h));
+    if std::env::var_os("ROTVIZ_VECTOR_DUMP").is_some() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/vector-diffs");
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, i) in [("png", &png), ("svg", &svg), ("pdf", &pdf)] {
+            i.save(dir.join(format!("math-labels-{name}.png"))).unwrap();
+        }
+    }
+    // Each label's box (the layout's, at 720 lines: pixels here), with room for its ink.
+    let is_math = |text: &str| matches!(rotviz::figure::math_text(text), Some(Ok(_)));
+    let rects = |frame: &Frame| -> Vec<(String, [u32; 4])> {
+        frame
+            .labels
+            .iter()
+            .zip(rotviz::figure::label_rects(frame, w as f32 / h as f32))
+            .filter_map(|(l, r)| {
+                let r = r?.inflate(6.0);
+                let (x0, y0) = (r.min.x.max(0.0) as u32, r.min.y.max(0.0) as u32);
+                let (x1, y1) = ((r.max.x as u32).min(w), (r.max.y as u32).min(h));
+                Some((l.text.clone(), [x0, y0, x1 - x0, y1 - y0]))
+            })
+            .collect()
+    };
+    let labels = rects(&frame);
+    assert!(
+        labels.iter().filter(|(t, _)| is_math(t)).count() >= 8,
+        "labels drawn: {labels:?}"
+    );
+    let mut report = Vec::new();
+    let mut failures = Vec::new();
+    // How much heavier each vector rasteriser draws a label than wgpu, plain text and math.
+    let mut plain_weight = [f64::MAX, f64::MIN];
+    let mut math_weight = [f64::MAX, f64::MIN];
+    for (text, rect) in &labels {
+        let ours = ink(&png, *rect);
+        assert!(ours.mass >= 10.0, "{text}: only {:.1} pixels of ink in the PNG", ours.mass);
+        for (name, other) in [("SVG", &svg), ("PDF", &pdf)] {
+            let theirs = ink(other, *rect);
+            let off = (0..2)
+                .map(|k| (theirs.centre[k] - ours.centre[k]).abs())
+                .fold(0.0, f64::max);
+            let edges = (0..2)
+                .flat_map(|k| {
+                    [
+                        (theirs.min[k] - ours.min[k]).abs(),
+                        (theirs.max[k] - ours.max[k]).abs(),
+                    ]
+                })
+                .fold(0.0, f64::max);
+            let weight = theirs.mass / ours.mass;
+            let range = if is_math(text) { &mut math_weight } else { &mut plain_weight };
+            *range = [range[0].min(weight), range[1].max(weight)];
+            report.push(format!(
+                "{text} {name}: centre {off:.2} px off, edges within {edges} px, weight {weight:.2}"
+            ));
+            if is_math(text) && (off > 0.5 || edges > 1.0) {
+                failures.push(format!("{text} in the {name}: centre {off:.2} px off, edges {edges} px"));
+            }
+        }
+    }
+    report.push(format!(
+        "weight (vector / wgpu): plain text {:.2}–{:.2}, math {:.2}–{:.2}",
+        plain_weight[0], plain_weight[1], math_weight[0], math_weight[1]
+    ));
+    println!("{}", report.join("\n"));
+    assert!(failures.is_empty(), "{}\n{}", failures.join("\n"), report.join("\n"));
+    // The vector rasterisers blend edges in sRGB, wgpu in linear light: dark ink on white
+    // comes out heavier in them, plain text and math alike (measured 0.99–1.30).
+    assert!(
+        plain_weight[0].min(math_weight[0]) >= 0.8 && plain_weight[1].max(math_weight[1]) <= 1.4,
+        "a label's weight strays:\n{}",
+        report.join("\n")
+    );
+
+    // The same check catches math drawn off its place or its size in the vector output.
+    for (how, right, scale) in [("1.5 px to the right", 1.5, 1.0), ("10 % large", 0.0, 1.1)] {
+        let mut wrong = frame.clone();
+        for l in &mut wrong.labels {
+            if is_math(&l.text) {
+                l.offset[0] += right;
+                l.size *= scale;
+            }
+        }
+        let svg = rasterise(&svg_of(&wrong));
+        let caught = labels.iter().filter(|(t, _)| is_math(t)).any(|(_, rect)| {
+            let (ours, theirs) = (ink(&png, *rect), ink(&svg, *rect));
+            (0..2).any(|k| {
+                (theirs.centre[k] - ours.centre[k]).abs() > 0.5
+                    || (theirs.min[k] - ours.min[k]).abs() > 1.0
+                    || (theirs.max[k] - ours.max[k]).abs() > 1.0
+            })
+        });
+        assert!(caught, "math {how} passed");
+    }
+}

@@ -167,6 +167,13 @@ pub fn cases() -> Vec<Case> {
             3.99,
         ),
         c("annotations", File("examples/annotations.toml"), 5.0),
+        // Labels set as TeX math (outlines, in every backend), and a figure in the math face.
+        c("math-labels", File("examples/math-labels.toml"), 2.0),
+        c(
+            "font-tex",
+            SweepWith("font = \"tex\"\nline_of_nodes = true\nlabel_size = 30.0"),
+            3.0,
+        ),
         c(
             "crowded-view",
             Toml(

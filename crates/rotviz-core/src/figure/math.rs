@@ -76,11 +76,13 @@ pub fn math_text(text: &str) -> Option<Result<Arc<MathText>, String>> {
 }
 
 /// A built-in label in TeX, for figures set in the math face (`font = "tex"`): a symbol as the
-/// book sets it (`x′` → `$x'$`, `φ̇` → `$\dot\phi$`, `χ = 137.8°` → `$\chi = 137.8^\circ$`,
+/// book sets it (`x′` → `$x'$`, `φ̇` → `$\dot\varphi$`, `χ = 137.8°` → `$\chi = 137.8^\circ$`,
 /// `e₃` → `$e_3$`); `None` for words ("polhode", "invariable plane"), which stay upright text.
 pub(crate) fn symbol_as_tex(text: &str) -> Option<String> {
-    const GREEK: [(char, &str); 14] = [
-        ('φ', "\\phi"),
+    // φ (U+03C6) is the open, looped phi (TeX's \varphi); ϕ (U+03D5) the stroked (\phi).
+    const GREEK: [(char, &str); 15] = [
+        ('φ', "\\varphi"),
+        ('ϕ', "\\phi"),
         ('θ', "\\theta"),
         ('ψ', "\\psi"),
         ('ω', "\\omega"),
@@ -469,7 +471,7 @@ mod tests {
     fn built_in_symbols_read_as_tex_and_words_stay_text() {
         for (plain, tex) in [
             ("x′", "$x'$"),
-            ("φ\u{307}", r"$\dot{\phi}$"),
+            ("φ\u{307}", r"$\dot{\varphi}$"),
             ("χ = 137.8°", r"$\chi = 137.8^\circ$"),
             ("e₃", "$e_3$"),
             ("ω × r", r"$\omega \times  r$"),

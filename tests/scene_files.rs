@@ -552,3 +552,38 @@ fn crop_keys_are_read_and_mistakes_named() {
     let e = error(&with("crop = \"content\"\ncrop_margin = -1.0"));
     assert!(e.starts_with("test.toml:15:"), "{e}");
 }
+
+#[test]
+fn math_labels_are_checked_where_they_are_written() {
+    let with = |figure: &str| format!("{GOOD}[figure]\n{figure}\n");
+    // Good TeX in each kind of label, and font = "tex".
+    let good = with(
+        "font = \"tex\"\n[figure.style.omega]\nlabel = '$\\vec\\omega$'\n\
+         [[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\nlabel = '$\\hat n_{1}$ axis'\n\
+         [[figure.point]]\nposition = [0.0, 0.0, 1.0]\nlabel = 'costs \\$5'\n",
+    );
+    let scene = parse(&good).unwrap();
+    assert_eq!(scene.figure.typeface, rotviz::figure::Typeface::Tex);
+    // Bad TeX: an error at the label's line, in TeX's words.
+    let e = error(&with("[figure.style.omega]\nlabel = '$\\omegaa$'"));
+    assert!(
+        e.starts_with("test.toml:16:") && e.contains("\\omegaa") && e.contains("style.omega"),
+        "{e}"
+    );
+    let e = error(&with(
+        "[[figure.vector]]\ndirection = [1.0, 0.0, 0.0]\nlabel = '$\\frac{1}{2$'",
+    ));
+    assert!(
+        e.starts_with("test.toml:17:") && e.contains("unmatched"),
+        "{e}"
+    );
+    let e = error(&with(
+        "[[figure.point]]\nposition = [0.0, 0.0, 1.0]\nlabel = '$x'",
+    ));
+    assert!(
+        e.starts_with("test.toml:17:") && e.contains("closes"),
+        "{e}"
+    );
+    let e = error(&with("font = \"latex\""));
+    assert!(e.contains("\"tex\""), "{e}");
+}

@@ -577,19 +577,23 @@ fn math_labels_render_alike_in_png_svg_and_pdf() {
             })
             .collect()
     };
+    // The figure is set in the math face: every label is math.
     let labels = rects(&frame);
     assert!(
-        labels.iter().filter(|(t, _)| is_math(t)).count() >= 8,
+        labels.len() >= 12 && labels.iter().all(|(t, _)| is_math(t)),
         "labels drawn: {labels:?}"
     );
     let mut report = Vec::new();
     let mut failures = Vec::new();
-    // How much heavier each vector rasteriser draws a label than wgpu, plain text and math.
-    let mut plain_weight = [f64::MAX, f64::MIN];
+    // How much heavier each vector rasteriser draws a label than wgpu.
     let mut math_weight = [f64::MAX, f64::MIN];
     for (text, rect) in &labels {
         let ours = ink(&png, *rect);
-        assert!(ours.mass >= 10.0, "{text}: only {:.1} pixels of ink in the PNG", ours.mass);
+        assert!(
+            ours.mass >= 10.0,
+            "{text}: only {:.1} pixels of ink in the PNG",
+            ours.mass
+        );
         for (name, other) in [("SVG", &svg), ("PDF", &pdf)] {
             let theirs = ink(other, *rect);
             let off = (0..2)
@@ -604,26 +608,32 @@ fn math_labels_render_alike_in_png_svg_and_pdf() {
                 })
                 .fold(0.0, f64::max);
             let weight = theirs.mass / ours.mass;
-            let range = if is_math(text) { &mut math_weight } else { &mut plain_weight };
-            *range = [range[0].min(weight), range[1].max(weight)];
+            math_weight = [math_weight[0].min(weight), math_weight[1].max(weight)];
             report.push(format!(
                 "{text} {name}: centre {off:.2} px off, edges within {edges} px, weight {weight:.2}"
             ));
-            if is_math(text) && (off > 0.5 || edges > 1.0) {
-                failures.push(format!("{text} in the {name}: centre {off:.2} px off, edges {edges} px"));
+            if off > 0.5 || edges > 1.0 {
+                failures.push(format!(
+                    "{text} in the {name}: centre {off:.2} px off, edges {edges} px"
+                ));
             }
         }
     }
     report.push(format!(
-        "weight (vector / wgpu): plain text {:.2}–{:.2}, math {:.2}–{:.2}",
-        plain_weight[0], plain_weight[1], math_weight[0], math_weight[1]
+        "weight (vector / wgpu): {:.2}–{:.2}",
+        math_weight[0], math_weight[1]
     ));
     println!("{}", report.join("\n"));
-    assert!(failures.is_empty(), "{}\n{}", failures.join("\n"), report.join("\n"));
-    // The vector rasterisers blend edges in sRGB, wgpu in linear light: dark ink on white
-    // comes out heavier in them, plain text and math alike (measured 0.99–1.30).
     assert!(
-        plain_weight[0].min(math_weight[0]) >= 0.8 && plain_weight[1].max(math_weight[1]) <= 1.4,
+        failures.is_empty(),
+        "{}\n{}",
+        failures.join("\n"),
+        report.join("\n")
+    );
+    // The vector rasterisers blend edges in sRGB, wgpu in linear light: dark ink on white
+    // comes out heavier in them (measured 1.15–1.30 for math; DejaVu labels 0.99–1.18).
+    assert!(
+        math_weight[0] >= 0.8 && math_weight[1] <= 1.4,
         "a label's weight strays:\n{}",
         report.join("\n")
     );

@@ -21,6 +21,7 @@ still --preset dzhanibekov --sheet 4x1 --size 480x270 --out "$out/dzhanibekov-sh
 still examples/l-bracket/l-bracket.toml --still 2.5 --size 480x270 --out "$out/l-bracket.png"
 still examples/omega-components.toml --still 2.9 --size 480x270 --out "$out/omega-components.png"
 still examples/annotations.toml --still 5 --size 480x270 --out "$out/annotations.png"
+still examples/math-labels.toml --still 2 --size 960x540 --out "$out/math-labels.png"
 # The themes on the Euler sweep as first drawn (its own view left out), at its end.
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT

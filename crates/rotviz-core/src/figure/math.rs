@@ -50,6 +50,9 @@ impl MathText {
     }
 }
 
+/// A label's layout, or why TeX could not set it.
+type LaidOut = Result<Arc<MathText>, String>;
+
 /// The longest label laid out as math: TeX's layout is quick, but a scene is untrusted text.
 const MAX_MATH_LENGTH: usize = 200;
 
@@ -60,7 +63,7 @@ pub fn math_text(text: &str) -> Option<Result<Arc<MathText>, String>> {
     if !text.contains('$') {
         return None;
     }
-    static CACHE: OnceLock<Mutex<HashMap<String, Result<Arc<MathText>, String>>>> = OnceLock::new();
+    static CACHE: OnceLock<Mutex<HashMap<String, LaidOut>>> = OnceLock::new();
     let cache = CACHE.get_or_init(Default::default);
     if let Some(found) = cache.lock().ok()?.get(text) {
         return Some(found.clone());
@@ -113,7 +116,7 @@ pub(crate) fn symbol_as_tex(text: &str) -> Option<String> {
         let piece = match c {
             '\u{307}' => {
                 // A combining dot: over the symbol before it.
-                let Some(p) = pending.take() else { return None };
+                let p = pending.take()?;
                 pending = Some(format!("\\dot{{{p}}}"));
                 continue;
             }

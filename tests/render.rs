@@ -578,7 +578,8 @@ fn wcag_contrast(a: [u8; 3], b: [u8; 3]) -> f64 {
 
 /// Every preset in every theme, measured on the raster at 1280×720 (¾ of its motion): each
 /// label's strokes against what lies right round them (its halo, whatever it sits on), and each
-/// line against the background where it crosses it, stand at WCAG's 4.5:1 at least.
+/// line against what lies right beside it (the background, or over a surface its casing),
+/// stand at WCAG's 4.5:1 at least.
 #[test]
 fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
     use rotviz::figure::{Figure, REFERENCE_HEIGHT, label_rects};
@@ -587,7 +588,9 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
     let px = size[1] as f32 / REFERENCE_HEIGHT;
     let mut worst: Vec<(f64, String)> = Vec::new();
     let (mut labels_measured, mut lines_measured) = (0, 0);
-    let mut on_surfaces: Vec<f64> = Vec::new();
+    // Pieces over a surface read against their casing; pieces on or seen through one.
+    let mut cased = 0;
+    let mut through: Vec<f64> = Vec::new();
     for theme in ["light", "dark", "print"] {
         for p in presets() {
             let text = format!("{}\n[figure.style]\ntheme = \"{theme}\"\n", p.source);
@@ -666,7 +669,9 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
                         continue;
                     }
                     let mid = 0.5 * (a + b);
-                    let across = (b - a).perp().normalize() * (line.width * px * 0.5 + 4.0);
+                    let normal = (b - a).perp().normalize();
+                    // What lies well clear of the line: a surface, or the background.
+                    let across = normal * (line.width * px * 0.5 + 4.0);
                     // The pixel nearest the line's colour round its middle: a thin line's
                     // centre falls between pixels.
                     let on = (-1..=1)
@@ -675,26 +680,49 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
                             pixel(mid.x.round() as i64 + dx, mid.y.round() as i64 + dy)
                         })
                         .min_by_key(|c| far(*c, colour));
-                    let (Some(on), Some(left), Some(right)) = (
-                        on,
-                        pixel((mid + across).x as i64, (mid + across).y as i64),
-                        pixel((mid - across).x as i64, (mid - across).y as i64),
-                    ) else {
+                    let at = |v: glam::Vec2| pixel(v.x.round() as i64, v.y.round() as i64);
+                    let (Some(on), Some(left), Some(right)) =
+                        (on, at(mid + across), at(mid - across))
+                    else {
                         continue;
                     };
                     if far(on, colour) > 24 || left != right {
                         continue;
                     }
-                    if left != background {
-                        // Over a surface: reported, not held to 4.5:1 (see the README).
-                        on_surfaces.push(wcag_contrast(on, left));
-                        continue;
+                    // Right beside the line, past its edge and within its casing's reach:
+                    // the background there (over a surface, its casing, which is the
+                    // background) is what it is read against. No background pixel there over
+                    // a surface means no casing shows (the line lies on the surface, or is
+                    // seen through a translucent one).
+                    let reads_on_background = |side: f32| {
+                        let half = line.width * px * 0.5;
+                        (0..=((rotviz::figure::CASING * px) / 0.5) as usize).any(|k| {
+                            let d = half + 0.4 + 0.5 * k as f32;
+                            at(mid + normal * (side * d)) == Some(background)
+                        })
+                    };
+                    if reads_on_background(1.0) && reads_on_background(-1.0) {
+                        let ratio = wcag_contrast(on, background);
+                        let over = left != background;
+                        if over {
+                            cased += 1;
+                        } else {
+                            lines_measured += 1;
+                        }
+                        worst.push((
+                            ratio,
+                            format!(
+                                "{theme} {}: a line of {colour:?}{}",
+                                p.name,
+                                if over { " on its casing" } else { "" }
+                            ),
+                        ));
+                    } else if left != background {
+                        if std::env::var_os("ROTVIZ_LINES_THROUGH").is_some() {
+                            eprintln!("through: {theme} {} {colour:?}", p.name);
+                        }
+                        through.push(wcag_contrast(on, left));
                     }
-                    lines_measured += 1;
-                    worst.push((
-                        wcag_contrast(on, background),
-                        format!("{theme} {}: a line of {colour:?}", p.name),
-                    ));
                 }
             }
         }
@@ -704,17 +732,17 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
         "{labels_measured} labels and {lines_measured} line pieces; least: {:?}",
         &worst[..5.min(worst.len())]
     );
-    on_surfaces.sort_by(f64::total_cmp);
-    if !on_surfaces.is_empty() {
+    through.sort_by(f64::total_cmp);
+    if !through.is_empty() {
         eprintln!(
-            "{} line pieces over surfaces: least {:.2}, median {:.2}, {} under 3:1",
-            on_surfaces.len(),
-            on_surfaces[0],
-            on_surfaces[on_surfaces.len() / 2],
-            on_surfaces.iter().filter(|&&c| c < 3.0).count()
+            "{cased} line pieces over a surface, on their casings; {} on or through a surface \
+             (no casing: not held to it): least {:.2}, median {:.2}",
+            through.len(),
+            through[0],
+            through[through.len() / 2],
         );
     }
-    assert!(labels_measured > 300 && lines_measured > 150);
+    assert!(labels_measured > 300 && lines_measured > 150 && cased >= 15);
     let failing: Vec<&(f64, String)> = worst.iter().filter(|w| w.0 < 4.5).collect();
     assert!(failing.is_empty(), "under 4.5:1: {failing:?}");
 }

@@ -162,8 +162,13 @@ const GEOMETRY_SIZE: [u32; 2] = [960, 540];
 /// SVG) do not hide differences in the lines, which are what this test is about. Opaque curved
 /// parts of a body (cylinders) are made black instead, which no shading changes: their outlines
 /// lie on them, where a fully transparent surface and the depth test disagree about what is in
-/// front.
+/// front. Casings are left out of a figure with curved parts: wgpu depth-tests a casing
+/// across its whole width, the SVG clips it along its line, and where a line leaves a curved
+/// silhouette the two differ by a casing's width (the whole-figure comparison keeps them).
 fn clear_curved_surfaces(mut frame: Frame) -> Frame {
+    if frame.meshes.iter().any(|m| !m.vertex_normals.is_empty()) {
+        frame.casings.clear();
+    }
     for mesh in &mut frame.meshes {
         if mesh.vertex_normals.is_empty() {
             continue;

@@ -644,7 +644,9 @@ impl Renderer {
                 }
             }
         }
-        let passes = tessellate_lines(&frame.lines, view_proj, width, height);
+        // Casings first: every line is drawn over them.
+        let lines = frame.casings.iter().chain(&frame.lines);
+        let passes = tessellate_lines(lines, view_proj, width, height);
         let mut instances: Vec<SegmentInstance> = Vec::new();
         let mut ranges = Vec::new();
         for list in [&passes.visible, &passes.hidden, &passes.always] {

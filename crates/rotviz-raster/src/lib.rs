@@ -66,8 +66,8 @@ pub(crate) struct LinePasses {
 
 /// Projects to pixels on the CPU (the same matrix the shader uses) so that dash patterns run on
 /// continuously along polylines and arrowheads can be cut out of the line's end.
-pub(crate) fn tessellate_lines(
-    lines: &[rotviz_core::figure::Line],
+pub(crate) fn tessellate_lines<'a>(
+    lines: impl IntoIterator<Item = &'a rotviz_core::figure::Line>,
     view_proj: Mat4,
     width: u32,
     height: u32,

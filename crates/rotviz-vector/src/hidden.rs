@@ -240,6 +240,7 @@ mod tests {
                 convex: true,
             }],
             lines: vec![],
+            casings: Vec::new(),
             labels: vec![],
             label_halo: None,
             typeface: Default::default(),

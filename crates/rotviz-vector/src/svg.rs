@@ -105,7 +105,9 @@ fn draw(out: &mut String, frame: &Frame, width: u32, height: u32) {
 
     let occluders = Occluders::of_frame(frame, view_proj);
     let (mut visible, mut hidden, mut always) = (String::new(), String::new(), String::new());
-    for line in frame.lines.iter().filter(|l| l.points.len() >= 2) {
+    // Casings first: every line is drawn over them.
+    let lines = frame.casings.iter().chain(&frame.lines);
+    for line in lines.filter(|l| l.points.len() >= 2) {
         let screen = ScreenLine::new(line, height, &to_px);
         let n = line.points.len();
         let arrow = screen.arrow.map(|(length, half)| {

@@ -230,6 +230,7 @@ impl Figure {
             light: Vec3::Z,
             meshes: Vec::new(),
             lines: Vec::new(),
+            casings: Vec::new(),
             labels: Vec::new(),
             captions: Vec::new(),
             overlay: Vec::new(),
@@ -593,6 +594,9 @@ impl Figure {
                 lines.extend(self.box_edges(to_space));
             }
         }
+        // The body's own edges and outlines are read against its faces; every line after them
+        // gets a casing.
+        let cased_from = lines.len();
         if s.space_axes {
             let axes = [
                 (Element::SpaceX, "x"),
@@ -626,8 +630,18 @@ impl Figure {
         if s.inertia_ellipsoid && !s.poinsot {
             self.inertia_ellipsoid(to_space, &mut meshes);
         }
+        // Curves drawn on a surface (the polhode on the ellipsoid, the herpolhode on the
+        // plane) get no casing: half of it would sink into the surface beside them.
+        let mut on_surfaces = Vec::new();
         if s.poinsot {
-            self.poinsot(&state, motion, t, &mut meshes, &mut lines, &mut labels);
+            self.poinsot(
+                &state,
+                motion,
+                t,
+                &mut meshes,
+                &mut on_surfaces,
+                &mut labels,
+            );
         }
         if s.cones {
             self.cones(&state, &mut meshes, &mut labels);
@@ -703,7 +717,22 @@ impl Figure {
                 });
             }
         }
-        self.contents_around(meshes, lines, labels)
+        // On a transparent background a casing would show over the page itself (as a halo
+        // would): none there.
+        let background = self.background();
+        let casings = if meshes.is_empty() || background.0[3] < 1.0 {
+            Vec::new()
+        } else {
+            lines[cased_from..]
+                .iter()
+                .map(|line| casing(line, background))
+                .collect()
+        };
+        lines.extend(on_surfaces);
+        Frame {
+            casings,
+            ..self.contents_around(meshes, lines, labels)
+        }
     }
 
     /// A frame of these primitives with the figure's background, camera, light and text.
@@ -721,6 +750,7 @@ impl Figure {
             light,
             meshes,
             lines,
+            casings: Vec::new(),
             labels,
             captions: s
                 .texts
@@ -907,6 +937,20 @@ fn up_for(toward_eye: DVec3) -> Vec3 {
         Vec3::Y
     } else {
         Vec3::Z
+    }
+}
+
+/// A band of `backdrop` beneath `line`, [`CASING`] past each side and round its arrowhead.
+fn casing(line: &Line, backdrop: Color) -> Line {
+    Line {
+        points: line.points.clone(),
+        color: backdrop.with_alpha(1.0),
+        width: line.width + 2.0 * CASING,
+        dash: None,
+        hidden: Hidden::Omitted,
+        arrow: line
+            .arrow
+            .map(|(length, half)| (length + 2.0 * CASING, half + 1.5 * CASING)),
     }
 }
 

@@ -112,6 +112,11 @@ pub struct Frame {
     pub light: Vec3,
     pub meshes: Vec<Mesh>,
     pub lines: Vec<Line>,
+    /// Bands of the background colour, [`CASING`] wider each side than the lines they lie
+    /// under, drawn after the surfaces and before every line and never where hidden: a line
+    /// over a face is then read against the background, as a label is against its halo.
+    /// Empty where nothing is drawn to pass over.
+    pub casings: Vec<Line>,
     pub labels: Vec<Label>,
     pub captions: Vec<Caption>,
     /// Lines drawn flat on the image over everything else (plots beside the view): points
@@ -126,6 +131,9 @@ pub struct Frame {
 
 /// The label halo's radius in pixels at 720p.
 pub const HALO_RADIUS: f32 = 1.6;
+
+/// How far a line's casing reaches past each side of the line, pixels at 720p.
+pub const CASING: f32 = 2.0;
 
 impl Camera {
     pub const WHOLE: [f32; 4] = [0.0, 0.0, 1.0, 1.0];

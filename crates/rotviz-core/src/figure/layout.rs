@@ -778,6 +778,7 @@ mod tests {
                 // Meets the first at its end: a joint, no gap.
                 line(Vec3::new(1.0, 0.0, x_depth), Vec3::new(1.0, 1.0, 0.5)),
             ],
+            casings: Vec::new(),
             labels: vec![],
             captions: vec![],
             overlay: vec![],

@@ -4,8 +4,8 @@
 mod frame;
 
 pub use frame::{
-    Camera, Caption, Color, Dash, Frame, HALO_RADIUS, Hidden, Label, Line, Mesh, Projection,
-    Typeface,
+    CASING, Camera, Caption, Color, Dash, Frame, HALO_RADIUS, Hidden, Label, Line, Mesh,
+    Projection, Typeface,
 };
 mod build;
 mod layout;

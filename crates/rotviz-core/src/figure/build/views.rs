@@ -162,12 +162,14 @@ impl Figure {
                 }
                 m
             }));
-            frame.lines.extend(part.lines.into_iter().map(|mut l| {
+            let placed = |mut l: Line| {
                 for p in &mut l.points {
                     *p = place(*p);
                 }
                 l
-            }));
+            };
+            frame.lines.extend(part.lines.into_iter().map(&placed));
+            frame.casings.extend(part.casings.into_iter().map(&placed));
             frame.labels.extend(part.labels.into_iter().map(|mut l| {
                 l.anchor = place(l.anchor);
                 l

@@ -966,6 +966,44 @@ mod tests {
         super::Figure::new(&scene, &motion).frame(&motion, 3.9)
     }
 
+    /// Every line but the body's edges gets a casing of the background beneath it, wider by
+    /// CASING each side, never drawn where hidden; none on a transparent background, and none
+    /// for the curves drawn on Poinsot's surfaces.
+    #[test]
+    fn lines_that_may_pass_over_a_surface_have_casings() {
+        use super::{CASING, Hidden};
+        let f = frame("");
+        let edges = f
+            .lines
+            .iter()
+            .filter(|l| l.points.len() == 2 && l.arrow.is_none() && l.dash.is_none())
+            .count();
+        assert!(!f.casings.is_empty() && f.casings.len() < f.lines.len());
+        for casing in &f.casings {
+            assert_eq!(casing.color, f.background);
+            assert_eq!(casing.hidden, Hidden::Omitted);
+            // Its line, CASING narrower each side (gaps at crossings may have cut the line
+            // since; an end stays).
+            let under = f.lines.iter().any(|l| {
+                (l.points.first() == casing.points.first()
+                    || l.points.last() == casing.points.last())
+                    && (casing.width - l.width - 2.0 * CASING).abs() < 1e-6
+                    && l.arrow.is_some() == casing.arrow.is_some()
+            });
+            assert!(under, "a casing with no line: {casing:?}");
+        }
+        // The box's twelve edges are among the uncased lines.
+        assert!(f.lines.len() - f.casings.len() >= 12 && edges >= 12);
+        assert!(frame("background = \"transparent\"").casings.is_empty());
+
+        let scene = crate::scene::preset("poinsot").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let p = super::Figure::new(&scene, &motion).frame(&motion, 6.0);
+        let curves = p.lines.iter().filter(|l| l.points.len() > 20).count();
+        assert!(curves >= 2, "polhode and herpolhode");
+        assert!(p.casings.iter().all(|c| c.points.len() <= 20));
+    }
+
     #[test]
     fn element_styles_change_that_element_only() {
         let plain = frame("");

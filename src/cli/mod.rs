@@ -13,6 +13,7 @@ macro_rules! note {
 pub mod assemble;
 pub mod convert;
 pub mod diff;
+mod html;
 pub mod inertia;
 pub mod plot;
 pub mod render;
@@ -56,7 +57,7 @@ impl SceneSource {
     }
 
     /// Refuses an output that is the scene file itself.
-    fn refuse_overwriting(&self, out: &Path) -> Result<(), String> {
+    pub(crate) fn refuse_overwriting(&self, out: &Path) -> Result<(), String> {
         match &self.scene {
             Some(input) if rotviz_output::same_file(out, input) => Err(format!(
                 "--out {} is the scene file itself; refusing to overwrite the input",

@@ -26,11 +26,12 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub source: SceneSource,
     /// Where to write: a folder (PNG frames and manifest; default out/<scene name>/), or a
-    /// file whose extension picks the format (.apng .gif .mp4 .webm .mov; .png, .svg or .pdf
-    /// with --still or --sheet), or - for standard output
+    /// file whose extension picks the format (.apng .gif .mp4 .webm .mov .html; .png, .svg or
+    /// .pdf with --still or --sheet), or - for standard output
     #[arg(long, value_name = "PATH")]
     pub out: Option<PathBuf>,
-    /// The format, whatever the extension: png, svg, pdf, apng, gif, mp4, webm, mov
+    /// The format, whatever the extension: png, svg, pdf, apng, gif, mp4, webm, mov, or html
+    /// (one self-contained page: drag to orbit, scrub, play; see README "In the browser")
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,
     #[command(flatten)]
@@ -77,6 +78,16 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
 
 fn render(args: &RenderArgs) -> Result<(), String> {
     let mut scene = args.source.load()?;
+    let html = match (&args.format, &args.out) {
+        (Some(f), _) => f.eq_ignore_ascii_case("html"),
+        (None, Some(out)) => out
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm")),
+        _ => false,
+    };
+    if html {
+        return super::html::write(args, &scene);
+    }
     if args.auto_view {
         scene.use_auto_view_at(args.request.still)?;
     }

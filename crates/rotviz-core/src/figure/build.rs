@@ -217,6 +217,20 @@ impl Figure {
         }
     }
 
+    /// The same figure seen from another azimuth and elevation (degrees, as the scene's
+    /// `azimuth_deg` and `elevation_deg` mean them) at a zoom (the scene's `zoom` × this),
+    /// looking at the same target: for a viewer that orbits. An eye the scene placed is left
+    /// for the orbit's.
+    pub fn seen_from(&self, azimuth_deg: f64, elevation_deg: f64, zoom: f64) -> Figure {
+        let mut figure = self.clone();
+        figure.spec.azimuth_deg = azimuth_deg;
+        figure.spec.elevation_deg = elevation_deg.clamp(-89.9, 89.9);
+        figure.spec.zoom = self.spec.zoom * zoom.clamp(0.05, 50.0);
+        figure.spec.eye = None;
+        figure.camera = camera_for(&figure.spec, figure.space_axis, figure.aspect);
+        figure
+    }
+
     /// The azimuth and elevation the figure is seen from (degrees).
     pub fn view_angles(&self) -> (f64, f64) {
         (self.spec.azimuth_deg, self.spec.elevation_deg)

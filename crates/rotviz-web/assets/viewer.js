@@ -1,0 +1,210 @@
+// rotviz's one-file viewer: the figure drawn by the WebAssembly viewer as SVG, orbited,
+// zoomed and scrubbed here. The URL fragment `#t=2&azimuth=40&elevation=25&zoom=1` opens it
+// at that instant and view (`controls=0` hides the controls, `play=1` starts playing); the
+// page's API is `window.rotviz`: view(az, el[, zoom]), seek(t), play(), pause(), state().
+"use strict";
+(async function () {
+  const root = document.getElementById("rotviz");
+  const figure = document.getElementById("figure");
+  const caption = document.getElementById("caption");
+  const slider = document.getElementById("time");
+  const clock = document.getElementById("clock");
+  const playButton = document.getElementById("play");
+  const speedSelect = document.getElementById("speed");
+  const fail = (message) => {
+    const box = document.getElementById("error");
+    box.textContent = message;
+    box.style.display = "block";
+    root.dataset.error = message;
+  };
+  try {
+    const started = performance.now();
+    const bytes = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const { instance } = await WebAssembly.instantiate(bytes(ROTVIZ_WASM), {});
+    const w = instance.exports;
+    const memory = () => new Uint8Array(w.memory.buffer);
+    const decoder = new TextDecoder();
+    const text = (n) => decoder.decode(memory().subarray(w.rotviz_out_ptr(), w.rotviz_out_ptr() + n));
+    // The typefaces the SVG names, from the viewer itself (the same files as the CLI's).
+    for (let i = 0; i < w.rotviz_fonts(); i++) {
+      const family = text(w.rotviz_font_family(i));
+      const ptr = w.rotviz_font_ptr(i);
+      const data = memory().slice(ptr, ptr + w.rotviz_font_len(i));
+      const face = new FontFace(family, data.buffer);
+      await face.load();
+      document.fonts.add(face);
+    }
+    const scene = bytes(ROTVIZ_SCENE);
+    const at = w.rotviz_alloc(scene.length);
+    memory().set(scene, at);
+    const error = w.rotviz_load(at, scene.length);
+    w.rotviz_free(at, scene.length);
+    if (error) {
+      fail(text(error));
+      return;
+    }
+    const duration = w.rotviz_duration();
+    const fps = w.rotviz_fps();
+    const home = { azimuth: w.rotviz_home_azimuth(), elevation: w.rotviz_home_elevation(), zoom: 1 };
+    const view = { ...home };
+    let t = 0, playing = false, speed = 1, last = null, pending = false;
+    const fragment = new URLSearchParams(location.hash.slice(1));
+    const number = (key, fallback) => {
+      const v = parseFloat(fragment.get(key));
+      return Number.isFinite(v) ? v : fallback;
+    };
+    t = Math.min(Math.max(number("t", ROTVIZ_START), 0), duration);
+    view.azimuth = number("azimuth", view.azimuth);
+    view.elevation = number("elevation", view.elevation);
+    view.zoom = number("zoom", view.zoom);
+    if (fragment.get("controls") === "0") {
+      document.getElementById("controls").classList.add("hidden");
+      caption.classList.add("hidden");
+    }
+
+    const draw = () => {
+      pending = false;
+      const width = Math.max(16, Math.round(figure.clientWidth));
+      const height = Math.max(16, Math.round(figure.clientHeight));
+      figure.innerHTML = text(w.rotviz_draw(t, view.azimuth, view.elevation, view.zoom, width, height));
+      const said = text(w.rotviz_caption(t));
+      caption.textContent = said;
+      clock.textContent = `t = ${t.toFixed(2)} s`;
+      slider.value = String(Math.round((1000 * t) / Math.max(duration, 1e-9)));
+      root.dataset.t = String(t);
+      root.dataset.azimuth = String(view.azimuth);
+      root.dataset.elevation = String(view.elevation);
+      root.dataset.zoom = String(view.zoom);
+    };
+    const redraw = () => {
+      if (!pending) {
+        pending = true;
+        requestAnimationFrame(draw);
+      }
+    };
+    const seek = (to) => {
+      t = Math.min(Math.max(to, 0), duration);
+      redraw();
+    };
+    const setView = (azimuth, elevation, zoom) => {
+      view.azimuth = ((azimuth % 360) + 540) % 360 - 180;
+      view.elevation = Math.min(Math.max(elevation, -89), 89);
+      if (zoom !== undefined) view.zoom = Math.min(Math.max(zoom, 0.1), 20);
+      redraw();
+    };
+    const tick = (now) => {
+      if (!playing) return;
+      if (last !== null) {
+        t += ((now - last) / 1000) * speed;
+        if (t > duration) t = 0;
+      }
+      last = now;
+      draw();
+      requestAnimationFrame(tick);
+    };
+    const play = () => {
+      if (playing) return;
+      playing = true;
+      last = null;
+      playButton.textContent = "⏸";
+      requestAnimationFrame(tick);
+    };
+    const pause = () => {
+      playing = false;
+      playButton.textContent = "▶";
+    };
+
+    // Drag to orbit: the figure turns with the pointer (dragging right brings the figure's
+    // left side forward, as turning a model by hand), up and down tilt it.
+    const pointers = new Map();
+    let pinch = null;
+    figure.addEventListener("pointerdown", (e) => {
+      figure.setPointerCapture(e.pointerId);
+      pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      figure.classList.add("dragging");
+    });
+    figure.addEventListener("pointermove", (e) => {
+      const before = pointers.get(e.pointerId);
+      if (!before) return;
+      const now = { x: e.clientX, y: e.clientY };
+      pointers.set(e.pointerId, now);
+      if (pointers.size === 2) {
+        const [a, b] = [...pointers.values()];
+        const d = Math.hypot(a.x - b.x, a.y - b.y);
+        if (pinch) setView(view.azimuth, view.elevation, view.zoom * (d / pinch));
+        pinch = d;
+        return;
+      }
+      setView(view.azimuth - 0.4 * (now.x - before.x), view.elevation + 0.3 * (now.y - before.y));
+    });
+    const release = (e) => {
+      pointers.delete(e.pointerId);
+      pinch = null;
+      if (pointers.size === 0) figure.classList.remove("dragging");
+    };
+    figure.addEventListener("pointerup", release);
+    figure.addEventListener("pointercancel", release);
+    figure.addEventListener("wheel", (e) => {
+      e.preventDefault();
+      setView(view.azimuth, view.elevation, view.zoom * Math.exp(-0.0015 * e.deltaY));
+    }, { passive: false });
+    slider.addEventListener("input", () => seek((Number(slider.value) / 1000) * duration));
+    playButton.addEventListener("click", () => (playing ? pause() : play()));
+    speedSelect.addEventListener("change", () => (speed = Number(speedSelect.value)));
+    document.getElementById("reset").addEventListener("click", () => setView(home.azimuth, home.elevation, 1));
+    document.getElementById("save").addEventListener("click", () => save());
+    document.addEventListener("keydown", (e) => {
+      const step = 1 / Math.max(fps, 1);
+      const keys = {
+        " ": () => (playing ? pause() : play()),
+        ArrowLeft: () => seek(t - step),
+        ArrowRight: () => seek(t + step),
+        ArrowUp: () => setView(view.azimuth, view.elevation + 5),
+        ArrowDown: () => setView(view.azimuth, view.elevation - 5),
+        "0": () => setView(home.azimuth, home.elevation, 1),
+      };
+      if (keys[e.key]) {
+        e.preventDefault();
+        keys[e.key]();
+      }
+    });
+    window.addEventListener("resize", redraw);
+
+    // The current view as a PNG: the SVG drawn onto a canvas (its fonts are the page's).
+    const save = () => {
+      const svg = figure.querySelector("svg");
+      const image = new Image();
+      const url = URL.createObjectURL(new Blob([svg.outerHTML], { type: "image/svg+xml" }));
+      image.onload = () => {
+        const canvas = document.createElement("canvas");
+        canvas.width = svg.width.baseVal.value;
+        canvas.height = svg.height.baseVal.value;
+        canvas.getContext("2d").drawImage(image, 0, 0);
+        URL.revokeObjectURL(url);
+        canvas.toBlob((blob) => {
+          const a = document.createElement("a");
+          a.href = URL.createObjectURL(blob);
+          a.download = `${document.title.split(" — ")[0]} t=${t.toFixed(2)}.png`;
+          a.click();
+        }, "image/png");
+      };
+      image.src = url;
+    };
+
+    window.rotviz = {
+      backend: "svg",
+      view: (azimuth, elevation, zoom) => setView(azimuth, elevation, zoom),
+      seek,
+      play,
+      pause,
+      save,
+      state: () => ({ t, ...view, playing, speed, duration }),
+    };
+    draw();
+    root.dataset.firstFrameMs = String(Math.round(performance.now() - started));
+    root.dataset.ready = "1";
+    if (fragment.get("play") === "1") play();
+  } catch (e) {
+    fail(`rotviz: the viewer failed: ${e}`);
+  }
+})();

@@ -1,0 +1,174 @@
+//! rotviz in the browser. [`Viewer`] is what the page runs: the core's figure of an instant,
+//! seen from any azimuth, elevation and zoom, drawn by the vector backend as SVG (labels laid
+//! out by the same code as the CLI's, math labels as paths). Compiled to WebAssembly it is the
+//! viewer inside `rotviz render --out figure.html`; [`page`] writes that one file: the viewer
+//! (the committed `dist/rotviz-viewer.wasm`, rebuilt by `tools/build-viewer.sh` and checked by
+//! CI byte for byte), its script and the scene, all inlined, opened from `file://` with no
+//! network.
+//!
+//! Why SVG rather than wgpu in the page: headless Chromium offers WebGL2 through SwiftShader
+//! and may offer no WebGPU; the vector backend needs neither, draws hidden lines exactly, and
+//! is the backend already held to the raster one's images (`tests/vector.rs`), so a page
+//! matches the CLI's stills on any machine. The page says which it used (`rotviz.backend`).
+
+use rotviz_core::dynamics::Motion;
+use rotviz_core::figure::Figure;
+use rotviz_core::scene::Scene;
+
+#[cfg(target_arch = "wasm32")]
+mod exports;
+
+/// A scene, its motion and its figure, as the page shows them.
+pub struct Viewer {
+    scene: Scene,
+    motion: Motion,
+    /// The figure at the page's size, from the scene's own view.
+    figure: Figure,
+    size: [u32; 2],
+}
+
+impl Viewer {
+    /// The scene from its TOML (as `rotviz render` reads a file): its error at its line and
+    /// column otherwise.
+    pub fn new(toml: &str) -> Result<Viewer, String> {
+        let scene = Scene::parse(toml, "scene", "scene").map_err(|e| e.to_string())?;
+        let motion = scene.build_motion().map_err(|e| e.to_string())?;
+        let size = scene.output.size;
+        let figure = Figure::sized(&scene, &motion, size);
+        Ok(Viewer {
+            scene,
+            motion,
+            figure,
+            size,
+        })
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.scene.duration
+    }
+
+    pub fn fps(&self) -> f64 {
+        self.scene.output.fps
+    }
+
+    /// The scene's own azimuth and elevation (degrees).
+    pub fn home_view(&self) -> (f64, f64) {
+        self.figure.view_angles()
+    }
+
+    /// The scene's image size, which the page's aspect starts from.
+    pub fn scene_size(&self) -> [u32; 2] {
+        self.scene.output.size
+    }
+
+    /// The figure at `t` seen from `azimuth`, `elevation` (degrees) at `zoom`, as an SVG
+    /// document `width`×`height` pixels.
+    pub fn svg(
+        &mut self,
+        t: f64,
+        azimuth: f64,
+        elevation: f64,
+        zoom: f64,
+        size: [u32; 2],
+    ) -> String {
+        let size = size.map(|v| v.clamp(16, 8192));
+        if size != self.size {
+            self.figure = Figure::sized(&self.scene, &self.motion, size);
+            self.size = size;
+        }
+        let t = t.clamp(0.0, self.scene.duration);
+        let frame = self
+            .figure
+            .seen_from(azimuth, elevation, zoom)
+            .frame(&self.motion, t);
+        rotviz_vector::frame_svg(&frame, size[0], size[1])
+    }
+
+    /// The instant as the CLI's captions say it: t, and φ θ ψ for motions given by them.
+    pub fn caption(&self, t: f64) -> String {
+        self.figure
+            .instant_caption(&self.motion, t.clamp(0.0, self.scene.duration))
+    }
+}
+
+/// The committed viewer: the crate built for wasm32 by `tools/build-viewer.sh` (not in the
+/// viewer itself, which would then carry its own last build).
+#[cfg(not(target_arch = "wasm32"))]
+pub const VIEWER_WASM: &[u8] = include_bytes!("../dist/rotviz-viewer.wasm");
+#[cfg(not(target_arch = "wasm32"))]
+const TEMPLATE: &str = include_str!("../assets/viewer.html");
+#[cfg(not(target_arch = "wasm32"))]
+const SCRIPT: &str = include_str!("../assets/viewer.js");
+
+/// The one-file page for a scene given as TOML (`title` names it), opening at time `start`
+/// (the URL fragment's `t` wins): the viewer, its script and the scene inlined (base64),
+/// nothing fetched.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn page(toml: &str, title: &str, start: f64) -> String {
+    use base64::Engine;
+    let b64 = base64::engine::general_purpose::STANDARD;
+    // The title last: nothing it holds is read as a placeholder.
+    TEMPLATE
+        .replace("{{script}}", SCRIPT)
+        .replace("{{wasm}}", &b64.encode(VIEWER_WASM))
+        .replace("{{scene}}", &b64.encode(toml.as_bytes()))
+        .replace(
+            "{{start}}",
+            &format!("{}", if start.is_finite() { start } else { 0.0 }),
+        )
+        .replace("{{title}}", &rotviz_core::text::escape_xml(title))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SWEEP: &str = include_str!("../../../scenes/euler-sweep.toml");
+
+    #[test]
+    fn the_viewer_draws_the_figure_from_the_view_it_is_given() {
+        let mut v = Viewer::new(SWEEP).unwrap();
+        assert_eq!(v.home_view(), (38.0, 25.0));
+        let home = v.svg(3.0, 38.0, 25.0, 1.0, [1280, 720]);
+        assert!(
+            home.contains("<svg") && home.contains("width=\"1280\""),
+            "{}",
+            &home[..200]
+        );
+        // The scene's own view is the CLI's figure at that instant.
+        let scene = Scene::parse(SWEEP, "scene", "scene").unwrap();
+        let motion = scene.build_motion().unwrap();
+        let cli = Figure::sized(&scene, &motion, [1280, 720]).frame(&motion, 3.0);
+        assert_eq!(home, rotviz_vector::frame_svg(&cli, 1280, 720));
+        assert_ne!(home, v.svg(3.0, 120.0, 25.0, 1.0, [1280, 720]));
+        assert_ne!(home, v.svg(3.0, 38.0, 25.0, 2.0, [1280, 720]));
+        assert!(
+            v.svg(3.0, 38.0, 25.0, 1.0, [640, 480])
+                .contains("height=\"480\"")
+        );
+        assert!(
+            v.caption(3.0).starts_with("t = 3.00 s   φ 60.0°"),
+            "{}",
+            v.caption(3.0)
+        );
+    }
+
+    #[test]
+    fn a_broken_scene_is_its_error_at_its_line() {
+        let e = Viewer::new(&SWEEP.replace("duration = 4.0", "duration = -4.0"))
+            .err()
+            .expect("refused");
+        assert!(e.starts_with("scene:") && e.contains("duration"), "{e}");
+    }
+
+    #[test]
+    fn the_page_holds_the_scene_and_the_start() {
+        use base64::Engine;
+        let page = page(SWEEP, "a <sweep>", 2.5);
+        assert!(page.contains("a &lt;sweep&gt; — rotviz"));
+        assert!(page.contains("const ROTVIZ_START = 2.5;"));
+        let b64 = base64::engine::general_purpose::STANDARD.encode(SWEEP);
+        assert!(page.contains(&format!("const ROTVIZ_SCENE = \"{b64}\"")));
+        assert!(!page.contains("{{"), "a placeholder left");
+    }
+}

@@ -254,3 +254,362 @@ fn an_html_page_refuses_what_it_cannot_carry() {
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.starts_with("<!DOCTYPE html>") && stdout.contains("heavy-top — rotviz"));
 }
+
+/// Headless Chromium driven over the DevTools protocol on `--remote-debugging-pipe` (commands
+/// on its fd 3, answers and events on fd 4, each JSON ending in a NUL), one page attached.
+struct DevTools {
+    child: std::process::Child,
+    to: std::fs::File,
+    from: std::io::BufReader<std::fs::File>,
+    next: u64,
+    session: Option<String>,
+    /// Exceptions and console errors the page raised.
+    errors: Vec<String>,
+}
+
+impl DevTools {
+    fn open(browser: &Path, url: &str, home: &Path) -> DevTools {
+        use std::os::fd::FromRawFd;
+        use std::os::unix::process::CommandExt;
+        let pipe = || {
+            let mut fds = [0; 2];
+            // SAFETY: fds has room for the two descriptors pipe2 writes.
+            assert_eq!(unsafe { libc::pipe2(fds.as_mut_ptr(), libc::O_CLOEXEC) }, 0);
+            fds
+        };
+        let (commands, answers) = (pipe(), pipe());
+        let mut command = Command::new(browser);
+        command
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--hide-scrollbars",
+                "--no-first-run",
+                "--host-resolver-rules=MAP * ~NOTFOUND",
+                "--window-size=1280,720",
+                "--remote-debugging-pipe",
+                "about:blank",
+            ])
+            .env("HOME", home)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null());
+        let (read_commands, write_answers) = (commands[0], answers[1]);
+        // SAFETY: between fork and exec only fcntl and dup2 run, which are async-signal-safe.
+        // Both ends are first copied above 10, so that neither is 3 or 4 already (dup2 onto
+        // itself would keep close-on-exec) nor overwritten by the other's dup2; dup2 clears
+        // close-on-exec on its copy, so Chromium keeps fds 3 and 4.
+        unsafe {
+            command.pre_exec(move || {
+                let high_read = libc::fcntl(read_commands, libc::F_DUPFD_CLOEXEC, 10);
+                let high_write = libc::fcntl(write_answers, libc::F_DUPFD_CLOEXEC, 10);
+                if high_read < 0
+                    || high_write < 0
+                    || libc::dup2(high_read, 3) < 0
+                    || libc::dup2(high_write, 4) < 0
+                {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = command.spawn().expect("chromium starts");
+        // SAFETY: the parent's ends, owned from here on; the child's ends are closed here.
+        let (to, from) = unsafe {
+            libc::close(read_commands);
+            libc::close(write_answers);
+            (
+                std::fs::File::from_raw_fd(commands[1]),
+                std::fs::File::from_raw_fd(answers[0]),
+            )
+        };
+        let mut tools = DevTools {
+            child,
+            to,
+            from: std::io::BufReader::new(from),
+            next: 0,
+            session: None,
+            errors: Vec::new(),
+        };
+        let target = tools.call(
+            "Target.createTarget",
+            serde_json::json!({ "url": "about:blank" }),
+        );
+        let target = target["targetId"].as_str().unwrap().to_string();
+        let attached = tools.call(
+            "Target.attachToTarget",
+            serde_json::json!({ "targetId": target, "flatten": true }),
+        );
+        tools.session = Some(attached["sessionId"].as_str().unwrap().to_string());
+        tools.call("Runtime.enable", serde_json::json!({}));
+        tools.call("Page.enable", serde_json::json!({}));
+        tools.call(
+            "Emulation.setDeviceMetricsOverride",
+            serde_json::json!({ "width": 1280, "height": 720, "deviceScaleFactor": 1, "mobile": false }),
+        );
+        tools.call("Page.navigate", serde_json::json!({ "url": url }));
+        tools.wait_until("document.getElementById('rotviz')?.dataset.ready === '1' || !!document.getElementById('rotviz')?.dataset.error");
+        tools
+    }
+
+    /// Sends a command to the page's session and returns its result, keeping the events.
+    fn call(&mut self, method: &str, params: serde_json::Value) -> serde_json::Value {
+        use std::io::{BufRead, Write};
+        self.next += 1;
+        let mut message =
+            serde_json::json!({ "id": self.next, "method": method, "params": params });
+        if let Some(session) = &self.session {
+            message["sessionId"] = session.clone().into();
+        }
+        let mut bytes = serde_json::to_vec(&message).unwrap();
+        bytes.push(0);
+        self.to.write_all(&bytes).unwrap();
+        loop {
+            let mut answer = Vec::new();
+            let n = self.from.read_until(0, &mut answer).unwrap();
+            assert!(n > 0, "chromium closed its pipe during {method}");
+            answer.pop();
+            let answer: serde_json::Value = serde_json::from_slice(&answer).unwrap();
+            match answer["method"].as_str() {
+                Some("Runtime.exceptionThrown") => self
+                    .errors
+                    .push(answer["params"]["exceptionDetails"].to_string()),
+                Some("Runtime.consoleAPICalled") if answer["params"]["type"] == "error" => {
+                    self.errors.push(answer["params"]["args"].to_string())
+                }
+                _ => {}
+            }
+            if answer["id"] == self.next {
+                assert!(answer["error"].is_null(), "{method}: {}", answer["error"]);
+                return answer["result"].clone();
+            }
+        }
+    }
+
+    /// Evaluates `expression` in the page (awaiting a promise): its value.
+    fn eval(&mut self, expression: &str) -> serde_json::Value {
+        let r = self.call(
+            "Runtime.evaluate",
+            serde_json::json!({ "expression": expression, "awaitPromise": true, "returnByValue": true }),
+        );
+        assert!(
+            r["exceptionDetails"].is_null(),
+            "{expression}: {}",
+            r["exceptionDetails"]
+        );
+        r["result"]["value"].clone()
+    }
+
+    fn wait_until(&mut self, condition: &str) {
+        let start = std::time::Instant::now();
+        while self.eval(&format!("!!({condition})")) != true {
+            assert!(
+                start.elapsed().as_secs() < 30,
+                "waited 30 s for {condition}"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+    }
+
+    fn state(&mut self) -> serde_json::Value {
+        self.eval("rotviz.state()")
+    }
+
+    fn mouse(&mut self, kind: &str, x: f64, y: f64) {
+        self.call(
+            "Input.dispatchMouseEvent",
+            serde_json::json!({ "type": kind, "x": x, "y": y, "button": "left", "buttons": if kind == "mouseReleased" { 0 } else { 1 }, "clickCount": 1 }),
+        );
+    }
+
+    fn key(&mut self, key: &str, code: &str) {
+        for kind in ["keyDown", "keyUp"] {
+            self.call(
+                "Input.dispatchKeyEvent",
+                serde_json::json!({ "type": kind, "key": key, "code": code }),
+            );
+        }
+    }
+
+    fn screenshot(&mut self) -> image::RgbaImage {
+        let shot = self.call(
+            "Page.captureScreenshot",
+            serde_json::json!({ "format": "png" }),
+        );
+        let bytes = base64::engine::general_purpose::STANDARD
+            .decode(shot["data"].as_str().unwrap())
+            .unwrap();
+        image::load_from_memory(&bytes).unwrap().to_rgba8()
+    }
+}
+
+impl Drop for DevTools {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Orbit, zoom, scrub, play, keys and save, through the page's own events in a real Chromium;
+/// and how fast it orbits at 1280×720 (reported, not asserted).
+#[test]
+fn the_page_orbits_zooms_scrubs_plays_and_saves_in_chromium() {
+    let Some(browser) = chromium() else {
+        println!("Chromium is not installed: the page's controls were not exercised (CI does)");
+        return;
+    };
+    let dir = scratch("html-controls");
+    let page = dir.join("sweep.html");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let started = std::time::Instant::now();
+    let mut tools = DevTools::open(&browser, &format!("file://{}#t=3", page.display()), &dir);
+    let opened = started.elapsed().as_secs_f64();
+    let first_frame: f64 = tools
+        .eval("Number(document.getElementById('rotviz').dataset.firstFrameMs)")
+        .as_f64()
+        .unwrap();
+    println!(
+        "browser started and page drawn in {opened:.2} s; first frame {first_frame} ms after the script began"
+    );
+    assert_eq!(tools.eval("rotviz.backend"), "svg");
+    let home = tools.state();
+    assert_eq!(home["t"], 3.0);
+    assert_eq!(
+        (home["azimuth"].as_f64(), home["elevation"].as_f64()),
+        (Some(38.0), Some(25.0))
+    );
+
+    // Drag right: the azimuth falls (the figure turns with the hand); drag down: it tilts up.
+    tools.mouse("mousePressed", 640.0, 300.0);
+    for x in [660.0, 690.0, 740.0] {
+        tools.mouse("mouseMoved", x, 300.0);
+    }
+    tools.mouse("mouseReleased", 740.0, 300.0);
+    let dragged = tools.state();
+    let turned = dragged["azimuth"].as_f64().unwrap() - 38.0;
+    assert!((turned + 40.0).abs() < 1e-6, "azimuth moved by {turned}");
+    tools.mouse("mousePressed", 640.0, 300.0);
+    tools.mouse("mouseMoved", 640.0, 350.0);
+    tools.mouse("mouseReleased", 640.0, 350.0);
+    assert!(tools.state()["elevation"].as_f64().unwrap() > 25.0 + 14.0);
+    // The drawing followed: the drag's view is the CLI's figure from there.
+    tools.wait_until("true");
+    let shot = tools.screenshot();
+    let (az, el) = (
+        tools.state()["azimuth"].as_f64().unwrap(),
+        tools.state()["elevation"].as_f64().unwrap(),
+    );
+    let scene = dir.join("view.toml");
+    let preset = rotviz::presets()
+        .iter()
+        .find(|p| p.name == "euler-sweep")
+        .unwrap();
+    std::fs::write(
+        &scene,
+        preset
+            .source
+            .replace("azimuth_deg = 38.0", &format!("azimuth_deg = {az:?}"))
+            .replace("elevation_deg = 25.0", &format!("elevation_deg = {el:?}")),
+    )
+    .unwrap();
+    let still = dir.join("still.png");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--still",
+        "3",
+        "--quiet",
+        "--out",
+        still.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    // The controls bar covers the bottom of the page: compared above it.
+    let crop = |i: &image::RgbaImage| image::imageops::crop_imm(i, 0, 40, 1280, 600).to_image();
+    let c = compare(
+        &crop(&png(&still)),
+        &crop(&shot),
+        &Tolerance {
+            flip_mean: 0.05,
+            flip_pixels: Some(u64::MAX),
+            ..Tolerance::default()
+        },
+    );
+    println!(
+        "after dragging to {az}°/{el}°: FLIP mean {:.4} against the CLI still",
+        c.metrics.flip_mean
+    );
+    assert!(c.metrics.passed, "{:?}", c.metrics.reason);
+
+    // Wheel in: zoom grows. Reset: the scene's view.
+    tools.call("Input.dispatchMouseEvent", serde_json::json!({ "type": "mouseWheel", "x": 640, "y": 300, "deltaX": 0, "deltaY": -300 }));
+    assert!(tools.state()["zoom"].as_f64().unwrap() > 1.3);
+    tools.eval("document.getElementById('reset').click()");
+    let reset = tools.state();
+    assert_eq!(
+        (
+            reset["azimuth"].as_f64(),
+            reset["elevation"].as_f64(),
+            reset["zoom"].as_f64()
+        ),
+        (Some(38.0), Some(25.0), Some(1.0))
+    );
+
+    // The slider scrubs; arrow keys step a frame; space plays and pauses.
+    tools.eval("const s = document.getElementById('time'); s.value = '250'; s.dispatchEvent(new Event('input'))");
+    assert!((tools.state()["t"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    tools.key("ArrowRight", "ArrowRight");
+    assert!((tools.state()["t"].as_f64().unwrap() - (1.0 + 1.0 / 30.0)).abs() < 1e-9);
+    tools.key(" ", "Space");
+    assert_eq!(tools.state()["playing"], true);
+    std::thread::sleep(std::time::Duration::from_millis(400));
+    tools.key(" ", "Space");
+    let played = tools.state();
+    assert_eq!(played["playing"], false);
+    assert!(
+        played["t"].as_f64().unwrap() > 1.0 + 1.0 / 30.0 + 0.1,
+        "{played}"
+    );
+
+    // The API the docs give, and "save PNG"'s image: the view as drawn.
+    tools.eval("rotviz.view(120, 10); rotviz.seek(1.5)");
+    tools.wait_until("document.getElementById('rotviz').dataset.azimuth === '120'");
+    let saved = tools.eval("rotviz.png()");
+    let saved = image::load_from_memory(
+        &base64::engine::general_purpose::STANDARD
+            .decode(saved.as_str().unwrap())
+            .unwrap(),
+    )
+    .unwrap()
+    .to_rgba8();
+    assert_eq!(saved.dimensions(), (1280, 720));
+    let shot = tools.screenshot();
+    let c = compare(
+        &crop(&saved),
+        &crop(&shot),
+        &Tolerance {
+            flip_mean: 0.02,
+            flip_pixels: Some(u64::MAX),
+            ..Tolerance::default()
+        },
+    );
+    assert!(
+        c.metrics.passed,
+        "the saved PNG is not the view: {:?}",
+        c.metrics.reason
+    );
+
+    let fps = tools.eval("rotviz.orbitFps(60)").as_f64().unwrap();
+    println!("orbiting at 1280×720: {fps:.1} frames/s");
+    assert!(
+        tools.errors.is_empty(),
+        "the page raised: {:?}",
+        tools.errors
+    );
+}

@@ -1,7 +1,8 @@
 // rotviz's one-file viewer: the figure drawn by the WebAssembly viewer as SVG, orbited,
 // zoomed and scrubbed here. The URL fragment `#t=2&azimuth=40&elevation=25&zoom=1` opens it
 // at that instant and view (`controls=0` hides the controls, `play=1` starts playing); the
-// page's API is `window.rotviz`: view(az, el[, zoom]), seek(t), play(), pause(), state().
+// page's API is `window.rotviz`: view(az, el[, zoom]), seek(t), play(), pause(), state(),
+// save() (downloads the view as a PNG), png() (the same, base64), orbitFps(frames).
 "use strict";
 (async function () {
   const root = document.getElementById("rotviz");
@@ -171,25 +172,45 @@
     window.addEventListener("resize", redraw);
 
     // The current view as a PNG: the SVG drawn onto a canvas (its fonts are the page's).
-    const save = () => {
-      const svg = figure.querySelector("svg");
-      const image = new Image();
-      const url = URL.createObjectURL(new Blob([svg.outerHTML], { type: "image/svg+xml" }));
-      image.onload = () => {
-        const canvas = document.createElement("canvas");
-        canvas.width = svg.width.baseVal.value;
-        canvas.height = svg.height.baseVal.value;
-        canvas.getContext("2d").drawImage(image, 0, 0);
-        URL.revokeObjectURL(url);
-        canvas.toBlob((blob) => {
-          const a = document.createElement("a");
-          a.href = URL.createObjectURL(blob);
-          a.download = `${document.title.split(" — ")[0]} t=${t.toFixed(2)}.png`;
-          a.click();
-        }, "image/png");
-      };
-      image.src = url;
-    };
+    const png = () =>
+      new Promise((resolve, reject) => {
+        const svg = figure.querySelector("svg");
+        const image = new Image();
+        const url = URL.createObjectURL(new Blob([svg.outerHTML], { type: "image/svg+xml" }));
+        image.onerror = () => reject(new Error("the SVG did not load as an image"));
+        image.onload = () => {
+          const canvas = document.createElement("canvas");
+          canvas.width = svg.width.baseVal.value;
+          canvas.height = svg.height.baseVal.value;
+          canvas.getContext("2d").drawImage(image, 0, 0);
+          URL.revokeObjectURL(url);
+          canvas.toBlob(resolve, "image/png");
+        };
+        image.src = url;
+      });
+    const save = () =>
+      png().then((blob) => {
+        const a = document.createElement("a");
+        a.href = URL.createObjectURL(blob);
+        a.download = `${document.title.split(" — ")[0]} t=${t.toFixed(2)}.png`;
+        a.click();
+      });
+    // Orbiting speed: `frames` animation frames, each turned a degree and drawn (frames/s).
+    const orbitFps = (frames) =>
+      new Promise((resolve) => {
+        let left = frames, first = null;
+        const step = (now) => {
+          if (first === null) first = now;
+          if (left-- === 0) {
+            resolve((1000 * frames) / (now - first));
+            return;
+          }
+          view.azimuth += 1;
+          draw();
+          requestAnimationFrame(step);
+        };
+        requestAnimationFrame(step);
+      });
 
     window.rotviz = {
       backend: "svg",
@@ -198,6 +219,19 @@
       play,
       pause,
       save,
+      // The view as a PNG, base64 (what "save PNG" downloads).
+      png: () =>
+        png()
+          .then((blob) => blob.arrayBuffer())
+          .then((buffer) => {
+            const bytes = new Uint8Array(buffer);
+            let binary = "";
+            for (let i = 0; i < bytes.length; i += 0x8000) {
+              binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+            }
+            return btoa(binary);
+          }),
+      orbitFps,
       state: () => ({ t, ...view, playing, speed, duration }),
     };
     draw();

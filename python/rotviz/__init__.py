@@ -17,11 +17,13 @@ lavapipe renders on the CPU.
 from __future__ import annotations
 
 import base64
+import html as _html
 import io
 import json
 import math
 import os
 import tempfile
+import uuid
 from typing import Any, Iterator, Mapping, Optional, Sequence, TypedDict
 
 import numpy as np
@@ -343,6 +345,46 @@ class Animation:
         return f"<rotviz.Animation {self.format}, {self.width}×{self.height}, {len(self.data)} bytes>"
 
 
+class Interactive:
+    """The scene as rotviz's interactive page — drag to orbit, wheel to zoom, scrub, play —
+    the same file as ``rotviz render --out figure.html``. Shown inline in Jupyter as an
+    ``<iframe>`` holding the page; where a front end strips scripts (an untrusted notebook, a
+    static viewer) ``fallback`` (a still or the video, HTML) shows instead. Saves as .html."""
+
+    def __init__(self, page: str, width: int, height: int, fallback: str = "") -> None:
+        self.page = page
+        self.width = width
+        self.height = height
+        self.fallback = fallback
+
+    def save(self, path: str) -> None:
+        """Writes the page: one file, opened offline in any browser."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.page)
+
+    def _repr_html_(self) -> str:
+        frame = (
+            f'<iframe srcdoc="{_html.escape(self.page, quote=True)}" width="{self.width}" '
+            f'height="{self.height}" style="border:0" '
+            'sandbox="allow-scripts allow-downloads" title="rotviz figure"></iframe>'
+        )
+        if not self.fallback:
+            return frame
+        # The fallback is what shows; a script swaps the page in, and where scripts are
+        # stripped the swap (and the page) go with them.
+        key = f"rotviz-{uuid.uuid4().hex}"
+        return (
+            f'<div id="{key}">{self.fallback}</div>'
+            f'<template id="{key}-page">{frame}</template>'
+            f'<script>(function () {{ const d = document.getElementById("{key}"); '
+            f'd.replaceChildren(document.getElementById("{key}-page").content.cloneNode(true)); '
+            "})();</script>"
+        )
+
+    def __repr__(self) -> str:
+        return f"<rotviz.Interactive page, {len(self.page)} bytes>"
+
+
 class Scene:
     """A validated scene: a body, its motion and what to draw (see docs/scene-format.md).
 
@@ -564,12 +606,20 @@ class Scene:
         loops: Optional[int] = None,
         quality: Optional[int] = None,
         progress: Any = None,
-    ) -> Animation:
+        interactive: bool = False,
+    ) -> "Animation | Interactive":
         """The whole motion as an :class:`Animation` ("mp4", "apng", "gif"; "webm" and "mov"
         need ffmpeg), as ``rotviz render --out FILE`` makes it. ``progress``: None (default) a
         tqdm bar, notebook-aware, when tqdm is installed and there are 50 frames or more; True
         a bar always (tqdm, else a line on stderr); False none; or a callable(done, total).
-        Ctrl-C stops it at the next frame with KeyboardInterrupt."""
+        Ctrl-C stops it at the next frame with KeyboardInterrupt. ``interactive=True``: the
+        interactive page instead, with this video beneath for front ends that strip scripts
+        (see :meth:`interactive`)."""
+        if interactive:
+            w, h = self.size_for(width, height)
+            page = _scene_errors(lambda: self._core.page(0.0))
+            video = self.animate(format, width, height, frames, fps, hold, loops, quality, progress)
+            return Interactive(page, w, h, video._repr_html_())
         report = _progress_bar(progress, self.name)
         data = _scene_errors(
             lambda: self._core.animate(
@@ -610,6 +660,36 @@ class Scene:
         names = None if series is None else [str(x) for x in series]
         data = _scene_errors(lambda: self._core.plot(names, kind, width, height))
         return _png_or_file(data, path)
+
+    def interactive(
+        self, t: float = 0.0, width: int = 640, height: Optional[int] = None, fallback: str = "still"
+    ) -> Interactive:
+        """The scene as the interactive page (see :class:`Interactive`), opening at ``t``, its
+        frame ``width``×``height`` in the notebook (height: the scene's aspect). ``fallback``
+        where scripts are stripped: "still" (a PNG at ``t``), "video" (the MP4, as
+        :meth:`animate` makes it) or "none"."""
+        page = _scene_errors(lambda: self._core.page(float(t)))
+        w, h = self.size_for(width, height)
+        if fallback == "still":
+            png = _scene_errors(lambda: self._core.still_png(float(t), w, h))
+            encoded = base64.b64encode(png).decode("ascii")
+            shown = f'<img width="{w}" height="{h}" alt="{_html.escape(self.name)}" src="data:image/png;base64,{encoded}"/>'
+        elif fallback == "video":
+            shown = self.animate("mp4", width=w, height=h, progress=False)._repr_html_()
+        elif fallback == "none":
+            shown = ""
+        else:
+            raise ValueError(f'fallback is "still", "video" or "none", got {fallback!r}')
+        return Interactive(page, w, h, shown)
+
+    def _repr_html_(self) -> Optional[str]:
+        """The interactive figure, for Jupyter, with a still beneath for front ends that strip
+        scripts (None where the scene does not stand alone as text, or no graphics adapter
+        opens: Jupyter then shows the still or the text form)."""
+        try:
+            return self.interactive(self.duration / 2)._repr_html_()
+        except Exception:
+            return None
 
     def _repr_png_(self) -> Optional[bytes]:
         """A still in the middle of the motion, 640 pixels wide, for Jupyter (None where no

@@ -59,6 +59,15 @@ class Animation:
     def save(self, path: str) -> None: ...
     def _repr_html_(self) -> str: ...
 
+class Interactive:
+    page: str
+    width: int
+    height: int
+    fallback: str
+    def __init__(self, page: str, width: int, height: int, fallback: str = ...) -> None: ...
+    def save(self, path: str) -> None: ...
+    def _repr_html_(self) -> str: ...
+
 class Scene:
     def __init__(
         self,
@@ -146,7 +155,16 @@ class Scene:
         loops: Optional[int] = ...,
         quality: Optional[int] = ...,
         progress: Any = ...,
-    ) -> Animation: ...
+        interactive: bool = ...,
+    ) -> Animation | Interactive: ...
+    def interactive(
+        self,
+        t: float = ...,
+        width: int = ...,
+        height: Optional[int] = ...,
+        fallback: str = ...,
+    ) -> Interactive: ...
+    def _repr_html_(self) -> Optional[str]: ...
 
 class Rotation:
     def __init__(self, matrix: Any, orthonormalize: bool = ...) -> None: ...

@@ -326,6 +326,18 @@ impl SceneCore {
         &self.scene().name
     }
 
+    /// The interactive page for this scene, opening at `start`, as `rotviz render --out
+    /// figure.html` writes it (a scene that does not stand alone as text is an error).
+    fn page(&self, start: f64) -> PyResult<String> {
+        let scene = self.scene();
+        rotviz_web::Viewer::new(&scene.source).map_err(|e| {
+            PyValueError::new_err(format!(
+                "the page carries the scene's text alone, and it does not stand alone: {e}"
+            ))
+        })?;
+        Ok(rotviz_web::page(&scene.source, &scene.name, start))
+    }
+
     /// The body's mass properties as `rotviz inertia --json` prints them.
     fn inertia_json(&self) -> String {
         rotviz_core::simulate::inertia_json(self.scene()).to_string()

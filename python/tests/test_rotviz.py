@@ -13,6 +13,7 @@ import zlib
 from pathlib import Path
 
 import numpy as np
+import html
 import pytest
 
 import rotviz
@@ -297,3 +298,42 @@ def test_cropped_and_sized_stills_are_the_command_lines(tmp_path):
     assert 'width="226.772pt"' in (tmp_path / "ours.svg").read_text()
     with pytest.raises(ValueError, match="mm, cm, in or pt"):
         scene.still(2.9, str(tmp_path / "x.pdf"), print_width="8")
+
+
+def test_interactive_page_is_the_clis_page_and_shows_inline(tmp_path):
+    scene = rotviz.Scene.preset("euler-sweep")
+    page = scene.interactive(t=2.0)
+    written = tmp_path / "cli.html"
+    cli("render", "--preset", "euler-sweep", "--still", "2", "--quiet", "--out", str(written))
+    # The same bytes as the command line's page.
+    assert page.page == written.read_text(encoding="utf-8")
+    saved = tmp_path / "saved.html"
+    page.save(str(saved))
+    assert saved.read_bytes() == written.read_bytes()
+    # Inline: the still shows where scripts are stripped; a script swaps in the page's iframe,
+    # whose document is the page.
+    shown = page._repr_html_()
+    assert shown.count("<img ") == 1 and "<template " in shown and "<script>" in shown
+    srcdoc = shown.split('srcdoc="', 1)[1].split('"', 1)[0]
+    assert html.unescape(srcdoc) == page.page
+    assert 'sandbox="allow-scripts allow-downloads"' in shown
+    # The scene's own inline form is the interactive figure (its middle), and a choice of none.
+    assert "<iframe srcdoc=" in scene._repr_html_()
+    bare = scene.interactive(fallback="none")._repr_html_()
+    assert bare.startswith("<iframe ") and "<img" not in bare
+    with pytest.raises(ValueError, match="fallback"):
+        scene.interactive(fallback="gif")
+
+
+def test_interactive_animation_keeps_the_video_beneath():
+    scene = rotviz.Scene.preset("euler-sweep")
+    shown = scene.animate("mp4", width=320, frames=6, interactive=True, progress=False)
+    assert isinstance(shown, rotviz.Interactive)
+    assert "<video " in shown.fallback and "<iframe srcdoc=" in shown._repr_html_()
+
+
+def test_interactive_refuses_a_scene_that_does_not_stand_alone():
+    mesh = rotviz.Scene.from_file(str(ROOT / "examples" / "l-bracket" / "l-bracket.toml"))
+    with pytest.raises(ValueError, match="stand alone"):
+        mesh.interactive()
+    assert mesh._repr_html_() is None

@@ -32,7 +32,7 @@ fn headless(browser: &Path, page: &Path, fragment: &str, shot: Option<&Path>) ->
         "--disable-gpu",
         "--hide-scrollbars",
         "--no-first-run",
-        "--host-resolver-rules=MAP * ~NOTFOUND",
+        "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
         "--window-size=1280,720",
         "--virtual-time-budget=15000",
     ]);
@@ -286,7 +286,7 @@ impl DevTools {
                 "--disable-gpu",
                 "--hide-scrollbars",
                 "--no-first-run",
-                "--host-resolver-rules=MAP * ~NOTFOUND",
+                "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
                 "--window-size=1280,720",
                 "--remote-debugging-pipe",
                 "about:blank",
@@ -562,7 +562,7 @@ fn the_page_orbits_zooms_scrubs_plays_and_saves_in_chromium() {
     );
 
     // The slider scrubs; arrow keys step a frame; space plays and pauses.
-    tools.eval("const s = document.getElementById('time'); s.value = '250'; s.dispatchEvent(new Event('input'))");
+    tools.eval("(() => { const s = document.getElementById('time'); s.value = '250'; s.dispatchEvent(new Event('input')); })()");
     assert!((tools.state()["t"].as_f64().unwrap() - 1.0).abs() < 1e-9);
     tools.key("ArrowRight", "ArrowRight");
     assert!((tools.state()["t"].as_f64().unwrap() - (1.0 + 1.0 / 30.0)).abs() < 1e-9);
@@ -612,4 +612,128 @@ fn the_page_orbits_zooms_scrubs_plays_and_saves_in_chromium() {
         "the page raised: {:?}",
         tools.errors
     );
+}
+
+/// `rotviz serve`'s playground in Chromium: the viewer draws the preset, a broken key is its
+/// error at its line as the CLI reports it (the figure kept), the fix draws again, and an MP4
+/// exported from the page is the service's render of the editor's scene.
+#[test]
+fn the_playground_edits_previews_shows_errors_at_their_line_and_exports() {
+    let Some(browser) = chromium() else {
+        println!("Chromium is not installed: the playground was not opened (CI does)");
+        return;
+    };
+    use std::io::BufRead;
+    let mut server = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+        .args(["serve", "--listen", "127.0.0.1:0"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = std::io::BufReader::new(server.stderr.take().unwrap()).lines();
+    let base = lines
+        .by_ref()
+        .find_map(|l| {
+            l.ok()?
+                .strip_prefix("rotviz: listening on ")
+                .map(|r| r.split_whitespace().next().unwrap().to_string())
+        })
+        .expect("the server says where it listens");
+    std::thread::spawn(move || lines.for_each(drop));
+    let dir = scratch("playground");
+    let mut tools = DevTools::open(&browser, &format!("{base}/#preset=heavy-top"), &dir);
+    tools.wait_until("document.body.dataset.playground === '1'");
+    let editor = tools.eval("document.getElementById('editor').value");
+    let preset = rotviz::presets()
+        .iter()
+        .find(|p| p.name == "heavy-top")
+        .unwrap();
+    assert_eq!(editor.as_str(), Some(preset.source));
+    assert!(tools.eval("document.querySelector('#figure svg') !== null") == true);
+
+    // A small scene typed in; then a key misspelt at its fourth line.
+    let small = "name = \"small\"\n[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"euler_sweep\"\neuler_deg_target = [60.0, 40.0, 75.0]\nduration = 1.0\n[output]\nfps = 6.0\nsize = [320, 180]\n";
+    let typed = |tools: &mut DevTools, text: &str| {
+        tools.eval(&format!(
+            "(() => {{ const e = document.getElementById('editor'); e.focus(); e.value = {}; e.dispatchEvent(new Event('input')); }})()",
+            serde_json::to_string(text).unwrap()
+        ));
+    };
+    typed(&mut tools, small);
+    tools.wait_until("document.getElementById('rotviz').dataset.t !== undefined && (document.body.dataset.problem ?? '') === '' && document.querySelector('#figure svg')?.getAttribute('width') !== null");
+    let broken = small.replace("mass = 1.0", "mas = 1.0");
+    typed(&mut tools, &broken);
+    tools.wait_until("(document.body.dataset.problem ?? '') !== ''");
+    let problem = tools
+        .eval("document.body.dataset.problem")
+        .as_str()
+        .unwrap()
+        .to_string();
+    // As the CLI says it, at the same line and column.
+    let file = dir.join("broken.toml");
+    std::fs::write(&file, &broken).unwrap();
+    let (code, _, cli) = rotviz(&[
+        "render",
+        file.to_str().unwrap(),
+        "--still",
+        "0",
+        "--out",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    let at = |said: &str| {
+        said.split(':')
+            .nth(1)
+            .zip(said.split(':').nth(2))
+            .map(|(l, c)| (l.trim().to_string(), c.trim().to_string()))
+    };
+    assert!(problem.starts_with("scene:4:"), "{problem}");
+    assert_eq!(
+        at(&problem),
+        at(cli.trim_start_matches("rotviz: ")),
+        "{problem} / {cli}"
+    );
+    assert!(problem.contains("mas"), "{problem}");
+    // The line is selected in the editor, and the figure drawn before stays.
+    let selected = tools.eval("(() => { const e = document.getElementById('editor'); return e.value.slice(e.selectionStart, e.selectionEnd); })()");
+    assert_eq!(selected.as_str(), Some("mas = 1.0"));
+    assert!(tools.eval("document.querySelector('#figure svg') !== null") == true);
+    typed(&mut tools, small);
+    tools.wait_until("(document.body.dataset.problem ?? '') === ''");
+
+    // Export: the page's MP4 is the service's render of the editor's scene.
+    let exported = tools.eval("playground.export('mp4')");
+    let exported = base64::engine::general_purpose::STANDARD
+        .decode(exported.as_str().unwrap())
+        .unwrap();
+    assert_eq!(&exported[4..8], b"ftyp", "an MP4");
+    let direct = ureq::Agent::config_builder()
+        .http_status_as_error(false)
+        .build()
+        .new_agent()
+        .post(format!("{base}/v1/render?format=mp4"))
+        .header("Content-Type", "application/toml")
+        .send(small)
+        .unwrap()
+        .body_mut()
+        .with_config()
+        .limit(64 << 20)
+        .read_to_vec()
+        .unwrap();
+    assert!(
+        exported == direct,
+        "the page's export differs from the service's render"
+    );
+    let still = tools.eval("playground.export('png')");
+    let still = base64::engine::general_purpose::STANDARD
+        .decode(still.as_str().unwrap())
+        .unwrap();
+    assert_eq!(image::load_from_memory(&still).unwrap().width(), 320);
+    assert!(
+        tools.errors.is_empty(),
+        "the page raised: {:?}",
+        tools.errors
+    );
+    let _ = server.kill();
+    let _ = server.wait();
 }

@@ -623,3 +623,63 @@ fn a_client_that_never_sends_its_scene_gets_a_408() {
     assert!(started.elapsed() < Duration::from_secs(10));
     assert_eq!(get(&agent(), &server.url("/healthz")).status, 200);
 }
+
+/// The playground and the viewer it runs: their types, and caching (the page never, the assets
+/// a day, revalidated by ETag).
+#[test]
+fn the_playground_and_its_assets_come_with_their_types_and_caching() {
+    let server = Server::start(&[]);
+    let agent = agent();
+    let page = get(&agent, &server.url("/"));
+    assert_eq!(page.status, 200);
+    assert_eq!(
+        page.header("content-type"),
+        Some("text/html; charset=utf-8")
+    );
+    assert_eq!(page.header("cache-control"), Some("no-cache"));
+    let html = String::from_utf8(page.body).unwrap();
+    assert!(html.contains("<textarea id=\"editor\"") && html.contains("src=\"/assets/viewer.js\""));
+    // Nothing from outside the binary.
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "an outside link"
+    );
+    for (path, kind, bytes) in [
+        (
+            "/assets/rotviz-viewer.wasm",
+            "application/wasm",
+            std::fs::read(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/crates/rotviz-web/dist/rotviz-viewer.wasm"
+            ))
+            .unwrap(),
+        ),
+        (
+            "/assets/viewer.js",
+            "text/javascript; charset=utf-8",
+            std::fs::read(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/crates/rotviz-web/assets/viewer.js"
+            ))
+            .unwrap(),
+        ),
+    ] {
+        let asset = get(&agent, &server.url(path));
+        assert_eq!(asset.status, 200, "{path}");
+        assert_eq!(asset.header("content-type"), Some(kind), "{path}");
+        assert_eq!(asset.header("cache-control"), Some("public, max-age=86400"));
+        assert!(asset.body == bytes, "{path}: not the binary's file");
+        let etag = asset.header("etag").unwrap().to_string();
+        assert!(etag.starts_with('"') && etag.len() == 34, "{etag}");
+        let again = read(
+            agent
+                .get(&server.url(path))
+                .header("If-None-Match", &etag)
+                .call()
+                .unwrap(),
+        );
+        assert_eq!(again.status, 304, "{path}");
+        assert!(again.body.is_empty());
+    }
+    assert_eq!(get(&agent, &server.url("/assets/nothing.js")).status, 404);
+}

@@ -27,12 +27,15 @@ pub(crate) fn router(service: Arc<Service>) -> Router {
         .route("/v1/render", post(render))
         .route("/v1/presets", get(list_presets))
         .route("/v1/presets/{name}", get(show_preset))
+        .route("/", get(playground))
+        .route("/assets/viewer.js", get(viewer_script))
+        .route("/assets/rotviz-viewer.wasm", get(viewer_module))
         .route("/healthz", get(health))
         .route("/metrics", get(metrics))
         .fallback(|| async {
             failure(&Failure::new(
                 404,
-                "no such route; see /v1/presets, POST /v1/render, /healthz, /metrics",
+                "no such route; see / (the playground), /v1/presets, POST /v1/render, /healthz, /metrics",
             ))
         })
         .method_not_allowed_fallback(|| async {
@@ -52,6 +55,8 @@ fn route_label(path: &str) -> &'static str {
         "/v1/presets" => "/v1/presets",
         "/healthz" => "/healthz",
         "/metrics" => "/metrics",
+        "/" => "/",
+        p if p.starts_with("/assets/") => "/assets",
         p if p.starts_with("/v1/presets/") => "/v1/presets/{name}",
         _ => "other",
     }
@@ -658,6 +663,66 @@ fn answer(
         StatusCode::OK,
         headers,
         Body::from(Bytes::clone(&rendered.bytes)),
+    )
+        .into_response()
+}
+
+/// The playground: the page itself is never cached (it names the assets, which may change with
+/// the binary); the assets are cached a day and revalidated by their ETag.
+async fn playground() -> Response {
+    (
+        StatusCode::OK,
+        [
+            (header::CONTENT_TYPE, "text/html; charset=utf-8"),
+            (header::CACHE_CONTROL, "no-cache"),
+        ],
+        rotviz_web::PLAYGROUND_HTML,
+    )
+        .into_response()
+}
+
+async fn viewer_script(headers: HeaderMap) -> Response {
+    static ETAG: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    let bytes = rotviz_web::VIEWER_JS.as_bytes();
+    asset(&headers, "text/javascript; charset=utf-8", bytes, &ETAG)
+}
+
+async fn viewer_module(headers: HeaderMap) -> Response {
+    static ETAG: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    asset(&headers, "application/wasm", rotviz_web::VIEWER_WASM, &ETAG)
+}
+
+/// A file of the binary's with its type, a day's caching and an ETag of its bytes (worked out
+/// once; 304 when the client has them).
+fn asset(
+    request: &HeaderMap,
+    content_type: &'static str,
+    bytes: &'static [u8],
+    etag: &'static std::sync::OnceLock<String>,
+) -> Response {
+    let etag = etag
+        .get_or_init(|| {
+            use sha2::Digest;
+            let hash = format!("{:x}", sha2::Sha256::digest(bytes));
+            format!("\"{}\"", &hash[..32])
+        })
+        .clone();
+    let fresh = request
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|tags| tags.split(',').any(|t| t.trim() == etag || t.trim() == "*"));
+    let headers = [
+        (header::CACHE_CONTROL, "public, max-age=86400".to_string()),
+        (header::ETAG, etag),
+    ];
+    if fresh {
+        return (StatusCode::NOT_MODIFIED, headers).into_response();
+    }
+    (
+        StatusCode::OK,
+        headers,
+        [(header::CONTENT_TYPE, content_type)],
+        bytes,
     )
         .into_response()
 }

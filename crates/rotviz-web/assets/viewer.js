@@ -4,7 +4,9 @@
 // page's API is `window.rotviz`: view(az, el[, zoom]), seek(t), play(), pause(), state(),
 // save() (downloads the view as a PNG), png() (the same, base64), orbitFps(frames).
 "use strict";
-(async function () {
+// One viewer a page, on the elements of viewer.html's #rotviz. `wasm` and `scene` are bytes;
+// `rotviz.load(text)` swaps the scene (the playground on `rotviz serve` does, as you type).
+async function rotvizViewer(wasm, scene, start) {
   const root = document.getElementById("rotviz");
   const figure = document.getElementById("figure");
   const caption = document.getElementById("caption");
@@ -20,8 +22,7 @@
   };
   try {
     const started = performance.now();
-    const bytes = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const { instance } = await WebAssembly.instantiate(bytes(ROTVIZ_WASM), {});
+    const { instance } = await WebAssembly.instantiate(wasm, {});
     const w = instance.exports;
     const memory = () => new Uint8Array(w.memory.buffer);
     const decoder = new TextDecoder();
@@ -35,18 +36,22 @@
       await face.load();
       document.fonts.add(face);
     }
-    const scene = bytes(ROTVIZ_SCENE);
-    const at = w.rotviz_alloc(scene.length);
-    memory().set(scene, at);
-    const error = w.rotviz_load(at, scene.length);
-    w.rotviz_free(at, scene.length);
+    // A scene's TOML into the viewer: "" when it loads, else its error (line and column).
+    const read = (bytes) => {
+      const at = w.rotviz_alloc(bytes.length);
+      memory().set(bytes, at);
+      const error = w.rotviz_load(at, bytes.length);
+      w.rotviz_free(at, bytes.length);
+      return error ? text(error) : "";
+    };
+    const error = read(scene);
     if (error) {
-      fail(text(error));
+      fail(error);
       return;
     }
-    const duration = w.rotviz_duration();
-    const fps = w.rotviz_fps();
-    const home = { azimuth: w.rotviz_home_azimuth(), elevation: w.rotviz_home_elevation(), zoom: 1 };
+    let duration = w.rotviz_duration();
+    let fps = w.rotviz_fps();
+    let home = { azimuth: w.rotviz_home_azimuth(), elevation: w.rotviz_home_elevation(), zoom: 1 };
     const view = { ...home };
     let t = 0, playing = false, speed = 1, last = null, pending = false;
     const fragment = new URLSearchParams(location.hash.slice(1));
@@ -54,7 +59,7 @@
       const v = parseFloat(fragment.get(key));
       return Number.isFinite(v) ? v : fallback;
     };
-    t = Math.min(Math.max(number("t", ROTVIZ_START), 0), duration);
+    t = Math.min(Math.max(number("t", start), 0), duration);
     view.azimuth = number("azimuth", view.azimuth);
     view.elevation = number("elevation", view.elevation);
     view.zoom = number("zoom", view.zoom);
@@ -233,6 +238,22 @@
           }),
       orbitFps,
       state: () => ({ t, ...view, playing, speed, duration }),
+      // Another scene (TOML text): "" when it loads and is drawn, else its error, the figure
+      // kept as it was. A new scene's own view is taken up; the time is kept within it.
+      load: (toml) => {
+        const error = read(new TextEncoder().encode(toml));
+        if (error) return error;
+        const before = home;
+        duration = w.rotviz_duration();
+        fps = w.rotviz_fps();
+        home = { azimuth: w.rotviz_home_azimuth(), elevation: w.rotviz_home_elevation(), zoom: 1 };
+        if (home.azimuth !== before.azimuth || home.elevation !== before.elevation) {
+          Object.assign(view, home);
+        }
+        t = Math.min(t, duration);
+        draw();
+        return "";
+      },
     };
     draw();
     root.dataset.firstFrameMs = String(Math.round(performance.now() - started));
@@ -241,4 +262,10 @@
   } catch (e) {
     fail(`rotviz: the viewer failed: ${e}`);
   }
-})();
+}
+
+// The one-file page carries the viewer and the scene inline.
+if (typeof ROTVIZ_WASM !== "undefined") {
+  const bytes = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+  rotvizViewer(bytes(ROTVIZ_WASM), bytes(ROTVIZ_SCENE), ROTVIZ_START);
+}

@@ -97,8 +97,15 @@ impl Viewer {
 pub const VIEWER_WASM: &[u8] = include_bytes!("../dist/rotviz-viewer.wasm");
 #[cfg(not(target_arch = "wasm32"))]
 const TEMPLATE: &str = include_str!("../assets/viewer.html");
+/// The viewer's script (the page inlines it; `rotviz serve` serves it to the playground).
 #[cfg(not(target_arch = "wasm32"))]
-const SCRIPT: &str = include_str!("../assets/viewer.js");
+pub const VIEWER_JS: &str = include_str!("../assets/viewer.js");
+#[cfg(not(target_arch = "wasm32"))]
+const SCRIPT: &str = VIEWER_JS;
+/// `rotviz serve`'s page at `/`: a preset picker, a TOML editor, the viewer updating as you
+/// type (in the page), errors at their line and column, exports through `POST /v1/render`.
+#[cfg(not(target_arch = "wasm32"))]
+pub const PLAYGROUND_HTML: &str = include_str!("../assets/playground.html");
 
 /// The one-file page for a scene given as TOML (`title` names it), opening at time `start`
 /// (the URL fragment's `t` wins): the viewer, its script and the scene inlined (base64),

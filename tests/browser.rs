@@ -130,6 +130,11 @@ fn an_html_page_is_one_file_that_carries_the_scene_and_opens_like_the_still() {
     let first_frame: f64 = attribute(&dom, "first-frame-ms").unwrap().parse().unwrap();
     println!("first frame {first_frame} ms after the script started");
 
+    // The picture of the page in the README (docs/images/make.sh copies it from here).
+    let picture = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/browser-page.png");
+    headless(&browser, &page, "t=2", Some(&picture));
+    assert_eq!(png(&picture).dimensions(), (1280, 720));
+
     // The screenshot against the CLI's still at the same time and view.
     for (fragment, view) in [
         ("t=3&controls=0", None),

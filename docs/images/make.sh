@@ -30,3 +30,8 @@ for theme in dark print; do
     > "$scratch/theme-$theme.toml"
   still "$scratch/theme-$theme.toml" --still 3.99 --size 480x270 --out "$out/theme-$theme.png"
 done
+# The interactive page as headless Chromium shows it, made by the browser test (needs chromium).
+if command -v chromium >/dev/null; then
+  cargo test -q --test browser an_html_page_is_one_file >/dev/null
+  cp target/browser-page.png "$out/browser.png"
+fi

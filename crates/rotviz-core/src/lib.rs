@@ -8,6 +8,8 @@
 pub mod convert;
 pub mod dynamics;
 pub mod figure;
+// Math labels' layout, beneath the scene (which checks them) and the figure (which sets them).
+mod math;
 pub mod rotation;
 pub mod scene;
 pub mod simulate;

@@ -398,7 +398,7 @@ impl Figure {
     /// symbol is math as the book sets it (italic x′, φ̇ with its dot).
     fn built_in_label(&self, text: &str) -> String {
         match self.spec.typeface {
-            Typeface::Tex => super::math::symbol_as_tex(text).unwrap_or_else(|| text.to_string()),
+            Typeface::Tex => crate::math::symbol_as_tex(text).unwrap_or_else(|| text.to_string()),
             _ => text.to_string(),
         }
     }

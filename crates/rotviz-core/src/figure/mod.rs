@@ -9,19 +9,17 @@ pub use frame::{
 };
 mod build;
 mod layout;
-mod math;
 mod panels;
 mod screen;
 mod view;
 
+pub use crate::math::{MathText, PathOp, math_font, math_text};
 pub use build::{Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities};
 pub use layout::convex_hull;
 pub use layout::{
     LabelMemory, ScreenRect, ScreenSegment, content_bounds, label_rects, memory_keys,
     screen_segments,
 };
-pub(crate) use math::check_label;
-pub use math::{MathText, PathOp, math_font, math_text};
 pub(crate) use panels::{PanelColors, Panels};
 pub use screen::{
     REFERENCE_HEIGHT, ScreenLine, caption_size, label_placement, overlay_projection,

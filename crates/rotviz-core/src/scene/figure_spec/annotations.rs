@@ -106,7 +106,7 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String
     };
     let text = |key: String, t: &Option<String>| match t {
         Some(t) if t.chars().count() > 64 => Err(format!("{key} must be at most 64 characters")),
-        Some(t) => crate::figure::check_label(&key, t),
+        Some(t) => crate::math::check_label(&key, t),
         None => Ok(()),
     };
     let count = |key: &str, n: usize| {

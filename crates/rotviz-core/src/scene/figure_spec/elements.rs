@@ -251,7 +251,7 @@ pub(super) fn resolve_style(raw: Option<RawStyle>) -> Result<Style, String> {
             return Err(format!("{} must be at most 64 characters", key("label")));
         }
         if let Some(l) = &e.label {
-            crate::figure::check_label(&key("label"), l)?;
+            crate::math::check_label(&key("label"), l)?;
         }
         elements.insert(
             element,

@@ -729,6 +729,43 @@ fn the_playground_edits_previews_shows_errors_at_their_line_and_exports() {
         exported == direct,
         "the page's export differs from the service's render"
     );
+    // And it decodes: H.264 at the scene's size, every sample a picture.
+    let mut reader = mp4::Mp4Reader::read_header(
+        std::io::Cursor::new(exported.clone()),
+        exported.len() as u64,
+    )
+    .unwrap();
+    let (&id, track) = reader.tracks().iter().next().unwrap();
+    assert_eq!(track.media_type().unwrap(), mp4::MediaType::H264);
+    assert_eq!((track.width(), track.height()), (320, 180));
+    let samples = track.sample_count();
+    let start_code = |nal: &[u8], out: &mut Vec<u8>| {
+        out.extend_from_slice(&[0, 0, 0, 1]);
+        out.extend_from_slice(nal);
+    };
+    let mut packet = Vec::new();
+    start_code(track.sequence_parameter_set().unwrap(), &mut packet);
+    start_code(track.picture_parameter_set().unwrap(), &mut packet);
+    let mut decoder = openh264::decoder::Decoder::new().unwrap();
+    let mut pictures = 0;
+    for sample_id in 1..=samples {
+        let sample = reader.read_sample(id, sample_id).unwrap().unwrap();
+        let data = &sample.bytes[..];
+        let mut at = 0;
+        while at + 4 <= data.len() {
+            let n = u32::from_be_bytes(data[at..at + 4].try_into().unwrap()) as usize;
+            start_code(&data[at + 4..at + 4 + n], &mut packet);
+            at += 4 + n;
+        }
+        if decoder.decode(&packet).unwrap().is_some() {
+            pictures += 1;
+        }
+        packet.clear();
+    }
+    assert!(
+        samples >= 6 && pictures == samples,
+        "{pictures} of {samples} samples decoded"
+    );
     let still = tools.eval("playground.export('png')");
     let still = base64::engine::general_purpose::STANDARD
         .decode(still.as_str().unwrap())

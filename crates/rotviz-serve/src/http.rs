@@ -676,7 +676,7 @@ async fn playground() -> Response {
             (header::CONTENT_TYPE, "text/html; charset=utf-8"),
             (header::CACHE_CONTROL, "no-cache"),
         ],
-        rotviz_web::PLAYGROUND_HTML,
+        rotviz_web::playground_html(),
     )
         .into_response()
 }

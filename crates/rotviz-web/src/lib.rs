@@ -102,10 +102,28 @@ const TEMPLATE: &str = include_str!("../assets/viewer.html");
 pub const VIEWER_JS: &str = include_str!("../assets/viewer.js");
 #[cfg(not(target_arch = "wasm32"))]
 const SCRIPT: &str = VIEWER_JS;
+/// The viewer's elements and their style, which both pages hold (`{{viewer}}`).
+#[cfg(not(target_arch = "wasm32"))]
+const VIEWER_PARTS: &str = include_str!("../assets/viewer-parts.html");
+#[cfg(not(target_arch = "wasm32"))]
+const PLAYGROUND: &str = include_str!("../assets/playground.html");
+
+/// `template` with the viewer's elements in it, the figure described by `label`.
+#[cfg(not(target_arch = "wasm32"))]
+fn with_viewer(template: &str, label: &str) -> String {
+    template.replace(
+        "{{viewer}}",
+        &VIEWER_PARTS.replace("{{figure_label}}", label),
+    )
+}
+
 /// `rotviz serve`'s page at `/`: a preset picker, a TOML editor, the viewer updating as you
 /// type (in the page), errors at their line and column, exports through `POST /v1/render`.
 #[cfg(not(target_arch = "wasm32"))]
-pub const PLAYGROUND_HTML: &str = include_str!("../assets/playground.html");
+pub fn playground_html() -> &'static str {
+    static PAGE: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    PAGE.get_or_init(|| with_viewer(PLAYGROUND, "the scene"))
+}
 
 /// The one-file page for a scene given as TOML (`title` names it), opening at time `start`
 /// (the URL fragment's `t` wins): the viewer, its script and the scene inlined (base64),
@@ -115,7 +133,7 @@ pub fn page(toml: &str, title: &str, start: f64) -> String {
     use base64::Engine;
     let b64 = base64::engine::general_purpose::STANDARD;
     // The title last: nothing it holds is read as a placeholder.
-    TEMPLATE
+    with_viewer(TEMPLATE, "{{title}}")
         .replace("{{script}}", SCRIPT)
         .replace("{{wasm}}", &b64.encode(VIEWER_WASM))
         .replace("{{scene}}", &b64.encode(toml.as_bytes()))

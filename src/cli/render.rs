@@ -20,7 +20,8 @@ ROTVIZ_BACKEND=auto|vulkan|gl picks the API (auto tries Vulkan, then GL).\n\n\
 Examples:\n  rotviz render --preset euler-sweep\n  rotviz render scenes/heavy-top.toml --frames 60 --size 640x360\n  \
 rotviz render --preset euler-sweep --still 4 --out figure.png\n  \
 rotviz render --preset euler-sweep --still 4 --out figure.pdf   (vector, for print and LaTeX)\n  \
-rotviz render --preset euler-sweep --out sweep.mp4\n  rotviz render --preset heavy-top --out top.gif --size 480x270"
+rotviz render --preset euler-sweep --out sweep.mp4\n  rotviz render --preset heavy-top --out top.gif --size 480x270\n  \
+rotviz render --preset euler-sweep --out sweep.html   (one interactive page: orbit, scrub, play)"
 )]
 pub struct RenderArgs {
     #[command(flatten)]

@@ -22,20 +22,36 @@ fn chromium() -> Option<PathBuf> {
     which("chromium").or_else(|| which("chromium-browser"))
 }
 
+/// Headless Chromium at 1280×720 with no GPU and no network (only this machine's own server).
+const CHROMIUM: [&str; 7] = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--hide-scrollbars",
+    "--no-first-run",
+    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
+    "--window-size=1280,720",
+];
+
+/// `rotviz render --preset euler-sweep --out DIR/sweep.html`: the page's path.
+fn sweep_page(dir: &Path) -> PathBuf {
+    let page = dir.join("sweep.html");
+    let (code, _, stderr) = rotviz(&[
+        "render",
+        "--preset",
+        "euler-sweep",
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    page
+}
+
 /// Headless Chromium on `page#fragment` at 1280×720, no network, no GPU: `--screenshot` writes
 /// `shot`, or `--dump-dom` returns the DOM once the page's script has run.
 fn headless(browser: &Path, page: &Path, fragment: &str, shot: Option<&Path>) -> String {
     let mut command = Command::new(browser);
-    command.args([
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--hide-scrollbars",
-        "--no-first-run",
-        "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
-        "--window-size=1280,720",
-        "--virtual-time-budget=15000",
-    ]);
+    command.args(CHROMIUM).arg("--virtual-time-budget=15000");
     match shot {
         Some(shot) => command.arg(format!("--screenshot={}", shot.display())),
         None => command.arg("--dump-dom"),
@@ -70,15 +86,7 @@ fn png(path: &Path) -> image::RgbaImage {
 #[test]
 fn an_html_page_is_one_file_that_carries_the_scene_and_opens_like_the_still() {
     let dir = scratch("html");
-    let page = dir.join("sweep.html");
-    let (code, _, stderr) = rotviz(&[
-        "render",
-        "--preset",
-        "euler-sweep",
-        "--out",
-        page.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{stderr}");
+    let page = sweep_page(&dir);
     let html = std::fs::read_to_string(&page).unwrap();
     // One file, within the budget, that fetches nothing.
     assert!(html.len() <= 6_000_000, "{} bytes", html.len());
@@ -246,6 +254,18 @@ fn an_html_page_refuses_what_it_cannot_carry() {
             "{stderr}"
         );
     }
+    for flag in ["--auto-view", "--resume"] {
+        let (code, _, stderr) = rotviz(&[
+            "render",
+            "--preset",
+            "euler-sweep",
+            flag,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(stderr.contains(flag) && stderr.contains("HTML"), "{stderr}");
+    }
     // --format html whatever the extension; - is standard output.
     let (code, stdout, stderr) = rotviz(&[
         "render",
@@ -285,17 +305,8 @@ impl DevTools {
         let (commands, answers) = (pipe(), pipe());
         let mut command = Command::new(browser);
         command
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--hide-scrollbars",
-                "--no-first-run",
-                "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
-                "--window-size=1280,720",
-                "--remote-debugging-pipe",
-                "about:blank",
-            ])
+            .args(CHROMIUM)
+            .args(["--remote-debugging-pipe", "about:blank"])
             .env("HOME", home)
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::null());
@@ -464,15 +475,7 @@ fn the_page_orbits_zooms_scrubs_plays_and_saves_in_chromium() {
         return;
     };
     let dir = scratch("html-controls");
-    let page = dir.join("sweep.html");
-    let (code, _, stderr) = rotviz(&[
-        "render",
-        "--preset",
-        "euler-sweep",
-        "--out",
-        page.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{stderr}");
+    let page = sweep_page(&dir);
     let started = std::time::Instant::now();
     let mut tools = DevTools::open(&browser, &format!("file://{}#t=3", page.display()), &dir);
     let opened = started.elapsed().as_secs_f64();

@@ -2,32 +2,36 @@
 //! (the browser viewer, its script and the scene inlined; see `rotviz-web`).
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use super::note;
-use super::render::RenderArgs;
-use crate::Scene;
+use super::{SceneSource, note};
+use crate::{RenderRequest, Scene};
 
-/// Writes the page (to `--out`, `-` for standard output, else out/<name>.html).
-pub(crate) fn write(args: &RenderArgs, scene: &Scene) -> Result<(), String> {
-    let r = &args.request;
+/// Writes the page (to `out`, `-` for standard output, else out/<name>.html). `refused` names
+/// the `rotviz render` flags given that do not apply to a page.
+pub(crate) fn write(
+    source: &SceneSource,
+    scene: &Scene,
+    out: Option<&Path>,
+    request: &RenderRequest,
+    refused: &[&str],
+    quiet: bool,
+) -> Result<(), String> {
+    let r = request;
     for (given, flag) in [
         (r.sheet.is_some(), "--sheet"),
         (r.frames.is_some(), "--frames"),
         (r.fps.is_some(), "--fps"),
         (r.size.is_some(), "--size (the page fills its window)"),
-        (args.shard.is_some(), "--shard"),
-        (args.resume, "--resume"),
-        (
-            args.auto_view,
-            "--auto-view (give the scene `figure.view = \"auto\"`)",
-        ),
-    ] {
+    ]
+    .into_iter()
+    .chain(refused.iter().map(|flag| (true, *flag)))
+    {
         if given {
             return Err(format!("{flag} does not apply to an HTML page"));
         }
     }
-    let text = match (&args.source.scene, &args.source.preset) {
+    let text = match (&source.scene, &source.preset) {
         (Some(path), _) => {
             std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?
         }
@@ -38,8 +42,8 @@ pub(crate) fn write(args: &RenderArgs, scene: &Scene) -> Result<(), String> {
             .ok_or_else(|| format!("no preset {name:?} (see `rotviz presets`)"))?,
         (None, None) => return Err("give a scene file or --preset NAME".into()),
     };
-    let out = match &args.out {
-        Some(out) => out.clone(),
+    let out = match out {
+        Some(out) => out.to_path_buf(),
         None => PathBuf::from("out").join(format!("{}.html", scene.name)),
     };
     let page = page(&text, &scene.name, r.still.unwrap_or(0.0))?;
@@ -49,13 +53,13 @@ pub(crate) fn write(args: &RenderArgs, scene: &Scene) -> Result<(), String> {
             .map_err(|e| format!("standard output: {e}"))?;
         return Ok(());
     }
-    args.source.refuse_overwriting(&out)?;
+    source.refuse_overwriting(&out)?;
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
     rotviz_output::write_atomically(&out, |w| w.write_all(page.as_bytes()))
         .map_err(|e| format!("{}: {e}", out.display()))?;
-    if !args.quiet {
+    if !quiet {
         note(&format!(
             "rotviz: wrote {} ({:.1} MB: the viewer and the scene, for any browser, offline)",
             out.display(),

@@ -87,7 +87,25 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         _ => false,
     };
     if html {
-        return super::html::write(args, &scene);
+        let refused: Vec<&str> = [
+            (args.shard.is_some(), "--shard"),
+            (args.resume, "--resume"),
+            (
+                args.auto_view,
+                "--auto-view (give the scene `figure.view = \"auto\"`)",
+            ),
+        ]
+        .into_iter()
+        .filter_map(|(given, flag)| given.then_some(flag))
+        .collect();
+        return super::html::write(
+            &args.source,
+            &scene,
+            args.out.as_deref(),
+            &args.request,
+            &refused,
+            args.quiet,
+        );
     }
     if args.auto_view {
         scene.use_auto_view_at(args.request.still)?;

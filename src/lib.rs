@@ -45,19 +45,18 @@
 
 #![warn(missing_docs)]
 
-pub use rotviz_pipeline::request::{check_hold, parse_grid, parse_size, plot_format};
 pub use rotviz_pipeline::{
-    Adapter, AnimationOptions, Backend, Deadline, FileManifest, Format, Image, JobError, Pipeline,
-    Plan, PlotRequest, Preset, Product, RenderError, RenderRequest, Rendered, RequestError,
-    SHEET_GUTTER, Scene, SceneError, Shard, Sink, Spelling, VectorOptions, default_hold, preset,
-    presets,
+    Adapter, AnimationOptions, Backend, Caps, Deadline, FileManifest, Format, Image, JobError,
+    Knob, Pipeline, Plan, PlotRequest, Preset, Product, Refusal, RenderError, RenderRequest,
+    Rendered, RequestError, SHEET_GUTTER, Scene, SceneError, Shard, Sink, VectorOptions,
+    check_hold, default_hold, parse_format, plot_format, preset, presets,
 };
 
 /// The layers, each a crate of its own, for callers who need more than the front door.
 pub use rotviz_core::{convert, dynamics, figure, rotation, scene, simulate, text, timings};
 pub use rotviz_diff as diff;
 pub use rotviz_output as output;
-pub use rotviz_pipeline::{request, shard};
+pub use rotviz_pipeline::shard;
 pub use rotviz_raster as render;
 #[cfg(feature = "serve")]
 pub use rotviz_serve as serve;

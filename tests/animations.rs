@@ -3,12 +3,11 @@
 //! PATH), WebM and MOV through ffmpeg where it is installed; routing by extension; standard
 //! output; sidecars; byte-identical reruns.
 
-mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 
 /// Runs rotviz with a PATH that has no ffmpeg (the adapters need nothing from PATH).
 fn rotviz_without_ffmpeg(args: &[&str]) -> (i32, Vec<u8>, String) {

@@ -2,8 +2,7 @@
 //! exact polyhedral integrals for meshes (OBJ and both STLs), and bad bodies and meshes told
 //! apart by exit 2 with the place named.
 
-mod common;
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 
 use std::path::Path;
 

@@ -3,13 +3,12 @@
 //! `file://` in headless Chromium with the network shut and compared with the CLI's still at
 //! the same time and view.
 
-mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use base64::Engine;
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 use rotviz::diff::{Tolerance, compare};
 
 fn which(name: &str) -> Option<PathBuf> {

@@ -1,7 +1,6 @@
 //! `rotviz convert` as a user calls it: the JSON contract, the table, and bad input.
 
-mod common;
-use common::rotviz;
+use crate::common::rotviz;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let (code, stdout, stderr) = rotviz(args);

@@ -1,7 +1,6 @@
 //! `rotviz diff` on files and directories: exit codes, JSON, diff images and the HTML report.
 
-mod common;
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 
 use std::path::Path;
 
@@ -611,7 +610,7 @@ fn masks_and_per_file_tolerances_from_diff_toml() {
 /// The report in a real browser: the page's script runs (it sizes every image for the zoom:
 /// "fit", so that a 480×270 pair's three panels sit side by side in a laptop's 1280-px window)
 /// and a screenshot shows the boosted heatmap. Needs `chromium` (`apt-get install chromium`);
-/// run with `cargo test --test cli_diff -- --ignored`.
+/// run with `cargo test --test tests -- --ignored cli_diff::`.
 #[test]
 #[ignore = "needs chromium, which a fresh machine and CI do not have"]
 fn the_report_works_in_a_browser() {

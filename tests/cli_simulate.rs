@@ -1,7 +1,6 @@
 //! `rotviz simulate` as a user calls it.
 
-mod common;
-use common::rotviz;
+use crate::common::rotviz;
 
 const SCENE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),

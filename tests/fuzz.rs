@@ -2,7 +2,7 @@
 //! values, and byte-level mutations of the presets) and random `convert` input never panic;
 //! what is accepted builds and draws within its limits.
 
-mod common;
+use crate::common;
 
 use proptest::prelude::*;
 use rotviz::convert::{RotationInput, summarize};

@@ -3,7 +3,7 @@
 //!
 //! On a failure the actual image, the three-panel diff and the metrics go to
 //! `target/golden-diffs/<case>-<backend>-*`. Bless intended changes with
-//! `ROTVIZ_BLESS=1 cargo test --test golden` (rewrites failing references) or
+//! `ROTVIZ_BLESS=1 cargo test --test tests -- golden::` (rewrites failing references) or
 //! `ROTVIZ_BLESS=force` (all). A missing reference fails; it is made only when blessing, and
 //! never under `CI=true`. Without an adapter the tests fail; they never skip.
 
@@ -15,9 +15,7 @@ use rotviz::figure::{Figure, Frame};
 use rotviz::render::{Backend, Renderer};
 use rotviz::scene::Scene;
 
-#[path = "common/golden_cases.rs"]
-mod golden_cases;
-use golden_cases::{Case, SIZE, SWEEP, Source, cases, frame_of};
+use crate::common::golden_cases::{Case, SIZE, SWEEP, Source, cases, frame_of};
 
 fn renderer(backend: Backend) -> Renderer {
     Renderer::new(backend, None).unwrap_or_else(|e| {
@@ -109,7 +107,7 @@ fn golden_images() {
             }
             Err(e) => {
                 failures.push(format!(
-                    "{}: no reference at {} ({e}); make it with ROTVIZ_BLESS=1 cargo test --test golden, then look at it",
+                    "{}: no reference at {} ({e}); make it with ROTVIZ_BLESS=1 cargo test --test tests -- golden::, then look at it",
                     case.name,
                     reference.display()
                 ));
@@ -134,7 +132,7 @@ fn golden_images() {
         std::fs::write(named("metrics.json"), metrics.to_string()).unwrap();
         failures.push(format!(
             "{}: {} on {}. Inspect {} (expected | FLIP error | actual); if the change is intended, \
-             bless with ROTVIZ_BLESS=1 cargo test --test golden",
+             bless with ROTVIZ_BLESS=1 cargo test --test tests -- golden::",
             case.name,
             comparison.metrics.reason.as_deref().unwrap_or("differs"),
             r.adapter_description(),
@@ -231,7 +229,7 @@ fn perturbed_renders_fail_the_comparison() {
 
 /// llvmpipe (GL) and lavapipe (Vulkan) both pass against each other with the default tolerance.
 /// It needs both drivers, which a fresh machine lacks until `.ci/run` installs lavapipe; CI runs
-/// it explicitly (`cargo test --test golden -- --ignored`), and it fails if either is missing.
+/// it explicitly (`cargo test --test tests -- --ignored golden::`), and it fails if either is missing.
 #[test]
 #[ignore = "needs both llvmpipe (GL) and lavapipe (Vulkan); .ci/run installs them and runs it"]
 fn software_backends_agree_within_tolerance() {

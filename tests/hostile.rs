@@ -4,12 +4,11 @@
 //! message). Rejected scenes run under a 200 MiB address-space limit, so a rejection that
 //! allocates first fails here.
 
-mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 
 /// Address space for runs that must be rejected (KiB): the bar for rejected input.
 const REJECTED_MEMORY_KIB: u64 = 200 * 1024;

@@ -1,7 +1,7 @@
 //! Label layout: in every preset and the crowded views users met, no label overlaps another
 //! label or a drawn line, and labels do not jump about from frame to frame.
 
-mod common;
+use crate::common;
 
 use glam::Vec2;
 use rotviz::figure::{

@@ -2,13 +2,12 @@
 //! replace devices or their own input, leave no stale frames, and fail cleanly when the output
 //! cannot be written.
 
-mod common;
 
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 
 fn sweep(out: &Path, frames: &str) -> Vec<String> {
     [

@@ -1,9 +1,8 @@
 //! Time series: `[figure.panels]` beside the view and `rotviz plot` on its own, in PNG, SVG and
 //! PDF, read back by their decoders.
 
-mod common;
 
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 use rotviz::figure::Figure;
 use rotviz::scene::Scene;
 

@@ -1,8 +1,8 @@
 //! The renderer end to end, on whatever adapter this machine has (llvmpipe or lavapipe without
 //! a GPU). These tests fail, never skip, when no adapter can be found.
 
-mod common;
-use common::{rotviz, scratch};
+use crate::common;
+use crate::common::{rotviz, scratch};
 
 use std::process::Command;
 
@@ -25,8 +25,8 @@ fn every_preset_renders_something_and_deterministically() {
     for p in presets() {
         let pipeline = Pipeline::new(preset(p.name).unwrap());
         for t in [0.0, 0.5, 0.99].map(|f| f * pipeline.scene().duration) {
-            let a = pipeline.image(t, [320, 180], &mut r).unwrap();
-            let b = pipeline.image(t, [320, 180], &mut r).unwrap();
+            let a = common::still_image(&pipeline, t, [320, 180], &mut r).unwrap();
+            let b = common::still_image(&pipeline, t, [320, 180], &mut r).unwrap();
             assert_eq!(a, b, "{} at t={t} differs between two renders", p.name);
             assert_eq!(a.pixels.len(), 320 * 180 * 4);
             let share = ink(&a);
@@ -49,7 +49,7 @@ fn hidden_lines_are_dashed_not_lost() {
     let render = |extra: &str, r: &mut Adapter| {
         let scene =
             rotviz::scene::Scene::parse(&format!("{src}\n{extra}\n"), "t.toml", "t").unwrap();
-        Pipeline::new(scene).image(2.0, [480, 270], r).unwrap()
+        common::still_image(&Pipeline::new(scene), 2.0, [480, 270], r).unwrap()
     };
     let dashed = render("hidden = \"dashed\"", &mut r);
     let omitted = render("hidden = \"omitted\"", &mut r);
@@ -219,11 +219,18 @@ fn bad_render_options_exit_2() {
 
 #[test]
 fn oversized_images_are_a_clear_error() {
-    let mut r = adapter();
-    let pipeline = Pipeline::new(preset("euler-sweep").unwrap());
-    // Beyond any adapter's limit (the scene format caps sizes at 16384; the library does not).
-    let e = pipeline.image(0.0, [100_000, 10], &mut r).unwrap_err();
+    // Beyond any adapter's limit: the plan caps sides at 16384 for every front, and the
+    // renderer itself refuses what its adapter cannot hold.
+    let scene = preset("euler-sweep").unwrap();
+    let motion = scene.build_motion().unwrap();
+    let frame = rotviz::figure::Figure::new(&scene, &motion).frame(&motion, 0.0);
+    let mut renderer =
+        rotviz::render::Renderer::new(rotviz::Backend::from_env().unwrap(), Some(1)).unwrap();
+    let e = renderer.render(&frame, 100_000, 10).unwrap_err();
     assert!(e.to_string().contains("texture limit"), "{e}");
+    let pipeline = Pipeline::new(scene);
+    let e = common::still_image(&pipeline, 0.0, [100_000, 10], &mut adapter()).unwrap_err();
+    assert!(e.contains("sides 1 to 16384"), "{e}");
 }
 
 #[test]
@@ -598,7 +605,7 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
             let t = 0.75 * scene.duration;
             let motion = scene.build_motion().unwrap();
             let frame = Figure::sized(&scene, &motion, size).frame(&motion, t);
-            let image = Pipeline::new(scene).image(t, size, &mut r).unwrap();
+            let image = common::still_image(&Pipeline::new(scene), t, size, &mut r).unwrap();
             let pixel = |x: i64, y: i64| -> Option<[u8; 3]> {
                 (x >= 0 && y >= 0 && x < size[0] as i64 && y < size[1] as i64).then(|| {
                     let i = (y as usize * size[0] as usize + x as usize) * 4;

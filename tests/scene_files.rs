@@ -194,13 +194,13 @@ fn bad_values_name_their_line() {
 /// frame, and is not refused for the frames the whole run would have.
 #[test]
 fn long_runs_need_an_explicit_limit() {
-    use rotviz::request::{RenderRequest, RequestError};
+    use rotviz::{Pipeline, Refusal, RenderRequest};
     let plan = |src: &str, request: RenderRequest| {
-        let scene = parse(src).unwrap();
-        match request.plan(&scene, None) {
+        let pipeline = Pipeline::new(parse(src).unwrap());
+        match pipeline.plan(&request, None) {
             Ok(_) => Ok(()),
-            Err(RequestError::OverBudget(m)) => Err(m),
-            Err(RequestError::Invalid(m)) => panic!("invalid, not over budget: {m}"),
+            Err(e) if e.refusal() == Refusal::OverBudget => Err(e.to_string()),
+            Err(e) => panic!("not over budget: {e}"),
         }
     };
     let long = GOOD.replace("duration = 10.0", "duration = 40000.0");

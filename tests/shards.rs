@@ -1,11 +1,10 @@
 //! Rendering in shards and assembling: the union of N shards is one run, byte for byte.
 
-mod common;
 
 use std::path::Path;
 use std::process::Command;
 
-use common::{rotviz, scratch};
+use crate::common::{rotviz, scratch};
 
 /// An 8-frame sweep at 160×90: small, and a sweep holds its last frame in animations.
 const SMALL_SWEEP: [&str; 6] = [

@@ -4,15 +4,15 @@
 //! `scontrol requeue`, and the tempting `sbatch --array=2` is refused with the fix.
 //!
 //! Needs root and Debian's `slurm-wlm` and `munge`: `.ci/run` installs them and runs
-//! `cargo test --test slurm -- --ignored`.
+//! `cargo test --test tests -- --ignored slurm::`.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use common::scratch;
+use crate::common::scratch;
 
 /// The one-node cluster, stopped when dropped.
 struct Cluster {

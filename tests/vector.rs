@@ -5,14 +5,12 @@
 //!
 //! On a failure the rasterised SVG and the three-panel diff go to `target/vector-diffs/`.
 
-mod common;
-#[path = "common/golden_cases.rs"]
-mod golden_cases;
+use crate::common;
 
 use std::path::Path;
 
-use common::{rotviz, scratch};
-use golden_cases::{SIZE, cases, frame_of};
+use crate::common::{rotviz, scratch};
+use crate::common::golden_cases::{SIZE, cases, frame_of};
 use image::RgbaImage;
 use rotviz::diff::{Comparison, Tolerance, compare, diff_image};
 use rotviz::figure::{Frame, Hidden};

@@ -32,6 +32,6 @@ for theme in dark print; do
 done
 # The interactive page as headless Chromium shows it, made by the browser test (needs chromium).
 if command -v chromium >/dev/null; then
-  cargo test -q --test browser an_html_page_is_one_file >/dev/null
+  cargo test -q --test tests -- browser::an_html_page_is_one_file >/dev/null
   cp target/browser-page.png "$out/browser.png"
 fi

@@ -574,10 +574,10 @@ class Scene:
         kind = str(path).lower().rsplit(".", 1)[-1]
         crop = None if crop is None else float(crop)
         if kind == "png":
-            if text_as_paths:
-                raise ValueError("text_as_paths is for .svg and .pdf")
             data = _scene_errors(
-                lambda: self._core.still_png(float(t), width, height, crop, print_width)
+                lambda: self._core.still_png(
+                    float(t), width, height, crop, print_width, text_as_paths
+                )
             )
         elif kind in ("svg", "pdf"):
             data = _scene_errors(

@@ -10,10 +10,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 use rotviz_core::convert::{RotationInput, summarize};
-use rotviz_core::rotation::{Convention, EulerAngles};
-use rotviz_core::scene::FrameTimes;
+use rotviz_core::rotation::Convention;
 use rotviz_pipeline::{
-    Adapter, Deadline, Format, JobError, Pipeline, Plan, RenderRequest, Scene, Sink, Spelling,
+    Adapter, Deadline, Format, JobError, Knob, Pipeline, Plan, PlotRequest, RenderRequest,
+    RequestError, Scene, Sink, parse_format,
 };
 
 pyo3::create_exception!(
@@ -128,44 +128,8 @@ fn convert_json(kind: &str, values: Vec<f64>, convention: &str, degrees: bool) -
     let convention: Convention = convention
         .parse()
         .map_err(|e: rotviz_core::rotation::RotationError| PyValueError::new_err(e.to_string()))?;
-    let want = |n: usize| {
-        if values.len() == n {
-            Ok(())
-        } else {
-            Err(PyValueError::new_err(format!(
-                "{kind} needs {n} numbers, got {}",
-                values.len()
-            )))
-        }
-    };
-    if degrees && kind != "euler" {
-        return Err(PyValueError::new_err("degrees applies to euler only"));
-    }
-    let input = match kind {
-        "euler" => {
-            want(3)?;
-            let unit = |x: f64| if degrees { x.to_radians() } else { x };
-            RotationInput::Euler(EulerAngles::new(
-                unit(values[0]),
-                unit(values[1]),
-                unit(values[2]),
-            ))
-        }
-        "matrix" => {
-            want(9)?;
-            let v = &values;
-            RotationInput::Matrix([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]])
-        }
-        "quaternion" => {
-            want(4)?;
-            RotationInput::EulerParameters([values[0], values[1], values[2], values[3]])
-        }
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "unknown input {other:?}: euler, matrix or quaternion"
-            )));
-        }
-    };
+    let input = RotationInput::from_values(kind, &values, degrees)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     summarize(input, convention)
         .map(|s| s.to_json())
         .map_err(|e| PyValueError::new_err(e.to_string()))
@@ -208,14 +172,11 @@ impl SceneCore {
     }
 
     /// `request` planned for `format`, its knobs named as Python's keywords.
-    fn plan(&self, request: RenderRequest, format: Format) -> PyResult<Plan> {
-        let request = RenderRequest {
-            spelling: Spelling::Query,
-            ..request
-        };
+    fn plan(&self, request: &Keywords, format: Format) -> PyResult<Plan> {
+        let request = request.request(self.scene())?;
         self.pipeline
             .plan(&request, Some(format))
-            .map_err(|e| PyValueError::new_err(e.to_string()))
+            .map_err(|e| refused(&e))
     }
 
     /// The plan's file in memory, drawn with the GIL released. Between frames the GIL is
@@ -245,47 +206,14 @@ impl SceneCore {
                     )?
                     .bytes)
             };
-            if Pipeline::needs_adapter(plan) {
-                with_adapter(plan.samples, |a| render(Some(a)))
+            if plan.needs_adapter() {
+                with_adapter(plan.samples(), |a| render(Some(a)))
             } else {
                 render(None)
             }
         });
         let bytes = interruptible.finish(outcome)?;
         Ok(PyBytes::new(py, &bytes))
-    }
-
-    fn check_time(&self, t: f64) -> PyResult<()> {
-        if !(t.is_finite() && (0.0..=self.scene().duration).contains(&t)) {
-            return Err(PyValueError::new_err(format!(
-                "t = {t}: the time must be within the scene's duration, 0 to {} s",
-                self.scene().duration
-            )));
-        }
-        Ok(())
-    }
-
-    /// The size asked for: the scene's, or one side given and the other kept in the scene's
-    /// aspect (`width=640` of a 1280×720 scene is 640×360).
-    fn size(&self, width: Option<u32>, height: Option<u32>) -> PyResult<[u32; 2]> {
-        let [w, h] = self.scene().output.size;
-        let scaled = |side: u32, of: u32, by: u32| {
-            ((side as f64 * of as f64 / by as f64).round() as u32).max(1)
-        };
-        let size = match (width, height) {
-            (Some(x), Some(y)) => [x, y],
-            (Some(x), None) => [x, scaled(x, h, w)],
-            (None, Some(y)) => [scaled(y, w, h), y],
-            (None, None) => [w, h],
-        };
-        let max = rotviz_core::scene::MAX_IMAGE_SIDE;
-        if size.iter().any(|&s| s == 0 || s > max) {
-            return Err(PyValueError::new_err(format!(
-                "width and height must be 1 to {max}, got {}×{}",
-                size[0], size[1]
-            )));
-        }
-        Ok(size)
     }
 }
 
@@ -371,8 +299,15 @@ impl SceneCore {
     /// The image size for `width` and `height` (either or both None: the scene's, in its
     /// aspect).
     #[pyo3(signature = (width = None, height = None))]
-    fn size_for(&self, width: Option<u32>, height: Option<u32>) -> PyResult<(u32, u32)> {
-        self.size(width, height).map(|[w, h]| (w, h))
+    fn size_for(&self, width: Option<i64>, height: Option<i64>) -> PyResult<(u32, u32)> {
+        let still = Keywords {
+            still: Some(0.0),
+            width,
+            height,
+            ..Keywords::default()
+        };
+        let [w, h] = self.plan(&still, Format::Png)?.size();
+        Ok((w, h))
     }
 
     /// Where the scene came from: a path, `preset:NAME`, or the origin given with its text.
@@ -397,8 +332,11 @@ impl SceneCore {
             (Some(_), Some(_)) => return Err(PyValueError::new_err("give times or fps, not both")),
             (Some(times), None) => Some(times),
             (None, Some(fps)) => {
-                let grid = FrameTimes::for_run(scene, None, Some(fps))
-                    .map_err(|m| PyValueError::new_err(m.replace("--fps", "fps")))?;
+                let asked = Keywords {
+                    fps: Some(fps),
+                    ..Keywords::default()
+                };
+                let grid = asked.frame_times(scene)?;
                 Some((0..grid.count).map(|k| grid.time(k)).collect())
             }
             (None, None) => {
@@ -427,8 +365,12 @@ impl SceneCore {
 
     /// Frame k of n spanning the duration (n = None: the scene's own frame times): its time.
     #[pyo3(signature = (k, n = None))]
-    fn frame_time(&self, k: u64, n: Option<u64>) -> PyResult<f64> {
-        let times = FrameTimes::for_run(self.scene(), n, None).map_err(PyValueError::new_err)?;
+    fn frame_time(&self, k: u64, n: Option<i64>) -> PyResult<f64> {
+        let asked = Keywords {
+            frames: n,
+            ..Keywords::default()
+        };
+        let times = asked.frame_times(self.scene())?;
         if k >= times.count {
             return Err(PyValueError::new_err(format!(
                 "frame {k} of {}",
@@ -444,17 +386,22 @@ impl SceneCore {
         &self,
         py: Python<'py>,
         t: f64,
-        width: Option<u32>,
-        height: Option<u32>,
+        width: Option<i64>,
+        height: Option<i64>,
     ) -> PyResult<(Bound<'py, PyBytes>, u32, u32)> {
-        self.check_time(t)?;
-        let size = self.size(width, height)?;
+        let still = Keywords {
+            still: Some(t),
+            width,
+            height,
+            ..Keywords::default()
+        };
+        let plan = self.plan(&still, Format::Png)?;
         self.check_motion(py)?;
         let pipeline = &self.pipeline;
         let image = py
             .detach(|| {
-                with_adapter(self.scene().figure.msaa_request(), |a| {
-                    pipeline.image(t, size, a).map_err(|e| e.to_string())
+                with_adapter(plan.samples(), |a| {
+                    pipeline.image(&plan, a).map_err(|e| e.to_string())
                 })
             })
             .map_err(runtime)?;
@@ -470,24 +417,32 @@ impl SceneCore {
         py: Python<'py>,
         start: u64,
         count: u64,
-        n: Option<u64>,
-        width: Option<u32>,
-        height: Option<u32>,
+        n: Option<i64>,
+        width: Option<i64>,
+        height: Option<i64>,
     ) -> PyResult<(Vec<Bound<'py, PyBytes>>, u32, u32)> {
-        let times = FrameTimes::for_run(self.scene(), n, None)
-            .map_err(|m| PyValueError::new_err(m.replace("--frames", "n")))?;
-        let end = start.saturating_add(count).min(times.count);
-        let size = self.size(width, height)?;
+        let run = Keywords {
+            frames: n,
+            width,
+            height,
+            ..Keywords::default()
+        };
+        let plan = self
+            .pipeline
+            .plan(&run.request(self.scene())?, None)
+            .map_err(|e| refused(&e))?;
+        let total = plan.frames();
+        let end = start.saturating_add(count).min(total);
+        let size = plan.size();
         self.check_motion(py)?;
         let pipeline = &self.pipeline;
         let (mut interruptible, deadline) = Interruptible::start();
         let outcome = py.detach(|| {
-            with_adapter(self.scene().figure.msaa_request(), |adapter| {
+            with_adapter(plan.samples(), |adapter| {
                 let mut images = Vec::new();
                 pipeline.frame_images(
-                    times,
+                    &plan,
                     start..end,
-                    size,
                     adapter,
                     Some(deadline),
                     &mut |k, image| {
@@ -509,26 +464,28 @@ impl SceneCore {
 
     /// The still at t as PNG bytes, exactly as `rotviz render --still` writes it (with
     /// `--crop M` and `--width LENGTH` where `crop` and `print_width` are given).
-    #[pyo3(signature = (t, width = None, height = None, crop = None, print_width = None))]
+    #[pyo3(signature = (t, width = None, height = None, crop = None, print_width = None, text_as_paths = false))]
+    #[allow(clippy::too_many_arguments)] // the keywords of Scene.still
     fn still_png<'py>(
         &self,
         py: Python<'py>,
         t: f64,
-        width: Option<u32>,
-        height: Option<u32>,
-        crop: Option<f32>,
-        print_width: Option<&str>,
+        width: Option<i64>,
+        height: Option<i64>,
+        crop: Option<f64>,
+        print_width: Option<String>,
+        text_as_paths: bool,
     ) -> PyResult<Bound<'py, PyBytes>> {
-        self.check_time(t)?;
-        let size = self.size(width, height)?;
-        let still = RenderRequest {
+        let still = Keywords {
             still: Some(t),
-            size: Some(size),
+            width,
+            height,
             crop,
-            width: printed_width(print_width)?,
-            ..Default::default()
+            print_width,
+            text_as_paths,
+            ..Keywords::default()
         };
-        let plan = self.plan(still, Format::Png)?;
+        let plan = self.plan(&still, Format::Png)?;
         self.bytes(py, &plan, None)
     }
 
@@ -540,30 +497,28 @@ impl SceneCore {
         py: Python<'py>,
         t: f64,
         format: &str,
-        width: Option<u32>,
-        height: Option<u32>,
+        width: Option<i64>,
+        height: Option<i64>,
         text_as_paths: bool,
-        crop: Option<f32>,
-        print_width: Option<&str>,
+        crop: Option<f64>,
+        print_width: Option<String>,
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let format: Format = format.parse().map_err(PyValueError::new_err)?;
+        let format = parse_format(format).map_err(|e| refused(&e))?;
         if !format.is_vector() {
             return Err(PyValueError::new_err(
                 "still_vector writes svg or pdf; use still_png for png",
             ));
         }
-        format.availability().map_err(PyValueError::new_err)?;
-        self.check_time(t)?;
-        let size = self.size(width, height)?;
-        let still = RenderRequest {
+        let still = Keywords {
             still: Some(t),
-            size: Some(size),
+            width,
+            height,
             text_as_paths,
             crop,
-            width: printed_width(print_width)?,
-            ..Default::default()
+            print_width,
+            ..Keywords::default()
         };
-        let plan = self.plan(still, format)?;
+        let plan = self.plan(&still, format)?;
         self.bytes(py, &plan, None)
     }
 
@@ -574,27 +529,20 @@ impl SceneCore {
     fn sheet<'py>(
         &self,
         py: Python<'py>,
-        cols: u32,
-        rows: u32,
+        cols: i64,
+        rows: i64,
         format: &str,
-        width: Option<u32>,
-        height: Option<u32>,
+        width: Option<i64>,
+        height: Option<i64>,
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let format: Format = format.parse().map_err(PyValueError::new_err)?;
-        if format.is_animation() {
-            return Err(PyValueError::new_err(
-                "a sheet is one picture: png, svg or pdf",
-            ));
-        }
-        format.availability().map_err(PyValueError::new_err)?;
-        let grid = rotviz_pipeline::request::parse_grid(&format!("{cols}x{rows}"))
-            .map_err(PyValueError::new_err)?;
-        let request = RenderRequest {
-            sheet: Some(grid),
-            size: Some(self.size(width, height)?),
-            ..Default::default()
+        let format = parse_format(format).map_err(|e| refused(&e))?;
+        let request = Keywords {
+            sheet: Some((cols, rows)),
+            width,
+            height,
+            ..Keywords::default()
         };
-        let plan = self.plan(request, format)?;
+        let plan = self.plan(&request, format)?;
         self.bytes(py, &plan, None)
     }
 
@@ -610,7 +558,7 @@ impl SceneCore {
         width: Option<u32>,
         height: Option<u32>,
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let format: Format = format.parse().map_err(PyValueError::new_err)?;
+        let format = parse_format(format).map_err(|e| refused(&e))?;
         let size = match (width, height) {
             (None, None) => None,
             (Some(w), Some(h)) => Some([w, h]),
@@ -620,7 +568,7 @@ impl SceneCore {
                 ));
             }
         };
-        let request = rotviz_pipeline::request::PlotRequest {
+        let request = PlotRequest {
             series,
             size,
             text_as_paths: false,
@@ -628,7 +576,7 @@ impl SceneCore {
         let plan = self
             .pipeline
             .plan_plot(&request, format)
-            .map_err(|e| PyValueError::new_err(e.to_string().replace("--series", "series")))?;
+            .map_err(|e| refused(&e))?;
         self.bytes(py, &plan, None)
     }
 
@@ -640,33 +588,27 @@ impl SceneCore {
         &self,
         py: Python<'py>,
         format: &str,
-        width: Option<u32>,
-        height: Option<u32>,
-        frames: Option<u64>,
+        width: Option<i64>,
+        height: Option<i64>,
+        frames: Option<i64>,
         fps: Option<f64>,
         hold: Option<f64>,
-        loops: Option<u16>,
-        quality: Option<u8>,
+        loops: Option<i64>,
+        quality: Option<i64>,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let format: Format = format.parse().map_err(PyValueError::new_err)?;
-        if !format.is_animation() {
-            return Err(PyValueError::new_err(
-                "png holds one frame: use still(t, path) or render(t)",
-            ));
-        }
-        format.availability().map_err(PyValueError::new_err)?;
-        let size = self.size(width, height)?;
-        let request = RenderRequest {
+        let format = parse_format(format).map_err(|e| refused(&e))?;
+        let request = Keywords {
             frames,
             fps,
-            size: Some(size),
+            width,
+            height,
             hold,
             loops,
             quality,
-            ..Default::default()
+            ..Keywords::default()
         };
-        let plan = self.plan(request, format)?;
+        let plan = self.plan(&request, format)?;
         self.bytes(py, &plan, progress)
     }
 }
@@ -680,8 +622,85 @@ fn _rotviz(m: &Bound<'_, PyModule>) -> PyResult<()> {
     Ok(())
 }
 
-/// A printed width as `--width` reads it ("8cm", "80mm", "3in", "226pt"), in points.
-fn printed_width(text: Option<&str>) -> PyResult<Option<f64>> {
-    text.map(|t| rotviz_core::text::parse_length_pt(t).map_err(PyValueError::new_err))
-        .transpose()
+/// A knob as Python's keywords spell it.
+fn keyword(knob: Knob) -> String {
+    match knob {
+        Knob::Still => "t",
+        Knob::Size => "width and height",
+        Knob::Sheet => "cols and rows",
+        Knob::Loop => "loops",
+        Knob::Width => "print_width",
+        other => other.name(),
+    }
+    .to_string()
+}
+
+/// The pipeline's refusal as Python's ValueError, in the keywords' words.
+fn refused(e: &RequestError) -> PyErr {
+    PyValueError::new_err(e.worded(&keyword))
+}
+
+/// A render's keywords as Python passed them. Each is handed to the pipeline as the text a
+/// command-line flag or a query parameter would be, so that a value out of range (a negative
+/// count, an infinite time) meets the same rule, worded alike, on every front.
+#[derive(Default)]
+struct Keywords {
+    still: Option<f64>,
+    sheet: Option<(i64, i64)>,
+    frames: Option<i64>,
+    fps: Option<f64>,
+    /// One side alone keeps the scene's aspect (`width=640` of 1280×720 is 640×360).
+    width: Option<i64>,
+    height: Option<i64>,
+    hold: Option<f64>,
+    loops: Option<i64>,
+    quality: Option<i64>,
+    text_as_paths: bool,
+    crop: Option<f64>,
+    print_width: Option<String>,
+}
+
+impl Keywords {
+    /// The request these keywords map onto.
+    fn request(&self, scene: &Scene) -> PyResult<RenderRequest> {
+        let mut request = RenderRequest {
+            text_as_paths: self.text_as_paths,
+            ..RenderRequest::default()
+        };
+        let [w, h] = scene.output.size;
+        let other = |side: i64, of: u32, by: u32| {
+            (side as f64 * of as f64 / by as f64).round().max(1.0) as i64
+        };
+        let size = match (self.width, self.height) {
+            (Some(x), Some(y)) => Some((x, y)),
+            (Some(x), None) => Some((x, other(x, h, w))),
+            (None, Some(y)) => Some((other(y, w, h), y)),
+            (None, None) => None,
+        };
+        let texts = [
+            (Knob::Still, self.still.map(|v| v.to_string())),
+            (Knob::Sheet, self.sheet.map(|(c, r)| format!("{c}x{r}"))),
+            (Knob::Frames, self.frames.map(|v| v.to_string())),
+            (Knob::Fps, self.fps.map(|v| v.to_string())),
+            (Knob::Size, size.map(|(x, y)| format!("{x}x{y}"))),
+            (Knob::Hold, self.hold.map(|v| v.to_string())),
+            (Knob::Loop, self.loops.map(|v| v.to_string())),
+            (Knob::Quality, self.quality.map(|v| v.to_string())),
+            (Knob::Crop, self.crop.map(|v| v.to_string())),
+            (Knob::Width, self.print_width.clone()),
+        ];
+        for (knob, text) in texts {
+            if let Some(text) = text {
+                request.set(knob, &text).map_err(|e| refused(&e))?;
+            }
+        }
+        Ok(request)
+    }
+
+    /// The instants a run of these keywords' frames or fps shows.
+    fn frame_times(&self, scene: &Scene) -> PyResult<rotviz_core::scene::FrameTimes> {
+        self.request(scene)?
+            .frame_times(scene)
+            .map_err(|e| refused(&e))
+    }
 }

@@ -337,3 +337,42 @@ def test_interactive_refuses_a_scene_that_does_not_stand_alone():
     with pytest.raises(ValueError, match="stand alone"):
         mesh.interactive()
     assert mesh._repr_html_() is None
+
+
+def test_the_same_bad_value_meets_the_same_rule_as_on_the_command_line_and_the_service(tmp_path):
+    """tests/knob_cases.json, the table the command line and the service are given
+    (tests/serve/fronts.rs), through Python's keywords: the same rule, in the keywords' words."""
+    table = json.loads((ROOT / "tests" / "knob_cases.json").read_text())["cases"]
+    scene = rotviz.Scene.preset("euler-sweep")
+    ints = {"frames", "quality", "loop"}
+
+    def call(case):
+        knob, value, fmt = case["knob"], case["value"], case["format"]
+        out = str(tmp_path / f"out.{fmt}")
+        if knob in ("frames", "fps", "quality", "hold", "loop"):
+            keyword = "loops" if knob == "loop" else knob
+            number = int(value) if knob in ints else float(value)
+            return scene.animate(fmt, **{keyword: number}, progress=False)
+        if knob == "still":
+            return scene.still(float(value), out)
+        if knob == "size":
+            w, h = (int(v) for v in value.split("x"))
+            return scene.still(1.0, out, width=w, height=h)
+        if knob == "crop":
+            return scene.still(1.0, out, crop=float(value))
+        if knob == "width":
+            return scene.still(1.0, out, print_width=value)
+        return None  # scale and msaa have no keyword in Python
+
+    tried = 0
+    for case in table:
+        try:
+            made = call(case)
+        except ValueError as e:
+            message = str(e)
+            assert case["rule"] in message, (case, message)
+            assert "--" not in message, (case, message)
+            tried += 1
+            continue
+        assert made is None, f"{case} was not refused"
+    assert tried >= 11

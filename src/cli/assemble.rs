@@ -28,10 +28,10 @@ pub struct AssembleArgs {
     pub hold: Option<f64>,
     /// Plays of an APNG or GIF before it stops (default 0: forever)
     #[arg(long = "loop", value_name = "N")]
-    pub r#loop: Option<u16>,
+    pub r#loop: Option<u64>,
     /// Video quality for .mp4/.webm/.mov, 0 to 100; default 65
-    #[arg(long, value_name = "Q", value_parser = clap::value_parser!(u8).range(0..=100))]
-    pub quality: Option<u8>,
+    #[arg(long, value_name = "Q")]
+    pub quality: Option<u64>,
     /// Print nothing but errors
     #[arg(long)]
     pub quiet: bool,
@@ -41,31 +41,38 @@ pub struct AssembleArgs {
 /// `--out`, the animation): exit 0, 1 when a frame or a shard is missing or wrong, 2 for bad
 /// input.
 pub fn run(args: AssembleArgs) -> ExitCode {
-    use rotviz_output::{Destination, Format, destination};
+    use super::request::worded;
+    use crate::{Format, Sink};
     let fail = |code: u8, message: String| {
         note!("rotviz: {message}");
         ExitCode::from(code)
     };
-    let format = match args.format.as_deref().map(str::parse::<Format>).transpose() {
-        Ok(f) => f,
-        Err(e) => return fail(2, e),
-    };
-    // Checked before any frame is read: a wrong --out is a usage error.
+    // Checked before any frame is read: a wrong --out or knob is a usage error.
     let target = match &args.out {
         None => None,
-        Some(out) => match destination(Some(out), format, false, PathBuf::new()) {
-            Ok(Destination::File { path, format }) => Some((path, format)),
-            Ok(_) => {
-                return fail(
-                    2,
-                    "--out for assemble is one animation file (.apng .gif .mp4 .webm .mov); the frames are already in the folder".into(),
-                );
+        Some(out) => {
+            let format = args.format.as_deref().map(crate::parse_format).transpose();
+            let routed =
+                format.and_then(|f| Sink::route(Some(out), f, false, PathBuf::new(), false, None));
+            let encoding =
+                |format: Format| Encoding::new(format, args.hold, args.r#loop, args.quality, 0.0);
+            match routed {
+                Ok((Sink::File(path), Some(format))) => match encoding(format) {
+                    Ok(_) => Some((path, format)),
+                    Err(e) => return fail(2, worded(&e)),
+                },
+                Ok(_) => {
+                    return fail(
+                        2,
+                        "--out for assemble is one animation file (.apng .gif .mp4 .webm .mov); the frames are already in the folder".into(),
+                    );
+                }
+                Err(e) => return fail(2, worded(&e)),
             }
-            Err(e) => return fail(2, e),
-        },
+        }
     };
-    if let Some(Err(e)) = args.hold.map(|h| crate::request::check_hold(h, "--hold")) {
-        return fail(2, e);
+    if let Some(Err(e)) = args.hold.map(crate::check_hold) {
+        return fail(2, worded(&e));
     }
     let exit = |e: AssembleError| match e {
         AssembleError::Incomplete(m) => fail(1, m),
@@ -84,13 +91,15 @@ pub fn run(args: AssembleArgs) -> ExitCode {
         );
     }
     if let Some((path, format)) = target {
-        let encoding = Encoding {
+        // The same file `render --out` would have written, unless told otherwise.
+        let encoding = Encoding::new(
             format,
-            // The same file `render --out` would have written, unless told otherwise.
-            hold: args.hold.or(manifest.hold).unwrap_or(0.0),
-            loops: args.r#loop.filter(|&n| n > 0),
-            quality: args.quality.unwrap_or(rotviz_output::DEFAULT_QUALITY),
-        };
+            args.hold,
+            args.r#loop,
+            args.quality,
+            manifest.hold.unwrap_or(0.0),
+        )
+        .expect("checked above");
         if let Err(e) = crate::shard::encode_frames(&args.dir, &manifest, &path, encoding) {
             return exit(e);
         }

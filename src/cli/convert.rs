@@ -4,7 +4,7 @@ use clap::Args;
 
 use super::emit;
 use crate::convert::{RotationInput, summarize};
-use crate::rotation::{Convention, EulerAngles};
+use crate::rotation::Convention;
 
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("input").required(true).args(["euler", "matrix", "quaternion"])))]
@@ -43,19 +43,17 @@ fn parse_convention(s: &str) -> Result<Convention, String> {
 
 /// Converts the rotation given and prints it, as a table or one JSON object.
 pub fn run(args: ConvertArgs) -> Result<(), String> {
-    let input = if let Some(v) = args.euler {
-        let unit = |x: f64| if args.degrees { x.to_radians() } else { x };
-        RotationInput::Euler(EulerAngles::new(unit(v[0]), unit(v[1]), unit(v[2])))
-    } else if let Some(v) = args.matrix {
-        RotationInput::Matrix([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]])
-    } else if let Some(v) = args.quaternion {
-        RotationInput::EulerParameters([v[0], v[1], v[2], v[3]])
-    } else {
-        unreachable!("clap requires one input")
+    use crate::convert::InputError;
+    let (kind, values) = match (&args.euler, &args.matrix, &args.quaternion) {
+        (Some(v), _, _) => ("euler", v),
+        (_, Some(v), _) => ("matrix", v),
+        (_, _, Some(v)) => ("quaternion", v),
+        _ => unreachable!("clap requires one input"),
     };
-    if args.degrees && !matches!(input, RotationInput::Euler(_)) {
-        return Err("--degrees applies to --euler only".into());
-    }
+    let input = RotationInput::from_values(kind, values, args.degrees).map_err(|e| match e {
+        InputError::DegreesNotEuler => "--degrees applies to --euler only".to_string(),
+        other => other.to_string(),
+    })?;
     let summary = summarize(input, args.convention).map_err(|e| e.to_string())?;
     if args.json {
         emit(&format!("{}\n", summary.to_json()))

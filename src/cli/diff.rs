@@ -101,7 +101,10 @@ pub fn run(args: DiffArgs) -> ExitCode {
         force: args.force,
         in_ci: std::env::var("CI").is_ok_and(|v| v == "true" || v == "1"),
     };
-    let outcome = rotviz_diff::run(&request).and_then(|outcome| {
+    let flag = |option: &str| format!("--{}", option.replace('_', "-"));
+    let outcome = rotviz_diff::run(&request)
+        .map_err(|e| e.worded(&flag))
+        .and_then(|outcome| {
         for line in &outcome.notes {
             note(&format!("rotviz: {line}"));
         }

@@ -17,6 +17,7 @@ mod html;
 pub mod inertia;
 pub mod plot;
 pub mod render;
+mod request;
 #[cfg(feature = "serve")]
 pub mod serve;
 pub mod simulate;
@@ -32,6 +33,7 @@ pub use diff::DiffArgs;
 pub use inertia::InertiaArgs;
 pub use plot::PlotArgs;
 pub use render::RenderArgs;
+pub use request::{PlotFlags, RequestFlags, flag, worded};
 #[cfg(feature = "serve")]
 pub use serve::ServeArgs;
 pub use simulate::SimulateArgs;

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::request::{PlotFlags, worded};
 use super::{SceneSource, note};
-use crate::{Adapter, Format, Pipeline, PlotRequest, Sink, plot_format};
+use crate::{Adapter, Format, Pipeline, Sink, plot_format};
 
 #[derive(Args)]
 #[command(
@@ -30,7 +31,7 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,
     #[command(flatten)]
-    pub request: PlotRequest,
+    pub request: PlotFlags,
     /// Say nothing on success
     #[arg(long, short)]
     pub quiet: bool,
@@ -40,10 +41,10 @@ pub struct PlotArgs {
 pub fn run(args: PlotArgs) -> Result<(), String> {
     let pipeline = Pipeline::new(args.source.load()?);
     let to_stdout = args.out.as_os_str() == "-";
-    let format = plot_format(&args.out, args.format.as_deref())?;
+    let format = plot_format(&args.out, args.format.as_deref()).map_err(|e| worded(&e))?;
     let plan = pipeline
-        .plan_plot(&args.request, format)
-        .map_err(|e| e.to_string())?;
+        .plan_plot(&args.request.request()?, format)
+        .map_err(|e| worded(&e))?;
     let sink = if to_stdout {
         Sink::Stdout
     } else {

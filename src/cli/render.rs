@@ -4,9 +4,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::request::{RequestFlags, worded};
 use super::{SceneSource, backend, note, progress_bar};
 use crate::timings;
-use crate::{Adapter, Pipeline, RenderRequest, Shard, Sink};
+use crate::{Adapter, Pipeline, Sink};
 
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("scene_source").required(true).args(["scene", "preset"])))]
@@ -36,7 +37,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,
     #[command(flatten)]
-    pub request: RenderRequest,
+    pub request: RequestFlags,
     /// Keep frames of an earlier run with the same settings that are intact
     #[arg(long)]
     pub resume: bool,
@@ -79,6 +80,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
 
 fn render(args: &RenderArgs) -> Result<(), String> {
     let mut scene = args.source.load()?;
+    let request = args.request.request()?;
     let html = match (&args.format, &args.out) {
         (Some(f), _) => f.eq_ignore_ascii_case("html"),
         (None, Some(out)) => out
@@ -102,34 +104,44 @@ fn render(args: &RenderArgs) -> Result<(), String> {
             &args.source,
             &scene,
             args.out.as_deref(),
-            &args.request,
+            &request,
             &refused,
             args.quiet,
         );
     }
     if args.auto_view {
-        scene.use_auto_view_at(args.request.still)?;
+        scene
+            .use_auto_view_at(request.still)
+            .map_err(|m| format!("--auto-view: {m}"))?;
     }
-    let format = args.format.as_deref().map(str::parse).transpose()?;
-    let one_image = args.request.still.is_some() || args.request.sheet.is_some();
+    let format = args
+        .format
+        .as_deref()
+        .map(crate::parse_format)
+        .transpose()
+        .map_err(|e| worded(&e))?;
+    let one_image = request.still.is_some() || request.sheet.is_some();
     let default_dir = PathBuf::from("out").join(&scene.name);
-    let destination =
-        rotviz_output::destination(args.out.as_deref(), format, one_image, default_dir)?;
     let shard = args
         .shard
         .as_deref()
-        .map(|text| Shard::from_flag(text, &|name| std::env::var(name).ok()))
-        .transpose()?;
-    if let (Some(shard), Some("auto"), rotviz_output::Destination::Sequence(dir)) =
-        (shard, args.shard.as_deref(), &destination)
-    {
-        shard.check_same_split(dir)?;
-    }
-    let (sink, format) = Sink::for_destination(destination, args.resume, shard)?;
+        .map(|text| {
+            let dir = args.out.as_deref().unwrap_or(&default_dir);
+            crate::shard::parse_shard(text, &|name| std::env::var(name).ok(), Some(dir))
+        })
+        .transpose()
+        .map_err(|e| worded(&e))?;
+    let (sink, format) = Sink::route(
+        args.out.as_deref(),
+        format,
+        one_image,
+        default_dir,
+        args.resume,
+        shard,
+    )
+    .map_err(|e| worded(&e))?;
     let pipeline = Pipeline::new(scene);
-    let plan = pipeline
-        .plan(&args.request, format)
-        .map_err(|e| e.to_string())?;
+    let plan = pipeline.plan(&request, format).map_err(|e| worded(&e))?;
     if let Some(path) = sink.path() {
         args.source.refuse_overwriting(path)?;
     }
@@ -140,9 +152,9 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     {
         note(&format!("rotviz: warning: {warning}"));
     }
-    let mut adapter = if Pipeline::needs_adapter(&plan) {
+    let mut adapter = if plan.needs_adapter() {
         let adapter = timings::time(timings::Stage::AdapterInit, || {
-            Adapter::open(backend, plan.samples)
+            Adapter::open(backend, plan.samples())
         })
         .map_err(|e| e.to_string())?;
         if !args.quiet {
@@ -152,7 +164,7 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     } else {
         None
     };
-    let bar = progress_bar(plan.frames, args.quiet);
+    let bar = progress_bar(plan.frames(), args.quiet);
     let mut progress = |done: u64, _total: u64| {
         if let Some(bar) = &bar {
             bar.set_position(done);

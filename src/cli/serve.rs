@@ -105,10 +105,42 @@ fn serve(args: ServeArgs) -> Result<Stopped, String> {
     options.cache_bytes = args.cache_mib.saturating_mul(1 << 20);
     options.shutdown_grace = args.shutdown_grace;
     options.backend = backend(args.backend.as_deref())?;
+    check(&options)?;
     let (workers, queue) = (options.workers, options.queue);
     rotviz_serve::run(options, &|address, adapter| {
         note!(
             "rotviz: listening on http://{address} (adapter {adapter}; {workers} workers, queue {queue})"
         );
     })
+}
+
+/// The flags' values within their ranges, before anything is opened.
+fn check(options: &ServeOptions) -> Result<(), String> {
+    if options.workers == 0 || options.queue == 0 || options.uploads == 0 {
+        return Err("--workers, --queue and --uploads must be at least 1".into());
+    }
+    if options.queue_work == 0 {
+        return Err("--queue-work must be at least 1 (megapixel-frames)".into());
+    }
+    for (flag, value) in [
+        ("--max-seconds", options.max_seconds),
+        ("--body-seconds", options.body_seconds),
+        ("--header-seconds", options.header_seconds),
+    ] {
+        if !(value.is_finite() && value > 0.0 && value <= 1e6) {
+            return Err(format!(
+                "{flag} must be a number of seconds above 0 (at most 1e6), got {value}"
+            ));
+        }
+    }
+    if !(options.shutdown_grace.is_finite()
+        && options.shutdown_grace >= 0.0
+        && options.shutdown_grace <= 1e6)
+    {
+        return Err(format!(
+            "--shutdown-grace must be 0 to 1e6 seconds, got {}",
+            options.shutdown_grace
+        ));
+    }
+    Ok(())
 }

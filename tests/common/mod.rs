@@ -1,5 +1,7 @@
 //! Helpers shared by the command-line tests.
-#![allow(dead_code)] // each test crate uses its own subset
+#![allow(dead_code)] // each area uses its own subset
+
+pub mod golden_cases;
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -37,4 +39,22 @@ pub fn pdf_media_box(pdf: &lopdf::Document) -> Vec<f32> {
         .iter()
         .map(|n| n.as_float().unwrap())
         .collect()
+}
+
+/// The still at `t` of `size` pixels, planned as any front plans it and drawn by `adapter`.
+pub fn still_image(
+    pipeline: &rotviz::Pipeline,
+    t: f64,
+    size: [u32; 2],
+    adapter: &mut rotviz::Adapter,
+) -> Result<rotviz::Image, String> {
+    let request = rotviz::RenderRequest {
+        still: Some(t),
+        size: Some(size),
+        ..Default::default()
+    };
+    let plan = pipeline
+        .plan(&request, Some(rotviz::Format::Png))
+        .map_err(|e| e.to_string())?;
+    pipeline.image(&plan, adapter).map_err(|e| e.to_string())
 }

@@ -26,6 +26,62 @@ pub enum RotationInput {
     EulerParameters([f64; 4]),
 }
 
+/// Why the numbers given cannot be read as a rotation's input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// Not one of the kinds.
+    #[error("unknown input {0:?}: euler, matrix or quaternion")]
+    UnknownKind(String),
+    /// The wrong count of numbers for the kind.
+    #[error("{kind} needs {want} numbers, got {got}")]
+    Count {
+        /// The kind's name.
+        kind: &'static str,
+        /// How many it takes.
+        want: usize,
+        /// How many were given.
+        got: usize,
+    },
+    /// Degrees asked of a matrix or Euler parameters.
+    #[error("degrees applies to euler only")]
+    DegreesNotEuler,
+}
+
+impl RotationInput {
+    /// The input of `kind` ("euler", "matrix" row by row, "quaternion" e0..e3) from its
+    /// numbers, Euler angles in degrees when `degrees`: the one reading of the command line's
+    /// `convert` and Python's `rotviz.convert`.
+    pub fn from_values(kind: &str, values: &[f64], degrees: bool) -> Result<Self, InputError> {
+        let (name, want) = match kind {
+            "euler" => ("euler", 3),
+            "matrix" => ("matrix", 9),
+            "quaternion" => ("quaternion", 4),
+            other => return Err(InputError::UnknownKind(other.into())),
+        };
+        if values.len() != want {
+            return Err(InputError::Count {
+                kind: name,
+                want,
+                got: values.len(),
+            });
+        }
+        if degrees && name != "euler" {
+            return Err(InputError::DegreesNotEuler);
+        }
+        let v = values;
+        Ok(match name {
+            "euler" => {
+                let unit = |x: f64| if degrees { x.to_radians() } else { x };
+                RotationInput::Euler(EulerAngles::new(unit(v[0]), unit(v[1]), unit(v[2])))
+            }
+            "matrix" => {
+                RotationInput::Matrix([[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]])
+            }
+            _ => RotationInput::EulerParameters([v[0], v[1], v[2], v[3]]),
+        })
+    }
+}
+
 /// A rotation in every representation. Serialises to the JSON that `rotviz convert --json`
 /// prints; the key names are a contract with users' scripts.
 #[derive(Debug, Clone, Serialize)]

@@ -8,6 +8,7 @@
 pub mod convert;
 pub mod dynamics;
 pub mod figure;
+pub mod image;
 // Math labels' layout, beneath the scene (which checks them) and the figure (which sets them).
 mod math;
 pub mod rotation;

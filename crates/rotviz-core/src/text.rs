@@ -65,6 +65,21 @@ pub fn safe_chars(name: &str) -> String {
 
 /// A printed length — `8cm`, `80mm`, `3.15in`, `226.8pt` — in PostScript points (1/72 in).
 pub fn parse_length_pt(text: &str) -> Result<f64, String> {
+    let points = parse_length(text)?;
+    // Up to a metre: a poster, not a typo's 1e30.
+    if points > 0.0 && points <= 2835.0 {
+        Ok(points)
+    } else {
+        Err(format!(
+            "{:?}: a length is positive and at most 1 m",
+            text.trim()
+        ))
+    }
+}
+
+/// A length with its unit (mm, cm, in or pt), in points, whatever its size: the reading of
+/// the text alone, for callers that check the range themselves.
+pub fn parse_length(text: &str) -> Result<f64, String> {
     let text = text.trim();
     let units = [
         ("mm", 72.0 / 25.4),
@@ -79,11 +94,10 @@ pub fn parse_length_pt(text: &str) -> Result<f64, String> {
         .find_map(|(unit, per)| text.strip_suffix(unit).map(|n| (n.trim(), *per)))
         .ok_or_else(not_a_length)?;
     let v: f64 = number.parse().map_err(|_| not_a_length())?;
-    // Up to a metre: a poster, not a typo's 1e30.
-    if v.is_finite() && v > 0.0 && v * per_unit <= 2835.0 {
+    if v.is_finite() {
         Ok(v * per_unit)
     } else {
-        Err(format!("{text:?}: a length is positive and at most 1 m"))
+        Err(not_a_length())
     }
 }
 

@@ -9,7 +9,7 @@ mod report;
 mod run;
 
 pub use report::DEFAULT_MAX_PIXELS;
-pub use run::{DiffOutcome, DiffRequest, run};
+pub use run::{DiffError, DiffOutcome, DiffRequest, run};
 
 use image::RgbaImage;
 use serde::Serialize;

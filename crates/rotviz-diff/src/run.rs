@@ -37,6 +37,56 @@ pub struct DiffRequest {
 }
 
 /// What came of it: whether everything was within tolerance, and what to print.
+/// Why a comparison cannot be run (exit 2): the rule broken, with `{0}`, `{1}`, … for the
+/// options it names ([`worded`](Self::worded) spells them as the caller's front does:
+/// `--flip-mean` on the command line).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiffError {
+    options: Vec<&'static str>,
+    rule: String,
+}
+
+impl DiffError {
+    fn of(options: &[&'static str], rule: &str) -> Self {
+        Self {
+            options: options.to_vec(),
+            rule: rule.into(),
+        }
+    }
+
+    /// The options the rule is about, by their field names (`flip_mean`).
+    pub fn options(&self) -> &[&'static str] {
+        &self.options
+    }
+
+    /// The message, each option spelt by `spell`.
+    pub fn worded(&self, spell: &dyn Fn(&str) -> String) -> String {
+        let mut text = self.rule.clone();
+        for (i, option) in self.options.iter().enumerate() {
+            text = text.replace(&format!("{{{i}}}"), &spell(option));
+        }
+        text
+    }
+}
+
+impl std::fmt::Display for DiffError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.worded(&|o| o.to_string()))
+    }
+}
+
+impl std::error::Error for DiffError {}
+
+/// A message without options to name: a file that cannot be read, a bad config.
+impl From<String> for DiffError {
+    fn from(rule: String) -> Self {
+        Self {
+            options: Vec::new(),
+            rule,
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct DiffOutcome {
     pub passed: bool,
@@ -55,24 +105,28 @@ fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
 }
 
 /// Runs the comparison. `Err` is bad input (exit 2); a difference is `passed: false`.
-pub fn run(request: &DiffRequest) -> Result<DiffOutcome, String> {
+pub fn run(request: &DiffRequest) -> Result<DiffOutcome, DiffError> {
     let r = request;
     let t = &r.tolerance;
     let valid = |x: f64| x.is_finite() && x >= 0.0;
     if !(valid(t.flip_mean) && valid(t.flip_level)) {
-        return Err("--flip-mean and --flip-level must be non-negative numbers".into());
+        return Err(DiffError::of(
+            &["flip_mean", "flip_level"],
+            "{0} and {1} must be non-negative numbers",
+        ));
     }
     let (a, b) = (&r.expected, &r.actual);
     for p in [a, b] {
         if !p.exists() {
-            return Err(format!("{}: no such file or directory", p.display()));
+            return Err(format!("{}: no such file or directory", p.display()).into());
         }
         for out in [&r.out, &r.junit, &r.summary].into_iter().flatten() {
             if rotviz_output::same_file(out, p) {
                 return Err(format!(
                     "{} is one of the inputs compared; refusing to overwrite it",
                     out.display()
-                ));
+                )
+                .into());
             }
         }
     }
@@ -81,13 +135,14 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, String> {
             "{} and {} must both be PNG files or both be directories",
             a.display(),
             b.display()
-        ));
+        )
+        .into());
     }
     if r.accept && r.in_ci && !r.force {
-        return Err(
-            "--accept is refused under CI=true: references are accepted by a person; add --force if this job is meant to"
-                .into(),
-        );
+        return Err(DiffError::of(
+            &["accept", "force"],
+            "{0} is refused under CI=true: references are accepted by a person; add {1} if this job is meant to",
+        ));
     }
     let config_path = r.config.clone().or_else(|| {
         let beside = if a.is_dir() {
@@ -104,10 +159,10 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, String> {
     let mut notes = Vec::new();
     if !a.is_dir() {
         if r.report.is_some() {
-            return Err(
-                "--report writes a page for two directories; for two files use --out diff.png"
-                    .into(),
-            );
+            return Err(DiffError::of(
+                &["report", "out"],
+                "{0} writes a page for two directories; for two files use {1} diff.png",
+            ));
         }
         let (result, comparison, e, act) =
             compare_files(a, b, t, &config, r.max_pixels).map_err(|e| e.to_string())?;
@@ -157,10 +212,10 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, String> {
         });
     }
     if r.out.is_some() {
-        return Err(
-            "--out writes one diff image and is for two files; for directories use --report DIR"
-                .into(),
-        );
+        return Err(DiffError::of(
+            &["out", "report"],
+            "{0} writes one diff image and is for two files; for directories use {1} DIR",
+        ));
     }
     if let Some(dir) = &r.report {
         std::fs::create_dir_all(dir)

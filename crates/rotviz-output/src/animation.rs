@@ -5,7 +5,7 @@
 use std::io::{self, Write};
 
 use super::{AnimationWriter, Format, Playback};
-use rotviz_raster::Image;
+use rotviz_core::image::Image;
 
 /// The animation writer for `format`, writing to `out`.
 pub fn animation_writer<'a>(

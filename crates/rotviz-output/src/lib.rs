@@ -16,9 +16,7 @@ pub mod sequence;
 mod shard;
 mod video;
 
-pub use format::{
-    Destination, FORMATS, FileManifest, Format, destination, format_list, sidecar_path,
-};
+pub use format::{FORMATS, FileManifest, Format, format_list, sidecar_path};
 pub use playback::{AnimationWriter, DEFAULT_QUALITY, Playback, find_ffmpeg};
 pub use shard::{MAX_SHARDS, Shard};
 

@@ -4,7 +4,7 @@
 use std::io;
 use std::path::PathBuf;
 
-use rotviz_raster::Image;
+use rotviz_core::image::Image;
 
 /// How an animation plays.
 #[derive(Debug, Clone, Copy, PartialEq)]

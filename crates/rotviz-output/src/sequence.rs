@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::{AtomicFile, write_atomically};
-use rotviz_raster::{DrawnImage, Image};
+use rotviz_core::image::{DrawnImage, Image};
 
 /// One frame as the manifest records it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -380,40 +380,66 @@ pub fn reusable_frames(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rotviz_raster::{Backend, Renderer};
+    use rotviz_core::image::{DrawnPixels, PixelRect};
 
-    /// Encoding from the drawn part gives the very bytes of encoding the whole image: frames
-    /// whose drawn part lies inside the image, touches its edges or is the whole of it, and a
-    /// translucent background.
-    #[test]
-    fn frames_encode_from_their_drawn_part_to_the_bytes_of_the_whole_image() {
-        let mut renderer = Renderer::new(Backend::from_env().unwrap(), Some(1)).unwrap();
-        let mut cases = 0;
-        for (name, sizes) in [
-            ("euler-sweep", [[1280, 720], [320, 180], [64, 64]]),
-            ("tennis-racket", [[640, 360], [1000, 300], [300, 1000]]),
-            ("spinor-turn", [[1280, 720], [321, 181], [200, 120]]),
-        ] {
-            let scene = rotviz_core::scene::preset(name).unwrap();
-            let motion = scene.build_motion().unwrap();
-            let figure = rotviz_core::figure::Figure::new(&scene, &motion);
-            for transparent in [false, true] {
-                for [w, h] in sizes {
-                    let mut frame = figure.frame(&motion, 1.3);
-                    if transparent {
-                        frame.background.0[3] = 0.4;
-                    }
-                    let pending = renderer.submit(&frame, w, h).unwrap();
-                    let drawn = renderer.collect_drawn(pending).unwrap();
-                    let whole = encode_png(&drawn.clone().into_image()).unwrap();
-                    assert!(
-                        encode_png_drawn(drawn).unwrap() == whole,
-                        "{name} {w}×{h}, transparent {transparent}"
-                    );
-                    cases += 1;
-                }
+    /// A `width`×`height` frame of `background` with a pattern inside `inked`, as a backend
+    /// would read back its part `drawn` (which holds `inked` with background round it).
+    fn frame(
+        size: [u32; 2],
+        drawn: PixelRect,
+        inked: PixelRect,
+        background: [u8; 4],
+    ) -> DrawnImage {
+        let mut rows = Vec::new();
+        for y in drawn.y..drawn.y + drawn.height {
+            for x in drawn.x..drawn.x + drawn.width {
+                let inside = (inked.x..inked.x + inked.width).contains(&x)
+                    && (inked.y..inked.y + inked.height).contains(&y);
+                let a = background[3].max(if inside { 200 } else { 0 });
+                rows.extend_from_slice(&if inside {
+                    [(x * 7 % 200) as u8, (y * 5 % 200) as u8, 90, a]
+                } else {
+                    background
+                });
             }
         }
-        assert_eq!(cases, 18);
+        DrawnImage::new(
+            size[0],
+            size[1],
+            drawn,
+            DrawnPixels::Copied(rows),
+            background[3] < 255,
+        )
+    }
+
+    /// Encoding from the drawn part gives the very bytes of encoding the whole image: parts
+    /// inside the image, touching its edges or the whole of it, on opaque and translucent
+    /// backgrounds.
+    #[test]
+    fn frames_encode_from_their_drawn_part_to_the_bytes_of_the_whole_image() {
+        let rect = |x, y, width, height| PixelRect {
+            x,
+            y,
+            width,
+            height,
+        };
+        let mut cases = 0;
+        for background in [[250, 250, 245, 255], [40, 40, 40, 102]] {
+            for (size, drawn, inked) in [
+                ([320, 180], rect(64, 32, 128, 96), rect(70, 40, 100, 60)),
+                ([320, 180], rect(0, 0, 128, 180), rect(0, 0, 100, 170)),
+                ([64, 64], rect(0, 0, 64, 64), rect(3, 3, 50, 50)),
+                ([321, 181], rect(193, 117, 128, 64), rect(200, 120, 121, 61)),
+            ] {
+                let image = frame(size, drawn, inked, background);
+                let whole = encode_png(&image.clone().into_image()).unwrap();
+                assert!(
+                    encode_png_drawn(image).unwrap() == whole,
+                    "{size:?} {drawn:?}, background {background:?}"
+                );
+                cases += 1;
+            }
+        }
+        assert_eq!(cases, 8);
     }
 }

@@ -16,7 +16,7 @@ pub const MAX_SHARDS: u64 = 100_000;
 impl Shard {
     /// `I/N` with 1 ≤ I ≤ N.
     pub fn parse(text: &str) -> Result<Shard, String> {
-        let bad = || format!("--shard {text:?}: expected I/N with 1 ≤ I ≤ N, e.g. 2/8, or auto");
+        let bad = || format!("{text:?}: expected I/N with 1 ≤ I ≤ N, e.g. 2/8, or auto");
         let (i, n) = text.trim().split_once('/').ok_or_else(bad)?;
         let index: u64 = i.trim().parse().map_err(|_| bad())?;
         let count: u64 = n.trim().parse().map_err(|_| bad())?;
@@ -28,7 +28,7 @@ impl Shard {
         (index >= 1 && index <= count && count <= MAX_SHARDS).then_some(Shard { index, count })
     }
 
-    /// `--shard`'s value: `I/N`, or `auto` for the scheduler's variables (read by `var`).
+    /// A shard's text: `I/N`, or `auto` for the scheduler's variables (read by `var`).
     pub fn from_flag(text: &str, var: &dyn Fn(&str) -> Option<String>) -> Result<Shard, String> {
         match text {
             "auto" => Shard::from_env(var),
@@ -108,7 +108,7 @@ impl Shard {
             found.push(("SLURM_ARRAY_TASK_ID".into(), shard));
         }
         let Some((first_name, first)) = found.first().cloned() else {
-            return Err("--shard auto found no scheduler variables: set ROTVIZ_SHARD=I/N, JOB_COMPLETION_INDEX with ROTVIZ_SHARD_COUNT (Kubernetes), or run in a Slurm array".into());
+            return Err("found no scheduler variables: set ROTVIZ_SHARD=I/N, JOB_COMPLETION_INDEX with ROTVIZ_SHARD_COUNT (Kubernetes), or run in a Slurm array".into());
         };
         for (name, shard) in &found[1..] {
             if *shard != first {
@@ -147,8 +147,8 @@ impl Shard {
             return Ok(());
         };
         Err(format!(
-            "--shard auto: the scheduler says this is shard {} of {}, but {} holds the parts of a {other}-way split; \
-             to redo one part give it explicitly (--shard I/{other}), or with Slurm requeue the failed task of the \
+            "the scheduler says this is shard {} of {}, but {} holds the parts of a {other}-way split; \
+             to redo one part give it explicitly (I/{other}), or with Slurm requeue the failed task of the \
              original array (scontrol requeue JOBID_I) instead of submitting a new one-task array",
             self.index,
             self.count,

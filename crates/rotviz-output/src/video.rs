@@ -5,7 +5,7 @@ use std::io::{self, Read, Write};
 use std::process::{Child, Command, Stdio};
 
 use super::{AnimationWriter, Format, Playback, find_ffmpeg};
-use rotviz_raster::Image;
+use rotviz_core::image::Image;
 
 /// RGBA over white (video has no alpha), as RGB, padded to even sides by repeating the last
 /// column and row (4:2:0 chroma needs even sides).

@@ -9,9 +9,18 @@ use rotviz_output::{FileManifest, HashingWriter, Playback};
 use rotviz_raster::{DrawnImage, Renderer};
 
 use crate::JobError;
+use crate::draw::Deadline;
 use crate::draw::draw_frames;
 use crate::draw::sized_figure;
-use crate::request::AnimationOptions;
+use crate::plan::AnimationOptions;
+
+/// One animation file to make: the plan's frames, in its format and size, by a deadline.
+pub(crate) struct Animation<'a> {
+    pub options: &'a AnimationOptions,
+    pub format: rotviz_output::Format,
+    pub size: [u32; 2],
+    pub deadline: Option<Deadline>,
+}
 
 /// Renders an animation into `out` (a file being written atomically, or standard output),
 /// streaming: each frame is encoded as it is read back. Returns what the sidecar records.
@@ -19,15 +28,21 @@ pub(crate) fn render_animation(
     scene: &Scene,
     motion: &Motion,
     renderer: &mut Renderer,
-    options: &AnimationOptions,
+    animation: Animation<'_>,
     out: &mut dyn Write,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<FileManifest, JobError> {
-    let figure = sized_figure(scene, motion, options.size)?;
+    let Animation {
+        options,
+        format,
+        size,
+        deadline,
+    } = animation;
+    let figure = sized_figure(scene, motion, size)?;
     let first = figure.frame(motion, 0.0);
     let playback = Playback {
-        width: options.size[0],
-        height: options.size[1],
+        width: size[0],
+        height: size[1],
         fps: options.times.fps,
         frame_count: options.times.count,
         hold: options.hold,
@@ -37,12 +52,12 @@ pub(crate) fn render_animation(
     };
     let mut counted = HashingWriter::new(out);
     let encode_error = |source: io::Error| JobError::Encode {
-        format: options.format.name(),
+        format: format.name(),
         source,
     };
     {
-        let mut writer = animation_writer(options.format, playback, Box::new(&mut counted))
-            .map_err(encode_error)?;
+        let mut writer =
+            animation_writer(format, playback, Box::new(&mut counted)).map_err(encode_error)?;
         let total = options.times.count;
         let mut done = 0;
         let mut each = |_k: u64, _t: f64, image: DrawnImage| -> Result<(), JobError> {
@@ -59,9 +74,9 @@ pub(crate) fn render_animation(
             renderer,
             &mut |k, _| sequence.frame(k),
             &options.times,
-            options.size,
+            size,
             0..total,
-            options.deadline,
+            deadline,
             &mut each,
         )?;
         rotviz_core::timings::time(rotviz_core::timings::Stage::Animation, || writer.finish())
@@ -71,7 +86,7 @@ pub(crate) fn render_animation(
     Ok(FileManifest {
         adapter: renderer.adapter_description(),
         backend: renderer.backend_name(),
-        size: options.size,
+        size: size,
         fps: options.times.fps,
         frame_count: options.times.count,
         hold: options.hold,
@@ -80,6 +95,6 @@ pub(crate) fn render_animation(
             .collect(),
         bytes,
         sha256,
-        ..FileManifest::of_scene(scene, options.format)
+        ..FileManifest::of_scene(scene, format)
     })
 }

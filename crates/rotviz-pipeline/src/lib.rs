@@ -12,8 +12,11 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! Everything goes one way: the [`RenderRequest`] is checked against the scene into a
-//! [`Plan`]; [`Pipeline::render`] builds each instant's `Frame` (rotviz-core), draws it with
+//! Everything goes one way: the [`RenderRequest`] (each front maps its flags, query or
+//! keywords onto it, reading text with [`RenderRequest::set`]) is checked against the scene,
+//! once and here, into a sealed [`Plan`] or a [`RequestError`] that names the [`Knob`], the
+//! value and the rule, which each front words with its own spelling of the knob;
+//! [`Pipeline::render`] builds each instant's `Frame` (rotviz-core), draws it with
 //! the backend its format needs (rotviz-raster for PNG and animations, rotviz-vector for SVG
 //! and PDF) and hands it to the sink (rotviz-output's writers). The command line, `rotviz
 //! serve`, `rotviz assemble` and the Python package all come through here.
@@ -23,8 +26,10 @@
 mod animation;
 mod draw;
 mod error;
+mod knob;
 mod picture;
-pub mod request;
+mod plan;
+mod request;
 mod sequence;
 pub mod shard;
 mod sink;
@@ -36,9 +41,10 @@ use rotviz_core::figure::Figure;
 
 pub use draw::Deadline;
 pub use error::JobError;
-pub use request::{AnimationOptions, SHEET_GUTTER, default_hold};
+pub use knob::{Knob, Refusal, RequestError};
+pub use plan::{AnimationOptions, Caps, Plan, Product, VectorOptions};
 pub use request::{
-    Plan, PlotRequest, Product, RenderRequest, RequestError, Spelling, VectorOptions,
+    PlotRequest, RenderRequest, SHEET_GUTTER, check_hold, default_hold, parse_format, plot_format,
 };
 pub use rotviz_core::scene::{Preset, Scene, SceneError, preset, presets};
 pub use rotviz_output::{FileManifest, Format, Shard};
@@ -124,13 +130,23 @@ impl Pipeline {
     }
 
     /// Checks `request` against the scene for output in `format` (`None`: a folder of PNG
-    /// frames) and says what to draw.
+    /// frames) and says what to draw: the one place every knob is checked.
     pub fn plan(
         &self,
         request: &RenderRequest,
         format: Option<Format>,
     ) -> Result<Plan, RequestError> {
-        request.plan(&self.scene, format)
+        request.plan(&self.scene, format, &Caps::default())
+    }
+
+    /// [`plan`](Self::plan) within a caller's `caps` (a service's largest image and run).
+    pub fn plan_within(
+        &self,
+        request: &RenderRequest,
+        format: Option<Format>,
+        caps: &Caps,
+    ) -> Result<Plan, RequestError> {
+        request.plan(&self.scene, format, caps)
     }
 
     /// Checks a plot's request against the scene for output in `format` (PNG, SVG, PDF).
@@ -167,7 +183,9 @@ impl Pipeline {
         let (az, el) = figure.view_angles();
         let advice = match report.suggestion {
             Some((saz, sel)) => {
-                format!("; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} (or --auto-view)")
+                format!(
+                    "; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} (or `figure.view = \"auto\"`)"
+                )
             }
             None => String::new(),
         };
@@ -175,11 +193,6 @@ impl Pipeline {
             "from azimuth {az:.0}°, elevation {el:.0}°, {}{advice}",
             report.problems.join(", and ")
         )))
-    }
-
-    /// Whether drawing `plan` needs a graphics adapter (everything but SVG and PDF does).
-    pub fn needs_adapter(plan: &Plan) -> bool {
-        !plan.format.is_some_and(Format::is_vector)
     }
 
     /// Renders `plan` into `sink`. Raster output is drawn by `adapter`, or by one opened for
@@ -207,9 +220,7 @@ impl Pipeline {
         let mut opened = None;
         let adapter = match adapter {
             Some(adapter) => Some(adapter),
-            None if Self::needs_adapter(plan) => {
-                Some(opened.insert(Adapter::from_env(plan.samples)?))
-            }
+            None if plan.needs_adapter() => Some(opened.insert(Adapter::from_env(plan.samples)?)),
             None => None,
         };
         let renderer = adapter.map(|a| &mut a.renderer);
@@ -224,32 +235,48 @@ impl Pipeline {
         )
     }
 
-    /// The instant `t` at `size` as RGBA8 pixels, exactly as a still PNG holds them.
-    pub fn image(&self, t: f64, size: [u32; 2], adapter: &mut Adapter) -> Result<Image, JobError> {
-        picture::render_image(&self.scene, self.motion()?, &mut adapter.renderer, t, size)
+    /// A still's pixels (RGBA8, the whole image at the plan's size), exactly as its PNG
+    /// holds them before any crop.
+    pub fn image(&self, plan: &Plan, adapter: &mut Adapter) -> Result<Image, JobError> {
+        let Product::Still(t) = plan.product else {
+            return Err(JobError::Sink("pixels in memory are of one still".into()));
+        };
+        picture::render_image(
+            &self.scene,
+            self.motion()?,
+            &mut adapter.renderer,
+            t,
+            plan.size,
+        )
     }
 
-    /// Frames `ks` of a run at `times` and `size`, as RGBA8 pixels handed to `each` in order,
+    /// Frames `ks` of a planned run of frames as RGBA8 pixels, handed to `each` in order,
     /// drawn as a PNG sequence or an animation draws them (labels keep their places from frame
     /// to frame, so frame k is the same whichever frames are drawn with it). Stops at
     /// `deadline`.
     pub fn frame_images(
         &self,
-        times: rotviz_core::scene::FrameTimes,
+        plan: &Plan,
         ks: std::ops::Range<u64>,
-        size: [u32; 2],
         adapter: &mut Adapter,
         deadline: Option<Deadline>,
         each: &mut dyn FnMut(u64, Image) -> Result<(), JobError>,
     ) -> Result<(), JobError> {
+        let Product::Frames { animation } = &plan.product else {
+            return Err(JobError::Sink(
+                "frames in memory are of a run of frames, not a still, a sheet or a plot".into(),
+            ));
+        };
         let motion = self.motion()?;
-        let figure = draw::sized_figure(&self.scene, motion, size)?;
+        let figure = draw::sized_figure(&self.scene, motion, plan.size)?;
+        let times = animation.times;
         let mut sequence = rotviz_core::figure::FrameSequence::new(&figure, motion, times);
+        let ks = ks.start.min(times.count)..ks.end.min(times.count);
         draw::draw_frames(
             &mut adapter.renderer,
             &mut |k, _| sequence.frame(k),
             &times,
-            size,
+            plan.size,
             ks,
             deadline,
             &mut |k, _, drawn| each(k, drawn.into_image()),

@@ -10,7 +10,8 @@ use rotviz_raster::{DrawnImage, Image, Renderer};
 
 use crate::JobError;
 use crate::draw::{Deadline, draw_frames, sized_figure};
-use crate::request::{Plan, Product, SHEET_GUTTER, VectorOptions};
+use crate::plan::{Plan, Product, VectorOptions};
+use crate::request::SHEET_GUTTER;
 
 /// The part `[x, y, w, h]` of a `size` image that holds what `frame` draws, `margin` pixels at
 /// 720 lines round it, in whole pixels within the image: the same for the raster and the vector

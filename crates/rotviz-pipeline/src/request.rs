@@ -1,118 +1,56 @@
 //! What a caller asks of a scene besides the scene itself — the command line's flags, the
-//! service's query, the Python keywords — checked once, the same way for all, into a [`Plan`]
-//! that the pipeline runs.
+//! service's query, the Python keywords, each mapped onto a [`RenderRequest`] — checked once,
+//! here, the same way for all, into a sealed [`Plan`].
 
 use std::path::Path;
 
 use rotviz_core::scene::{FrameTimes, MAX_IMAGE_SIDE, Scene, Series};
 use rotviz_output::{DEFAULT_QUALITY, Format};
 
-use crate::draw::Deadline;
-use rotviz_core::text::short_number;
+use crate::knob::{self, Knob, Refusal, RequestError, num, shown};
+use crate::plan::{AnimationOptions, Caps, Plan, Product, VectorOptions};
 
-/// The knobs of one render. `None` takes the scene's own setting or the default. The doc
-/// comments are the command line's help (`rotviz render --help`).
-#[derive(Debug, Clone, Default, PartialEq, clap::Args)]
+/// The knobs of one render. `None` takes the scene's own setting or the default. The fields
+/// are wide (a `u64` quality), so that a value out of range meets the plan's rule, worded
+/// alike for every front, rather than a conversion error of one of them.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct RenderRequest {
-    /// Render one frame at time T (seconds) instead of the sequence
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    /// One frame at this time (seconds) instead of the sequence.
     pub still: Option<f64>,
-    /// A contact sheet instead: COLSxROWS frames evenly spanning the motion in one PNG, each
-    /// tile --size (default 640 pixels wide) and captioned with its time (and φ θ ψ)
-    #[arg(long, value_name = "CxR", value_parser = parse_grid, conflicts_with = "still")]
+    /// A contact sheet of COLS×ROWS frames evenly spanning the motion.
     pub sheet: Option<[u32; 2]>,
-    /// Render N frames spanning the scene's duration, first and last frame included
-    #[arg(long, value_name = "N")]
+    /// N frames spanning the scene's duration, first and last included.
     pub frames: Option<u64>,
-    /// Frames per second (frame k at t = k / fps)
-    #[arg(long, value_name = "F")]
+    /// Frames per second (frame k at t = k / fps).
     pub fps: Option<f64>,
-    /// Image size, e.g. 1280x720
-    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    /// The image size (a sheet's tile size).
     pub size: Option<[u32; 2]>,
-    /// Multiply the image size, keeping the figure: line widths and text scale with it (a
-    /// device-pixel ratio; --size 1920x1080 --scale 2 is the 1080p figure at 4K)
-    #[arg(long, value_name = "S")]
+    /// A factor on the size that keeps the figure (a device-pixel ratio).
     pub scale: Option<f64>,
-    /// Seconds the last frame of an animation is held before it loops (default 1 for sweeps,
-    /// 0 otherwise)
-    #[arg(long, value_name = "S")]
+    /// Seconds the last frame of an animation is held before it loops.
     pub hold: Option<f64>,
-    /// Plays of an APNG or GIF before it stops (default 0: forever)
-    #[arg(long = "loop", value_name = "N")]
-    pub loops: Option<u16>,
-    /// Video quality for .mp4/.webm/.mov, 0 (smallest) to 100 (near lossless); default 65
-    #[arg(long, value_name = "Q", value_parser = clap::value_parser!(u8).range(0..=100))]
-    pub quality: Option<u8>,
-    /// For .svg and .pdf: glyph outlines instead of text (for tools that lack DejaVu Sans;
-    /// the text is then no longer searchable)
-    #[arg(long)]
+    /// Plays of an APNG or GIF before it stops (0: forever).
+    pub loops: Option<u64>,
+    /// Video quality, 0 (smallest) to 100 (near lossless).
+    pub quality: Option<u64>,
+    /// Glyph outlines instead of text in SVG and PDF.
     pub text_as_paths: bool,
-    /// With --still: cut the image to what it draws, with a margin of M pixels at 720 lines
-    /// (default 12): PNG, SVG and PDF alike (the scene's `[output] crop = "content"`)
-    #[arg(long, value_name = "M", num_args = 0..=1, default_missing_value = "12")]
-    pub crop: Option<f32>,
-    /// With --still: the printed width, e.g. 8cm (mm, cm, in, pt): the SVG's and PDF's page,
-    /// the PNG's resolution; `label_size_pt` in the scene is then points on that page (at
-    /// 96 dpi without it)
-    #[arg(long, value_name = "LENGTH", value_parser = rotviz_core::text::parse_length_pt)]
+    /// A still cut to what it draws, with this margin (pixels at 720 lines).
+    pub crop: Option<f64>,
+    /// A still's printed width, in points.
     pub width: Option<f64>,
-    /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
-    /// adapter, where lines and text are anti-aliased without it)
-    #[arg(long, value_name = "N")]
-    pub msaa: Option<u32>,
-    /// How messages name the knobs.
-    #[arg(skip)]
-    pub spelling: Spelling,
+    /// Samples per pixel, 1 or 4.
+    pub msaa: Option<u64>,
 }
 
 /// The largest label `label_size_pt` may ask for (pixels at 720 lines), as `label_size` has.
 const MAX_LABEL_PIXELS: f64 = 200.0;
 
-/// What one render makes.
-#[derive(Debug, Clone)]
-pub enum Product {
-    /// One frame at time t.
-    Still(f64),
-    /// A contact sheet of COLS×ROWS tiles.
-    Sheet([u32; 2]),
-    /// Every frame: a PNG sequence (into a folder) or an animation file.
-    Frames {
-        /// Which frames, and how the animation plays.
-        animation: AnimationOptions,
-    },
-    /// The time series of the run as a figure of their own (`rotviz plot`).
-    Plot {
-        /// The series, one panel each, top to bottom.
-        series: Vec<Series>,
-    },
-}
+/// The largest contact sheet, in tiles a side.
+const MAX_GRID: u32 = 32;
 
-/// How vector output (SVG, PDF) is written.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct VectorOptions {
-    /// Glyph outlines instead of text, for tools that lack the font.
-    pub text_as_paths: bool,
-}
-
-/// What an animation is made of.
-#[derive(Debug, Clone)]
-pub struct AnimationOptions {
-    /// Which frames: t_k for k = 0 … count − 1.
-    pub times: FrameTimes,
-    /// The image size.
-    pub size: [u32; 2],
-    /// The file's format (`Png` for a folder of frames).
-    pub format: Format,
-    /// Seconds the last frame is held before the loop restarts.
-    pub hold: f64,
-    /// Plays before stopping; `None` loops forever.
-    pub loops: Option<u16>,
-    /// Video quality 0–100 (MP4, WebM, MOV).
-    pub quality: u8,
-    /// Stop between frames once this passes.
-    pub deadline: Option<Deadline>,
-}
+/// Pixels between the tiles of a contact sheet.
+pub const SHEET_GUTTER: u32 = 4;
 
 /// The hold a motion's animations get by default: a second on the final frame of a sweep (it
 /// ends somewhere worth seeing); none for motions that go on.
@@ -124,177 +62,152 @@ pub fn default_hold(scene: &Scene) -> f64 {
     }
 }
 
-/// Pixels between the tiles of a contact sheet.
-pub const SHEET_GUTTER: u32 = 4;
-
-/// How a request's knobs are named in its messages: `--hold` on the command line, `hold` in
-/// a service's query.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub enum Spelling {
-    /// `--hold`.
-    #[default]
-    Flags,
-    /// `hold`.
-    Query,
+/// Reads a format's name (`png`, `mp4`, …), for every front.
+pub fn parse_format(text: &str) -> Result<Format, RequestError> {
+    text.parse::<Format>().map_err(|_| {
+        RequestError::invalid(
+            Knob::Format,
+            Some(shown(text)),
+            format!(
+                "{{0}}: unknown format {:?}; formats: png, svg, pdf (one frame or a sheet), apng, gif, mp4, webm, mov",
+                shown(text)
+            ),
+        )
+    })
 }
 
-/// Why a request cannot be run: a value that makes no sense, or work over a limit.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RequestError {
-    /// A value that makes no sense, or one that changes nothing here.
-    #[error("{0}")]
-    Invalid(String),
-    /// Well formed, but more work than the scene's limits allow.
-    #[error("{0}")]
-    OverBudget(String),
-}
-
-/// A checked request: what to draw, at which size, with which samples.
-#[derive(Debug, Clone)]
-pub struct Plan {
-    /// What to draw.
-    pub product: Product,
-    /// The file's format; `None` for a folder of PNG frames.
-    pub format: Option<Format>,
-    /// The image size (a sheet's tile size for sheets).
-    pub size: [u32; 2],
-    /// Frames drawn: 1 for a still, the tiles of a sheet, the sequence's otherwise.
-    pub frames: u64,
-    /// Samples per pixel asked for (the request's, else the scene's), `None` to let the
-    /// renderer choose.
-    pub samples: Option<u32>,
-    /// How SVG and PDF are written.
-    pub vector: VectorOptions,
-    /// A still cut to what it draws, with this margin (pixels at 720 lines); `None`: whole.
-    pub crop: Option<f32>,
-    /// A still's printed width in points; `None`: 96 dpi.
-    pub print_width_pt: Option<f64>,
+/// An error of `knob` breaking `rule` when `broken`.
+fn refuse(broken: bool, knob: Knob, value: String, rule: String) -> Result<(), RequestError> {
+    if broken {
+        Err(RequestError::invalid(knob, Some(value), rule))
+    } else {
+        Ok(())
+    }
 }
 
 impl RenderRequest {
-    /// Checks the request against `scene` for output in `format` (`None`: a folder of PNG
-    /// frames) and says what to draw.
-    pub fn plan(&self, scene: &Scene, format: Option<Format>) -> Result<Plan, RequestError> {
-        let invalid = RequestError::Invalid;
-        let knob = |name: &str| self.knob(name);
-        self.check_applies(format).map_err(invalid)?;
-        let base = match (self.size, self.sheet) {
-            (Some(size), _) => size,
-            // A sheet's tiles default to 640 pixels wide, in the scene's aspect.
-            (None, Some(_)) => {
-                let [w, h] = scene.output.size;
-                [640, ((640.0 * h as f64 / w as f64).round() as u32).max(1)]
+    /// Sets `knob` from text as a front received it (`"1280x720"`, `"4"`, `"8cm"`): the one
+    /// reading of each knob's text. Only the text is read here; the rules (ranges, what goes
+    /// with what) are the plan's.
+    pub fn set(&mut self, knob: Knob, text: &str) -> Result<(), RequestError> {
+        let size_rule = "WxH with sides 1 to 16384, e.g. 1280x720";
+        match knob {
+            Knob::Still => self.still = Some(knob::number(knob, text, "a time in seconds")?),
+            Knob::Sheet => {
+                self.sheet = Some(knob::pair(
+                    knob,
+                    text,
+                    "COLSxROWS with 1 to 32 of each, e.g. 4x3",
+                )?)
             }
-            (None, None) => scene.output.size,
-        };
-        let size = scaled_size(base, self.scale, &knob("scale")).map_err(invalid)?;
+            Knob::Frames => self.frames = Some(knob::whole(knob, text)?),
+            Knob::Fps => {
+                self.fps = Some(knob::number(knob, text, "a number of frames per second")?)
+            }
+            Knob::Size => self.size = Some(knob::pair(knob, text, size_rule)?),
+            Knob::Scale => self.scale = Some(knob::number(knob, text, "a number")?),
+            Knob::Hold => self.hold = Some(knob::number(knob, text, "a number of seconds")?),
+            Knob::Loop => self.loops = Some(knob::whole(knob, text)?),
+            Knob::Quality => self.quality = Some(knob::whole(knob, text)?),
+            Knob::Msaa => self.msaa = Some(knob::whole(knob, text)?),
+            Knob::TextAsPaths => self.text_as_paths = knob::switch(knob, text)?,
+            // A bare crop is the default margin.
+            Knob::Crop if text.trim().is_empty() => {
+                self.crop = Some(rotviz_core::scene::DEFAULT_CROP_MARGIN as f64)
+            }
+            Knob::Crop => {
+                self.crop = Some(knob::number(knob, text, "a margin in pixels at 720 lines")?)
+            }
+            Knob::Width => {
+                let points = rotviz_core::text::parse_length(text).map_err(|m| {
+                    RequestError::invalid(knob, Some(shown(text)), format!("{{0}}: {m}"))
+                })?;
+                self.width = Some(points);
+            }
+            other => {
+                return Err(RequestError::invalid(
+                    other,
+                    Some(shown(text)),
+                    "{0} is not a knob of a render request",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The instants a run of the request's `frames` or `fps` shows: the scene's own frame
+    /// times without either.
+    pub fn frame_times(&self, scene: &Scene) -> Result<FrameTimes, RequestError> {
         match (self.frames, self.fps) {
-            (Some(_), Some(_)) => {
-                return Err(invalid(format!(
-                    "give {} or {}, not both",
-                    knob("frames"),
-                    knob("fps")
-                )));
-            }
-            (Some(0), _) => return Err(invalid(format!("{} must be at least 1", knob("frames")))),
-            (_, Some(f)) if !(f.is_finite() && f > 0.0) => {
-                return Err(invalid(format!(
-                    "{} must be a positive number, got {}",
-                    knob("fps"),
-                    short_number(f)
-                )));
-            }
-            _ => {}
+            (Some(_), Some(_)) => Err(RequestError::of(
+                Refusal::Invalid,
+                vec![Knob::Frames, Knob::Fps],
+                None,
+                "give {0} or {1}, not both",
+            )),
+            (Some(0), _) => Err(RequestError::invalid(
+                Knob::Frames,
+                Some("0".into()),
+                "{0} must be at least 1",
+            )),
+            (Some(n), None) => Ok(FrameTimes::spanning(scene.duration, n, scene.output.fps)),
+            (None, Some(f)) if !(f.is_finite() && f > 0.0) => Err(RequestError::invalid(
+                Knob::Fps,
+                Some(num(f)),
+                format!("{{0}} must be a positive number, got {}", num(f)),
+            )),
+            (None, Some(f)) => Ok(FrameTimes::at_fps(scene.duration, f)),
+            (None, None) => Ok(scene.frame_times()),
         }
-        let times = FrameTimes::for_run(scene, self.frames, self.fps).map_err(invalid)?;
-        let frames = match (self.still, self.sheet) {
-            (Some(_), Some(_)) => {
-                return Err(invalid(format!(
-                    "give {} or {}, not both",
-                    knob("still"),
-                    knob("sheet")
-                )));
-            }
-            (Some(_), None) => 1,
-            (None, Some([c, r])) => {
-                let side = |n: u32, tile: u32| n * tile + (n - 1) * SHEET_GUTTER;
-                let (w, h) = (side(c, size[0]), side(r, size[1]));
-                if w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
-                    return Err(RequestError::OverBudget(format!(
-                        "a {c}x{r} sheet of {}×{} tiles is {w}×{h}, over {MAX_IMAGE_SIDE} pixels a side; use a smaller size",
-                        size[0], size[1]
-                    )));
-                }
-                c as u64 * r as u64
-            }
-            (None, None) => times.count,
+    }
+
+    /// Checks the request against `scene` for output in `format` (`None`: a folder of PNG
+    /// frames) within `caps`, and says what to draw.
+    pub(crate) fn plan(
+        &self,
+        scene: &Scene,
+        format: Option<Format>,
+        caps: &Caps,
+    ) -> Result<Plan, RequestError> {
+        self.check_applies(format)?;
+        self.check_product(format)?;
+        if let Some(f) = format {
+            f.availability().map_err(|m| {
+                RequestError::of(
+                    Refusal::Unavailable,
+                    vec![Knob::Format],
+                    Some(f.name().into()),
+                    m,
+                )
+            })?;
+        }
+        self.check_values(scene)?;
+        let size = self.image_size(scene)?;
+        let times = self.frame_times(scene)?;
+        let frames = match self.sheet {
+            Some(grid) => sheet_tiles(grid, size)?,
+            None if self.still.is_some() => 1,
+            None => times.count,
         };
-        scene.check_run(frames, size).map_err(|over| {
-            RequestError::OverBudget(format!(
-                "{}: {}",
-                scene.locate_limit(over.key),
-                over.message
-            ))
-        })?;
-        if let Some(t) = self.still
-            && !(t.is_finite() && (0.0..=scene.duration).contains(&t))
-        {
-            return Err(invalid(format!(
-                "{} {}: the time must be within the scene's duration, 0 to {} s",
-                knob("still"),
-                short_number(t),
-                scene.duration
-            )));
-        }
-        if let Some(h) = self.hold {
-            check_hold(h, &knob("hold")).map_err(invalid)?;
-        }
-        if let Some(m) = self.msaa
-            && !matches!(m, 1 | 4)
-        {
-            return Err(invalid(format!("{} must be 1 or 4, got {m}", knob("msaa"))));
-        }
-        if let Some(m) = self.crop
-            && !(m.is_finite() && (0.0..=1000.0).contains(&m))
-        {
-            return Err(invalid(format!(
-                "{} is a margin in pixels at 720 lines, 0 to 1000, got {m}",
-                knob("crop")
-            )));
-        }
+        self.check_budget(scene, frames, size, caps)?;
         let product = match (self.still, self.sheet) {
             (Some(t), _) => Product::Still(t),
             (None, Some(grid)) => Product::Sheet(grid),
             (None, None) => Product::Frames {
                 animation: AnimationOptions {
                     times,
-                    size,
-                    format: format.unwrap_or(Format::Png),
                     hold: self.hold.unwrap_or_else(|| default_hold(scene)),
-                    loops: self.loops.filter(|&n| n > 0),
-                    quality: self.quality.unwrap_or(DEFAULT_QUALITY),
-                    deadline: None,
+                    loops: self.loops.filter(|&n| n > 0).map(|n| n as u16),
+                    quality: self.quality.map_or(DEFAULT_QUALITY, |q| q as u8),
                 },
             },
         };
-        // Labels in points on a page of the width asked: the whole image's width gives the
-        // largest size (a crop is narrower, so its labels are smaller in pixels).
-        if let (Product::Still(_), Some(points)) = (&product, scene.figure.label_size_pt) {
-            let points_per_pixel = self.width.map_or(0.75, |w| w / size[0] as f64);
-            let reference = rotviz_core::figure::REFERENCE_HEIGHT as f64;
-            let pixels = points / (points_per_pixel * size[1] as f64 / reference);
-            if pixels > MAX_LABEL_PIXELS {
-                return Err(invalid(format!(
-                    "`figure.label_size_pt` = {} on a page {:.1} pt wide makes labels of {:.0} pixels at 720 lines, over {MAX_LABEL_PIXELS}; print it wider or the labels smaller",
-                    short_number(points),
-                    self.width.unwrap_or(0.75 * size[0] as f64),
-                    pixels
-                )));
-            }
+        if matches!(product, Product::Still(_)) {
+            self.check_label_points(scene, size)?;
         }
         // The scene's own crop is for its stills; a sequence keeps the whole image.
         let crop = match product {
-            Product::Still(_) => self.crop.or(scene.output.crop),
+            Product::Still(_) => self.crop.map(|m| m as f32).or(scene.output.crop),
             _ => None,
         };
         Ok(Plan {
@@ -302,7 +215,7 @@ impl RenderRequest {
             format,
             size,
             frames,
-            samples: self.msaa.or(scene.figure.msaa_request()),
+            samples: self.msaa.map(|m| m as u32).or(scene.figure.msaa_request()),
             vector: VectorOptions {
                 text_as_paths: self.text_as_paths,
             },
@@ -311,104 +224,378 @@ impl RenderRequest {
         })
     }
 
-    /// Options that would change nothing for this output are mistakes worth saying.
-    fn check_applies(&self, format: Option<Format>) -> Result<(), String> {
+    /// Knobs that would change nothing for this output are mistakes worth saying.
+    fn check_applies(&self, format: Option<Format>) -> Result<(), RequestError> {
         let animation = format.is_some_and(Format::is_animation);
         let video = matches!(format, Some(Format::Mp4 | Format::Webm | Format::Mov));
         let one_image = self.still.is_some() || self.sheet.is_some();
-        let misplaced = [
+        let still = "a still ({1} T)";
+        let misplaced: [(bool, &[Knob], &str); 7] = [
             (
                 self.hold.is_some() && !animation,
-                "hold",
+                &[Knob::Hold],
                 "animation files (.apng .gif .mp4 .webm .mov)",
             ),
             (
                 self.loops.is_some() && !matches!(format, Some(Format::Apng | Format::Gif)),
-                "loop",
+                &[Knob::Loop],
                 ".apng and .gif (video players loop on their own)",
             ),
             (
                 self.quality.is_some() && !video,
-                "quality",
+                &[Knob::Quality],
                 ".mp4, .webm and .mov",
             ),
             (
                 self.text_as_paths && !format.is_some_and(Format::is_vector),
-                "text-as-paths",
+                &[Knob::TextAsPaths],
                 ".svg and .pdf",
             ),
             (
                 self.crop.is_some() && self.still.is_none(),
-                "crop",
-                "a still (--still T)",
+                &[Knob::Crop, Knob::Still],
+                still,
             ),
             (
                 self.width.is_some() && self.still.is_none(),
-                "width",
-                "a still (--still T)",
+                &[Knob::Width, Knob::Still],
+                still,
             ),
             (
                 one_image && (self.frames.is_some() || self.fps.is_some()),
-                "frames and fps",
+                &[Knob::Frames, Knob::Fps],
                 "sequences and animations, not a still or a sheet",
             ),
         ];
-        for (wrong, name, applies) in misplaced {
+        for (wrong, knobs, applies) in misplaced {
             if wrong {
-                let name = match name.split_once(" and ") {
-                    Some((a, b)) => format!("{} and {}", self.knob(a), self.knob(b)),
-                    None => self.knob(name),
+                let name = if knobs == [Knob::Frames, Knob::Fps] {
+                    "{0} and {1}"
+                } else {
+                    "{0}"
                 };
-                return Err(format!(
-                    "{name} is for {applies}; here it would change nothing"
+                return Err(RequestError::of(
+                    Refusal::Invalid,
+                    knobs.to_vec(),
+                    None,
+                    format!("{name} is for {applies}; here it would change nothing"),
                 ));
             }
         }
         Ok(())
     }
 
-    /// A knob's name as this request's caller spells it.
-    fn knob(&self, name: &str) -> String {
-        match self.spelling {
-            Spelling::Flags => format!("--{name}"),
-            Spelling::Query => name.to_string(),
+    /// One image or many, and a format that holds them.
+    fn check_product(&self, format: Option<Format>) -> Result<(), RequestError> {
+        let both = RequestError::of(
+            Refusal::Invalid,
+            vec![Knob::Still, Knob::Sheet],
+            None,
+            "give {0} or {1}, not both",
+        );
+        let one_image = match (self.still, self.sheet) {
+            (Some(_), Some(_)) => return Err(both),
+            (still, sheet) => still.is_some() || sheet.is_some(),
+        };
+        let Some(f) = format else {
+            return Ok(());
+        };
+        let name = f.name();
+        let rule = if one_image && f.is_animation() {
+            format!(
+                "{{0}} and {{1}} make one image, and {name} is an animation: write it as png, svg or pdf"
+            )
+        } else if !one_image && f.is_vector() {
+            format!("a {name} file holds one figure: add {{0}} T (or {{1}} CxR)")
+        } else if !one_image && !f.is_animation() {
+            "a png file holds one frame: add {0} T (or {1} CxR), use apng for an animated PNG, or write a folder for the PNG sequence".into()
+        } else {
+            return Ok(());
+        };
+        Err(RequestError::of(
+            Refusal::Invalid,
+            vec![Knob::Still, Knob::Sheet, Knob::Format],
+            Some(name.into()),
+            rule,
+        ))
+    }
+
+    /// Each value within its range.
+    fn check_values(&self, scene: &Scene) -> Result<(), RequestError> {
+        if let Some([w, h]) = self.size {
+            let sides = 1..=MAX_IMAGE_SIDE;
+            refuse(
+                !(sides.contains(&w) && sides.contains(&h)),
+                Knob::Size,
+                format!("{w}x{h}"),
+                format!("{{0}} must be WxH with sides 1 to 16384, e.g. 1280x720, got {w}x{h}"),
+            )?;
         }
+        if let Some([c, r]) = self.sheet {
+            let sides = 1..=MAX_GRID;
+            refuse(
+                !(sides.contains(&c) && sides.contains(&r)),
+                Knob::Sheet,
+                format!("{c}x{r}"),
+                format!("{{0}} must be COLSxROWS with 1 to 32 of each, e.g. 4x3, got {c}x{r}"),
+            )?;
+        }
+        if let Some(s) = self.scale {
+            refuse(
+                !(s.is_finite() && s > 0.0 && s <= 8.0),
+                Knob::Scale,
+                num(s),
+                format!("{{0}} must be above 0 and at most 8, got {}", num(s)),
+            )?;
+        }
+        if let Some(t) = self.still {
+            refuse(
+                !(t.is_finite() && (0.0..=scene.duration).contains(&t)),
+                Knob::Still,
+                num(t),
+                format!(
+                    "{{0}} {}: the time must be within the scene's duration, 0 to {} s",
+                    num(t),
+                    scene.duration
+                ),
+            )?;
+        }
+        if let Some(h) = self.hold {
+            check_hold(h)?;
+        }
+        if let Some(n) = self.loops {
+            check_loops(n)?;
+        }
+        if let Some(q) = self.quality {
+            check_quality(q)?;
+        }
+        if let Some(m) = self.msaa {
+            refuse(
+                !matches!(m, 1 | 4),
+                Knob::Msaa,
+                m.to_string(),
+                format!("{{0}} must be 1 or 4, got {m}"),
+            )?;
+        }
+        if let Some(m) = self.crop {
+            refuse(
+                !(m.is_finite() && (0.0..=1000.0).contains(&m)),
+                Knob::Crop,
+                num(m),
+                format!(
+                    "{{0}} is a margin in pixels at 720 lines, 0 to 1000, got {}",
+                    num(m)
+                ),
+            )?;
+        }
+        if let Some(w) = self.width {
+            // Up to a metre: a poster, not a typo's 1e30.
+            refuse(
+                !(w.is_finite() && w > 0.0 && w <= 2835.0),
+                Knob::Width,
+                num(w),
+                format!(
+                    "{{0}} must be a length above 0 and at most 1 m, got {} pt",
+                    num(w)
+                ),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The image (or tile) size: the request's, else a sheet's 640-pixel-wide tiles in the
+    /// scene's aspect, else the scene's; times the scale.
+    fn image_size(&self, scene: &Scene) -> Result<[u32; 2], RequestError> {
+        let base = match (self.size, self.sheet) {
+            (Some(size), _) => size,
+            (None, Some(_)) => {
+                let [w, h] = scene.output.size;
+                [640, ((640.0 * h as f64 / w as f64).round() as u32).max(1)]
+            }
+            (None, None) => scene.output.size,
+        };
+        let Some(s) = self.scale else {
+            return Ok(base);
+        };
+        let side = |v: u32| (v as f64 * s).round().max(1.0);
+        let (w, h) = (side(base[0]), side(base[1]));
+        if w > MAX_IMAGE_SIDE as f64 || h > MAX_IMAGE_SIDE as f64 {
+            return Err(RequestError::of(
+                Refusal::Invalid,
+                vec![Knob::Scale, Knob::Size],
+                Some(num(s)),
+                format!(
+                    "{{0}} {} makes {w}×{h}, over {MAX_IMAGE_SIDE} pixels a side; use a smaller {{1}} or {{0}}",
+                    num(s)
+                ),
+            ));
+        }
+        Ok([w as u32, h as u32])
+    }
+
+    /// The frames and pixels of the run against the scene's limits and the caller's caps,
+    /// naming first the knob that asked for them.
+    fn check_budget(
+        &self,
+        scene: &Scene,
+        frames: u64,
+        size: [u32; 2],
+        caps: &Caps,
+    ) -> Result<(), RequestError> {
+        let asked = |candidates: &[(bool, Knob, String)]| -> (Vec<Knob>, Option<String>, String) {
+            match candidates.iter().find(|(given, _, _)| *given) {
+                Some((_, knob, value)) => {
+                    (vec![*knob], Some(value.clone()), format!("{{0}} {value}: "))
+                }
+                None => (Vec::new(), None, String::new()),
+            }
+        };
+        let size_text = format!("{}x{}", size[0], size[1]);
+        let by_frames = [
+            (self.frames.is_some(), Knob::Frames, frames.to_string()),
+            (
+                self.fps.is_some(),
+                Knob::Fps,
+                self.fps.map_or(String::new(), num),
+            ),
+            (self.sheet.is_some(), Knob::Sheet, format!("{}", frames)),
+        ];
+        let by_pixels = [
+            (self.size.is_some(), Knob::Size, size_text.clone()),
+            (
+                self.scale.is_some(),
+                Knob::Scale,
+                self.scale.map_or(String::new(), num),
+            ),
+            by_frames[0].clone(),
+            by_frames[1].clone(),
+        ];
+        if let Err(over) = scene.check_run(frames, size) {
+            let asker = if over.key == "max_frames" {
+                &by_frames[..]
+            } else {
+                &by_pixels[..]
+            };
+            let (knobs, value, lead) = asked(asker);
+            return Err(RequestError::of(
+                Refusal::OverBudget,
+                knobs,
+                value,
+                format!("{lead}{}: {}", scene.locate_limit(over.key), over.message),
+            ));
+        }
+        let pixels =
+            size[0] as u64 * size[1] as u64 * self.sheet.map_or(1, |[c, r]| c as u64 * r as u64);
+        if let Some(max) = caps.max_pixels
+            && pixels > max
+        {
+            return Err(RequestError::of(
+                Refusal::OverCap,
+                vec![Knob::Size],
+                Some(size_text),
+                format!(
+                    "{pixels} pixels an image is over {}'s limit of {max}",
+                    caps.owner
+                ),
+            ));
+        }
+        if let Some(max) = caps.max_frames
+            && frames > max
+        {
+            return Err(RequestError::of(
+                Refusal::OverCap,
+                vec![Knob::Frames],
+                Some(frames.to_string()),
+                format!("{frames} frames is over {}'s limit of {max}", caps.owner),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Labels in points on a page of the width asked: the whole image's width gives the
+    /// largest size (a crop is narrower, so its labels are smaller in pixels).
+    fn check_label_points(&self, scene: &Scene, size: [u32; 2]) -> Result<(), RequestError> {
+        let Some(points) = scene.figure.label_size_pt else {
+            return Ok(());
+        };
+        let points_per_pixel = self.width.map_or(0.75, |w| w / size[0] as f64);
+        let reference = rotviz_core::figure::REFERENCE_HEIGHT as f64;
+        let pixels = points / (points_per_pixel * size[1] as f64 / reference);
+        if pixels > MAX_LABEL_PIXELS {
+            return Err(RequestError::invalid(
+                Knob::Width,
+                self.width.map(num),
+                format!(
+                    "`figure.label_size_pt` = {} on a page {:.1} pt wide makes labels of {:.0} pixels at 720 lines, over {MAX_LABEL_PIXELS}; print it wider ({{0}}) or the labels smaller",
+                    num(points),
+                    self.width.unwrap_or(0.75 * size[0] as f64),
+                    pixels
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 
-/// `size` times `scale`, each side at least 1 and at most the largest side allowed.
-fn scaled_size(size: [u32; 2], scale: Option<f64>, knob: &str) -> Result<[u32; 2], String> {
-    let Some(s) = scale else {
-        return Ok(size);
-    };
-    if !(s.is_finite() && s > 0.0 && s <= 8.0) {
-        return Err(format!(
-            "{knob} must be above 0 and at most 8, got {}",
-            short_number(s)
+/// The tiles of a `grid` sheet of `tile`-sized frames, if the sheet fits the largest image.
+fn sheet_tiles([c, r]: [u32; 2], tile: [u32; 2]) -> Result<u64, RequestError> {
+    let side = |n: u32, tile: u32| n as u64 * tile as u64 + (n as u64 - 1) * SHEET_GUTTER as u64;
+    let (w, h) = (side(c, tile[0]), side(r, tile[1]));
+    if w > MAX_IMAGE_SIDE as u64 || h > MAX_IMAGE_SIDE as u64 {
+        return Err(RequestError::of(
+            Refusal::OverBudget,
+            vec![Knob::Sheet, Knob::Size],
+            Some(format!("{c}x{r}")),
+            format!(
+                "a {c}x{r} {{0}} of {}×{} tiles is {w}×{h}, over {MAX_IMAGE_SIDE} pixels a side; use a smaller {{1}}",
+                tile[0], tile[1]
+            ),
         ));
     }
-    let side = |v: u32| (v as f64 * s).round().max(1.0);
-    let (w, h) = (side(size[0]), side(size[1]));
-    if w > MAX_IMAGE_SIDE as f64 || h > MAX_IMAGE_SIDE as f64 {
-        return Err(format!(
-            "{knob} {s} makes {w}×{h}, over {MAX_IMAGE_SIDE} pixels a side; use a smaller size or {knob}"
-        ));
-    }
-    Ok([w as u32, h as u32])
+    Ok(c as u64 * r as u64)
 }
 
-/// The knobs of a plot (`rotviz plot`): a figure of the run's time series alone. The doc
-/// comments are the command line's help.
-#[derive(Debug, Clone, Default, PartialEq, clap::Args)]
+/// The last frame's hold of an animation: 0 to an hour.
+pub fn check_hold(seconds: f64) -> Result<(), RequestError> {
+    refuse(
+        !(seconds.is_finite() && (0.0..=3600.0).contains(&seconds)),
+        Knob::Hold,
+        num(seconds),
+        format!(
+            "{{0}} must be between 0 and 3600 seconds, got {}",
+            num(seconds)
+        ),
+    )
+}
+
+/// Plays of an APNG or GIF: what the files can say.
+pub fn check_loops(n: u64) -> Result<(), RequestError> {
+    refuse(
+        n > u16::MAX as u64,
+        Knob::Loop,
+        n.to_string(),
+        format!("{{0}} must be 0 to 65535, got {n}"),
+    )
+}
+
+/// A video's quality: 0 to 100.
+pub fn check_quality(q: u64) -> Result<(), RequestError> {
+    refuse(
+        q > 100,
+        Knob::Quality,
+        q.to_string(),
+        format!("{{0}} must be 0 to 100, got {q}"),
+    )
+}
+
+/// The knobs of a plot (`rotviz plot`): a figure of the run's time series alone.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct PlotRequest {
-    /// Comma-separated: omega, energy, euler, euler_parameters, cayley_klein
-    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    /// The series by name (omega, energy, euler, euler_parameters, cayley_klein).
     pub series: Option<Vec<String>>,
-    /// Image size (default 1280 wide, 250 high per series)
-    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    /// The image size (default 1280 wide, 250 high per series).
     pub size: Option<[u32; 2]>,
-    /// Text as glyph outlines in SVG or PDF, for tools without DejaVu Sans
-    #[arg(long)]
+    /// Glyph outlines instead of text in SVG and PDF.
     pub text_as_paths: bool,
 }
 
@@ -416,24 +603,59 @@ impl PlotRequest {
     /// The plot of `scene` in `format` (PNG, SVG or PDF): the series asked for, else the
     /// scene's `[figure.panels]` series, else ω and the energy; 1280 pixels wide and 250 high
     /// per series unless a size is given.
-    pub fn plan(&self, scene: &Scene, format: Format) -> Result<Plan, RequestError> {
+    pub(crate) fn plan(&self, scene: &Scene, format: Format) -> Result<Plan, RequestError> {
         if !matches!(format, Format::Png | Format::Svg | Format::Pdf) {
-            return Err(RequestError::Invalid(format!(
-                "a plot is one figure: png, svg or pdf, not {format:?}"
-            )));
+            return Err(RequestError::invalid(
+                Knob::Format,
+                Some(format.name().into()),
+                format!(
+                    "a plot is one figure: png, svg or pdf, not {}",
+                    format.name()
+                ),
+            ));
+        }
+        format.availability().map_err(|m| {
+            RequestError::of(
+                Refusal::Unavailable,
+                vec![Knob::Format],
+                Some(format.name().into()),
+                m,
+            )
+        })?;
+        if self.text_as_paths && !format.is_vector() {
+            return Err(RequestError::invalid(
+                Knob::TextAsPaths,
+                None,
+                "{0} is for .svg and .pdf; here it would change nothing",
+            ));
         }
         let series = match &self.series {
-            Some(names) => Series::parse_list(names)
-                .map_err(|e| RequestError::Invalid(format!("--series: {e}")))?,
+            Some(names) => Series::parse_list(names).map_err(|e| {
+                RequestError::invalid(
+                    Knob::Series,
+                    Some(shown(&names.join(","))),
+                    format!("{{0}}: {e}"),
+                )
+            })?,
             None => scene
                 .figure
                 .panels
                 .as_ref()
                 .map_or(vec![Series::Omega, Series::Energy], |p| p.series.clone()),
         };
-        let size = self
-            .size
-            .unwrap_or([1280, (250 * series.len() as u32).clamp(300, 1400)]);
+        let size = match self.size {
+            Some([w, h]) => {
+                let sides = 1..=MAX_IMAGE_SIDE;
+                refuse(
+                    !(sides.contains(&w) && sides.contains(&h)),
+                    Knob::Size,
+                    format!("{w}x{h}"),
+                    format!("{{0}} must be WxH with sides 1 to 16384, e.g. 1280x720, got {w}x{h}"),
+                )?;
+                [w, h]
+            }
+            None => [1280, (250 * series.len() as u32).clamp(300, 1400)],
+        };
         Ok(Plan {
             product: Product::Plot { series },
             format: Some(format),
@@ -449,66 +671,29 @@ impl PlotRequest {
     }
 }
 
-/// A plot's format: `--format` if given, else the extension of `--out` (`-`, standard output,
-/// needs `--format`).
-pub fn plot_format(out: &Path, format: Option<&str>) -> Result<Format, String> {
+/// A plot's format: `format` if given, else the extension of `out` (`-`, standard output,
+/// needs a format).
+pub fn plot_format(out: &Path, format: Option<&str>) -> Result<Format, RequestError> {
     if let Some(f) = format {
-        return f.parse();
+        return parse_format(f);
     }
+    let needs = |rule: String| {
+        RequestError::of(
+            Refusal::Invalid,
+            vec![Knob::Out, Knob::Format],
+            Some(out.display().to_string()),
+            rule,
+        )
+    };
     if out.as_os_str() == "-" {
-        return Err("--out - needs --format png, svg or pdf".into());
+        return Err(needs("{0} - needs {1} png, svg or pdf".into()));
     }
     match out.extension() {
-        Some(ext) => ext.to_string_lossy().to_ascii_lowercase().parse(),
-        None => Err(format!(
-            "--out {}: give the file an extension (.png, .svg, .pdf) or --format",
+        Some(ext) => parse_format(&ext.to_string_lossy().to_ascii_lowercase()),
+        None => Err(needs(format!(
+            "{{0}} {}: give the file an extension (.png, .svg, .pdf) or {{1}}",
             out.display()
-        )),
-    }
-}
-
-/// The last frame's hold of an animation: 0 to an hour. `name` is the knob as the caller spells it.
-pub fn check_hold(seconds: f64, name: &str) -> Result<(), String> {
-    if seconds.is_finite() && (0.0..=3600.0).contains(&seconds) {
-        Ok(())
-    } else {
-        Err(format!(
-            "{name} must be between 0 and 3600 seconds, got {}",
-            short_number(seconds)
-        ))
-    }
-}
-
-/// Parses an image size `WxH`, e.g. `1280x720`.
-pub fn parse_size(s: &str) -> Result<[u32; 2], String> {
-    let bad = || format!("expected WxH with sides 1..{MAX_IMAGE_SIDE}, e.g. 1280x720, got {s:?}");
-    let (w, h) = s
-        .to_ascii_lowercase()
-        .split_once('x')
-        .map_or((None, None), |(w, h)| {
-            (w.trim().parse::<u32>().ok(), h.trim().parse::<u32>().ok())
-        });
-    match (w, h) {
-        (Some(w), Some(h))
-            if (1..=MAX_IMAGE_SIDE).contains(&w) && (1..=MAX_IMAGE_SIDE).contains(&h) =>
-        {
-            Ok([w, h])
-        }
-        _ => Err(bad()),
-    }
-}
-
-/// Parses a contact sheet's grid `COLSxROWS`, 1 to 32 of each.
-pub fn parse_grid(s: &str) -> Result<[u32; 2], String> {
-    let bad = || format!("expected COLSxROWS with 1 to 32 of each, e.g. 4x3, got {s:?}");
-    let (c, r) = s
-        .to_ascii_lowercase()
-        .split_once('x')
-        .map(|(c, r)| (c.trim().parse::<u32>(), r.trim().parse::<u32>()))
-        .ok_or_else(bad)?;
-    match (c, r) {
-        (Ok(c), Ok(r)) if (1..=32).contains(&c) && (1..=32).contains(&r) => Ok([c, r]),
-        _ => Err(bad()),
+        ))),
     }
 }
 
@@ -520,31 +705,31 @@ mod tests {
         rotviz_core::scene::preset("euler-sweep").unwrap()
     }
 
-    /// `--crop` alone is the scene format's default margin (clap needs the number as text).
-    #[test]
-    fn a_bare_crop_flag_is_the_default_margin() {
-        use clap::Parser;
-        #[derive(Parser)]
-        struct Flags {
-            #[command(flatten)]
-            request: RenderRequest,
-        }
-        let flags = Flags::try_parse_from(["rotviz", "--still", "1", "--crop"]).unwrap();
-        assert_eq!(
-            flags.request.crop,
-            Some(rotviz_core::scene::DEFAULT_CROP_MARGIN)
-        );
+    fn plan(request: &RenderRequest, format: Option<Format>) -> Result<Plan, RequestError> {
+        request.plan(&sweep(), format, &Caps::default())
     }
 
     #[test]
-    fn sizes_and_grids_parse_within_their_bounds() {
-        assert_eq!(parse_size("1280x720"), Ok([1280, 720]));
-        assert_eq!(parse_size(" 320 X 180"), Ok([320, 180]));
-        for bad in ["0x10", "10x0", "16385x10", "12", "axb", ""] {
-            assert!(parse_size(bad).is_err(), "{bad}");
+    fn text_is_read_once_for_every_knob() {
+        let mut r = RenderRequest::default();
+        r.set(Knob::Size, " 320 X 180").unwrap();
+        r.set(Knob::Sheet, "4x3").unwrap();
+        r.set(Knob::Crop, "").unwrap();
+        r.set(Knob::Width, "8cm").unwrap();
+        assert_eq!(r.size, Some([320, 180]));
+        assert_eq!(r.sheet, Some([4, 3]));
+        assert_eq!(r.crop, Some(rotviz_core::scene::DEFAULT_CROP_MARGIN as f64));
+        assert!((r.width.unwrap() - 8.0 * 72.0 / 2.54).abs() < 1e-9);
+        for (knob, bad) in [
+            (Knob::Size, "12"),
+            (Knob::Size, "axb"),
+            (Knob::Frames, "-1"),
+            (Knob::Still, "nan"),
+            (Knob::Width, "8 furlongs"),
+        ] {
+            let e = r.set(knob, bad).unwrap_err();
+            assert_eq!(e.knobs(), [knob], "{bad}");
         }
-        assert_eq!(parse_grid("4x3"), Ok([4, 3]));
-        assert!(parse_grid("33x1").is_err());
     }
 
     #[test]
@@ -555,9 +740,9 @@ mod tests {
             scale: Some(2.0),
             ..Default::default()
         };
-        let plan = request.plan(&sweep(), Some(Format::Png)).unwrap();
-        assert!(matches!(plan.product, Product::Still(t) if t == 1.0));
-        assert_eq!((plan.size, plan.frames), ([640, 360], 1));
+        let plan = plan(&request, Some(Format::Png)).unwrap();
+        assert!(matches!(plan.product(), Product::Still(t) if *t == 1.0));
+        assert_eq!((plan.size(), plan.frames()), ([640, 360], 1));
     }
 
     #[test]
@@ -566,22 +751,21 @@ mod tests {
             frames: Some(30),
             ..Default::default()
         };
-        let plan = request.plan(&sweep(), Some(Format::Apng)).unwrap();
-        let Product::Frames { animation, .. } = plan.product else {
+        let plan = plan(&request, Some(Format::Apng)).unwrap();
+        let Product::Frames { animation } = plan.product() else {
             panic!("frames expected")
         };
-        assert_eq!((plan.frames, animation.times.count), (30, 30));
+        assert_eq!((plan.frames(), animation.times.count), (30, 30));
         assert_eq!(animation.hold, 1.0);
     }
 
     #[test]
-    fn misplaced_or_out_of_range_knobs_are_refused() {
-        let scene = sweep();
-        let refused = |request: RenderRequest, format| match request.plan(&scene, format) {
-            Err(RequestError::Invalid(m)) => m,
+    fn misplaced_or_out_of_range_knobs_are_refused_by_name() {
+        let refused = |request: RenderRequest, format| match plan(&request, format) {
+            Err(e) => e,
             other => panic!("expected a refusal, got {other:?}"),
         };
-        let m = refused(
+        let e = refused(
             RenderRequest {
                 still: Some(1.0),
                 frames: Some(3),
@@ -589,41 +773,85 @@ mod tests {
             },
             Some(Format::Png),
         );
-        assert!(m.contains("--frames and --fps"), "{m}");
-        let m = refused(
+        assert_eq!(e.knobs(), [Knob::Frames, Knob::Fps]);
+        assert!(e.to_string().starts_with("frames and fps is for"), "{e}");
+        let e = refused(
             RenderRequest {
                 quality: Some(50),
                 ..Default::default()
             },
             Some(Format::Gif),
         );
-        assert!(m.contains("quality"), "{m}");
-        let m = refused(
+        assert_eq!(e.knobs(), [Knob::Quality]);
+        let e = refused(
+            RenderRequest {
+                quality: Some(300),
+                ..Default::default()
+            },
+            Some(Format::Mp4),
+        );
+        assert_eq!(e.to_string(), "quality must be 0 to 100, got 300");
+        let e = refused(
             RenderRequest {
                 still: Some(1e9),
                 ..Default::default()
             },
             Some(Format::Png),
         );
-        assert!(m.contains("duration"), "{m}");
-        let m = refused(
+        assert!(e.to_string().contains("duration"), "{e}");
+        let e = refused(
             RenderRequest {
                 msaa: Some(2),
-                spelling: Spelling::Query,
                 ..Default::default()
             },
             None,
         );
-        assert!(m.starts_with("msaa must be 1 or 4"), "{m}");
+        assert_eq!(
+            e.worded(&|k| format!("--{}", k.name())),
+            "--msaa must be 1 or 4, got 2"
+        );
+        let e = refused(
+            RenderRequest {
+                still: Some(1.0),
+                ..Default::default()
+            },
+            Some(Format::Gif),
+        );
+        assert!(e.to_string().contains("is an animation"), "{e}");
+        let e = refused(RenderRequest::default(), Some(Format::Svg));
+        assert!(e.to_string().contains("holds one figure"), "{e}");
     }
 
     #[test]
-    fn work_over_the_scenes_limits_is_over_budget_not_invalid() {
+    fn work_over_the_limits_names_the_knob_that_asked_for_it() {
         let request = RenderRequest {
             frames: Some(2_000_000),
             ..Default::default()
         };
-        let result = request.plan(&sweep(), Some(Format::Apng));
-        assert!(matches!(result, Err(RequestError::OverBudget(m)) if m.contains("max_frames")));
+        let e = plan(&request, Some(Format::Apng)).unwrap_err();
+        assert_eq!(e.refusal(), Refusal::OverBudget);
+        assert_eq!(e.knobs(), [Knob::Frames]);
+        let m = e.to_string();
+        assert!(
+            m.starts_with("frames 2000000: ") && m.contains("max_frames"),
+            "{m}"
+        );
+        let caps = Caps {
+            max_frames: Some(10),
+            max_pixels: None,
+            owner: "this service",
+        };
+        let e = request
+            .clone()
+            .plan(&sweep(), Some(Format::Apng), &caps)
+            .unwrap_err();
+        assert_eq!(e.refusal(), Refusal::OverBudget);
+        let few = RenderRequest {
+            frames: Some(20),
+            ..Default::default()
+        };
+        let e = few.plan(&sweep(), Some(Format::Apng), &caps).unwrap_err();
+        assert_eq!(e.refusal(), Refusal::OverCap);
+        assert!(e.to_string().contains("this service's limit of 10"), "{e}");
     }
 }

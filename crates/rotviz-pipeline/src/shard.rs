@@ -7,8 +7,33 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use rotviz_output::Format;
 use rotviz_output::sequence::{FrameRecord, Manifest, sha256_hex};
 pub use rotviz_output::{MAX_SHARDS, Shard};
+
+use crate::knob::{Knob, Refusal, RequestError, shown};
+use crate::request::{check_hold, check_loops, check_quality};
+
+/// The shard `text` names: `I/N`, or `auto` for the scheduler's variables (read by `var`);
+/// with `auto`, checked against the split the parts already in `dir` were made by.
+pub fn parse_shard(
+    text: &str,
+    var: &dyn Fn(&str) -> Option<String>,
+    dir: Option<&Path>,
+) -> Result<Shard, RequestError> {
+    let wrong = |m: String| {
+        RequestError::invalid(
+            Knob::Shard,
+            Some(shown(text)),
+            format!("{{0}} {}: {m}", shown(text)),
+        )
+    };
+    let shard = Shard::from_flag(text, var).map_err(wrong)?;
+    if let (Some(dir), "auto") = (dir, text) {
+        shard.check_same_split(dir).map_err(wrong)?;
+    }
+    Ok(shard)
+}
 
 /// Why a folder of shards cannot be assembled.
 #[derive(Debug, thiserror::Error)]
@@ -191,6 +216,50 @@ pub struct Encoding {
     pub loops: Option<u16>,
     /// Video quality 0–100.
     pub quality: u8,
+}
+
+impl Encoding {
+    /// The encoding asked for: `format` must hold an animation, and the hold, loops and
+    /// quality keep the rules a render's do. A hold not given is `default_hold`.
+    pub fn new(
+        format: Format,
+        hold: Option<f64>,
+        loops: Option<u64>,
+        quality: Option<u64>,
+        default_hold: f64,
+    ) -> Result<Encoding, RequestError> {
+        if !format.is_animation() {
+            return Err(RequestError::invalid(
+                Knob::Out,
+                Some(format.name().into()),
+                "{0} is one animation file (.apng .gif .mp4 .webm .mov): the frames are already in the folder",
+            ));
+        }
+        format.availability().map_err(|m| {
+            RequestError::of(
+                Refusal::Unavailable,
+                vec![Knob::Format],
+                Some(format.name().into()),
+                m,
+            )
+        })?;
+        hold.map(check_hold).transpose()?;
+        loops.map(check_loops).transpose()?;
+        quality.map(check_quality).transpose()?;
+        if loops.is_some() && !matches!(format, Format::Apng | Format::Gif) {
+            return Err(RequestError::invalid(
+                Knob::Loop,
+                None,
+                "{0} is for .apng and .gif (video players loop on their own); here it would change nothing",
+            ));
+        }
+        Ok(Encoding {
+            format,
+            hold: hold.unwrap_or(default_hold),
+            loops: loops.filter(|&n| n > 0).map(|n| n as u16),
+            quality: quality.map_or(rotviz_output::DEFAULT_QUALITY, |q| q as u8),
+        })
+    }
 }
 
 /// Encodes the assembled frames of `dir`, in order, into `out` (written atomically, with its

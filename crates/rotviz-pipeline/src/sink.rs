@@ -6,14 +6,15 @@ use std::path::{Path, PathBuf};
 
 use rotviz_core::dynamics::Motion;
 use rotviz_core::scene::Scene;
-use rotviz_output::{AtomicFile, Destination, FileManifest, Format, Shard, sidecar_path};
+use rotviz_output::{AtomicFile, FileManifest, Format, Shard, format_list, sidecar_path};
 use rotviz_raster::Renderer;
 
 use crate::JobError;
-use crate::animation::render_animation;
+use crate::animation::{Animation, render_animation};
 use crate::draw::Deadline;
+use crate::knob::{Knob, Refusal, RequestError, shown};
 use crate::picture::picture_bytes;
-use crate::request::{Plan, Product};
+use crate::plan::{Plan, Product};
 use crate::sequence::{SequenceOptions, SequenceOutcome, render_sequence};
 
 /// Where a render goes.
@@ -47,23 +48,30 @@ impl Sink {
         }
     }
 
-    /// The sink `--out` and `--format` name (see [`destination`](rotviz_output::destination)),
-    /// and the format of its file (`None` for a folder). Resuming and sharding are about a
-    /// folder of frames: asked of a file, they are refused, since they would change nothing.
-    pub fn for_destination(
-        destination: Destination,
+    /// The sink that `out` and `format` name, and the format of its file (`None` for a
+    /// folder): a folder where `out` has no extension (default `default_dir`), a file of the
+    /// extension's format (or `format`'s), `-` for standard output. Resuming and sharding are
+    /// about a folder of frames: asked of a file, they are refused, since they would change
+    /// nothing. Whether the format holds what the request makes is the plan's rule.
+    pub fn route(
+        out: Option<&Path>,
+        format: Option<Format>,
+        one_image: bool,
+        default_dir: PathBuf,
         resume: bool,
         shard: Option<Shard>,
-    ) -> Result<(Sink, Option<Format>), String> {
-        let (sink, format) = match destination {
-            Destination::Sequence(dir) => return Ok((Sink::Folder { dir, resume, shard }, None)),
-            Destination::File { path, format } => (Sink::File(path), format),
-            Destination::Stdout(format) => (Sink::Stdout, format),
+    ) -> Result<(Sink, Option<Format>), RequestError> {
+        let (sink, format) = match route(out, format, one_image, default_dir)? {
+            (dir, None) => return Ok((Sink::Folder { dir, resume, shard }, None)),
+            (path, Some(f)) if path.as_os_str() == "-" => (Sink::Stdout, f),
+            (path, Some(f)) => (Sink::File(path), f),
         };
-        for (given, flag) in [(shard.is_some(), "--shard"), (resume, "--resume")] {
+        for (given, knob) in [(shard.is_some(), Knob::Shard), (resume, Knob::Resume)] {
             if given {
-                return Err(format!(
-                    "{flag} is for PNG sequences (a folder); here it would change nothing"
+                return Err(RequestError::invalid(
+                    knob,
+                    None,
+                    "{0} is for PNG sequences (a folder); here it would change nothing",
                 ));
             }
         }
@@ -199,12 +207,13 @@ fn one_file(
 ) -> Result<FileManifest, JobError> {
     if let Product::Frames { animation } = &plan.product {
         let renderer = renderer.ok_or(JobError::NoRenderer)?;
-        let options = crate::request::AnimationOptions {
+        let animation = Animation {
+            options: animation,
             format,
+            size: plan.size,
             deadline,
-            ..animation.clone()
         };
-        return render_animation(scene, motion, renderer, &options, out, progress);
+        return render_animation(scene, motion, renderer, animation, out, progress);
     }
     let (bytes, manifest) = picture_bytes(scene, motion, renderer, plan, format, deadline)?;
     out.write_all(&bytes).map_err(|source| JobError::Io {
@@ -270,4 +279,140 @@ fn sequence(
         drawn,
         ..Rendered::default()
     })
+}
+
+/// Where `out` and `format` send a render: `(path, None)` for a folder, `(path, Some(f))`
+/// for a file (`-`: standard output).
+fn route(
+    out: Option<&Path>,
+    format: Option<Format>,
+    one_image: bool,
+    default_dir: PathBuf,
+) -> Result<(PathBuf, Option<Format>), RequestError> {
+    let out_error = |knobs: Vec<Knob>, rule: String| {
+        RequestError::of(
+            Refusal::Invalid,
+            knobs,
+            out.map(|o| shown(&o.display().to_string())),
+            rule,
+        )
+    };
+    let Some(out) = out else {
+        return match format {
+            Some(f) => Err(out_error(
+                vec![Knob::Format, Knob::Out],
+                format!(
+                    "{{0}} {} needs {{1}} FILE (or {{1}} - for standard output)",
+                    f.name()
+                ),
+            )),
+            None if one_image => Ok((default_dir.join("still.png"), Some(Format::Png))),
+            None => Ok((default_dir, None)),
+        };
+    };
+    if out == Path::new("-") {
+        let f = match format {
+            Some(f) => f,
+            None if one_image => Format::Png,
+            None => {
+                return Err(out_error(
+                    vec![Knob::Out, Knob::Format, Knob::Still],
+                    "{0} - writes one file to standard output: say which with {1} (apng, gif, mp4, webm, mov), or add {2} T for a PNG".into(),
+                ));
+            }
+        };
+        return Ok((out.to_path_buf(), Some(f)));
+    }
+    let extension = out
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let by_extension = match extension.as_deref() {
+        None => None,
+        Some(e) => match e.parse::<Format>() {
+            Ok(f) => Some(f),
+            // An existing folder keeps its name, dots and all.
+            Err(_) if out.is_dir() && format.is_none() => None,
+            Err(_) if format.is_none() => {
+                return Err(out_error(
+                    vec![Knob::Out],
+                    format!(
+                        "{{0}} {}: unknown extension .{e}; {}",
+                        out.display(),
+                        format_list()
+                    ),
+                ));
+            }
+            Err(_) => None,
+        },
+    };
+    match format.or(by_extension) {
+        Some(f) => Ok((out.to_path_buf(), Some(f))),
+        // No extension: a folder. Something else already there (a device such as
+        // /dev/full, a file) cannot be one.
+        None if out.exists() && !out.is_dir() => Err(out_error(
+            vec![Knob::Out],
+            format!(
+                "{{0}} {} exists and is not a folder: without an extension {{0}} names a folder ({}); name a file with its extension ({}), or use {{0}} - for standard output",
+                out.display(),
+                if one_image {
+                    "the still goes to FOLDER/still.png"
+                } else {
+                    "the PNG sequence goes into it"
+                },
+                if one_image {
+                    ".png, .svg or .pdf"
+                } else {
+                    ".apng, .gif, .mp4, .webm or .mov"
+                }
+            ),
+        )),
+        None if one_image => Ok((out.join("still.png"), Some(Format::Png))),
+        None => Ok((out.to_path_buf(), None)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outputs_follow_the_extension() {
+        let dir = PathBuf::from("out/x");
+        let d = |out: &str, format: Option<Format>, one: bool| {
+            route(Some(Path::new(out)), format, one, dir.clone())
+        };
+        assert_eq!(
+            d("a.apng", None, false).unwrap(),
+            ("a.apng".into(), Some(Format::Apng))
+        );
+        assert_eq!(
+            d("A.GIF", None, false).unwrap(),
+            ("A.GIF".into(), Some(Format::Gif))
+        );
+        assert_eq!(d("frames", None, false).unwrap(), ("frames".into(), None));
+        let e = d("a.xyz", None, false).unwrap_err();
+        assert!(e.to_string().contains(".apng"), "{e}");
+        assert_eq!(e.knobs(), [Knob::Out]);
+        assert_eq!(
+            d("a.svg", None, true).unwrap(),
+            ("a.svg".into(), Some(Format::Svg))
+        );
+        assert_eq!(
+            d("-", Some(Format::Gif), false).unwrap(),
+            ("-".into(), Some(Format::Gif))
+        );
+        let e = d("-", None, false).unwrap_err();
+        assert_eq!(e.knobs()[1], Knob::Format);
+        // The format overrides the extension.
+        assert_eq!(
+            d("clip.bin", Some(Format::Apng), false).unwrap(),
+            ("clip.bin".into(), Some(Format::Apng))
+        );
+        assert_eq!(
+            route(None, None, false, dir.clone()).unwrap(),
+            (dir.clone(), None)
+        );
+        let e = Sink::route(Some(Path::new("a.gif")), None, false, dir, true, None).unwrap_err();
+        assert_eq!(e.knobs(), [Knob::Resume]);
+    }
 }

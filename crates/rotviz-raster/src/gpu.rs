@@ -6,10 +6,11 @@ use std::sync::{Arc, Mutex};
 use wgpu::util::DeviceExt;
 
 use super::backend::{Backend, backends};
-use super::drawn::{DrawnImage, DrawnPixels, MappedRows};
+use super::drawn::MappedRows;
 use super::text::Labels;
 use super::{Image, PixelBounds, PixelRect, RenderError, SegmentInstance, tessellate_lines};
 use rotviz_core::figure::{Frame, overlay_projection};
+use rotviz_core::image::{DrawnImage, DrawnPixels};
 
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -873,7 +874,7 @@ impl Renderer {
         let row_bytes = drawn.width as usize * 4;
         let pixels = if padded_row as usize == row_bytes {
             // The rows as the buffer holds them: the image keeps the buffer mapped.
-            DrawnPixels::Mapped(MappedRows {
+            DrawnPixels::Held(Box::new(MappedRows {
                 view: Some(data),
                 buffer: Some(buffer),
                 home: self
@@ -882,7 +883,7 @@ impl Renderer {
                     .expect("a frame was read back")
                     .home
                     .clone(),
-            })
+            }))
         } else {
             let mut pixels = Vec::with_capacity(row_bytes * drawn.height as usize);
             for row in data.chunks(padded_row as usize).take(drawn.height as usize) {
@@ -897,13 +898,7 @@ impl Renderer {
         };
         // A frame drawn after a validation error may be empty or partial: never hand it on.
         self.check_device()?;
-        Ok(DrawnImage {
-            width,
-            height,
-            drawn,
-            pixels,
-            transparent,
-        })
+        Ok(DrawnImage::new(width, height, drawn, pixels, transparent))
     }
 }
 
@@ -1062,8 +1057,7 @@ mod tests {
             held.push(renderer.collect_drawn(p).unwrap());
         }
         assert!(
-            held.iter()
-                .all(|image| matches!(image.pixels, DrawnPixels::Mapped(_))),
+            held.iter().all(DrawnImage::is_held),
             "whole-step crops are read in place"
         );
         // Each still holds its own frame, drawn again one at a time.

@@ -11,8 +11,8 @@ mod text;
 use glam::{Mat4, Vec3};
 
 pub use backend::Backend;
-pub use drawn::DrawnImage;
 pub use gpu::{AnotherDevice, PendingImage, Renderer};
+pub use rotviz_core::image::{DrawnImage, Image, PixelRect};
 
 use rotviz_core::figure::{Hidden, ScreenLine, pixel_projector};
 
@@ -35,14 +35,6 @@ pub enum RenderError {
     Readback(String),
     #[error("text layout failed: {0}")]
     Text(String),
-}
-
-/// An RGBA8 image, rows top to bottom, straight (not premultiplied) alpha.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Image {
-    pub width: u32,
-    pub height: u32,
-    pub pixels: Vec<u8>,
 }
 
 /// One line-segment (or arrowhead) instance, as the line shader reads it.
@@ -121,32 +113,6 @@ pub(crate) fn tessellate_lines<'a>(
         }
     }
     passes
-}
-
-/// A rectangle of an image, in whole pixels from the top-left.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct PixelRect {
-    pub x: u32,
-    pub y: u32,
-    pub width: u32,
-    pub height: u32,
-}
-
-impl PixelRect {
-    /// The whole of a `width`×`height` image.
-    pub fn full(width: u32, height: u32) -> Self {
-        PixelRect {
-            x: 0,
-            y: 0,
-            width,
-            height,
-        }
-    }
-
-    /// Whether this is the whole of a `width`×`height` image.
-    pub fn is_full(&self, width: u32, height: u32) -> bool {
-        *self == Self::full(width, height)
-    }
 }
 
 /// How far past what a primitive covers (by the CPU's projection) its drawing may reach: the

@@ -19,8 +19,10 @@ use super::workers::Job;
 use super::{Failure, Rendered, Service, log_line};
 use rotviz_core::scene::Limits;
 use rotviz_core::text::clip;
-use rotviz_pipeline::request::{Plan, RenderRequest, RequestError, Spelling};
-use rotviz_pipeline::{Format, Pipeline, Scene, presets};
+use rotviz_pipeline::{
+    Caps, Format, Knob, Pipeline, Plan, Product, RenderRequest, RequestError, Scene, parse_format,
+    presets,
+};
 
 pub(crate) fn router(service: Arc<Service>) -> Router {
     Router::new()
@@ -132,46 +134,57 @@ fn failure(f: &Failure) -> Response {
     json_response(f.status, &value)
 }
 
-/// What the query asks besides the render's knobs.
+/// What the query asks: a render's knobs, its format, and whether the answer is the manifest.
 struct Asked {
     request: RenderRequest,
     format: Option<Format>,
     manifest: bool,
 }
 
-const KNOBS: [&str; 14] = [
-    "format",
-    "still",
-    "sheet",
-    "frames",
-    "size",
-    "fps",
-    "scale",
-    "hold",
-    "loop",
-    "quality",
-    "text_as_paths",
-    "msaa",
-    "crop",
-    "manifest",
-];
+/// The query's parameters: the render request's knobs by their plain names, and `manifest`.
+fn parameters() -> Vec<&'static str> {
+    Knob::RENDER
+        .iter()
+        .map(|k| k.name())
+        .chain(["manifest"])
+        .collect()
+}
 
+/// The pipeline's refusal as an answer: 400 for a value that makes no sense, 422 for one that
+/// is well formed but over a limit or not available here.
+fn refused(e: RequestError) -> Failure {
+    use rotviz_pipeline::Refusal as Why;
+    let status = match e.refusal() {
+        Why::Invalid => 400,
+        Why::OverBudget | Why::OverCap | Why::Unavailable => 422,
+    };
+    let mut message = e.to_string();
+    // The caps are this service's options: say which to raise.
+    if e.refusal() == Why::OverCap {
+        message.push_str(match e.knobs() {
+            [Knob::Frames, ..] => " (--max-frames)",
+            _ => " (--max-pixels)",
+        });
+    }
+    Failure::new(status, message)
+}
+
+/// Maps the query onto the pipeline's request: each knob's text is read by the pipeline, as
+/// the command line's flags are; only the names and the repeats are the query's own.
 fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
     let bad = |m: String| Failure::new(400, m);
     let Query(pairs) = Query::<Vec<(String, String)>>::try_from_uri(uri)
         .map_err(|e| bad(format!("the query cannot be read: {e}")))?;
+    let known = parameters();
     let mut seen = std::collections::HashSet::new();
     let mut q = Asked {
-        request: RenderRequest {
-            spelling: Spelling::Query,
-            ..Default::default()
-        },
+        request: RenderRequest::default(),
         format: None,
         manifest: false,
     };
     for (key, value) in &pairs {
-        if !KNOBS.contains(&key.as_str()) {
-            let near = KNOBS
+        if !known.contains(&key.as_str()) {
+            let near = known
                 .iter()
                 .find(|k| strsim::jaro_winkler(k, key) > 0.85)
                 .map(|k| format!(" (did you mean {k}?)"))
@@ -179,71 +192,27 @@ fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
             return Err(bad(format!(
                 "unknown query parameter {:?}{near}; known: {}",
                 clip(key, 40),
-                KNOBS.join(", ")
+                known.join(", ")
             )));
         }
         if !seen.insert(key.as_str()) {
             return Err(bad(format!("{key} is given twice")));
         }
-        // What the client sent, as far as a message should echo it.
-        let shown = clip(value, 40);
-        let number = |what: &str| -> Result<f64, Failure> {
-            value
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(format!("{key} must be {what}, got {shown:?}")))
-        };
-        let integer = || -> Result<u64, Failure> {
-            value
-                .parse::<u64>()
-                .map_err(|_| bad(format!("{key} must be a whole number, got {shown:?}")))
-        };
-        let flag = || -> Result<bool, Failure> {
-            match value.as_str() {
-                "" | "1" | "true" | "yes" => Ok(true),
-                "0" | "false" | "no" => Ok(false),
-                _ => Err(bad(format!("{key} must be 1 or 0, got {shown:?}"))),
+        match Knob::from_name(key) {
+            Some(Knob::Format) => q.format = Some(parse_format(value).map_err(refused)?),
+            Some(knob) => q.request.set(knob, value).map_err(refused)?,
+            None => {
+                q.manifest = match value.as_str() {
+                    "" | "1" | "true" | "yes" => true,
+                    "0" | "false" | "no" => false,
+                    _ => {
+                        return Err(bad(format!(
+                            "manifest must be 1 or 0, got {:?}",
+                            clip(value, 40)
+                        )));
+                    }
+                }
             }
-        };
-        let r = &mut q.request;
-        match key.as_str() {
-            "format" => q.format = Some(value.parse::<Format>().map_err(|_| {
-                bad(format!(
-                    "unknown format {shown:?}; formats: png, svg, pdf (with still or sheet), apng, gif, mp4, webm, mov"
-                ))
-            })?),
-            "still" => r.still = Some(number("a time in seconds")?),
-            "sheet" => r.sheet = Some(rotviz_pipeline::request::parse_grid(value).map_err(bad)?),
-            "frames" => r.frames = Some(integer()?),
-            "size" => r.size = Some(rotviz_pipeline::request::parse_size(value).map_err(bad)?),
-            "fps" => r.fps = Some(number("a number of frames per second")?),
-            "scale" => r.scale = Some(number("a number")?),
-            "hold" => r.hold = Some(number("a number of seconds")?),
-            "loop" => {
-                r.loops = Some(u16::try_from(integer()?).map_err(|_| {
-                    bad(format!("loop must be 0 to 65535, got {shown}"))
-                })?)
-            }
-            "quality" => {
-                r.quality = Some(
-                    u8::try_from(integer()?)
-                        .ok()
-                        .filter(|q| *q <= 100)
-                        .ok_or_else(|| bad(format!("quality must be 0 to 100, got {shown}")))?,
-                )
-            }
-            "text_as_paths" => r.text_as_paths = flag()?,
-            "msaa" => {
-                r.msaa = Some(u32::try_from(integer()?).map_err(|_| {
-                    bad(format!("msaa must be 1 or 4, got {shown}"))
-                })?)
-            }
-            // `crop` alone is the default margin, `crop=20` a margin of its own.
-            "crop" if value.is_empty() => r.crop = Some(rotviz_core::scene::DEFAULT_CROP_MARGIN),
-            "crop" => r.crop = Some(number("a margin in pixels at 720 lines")? as f32),
-            "manifest" => q.manifest = flag()?,
-            _ => unreachable!("checked against KNOBS"),
         }
     }
     Ok(q)
@@ -284,10 +253,7 @@ fn cache_key(service: &Service, scene: &Scene, plan: &Plan, format: Format) -> S
         env!("CARGO_PKG_VERSION"),
         &service.adapter,
         format.name(),
-        &format!(
-            "{:?}|{:?}|{:?}|{:?}",
-            plan.product, plan.size, plan.samples, plan.vector
-        ),
+        &format!("{plan:?}"),
         &scene.source,
     ] {
         hash.update((part.len() as u64).to_le_bytes());
@@ -298,7 +264,7 @@ fn cache_key(service: &Service, scene: &Scene, plan: &Plan, format: Format) -> S
 
 /// A render request checked and planned.
 struct Prepared {
-    scene: Scene,
+    pipeline: Pipeline,
     plan: Plan,
     format: Format,
     manifest: bool,
@@ -306,7 +272,9 @@ struct Prepared {
     work: u64,
 }
 
-/// Everything a render request is checked for before it takes a worker.
+/// Everything a render request is checked for before it takes a worker: the scene within the
+/// service's work caps, and the request planned by the pipeline within its image and frame
+/// caps.
 fn prepare(service: &Service, uri: &Uri, body: Vec<u8>) -> Result<Prepared, Failure> {
     let source = String::from_utf8(body).map_err(|e| {
         Failure::new(
@@ -318,75 +286,45 @@ fn prepare(service: &Service, uri: &Uri, body: Vec<u8>) -> Result<Prepared, Fail
         )
     })?;
     let query = parse_query(uri)?;
-    let mut scene = Scene::parse(&source, "scene", "scene").map_err(|e| Failure::bad_scene(&e))?;
     // A scene may raise its own work limits on the command line; a service keeps its own.
-    let defaults = Limits::default();
-    scene.limits.max_steps = scene.limits.max_steps.min(defaults.max_steps);
-    scene.limits.max_trail_samples = scene
-        .limits
-        .max_trail_samples
-        .min(defaults.max_trail_samples);
-    scene
-        .check_work()
-        .map_err(|over| Failure::new(422, over.message))?;
+    let caps = Limits {
+        max_frames: u64::MAX,
+        max_pixels: u64::MAX,
+        ..Limits::default()
+    };
+    let scene = Scene::parse_within(&source, "scene", "scene", &caps).map_err(|e| {
+        let failure = Failure::bad_scene(&e);
+        if e.over_budget {
+            Failure {
+                status: 422,
+                ..failure
+            }
+        } else {
+            failure
+        }
+    })?;
     let one_image = query.request.still.is_some() || query.request.sheet.is_some();
     let format = query
         .format
         .unwrap_or(if one_image { Format::Png } else { Format::Apng });
-    if one_image && format.is_animation() {
-        return Err(Failure::new(
-            400,
-            format!(
-                "format={} is an animation; leave out still and sheet, or ask for png, svg or pdf",
-                format.name()
-            ),
-        ));
-    }
-    if !one_image && !format.is_animation() {
-        return Err(Failure::new(
-            400,
-            format!(
-                "format={} is one picture: give still=T or sheet=CxR, or ask for an animation (apng, gif, mp4)",
-                format.name()
-            ),
-        ));
-    }
-    format.availability().map_err(|m| Failure::new(422, m))?;
-    let plan = query
-        .request
-        .plan(&scene, Some(format))
-        .map_err(|e| match e {
-            RequestError::Invalid(m) => Failure::new(400, m),
-            RequestError::OverBudget(m) => Failure::new(422, m),
-        })?;
     let o = &service.options;
-    let pixels = match plan.product {
-        rotviz_pipeline::Product::Sheet([c, r]) => {
-            plan.size[0] as u64 * plan.size[1] as u64 * c as u64 * r as u64
-        }
-        _ => plan.size[0] as u64 * plan.size[1] as u64,
+    let caps = Caps {
+        max_frames: Some(o.max_frames),
+        max_pixels: Some(o.max_pixels),
+        owner: "this service",
     };
-    if pixels > o.max_pixels {
-        return Err(Failure::new(
-            422,
-            format!(
-                "{pixels} pixels an image is over this service's limit of {} (--max-pixels)",
-                o.max_pixels
-            ),
-        ));
-    }
-    if plan.frames > o.max_frames {
-        return Err(Failure::new(
-            422,
-            format!(
-                "{} frames is over this service's limit of {} (--max-frames)",
-                plan.frames, o.max_frames
-            ),
-        ));
-    }
-    let work = pixels.saturating_mul(plan.frames.max(1));
+    let pipeline = Pipeline::new(scene);
+    let plan = pipeline
+        .plan_within(&query.request, Some(format), &caps)
+        .map_err(refused)?;
+    let [w, h] = plan.size();
+    let tiles = match plan.product() {
+        Product::Sheet([c, r]) => *c as u64 * *r as u64,
+        _ => 1,
+    };
+    let work = (w as u64 * h as u64 * tiles).saturating_mul(plan.frames().max(1));
     Ok(Prepared {
-        scene,
+        pipeline,
         plan,
         format,
         manifest: query.manifest,
@@ -541,7 +479,12 @@ async fn render_inner(
         .map_err(Failure::closing)?;
     drop(upload);
     let prepared = prepare(service, uri, body)?;
-    let key = cache_key(service, &prepared.scene, &prepared.plan, prepared.format);
+    let key = cache_key(
+        service,
+        prepared.pipeline.scene(),
+        &prepared.plan,
+        prepared.format,
+    );
     let cached = service
         .cache
         .lock()
@@ -557,7 +500,7 @@ async fn render_inner(
     service.metrics.cache_misses.inc();
     let (reply, answer_rx) = oneshot::channel();
     let job = Job {
-        pipeline: Pipeline::new(prepared.scene),
+        pipeline: prepared.pipeline,
         plan: prepared.plan,
         reply,
     };

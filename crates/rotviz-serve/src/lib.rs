@@ -228,7 +228,8 @@ pub(crate) struct Service {
     pub stop_renders: &'static AtomicBool,
 }
 
-/// Opens the adapter, starts the workers and serves until SIGTERM or SIGINT; then stops
+/// Opens the adapter, starts the workers and serves until SIGTERM or SIGINT (the options are
+/// the caller's to check: counts at least 1, times finite and positive); then stops
 /// accepting, gives in-flight requests `shutdown_grace` seconds, cuts off what is left
 /// (503, renders stopped, ffmpeg killed and reaped), and says which. `on_listening` is told
 /// the bound address (port 0 picks a free one).
@@ -236,32 +237,6 @@ pub fn run(
     options: ServeOptions,
     on_listening: &dyn Fn(SocketAddr, &str),
 ) -> Result<Stopped, String> {
-    if options.workers == 0 || options.queue == 0 || options.uploads == 0 {
-        return Err("--workers, --queue and --uploads must be at least 1".into());
-    }
-    if options.queue_work == 0 {
-        return Err("--queue-work must be at least 1 (megapixel-frames)".into());
-    }
-    for (flag, value) in [
-        ("--max-seconds", options.max_seconds),
-        ("--body-seconds", options.body_seconds),
-        ("--header-seconds", options.header_seconds),
-    ] {
-        if !(value.is_finite() && value > 0.0 && value <= 1e6) {
-            return Err(format!(
-                "{flag} must be a number of seconds above 0 (at most 1e6), got {value}"
-            ));
-        }
-    }
-    if !(options.shutdown_grace.is_finite()
-        && options.shutdown_grace >= 0.0
-        && options.shutdown_grace <= 1e6)
-    {
-        return Err(format!(
-            "--shutdown-grace must be 0 to 1e6 seconds, got {}",
-            options.shutdown_grace
-        ));
-    }
     let opened = Adapter::open(options.backend, None).map_err(|e| e.to_string())?;
     let adapter = opened.description();
     let metrics = Arc::new(metrics::ServiceMetrics::new());

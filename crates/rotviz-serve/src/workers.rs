@@ -104,7 +104,7 @@ fn work(base: Adapter, receiver: &Mutex<Receiver<Job>>, limit: Deadline, metrics
             continue;
         }
         metrics.in_flight.inc();
-        let samples = job.plan.samples.unwrap_or(base_samples);
+        let samples = job.plan.samples().unwrap_or(base_samples);
         if !adapters.contains_key(&samples) {
             let other = adapters[&base_samples].with_samples(samples);
             adapters.insert(samples, other);
@@ -136,7 +136,7 @@ fn render(job: &Job, adapter: &mut Adapter, deadline: Deadline) -> Result<Render
     let pipeline = &job.pipeline;
     pipeline.motion().map_err(|e| Failure::bad_scene(&e))?;
     // Building the motion (the heavy top's integration) counts against the time allowed.
-    Deadline::check(Some(deadline), 0, job.plan.frames).map_err(Failure::from_job)?;
+    Deadline::check(Some(deadline), 0, job.plan.frames()).map_err(Failure::from_job)?;
     let rendered = pipeline
         .render_with(
             &job.plan,

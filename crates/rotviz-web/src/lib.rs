@@ -148,11 +148,18 @@ pub fn page(toml: &str, title: &str, start: f64) -> String {
 mod tests {
     use super::*;
 
-    const SWEEP: &str = include_str!("../../../scenes/euler-sweep.toml");
+    /// The sweep preset's text, as the page would carry it.
+    static SWEEP: std::sync::LazyLock<&str> = std::sync::LazyLock::new(|| {
+        rotviz_core::scene::presets()
+            .iter()
+            .find(|p| p.name == "euler-sweep")
+            .expect("the sweep preset")
+            .source
+    });
 
     #[test]
     fn the_viewer_draws_the_figure_from_the_view_it_is_given() {
-        let mut v = Viewer::new(SWEEP).unwrap();
+        let mut v = Viewer::new(&SWEEP).unwrap();
         assert_eq!(v.home_view(), (38.0, 25.0));
         let home = v.svg(3.0, 38.0, 25.0, 1.0, [1280, 720]);
         assert!(
@@ -161,7 +168,7 @@ mod tests {
             &home[..200]
         );
         // The scene's own view is the CLI's figure at that instant.
-        let scene = Scene::parse(SWEEP, "scene", "scene").unwrap();
+        let scene = Scene::parse(&SWEEP, "scene", "scene").unwrap();
         let motion = scene.build_motion().unwrap();
         let cli = Figure::sized(&scene, &motion, [1280, 720]).frame(&motion, 3.0);
         assert_eq!(home, rotviz_vector::frame_svg(&cli, 1280, 720));
@@ -189,10 +196,10 @@ mod tests {
     #[test]
     fn the_page_holds_the_scene_and_the_start() {
         use base64::Engine;
-        let page = page(SWEEP, "a <sweep>", 2.5);
+        let page = page(&SWEEP, "a <sweep>", 2.5);
         assert!(page.contains("a &lt;sweep&gt; — rotviz"));
         assert!(page.contains("const ROTVIZ_START = 2.5;"));
-        let b64 = base64::engine::general_purpose::STANDARD.encode(SWEEP);
+        let b64 = base64::engine::general_purpose::STANDARD.encode(*SWEEP);
         assert!(page.contains(&format!("const ROTVIZ_SCENE = \"{b64}\"")));
         assert!(!page.contains("{{"), "a placeholder left");
     }

@@ -972,7 +972,7 @@ fn casing(line: &Line, backdrop: Color) -> Line {
 mod tests {
     use crate::scene::Scene;
 
-    const SWEEP: &str = include_str!("../../../../scenes/euler-sweep.toml");
+    const SWEEP: &str = include_str!("../../scenes/euler-sweep.toml");
 
     fn frame(figure_toml: &str) -> super::Frame {
         let scene = Scene::parse(&format!("{SWEEP}\n{figure_toml}"), "t", "t").unwrap();
@@ -1052,7 +1052,7 @@ mod tests {
 
     #[test]
     fn annotations_are_drawn_in_their_frames_and_the_trail_follows_what_it_is_told() {
-        let racket = include_str!("../../../../scenes/tennis-racket.toml");
+        let racket = include_str!("../../scenes/tennis-racket.toml");
         let scene = Scene::parse(
             &format!(
                 "{racket}\n[figure]\ntrail_of = \"y′\"\n\

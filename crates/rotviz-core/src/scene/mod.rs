@@ -73,7 +73,7 @@ impl Default for Limits {
 
 /// The frame times of a run: t_k = k / fps for k = 0 … count − 1, the last one at the end of
 /// the motion. A scene of duration T at fps has round(T·fps) + 1 frames (so the sweep shows
-/// ψ = 75°, not 74.4°); `--frames N` spans [0, T] with N frames.
+/// ψ = 75°, not 74.4°); a run of N frames spans [0, T] with N frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameTimes {
     pub count: u64,
@@ -114,22 +114,6 @@ impl FrameTimes {
         }
     }
 
-    /// The frames of a run of `scene`: its own, or `frames` spanning its duration, or its
-    /// duration at `fps` (the command line's `--frames` and `--fps`).
-    pub fn for_run(scene: &Scene, frames: Option<u64>, fps: Option<f64>) -> Result<Self, String> {
-        match (frames, fps) {
-            (Some(_), Some(_)) => Err("give --frames or --fps, not both".into()),
-            (Some(0), _) => Err("--frames must be at least 1".into()),
-            (Some(n), None) => Ok(Self::spanning(scene.duration, n, scene.output.fps)),
-            (None, Some(f)) if !(f.is_finite() && f > 0.0) => Err(format!(
-                "--fps must be a positive number, got {}",
-                crate::text::short_number(f)
-            )),
-            (None, Some(f)) => Ok(Self::at_fps(scene.duration, f)),
-            (None, None) => Ok(scene.frame_times()),
-        }
-    }
-
     /// The time of frame k: k / fps, never past the end, and the last frame exactly at the end
     /// when k / fps rounds to it.
     pub fn time(&self, k: u64) -> f64 {
@@ -159,6 +143,9 @@ pub struct SceneError {
     /// 1-based line and column, where known.
     pub position: Option<(usize, usize)>,
     pub message: String,
+    /// Well formed, but more work than the limits allow (the heavy top's steps, a trail's
+    /// samples): a service answers 422 rather than 400.
+    pub over_budget: bool,
 }
 
 impl fmt::Display for SceneError {
@@ -323,6 +310,7 @@ impl Scene {
         use std::io::Read;
         let origin = path.display().to_string();
         let fail = |message: String| SceneError {
+            over_budget: false,
             origin: origin.clone(),
             position: None,
             message,
@@ -360,7 +348,18 @@ impl Scene {
     /// Parses scene text; `origin` names it in errors, `default_name` is used when the file has
     /// no `name`.
     pub fn parse(source: &str, origin: &str, default_name: &str) -> Result<Self, SceneError> {
-        raw::parse(source, origin, default_name, None)
+        raw::parse(source, origin, default_name, None, None)
+    }
+
+    /// Parses scene text whose work limits may be raised by its `[output]` keys no further
+    /// than `caps` (a service's): the scene is checked once, within them.
+    pub fn parse_within(
+        source: &str,
+        origin: &str,
+        default_name: &str,
+        caps: &Limits,
+    ) -> Result<Self, SceneError> {
+        raw::parse(source, origin, default_name, None, Some(caps))
     }
 
     /// Parses scene text that lives in `folder` (a `mesh` is read from there).
@@ -370,11 +369,11 @@ impl Scene {
         default_name: &str,
         folder: &Path,
     ) -> Result<Self, SceneError> {
-        raw::parse(source, origin, default_name, Some(folder))
+        raw::parse(source, origin, default_name, Some(folder), None)
     }
 
-    /// Checks a run of `frames` frames of `size` against the scene's limits (the CLI's
-    /// `--frames`/`--fps`/`--size` can ask for more than the scene's own settings).
+    /// Checks a run of `frames` frames of `size` against the scene's limits (a request's
+    /// frames, fps and size can ask for more than the scene's own settings).
     pub fn check_run(&self, frames: u64, size: [u32; 2]) -> Result<(), OverBudget> {
         let l = &self.limits;
         if frames > l.max_frames {
@@ -490,8 +489,8 @@ impl Scene {
         }
     }
 
-    /// Lets the figure choose its azimuth and elevation (`--auto-view`, as
-    /// `figure.view = "auto"`); refused where `figure.eye` places the eye itself.
+    /// Lets the figure choose its azimuth and elevation (as `figure.view = "auto"`); refused
+    /// where `figure.eye` places the eye itself.
     pub fn use_auto_view(&mut self) -> Result<(), String> {
         self.use_auto_view_at(None)
     }
@@ -501,7 +500,7 @@ impl Scene {
     pub fn use_auto_view_at(&mut self, t: Option<f64>) -> Result<(), String> {
         if self.figure.eye.is_some() {
             return Err(format!(
-                "--auto-view chooses the azimuth and elevation; {} places the eye with `figure.eye`",
+                "the view chosen for readability sets the azimuth and elevation, but {} places the eye with `figure.eye`",
                 self.origin
             ));
         }
@@ -583,6 +582,7 @@ impl Scene {
                 )
                 .map_err(|e| match e {
                     RigidBodyError::TooManySteps { .. } => SceneError {
+                        over_budget: true,
                         origin: self.locate_limit("max_steps"),
                         position: None,
                         message: format!(
@@ -667,6 +667,7 @@ impl Scene {
 
     fn error(&self, message: String) -> SceneError {
         SceneError {
+            over_budget: false,
             origin: self.origin.clone(),
             position: None,
             message,

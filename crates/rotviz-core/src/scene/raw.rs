@@ -104,6 +104,7 @@ pub(super) fn clip(message: String) -> String {
 impl Context<'_> {
     fn at(&self, offset: usize, message: impl Into<String>) -> SceneError {
         SceneError {
+            over_budget: false,
             origin: self.origin.into(),
             position: Some(line_col(self.source, offset)),
             message: clip(message.into()),
@@ -272,6 +273,7 @@ pub(super) fn parse(
     origin: &str,
     default_name: &str,
     folder: Option<&std::path::Path>,
+    caps: Option<&Limits>,
 ) -> Result<Scene, SceneError> {
     let cx = Context {
         source,
@@ -283,6 +285,7 @@ pub(super) fn parse(
         match e.span() {
             Some(span) => cx.at(span.start, message),
             None => SceneError {
+                over_budget: false,
                 origin: origin.into(),
                 position: None,
                 message: clip(message),
@@ -654,6 +657,13 @@ pub(super) fn parse(
         }
         None => (30.0, [1280, 720], None),
     };
+    // A caller's caps bound what the scene may raise its own limits to.
+    if let Some(caps) = caps {
+        limits.max_frames = limits.max_frames.min(caps.max_frames);
+        limits.max_pixels = limits.max_pixels.min(caps.max_pixels);
+        limits.max_steps = limits.max_steps.min(caps.max_steps);
+        limits.max_trail_samples = limits.max_trail_samples.min(caps.max_trail_samples);
+    }
     let duration_offset = raw.motion.get_ref().duration.span().start;
     let frames = super::FrameTimes::at_fps(duration, fps).count;
     let figure_start = figure_table_start(source);
@@ -710,7 +720,10 @@ pub(super) fn parse(
             .map(|(_, offset)| *offset)
             .or(asker)
             .unwrap_or(duration_offset);
-        cx.at(offset, over.message)
+        SceneError {
+            over_budget: true,
+            ..cx.at(offset, over.message)
+        }
     })?;
     Ok(scene)
 }

@@ -8,8 +8,8 @@
 //! f64 initial data, so what is compared is the solution alone.
 
 use glam::{DMat3, DVec3};
-use rotviz::dynamics::TorqueFree;
-use rotviz::rotation::EulerAngles;
+use rotviz_core::dynamics::TorqueFree;
+use rotviz_core::rotation::EulerAngles;
 use twofloat::TwoFloat as Dd;
 
 const ORDER: usize = 40;

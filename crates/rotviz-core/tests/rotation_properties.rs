@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use glam::{DMat3, DVec3};
 use proptest::prelude::*;
-use rotviz::rotation::*;
+use rotviz_core::rotation::*;
 
 fn max_abs_diff(a: DMat3, b: DMat3) -> f64 {
     (a - b)

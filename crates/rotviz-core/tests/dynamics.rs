@@ -1,8 +1,8 @@
 //! Dynamics against the book (Examples 12 and 14) and against exact solutions and invariants.
 
 use glam::{DMat3, DQuat, DVec3};
-use rotviz::dynamics::*;
-use rotviz::rotation::{EulerAngles, EulerParameters};
+use rotviz_core::dynamics::*;
+use rotviz_core::rotation::{EulerAngles, EulerParameters};
 
 fn max_abs(m: DMat3) -> f64 {
     m.to_cols_array().iter().fold(0.0, |a, v| a.max(v.abs()))
@@ -363,8 +363,8 @@ fn orientation_alone_matches_the_full_state() {
             DVec3::new(w.y, -w.x, 0.0),
         )
     };
-    for p in rotviz::scene::presets() {
-        let scene = rotviz::scene::preset(p.name).unwrap();
+    for p in rotviz_core::scene::presets() {
+        let scene = rotviz_core::scene::preset(p.name).unwrap();
         let motion = scene.build_motion().unwrap();
         let h = 1e-5;
         let mut moved = 0.0f64;

@@ -2,8 +2,8 @@
 //! (and, in `hostile`, by raw sockets that misbehave as a client library never would).
 #![cfg(feature = "serve")]
 
-#[path = "../common/mod.rs"]
-mod common;
+use crate::common;
+mod fronts;
 mod hostile;
 
 use std::io::{BufRead, BufReader};

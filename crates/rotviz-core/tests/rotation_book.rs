@@ -5,7 +5,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, PI};
 
 use glam::{DMat3, DVec3};
 use num_complex::Complex64;
-use rotviz::rotation::*;
+use rotviz_core::rotation::*;
 
 fn max_abs_diff(a: DMat3, b: DMat3) -> f64 {
     (a - b)

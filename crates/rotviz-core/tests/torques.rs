@@ -3,8 +3,8 @@
 //! off), Lagrange's top and Kovalevskaya's top, whose fourth integral is quartic.
 
 use glam::{DMat3, DVec3};
-use rotviz::dynamics::{RigidBody, TorqueFree, Torques};
-use rotviz::rotation::EulerAngles;
+use rotviz_core::dynamics::{RigidBody, TorqueFree, Torques};
+use rotviz_core::rotation::EulerAngles;
 
 /// The largest relative change of each integral over `samples` instants of [0, duration].
 fn drift(

@@ -49,7 +49,7 @@ pub use rotviz_pipeline::{
     Adapter, AnimationOptions, Backend, Caps, Deadline, FileManifest, Format, Image, JobError,
     Knob, Pipeline, Plan, PlotRequest, Preset, Product, Refusal, RenderError, RenderRequest,
     Rendered, RequestError, SHEET_GUTTER, Scene, SceneError, Shard, Sink, VectorOptions,
-    check_hold, default_hold, parse_format, plot_format, preset, presets,
+    ViewWarning, check_hold, default_hold, parse_format, plot_format, preset, presets,
 };
 
 /// The layers, each a crate of its own, for callers who need more than the front door.

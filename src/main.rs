@@ -27,7 +27,7 @@ enum Command {
     Inertia(cli::InertiaArgs),
     /// Render a scene (or a preset): a PNG sequence with a manifest, a still, a contact sheet,
     /// or an animation (APNG, GIF, MP4, WebM, MOV).
-    Render(cli::RenderArgs),
+    Render(Box<cli::RenderArgs>),
     /// Plot a scene's time series (ω in body axes, energy and |L|, Euler angles, Euler
     /// parameters) as a figure of its own: PNG, SVG or PDF.
     Plot(cli::PlotArgs),
@@ -76,7 +76,7 @@ fn main() -> ExitCode {
         Command::Convert(args) => cli::convert::run(args),
         Command::Simulate(args) => cli::simulate::run(args),
         Command::Inertia(args) => cli::inertia::run(args),
-        Command::Render(args) => cli::render::run(args),
+        Command::Render(args) => cli::render::run(*args),
         Command::Plot(args) => cli::plot::run(args),
         Command::Diff(args) => return cli::diff::run(args),
         Command::Assemble(args) => return cli::assemble::run(args),

@@ -3,7 +3,6 @@
 //! PATH), WebM and MOV through ffmpeg where it is installed; routing by extension; standard
 //! output; sidecars; byte-identical reruns.
 
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -3,12 +3,11 @@
 //! `file://` in headless Chromium with the network shut and compared with the CLI's still at
 //! the same time and view.
 
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use base64::Engine;
 use crate::common::{rotviz, scratch};
+use base64::Engine;
 use rotviz::diff::{Tolerance, compare};
 
 fn which(name: &str) -> Option<PathBuf> {

@@ -4,7 +4,6 @@
 //! message). Rejected scenes run under a 200 MiB address-space limit, so a rejection that
 //! allocates first fails here.
 
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -2,7 +2,6 @@
 //! replace devices or their own input, leave no stale frames, and fail cleanly when the output
 //! cannot be written.
 
-
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

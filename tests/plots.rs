@@ -1,7 +1,6 @@
 //! Time series: `[figure.panels]` beside the view and `rotviz plot` on its own, in PNG, SVG and
 //! PDF, read back by their decoders.
 
-
 use crate::common::{rotviz, scratch};
 use rotviz::figure::Figure;
 use rotviz::scene::Scene;

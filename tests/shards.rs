@@ -1,6 +1,5 @@
 //! Rendering in shards and assembling: the union of N shards is one run, byte for byte.
 
-
 use std::path::Path;
 use std::process::Command;
 

@@ -21,8 +21,8 @@ mod output_safety;
 mod plots;
 mod render;
 mod scene_files;
+#[cfg(feature = "serve")]
+mod serve;
 mod shards;
 mod slurm;
 mod vector;
-#[cfg(feature = "serve")]
-mod serve;

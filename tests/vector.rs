@@ -9,8 +9,8 @@ use crate::common;
 
 use std::path::Path;
 
-use crate::common::{rotviz, scratch};
 use crate::common::golden_cases::{SIZE, cases, frame_of};
+use crate::common::{rotviz, scratch};
 use image::RgbaImage;
 use rotviz::diff::{Comparison, Tolerance, compare, diff_image};
 use rotviz::figure::{Frame, Hidden};

@@ -105,11 +105,11 @@ pub fn run(args: DiffArgs) -> ExitCode {
     let outcome = rotviz_diff::run(&request)
         .map_err(|e| e.worded(&flag))
         .and_then(|outcome| {
-        for line in &outcome.notes {
-            note(&format!("rotviz: {line}"));
-        }
-        emit(&outcome.stdout).map(|()| outcome.passed)
-    });
+            for line in &outcome.notes {
+                note(&format!("rotviz: {line}"));
+            }
+            emit(&outcome.stdout).map(|()| outcome.passed)
+        });
     match outcome {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),

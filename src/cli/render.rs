@@ -150,7 +150,10 @@ fn render(args: &RenderArgs) -> Result<(), String> {
     if !args.quiet
         && let Some(warning) = pipeline.view_warning(&plan).map_err(|e| e.to_string())?
     {
-        note(&format!("rotviz: warning: {warning}"));
+        note(&format!(
+            "rotviz: warning: {}",
+            warning.worded("--auto-view")
+        ));
     }
     let mut adapter = if plan.needs_adapter() {
         let adapter = timings::time(timings::Stage::AdapterInit, || {

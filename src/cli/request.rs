@@ -16,27 +16,27 @@ pub struct RequestFlags {
     #[arg(long, value_name = "CxR")]
     pub sheet: Option<String>,
     /// Render N frames spanning the scene's duration, first and last frame included
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub frames: Option<String>,
     /// Frames per second (frame k at t = k / fps)
-    #[arg(long, value_name = "F")]
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
     pub fps: Option<String>,
     /// Image size, e.g. 1280x720
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
     /// Multiply the image size, keeping the figure: line widths and text scale with it (a
     /// device-pixel ratio; --size 1920x1080 --scale 2 is the 1080p figure at 4K)
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub scale: Option<String>,
     /// Seconds the last frame of an animation is held before it loops (default 1 for sweeps,
     /// 0 otherwise)
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub hold: Option<String>,
     /// Plays of an APNG or GIF before it stops (default 0: forever)
-    #[arg(long = "loop", value_name = "N")]
+    #[arg(long = "loop", value_name = "N", allow_negative_numbers = true)]
     pub loops: Option<String>,
     /// Video quality for .mp4/.webm/.mov, 0 (smallest) to 100 (near lossless); default 65
-    #[arg(long, value_name = "Q")]
+    #[arg(long, value_name = "Q", allow_negative_numbers = true)]
     pub quality: Option<String>,
     /// For .svg and .pdf: glyph outlines instead of text (for tools that lack DejaVu Sans;
     /// the text is then no longer searchable)
@@ -53,7 +53,7 @@ pub struct RequestFlags {
     pub width: Option<String>,
     /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
     /// adapter, where lines and text are anti-aliased without it)
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub msaa: Option<String>,
 }
 

@@ -373,9 +373,13 @@ fn bad_input_is_a_4xx_with_a_json_reason_and_never_a_500() {
     refused(
         post(&agent, &url("size=0x10&still=0"), &top),
         400,
-        "expected WxH",
+        "must be WxH",
     );
-    refused(post(&agent, &url("format=png"), &top), 400, "give still=T");
+    refused(
+        post(&agent, &url("format=png"), &top),
+        400,
+        "holds one frame",
+    );
     refused(
         post(&agent, &url("format=gif&still=1"), &top),
         400,

@@ -128,32 +128,17 @@ impl Shard {
         at(self.index - 1)..at(self.index)
     }
 
-    /// For `--shard auto`: `Err` when `dir` already holds the manifest parts of a split into
-    /// another number of shards. Rerunning one failed task as a new one-task array
-    /// (`sbatch --array=2`) makes the scheduler say "shard 1 of 1", which would re-render
-    /// every frame into a folder split four ways; the message names the ways that work.
-    pub fn check_same_split(&self, dir: &std::path::Path) -> Result<(), String> {
-        let Ok(entries) = std::fs::read_dir(dir) else {
-            return Ok(());
-        };
-        let mut counts: Vec<u64> = entries
+    /// The number of shards of another split whose manifest parts `dir` already holds, if
+    /// any: a rerun of one failed task as a new one-task array (`sbatch --array=2`) makes the
+    /// scheduler say "shard 1 of 1", which would re-render every frame into a folder split
+    /// four ways.
+    pub fn other_split(&self, dir: &std::path::Path) -> Option<u64> {
+        let entries = std::fs::read_dir(dir).ok()?;
+        entries
             .filter_map(|e| Shard::of_manifest_name(&e.ok()?.file_name().to_string_lossy()))
             .map(|shard| shard.count)
             .filter(|&count| count != self.count)
-            .collect();
-        counts.sort_unstable();
-        counts.dedup();
-        let Some(&other) = counts.first() else {
-            return Ok(());
-        };
-        Err(format!(
-            "the scheduler says this is shard {} of {}, but {} holds the parts of a {other}-way split; \
-             to redo one part give it explicitly (I/{other}), or with Slurm requeue the failed task of the \
-             original array (scontrol requeue JOBID_I) instead of submitting a new one-task array",
-            self.index,
-            self.count,
-            dir.display()
-        ))
+            .min()
     }
 
     /// The file of this shard's manifest part.

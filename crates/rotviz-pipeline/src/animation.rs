@@ -86,7 +86,7 @@ pub(crate) fn render_animation(
     Ok(FileManifest {
         adapter: renderer.adapter_description(),
         backend: renderer.backend_name(),
-        size: size,
+        size,
         fps: options.times.fps,
         frame_count: options.times.count,
         hold: options.hold,

@@ -346,6 +346,10 @@ mod tests {
             }
         }
         assert!(files.len() > 50, "the crates' sources are found");
-        assert!(found.is_empty(), "flags spelt below the binary:\n{}", found.join("\n"));
+        assert!(
+            found.is_empty(),
+            "flags spelt below the binary:\n{}",
+            found.join("\n")
+        );
     }
 }

@@ -100,6 +100,35 @@ impl Adapter {
     }
 }
 
+/// What reads badly from a scene's view, and a better one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewWarning {
+    /// The view's azimuth and elevation, degrees.
+    pub view: (f64, f64),
+    /// What reads badly, in words ("the θ arc is seen edge-on").
+    pub problems: Vec<String>,
+    /// A view (azimuth, elevation) from which it reads well, where one was found.
+    pub suggestion: Option<(f64, f64)>,
+}
+
+impl ViewWarning {
+    /// One sentence, naming `automatic` as the front spells the choice of a view for
+    /// readability (the scene's `figure.view = "auto"`, a flag).
+    pub fn worded(&self, automatic: &str) -> String {
+        let (az, el) = self.view;
+        let advice = match self.suggestion {
+            Some((saz, sel)) => {
+                format!("; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} (or {automatic})")
+            }
+            None => String::new(),
+        };
+        format!(
+            "from azimuth {az:.0}°, elevation {el:.0}°, {}{advice}",
+            self.problems.join(", and ")
+        )
+    }
+}
+
 /// A scene ready to render: the scene, and its motion, built on first use (the heavy top's
 /// integration included) and kept.
 pub struct Pipeline {
@@ -163,10 +192,10 @@ impl Pipeline {
         draw::sized_figure(&self.scene, self.motion()?, plan.size).map(|_| ())
     }
 
-    /// One sentence when the view makes labels pile up or an arc lie edge-on over what the
-    /// plan shows, with a better view; `None` when the view reads well (or was chosen
+    /// What reads badly from the scene's view over what the plan shows (labels piling up, an
+    /// arc edge-on), with a better view; `None` when the view reads well (or was chosen
     /// automatically, which is the most readable found).
-    pub fn view_warning(&self, plan: &Plan) -> Result<Option<String>, JobError> {
+    pub fn view_warning(&self, plan: &Plan) -> Result<Option<ViewWarning>, JobError> {
         if self.scene.figure.auto_view || matches!(plan.product, Product::Plot { .. }) {
             return Ok(None);
         }
@@ -180,19 +209,11 @@ impl Pipeline {
         if report.problems.is_empty() {
             return Ok(None);
         }
-        let (az, el) = figure.view_angles();
-        let advice = match report.suggestion {
-            Some((saz, sel)) => {
-                format!(
-                    "; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} (or `figure.view = \"auto\"`)"
-                )
-            }
-            None => String::new(),
-        };
-        Ok(Some(format!(
-            "from azimuth {az:.0}°, elevation {el:.0}°, {}{advice}",
-            report.problems.join(", and ")
-        )))
+        Ok(Some(ViewWarning {
+            view: figure.view_angles(),
+            problems: report.problems,
+            suggestion: report.suggestion,
+        }))
     }
 
     /// Renders `plan` into `sink`. Raster output is drawn by `adapter`, or by one opened for

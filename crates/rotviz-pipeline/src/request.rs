@@ -169,8 +169,8 @@ impl RenderRequest {
         format: Option<Format>,
         caps: &Caps,
     ) -> Result<Plan, RequestError> {
-        self.check_applies(format)?;
         self.check_product(format)?;
+        self.check_applies(format)?;
         if let Some(f) = format {
             f.availability().map_err(|m| {
                 RequestError::of(
@@ -303,7 +303,7 @@ impl RenderRequest {
         let name = f.name();
         let rule = if one_image && f.is_animation() {
             format!(
-                "{{0}} and {{1}} make one image, and {name} is an animation: write it as png, svg or pdf"
+                "{{0}} and {{1}} make one image, and {name} is an animation: write it as .png, .svg or .pdf"
             )
         } else if !one_image && f.is_vector() {
             format!("a {name} file holds one figure: add {{0}} T (or {{1}} CxR)")

@@ -29,8 +29,21 @@ pub fn parse_shard(
         )
     };
     let shard = Shard::from_flag(text, var).map_err(wrong)?;
-    if let (Some(dir), "auto") = (dir, text) {
-        shard.check_same_split(dir).map_err(wrong)?;
+    if let (Some(dir), "auto") = (dir, text)
+        && let Some(other) = shard.other_split(dir)
+    {
+        return Err(RequestError::invalid(
+            Knob::Shard,
+            Some(text.into()),
+            format!(
+                "{{0}} auto: the scheduler says this is shard {} of {}, but {} holds the parts of a {other}-way split; \
+                 to redo one part give it explicitly ({{0}} I/{other}), or with Slurm requeue the failed task of the \
+                 original array (scontrol requeue JOBID_I) instead of submitting a new one-task array",
+                shard.index,
+                shard.count,
+                dir.display()
+            ),
+        ));
     }
     Ok(shard)
 }

@@ -1,6 +1,6 @@
 //! `rotviz serve`: the pipeline as an HTTP service. Around the pipeline, not inside it: a
-//! request becomes the same [`RenderRequest`](rotviz_pipeline::request::RenderRequest) and
-//! [`Plan`](rotviz_pipeline::request::Plan) as a command line, rendered to memory by
+//! request becomes the same [`RenderRequest`](rotviz_pipeline::RenderRequest) and
+//! [`Plan`](rotviz_pipeline::Plan) as a command line, rendered to memory by
 //! [`Pipeline::render`](rotviz_pipeline::Pipeline::render) into memory on a worker that shares the one device.
 //!
 //! Routes: `POST /v1/render`, `GET /v1/presets`, `GET /v1/presets/{name}`, `GET /healthz`,

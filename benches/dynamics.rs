@@ -4,8 +4,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use rotviz::dynamics::{HeavyTop, Motion};
-use rotviz::scene::preset;
+use rotviz_core::dynamics::{HeavyTop, Motion};
+use rotviz_core::scene::preset;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

@@ -6,9 +6,9 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use rotviz::figure::Figure;
-use rotviz::render::{Backend, Image, Renderer};
-use rotviz::scene::preset;
+use rotviz_core::figure::Figure;
+use rotviz_core::scene::preset;
+use rotviz_raster::{Backend, Image, Renderer};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -95,7 +95,7 @@ fn main() {
             for image in &images {
                 let png = match (compression, filter) {
                     (Some(c), Some(f)) => encode_with(image, c, f),
-                    _ => rotviz::output::sequence::encode_png(image).unwrap(),
+                    _ => rotviz_output::sequence::encode_png(image).unwrap(),
                 };
                 bytes += png.len();
             }

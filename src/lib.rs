@@ -40,7 +40,9 @@
 //! (rotation, dynamics, scene, figure: pure Rust, also for wasm32) ← `rotviz-raster` (wgpu)
 //! and `rotviz-vector` (SVG, PDF) ← `rotviz-output` (files, sequences, animations) ←
 //! `rotviz-pipeline` (this front door) ← `rotviz-serve` ← `rotviz` (this crate: the front
-//! door re-exported, the layers as modules, and the command line). See
+//! door re-exported, and the command line). What lies below the front door is used through
+//! its own crate (`rotviz_core::rotation` for conversions, `rotviz_core::dynamics` for the
+//! motions, `rotviz_diff` for image comparison), not re-exported here. See
 //! `docs/architecture.md`.
 
 #![warn(missing_docs)]
@@ -52,15 +54,8 @@ pub use rotviz_pipeline::{
     ViewWarning, check_hold, default_hold, parse_format, plot_format, preset, presets,
 };
 
-/// The layers, each a crate of its own, for callers who need more than the front door.
-pub use rotviz_core::{convert, dynamics, figure, rotation, scene, simulate, text, timings};
-pub use rotviz_diff as diff;
-pub use rotviz_output as output;
+/// Cluster runs: a shard's text, `assemble`, and the encoding of assembled frames.
 pub use rotviz_pipeline::shard;
-pub use rotviz_raster as render;
-#[cfg(feature = "serve")]
-pub use rotviz_serve as serve;
-pub use rotviz_vector as vector;
 
 // The binary's subcommands, public only so that `main.rs` (another crate) can call them. Their
 // doc comments are the command line's help, where `<scene name>` is text, not HTML.

@@ -68,8 +68,8 @@ fn still(dir: &Path, t: &str) -> image::RgbaImage {
 
 /// A lossy frame (palette, H.264) looks like the still at t = 0: FLIP mean under `limit`.
 fn assert_near_still(dir: &Path, frame: &image::RgbaImage, limit: f64) {
-    let tolerance = rotviz::diff::Tolerance::default();
-    let m = rotviz::diff::compare(&still(dir, "0"), frame, &tolerance).metrics;
+    let tolerance = rotviz_diff::Tolerance::default();
+    let m = rotviz_diff::compare(&still(dir, "0"), frame, &tolerance).metrics;
     assert!(m.flip_mean < limit, "FLIP mean {}", m.flip_mean);
 }
 
@@ -125,7 +125,7 @@ fn apng_has_every_frame_with_exact_delays() {
     assert_eq!(side["bytes"], bytes.len());
     assert_eq!(
         side["sha256"],
-        rotviz::output::sequence::sha256_hex(&bytes).as_str()
+        rotviz_output::sequence::sha256_hex(&bytes).as_str()
     );
     // A rerun is byte-identical; --loop and --hold are honoured.
     let again = dir.join("again.apng");
@@ -290,7 +290,7 @@ fn mp4_is_fast_start_h264_that_decodes_without_ffmpeg() {
     assert!(std::fs::read(dir.join("again.mp4")).unwrap() == bytes);
     assert_eq!(
         sidecar(&path)["sha256"],
-        rotviz::output::sequence::sha256_hex(&bytes).as_str()
+        rotviz_output::sequence::sha256_hex(&bytes).as_str()
     );
     // Odd sides are padded to even for 4:2:0.
     let odd = dir.join("odd.mp4");
@@ -492,9 +492,9 @@ fn scale_keeps_the_figure_in_proportion() {
         &[hairlines.to_str().unwrap()],
         &["--scale", "2"],
     );
-    let tolerance = rotviz::diff::Tolerance::default();
-    let same = rotviz::diff::compare(&small, &half(&large), &tolerance).metrics;
-    let hair = rotviz::diff::compare(&small, &half(&thin), &tolerance).metrics;
+    let tolerance = rotviz_diff::Tolerance::default();
+    let same = rotviz_diff::compare(&small, &half(&large), &tolerance).metrics;
+    let hair = rotviz_diff::compare(&small, &half(&thin), &tolerance).metrics;
     println!(
         "FLIP mean, 640×360 against 1280×720 averaged down: {:.4} (hairlines: {:.4})",
         same.flip_mean, hair.flip_mean
@@ -616,7 +616,7 @@ fn every_preset_renders_in_every_format() {
         "mp4" | "mov" => &bytes[4..8] == b"ftyp",
         _ => bytes.starts_with(&[0x1a, 0x45, 0xdf, 0xa3]),
     };
-    for p in rotviz::scene::presets() {
+    for p in rotviz_core::scene::presets() {
         for format in &formats {
             let path = dir.join(format!("{}.{format}", p.name));
             let (code, _, stderr) = rotviz(&[

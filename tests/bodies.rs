@@ -395,7 +395,7 @@ fn scenes_without_a_folder_read_no_mesh() {
         "[body]\nmesh = \"{}\"\nmass = 1.0\n{MOTION}",
         L_BRACKET.replace(".toml", ".obj")
     );
-    let err = rotviz::scene::Scene::parse(&text, "request", "request").unwrap_err();
+    let err = rotviz_core::scene::Scene::parse(&text, "request", "request").unwrap_err();
     assert!(
         err.to_string().contains("reads no files of its own"),
         "{err}"
@@ -441,12 +441,12 @@ fn the_inertia_ellipsoid_of_any_body_has_semi_axes_as_one_over_root_i() {
     )
     .unwrap()
     .replace("[figure]\n", "[figure]\ninertia_ellipsoid = true\n");
-    let scene = rotviz::scene::Scene::parse(&text, "t.toml", "t").unwrap();
+    let scene = rotviz_core::scene::Scene::parse(&text, "t.toml", "t").unwrap();
     let motion = scene.build_motion().unwrap();
     let t = 1.3;
-    let frame = rotviz::figure::Figure::new(&scene, &motion).frame(&motion, t);
-    let plain = rotviz::scene::preset("dzhanibekov").unwrap();
-    let plain_frame = rotviz::figure::Figure::new(&plain, &motion).frame(&motion, t);
+    let frame = rotviz_core::figure::Figure::new(&scene, &motion).frame(&motion, t);
+    let plain = rotviz_core::scene::preset("dzhanibekov").unwrap();
+    let plain_frame = rotviz_core::figure::Figure::new(&plain, &motion).frame(&motion, t);
     assert_eq!(frame.meshes.len(), plain_frame.meshes.len() + 1);
     // The one mesh more: its reach along each body axis goes as 1/√I.
     let ellipsoid = frame
@@ -479,13 +479,13 @@ fn the_inertia_ellipsoid_of_any_body_has_semi_axes_as_one_over_root_i() {
 
 #[test]
 fn a_rigid_body_without_torque_is_the_exact_torque_free_motion() {
-    let free = rotviz::scene::preset("dzhanibekov").unwrap();
+    let free = rotviz_core::scene::preset("dzhanibekov").unwrap();
     let text = free
         .source
         .replace("type = \"torque_free\"", "type = \"rigid_body\"");
-    let rigid = rotviz::scene::Scene::parse(&text, "t.toml", "t").unwrap();
+    let rigid = rotviz_core::scene::Scene::parse(&text, "t.toml", "t").unwrap();
     let (a, b) = (free.build_motion().unwrap(), rigid.build_motion().unwrap());
-    assert!(matches!(b, rotviz::dynamics::Motion::TorqueFree(_)));
+    assert!(matches!(b, rotviz_core::dynamics::Motion::TorqueFree(_)));
     for t in [0.0, 3.3, 16.0] {
         assert_eq!(a.state(t), b.state(t));
     }

@@ -8,7 +8,7 @@ use std::process::Command;
 
 use crate::common::{rotviz, scratch};
 use base64::Engine;
-use rotviz::diff::{Tolerance, compare};
+use rotviz_diff::{Tolerance, compare};
 
 fn which(name: &str) -> Option<PathBuf> {
     std::env::split_paths(&std::env::var_os("PATH")?)

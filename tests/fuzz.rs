@@ -5,9 +5,9 @@
 use crate::common;
 
 use proptest::prelude::*;
-use rotviz::convert::{RotationInput, summarize};
-use rotviz::rotation::{Convention, EulerAngles};
-use rotviz::scene::Scene;
+use rotviz_core::convert::{RotationInput, summarize};
+use rotviz_core::rotation::{Convention, EulerAngles};
+use rotviz_core::scene::Scene;
 
 /// Values a careless or hostile user writes.
 fn value() -> impl Strategy<Value = String> {
@@ -183,9 +183,9 @@ fn scene_text() -> impl Strategy<Value = String> {
 
 /// Byte-level damage to a preset: replaced, inserted and deleted bytes.
 fn mutated_preset() -> impl Strategy<Value = String> {
-    let sources: Vec<String> = rotviz::scene::presets()
+    let sources: Vec<String> = rotviz_core::scene::presets()
         .iter()
-        .map(|p| rotviz::scene::preset(p.name).unwrap().source)
+        .map(|p| rotviz_core::scene::preset(p.name).unwrap().source)
         .collect();
     (
         prop::sample::select(sources),
@@ -225,7 +225,10 @@ fn random_scenes_never_panic() {
             if let Ok(scene) = Scene::parse(&text, "fuzz.toml", "fuzz") {
                 accepted.set(accepted.get() + 1);
                 // Cheap scenes only here (parsing is the target); a smaller run draws tops.
-                let top = matches!(scene.motion, rotviz::scene::MotionSpec::HeavyTop { .. });
+                let top = matches!(
+                    scene.motion,
+                    rotviz_core::scene::MotionSpec::HeavyTop { .. }
+                );
                 if scene.duration <= 5.0 && !top {
                     exercise(&scene);
                     drawn.set(drawn.get() + 1);
@@ -248,7 +251,7 @@ fn exercise(scene: &Scene) {
     let Ok(motion) = scene.build_motion() else {
         return;
     };
-    let figure = rotviz::figure::Figure::new(scene, &motion);
+    let figure = rotviz_core::figure::Figure::new(scene, &motion);
     for t in [0.0, scene.duration] {
         let frame = figure.frame(&motion, t);
         let points: usize = frame.lines.iter().map(|l| l.points.len()).sum();

@@ -10,10 +10,10 @@
 use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
-use rotviz::diff::{Tolerance, compare, diff_image};
-use rotviz::figure::{Figure, Frame};
-use rotviz::render::{Backend, Renderer};
-use rotviz::scene::Scene;
+use rotviz_core::figure::{Figure, Frame};
+use rotviz_core::scene::Scene;
+use rotviz_diff::{Tolerance, compare, diff_image};
+use rotviz_raster::{Backend, Renderer};
 
 use crate::common::golden_cases::{Case, SIZE, SWEEP, Source, cases, frame_of};
 
@@ -208,7 +208,7 @@ fn perturbed_renders_fail_the_comparison() {
         .iter_mut()
         .find(|l| l.arrow.is_some() && l.width > 3.0)
         .unwrap();
-    x_body.color = rotviz::figure::Color([0.0, 0.620, 0.451, 1.0]);
+    x_body.color = rotviz_core::figure::Color([0.0, 0.620, 0.451, 1.0]);
     perturbed.push(("x′ colour changed", f));
     // A lost dash: the line of nodes drawn solid.
     let mut f = frame.clone();

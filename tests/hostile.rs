@@ -119,8 +119,8 @@ fn hostile_scenes_are_rejected_cheaply_or_render() {
 /// ends where φ ends.
 #[test]
 fn huge_sweep_angles_draw_one_turn_of_arc() {
-    use rotviz::figure::Figure;
-    let scene = rotviz::scene::Scene::from_path(&hostile_dir().join("sweep-target-1e20.toml"))
+    use rotviz_core::figure::Figure;
+    let scene = rotviz_core::scene::Scene::from_path(&hostile_dir().join("sweep-target-1e20.toml"))
         .expect("the scene is valid");
     let motion = scene.build_motion().unwrap();
     let frame = Figure::new(&scene, &motion).frame(&motion, scene.duration);
@@ -146,7 +146,7 @@ fn a_huge_string_through_the_library_is_not_echoed_whole() {
         "[body]\nhalf_extents = [1, 1, 1]\nmass = 1\n[motion]\ntype = \"torque_free\"\nduration = 1\n[figure]\nbackground = \"{}\"\n",
         "y".repeat(52_000_000)
     );
-    let e = rotviz::scene::Scene::parse(&source, "big.toml", "big")
+    let e = rotviz_core::scene::Scene::parse(&source, "big.toml", "big")
         .unwrap_err()
         .to_string();
     assert!(
@@ -162,12 +162,12 @@ fn a_huge_string_through_the_library_is_not_echoed_whole() {
 fn raising_a_limit_admits_the_scene() {
     let path = hostile_dir().join("top-long.toml");
     let source = std::fs::read_to_string(&path).unwrap();
-    let e = rotviz::scene::Scene::parse(&source, "top.toml", "top")
+    let e = rotviz_core::scene::Scene::parse(&source, "top.toml", "top")
         .unwrap_err()
         .to_string();
     assert!(e.contains("output.max_steps"), "{e}");
     let raised = source.replace("fps = 1.0", "fps = 1.0\nmax_steps = 500000000");
-    let scene = rotviz::scene::Scene::parse(&raised, "top.toml", "top").unwrap();
+    let scene = rotviz_core::scene::Scene::parse(&raised, "top.toml", "top").unwrap();
     assert_eq!(scene.limits.max_steps, 500_000_000);
 }
 
@@ -233,7 +233,7 @@ fn messages_name_the_right_thing_briefly() {
     // A name the file system cannot take is refused at its line, clipped in the message.
     for length in [300, 500_000] {
         let scene = out.join(format!("name-{length}.toml"));
-        let preset = rotviz::scene::presets()
+        let preset = rotviz_core::scene::presets()
             .iter()
             .find(|p| p.name == "euler-sweep")
             .unwrap()

@@ -4,10 +4,10 @@
 use crate::common;
 
 use glam::Vec2;
-use rotviz::figure::{
+use rotviz_core::figure::{
     Figure, Frame, FrameSequence, Label, ScreenRect, label_rects, memory_keys, screen_segments,
 };
-use rotviz::scene::{Scene, preset, presets};
+use rotviz_core::scene::{Scene, preset, presets};
 
 const EDGE_ON_VIEW: &str = r#"
 name = "edge-on"

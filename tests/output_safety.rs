@@ -106,7 +106,7 @@ fn two_renders_into_one_folder_do_not_interleave() {
     for f in frames {
         let bytes = std::fs::read(dir.join(f["file"].as_str().unwrap())).unwrap();
         assert_eq!(
-            rotviz::output::sequence::sha256_hex(&bytes),
+            rotviz_output::sequence::sha256_hex(&bytes),
             f["sha256"].as_str().unwrap()
         );
     }

@@ -2,8 +2,8 @@
 //! PDF, read back by their decoders.
 
 use crate::common::{rotviz, scratch};
-use rotviz::figure::Figure;
-use rotviz::scene::Scene;
+use rotviz_core::figure::Figure;
+use rotviz_core::scene::Scene;
 
 const EX14: &str = "[body]\nhalf_extents = [1.0, 1.0, 0.5]\nmass = 3.0\n[motion]\n\
 type = \"torque_free\"\neuler = [0.0, 0.3, 0.0]\nomega = [0.6, -0.2, 2.0]\nduration = 10.0\n";
@@ -161,7 +161,7 @@ fn panels_leave_the_view_its_own_part_of_the_image() {
                 );
             }
             // And every label's box too: the layout keeps labels off the panels.
-            for rect in rotviz::figure::label_rects(&frame, aspect)
+            for rect in rotviz_core::figure::label_rects(&frame, aspect)
                 .into_iter()
                 .flatten()
             {

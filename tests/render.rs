@@ -48,7 +48,7 @@ fn hidden_lines_are_dashed_not_lost() {
     let mut r = adapter();
     let render = |extra: &str, r: &mut Adapter| {
         let scene =
-            rotviz::scene::Scene::parse(&format!("{src}\n{extra}\n"), "t.toml", "t").unwrap();
+            rotviz_core::scene::Scene::parse(&format!("{src}\n{extra}\n"), "t.toml", "t").unwrap();
         common::still_image(&Pipeline::new(scene), 2.0, [480, 270], r).unwrap()
     };
     let dashed = render("hidden = \"dashed\"", &mut r);
@@ -223,9 +223,9 @@ fn oversized_images_are_a_clear_error() {
     // renderer itself refuses what its adapter cannot hold.
     let scene = preset("euler-sweep").unwrap();
     let motion = scene.build_motion().unwrap();
-    let frame = rotviz::figure::Figure::new(&scene, &motion).frame(&motion, 0.0);
+    let frame = rotviz_core::figure::Figure::new(&scene, &motion).frame(&motion, 0.0);
     let mut renderer =
-        rotviz::render::Renderer::new(rotviz::Backend::from_env().unwrap(), Some(1)).unwrap();
+        rotviz_raster::Renderer::new(rotviz::Backend::from_env().unwrap(), Some(1)).unwrap();
     let e = renderer.render(&frame, 100_000, 10).unwrap_err();
     assert!(e.to_string().contains("texture limit"), "{e}");
     let pipeline = Pipeline::new(scene);
@@ -589,7 +589,7 @@ fn wcag_contrast(a: [u8; 3], b: [u8; 3]) -> f64 {
 /// stand at WCAG's 4.5:1 at least.
 #[test]
 fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
-    use rotviz::figure::{Figure, REFERENCE_HEIGHT, label_rects};
+    use rotviz_core::figure::{Figure, REFERENCE_HEIGHT, label_rects};
     let mut r = adapter();
     let size = [1280u32, 720u32];
     let px = size[1] as f32 / REFERENCE_HEIGHT;
@@ -601,7 +601,7 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
     for theme in ["light", "dark", "print"] {
         for p in presets() {
             let text = format!("{}\n[figure.style]\ntheme = \"{theme}\"\n", p.source);
-            let scene = rotviz::scene::Scene::parse(&text, p.name, p.name).unwrap();
+            let scene = rotviz_core::scene::Scene::parse(&text, p.name, p.name).unwrap();
             let t = 0.75 * scene.duration;
             let motion = scene.build_motion().unwrap();
             let frame = Figure::sized(&scene, &motion, size).frame(&motion, t);
@@ -613,7 +613,7 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
                 })
             };
             let background = pixel(0, 0).unwrap();
-            let rgb = |c: rotviz::figure::Color| {
+            let rgb = |c: rotviz_core::figure::Color| {
                 [c.0[0], c.0[1], c.0[2]].map(|v| (v * 255.0).round() as u8)
             };
             let far = |a: [u8; 3], b: [u8; 3]| {
@@ -669,7 +669,7 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
             for line in frame.lines.iter().filter(|l| l.color.0[3] >= 0.99) {
                 let colour = rgb(line.color);
                 let view = frame.view_projection(16.0 / 9.0);
-                let to_px = rotviz::figure::pixel_projector(view, size[0], size[1]);
+                let to_px = rotviz_core::figure::pixel_projector(view, size[0], size[1]);
                 for pair in line.points.windows(2) {
                     let (a, b) = (to_px(pair[0]), to_px(pair[1]));
                     if (b - a).length() < 30.0 {
@@ -703,7 +703,7 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
                     // seen through a translucent one).
                     let reads_on_background = |side: f32| {
                         let half = line.width * px * 0.5;
-                        (0..=((rotviz::figure::CASING * px) / 0.5) as usize).any(|k| {
+                        (0..=((rotviz_core::figure::CASING * px) / 0.5) as usize).any(|k| {
                             let d = half + 0.4 + 0.5 * k as f32;
                             at(mid + normal * (side * d)) == Some(background)
                         })

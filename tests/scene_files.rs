@@ -1,7 +1,7 @@
 //! Scene files: the documented examples parse, and every kind of bad input is an error that
 //! names file:line:col, never a panic.
 
-use rotviz::scene::{MotionSpec, Scene, presets};
+use rotviz_core::scene::{MotionSpec, Scene, presets};
 
 const GOOD: &str = r#"
 name = "ex14-symmetric-box"
@@ -43,7 +43,7 @@ fn the_issue_example_parses() {
 #[test]
 fn every_preset_and_shipped_scene_parses_and_builds() {
     for p in presets() {
-        let s = rotviz::scene::preset(p.name).unwrap();
+        let s = rotviz_core::scene::preset(p.name).unwrap();
         s.build_motion().unwrap();
     }
     for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes")).unwrap() {
@@ -434,7 +434,7 @@ fn degrees_in_the_radians_key_and_keys_of_other_motions_are_errors() {
 
 #[test]
 fn figure_styles_parse_and_their_mistakes_are_named() {
-    use rotviz::scene::{Element, Theme};
+    use rotviz_core::scene::{Element, Theme};
     // `[figure.style]` opens the figure table on its own, without a `[figure]` header.
     let scene = parse(&format!(
         "{GOOD}\n[figure.style]\ntheme = \"dark\"\n[figure.style.body_z]\nlabel = \"e₃\"\ncolor = \"#112233\"\nwidth = 4.5\n[figure.style.omega]\nlabel = \"\"\n"
@@ -460,7 +460,7 @@ fn figure_styles_parse_and_their_mistakes_are_named() {
     assert_eq!(set.figure.background, "#000000");
 
     let serif = parse(&format!("{GOOD}\n[figure]\nfont = \"serif\"\n")).unwrap();
-    assert_eq!(serif.figure.typeface, rotviz::figure::Typeface::Serif);
+    assert_eq!(serif.figure.typeface, rotviz_core::figure::Typeface::Serif);
     let e = error(&format!("{GOOD}\n[figure]\nfont = \"/etc/passwd\"\n"));
     assert!(e.contains("figure.font") && e.contains("serif"), "{e}");
     let e = error(&format!("{GOOD}\n[figure.style]\ntheme = \"neon\"\n"));
@@ -563,7 +563,7 @@ fn math_labels_are_checked_where_they_are_written() {
          [[figure.point]]\nposition = [0.0, 0.0, 1.0]\nlabel = 'costs \\$5'\n",
     );
     let scene = parse(&good).unwrap();
-    assert_eq!(scene.figure.typeface, rotviz::figure::Typeface::Tex);
+    assert_eq!(scene.figure.typeface, rotviz_core::figure::Typeface::Tex);
     // Bad TeX: an error at the label's line, in TeX's words.
     let e = error(&with("[figure.style.omega]\nlabel = '$\\omegaa$'"));
     assert!(

@@ -12,9 +12,9 @@ use std::path::Path;
 use crate::common::golden_cases::{SIZE, cases, frame_of};
 use crate::common::{rotviz, scratch};
 use image::RgbaImage;
-use rotviz::diff::{Comparison, Tolerance, compare, diff_image};
-use rotviz::figure::{Frame, Hidden};
-use rotviz::vector::{frame_svg, parse_svg, svg_text_to_paths, svg_to_pdf};
+use rotviz_core::figure::{Frame, Hidden};
+use rotviz_diff::{Comparison, Tolerance, compare, diff_image};
+use rotviz_vector::{frame_svg, parse_svg, svg_text_to_paths, svg_to_pdf};
 
 /// How close the SVG must be to the golden image. The geometry is the same to a hundredth of a
 /// pixel;
@@ -174,7 +174,7 @@ fn clear_curved_surfaces(mut frame: Frame) -> Frame {
         if mesh.color.0[3] < 1.0 {
             mesh.color = mesh.color.with_alpha(0.0);
         } else {
-            mesh.color = rotviz::figure::Color([0.0, 0.0, 0.0, 1.0]);
+            mesh.color = rotviz_core::figure::Color([0.0, 0.0, 0.0, 1.0]);
         }
     }
     frame
@@ -195,8 +195,8 @@ fn geometry_tolerance(case: &str) -> Tolerance {
 /// drawn solid) fails it wherever the figure has hidden parts.
 #[test]
 fn the_clip_matches_the_depth_test_and_a_wrong_clip_fails() {
-    let backend = rotviz::render::Backend::from_env().unwrap();
-    let mut renderer = rotviz::render::Renderer::new(backend, None).unwrap_or_else(|e| {
+    let backend = rotviz_raster::Backend::from_env().unwrap();
+    let mut renderer = rotviz_raster::Renderer::new(backend, None).unwrap_or_else(|e| {
         panic!("this test draws the wgpu side live and needs an adapter: {e}. It never skips.")
     });
     let [w, h] = GEOMETRY_SIZE;
@@ -538,18 +538,18 @@ fn ink(i: &RgbaImage, rect: [u32; 4]) -> Ink {
 /// Drawn a pixel and a half off, or 10 % large, in the vector output, it fails.
 #[test]
 fn math_labels_render_alike_in_png_svg_and_pdf() {
-    let scene = rotviz::scene::Scene::from_path(
+    let scene = rotviz_core::scene::Scene::from_path(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/math-labels.toml"),
     )
     .unwrap();
     let motion = scene.build_motion().unwrap();
-    let mut frame = rotviz::figure::Figure::new(&scene, &motion).frame(&motion, 2.0);
+    let mut frame = rotviz_core::figure::Figure::new(&scene, &motion).frame(&motion, 2.0);
     frame.meshes.clear();
     frame.lines.clear();
     frame.overlay.clear();
     let (w, h) = (1280, 720);
-    let backend = rotviz::render::Backend::from_env().unwrap();
-    let mut renderer = rotviz::render::Renderer::new(backend, None).unwrap_or_else(|e| {
+    let backend = rotviz_raster::Backend::from_env().unwrap();
+    let mut renderer = rotviz_raster::Renderer::new(backend, None).unwrap_or_else(|e| {
         panic!("this test draws the wgpu side live and needs an adapter: {e}. It never skips.")
     });
     let raster = renderer.render(&frame, w, h).unwrap();
@@ -566,12 +566,12 @@ fn math_labels_render_alike_in_png_svg_and_pdf() {
         }
     }
     // Each label's box (the layout's, at 720 lines: pixels here), with room for its ink.
-    let is_math = |text: &str| matches!(rotviz::figure::math_text(text), Some(Ok(_)));
+    let is_math = |text: &str| matches!(rotviz_core::figure::math_text(text), Some(Ok(_)));
     let rects = |frame: &Frame| -> Vec<(String, [u32; 4])> {
         frame
             .labels
             .iter()
-            .zip(rotviz::figure::label_rects(frame, w as f32 / h as f32))
+            .zip(rotviz_core::figure::label_rects(frame, w as f32 / h as f32))
             .filter_map(|(l, r)| {
                 let r = r?.inflate(6.0);
                 let (x0, y0) = (r.min.x.max(0.0) as u32, r.min.y.max(0.0) as u32);

@@ -3,8 +3,8 @@
 use clap::Args;
 
 use super::emit;
-use crate::convert::{RotationInput, summarize};
-use crate::rotation::Convention;
+use rotviz_core::convert::{RotationInput, summarize};
+use rotviz_core::rotation::Convention;
 
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("input").required(true).args(["euler", "matrix", "quaternion"])))]
@@ -38,12 +38,12 @@ pub struct ConvertArgs {
 
 fn parse_convention(s: &str) -> Result<Convention, String> {
     s.parse()
-        .map_err(|e: crate::rotation::RotationError| e.to_string())
+        .map_err(|e: rotviz_core::rotation::RotationError| e.to_string())
 }
 
 /// Converts the rotation given and prints it, as a table or one JSON object.
 pub fn run(args: ConvertArgs) -> Result<(), String> {
-    use crate::convert::InputError;
+    use rotviz_core::convert::InputError;
     let (kind, values) = match (&args.euler, &args.matrix, &args.quaternion) {
         (Some(v), _, _) => ("euler", v),
         (_, Some(v), _) => ("matrix", v),

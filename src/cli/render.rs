@@ -6,8 +6,8 @@ use clap::Args;
 
 use super::request::{RequestFlags, worded};
 use super::{SceneSource, backend, note, progress_bar};
-use crate::timings;
 use crate::{Adapter, Pipeline, Sink};
+use rotviz_core::timings;
 
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("scene_source").required(true).args(["scene", "preset"])))]

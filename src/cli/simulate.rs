@@ -41,8 +41,8 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     scene.check_frames()?;
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
     let write = |out: &mut dyn Write| match args.format {
-        Table::Csv => crate::simulate::write_csv(&scene, &motion, out),
-        Table::Json => crate::simulate::write_json(&scene, &motion, out),
+        Table::Csv => rotviz_core::simulate::write_csv(&scene, &motion, out),
+        Table::Json => rotviz_core::simulate::write_json(&scene, &motion, out),
     };
     if let Some(out) = &args.out {
         args.source.refuse_overwriting(out)?;

@@ -2,9 +2,9 @@
 //! raster golden test and the vector backend's cross-renderer test.
 #![allow(dead_code)] // each test crate uses its own subset
 
-use rotviz::dynamics::Motion;
-use rotviz::figure::{Figure, Frame};
-use rotviz::scene::{Scene, preset};
+use rotviz_core::dynamics::Motion;
+use rotviz_core::figure::{Figure, Frame};
+use rotviz_core::scene::{Scene, preset};
 
 pub const SIZE: [u32; 2] = [320, 180];
 

@@ -158,7 +158,7 @@ fn scene(name: &str) -> Vec<u8> {
 }
 
 fn sha256(bytes: &[u8]) -> String {
-    rotviz::output::sequence::hex(&sha2::Sha256::digest(bytes))
+    rotviz_output::sequence::hex(&sha2::Sha256::digest(bytes))
 }
 
 #[test]
@@ -276,7 +276,7 @@ fn every_format_comes_back_decodable_with_its_type_etag_and_facts() {
 
     // WebM goes through ffmpeg: rendered where it is on PATH, else refused with the reason.
     let webm = render("format=webm&frames=5&size=160x96");
-    if rotviz::output::find_ffmpeg().is_some() {
+    if rotviz_output::find_ffmpeg().is_some() {
         assert_eq!(webm.status, 200);
         assert_eq!(webm.header("content-type"), Some("video/webm"));
         assert_eq!(&webm.body[..4], &[0x1a, 0x45, 0xdf, 0xa3], "an EBML header");
@@ -461,7 +461,10 @@ fn presets_health_and_metrics_answer() {
         .iter()
         .map(|p| p["name"].as_str().unwrap().to_string())
         .collect();
-    let expected: Vec<&str> = rotviz::scene::presets().iter().map(|p| p.name).collect();
+    let expected: Vec<&str> = rotviz_core::scene::presets()
+        .iter()
+        .map(|p| p.name)
+        .collect();
     assert_eq!(names, expected);
     let toml = get(&agent, &server.url("/v1/presets/heavy-top"));
     assert_eq!(toml.status, 200);

@@ -45,7 +45,7 @@
 //! motions, `rotviz_diff` for image comparison), not re-exported here. See
 //! `docs/architecture.md`.
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub use rotviz_pipeline::{
     Adapter, AnimationOptions, Backend, Caps, Deadline, FileManifest, Format, Image, JobError,

@@ -2,6 +2,8 @@
 //! implementation, through `nv-flip`), a tolerance that decides pass or fail, and the
 //! three-panel diff image (expected | FLIP heatmap | actual).
 
+#![deny(missing_docs)]
+
 mod config;
 mod formats;
 mod html;
@@ -84,20 +86,27 @@ pub type Rect = [u32; 4];
 /// What a comparison measured, and its verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
+    /// Width of the images compared, pixels.
     pub width: u32,
+    /// Height of the images compared, pixels.
     pub height: u32,
     /// Largest difference of any channel (alpha included), 0–255.
     pub max_channel_difference: u8,
     /// Pixels with some channel differing by more than the threshold, and their share.
     pub pixels_over_threshold: u64,
+    /// The share of pixels over the channel threshold.
     pub share_over_threshold: f64,
+    /// The mean FLIP error over the image.
     pub flip_mean: f64,
+    /// The largest FLIP error of a pixel.
     pub flip_max: f64,
     /// Pixels whose FLIP error exceeds the tolerance's level, and how many were allowed.
     pub flip_pixels_over_level: u64,
+    /// Pixels over the FLIP level the tolerance allows.
     pub flip_pixels_allowed: u64,
     /// Pixels left out of the comparison by masks.
     pub masked_pixels: u64,
+    /// Whether the pair is the same within the tolerance.
     pub passed: bool,
     /// The test that failed (`None` when passed).
     pub failed: Option<Criterion>,
@@ -107,6 +116,7 @@ pub struct Metrics {
 
 /// A comparison of two images of the same size.
 pub struct Comparison {
+    /// What was measured.
     pub metrics: Metrics,
     /// The FLIP error per pixel, row by row.
     pub flip_map: Vec<f32>,

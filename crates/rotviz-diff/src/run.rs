@@ -10,9 +10,13 @@ use super::{Tolerance, diff_image, formats, html};
 /// Everything `rotviz diff` was asked to do.
 #[derive(Debug, Clone, Default)]
 pub struct DiffRequest {
+    /// The reference: a PNG file or a folder of them.
     pub expected: PathBuf,
+    /// What was made: a PNG file or a folder of them, as `expected` is.
     pub actual: PathBuf,
+    /// How far apart the two may be.
     pub tolerance: Tolerance,
+    /// The largest image read, pixels (a guard against decompression bombs).
     pub max_pixels: u64,
     /// Print JSON rather than text.
     pub json: bool,
@@ -24,7 +28,9 @@ pub struct DiffRequest {
     pub report_all: bool,
     /// Images embedded in `index.html` rather than beside it.
     pub self_contained: bool,
+    /// A JUnit XML report to write, a test case per pair.
     pub junit: Option<PathBuf>,
+    /// A one-line-per-pair summary to write (Markdown), for CI job summaries.
     pub summary: Option<PathBuf>,
     /// `diff.toml`; by default the one in the expected directory, if any.
     pub config: Option<PathBuf>,
@@ -88,8 +94,11 @@ impl From<String> for DiffError {
 }
 
 #[derive(Debug, Clone)]
+/// What a comparison found, and what to print.
 pub struct DiffOutcome {
+    /// Whether every pair is the same within its tolerance.
     pub passed: bool,
+    /// The report for standard output (text or JSON).
     pub stdout: String,
     /// Lines for standard error (what --accept did).
     pub notes: Vec<String>,

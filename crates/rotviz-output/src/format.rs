@@ -12,10 +12,15 @@ use super::find_ffmpeg;
 pub enum Format {
     /// One frame, or a contact sheet.
     Png,
+    /// An animated PNG.
     Apng,
+    /// A GIF, quantised to 256 colours a frame.
     Gif,
+    /// H.264 in MP4, encoded in-process (OpenH264).
     Mp4,
+    /// VP9 in WebM, through ffmpeg.
     Webm,
+    /// H.264 or ProRes 4444 in QuickTime, through ffmpeg.
     Mov,
     /// One frame or a sheet as vectors: paths and text, hidden lines clipped exactly.
     Svg,
@@ -36,6 +41,7 @@ pub const FORMATS: [Format; 8] = [
 ];
 
 impl Format {
+    /// The format's name and extension: `png`, `mp4`, …
     pub fn name(self) -> &'static str {
         match self {
             Format::Png => "png",
@@ -111,21 +117,35 @@ pub fn format_list() -> String {
 /// The sidecar of an animation file: what was made, for CI and caches.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct FileManifest {
+    /// The rotviz that wrote the file.
     pub rotviz_version: String,
+    /// The format's name (`mp4`).
     pub format: String,
+    /// The media type (`video/mp4`).
     pub content_type: String,
+    /// The scene's name.
     pub scene: String,
+    /// Where the scene came from: a path or `preset:NAME`.
     pub scene_origin: String,
+    /// The SHA-256 of the scene's text.
     pub scene_sha256: String,
+    /// The adapter that drew it, in words (empty for vector output).
     pub adapter: String,
+    /// The graphics API: `vulkan` or `gl` (empty for vector output).
     pub backend: String,
+    /// Width and height, pixels.
     pub size: [u32; 2],
+    /// Frames per second.
     pub fps: f64,
+    /// Frames in the file.
     pub frame_count: u64,
+    /// Seconds the last frame is held before the loop restarts.
     pub hold: f64,
     /// Each frame's time, seconds.
     pub frame_times: Vec<f64>,
+    /// The file's length in bytes.
     pub bytes: u64,
+    /// The file's SHA-256, in hex.
     pub sha256: String,
 }
 

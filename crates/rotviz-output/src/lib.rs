@@ -5,6 +5,8 @@
 //! and the PID says whose, so a later run removes only those whose owner has died
 //! ([`remove_stale_temporaries`]) and never another running render's, nor a user's file.
 
+#![deny(missing_docs)]
+
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -29,6 +31,7 @@ pub struct HashingWriter<'a> {
 }
 
 impl<'a> HashingWriter<'a> {
+    /// Counts and hashes what is written to `inner`.
     pub fn new(inner: &'a mut dyn Write) -> Self {
         Self {
             inner,
@@ -37,6 +40,7 @@ impl<'a> HashingWriter<'a> {
         }
     }
 
+    /// The bytes written and their SHA-256, in hex.
     pub fn finish(self) -> (u64, String) {
         use sha2::Digest;
         (self.bytes, sequence::hex(&self.hash.finalize()))
@@ -298,8 +302,10 @@ pub enum LockError {
         "{}: another rotviz run is writing into this folder; wait for it, or give another --out",
         .0.display()
     )]
+    /// Another run holds the folder.
     Busy(PathBuf),
     #[error("{}: cannot lock the folder: {}", .0.display(), .1)]
+    /// The folder's lock could not be taken or read.
     Io(PathBuf, io::Error),
 }
 

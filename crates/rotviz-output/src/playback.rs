@@ -9,10 +9,13 @@ use rotviz_core::image::Image;
 /// How an animation plays.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Playback {
+    /// Width, pixels.
     pub width: u32,
+    /// Height, pixels.
     pub height: u32,
     /// Frames per second: each frame shows for 1/fps.
     pub fps: f64,
+    /// Frames the animation will be given.
     pub frame_count: u64,
     /// Extra seconds the last frame stays before the loop restarts.
     pub hold: f64,
@@ -39,7 +42,9 @@ impl Playback {
 /// writer that keeps or sends one on (the GIF quantisers, the last frame for the hold) need
 /// not copy it.
 pub trait AnimationWriter {
+    /// Encodes the next frame.
     fn push(&mut self, image: Image) -> io::Result<()>;
+    /// Writes what is left (the trailer, the held last frame) and closes the stream.
     fn finish(self: Box<Self>) -> io::Result<()>;
 }
 

@@ -17,30 +17,45 @@ use rotviz_core::image::{DrawnImage, Image};
 /// One frame as the manifest records it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrameRecord {
+    /// The frame's file name in the folder.
     pub file: String,
+    /// The frame's time, seconds.
     pub t: f64,
+    /// The file's SHA-256, in hex.
     pub sha256: String,
 }
 
 /// What a render made. Rewritten as frames finish, so an interrupted run can be resumed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
+    /// The rotviz that wrote the frames.
     pub rotviz_version: String,
+    /// The scene's name.
     pub scene: String,
+    /// Where the scene came from: a path or `preset:NAME`.
     pub scene_origin: String,
+    /// The SHA-256 of the scene's text.
     pub scene_sha256: String,
+    /// Frames in the whole run.
     pub frame_count: u64,
+    /// Frames per second.
     pub fps: f64,
+    /// Width and height, pixels.
     pub size: [u32; 2],
+    /// Samples per pixel the adapter drew with.
     pub msaa: u32,
+    /// The adapter that drew the frames, in words.
     pub adapter: String,
+    /// The graphics API: `vulkan` or `gl`.
     pub backend: String,
     /// Seconds `render --out FILE` would hold the last frame of an animation of this scene
     /// (1 for a sweep, else 0): what `assemble --out` holds unless told. Absent in manifests
     /// written before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold: Option<f64>,
+    /// Whether every frame of the run (or the shard) is written.
     pub complete: bool,
+    /// The frames written, in order.
     pub frames: Vec<FrameRecord>,
     /// The shard this manifest part describes (`--shard I/N`); absent in a whole run's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -58,10 +73,12 @@ impl Manifest {
             && self.adapter == other.adapter
     }
 
+    /// The manifest at `path`, if it is one rotviz can read.
     pub fn read(path: &Path) -> Option<Manifest> {
         serde_json::from_str(&fs::read_to_string(path).ok()?).ok()
     }
 
+    /// Writes the manifest to `path`, atomically.
     pub fn write(&self, path: &Path) -> io::Result<()> {
         let text = serde_json::to_string_pretty(self).map_err(io::Error::other)?;
         write_atomically(path, |out| {
@@ -94,6 +111,7 @@ pub fn remove_other_manifests(dir: &Path, own: &str, this: &Manifest) -> io::Res
     Ok(())
 }
 
+/// The SHA-256 of `bytes`, in hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     hex(&Sha256::digest(bytes))
 }
@@ -229,6 +247,7 @@ pub struct SequenceWriter {
 }
 
 impl SequenceWriter {
+    /// A writer of PNG frames into `dir`, encoding on `workers` threads.
     pub fn new(dir: &Path, workers: usize) -> Self {
         // A short queue: rendering may run ahead of encoding by a few frames, no more, so memory
         // does not grow with the frame count.

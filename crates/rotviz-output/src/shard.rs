@@ -6,7 +6,9 @@ use std::ops::Range;
 /// Shard `index` (1-based, as cargo-nextest and Playwright count) of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Shard {
+    /// Which shard, from 1.
     pub index: u64,
+    /// Of how many.
     pub count: u64,
 }
 

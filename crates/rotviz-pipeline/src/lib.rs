@@ -21,7 +21,7 @@
 //! and PDF) and hands it to the sink (rotviz-output's writers). The command line, `rotviz
 //! serve`, `rotviz assemble` and the Python package all come through here.
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 mod animation;
 mod draw;

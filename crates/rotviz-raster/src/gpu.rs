@@ -492,6 +492,7 @@ impl Renderer {
         format!("{:?}", self.info.backend).to_ascii_lowercase()
     }
 
+    /// Samples per pixel.
     pub fn samples(&self) -> u32 {
         self.samples
     }

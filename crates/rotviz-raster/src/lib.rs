@@ -3,6 +3,8 @@
 //! or faded) and always-shown — then labels with glyphon, into a multisampled sRGB target that
 //! is resolved and read back as RGBA8.
 
+#![deny(missing_docs)]
+
 mod backend;
 mod drawn;
 mod gpu;
@@ -24,15 +26,31 @@ pub enum RenderError {
          `apt-get install -y libegl1 libgl1-mesa-dri` (llvmpipe, GL) or \
          `apt-get install -y mesa-vulkan-drivers libvulkan1` (lavapipe, Vulkan)"
     )]
-    NoAdapter { tried: String },
+    /// No adapter of the APIs tried opened.
+    NoAdapter {
+        /// The APIs tried, in words.
+        tried: String,
+    },
+    /// The device could not be opened, or failed while drawing.
     #[error("could not open the graphics device: {0}")]
     Device(String),
+    /// The image is larger than the adapter's textures.
     #[error("{width}×{height} exceeds this adapter's texture limit of {limit} pixels a side")]
-    TooLarge { width: u32, height: u32, limit: u32 },
+    TooLarge {
+        /// The image's width asked for.
+        width: u32,
+        /// The image's height asked for.
+        height: u32,
+        /// The adapter's largest texture side.
+        limit: u32,
+    },
+    /// A backend name that is not auto, vulkan or gl.
     #[error("unknown backend {0:?} (expected auto, vulkan or gl)")]
     UnknownBackend(String),
+    /// The frame could not be read back from the device.
     #[error("reading the image back failed: {0}")]
     Readback(String),
+    /// The labels could not be laid out or drawn.
     #[error("text layout failed: {0}")]
     Text(String),
 }

@@ -6,6 +6,8 @@
 //! Routes: `POST /v1/render`, `GET /v1/presets`, `GET /v1/presets/{name}`, `GET /healthz`,
 //! `GET /metrics`. See the README's "rotviz as a service".
 
+#![deny(missing_docs)]
+
 mod admission;
 mod cache;
 mod http;
@@ -24,6 +26,7 @@ use rotviz_pipeline::{
 /// How the service runs; each limit is a `rotviz serve` flag.
 #[derive(Debug, Clone)]
 pub struct ServeOptions {
+    /// The address to listen on, `HOST:PORT` (port 0 picks a free one).
     pub listen: String,
     /// Renders drawn at once.
     pub workers: usize,
@@ -53,18 +56,27 @@ pub struct ServeOptions {
     pub cache_bytes: u64,
     /// Seconds in-flight requests get to finish after SIGTERM or SIGINT.
     pub shutdown_grace: f64,
+    /// The graphics API the workers draw with.
     pub backend: Backend,
 }
 
 impl ServeOptions {
     // The defaults, also the `rotviz serve` flags' (one place for both).
+    /// The largest scene body, bytes.
     pub const DEFAULT_MAX_BODY: usize = 1 << 20;
+    /// Seconds a client has to send its body.
     pub const DEFAULT_BODY_SECONDS: f64 = 10.0;
+    /// Seconds a client has to send its request's headers.
     pub const DEFAULT_HEADER_SECONDS: f64 = 10.0;
+    /// The largest image, pixels (a 4K frame).
     pub const DEFAULT_MAX_PIXELS: u64 = 3840 * 2160;
+    /// The most frames of one render.
     pub const DEFAULT_MAX_FRAMES: u64 = 1000;
+    /// Seconds one render may take.
     pub const DEFAULT_MAX_SECONDS: f64 = 60.0;
+    /// The cache of finished renders, MiB.
     pub const DEFAULT_CACHE_MIB: u64 = 256;
+    /// Seconds in-flight requests get at shutdown.
     pub const DEFAULT_SHUTDOWN_GRACE: f64 = 30.0;
     /// Renders that may wait: a burst of a few dozen small renders is absorbed. A waiting
     /// render holds its scene (at most `--max-body`), so 64 of them hold at most 64 MiB.
@@ -104,7 +116,10 @@ pub enum Stopped {
     Drained,
     /// The shutdown grace passed with `requests` still open: they were answered 503 and their
     /// renders (and any ffmpeg they ran) stopped.
-    CutOff { requests: usize },
+    CutOff {
+        /// Requests open when the grace ran out.
+        requests: usize,
+    },
 }
 
 /// A finished render, shared by the cache and the responses that send it.

@@ -2,6 +2,8 @@
 //! parts of lines behind the body clipped exactly (not by a depth buffer), and PDF made from
 //! that SVG by svg2pdf. It reads the same Frame as the raster renderer and needs no GPU.
 
+#![deny(missing_docs)]
+
 mod hidden;
 mod svg;
 
@@ -16,10 +18,13 @@ pub enum VectorError {
     #[error(
         "this rotviz was built without PDF support (the `pdf` cargo feature); rebuild with default features, or write .svg"
     )]
+    /// PDF was asked of a build without the `pdf` feature.
     PdfUnavailable,
     #[error("converting the figure to PDF failed: {0}")]
+    /// The PDF converter failed.
     Pdf(String),
     #[error("reading back the SVG failed: {0}")]
+    /// The SVG could not be read back (for PDF, or text as paths).
     Svg(String),
 }
 

@@ -11,6 +11,8 @@
 //! is the backend already held to the raster one's images (`tests/vector.rs`), so a page
 //! matches the CLI's stills on any machine. The page says which it used (`rotviz.backend`).
 
+#![deny(missing_docs)]
+
 use rotviz_core::dynamics::Motion;
 use rotviz_core::figure::Figure;
 use rotviz_core::scene::Scene;
@@ -43,10 +45,12 @@ impl Viewer {
         })
     }
 
+    /// The motion's duration, seconds.
     pub fn duration(&self) -> f64 {
         self.scene.duration
     }
 
+    /// The scene's frames per second.
     pub fn fps(&self) -> f64 {
         self.scene.output.fps
     }

@@ -172,14 +172,7 @@ impl RenderRequest {
         self.check_product(format)?;
         self.check_applies(format)?;
         if let Some(f) = format {
-            f.availability().map_err(|m| {
-                RequestError::of(
-                    Refusal::Unavailable,
-                    vec![Knob::Format],
-                    Some(f.name().into()),
-                    m,
-                )
-            })?;
+            check_available(f)?;
         }
         self.check_values(scene)?;
         let size = self.image_size(scene)?;
@@ -322,14 +315,8 @@ impl RenderRequest {
 
     /// Each value within its range.
     fn check_values(&self, scene: &Scene) -> Result<(), RequestError> {
-        if let Some([w, h]) = self.size {
-            let sides = 1..=MAX_IMAGE_SIDE;
-            refuse(
-                !(sides.contains(&w) && sides.contains(&h)),
-                Knob::Size,
-                format!("{w}x{h}"),
-                format!("{{0}} must be WxH with sides 1 to 16384, e.g. 1280x720, got {w}x{h}"),
-            )?;
+        if let Some(size) = self.size {
+            check_size(size)?;
         }
         if let Some([c, r]) = self.sheet {
             let sides = 1..=MAX_GRID;
@@ -555,6 +542,30 @@ fn sheet_tiles([c, r]: [u32; 2], tile: [u32; 2]) -> Result<u64, RequestError> {
     Ok(c as u64 * r as u64)
 }
 
+/// An image size: each side 1 to the largest.
+fn check_size([w, h]: [u32; 2]) -> Result<(), RequestError> {
+    let sides = 1..=MAX_IMAGE_SIDE;
+    refuse(
+        !(sides.contains(&w) && sides.contains(&h)),
+        Knob::Size,
+        format!("{w}x{h}"),
+        format!("{{0}} must be WxH with sides 1 to {MAX_IMAGE_SIDE}, e.g. 1280x720, got {w}x{h}"),
+    )
+}
+
+/// A format this build and machine can write (MP4 needs the `mp4` feature, WebM and MOV
+/// ffmpeg).
+pub(crate) fn check_available(format: Format) -> Result<(), RequestError> {
+    format.availability().map_err(|m| {
+        RequestError::of(
+            Refusal::Unavailable,
+            vec![Knob::Format],
+            Some(format.name().into()),
+            m,
+        )
+    })
+}
+
 /// The last frame's hold of an animation: 0 to an hour.
 pub fn check_hold(seconds: f64) -> Result<(), RequestError> {
     refuse(
@@ -614,14 +625,7 @@ impl PlotRequest {
                 ),
             ));
         }
-        format.availability().map_err(|m| {
-            RequestError::of(
-                Refusal::Unavailable,
-                vec![Knob::Format],
-                Some(format.name().into()),
-                m,
-            )
-        })?;
+        check_available(format)?;
         if self.text_as_paths && !format.is_vector() {
             return Err(RequestError::invalid(
                 Knob::TextAsPaths,

@@ -11,8 +11,8 @@ use rotviz_output::Format;
 use rotviz_output::sequence::{FrameRecord, Manifest, sha256_hex};
 pub use rotviz_output::{MAX_SHARDS, Shard};
 
-use crate::knob::{Knob, Refusal, RequestError, shown};
-use crate::request::{check_hold, check_loops, check_quality};
+use crate::knob::{Knob, RequestError, shown};
+use crate::request::{check_available, check_hold, check_loops, check_quality};
 
 /// The shard `text` names: `I/N`, or `auto` for the scheduler's variables (read by `var`);
 /// with `auto`, checked against the split the parts already in `dir` were made by.
@@ -248,14 +248,7 @@ impl Encoding {
                 "{0} is one animation file (.apng .gif .mp4 .webm .mov): the frames are already in the folder",
             ));
         }
-        format.availability().map_err(|m| {
-            RequestError::of(
-                Refusal::Unavailable,
-                vec![Knob::Format],
-                Some(format.name().into()),
-                m,
-            )
-        })?;
+        check_available(format)?;
         hold.map(check_hold).transpose()?;
         loops.map(check_loops).transpose()?;
         quality.map(check_quality).transpose()?;

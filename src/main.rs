@@ -64,11 +64,7 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // One line that says what is wrong; --help has the rest.
-            let rendered = e.render().to_string();
-            let first = rendered.lines().next().unwrap_or("invalid arguments");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            note(&format!("rotviz: {first} (see --help)"));
+            note(&format!("rotviz: {} (see --help)", usage_error(&e)));
             return ExitCode::from(2);
         }
     };
@@ -102,6 +98,66 @@ fn main() -> ExitCode {
             note(&format!("rotviz: {message}"));
             ExitCode::from(2)
         }
+    }
+}
+
+/// One line that says what is wrong with the arguments (--help has the rest): what is missing
+/// by name, and a subcommand's flag given before the subcommand said to belong after it.
+fn usage_error(e: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    let rendered = e.render().to_string();
+    let first = rendered.lines().next().unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first).to_string();
+    match e.kind() {
+        ErrorKind::MissingRequiredArgument => {
+            // clap lists what is missing on the lines below its first.
+            let missing: Vec<&str> = rendered
+                .lines()
+                .skip(1)
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            if missing.iter().any(|m| m.contains("--preset")) {
+                "give a scene file (SCENE.toml) or --preset NAME (`rotviz presets` lists them)"
+                    .into()
+            } else {
+                format!("{first} {}", missing.join(", "))
+            }
+        }
+        ErrorKind::UnknownArgument => {
+            let given = match e.get(ContextKind::InvalidArg) {
+                Some(ContextValue::String(arg)) => arg.split('=').next().unwrap_or(arg).to_string(),
+                _ => return first,
+            };
+            // A flag of a subcommand given before it (`rotviz --quiet render …`).
+            let top = Cli::command();
+            let before_subcommand = std::env::args()
+                .skip(1)
+                .take_while(|a| top.find_subcommand(a).is_none())
+                .any(|a| a.split('=').next() == Some(given.as_str()));
+            let owners: Vec<String> = top
+                .get_subcommands()
+                .filter(|sub| {
+                    sub.get_arguments().any(|arg| {
+                        arg.get_long()
+                            .is_some_and(|long| format!("--{long}") == given)
+                    })
+                })
+                .map(|sub| sub.get_name().to_string())
+                .collect();
+            match owners.first() {
+                Some(owner) if before_subcommand => format!(
+                    "{given} belongs after the subcommand: rotviz {owner} … {given}{}",
+                    if owners.len() > 1 {
+                        format!(" (a flag of {})", owners.join(", "))
+                    } else {
+                        String::new()
+                    }
+                ),
+                _ => first,
+            }
+        }
+        _ => first,
     }
 }
 

@@ -25,4 +25,5 @@ mod scene_files;
 mod serve;
 mod shards;
 mod slurm;
+mod usage;
 mod vector;

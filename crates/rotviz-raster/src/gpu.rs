@@ -8,7 +8,9 @@ use wgpu::util::DeviceExt;
 use super::backend::{Backend, backends};
 use super::drawn::MappedRows;
 use super::text::Labels;
-use super::{Image, PixelBounds, PixelRect, RenderError, SegmentInstance, tessellate_lines};
+use super::{
+    Image, PixelBounds, PixelRect, RenderError, SegmentInstance, crop_size, tessellate_lines,
+};
 use rotviz_core::figure::{Frame, overlay_projection};
 use rotviz_core::image::{DrawnImage, DrawnPixels};
 
@@ -46,12 +48,8 @@ struct Targets {
 }
 
 /// How many target sizes are kept: the drawn part's size changes from frame to frame, within
-/// a few steps of [`CROP_STEP`].
+/// a few steps of [`CROP_STEP`](crate::CROP_STEP).
 const TARGETS_KEPT: usize = 6;
-/// Drawn parts are rounded up to whole steps of this many pixels, so that a sequence's frames
-/// share a few target sizes instead of making new targets every frame.
-const CROP_STEP: u32 = 64;
-
 /// The readback buffers for images of one size. A frame's pixels stay in its buffer, mapped,
 /// until the image is dropped (an encoder thread reads them there, and a software adapter's
 /// thread copies nothing more); then the buffer comes back to be unmapped and used again.
@@ -63,26 +61,6 @@ struct Readback {
     /// Where images send their buffers when they are dropped (still mapped).
     home: std::sync::mpsc::Sender<wgpu::Buffer>,
     returned: std::sync::mpsc::Receiver<wgpu::Buffer>,
-}
-
-/// The drawn rectangle grown to whole [`CROP_STEP`]s (within the image), moved back inside
-/// the image where it grew past its edge: still holding everything, and one of few sizes.
-fn crop_size(drawn: PixelRect, width: u32, height: u32) -> PixelRect {
-    let grow = |start: u32, size: u32, limit: u32| {
-        let size = size
-            .div_ceil(CROP_STEP)
-            .saturating_mul(CROP_STEP)
-            .min(limit);
-        (start.min(limit - size), size)
-    };
-    let (x, w) = grow(drawn.x, drawn.width, width);
-    let (y, h) = grow(drawn.y, drawn.height, height);
-    PixelRect {
-        x,
-        y,
-        width: w,
-        height: h,
-    }
 }
 
 /// The bytes a row of `width` RGBA8 pixels takes in a readback buffer (rows are aligned).
@@ -906,6 +884,7 @@ impl Renderer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::CROP_STEP;
 
     /// A validation error outside any error scope becomes a `RenderError`, not a panic or a
     /// silently empty frame.

@@ -133,6 +133,30 @@ pub(crate) fn tessellate_lines<'a>(
     passes
 }
 
+/// Drawn parts are rounded up to whole steps of this many pixels, so that a sequence's frames
+/// share a few target sizes instead of making new targets every frame.
+pub(crate) const CROP_STEP: u32 = 64;
+
+/// The drawn rectangle grown to whole [`CROP_STEP`]s (within the image), moved back inside
+/// the image where it grew past its edge: still holding everything, and one of few sizes.
+pub(crate) fn crop_size(drawn: PixelRect, width: u32, height: u32) -> PixelRect {
+    let grow = |start: u32, size: u32, limit: u32| {
+        let size = size
+            .div_ceil(CROP_STEP)
+            .saturating_mul(CROP_STEP)
+            .min(limit);
+        (start.min(limit - size), size)
+    };
+    let (x, w) = grow(drawn.x, drawn.width, width);
+    let (y, h) = grow(drawn.y, drawn.height, height);
+    PixelRect {
+        x,
+        y,
+        width: w,
+        height: h,
+    }
+}
+
 /// How far past what a primitive covers (by the CPU's projection) its drawing may reach: the
 /// GPU projects in its own f32 arithmetic and anti-aliases edges over a pixel.
 const BOUNDS_MARGIN: f32 = 2.0;

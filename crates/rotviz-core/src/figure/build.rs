@@ -1,8 +1,10 @@
 //! Builds the [`Frame`] of one instant.
 
 mod body;
+mod camera;
 mod constructions;
 mod euler;
+mod geometry;
 mod palette;
 mod solid;
 mod views;
@@ -17,9 +19,11 @@ use super::frame::*;
 use super::layout::LabelMemory;
 use crate::dynamics::Motion;
 use crate::scene::{
-    Axes, CameraKind, Element, FigureSpec, HiddenStyle, MotionSpec, PanelPosition, Scene, Series,
-    Theme, TrailOf,
+    Axes, Element, FigureSpec, HiddenStyle, MotionSpec, PanelPosition, Scene, Series, Theme,
+    TrailOf,
 };
+pub(crate) use camera::camera_for;
+use geometry::{any_perpendicular, on_unit_sphere, rotate, sphere_grid};
 use palette::*;
 use views::ViewPart;
 
@@ -853,104 +857,6 @@ impl Figure {
             hidden: self.hidden(0.8),
             arrow: None,
         }
-    }
-}
-
-/// The unit vector at polar row `row` of `rows` (from +z) and azimuth column `column` of
-/// `columns`: the grid an ellipsoid is tessellated on.
-fn on_unit_sphere(row: usize, rows: usize, column: usize, columns: usize) -> DVec3 {
-    let polar = PI * row as f64 / rows as f64;
-    let azimuth = std::f64::consts::TAU * column as f64 / columns as f64;
-    DVec3::new(
-        polar.sin() * azimuth.cos(),
-        polar.sin() * azimuth.sin(),
-        polar.cos(),
-    )
-}
-
-/// The triangles of a surface on the grid of [`on_unit_sphere`], each corner a point and its
-/// normal from `point(row, column)`: counter-clockwise seen from outside, the poles' degenerate
-/// triangles skipped.
-fn sphere_grid(
-    rows: usize,
-    columns: usize,
-    point: impl Fn(usize, usize) -> (DVec3, DVec3),
-) -> Vec<[(DVec3, DVec3); 3]> {
-    let mut out = Vec::with_capacity(2 * rows * columns);
-    for row in 0..rows {
-        for column in 0..columns {
-            let [a, b, c, d] = [
-                point(row, column),
-                point(row + 1, column),
-                point(row + 1, column + 1),
-                point(row, column + 1),
-            ];
-            if row > 0 {
-                out.push([a, b, d]);
-            }
-            if row + 1 < rows {
-                out.push([b, c, d]);
-            }
-        }
-    }
-    out
-}
-
-fn any_perpendicular(n: DVec3) -> DVec3 {
-    let helper = if n.z.abs() < 0.9 { DVec3::Z } else { DVec3::X };
-    (helper - n * helper.dot(n)).normalize()
-}
-
-/// Active rotation of `p` about the unit `axis` by `angle` (Rodrigues).
-fn rotate(p: DVec3, axis: DVec3, angle: f64) -> DVec3 {
-    let (s, c) = angle.sin_cos();
-    p * c + axis.cross(p) * s + axis * axis.dot(p) * (1.0 - c)
-}
-
-/// The camera of a figure: fixed for the run.
-pub(super) fn camera_for(s: &FigureSpec, space_axis: f64, aspect: f64) -> Camera {
-    let target = s
-        .target
-        .map(DVec3::from_array)
-        .unwrap_or(DVec3::Z * (0.18 * space_axis));
-    let (az, el) = (s.azimuth_deg.to_radians(), s.elevation_deg.to_radians());
-    let direction = DVec3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
-    let window = s.panels.as_ref().map_or(Camera::WHOLE, |p| p.view_window());
-    let aspect = aspect * ((window[2] - window[0]) / (window[3] - window[1])) as f64;
-    // Fit the space axes: a view about 2.1 axis lengths high (wider for tall images).
-    let fit = 2.1 * space_axis * (1.0f64).max(1.4 / aspect) / s.zoom;
-    let fov = s.fov_deg.to_radians();
-    let distance = s.distance.unwrap_or(0.5 * fit / (0.5 * fov).tan());
-    let projection = match s.camera {
-        CameraKind::Orthographic => Projection::Orthographic { height: fit as f32 },
-        CameraKind::Perspective => Projection::Perspective { fov_y: fov as f32 },
-    };
-    // An orthographic view looks the same from any distance; keep the eye well outside.
-    let standoff = match s.camera {
-        CameraKind::Perspective => distance,
-        CameraKind::Orthographic => distance.max(4.0 * space_axis),
-    };
-    let eye = s
-        .eye
-        .map(DVec3::from_array)
-        .unwrap_or(target + direction * standoff);
-    Camera {
-        eye: v(eye),
-        target: v(target),
-        up: up_for(eye - target),
-        projection,
-        window,
-    }
-}
-
-/// Space z up on the screen, unless the view looks (nearly) along z: then space y, so that a
-/// view from straight above shows x to the right and y up, as on a page.
-fn up_for(toward_eye: DVec3) -> Vec3 {
-    let d = toward_eye.normalize();
-    if d.cross(DVec3::Z).length() < 1e-6 {
-        Vec3::Y
-    } else {
-        Vec3::Z
     }
 }
 

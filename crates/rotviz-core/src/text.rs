@@ -63,22 +63,9 @@ pub fn safe_chars(name: &str) -> String {
         .collect()
 }
 
-/// A printed length — `8cm`, `80mm`, `3.15in`, `226.8pt` — in PostScript points (1/72 in).
-pub fn parse_length_pt(text: &str) -> Result<f64, String> {
-    let points = parse_length(text)?;
-    // Up to a metre: a poster, not a typo's 1e30.
-    if points > 0.0 && points <= 2835.0 {
-        Ok(points)
-    } else {
-        Err(format!(
-            "{:?}: a length is positive and at most 1 m",
-            text.trim()
-        ))
-    }
-}
-
-/// A length with its unit (mm, cm, in or pt), in points, whatever its size: the reading of
-/// the text alone, for callers that check the range themselves.
+/// A printed length — `8cm`, `80mm`, `3.15in`, `226.8pt` — in PostScript points (1/72 in),
+/// whatever its size: the reading of the text alone (the range is the caller's rule: a
+/// still's width is checked by the pipeline's plan).
 pub fn parse_length(text: &str) -> Result<f64, String> {
     let text = text.trim();
     let units = [
@@ -103,7 +90,7 @@ pub fn parse_length(text: &str) -> Result<f64, String> {
 
 #[cfg(test)]
 mod tests {
-    use super::{parse_length_pt, short_number};
+    use super::{parse_length, short_number};
 
     #[test]
     fn long_text_is_clipped_with_its_length() {
@@ -126,15 +113,17 @@ mod tests {
     #[test]
     fn lengths_are_read_in_their_units() {
         let close = |text: &str, pt: f64| {
-            let v = parse_length_pt(text).unwrap();
+            let v = parse_length(text).unwrap();
             assert!((v - pt).abs() < 1e-9, "{text}: {v} pt, not {pt}");
         };
         close("8cm", 226.771_653_543_307_1);
         close("80 mm", 226.771_653_543_307_1);
         close("1in", 72.0);
         close("100pt", 100.0);
-        for bad in ["8", "cm", "-1cm", "0mm", "2m", "1e9in", "NaNpt"] {
-            assert!(parse_length_pt(bad).is_err(), "{bad}");
+        for bad in ["8", "cm", "2m", "NaNpt", "infin"] {
+            assert!(parse_length(bad).is_err(), "{bad}");
         }
+        // Signs and sizes are read; the plan rules them.
+        assert_eq!(parse_length("-1cm").map(f64::signum), Ok(-1.0));
     }
 }

@@ -824,6 +824,18 @@ mod tests {
         assert!(e.to_string().contains("is an animation"), "{e}");
         let e = refused(RenderRequest::default(), Some(Format::Svg));
         assert!(e.to_string().contains("holds one figure"), "{e}");
+        for points in [0.0, -28.0, 1e9 * 72.0] {
+            let e = refused(
+                RenderRequest {
+                    still: Some(1.0),
+                    width: Some(points),
+                    ..Default::default()
+                },
+                Some(Format::Svg),
+            );
+            assert_eq!(e.knobs(), [Knob::Width], "{points}");
+            assert!(e.to_string().contains("at most 1 m"), "{e}");
+        }
     }
 
     #[test]

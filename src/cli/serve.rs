@@ -105,6 +105,8 @@ fn serve(args: ServeArgs) -> Result<Stopped, String> {
     options.cache_bytes = args.cache_mib.saturating_mul(1 << 20);
     options.shutdown_grace = args.shutdown_grace;
     options.backend = backend(args.backend.as_deref())?;
+    // The service's messages name its options as these flags.
+    options.option_name = |name| format!("--{}", name.replace('_', "-"));
     check(&options)?;
     let (workers, queue) = (options.workers, options.queue);
     rotviz_serve::run(options, &|address, adapter| {

@@ -85,6 +85,14 @@ pub(crate) enum InputError {
         .0.display()
     )]
     Empty(PathBuf),
+    /// An image over the pixel limit, refused before it is decoded.
+    #[error("{}: {width}×{height} is {} pixels, over the limit of {max}", path.display(), *width as u64 * *height as u64)]
+    TooLarge {
+        path: PathBuf,
+        width: u32,
+        height: u32,
+        max: u64,
+    },
 }
 
 /// Largest image `rotviz diff` decodes by default: 8K UHD (7680×4320) fits, with room. A
@@ -117,10 +125,12 @@ pub(crate) fn read_png(path: &Path, max_pixels: u64) -> Result<DecodedPng, Input
         .into_dimensions()
         .map_err(|e| unreadable(format!("not a readable PNG: {e}")))?;
     if w as u64 * h as u64 > max_pixels {
-        return Err(unreadable(format!(
-            "{w}×{h} is {} pixels, over the limit of {max_pixels}; raise --max-pixels to compare it",
-            w as u64 * h as u64
-        )));
+        return Err(InputError::TooLarge {
+            path: path.into(),
+            width: w,
+            height: h,
+            max: max_pixels,
+        });
     }
     reader = image::ImageReader::with_format(std::io::Cursor::new(&bytes), image::ImageFormat::Png);
     let mut limits = image::Limits::default();

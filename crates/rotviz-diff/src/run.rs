@@ -83,6 +83,19 @@ impl std::fmt::Display for DiffError {
 
 impl std::error::Error for DiffError {}
 
+/// An input that cannot be compared; one over the pixel limit names the option to raise.
+impl From<crate::report::InputError> for DiffError {
+    fn from(e: crate::report::InputError) -> Self {
+        match e {
+            crate::report::InputError::TooLarge { .. } => Self {
+                options: vec!["max_pixels"],
+                rule: format!("{e}; raise {{0}} to compare it"),
+            },
+            other => other.to_string().into(),
+        }
+    }
+}
+
 /// A message without options to name: a file that cannot be read, a bad config.
 impl From<String> for DiffError {
     fn from(rule: String) -> Self {
@@ -174,7 +187,7 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, DiffError> {
             ));
         }
         let (result, comparison, e, act) =
-            compare_files(a, b, t, &config, r.max_pixels).map_err(|e| e.to_string())?;
+            compare_files(a, b, t, &config, r.max_pixels).map_err(DiffError::from)?;
         if let Some(path) = &r.out {
             write_file(
                 path,
@@ -234,8 +247,7 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, DiffError> {
         dir,
         all: r.report_all,
     });
-    let results =
-        compare_dirs(a, b, t, &config, images, r.max_pixels).map_err(|e| e.to_string())?;
+    let results = compare_dirs(a, b, t, &config, images, r.max_pixels).map_err(DiffError::from)?;
     let passed = results.iter().all(|p| p.passed());
     if let Some(dir) = &r.report {
         html::write_report(dir, a, b, &results, t, r.self_contained)

@@ -299,7 +299,7 @@ pub struct DirLock {
 #[derive(Debug, thiserror::Error)]
 pub enum LockError {
     #[error(
-        "{}: another rotviz run is writing into this folder; wait for it, or give another --out",
+        "{}: another rotviz run is writing into this folder; wait for it, or write somewhere else",
         .0.display()
     )]
     /// Another run holds the folder.

@@ -49,7 +49,7 @@ impl<'a> Mp4Writer<'a> {
         let size = (even(playback.width), even(playback.height));
         if size.0 > 4096 || size.1 > 4096 {
             return Err(io::Error::other(format!(
-                "{}×{} is beyond H.264's baseline levels (4096 pixels a side); use a smaller --size, .apng, or .webm",
+                "{}×{} is beyond H.264's baseline levels (4096 pixels a side); use a smaller size, .apng, or .webm",
                 playback.width, playback.height
             )));
         }

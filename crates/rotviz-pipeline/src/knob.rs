@@ -312,8 +312,55 @@ mod tests {
         assert!(switch(Knob::TextAsPaths, "maybe").is_err());
     }
 
+    /// The lines of `code` (1-based) where a string literal holds a flag: `--` and a letter.
+    /// A small lexer: strings (escapes, and strings over several lines, included), line
+    /// comments and `'"'` skipped.
+    fn flag_lines(code: &str) -> Vec<(usize, &str)> {
+        let lines: Vec<&str> = code.lines().collect();
+        let mut found = Vec::new();
+        let mut in_string = false;
+        for (n, line) in lines.iter().enumerate() {
+            let chars: Vec<char> = line.chars().collect();
+            let mut i = 0;
+            let mut flagged = false;
+            while i < chars.len() {
+                let c = chars[i];
+                if in_string {
+                    match c {
+                        '\\' => i += 1,
+                        '"' => in_string = false,
+                        '-' if chars.get(i + 1) == Some(&'-')
+                            && chars.get(i + 2).is_some_and(|c| c.is_ascii_lowercase()) =>
+                        {
+                            flagged = true
+                        }
+                        _ => {}
+                    }
+                } else if c == '/' && chars.get(i + 1) == Some(&'/') {
+                    break;
+                } else if c == '\'' && chars.get(i + 1) == Some(&'"') {
+                    i += 2;
+                } else if c == '"' {
+                    in_string = true;
+                }
+                i += 1;
+            }
+            if flagged {
+                found.push((n + 1, *line));
+            }
+        }
+        found
+    }
+
+    #[test]
+    fn flags_are_found_in_strings_only() {
+        let code = "let a = \"use --out\"; // --not-this\nlet b = '\"'; let c = \"a \\\" --in-b \\\n --next-line\";\n/// --doc\nlet d = x--y;";
+        let lines: Vec<usize> = flag_lines(code).into_iter().map(|(n, _)| n).collect();
+        assert_eq!(lines, [1, 2, 3]);
+    }
+
     /// The knobs are spelt as flags by the binary alone: no library crate's code (tests and
-    /// comments aside) holds a string that starts with `--`.
+    /// comments aside) holds a string that names a flag (`--` and a letter).
     #[test]
     fn no_library_crate_spells_a_flag() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -338,11 +385,8 @@ mod tests {
             let text = std::fs::read_to_string(path).unwrap();
             // Unit tests come last in a file; what they spell is theirs.
             let code = text.split("#[cfg(test)]\nmod tests").next().unwrap();
-            for (n, line) in code.lines().enumerate() {
-                let line = line.split("//").next().unwrap();
-                if line.contains("\"--") {
-                    found.push(format!("{}:{}: {}", path.display(), n + 1, line.trim()));
-                }
+            for (n, line) in flag_lines(code) {
+                found.push(format!("{}:{n}: {}", path.display(), line.trim()));
             }
         }
         assert!(files.len() > 50, "the crates' sources are found");

@@ -88,7 +88,7 @@ fn read_parts(dir: &Path) -> Result<Vec<(Shard, Manifest)>, AssembleError> {
     }
     if parts.is_empty() {
         return Err(AssembleError::Input(format!(
-            "{}: no shard manifests (manifest.shard-I-of-N.json); render with --shard I/N into this folder first",
+            "{}: no shard manifests (manifest.shard-I-of-N.json); render the shards (I of N) into this folder first",
             dir.display()
         )));
     }

@@ -164,7 +164,7 @@ pub(crate) fn run(
             if !rotviz_output::stdout_is_open() {
                 return Err(io_error(name)(io::Error::new(
                     io::ErrorKind::BrokenPipe,
-                    "it is closed, so the output would be lost; give --out FILE, or leave standard output open",
+                    "it is closed, so the output would be lost; write to a file instead, or leave standard output open",
                 )));
             }
             let stdout = io::stdout();

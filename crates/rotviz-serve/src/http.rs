@@ -152,7 +152,7 @@ fn parameters() -> Vec<&'static str> {
 
 /// The pipeline's refusal as an answer: 400 for a value that makes no sense, 422 for one that
 /// is well formed but over a limit or not available here.
-fn refused(e: RequestError) -> Failure {
+fn refused(e: RequestError, options: &super::ServeOptions) -> Failure {
     use rotviz_pipeline::Refusal as Why;
     let status = match e.refusal() {
         Why::Invalid => 400,
@@ -161,17 +161,19 @@ fn refused(e: RequestError) -> Failure {
     let mut message = e.to_string();
     // The caps are this service's options: say which to raise.
     if e.refusal() == Why::OverCap {
-        message.push_str(match e.knobs() {
-            [Knob::Frames, ..] => " (--max-frames)",
-            _ => " (--max-pixels)",
-        });
+        let option = match e.knobs() {
+            [Knob::Frames, ..] => "max_frames",
+            _ => "max_pixels",
+        };
+        message.push_str(&format!(" ({})", options.named(option)));
     }
     Failure::new(status, message)
 }
 
 /// Maps the query onto the pipeline's request: each knob's text is read by the pipeline, as
 /// the command line's flags are; only the names and the repeats are the query's own.
-fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
+fn parse_query(uri: &Uri, options: &super::ServeOptions) -> Result<Asked, Failure> {
+    let refused = |e| refused(e, options);
     let bad = |m: String| Failure::new(400, m);
     let Query(pairs) = Query::<Vec<(String, String)>>::try_from_uri(uri)
         .map_err(|e| bad(format!("the query cannot be read: {e}")))?;
@@ -220,7 +222,7 @@ fn parse_query(uri: &Uri) -> Result<Asked, Failure> {
 
 /// Reads the body up to `limit` bytes. Past the limit it reads on (discarding, up to 8×) so
 /// the client, which sends its whole body before it reads, gets the 413 and not a reset.
-async fn read_body(body: Body, limit: usize) -> Result<Vec<u8>, Failure> {
+async fn read_body(body: Body, limit: usize, limit_name: &str) -> Result<Vec<u8>, Failure> {
     let mut body = body;
     let mut bytes = Vec::new();
     let mut seen = 0usize;
@@ -239,7 +241,7 @@ async fn read_body(body: Body, limit: usize) -> Result<Vec<u8>, Failure> {
     if seen > limit {
         return Err(Failure::new(
             413,
-            format!("the scene is more than {limit} bytes, the limit (--max-body)"),
+            format!("the scene is more than {limit} bytes, the limit ({limit_name})"),
         ));
     }
     Ok(bytes)
@@ -285,7 +287,7 @@ fn prepare(service: &Service, uri: &Uri, body: Vec<u8>) -> Result<Prepared, Fail
             ),
         )
     })?;
-    let query = parse_query(uri)?;
+    let query = parse_query(uri, &service.options)?;
     // A scene may raise its own work limits on the command line; a service keeps its own.
     let caps = Limits {
         max_frames: u64::MAX,
@@ -316,7 +318,7 @@ fn prepare(service: &Service, uri: &Uri, body: Vec<u8>) -> Result<Prepared, Fail
     let pipeline = Pipeline::new(scene);
     let plan = pipeline
         .plan_within(&query.request, Some(format), &caps)
-        .map_err(refused)?;
+        .map_err(|e| refused(e, o))?;
     let [w, h] = plan.size();
     let tiles = match plan.product() {
         Product::Sheet([c, r]) => *c as u64 * *r as u64,
@@ -350,8 +352,9 @@ async fn render(
         _ = cut_off.wait_for(|&c| c) => closing(failure(&Failure::new(
             503,
             format!(
-                "the service is shutting down and its grace period ({} s, --shutdown-grace) ran out before this request finished; send it again to another instance",
-                service.options.shutdown_grace
+                "the service is shutting down and its grace period ({} s, {}) ran out before this request finished; send it again to another instance",
+                service.options.shutdown_grace,
+                service.options.named("shutdown_grace")
             ),
         ))),
     }
@@ -446,7 +449,8 @@ async fn render_inner(
             return Err(Failure::new(
                 413,
                 format!(
-                    "the scene is {length} bytes, over the limit of {limit} bytes (--max-body)"
+                    "the scene is {length} bytes, over the limit of {limit} bytes ({})",
+                    service.options.named("max_body")
                 ),
             )
             .closing());
@@ -459,24 +463,31 @@ async fn render_inner(
         return Err(Failure::new(
             503,
             format!(
-                "busy: {} request bodies are being received (--uploads); try again shortly",
-                service.options.uploads
+                "busy: {} request bodies are being received ({}); try again shortly",
+                service.options.uploads,
+                service.options.named("uploads")
             ),
         )
         .closing());
     };
-    // A slow sender gets --body-seconds.
+    // A slow sender gets `body_seconds`.
     let seconds = service.options.body_seconds;
-    let body = tokio::time::timeout(Duration::from_secs_f64(seconds), read_body(body, limit))
-        .await
-        .map_err(|_| {
-            Failure::new(
-                408,
-                format!("the scene did not arrive within {seconds} s (--body-seconds)"),
-            )
-            .closing()
-        })?
-        .map_err(Failure::closing)?;
+    let body = tokio::time::timeout(
+        Duration::from_secs_f64(seconds),
+        read_body(body, limit, &service.options.named("max_body")),
+    )
+    .await
+    .map_err(|_| {
+        Failure::new(
+            408,
+            format!(
+                "the scene did not arrive within {seconds} s ({})",
+                service.options.named("body_seconds")
+            ),
+        )
+        .closing()
+    })?
+    .map_err(Failure::closing)?;
     drop(upload);
     let prepared = prepare(service, uri, body)?;
     let key = cache_key(
@@ -521,14 +532,18 @@ async fn render_inner(
 
 /// 503: every worker busy and the queue full (by count or by work).
 fn busy(service: &Service) -> Response {
+    let o = &service.options;
     service.metrics.rejected.inc();
     let mut response = failure(&Failure::new(
         503,
         format!(
-            "busy: the renders being drawn or waiting fill this service (--workers {}, --queue {}, --queue-work {} megapixel-frames); try again shortly",
-            service.options.workers,
-            service.options.queue,
-            service.options.queue_work / 1_000_000,
+            "busy: the renders being drawn or waiting fill this service ({} {}, {} {}, {} {} megapixel-frames); try again shortly",
+            o.named("workers"),
+            o.workers,
+            o.named("queue"),
+            o.queue,
+            o.named("queue_work"),
+            o.queue_work / 1_000_000,
         ),
     ));
     response

@@ -58,9 +58,17 @@ pub struct ServeOptions {
     pub shutdown_grace: f64,
     /// The graphics API the workers draw with.
     pub backend: Backend,
+    /// How messages name an option, from its field's name (the command line spells
+    /// `max_body` as `--max-body`); by default the field's name itself.
+    pub option_name: fn(&str) -> String,
 }
 
 impl ServeOptions {
+    /// An option as messages name it ([`option_name`](Self::option_name)).
+    pub fn named(&self, option: &str) -> String {
+        (self.option_name)(option)
+    }
+
     // The defaults, also the `rotviz serve` flags' (one place for both).
     /// The largest scene body, bytes.
     pub const DEFAULT_MAX_BODY: usize = 1 << 20;
@@ -105,6 +113,7 @@ impl ServeOptions {
             cache_bytes: Self::DEFAULT_CACHE_MIB << 20,
             shutdown_grace: Self::DEFAULT_SHUTDOWN_GRACE,
             backend: Backend::Auto,
+            option_name: str::to_string,
         }
     }
 }

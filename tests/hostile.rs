@@ -150,7 +150,7 @@ fn a_huge_string_through_the_library_is_not_echoed_whole() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.starts_with("big.toml:8:1:") && e.contains("bytes in all"),
+        e.starts_with("big.toml:8:") && e.contains("bytes in all"),
         "{}",
         &e[..200]
     );

@@ -1,7 +1,7 @@
 //! Scene files: the documented examples parse, and every kind of bad input is an error that
 //! names file:line:col, never a panic.
 
-use rotviz_core::scene::{MotionSpec, Scene, presets};
+use rotviz_core::scene::{Color, MotionSpec, Scene, presets};
 
 const GOOD: &str = r#"
 name = "ex14-symmetric-box"
@@ -444,20 +444,20 @@ fn figure_styles_parse_and_their_mistakes_are_named() {
     assert_eq!(style.theme, Theme::Dark);
     let z = style.element(Element::BodyZ).unwrap();
     assert_eq!(
-        (z.label.as_deref(), z.color.as_deref(), z.width),
-        (Some("e₃"), Some("#112233"), Some(4.5))
+        (z.label.as_deref(), z.color, z.width),
+        (Some("e₃"), Color::from_hex("#112233"), Some(4.5))
     );
     assert_eq!(
         style.element(Element::Omega).unwrap().label.as_deref(),
         Some("")
     );
     // The dark theme's own background and box, unless the scene sets them.
-    assert_eq!(scene.figure.background, "#17191e");
+    assert_eq!(Some(scene.figure.background), Color::from_hex("#17191e"));
     let set = parse(&format!(
         "{GOOD}\n[figure]\nbackground = \"#000000\"\n[figure.style]\ntheme = \"print\"\n"
     ))
     .unwrap();
-    assert_eq!(set.figure.background, "#000000");
+    assert_eq!(Some(set.figure.background), Color::from_hex("#000000"));
 
     let serif = parse(&format!("{GOOD}\n[figure]\nfont = \"serif\"\n")).unwrap();
     assert_eq!(serif.figure.typeface, rotviz_core::figure::Typeface::Serif);
@@ -586,4 +586,64 @@ fn math_labels_are_checked_where_they_are_written() {
     );
     let e = error(&with("font = \"latex\""));
     assert!(e.contains("\"tex\""), "{e}");
+}
+
+/// The `[motion]` table of docs/scene-format.md names, for each key, the types that take it:
+/// the same as `MotionKind::keys`, the list the reader refuses every other key by.
+#[test]
+fn the_documented_motion_keys_are_the_ones_each_type_takes() {
+    use rotviz_core::scene::MotionKind;
+    use std::collections::BTreeSet;
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scene-format.md"))
+        .unwrap();
+    let table = doc
+        .split("## `[motion]`")
+        .nth(1)
+        .and_then(|rest| rest.split("\n\n").nth(1))
+        .expect("the [motion] table");
+    let ticked = |cell: &str| -> Vec<String> {
+        cell.split('`')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect()
+    };
+    let mut documented = BTreeSet::new();
+    for row in table.lines().skip(2) {
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        let (keys, types) = (ticked(cells[1]), cells[2]);
+        let named: Vec<MotionKind> = MotionKind::ALL
+            .into_iter()
+            .filter(|k| ticked(types).iter().any(|t| t == k.name()))
+            .collect();
+        let takers: Vec<MotionKind> = if types == "all" {
+            MotionKind::ALL.to_vec()
+        } else if types.starts_with("all but") {
+            MotionKind::ALL
+                .into_iter()
+                .filter(|k| !named.contains(k))
+                .collect()
+        } else {
+            named
+        };
+        assert!(!takers.is_empty(), "no type named in {row:?}");
+        for key in keys {
+            let key = key.trim_start_matches("[[motion.").trim_end_matches("]]");
+            if matches!(key, "type" | "duration") {
+                continue;
+            }
+            for kind in &takers {
+                documented.insert((kind.name(), key.to_string()));
+            }
+        }
+    }
+    let taken: BTreeSet<(&str, String)> = MotionKind::ALL
+        .into_iter()
+        .flat_map(|kind| {
+            kind.keys()
+                .iter()
+                .map(move |k| (kind.name(), k.to_string()))
+        })
+        .collect();
+    assert_eq!(documented, taken);
 }

@@ -173,7 +173,7 @@ pub fn write_json(scene: &Scene, motion: &Motion, out: &mut dyn Write) -> io::Re
     };
     let header = json!({
         "name": scene.name,
-        "motion": scene.motion.type_name(),
+        "motion": scene.motion.kind().name(),
         "principal_moments": motion.moments().to_array(),
         "invariants": {
             "energy": first.energy,

@@ -364,7 +364,6 @@ impl Figure {
     fn look(&self, element: Element, text: &str) -> Look {
         let (color, width, dash) = (palette(self.spec.style.theme).element)(element);
         let over = self.spec.style.element(element);
-        let hex = |c: &Option<String>| c.as_deref().and_then(Color::from_hex);
         // The theme's lines and every label it colours stand at WCAG's 4.5:1 against the
         // background (a surface keeps its pale tint, its label does not); colours the scene
         // gives are its own.
@@ -376,9 +375,9 @@ impl Figure {
         } else {
             color
         };
-        let given = over.and_then(|o| hex(&o.color));
+        let given = over.and_then(|o| o.color);
         let label_color = over
-            .and_then(|o| hex(&o.label_color))
+            .and_then(|o| o.label_color)
             .or(given)
             .unwrap_or_else(|| readable(color.with_alpha(1.0), backdrop));
         let color = given.unwrap_or(themed_line);
@@ -412,16 +411,12 @@ impl Figure {
     fn backdrop(&self) -> Color {
         match self.background() {
             c if c.0[3] > 0.0 => c.with_alpha(1.0),
-            _ => Color::from_hex(self.spec.style.theme.background()).unwrap_or(Color::WHITE),
+            _ => self.spec.style.theme.background(),
         }
     }
 
     fn background(&self) -> Color {
-        if self.spec.background == "transparent" {
-            Color::TRANSPARENT
-        } else {
-            Color::from_hex(&self.spec.background).unwrap_or(Color::WHITE)
-        }
+        self.spec.background
     }
 
     /// Time series of the motion over the run, alone (`rotviz plot`): one panel per series,
@@ -595,17 +590,13 @@ impl Figure {
         let to_space = a.transpose();
 
         if s.show_box && !self.pieces.is_empty() {
-            let color = Color::from_hex(&s.box_color)
-                .unwrap_or(Color::WHITE)
-                .with_alpha(s.box_opacity as f32);
+            let color = s.box_color.with_alpha(s.box_opacity as f32);
             let (solid, edges) = self.solid(to_space, color, s.edges);
             meshes.extend(solid);
             lines.extend(edges);
         } else {
             if s.show_box {
-                let color = Color::from_hex(&s.box_color)
-                    .unwrap_or(Color::WHITE)
-                    .with_alpha(s.box_opacity as f32);
+                let color = s.box_color.with_alpha(s.box_opacity as f32);
                 meshes.push(self.box_mesh(to_space, color));
             }
             if s.show_box && s.edges {
@@ -776,11 +767,7 @@ impl Figure {
                 .map(|n| crate::figure::Caption {
                     text: n.text.clone(),
                     position: [n.position[0] as f32, n.position[1] as f32],
-                    color: n
-                        .color
-                        .as_deref()
-                        .and_then(Color::from_hex)
-                        .unwrap_or(self.ink()),
+                    color: n.color.unwrap_or(self.ink()),
                     size: n.size as f32,
                 })
                 .collect(),
@@ -795,8 +782,8 @@ impl Figure {
     fn annotations(&self, to_space: &DMat3, lines: &mut Vec<Line>, labels: &mut Vec<Label>) {
         let s = &self.spec;
         let ink = self.ink();
-        let look = |color: &Option<String>, label: &str, width: f32| {
-            let color = color.as_deref().and_then(Color::from_hex).unwrap_or(ink);
+        let look = |color: &Option<Color>, label: &str, width: f32| {
+            let color = color.unwrap_or(ink);
             Look {
                 color,
                 width: self.width(width),

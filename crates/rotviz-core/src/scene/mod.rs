@@ -6,7 +6,9 @@ mod array;
 mod body;
 mod figure_spec;
 mod mesh_file;
+mod motion;
 pub use mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
+pub use motion::MotionKind;
 mod presets;
 mod raw;
 mod style;
@@ -20,7 +22,7 @@ use crate::dynamics::{
     ConstantRates, Easing, EulerSweep, EulerTheorem, HeavyTop, Motion, RigidBody, RigidBodyError,
     RotationStep, RotationSteps, TopParameters, TorqueFree, Torques, box_moments,
 };
-use crate::rotation::{EulerAngles, EulerRates, body_omega};
+use crate::rotation::{EulerAngles, EulerRates};
 
 pub use body::{Inertia, MAX_PARTS, Part, Shape};
 pub use figure_spec::{
@@ -58,6 +60,19 @@ pub struct Limits {
     pub max_pixels: u64,
     pub max_steps: u64,
     pub max_trail_samples: u64,
+}
+
+impl Limits {
+    /// These limits, none above `caps`'s (a caller's caps bound what a scene may raise its own
+    /// limits to).
+    pub fn within(self, caps: &Limits) -> Limits {
+        Limits {
+            max_frames: self.max_frames.min(caps.max_frames),
+            max_pixels: self.max_pixels.min(caps.max_pixels),
+            max_steps: self.max_steps.min(caps.max_steps),
+            max_trail_samples: self.max_trail_samples.min(caps.max_trail_samples),
+        }
+    }
 }
 
 impl Default for Limits {
@@ -258,16 +273,16 @@ pub enum MotionSpec {
 }
 
 impl MotionSpec {
-    /// The `type` key's value.
-    pub fn type_name(&self) -> &'static str {
+    /// The motion's `type`.
+    pub fn kind(&self) -> MotionKind {
         match self {
-            MotionSpec::TorqueFree { .. } => "torque_free",
-            MotionSpec::HeavyTop { .. } => "heavy_top",
-            MotionSpec::RigidBody { .. } => "rigid_body",
-            MotionSpec::EulerSweep { .. } => "euler_sweep",
-            MotionSpec::EulerRates { .. } => "euler_rates",
-            MotionSpec::EulerTheorem { .. } => "euler_theorem",
-            MotionSpec::Rotations { .. } => "rotations",
+            MotionSpec::TorqueFree { .. } => MotionKind::TorqueFree,
+            MotionSpec::HeavyTop { .. } => MotionKind::HeavyTop,
+            MotionSpec::RigidBody { .. } => MotionKind::RigidBody,
+            MotionSpec::EulerSweep { .. } => MotionKind::EulerSweep,
+            MotionSpec::EulerRates { .. } => MotionKind::EulerRates,
+            MotionSpec::EulerTheorem { .. } => MotionKind::EulerTheorem,
+            MotionSpec::Rotations { .. } => MotionKind::Rotations,
         }
     }
 }
@@ -743,15 +758,6 @@ fn folder_name(stem: &str) -> String {
         "scene".into()
     } else {
         cleaned.into()
-    }
-}
-
-/// ω in body axes from the scene's initial angles and either `omega` or `euler_rates`.
-fn initial_omega(initial: EulerAngles, omega: Option<DVec3>, rates: Option<EulerRates>) -> DVec3 {
-    match (omega, rates) {
-        (Some(w), _) => w,
-        (None, Some(r)) => body_omega(initial, r),
-        (None, None) => DVec3::ZERO,
     }
 }
 

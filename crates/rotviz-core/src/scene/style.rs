@@ -5,9 +5,26 @@
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Color(pub [f32; 4]);
 
+/// From `"#rrggbb"` or `"#rrggbbaa"` in a scene file: a colour is read once, as the file is.
+impl<'de> serde::Deserialize<'de> for Color {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        Color::from_hex(&text).ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "a colour is \"#rrggbb\" or \"#rrggbbaa\" (hex digits), got {text:?}"
+            ))
+        })
+    }
+}
+
 impl Color {
     pub const WHITE: Color = Color([1.0, 1.0, 1.0, 1.0]);
     pub const TRANSPARENT: Color = Color([0.0, 0.0, 0.0, 0.0]);
+
+    /// Opaque, from 8-bit sRGB components.
+    pub const fn rgb(r: u8, g: u8, b: u8) -> Color {
+        Color([r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, 1.0])
+    }
 
     /// From `#rrggbb` or `#rrggbbaa`.
     pub fn from_hex(hex: &str) -> Option<Color> {

@@ -24,7 +24,7 @@ pub(crate) struct RawVector {
     pub frame: Option<Axes>,
     pub length: Option<f64>,
     pub label: Option<String>,
-    pub color: Option<String>,
+    pub color: Option<Color>,
 }
 
 /// `[[figure.point]]` as written.
@@ -34,7 +34,7 @@ pub(crate) struct RawPoint {
     pub position: Array<f64, 3>,
     pub frame: Option<Axes>,
     pub label: Option<String>,
-    pub color: Option<String>,
+    pub color: Option<Color>,
 }
 
 /// `[[figure.text]]` as written.
@@ -44,7 +44,7 @@ pub(crate) struct RawText {
     pub text: String,
     pub position: Array<f64, 2>,
     pub size: Option<f64>,
-    pub color: Option<String>,
+    pub color: Option<Color>,
 }
 
 /// `figure.trail_of`: a body axis by name, or a point in body axes.
@@ -64,7 +64,7 @@ pub struct Annotation {
     /// Vectors: a multiple of the body axes' drawn length.
     pub length: f64,
     pub label: String,
-    pub color: Option<String>,
+    pub color: Option<Color>,
 }
 
 /// Text placed on the image.
@@ -74,7 +74,7 @@ pub struct TextNote {
     /// Top-left corner, pixels at 720 lines from the image's top-left.
     pub position: [f64; 2],
     pub size: f64,
-    pub color: Option<String>,
+    pub color: Option<Color>,
 }
 
 /// What the trail follows.
@@ -97,22 +97,23 @@ pub(super) struct Annotations {
     pub(super) trail_of: TrailOf,
 }
 
-pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String> {
-    let colour = |key: String, c: &Option<String>| match c {
-        Some(c) if crate::scene::Color::from_hex(c).is_none() => {
-            Err(format!("{key} must be #rrggbb or #rrggbbaa, got {c:?}"))
+pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, FigureError> {
+    // `path` is the key below `figure`, e.g. `vector[2].label`.
+    let text = |path: String, t: &Option<String>| match t {
+        Some(t) if t.chars().count() > 64 => Err(bad(
+            &path,
+            format!("`figure.{path}` must be at most 64 characters"),
+        )),
+        Some(t) => {
+            crate::math::check_label(&format!("`figure.{path}`"), t).map_err(|m| bad(path, m))
         }
-        _ => Ok(()),
-    };
-    let text = |key: String, t: &Option<String>| match t {
-        Some(t) if t.chars().count() > 64 => Err(format!("{key} must be at most 64 characters")),
-        Some(t) => crate::math::check_label(&key, t),
         None => Ok(()),
     };
     let count = |key: &str, n: usize| {
         if n > MAX_ANNOTATIONS {
-            Err(format!(
-                "`figure.{key}`: at most {MAX_ANNOTATIONS} of them, got {n}"
+            Err(bad(
+                key,
+                format!("`figure.{key}`: at most {MAX_ANNOTATIONS} of them, got {n}"),
             ))
         } else {
             Ok(())
@@ -122,92 +123,110 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String
     let raw_vectors = raw.vector.as_deref().unwrap_or_default();
     count("vector", raw_vectors.len())?;
     for (i, r) in raw_vectors.iter().enumerate() {
-        let key = |k: &str| format!("`figure.vector[{i}].{k}`");
+        let path = |k: &str| format!("vector[{i}].{k}");
+        let key = |k: &str| format!("`figure.{}`", path(k));
         let d = glam::DVec3::from_array(r.direction.0);
         if !(d.is_finite() && d.length() > 1e-12 && d.abs().max_element() <= MAX_LENGTH) {
-            return Err(format!(
-                "{} must be a non-zero, finite direction, got {:?}",
-                key("direction"),
-                r.direction.0
+            return Err(bad(
+                path("direction"),
+                format!(
+                    "{} must be a non-zero, finite direction, got {:?}",
+                    key("direction"),
+                    r.direction.0
+                ),
             ));
         }
         let length = r.length.unwrap_or(1.0);
         if !(length.is_finite() && length > 0.0 && length <= 10.0) {
-            return Err(format!(
-                "{} must be above 0 and at most 10 (body-axis lengths), got {}",
-                key("length"),
-                crate::text::short_number(length)
+            return Err(bad(
+                path("length"),
+                format!(
+                    "{} must be above 0 and at most 10 (body-axis lengths), got {}",
+                    key("length"),
+                    crate::text::short_number(length)
+                ),
             ));
         }
-        colour(key("color"), &r.color)?;
-        text(key("label"), &r.label)?;
+        text(path("label"), &r.label)?;
         vectors.push(Annotation {
             at: d.normalize().to_array(),
             frame: r.frame.unwrap_or_default(),
             length,
             label: r.label.clone().unwrap_or_default(),
-            color: r.color.clone(),
+            color: r.color,
         });
     }
     let mut points = Vec::new();
     let raw_points = raw.point.as_deref().unwrap_or_default();
     count("point", raw_points.len())?;
     for (i, r) in raw_points.iter().enumerate() {
-        let key = |k: &str| format!("`figure.point[{i}].{k}`");
+        let path = |k: &str| format!("point[{i}].{k}");
+        let key = |k: &str| format!("`figure.{}`", path(k));
         if r.position
             .0
             .iter()
             .any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH))
         {
-            return Err(format!(
-                "{} must be finite and within ±{MAX_LENGTH:e}, got {:?}",
-                key("position"),
-                r.position.0
+            return Err(bad(
+                path("position"),
+                format!(
+                    "{} must be finite and within ±{MAX_LENGTH:e}, got {:?}",
+                    key("position"),
+                    r.position.0
+                ),
             ));
         }
-        colour(key("color"), &r.color)?;
-        text(key("label"), &r.label)?;
+        text(path("label"), &r.label)?;
         points.push(Annotation {
             at: r.position.0,
             frame: r.frame.unwrap_or_default(),
             length: 1.0,
             label: r.label.clone().unwrap_or_default(),
-            color: r.color.clone(),
+            color: r.color,
         });
     }
     let mut texts = Vec::new();
     let raw_texts = raw.text.as_deref().unwrap_or_default();
     count("text", raw_texts.len())?;
     for (i, r) in raw_texts.iter().enumerate() {
-        let key = |k: &str| format!("`figure.text[{i}].{k}`");
+        let path = |k: &str| format!("text[{i}].{k}");
+        let key = |k: &str| format!("`figure.{}`", path(k));
         if r.text.chars().count() > 200 {
-            return Err(format!("{} must be at most 200 characters", key("text")));
+            return Err(bad(
+                path("text"),
+                format!("{} must be at most 200 characters", key("text")),
+            ));
         }
         if r.position
             .0
             .iter()
             .any(|c| !(c.is_finite() && (-1e4..=1e5).contains(c)))
         {
-            return Err(format!(
-                "{} must be pixels at 720 lines, got {:?}",
-                key("position"),
-                r.position.0
+            return Err(bad(
+                path("position"),
+                format!(
+                    "{} must be pixels at 720 lines, got {:?}",
+                    key("position"),
+                    r.position.0
+                ),
             ));
         }
         let size = r.size.unwrap_or(22.0);
         if !(size.is_finite() && size > 0.0 && size <= 200.0) {
-            return Err(format!(
-                "{} must be above 0 and at most 200 pixels, got {}",
-                key("size"),
-                crate::text::short_number(size)
+            return Err(bad(
+                path("size"),
+                format!(
+                    "{} must be above 0 and at most 200 pixels, got {}",
+                    key("size"),
+                    crate::text::short_number(size)
+                ),
             ));
         }
-        colour(key("color"), &r.color)?;
         texts.push(TextNote {
             text: r.text.clone(),
             position: r.position.0,
             size,
-            color: r.color.clone(),
+            color: r.color,
         });
     }
     let trail_of = match &raw.trail_of {
@@ -219,8 +238,11 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String
                 "y" => TrailOf::Axis(1),
                 "z" => TrailOf::Axis(2),
                 _ => {
-                    return Err(format!(
-                        "`figure.trail_of` is a body axis (\"x′\", \"y′\" or \"z′\") or a point [x, y, z] in body axes, got {name:?}"
+                    return Err(bad(
+                        "trail_of",
+                        format!(
+                            "`figure.trail_of` is a body axis (\"x′\", \"y′\" or \"z′\") or a point [x, y, z] in body axes, got {name:?}"
+                        ),
                     ));
                 }
             }
@@ -230,9 +252,12 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, String
                 .iter()
                 .any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH))
             {
-                return Err(format!(
-                    "`figure.trail_of` must be finite and within ±{MAX_LENGTH:e}, got {:?}",
-                    p.0
+                return Err(bad(
+                    "trail_of",
+                    format!(
+                        "`figure.trail_of` must be finite and within ±{MAX_LENGTH:e}, got {:?}",
+                        p.0
+                    ),
                 ));
             }
             TrailOf::Point(p.0)

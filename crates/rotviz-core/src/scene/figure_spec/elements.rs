@@ -106,11 +106,11 @@ impl Element {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawElementStyle {
-    pub color: Option<String>,
+    pub color: Option<Color>,
     pub width: Option<f64>,
     pub label: Option<String>,
     pub label_size: Option<f64>,
-    pub label_color: Option<String>,
+    pub label_color: Option<Color>,
 }
 
 /// `[figure.style]` as written: a theme and any element's overrides.
@@ -184,14 +184,14 @@ impl RawStyle {
 /// One element's overrides, checked. `None` keeps the theme's.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ElementStyle {
-    /// `#rrggbb[aa]`.
-    pub color: Option<String>,
+    /// The line's (and, unless `label_color` says, the label's) colour.
+    pub color: Option<Color>,
     /// Line width in pixels at 720 lines (before `figure.line_width`'s scale).
     pub width: Option<f64>,
     /// The label's text; empty hides the label.
     pub label: Option<String>,
     pub label_size: Option<f64>,
-    pub label_color: Option<String>,
+    pub label_color: Option<Color>,
 }
 
 /// The figure's style: a theme and overrides by element.
@@ -207,7 +207,7 @@ impl Style {
     }
 }
 
-pub(super) fn resolve_style(raw: Option<RawStyle>) -> Result<Style, String> {
+pub(super) fn resolve_style(raw: Option<RawStyle>) -> Result<Style, FigureError> {
     let Some(raw) = raw else {
         return Ok(Style::default());
     };
@@ -216,42 +216,42 @@ pub(super) fn resolve_style(raw: Option<RawStyle>) -> Result<Style, String> {
     for (element, e) in raw.elements() {
         let Some(e) = e else { continue };
         let name = element.name();
-        let key = |k: &str| format!("`figure.style.{name}.{k}`");
-        for (k, c) in [("color", &e.color), ("label_color", &e.label_color)] {
-            if let Some(c) = c
-                && crate::scene::Color::from_hex(c).is_none()
-            {
-                return Err(format!(
-                    "{} must be #rrggbb or #rrggbbaa, got {c:?}",
-                    key(k)
-                ));
-            }
-        }
+        let path = |k: &str| format!("style.{name}.{k}");
+        let key = |k: &str| format!("`figure.{}`", path(k));
         if let Some(w) = e.width
             && !(w.is_finite() && w > 0.0 && w <= 50.0)
         {
-            return Err(format!(
-                "{} must be above 0 and at most 50 pixels, got {}",
-                key("width"),
-                crate::text::short_number(w)
+            return Err(bad(
+                path("width"),
+                format!(
+                    "{} must be above 0 and at most 50 pixels, got {}",
+                    key("width"),
+                    crate::text::short_number(w)
+                ),
             ));
         }
         if let Some(z) = e.label_size
             && !(z.is_finite() && z > 0.0 && z <= 200.0)
         {
-            return Err(format!(
-                "{} must be above 0 and at most 200 pixels, got {}",
-                key("label_size"),
-                crate::text::short_number(z)
+            return Err(bad(
+                path("label_size"),
+                format!(
+                    "{} must be above 0 and at most 200 pixels, got {}",
+                    key("label_size"),
+                    crate::text::short_number(z)
+                ),
             ));
         }
         if let Some(l) = &e.label
             && l.chars().count() > 64
         {
-            return Err(format!("{} must be at most 64 characters", key("label")));
+            return Err(bad(
+                path("label"),
+                format!("{} must be at most 64 characters", key("label")),
+            ));
         }
         if let Some(l) = &e.label {
-            crate::math::check_label(&key("label"), l)?;
+            crate::math::check_label(&key("label"), l).map_err(|m| bad(path("label"), m))?;
         }
         elements.insert(
             element,

@@ -12,8 +12,25 @@ pub use elements::*;
 pub use panels::*;
 pub use views::*;
 
-use super::MAX_LENGTH;
 use super::array::Array;
+use super::{Color, MAX_LENGTH, MotionKind};
+
+/// A `[figure]` key refused: which key, as a path below `figure` (`zoom`, `panels.size`,
+/// `style.body_z.width`, `vector[3].direction`), and the message, which names it for a reader.
+/// The scene reader finds the key's line from the path.
+#[derive(Debug)]
+pub(crate) struct FigureError {
+    pub(crate) key: String,
+    pub(crate) message: String,
+}
+
+/// The refusal of `key` (a path below `figure`) with `message`.
+pub(super) fn bad(key: impl Into<String>, message: String) -> FigureError {
+    FigureError {
+        key: key.into(),
+        message,
+    }
+}
 
 /// Zoom factors beyond these draw nothing useful (a speck, or the inside of one edge).
 const ZOOM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e3;
@@ -51,11 +68,11 @@ pub(crate) struct RawFigure {
     pub eye: Option<Array<f64, 3>>,
     pub target: Option<Array<f64, 3>>,
     pub zoom: Option<f64>,
-    pub background: Option<String>,
+    pub background: Option<Background>,
     pub msaa: Option<u32>,
     #[serde(rename = "box")]
     pub show_box: Option<bool>,
-    pub box_color: Option<String>,
+    pub box_color: Option<Color>,
     pub box_opacity: Option<f64>,
     pub edges: Option<bool>,
     pub space_axes: Option<bool>,
@@ -92,6 +109,24 @@ pub(crate) struct RawFigure {
     pub views_per_row: Option<u32>,
 }
 
+/// `figure.background` as written: a colour, or `"transparent"`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Background(Color);
+
+impl<'de> Deserialize<'de> for Background {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        match text.as_str() {
+            "transparent" => Ok(Background(Color::TRANSPARENT)),
+            _ => Color::from_hex(&text).map(Background).ok_or_else(|| {
+                serde::de::Error::custom(format!(
+                    "a background is \"#rrggbb\", \"#rrggbbaa\" or \"transparent\", got {text:?}"
+                ))
+            }),
+        }
+    }
+}
+
 /// `figure.view`: the viewpoint as given, or chosen for readability.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -117,11 +152,11 @@ pub enum Theme {
 }
 
 impl Theme {
-    /// The theme's background, "#rrggbb" (what `figure.background` defaults to).
-    pub fn background(self) -> &'static str {
+    /// The theme's background (what `figure.background` defaults to).
+    pub fn background(self) -> Color {
         match self {
-            Theme::Light | Theme::Print => "#ffffff",
-            Theme::Dark => "#17191e",
+            Theme::Light | Theme::Print => Color::WHITE,
+            Theme::Dark => Color::rgb(0x17, 0x19, 0x1e),
         }
     }
 }
@@ -138,12 +173,12 @@ pub struct FigureSpec {
     pub eye: Option<[f64; 3]>,
     pub target: Option<[f64; 3]>,
     pub zoom: f64,
-    /// `#rrggbb[aa]` or `transparent`.
-    pub background: String,
+    /// The image's background ([`Color::TRANSPARENT`] for `"transparent"`).
+    pub background: Color,
     /// Samples per pixel, 1 or 4; `None` lets the renderer choose (see [`FigureSpec::msaa_request`]).
     pub msaa: Option<u32>,
     pub show_box: bool,
-    pub box_color: String,
+    pub box_color: Color,
     pub box_opacity: f64,
     pub edges: bool,
     pub space_axes: bool,
@@ -210,42 +245,52 @@ impl FigureSpec {
 
     /// Fills in defaults: the Euler-angle constructions for prescribed motions, ω, L and the
     /// z′ trail for dynamic ones.
-    pub(super) fn resolve(raw: RawFigure, motion_type: &str) -> Result<Self, String> {
+    pub(super) fn resolve(raw: RawFigure, kind: MotionKind) -> Result<Self, FigureError> {
+        let motion_type = kind.name();
         let raw_label_size_given = raw.label_size.is_some();
         // Keys drawn from one motion type's construction are mistakes on another.
-        if raw.turn_arrows == Some(true) && motion_type != "rotations" {
-            return Err(format!(
-                "`figure.turn_arrows` draws the finite rotations of a rotations motion; it does not apply to {motion_type}"
+        if raw.turn_arrows == Some(true) && kind != MotionKind::Rotations {
+            return Err(bad(
+                "turn_arrows",
+                format!(
+                    "`figure.turn_arrows` draws the finite rotations of a rotations motion; it does not apply to {motion_type}"
+                ),
             ));
         }
-        if raw.euler_axis == Some(true) && motion_type != "euler_theorem" {
-            return Err(format!(
-                "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
+        if raw.euler_axis == Some(true) && kind != MotionKind::EulerTheorem {
+            return Err(bad(
+                "euler_axis",
+                format!(
+                    "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
+                ),
             ));
         }
         for (key, on) in [("poinsot", raw.poinsot), ("cones", raw.cones)] {
-            if on == Some(true) && motion_type != "torque_free" {
-                return Err(format!(
-                    "`figure.{key}` draws a construction of torque-free motion; it does not apply to {motion_type}"
+            if on == Some(true) && kind != MotionKind::TorqueFree {
+                return Err(bad(
+                    key,
+                    format!(
+                        "`figure.{key}` draws a construction of torque-free motion; it does not apply to {motion_type}"
+                    ),
                 ));
             }
         }
         let construction = raw.poinsot == Some(true) || raw.cones == Some(true);
-        let dynamic = matches!(motion_type, "torque_free" | "heavy_top" | "rigid_body");
-        let euler_figure = matches!(motion_type, "euler_sweep" | "euler_rates" | "euler_theorem");
+        let dynamic = kind.is_dynamic();
+        let euler_figure = kind.draws_euler_angles();
         let Annotations {
             vectors,
             points,
             texts,
             trail_of,
         } = resolve_annotations(&raw)?;
-        let (views, views_per_row) = resolve_views(&raw, motion_type)?;
+        let (views, views_per_row) = resolve_views(&raw, kind)?;
         let style = resolve_style(raw.style)?;
         let background = style.theme.background();
         let box_color = match style.theme {
-            Theme::Light => "#e9e4d8",
-            Theme::Dark => "#5d6470",
-            Theme::Print => "#f0f0f0",
+            Theme::Light => Color::rgb(0xe9, 0xe4, 0xd8),
+            Theme::Dark => Color::rgb(0x5d, 0x64, 0x70),
+            Theme::Print => Color::rgb(0xf0, 0xf0, 0xf0),
         };
         let spec = FigureSpec {
             camera: raw.camera.unwrap_or(CameraKind::Orthographic),
@@ -256,10 +301,10 @@ impl FigureSpec {
             eye: raw.eye.map(|a| a.0),
             target: raw.target.map(|a| a.0),
             zoom: raw.zoom.unwrap_or(1.0),
-            background: raw.background.unwrap_or_else(|| background.into()),
+            background: raw.background.map_or(background, |b| b.0),
             msaa: raw.msaa,
             show_box: raw.show_box.unwrap_or(true),
-            box_color: raw.box_color.unwrap_or_else(|| box_color.into()),
+            box_color: raw.box_color.unwrap_or(box_color),
             box_opacity: raw.box_opacity.unwrap_or(1.0),
             edges: raw.edges.unwrap_or(true),
             space_axes: raw.space_axes.unwrap_or(true),
@@ -268,13 +313,13 @@ impl FigureSpec {
             angle_arcs: raw.angle_arcs.unwrap_or(euler_figure),
             intermediate_axes: raw.intermediate_axes.unwrap_or(false),
             omega_components: raw.omega_components.unwrap_or(false),
-            turn_arrows: raw.turn_arrows.unwrap_or(motion_type == "rotations"),
+            turn_arrows: raw.turn_arrows.unwrap_or(kind == MotionKind::Rotations),
             omega: raw.omega.unwrap_or(dynamic),
             angular_momentum: raw.angular_momentum.unwrap_or(dynamic),
             // The constructions trace their own curves.
             trail: raw.trail.unwrap_or(dynamic && !construction),
             trail_duration: raw.trail_duration.unwrap_or(3.0),
-            euler_axis: raw.euler_axis.unwrap_or(motion_type == "euler_theorem"),
+            euler_axis: raw.euler_axis.unwrap_or(kind == MotionKind::EulerTheorem),
             labels: raw.labels.unwrap_or(true),
             label_size: raw.label_size.unwrap_or(22.0),
             label_size_pt: raw.label_size_pt,
@@ -300,28 +345,30 @@ impl FigureSpec {
                 Some("serif") => super::Typeface::Serif,
                 Some("tex") => super::Typeface::Tex,
                 Some(other) => {
-                    return Err(format!(
-                        "`figure.font` is \"sans\" (DejaVu Sans), \"serif\" (DejaVu Serif) or \"tex\" (STIX Two Math's letters, as math labels are set), all embedded so the output is the same everywhere; got {other:?} (font files are not read)"
+                    return Err(bad(
+                        "font",
+                        format!(
+                            "`figure.font` is \"sans\" (DejaVu Sans), \"serif\" (DejaVu Serif) or \"tex\" (STIX Two Math's letters, as math labels are set), all embedded so the output is the same everywhere; got {other:?} (font files are not read)"
+                        ),
                     ));
                 }
             },
         };
         if spec.auto_view && spec.eye.is_some() {
-            return Err(
-                "`figure.view = \"auto\"` chooses the azimuth and elevation; it cannot move an eye placed by `figure.eye`".into(),
-            );
+            return Err(bad("view", "`figure.view = \"auto\"` chooses the azimuth and elevation; it cannot move an eye placed by `figure.eye`".into(),));
         }
         if let Some(pt) = spec.label_size_pt {
             if raw_label_size_given {
-                return Err(
-                    "`figure.label_size_pt` sizes the labels in points; `figure.label_size` in pixels: give one"
-                        .to_string(),
-                );
+                return Err(bad("label_size_pt", "`figure.label_size_pt` sizes the labels in points; `figure.label_size` in pixels: give one"
+                        .to_string(),));
             }
             if !(pt.is_finite() && (1.0..=144.0).contains(&pt)) {
-                return Err(format!(
-                    "`figure.label_size_pt` must be 1 to 144 points, got {}",
-                    crate::text::short_number(pt)
+                return Err(bad(
+                    "label_size_pt",
+                    format!(
+                        "`figure.label_size_pt` must be 1 to 144 points, got {}",
+                        crate::text::short_number(pt)
+                    ),
                 ));
             }
         }
@@ -337,19 +384,28 @@ impl FigureSpec {
         ];
         for (key, v) in finite {
             if !v.is_finite() {
-                return Err(format!("`figure.{key}` must be finite, got {v:?}"));
+                return Err(bad(
+                    key,
+                    format!("`figure.{key}` must be finite, got {v:?}"),
+                ));
             }
         }
         if !(spec.fov_deg > 1.0 && spec.fov_deg < 170.0) {
-            return Err(format!(
-                "`figure.fov_deg` must be between 1 and 170, got {}",
-                spec.fov_deg
+            return Err(bad(
+                "fov_deg",
+                format!(
+                    "`figure.fov_deg` must be between 1 and 170, got {}",
+                    spec.fov_deg
+                ),
             ));
         }
         if spec.elevation_deg.abs() >= 90.0 {
-            return Err(format!(
-                "`figure.elevation_deg` must be strictly between −90 and 90, got {}",
-                spec.elevation_deg
+            return Err(bad(
+                "elevation_deg",
+                format!(
+                    "`figure.elevation_deg` must be strictly between −90 and 90, got {}",
+                    spec.elevation_deg
+                ),
             ));
         }
         for (key, v) in [
@@ -358,9 +414,12 @@ impl FigureSpec {
             ("line_width", spec.line_width),
         ] {
             if v <= 0.0 {
-                return Err(format!(
-                    "`figure.{key}` must be positive, got {}",
-                    crate::text::short_number(v)
+                return Err(bad(
+                    key,
+                    format!(
+                        "`figure.{key}` must be positive, got {}",
+                        crate::text::short_number(v)
+                    ),
                 ));
             }
         }
@@ -377,72 +436,82 @@ impl FigureSpec {
             ("trail_duration", spec.trail_duration, 1e6, " seconds"),
         ] {
             if v > max {
-                return Err(format!(
-                    "`figure.{key}` must be at most {max}{unit}, got {}",
-                    crate::text::short_number(v)
+                return Err(bad(
+                    key,
+                    format!(
+                        "`figure.{key}` must be at most {max}{unit}, got {}",
+                        crate::text::short_number(v)
+                    ),
                 ));
             }
         }
         if !ZOOM_RANGE.contains(&spec.zoom) {
-            return Err(format!(
-                "`figure.zoom` must be between {} and {}, got {:?}",
-                ZOOM_RANGE.start(),
-                ZOOM_RANGE.end(),
-                spec.zoom
+            return Err(bad(
+                "zoom",
+                format!(
+                    "`figure.zoom` must be between {} and {}, got {:?}",
+                    ZOOM_RANGE.start(),
+                    ZOOM_RANGE.end(),
+                    spec.zoom
+                ),
             ));
         }
         if spec.trail_duration < 0.0 {
-            return Err(format!(
-                "`figure.trail_duration` must not be negative, got {}",
-                spec.trail_duration
+            return Err(bad(
+                "trail_duration",
+                format!(
+                    "`figure.trail_duration` must not be negative, got {}",
+                    spec.trail_duration
+                ),
             ));
         }
         if !(0.0..=1.0).contains(&spec.box_opacity) {
-            return Err(format!(
-                "`figure.box_opacity` must be in [0, 1], got {}",
-                spec.box_opacity
+            return Err(bad(
+                "box_opacity",
+                format!(
+                    "`figure.box_opacity` must be in [0, 1], got {}",
+                    spec.box_opacity
+                ),
             ));
         }
         if let Some(d) = spec.distance
             && !(d.is_finite() && d > 0.0 && d <= MAX_LENGTH)
         {
-            return Err(format!(
-                "`figure.distance` must be positive and at most {MAX_LENGTH:e}, got {}",
-                crate::text::short_number(d)
+            return Err(bad(
+                "distance",
+                format!(
+                    "`figure.distance` must be positive and at most {MAX_LENGTH:e}, got {}",
+                    crate::text::short_number(d)
+                ),
             ));
         }
         for (key, v) in [("eye", spec.eye), ("target", spec.target)] {
             if let Some(v) = v
                 && v.iter().any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH))
             {
-                return Err(format!(
-                    "`figure.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"
+                return Err(bad(
+                    key,
+                    format!("`figure.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"),
                 ));
             }
         }
         if let Some(e) = spec.eye
             && e == spec.target.unwrap_or([0.0; 3])
         {
-            return Err("`figure.eye` must differ from `figure.target`".into());
+            return Err(bad(
+                "eye",
+                "`figure.eye` must differ from `figure.target`".into(),
+            ));
         }
         if let Some(m) = spec.msaa
             && !matches!(m, 1 | 4)
         {
-            return Err(format!(
-                "`figure.msaa` must be 1 or 4 (the sample counts every adapter has), got {}",
-                m
-            ));
-        }
-        if spec.background != "transparent" && super::Color::from_hex(&spec.background).is_none() {
-            return Err(format!(
-                "`figure.background` must be #rrggbb, #rrggbbaa or \"transparent\", got {:?}",
-                spec.background
-            ));
-        }
-        if super::Color::from_hex(&spec.box_color).is_none() {
-            return Err(format!(
-                "`figure.box_color` must be #rrggbb or #rrggbbaa, got {:?}",
-                spec.box_color
+            return Err(bad(
+                "msaa",
+                format!(
+                    "`figure.msaa` must be 1 or 4 (the sample counts every adapter has), got {}",
+                    m
+                ),
             ));
         }
         Ok(spec)

@@ -2,6 +2,8 @@
 
 use serde::Deserialize;
 
+use super::{FigureError, bad};
+
 /// `[figure.panels]` as written.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -99,12 +101,11 @@ impl PanelSpec {
     }
 }
 
-pub(super) fn resolve_panels(raw: Option<RawPanels>) -> Result<Option<PanelSpec>, String> {
+pub(super) fn resolve_panels(raw: Option<RawPanels>) -> Result<Option<PanelSpec>, FigureError> {
     let Some(raw) = raw else { return Ok(None) };
     let series = match &raw.series {
-        Some(names) => {
-            Series::parse_list(names).map_err(|e| format!("`figure.panels.series`: {e}"))?
-        }
+        Some(names) => Series::parse_list(names)
+            .map_err(|e| bad("panels.series", format!("`figure.panels.series`: {e}")))?,
         None => vec![Series::Omega, Series::Energy],
     };
     let position = raw.position.unwrap_or_default();
@@ -113,9 +114,12 @@ pub(super) fn resolve_panels(raw: Option<RawPanels>) -> Result<Option<PanelSpec>
         PanelPosition::Below => 0.36,
     });
     if !(size.is_finite() && (0.15..=0.7).contains(&size)) {
-        return Err(format!(
-            "`figure.panels.size` is the panels' share of the image, from 0.15 to 0.7; got {}",
-            crate::text::short_number(size)
+        return Err(bad(
+            "panels.size",
+            format!(
+                "`figure.panels.size` is the panels' share of the image, from 0.15 to 0.7; got {}",
+                crate::text::short_number(size)
+            ),
         ));
     }
     Ok(Some(PanelSpec {

@@ -1,6 +1,7 @@
 //! `[[figure.views]]` (several views of one idea in one figure) and `[figure.moving_point]`
 //! (Example 11's point moving in the body).
 
+use crate::scene::MotionKind;
 use serde::Deserialize;
 
 use super::*;
@@ -34,61 +35,86 @@ pub const MAX_VIEWS: usize = 16;
 
 pub(super) fn resolve_views(
     raw: &RawFigure,
-    motion_type: &str,
-) -> Result<(Vec<ViewSpec>, u32), String> {
+    kind: MotionKind,
+) -> Result<(Vec<ViewSpec>, u32), FigureError> {
+    let motion_type = kind.name();
     let Some(list) = &raw.views else {
         if raw.views_per_row.is_some() {
-            return Err(
+            return Err(bad(
+                "views_per_row",
                 "`figure.views_per_row` lays out `[[figure.views]]`; there are none".into(),
-            );
+            ));
         }
         return Ok((Vec::new(), 1));
     };
-    if !matches!(motion_type, "rotations" | "torque_free" | "rigid_body") {
-        return Err(format!(
-            "`figure.views` shows several `rotations`, `torque_free` or `rigid_body` motions side by side; it does not apply to {motion_type}"
+    if !matches!(
+        kind,
+        MotionKind::Rotations | MotionKind::TorqueFree | MotionKind::RigidBody
+    ) {
+        return Err(bad(
+            "views",
+            format!(
+                "`figure.views` shows several `rotations`, `torque_free` or `rigid_body` motions side by side; it does not apply to {motion_type}"
+            ),
         ));
     }
     if list.is_empty() || list.len() > MAX_VIEWS {
-        return Err(format!(
-            "`figure.views`: 1 to {MAX_VIEWS} views, got {}",
-            list.len()
+        return Err(bad(
+            "views",
+            format!("`figure.views`: 1 to {MAX_VIEWS} views, got {}", list.len()),
         ));
     }
     if raw.panels.is_some() {
-        return Err("`figure.views` and `figure.panels` cannot be combined yet: give one".into());
+        return Err(bad(
+            "views",
+            "`figure.views` and `figure.panels` cannot be combined yet: give one".into(),
+        ));
     }
     let mut views = Vec::new();
     for (i, v) in list.iter().enumerate() {
         let caption = v.caption.clone().unwrap_or_default();
         if caption.chars().count() > 120 {
-            return Err(format!(
-                "`figure.views[{i}].caption` must be at most 120 characters"
+            return Err(bad(
+                format!("views[{i}].caption"),
+                format!("`figure.views[{i}].caption` must be at most 120 characters"),
             ));
         }
         let steps = v
             .steps
             .as_ref()
             .map(|s| {
-                crate::scene::rotation_steps(s)
-                    .map_err(|e| format!("`figure.views[{i}].steps`: {e}"))
+                crate::scene::rotation_steps(s).map_err(|e| {
+                    bad(
+                        format!("views[{i}].steps"),
+                        format!("`figure.views[{i}].steps`: {e}"),
+                    )
+                })
             })
             .transpose()?;
-        if steps.is_some() && motion_type != "rotations" {
-            return Err(format!(
-                "`figure.views[{i}].steps` gives a `rotations` motion its own steps; for {motion_type} give `omega`"
+        if steps.is_some() && kind != MotionKind::Rotations {
+            return Err(bad(
+                format!("views[{i}].steps"),
+                format!(
+                    "`figure.views[{i}].steps` gives a `rotations` motion its own steps; for {motion_type} give `omega`"
+                ),
             ));
         }
         let omega = match &v.omega {
-            Some(_) if motion_type == "rotations" => {
-                return Err(format!(
-                    "`figure.views[{i}].omega` gives a spin its own ω; for rotations give `steps`"
+            Some(_) if kind == MotionKind::Rotations => {
+                return Err(bad(
+                    format!("views[{i}].omega"),
+                    format!(
+                        "`figure.views[{i}].omega` gives a spin its own ω; for rotations give `steps`"
+                    ),
                 ));
             }
             Some(w) if w.0.iter().any(|c| !(c.is_finite() && c.abs() <= 1e6)) => {
-                return Err(format!(
-                    "`figure.views[{i}].omega` must be finite and within ±1e6 rad/s, got {:?}",
-                    w.0
+                return Err(bad(
+                    format!("views[{i}].omega"),
+                    format!(
+                        "`figure.views[{i}].omega` must be finite and within ±1e6 rad/s, got {:?}",
+                        w.0
+                    ),
                 ));
             }
             w => w.map(|w| w.0),
@@ -100,20 +126,29 @@ pub(super) fn resolve_views(
             if let Some(x) = v
                 && !x.is_finite()
             {
-                return Err(format!("`figure.views[{i}].{key}` must be finite, got {x}"));
+                return Err(bad(
+                    format!("views[{i}].{key}"),
+                    format!("`figure.views[{i}].{key}` must be finite, got {x}"),
+                ));
             }
         }
         if let Some(e) = v.elevation_deg
             && e.abs() >= 90.0
         {
-            return Err(format!(
-                "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {}",
-                crate::text::short_number(e)
+            return Err(bad(
+                format!("views[{i}].elevation_deg"),
+                format!(
+                    "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {}",
+                    crate::text::short_number(e)
+                ),
             ));
         }
         if (v.azimuth_deg.is_some() || v.elevation_deg.is_some()) && raw.eye.is_some() {
-            return Err(format!(
-                "`figure.views[{i}]` sets its own viewpoint, which `figure.eye` fixes for all"
+            return Err(bad(
+                format!("views[{i}]"),
+                format!(
+                    "`figure.views[{i}]` sets its own viewpoint, which `figure.eye` fixes for all"
+                ),
             ));
         }
         views.push(ViewSpec {
@@ -126,8 +161,9 @@ pub(super) fn resolve_views(
     }
     let per_row = raw.views_per_row.unwrap_or(views.len() as u32);
     if !(1..=8).contains(&per_row) {
-        return Err(format!(
-            "`figure.views_per_row` must be 1 to 8, got {per_row}"
+        return Err(bad(
+            "views_per_row",
+            format!("`figure.views_per_row` must be 1 to 8, got {per_row}"),
         ));
     }
     Ok((views, per_row))
@@ -151,12 +187,15 @@ pub struct MovingPoint {
 
 pub(super) fn resolve_moving_point(
     raw: &Option<RawMovingPoint>,
-) -> Result<Option<MovingPoint>, String> {
+) -> Result<Option<MovingPoint>, FigureError> {
     let Some(raw) = raw else { return Ok(None) };
     for (key, v) in [("start", raw.start.0), ("velocity", raw.velocity.0)] {
         if v.iter().any(|c| !(c.is_finite() && c.abs() <= MAX_LENGTH)) {
-            return Err(format!(
-                "`figure.moving_point.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"
+            return Err(bad(
+                format!("moving_point.{key}"),
+                format!(
+                    "`figure.moving_point.{key}` must be finite and within ±{MAX_LENGTH:e}, got {v:?}"
+                ),
             ));
         }
     }

@@ -1,0 +1,458 @@
+//! The `[motion]` table: its `type`, the keys each type takes, and one reader per type.
+//!
+//! The table is read in two steps: every key into [`RawMotion`] (with its span), then the
+//! type's reader turns the keys it takes into a [`MotionSpec`]. A key another type takes is
+//! refused here, once, from [`MotionKind::keys`]: no reader checks for keys it ignores.
+
+mod euler_rates;
+mod heavy_top;
+mod rigid_body;
+mod rotations;
+mod sweep;
+mod torque_free;
+
+use glam::DVec3;
+use serde::Deserialize;
+
+use super::raw::{Context, F3, S};
+use super::{MotionSpec, SceneError};
+use crate::dynamics::Easing;
+use crate::rotation::{EulerAngles, EulerRates, body_omega};
+
+/// A motion's `type`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionKind {
+    /// Euler's equations without torque, solved in closed form.
+    TorqueFree,
+    /// Euler's equations with the torques the scene names.
+    RigidBody,
+    /// The symmetric top on a fixed point under gravity.
+    HeavyTop,
+    /// φ, θ, ψ turned in turn from zero to a target.
+    EulerSweep,
+    /// Constant Euler-angle rates.
+    EulerRates,
+    /// The sweep, then Euler's single rotation to the same orientation.
+    EulerTheorem,
+    /// Finite rotations about named axes, in turn.
+    Rotations,
+}
+
+/// The keys that give a dynamic motion its initial state.
+const INITIAL_STATE: [&str; 4] = ["euler", "euler_deg", "omega", "euler_rates"];
+
+impl MotionKind {
+    /// Every type, in the order the documentation lists them.
+    pub const ALL: [MotionKind; 7] = [
+        MotionKind::TorqueFree,
+        MotionKind::RigidBody,
+        MotionKind::HeavyTop,
+        MotionKind::EulerSweep,
+        MotionKind::EulerRates,
+        MotionKind::EulerTheorem,
+        MotionKind::Rotations,
+    ];
+
+    /// The `type` key's value.
+    pub fn name(self) -> &'static str {
+        match self {
+            MotionKind::TorqueFree => "torque_free",
+            MotionKind::RigidBody => "rigid_body",
+            MotionKind::HeavyTop => "heavy_top",
+            MotionKind::EulerSweep => "euler_sweep",
+            MotionKind::EulerRates => "euler_rates",
+            MotionKind::EulerTheorem => "euler_theorem",
+            MotionKind::Rotations => "rotations",
+        }
+    }
+
+    /// The keys of `[motion]` this type takes besides `type` and `duration`.
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            MotionKind::TorqueFree => &INITIAL_STATE,
+            MotionKind::HeavyTop => &[
+                "euler",
+                "euler_deg",
+                "omega",
+                "euler_rates",
+                "gravity",
+                "com_distance",
+            ],
+            MotionKind::RigidBody => &[
+                "euler",
+                "euler_deg",
+                "omega",
+                "euler_rates",
+                "gravity",
+                "torque",
+                "torque_frame",
+                "pivot",
+                "damping",
+                "impulse",
+            ],
+            MotionKind::EulerSweep | MotionKind::EulerTheorem => {
+                &["euler_target", "euler_deg_target", "easing"]
+            }
+            MotionKind::Rotations => &["steps", "easing"],
+            MotionKind::EulerRates => &["euler", "euler_deg", "euler_rates"],
+        }
+    }
+
+    /// Whether the motion is integrated from an initial state (ω and L are drawn, a trail
+    /// traced) rather than prescribed.
+    pub fn is_dynamic(self) -> bool {
+        matches!(
+            self,
+            MotionKind::TorqueFree | MotionKind::HeavyTop | MotionKind::RigidBody
+        )
+    }
+
+    /// Whether the figure draws the Euler-angle construction (line of nodes, angle arcs).
+    pub fn draws_euler_angles(self) -> bool {
+        matches!(
+            self,
+            MotionKind::EulerSweep | MotionKind::EulerRates | MotionKind::EulerTheorem
+        )
+    }
+
+    /// Why `key` does not apply, where a reader would ask.
+    fn refusal_hint(self, key: &str) -> &'static str {
+        match (self, key) {
+            (MotionKind::EulerSweep | MotionKind::EulerTheorem, "euler" | "euler_deg") => {
+                ": the sweep starts from 0, 0, 0"
+            }
+            (MotionKind::Rotations, "euler" | "euler_deg") => {
+                ": the rotations start from the space axes"
+            }
+            (MotionKind::EulerRates, "omega") => ": an euler_rates motion is given by its rates",
+            (MotionKind::RigidBody, "com_distance") => {
+                ": a rigid body turns about its `pivot` (model coordinates)"
+            }
+            _ => "",
+        }
+    }
+}
+
+/// The `[motion]` table as written: every key any type takes.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMotion {
+    #[serde(rename = "type")]
+    pub(super) kind: S<MotionKind>,
+    euler: Option<S<F3>>,
+    euler_deg: Option<S<F3>>,
+    omega: Option<S<F3>>,
+    euler_rates: Option<S<F3>>,
+    pub(super) duration: S<f64>,
+    gravity: Option<S<f64>>,
+    com_distance: Option<S<f64>>,
+    euler_target: Option<S<F3>>,
+    euler_deg_target: Option<S<F3>>,
+    easing: Option<S<Easing>>,
+    steps: Option<S<Vec<(String, f64)>>>,
+    torque: Option<S<F3>>,
+    torque_frame: Option<S<String>>,
+    pivot: Option<S<F3>>,
+    damping: Option<S<f64>>,
+    impulse: Option<S<Vec<S<rigid_body::RawImpulse>>>>,
+}
+
+impl RawMotion {
+    /// The optional keys written, each with where its value starts.
+    fn given(&self) -> Vec<(&'static str, usize)> {
+        fn at<T>(value: &Option<S<T>>) -> Option<usize> {
+            value.as_ref().map(|v| v.span().start)
+        }
+        let keys = [
+            ("euler", at(&self.euler)),
+            ("euler_deg", at(&self.euler_deg)),
+            ("omega", at(&self.omega)),
+            ("euler_rates", at(&self.euler_rates)),
+            ("gravity", at(&self.gravity)),
+            ("com_distance", at(&self.com_distance)),
+            ("euler_target", at(&self.euler_target)),
+            ("euler_deg_target", at(&self.euler_deg_target)),
+            ("easing", at(&self.easing)),
+            ("steps", at(&self.steps)),
+            ("torque", at(&self.torque)),
+            ("torque_frame", at(&self.torque_frame)),
+            ("pivot", at(&self.pivot)),
+            ("damping", at(&self.damping)),
+            ("impulse", at(&self.impulse)),
+        ];
+        let mut given: Vec<_> = keys
+            .into_iter()
+            .filter_map(|(key, at)| at.map(|at| (key, at)))
+            .collect();
+        given.sort_by_key(|&(_, at)| at);
+        given
+    }
+
+    fn easing(&self) -> Easing {
+        self.easing
+            .as_ref()
+            .map(|e| *e.get_ref())
+            .unwrap_or_default()
+    }
+}
+
+/// What a reader needs besides its keys.
+struct Reading<'a> {
+    cx: &'a Context<'a>,
+    m: &'a RawMotion,
+    kind: MotionKind,
+    /// Where the `[motion]` table starts (errors about a missing key point there).
+    table: usize,
+    duration: f64,
+    /// Whether the body is the plain box (the heavy top needs one).
+    is_box: bool,
+}
+
+impl Reading<'_> {
+    fn missing(&self, message: impl Into<String>) -> SceneError {
+        self.cx.at(self.table, message)
+    }
+
+    /// `euler` or `euler_deg` (one of them), radians; zero if neither.
+    fn initial(&self) -> Result<EulerAngles, SceneError> {
+        Ok(self
+            .angles(&self.m.euler, &self.m.euler_deg, "euler", "euler_deg")?
+            .map(|[a, b, c]| EulerAngles::new(a, b, c))
+            .unwrap_or(EulerAngles::new(0.0, 0.0, 0.0)))
+    }
+
+    /// Angles given in radians under `rad_key` or in degrees under `deg_key`, not both.
+    fn angles(
+        &self,
+        radians: &Option<S<F3>>,
+        degrees: &Option<S<F3>>,
+        rad_key: &str,
+        deg_key: &str,
+    ) -> Result<Option<[f64; 3]>, SceneError> {
+        let cx = self.cx;
+        match (radians, degrees) {
+            (Some(_), Some(d)) => {
+                Err(cx.spanned(d, format!("give `{rad_key}` or `{deg_key}`, not both")))
+            }
+            (Some(r), None) => cx.finite(rad_key, r).map(Some),
+            (None, Some(d)) => cx.finite(deg_key, d).map(|v| Some(v.map(f64::to_radians))),
+            (None, None) => Ok(None),
+        }
+    }
+
+    /// `euler_rates`, if given.
+    fn rates(&self) -> Result<Option<EulerRates>, SceneError> {
+        self.m
+            .euler_rates
+            .as_ref()
+            .map(|r| {
+                self.cx
+                    .finite("euler_rates", r)
+                    .map(|[a, b, c]| EulerRates::new(a, b, c))
+            })
+            .transpose()
+    }
+
+    /// ω in body axes at the start: `omega`, or from `euler_rates` at `initial`, else zero.
+    fn initial_omega(&self, initial: EulerAngles) -> Result<DVec3, SceneError> {
+        let m = self.m;
+        if let (Some(_), Some(r)) = (&m.omega, &m.euler_rates) {
+            return Err(self
+                .cx
+                .spanned(r, "give `omega` or `euler_rates`, not both"));
+        }
+        if let Some(w) = &m.omega {
+            return self.cx.finite("omega", w).map(DVec3::from_array);
+        }
+        Ok(self
+            .rates()?
+            .map_or(DVec3::ZERO, |r| body_omega(initial, r)))
+    }
+
+    /// `gravity`: finite, not negative; 9.81 m/s² unless given.
+    fn gravity(&self) -> Result<f64, SceneError> {
+        let Some(g) = &self.m.gravity else {
+            return Ok(9.81);
+        };
+        let v = *g.get_ref();
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(self.cx.spanned(
+                g,
+                format!(
+                    "`gravity` must be finite and non-negative, got {}",
+                    crate::text::short_number(v)
+                ),
+            ));
+        }
+        Ok(v)
+    }
+}
+
+/// The motion the table gives, and its duration in seconds.
+pub(super) fn read(
+    cx: &Context,
+    motion: &S<RawMotion>,
+    is_box: bool,
+) -> Result<(MotionSpec, f64), SceneError> {
+    let m = motion.get_ref();
+    let kind = *m.kind.get_ref();
+    // Keys that belong to other motion types are mistakes, not silent no-ops.
+    if let Some((key, at)) = m
+        .given()
+        .into_iter()
+        .find(|(key, _)| !kind.keys().contains(key))
+    {
+        return Err(cx.at(
+            at,
+            format!(
+                "`{key}` does not apply to motion type `{}`{}",
+                kind.name(),
+                kind.refusal_hint(key)
+            ),
+        ));
+    }
+    let duration = cx.positive("duration", &m.duration)?;
+    let reading = Reading {
+        cx,
+        m,
+        kind,
+        table: motion.span().start,
+        duration,
+        is_box,
+    };
+    let spec = match kind {
+        MotionKind::TorqueFree => torque_free::read(&reading)?,
+        MotionKind::RigidBody => rigid_body::read(&reading)?,
+        MotionKind::HeavyTop => heavy_top::read(&reading)?,
+        MotionKind::EulerSweep | MotionKind::EulerTheorem => sweep::read(&reading)?,
+        MotionKind::EulerRates => euler_rates::read(&reading)?,
+        MotionKind::Rotations => rotations::read(&reading)?,
+    };
+    Ok((spec, duration))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::MotionKind;
+    use crate::scene::Scene;
+
+    /// A valid value for each optional key, and the keys a type needs besides it.
+    const VALUES: [(&str, &str); 15] = [
+        ("euler", "[0.1, 0.2, 0.3]"),
+        ("euler_deg", "[10.0, 20.0, 30.0]"),
+        ("omega", "[0.0, 0.1, 2.0]"),
+        ("euler_rates", "[0.1, 0.2, 0.3]"),
+        ("gravity", "3.0"),
+        ("com_distance", "1.0"),
+        ("euler_target", "[0.5, 0.5, 0.5]"),
+        ("euler_deg_target", "[30.0, 30.0, 30.0]"),
+        ("easing", "\"linear\""),
+        ("steps", "[[\"x\", 90.0]]"),
+        ("torque", "[0.0, 0.0, 1.0]"),
+        ("torque_frame", "\"space\""),
+        ("pivot", "[0.0, 0.0, -1.0]"),
+        ("damping", "0.1"),
+        (
+            "impulse",
+            "[{ at = 0.5, angular_impulse = [0.0, 1.0, 0.0] }]",
+        ),
+    ];
+
+    /// What each type needs to be a scene at all (its required keys).
+    fn needs(kind: MotionKind) -> &'static [&'static str] {
+        match kind {
+            MotionKind::HeavyTop => &["com_distance"],
+            MotionKind::EulerSweep | MotionKind::EulerTheorem => &["euler_deg_target"],
+            MotionKind::Rotations => &["steps"],
+            MotionKind::EulerRates => &["euler_rates"],
+            MotionKind::TorqueFree | MotionKind::RigidBody => &[],
+        }
+    }
+
+    fn scene(kind: MotionKind, keys: &[&str]) -> Result<Scene, String> {
+        let mut source = format!(
+            "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"{}\"\nduration = 1.0\n",
+            kind.name()
+        );
+        for key in keys {
+            let value = VALUES.iter().find(|(k, _)| k == key).expect("a value").1;
+            source.push_str(&format!("{key} = {value}\n"));
+        }
+        Scene::parse(&source, "t.toml", "t").map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn every_type_takes_its_own_keys_and_refuses_the_others() {
+        let needs_too = |key: &str| match key {
+            "torque_frame" => vec!["torque"],
+            "gravity" => vec!["pivot"],
+            _ => vec![],
+        };
+        for kind in MotionKind::ALL {
+            let base = needs(kind);
+            let parsed = scene(kind, base).expect("the type's required keys make a scene");
+            assert_eq!(parsed.motion.kind(), kind);
+            for (key, _) in VALUES {
+                let mut keys = base.to_vec();
+                if !keys.contains(&key) {
+                    keys.push(key);
+                }
+                let given = kind.keys().contains(&key);
+                if given {
+                    // Keys that pair (a frame with its torque, gravity with its pivot).
+                    keys.extend(
+                        needs_too(key)
+                            .into_iter()
+                            .filter(|k| kind.keys().contains(k)),
+                    );
+                    // Two ways to give one thing are refused as such, not as foreign keys.
+                    keys.retain(|k| {
+                        *k == key || !matches!((key, *k), ("euler_target", "euler_deg_target"))
+                    });
+                }
+                let result = scene(kind, &keys);
+                if given {
+                    assert!(
+                        result.is_ok(),
+                        "{} takes `{key}`: {:?}",
+                        kind.name(),
+                        result.err()
+                    );
+                    // A key a type takes is read, not dropped: the motion differs without it
+                    // (where the type stands without it).
+                    let without: Vec<&str> = keys.iter().copied().filter(|k| *k != key).collect();
+                    if let (Ok(with), Ok(without)) = (&result, scene(kind, &without)) {
+                        assert_ne!(
+                            with.motion,
+                            without.motion,
+                            "{} ignores `{key}`",
+                            kind.name()
+                        );
+                    }
+                } else {
+                    let e = result.expect_err(key);
+                    assert!(
+                        e.contains(&format!(
+                            "`{key}` does not apply to motion type `{}`",
+                            kind.name()
+                        )),
+                        "{}, `{key}`: {e}",
+                        kind.name()
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_unknown_type_lists_the_types_and_suggests_one() {
+        let source = "[body]\nhalf_extents = [1.0, 1.0, 1.0]\n[motion]\ntype = \"torque_fre\"\nduration = 1.0\n";
+        let e = Scene::parse(source, "t.toml", "t").unwrap_err().to_string();
+        assert!(e.starts_with("t.toml:4:8:"), "{e}");
+        for kind in MotionKind::ALL {
+            assert!(e.contains(&format!("`{}`", kind.name())), "{e}");
+        }
+        assert!(e.contains("did you mean `torque_free`?"), "{e}");
+    }
+}

@@ -41,6 +41,14 @@ enum Command {
     Serve(cli::ServeArgs),
     /// List the built-in scenes.
     Presets,
+    /// Print the JSON Schema of scene files, for editors that complete and check keys.
+    #[command(
+        after_help = "Save it and name it on a scene file's first line, which taplo and VS Code's \
+Even Better TOML read:\n  rotviz schema > rotviz-scene.schema.json\n  \
+#:schema ./rotviz-scene.schema.json\nThe schema gives keys and their types; ranges and rules between \
+keys are checked when the scene is read (docs/scene-format.md)."
+    )]
+    Schema,
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     #[command(
         after_help = "Examples:\n  rotviz completions bash > /etc/bash_completion.d/rotviz\n  \
@@ -79,6 +87,7 @@ fn main() -> ExitCode {
         #[cfg(feature = "serve")]
         Command::Serve(args) => return cli::serve::run(args),
         Command::Presets => cli::list_presets(),
+        Command::Schema => cli::emit(&rotviz_core::scene::schema()),
         Command::Completions { shell } => {
             let mut script = Vec::new();
             clap_complete::generate(shell, &mut Cli::command(), "rotviz", &mut script);

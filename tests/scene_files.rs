@@ -647,3 +647,101 @@ fn the_documented_motion_keys_are_the_ones_each_type_takes() {
         .collect();
     assert_eq!(documented, taken);
 }
+
+/// Every scene file shipped: the presets and the examples.
+fn shipped_scene_files() -> Vec<std::path::PathBuf> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    let mut folders = vec![root.join("scenes"), root.join("examples")];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(folder).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "toml") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    assert!(files.len() >= 20, "{files:?}");
+    files
+}
+
+/// The committed schema (the file a scene's `#:schema` line names) is the one the types give.
+#[test]
+fn the_committed_schema_is_the_generated_one() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scene.schema.json");
+    let committed = std::fs::read_to_string(path).unwrap();
+    assert!(
+        committed == rotviz_core::scene::schema(),
+        "docs/scene.schema.json is stale: run `cargo run -- schema > docs/scene.schema.json`"
+    );
+}
+
+/// Every key of every shipped scene is one the schema names at that place: a key the reader
+/// takes that the schema lacks fails here (the values' types are checked against the schema by
+/// python/tests, with the `jsonschema` package).
+#[test]
+fn the_schema_names_every_key_the_shipped_scenes_use() {
+    let schema: serde_json::Value = serde_json::from_str(&rotviz_core::scene::schema()).unwrap();
+    // Follows `$ref`s and `anyOf`s to the object schemas a value may match.
+    fn objects<'a>(
+        root: &'a serde_json::Value,
+        s: &'a serde_json::Value,
+    ) -> Vec<&'a serde_json::Value> {
+        if let Some(name) = s["$ref"].as_str() {
+            let name = name.trim_start_matches("#/$defs/");
+            return objects(root, &root["$defs"][name]);
+        }
+        if let Some(choices) = s["anyOf"].as_array() {
+            return choices.iter().flat_map(|c| objects(root, c)).collect();
+        }
+        vec![s]
+    }
+    fn walk(
+        root: &serde_json::Value,
+        s: &serde_json::Value,
+        value: &toml::Value,
+        at: &str,
+    ) -> usize {
+        let schemas = objects(root, s);
+        match value {
+            toml::Value::Table(table) => {
+                let mut keys = 0;
+                for (key, v) in table {
+                    let property = schemas
+                        .iter()
+                        .find_map(|o| o["properties"].get(key))
+                        .unwrap_or_else(|| panic!("the schema has no `{at}{key}`"));
+                    keys += 1 + walk(root, property, v, &format!("{at}{key}."));
+                }
+                keys
+            }
+            toml::Value::Array(items) => items
+                .iter()
+                .map(|item| {
+                    let each = schemas
+                        .iter()
+                        .find_map(|o| o.get("items"))
+                        .unwrap_or(&serde_json::Value::Null);
+                    if item.is_table() {
+                        walk(root, each, item, at)
+                    } else {
+                        0
+                    }
+                })
+                .sum(),
+            _ => 0,
+        }
+    }
+    for path in shipped_scene_files() {
+        let value: toml::Value = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let keys = walk(&schema, &schema, &value, "");
+        assert!(keys >= 5, "{}: {keys} keys", path.display());
+    }
+    // A key the parser takes and the schema lacked would fail as this one does.
+    let unknown: toml::Value = toml::from_str("[figure]\nzom = 2.0\n").unwrap();
+    let missing = std::panic::catch_unwind(|| walk(&schema, &schema, &unknown, ""));
+    assert!(missing.is_err());
+}

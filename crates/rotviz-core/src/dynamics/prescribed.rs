@@ -5,7 +5,17 @@ use glam::{DMat3, DVec3};
 use crate::rotation::{AxisAngle, EulerAngles, EulerRates};
 
 /// How a sweep segment starts and stops.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Deserialize,
+    serde::Serialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Easing {
     Linear,

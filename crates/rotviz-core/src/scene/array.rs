@@ -21,3 +21,22 @@ impl<'de, T: Deserialize<'de> + Copy + Default, const N: usize> Deserialize<'de>
         Ok(Array(out))
     }
 }
+
+impl<T: schemars::JsonSchema, const N: usize> schemars::JsonSchema for Array<T, N> {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        format!("Array{N}_of_{}", T::schema_name()).into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "type": "array",
+            "items": generator.subschema_for::<T>(),
+            "minItems": N,
+            "maxItems": N,
+        })
+    }
+
+    fn inline_schema() -> bool {
+        true
+    }
+}

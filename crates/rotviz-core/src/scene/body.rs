@@ -7,21 +7,21 @@ use std::sync::Arc;
 
 use glam::{DMat3, DVec3};
 use serde::Deserialize;
-use toml::Spanned;
 
 use super::array::Array;
 use super::{MAX_LENGTH, MIN_LENGTH, SceneError};
 use crate::dynamics::{BodyFrame, MassProperties, Primitive, check_moments};
 use crate::rotation::EulerAngles;
 
-type S<T> = Spanned<T>;
+use super::spanned::S;
 type F3 = Array<f64, 3>;
 
 /// Most parts in a body.
 pub const MAX_PARTS: usize = 256;
 
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Body")]
 pub(super) struct RawBody {
     half_extents: Option<S<F3>>,
     mass: Option<S<f64>>,
@@ -32,8 +32,9 @@ pub(super) struct RawBody {
     part: Option<S<Vec<S<RawPart>>>>,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Part")]
 struct RawPart {
     shape: S<String>,
     half_extents: Option<S<F3>>,

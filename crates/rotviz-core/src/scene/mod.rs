@@ -11,6 +11,7 @@ pub use mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
 pub use motion::MotionKind;
 mod presets;
 mod raw;
+mod spanned;
 mod style;
 
 use std::fmt;
@@ -688,6 +689,16 @@ impl Scene {
             message,
         }
     }
+}
+
+/// The JSON Schema (draft 2020-12) of a scene file, generated from the types the scene reader
+/// fills, so it names every key the reader takes and no other: what `rotviz schema` prints and
+/// editors read (taplo, VS Code's Even Better TOML) from a file's `#:schema` line. Ranges and
+/// rules between keys are the reader's; the schema gives keys and types.
+pub fn schema() -> String {
+    let mut text = serde_json::to_string_pretty(&raw::schema()).expect("a schema serializes");
+    text.push('\n');
+    text
 }
 
 /// Most steps of a `rotations` motion.

@@ -2,7 +2,6 @@
 
 use glam::DVec3;
 use serde::Deserialize;
-use toml::Spanned;
 
 use super::array::Array;
 use super::figure_spec::{FigureSpec, RawFigure};
@@ -11,12 +10,13 @@ use super::{
     resolve_moments, suggest,
 };
 
-pub(super) type S<T> = Spanned<T>;
+pub(super) use super::spanned::S;
 
 pub(super) type F3 = Array<f64, 3>;
 
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Scene")]
 struct RawScene {
     name: Option<S<String>>,
     // Not spanned: toml's spans fail on a table that only `[[body.part]]` opens.
@@ -27,8 +27,9 @@ struct RawScene {
     figure: Option<RawFigure>,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Output")]
 struct RawOutput {
     fps: Option<S<f64>>,
     size: Option<S<Array<u32, 2>>>,
@@ -239,6 +240,62 @@ pub(super) fn limit_position(source: &str, key: &str) -> Option<(usize, usize)> 
     at("[output]", key)
         .or_else(|| at("[motion]", "duration"))
         .map(|offset| line_col(source, offset))
+}
+
+/// The JSON Schema of `RawScene`: every key the reader takes, with its type.
+pub(super) fn schema() -> schemars::Schema {
+    let settings = schemars::generate::SchemaSettings::draft2020_12()
+        .with_transform(schemars::transform::RecursiveTransform(without_null));
+    let mut schema = settings.into_generator().into_root_schema_for::<RawScene>();
+    // Which keys each motion type takes (the reader refuses the others).
+    let by_type: Vec<serde_json::Value> = super::MotionKind::ALL
+        .iter()
+        .map(|kind| {
+            let mut keys = vec!["type", "duration"];
+            keys.extend(kind.keys());
+            serde_json::json!({
+                "if": { "properties": { "type": { "const": kind.name() } } },
+                "then": { "propertyNames": { "enum": keys } },
+            })
+        })
+        .collect();
+    if let Some(motion) = schema
+        .get_mut("$defs")
+        .and_then(|defs| defs.get_mut("Motion"))
+        .and_then(|m| m.as_object_mut())
+    {
+        motion.insert("allOf".into(), by_type.into());
+    }
+    schema.insert("title".into(), "rotviz scene".into());
+    schema.insert(
+        "description".into(),
+        "A rotviz scene file: the body, its motion, the output and the figure (docs/scene-format.md).".into(),
+    );
+    schema
+}
+
+/// TOML has no null (a key left out is how a value is not given), so an optional key's schema
+/// is its value's alone.
+fn without_null(schema: &mut schemars::Schema) {
+    let Some(object) = schema.as_object_mut() else {
+        return;
+    };
+    if let Some(serde_json::Value::Array(types)) = object.get_mut("type") {
+        types.retain(|t| t != "null");
+        if let [only] = types.as_slice() {
+            let only = only.clone();
+            object.insert("type".into(), only);
+        }
+    }
+    let null = serde_json::json!({ "type": "null" });
+    if let Some(serde_json::Value::Array(choices)) = object.get_mut("anyOf") {
+        choices.retain(|c| *c != null);
+        if let [serde_json::Value::Object(only)] = choices.as_slice() {
+            let only = only.clone();
+            object.remove("anyOf");
+            object.extend(only);
+        }
+    }
 }
 
 pub(super) fn parse(

@@ -17,6 +17,20 @@ impl<'de> serde::Deserialize<'de> for Color {
     }
 }
 
+impl schemars::JsonSchema for Color {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Color".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "An sRGB colour, \"#rrggbb\" or \"#rrggbbaa\" (straight alpha).",
+            "type": "string",
+            "pattern": "^#([0-9a-fA-F]{6}|[0-9a-fA-F]{8})$",
+        })
+    }
+}
+
 impl Color {
     pub const WHITE: Color = Color([1.0, 1.0, 1.0, 1.0]);
     pub const TRANSPARENT: Color = Color([0.0, 0.0, 0.0, 0.0]);

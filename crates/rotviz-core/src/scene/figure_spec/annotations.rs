@@ -6,7 +6,7 @@ use serde::Deserialize;
 use super::*;
 
 /// Which frame a direction or point is given in.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Axes {
     /// Fixed in space.
@@ -17,8 +17,9 @@ pub enum Axes {
 }
 
 /// `[[figure.vector]]` as written.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Vector")]
 pub(crate) struct RawVector {
     pub direction: Array<f64, 3>,
     pub frame: Option<Axes>,
@@ -28,8 +29,9 @@ pub(crate) struct RawVector {
 }
 
 /// `[[figure.point]]` as written.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Point")]
 pub(crate) struct RawPoint {
     pub position: Array<f64, 3>,
     pub frame: Option<Axes>,
@@ -38,8 +40,9 @@ pub(crate) struct RawPoint {
 }
 
 /// `[[figure.text]]` as written.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Text")]
 pub(crate) struct RawText {
     pub text: String,
     pub position: Array<f64, 2>,
@@ -48,8 +51,9 @@ pub(crate) struct RawText {
 }
 
 /// `figure.trail_of`: a body axis by name, or a point in body axes.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
+#[schemars(rename = "TrailOf")]
 pub(crate) enum RawTrailOf {
     Axis(String),
     Point(Array<f64, 3>),

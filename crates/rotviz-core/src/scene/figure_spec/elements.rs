@@ -103,8 +103,9 @@ impl Element {
 }
 
 /// One element's overrides as written.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "ElementStyle")]
 pub(crate) struct RawElementStyle {
     pub color: Option<Color>,
     pub width: Option<f64>,
@@ -114,8 +115,9 @@ pub(crate) struct RawElementStyle {
 }
 
 /// `[figure.style]` as written: a theme and any element's overrides.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Style")]
 pub(crate) struct RawStyle {
     pub theme: Option<Theme>,
     pub space_x: Option<RawElementStyle>,

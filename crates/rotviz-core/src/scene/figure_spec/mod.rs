@@ -36,7 +36,7 @@ pub(super) fn bad(key: impl Into<String>, message: String) -> FigureError {
 const ZOOM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e3;
 
 /// How parts of lines hidden behind the box are drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum HiddenStyle {
     /// Dashed (the textbook's hidden lines).
@@ -49,7 +49,7 @@ pub enum HiddenStyle {
     Shown,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum CameraKind {
     Orthographic,
@@ -57,8 +57,9 @@ pub enum CameraKind {
 }
 
 /// The `[figure]` section as written (every key optional).
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Figure")]
 pub(crate) struct RawFigure {
     pub camera: Option<CameraKind>,
     pub azimuth_deg: Option<f64>,
@@ -113,6 +114,18 @@ pub(crate) struct RawFigure {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Background(Color);
 
+impl schemars::JsonSchema for Background {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Background".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "anyOf": [generator.subschema_for::<Color>(), { "const": "transparent" }],
+        })
+    }
+}
+
 impl<'de> Deserialize<'de> for Background {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let text = String::deserialize(deserializer)?;
@@ -128,7 +141,7 @@ impl<'de> Deserialize<'de> for Background {
 }
 
 /// `figure.view`: the viewpoint as given, or chosen for readability.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ViewChoice {
     /// `azimuth_deg` and `elevation_deg` (or `eye`) as given.
@@ -139,7 +152,7 @@ pub enum ViewChoice {
 }
 
 /// A colour scheme for the whole figure.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Theme {
     /// Colour-blind-safe hues (Okabe–Ito) on white: screens and the web.

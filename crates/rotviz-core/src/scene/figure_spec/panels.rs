@@ -5,8 +5,9 @@ use serde::Deserialize;
 use super::{FigureError, bad};
 
 /// `[figure.panels]` as written.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Panels")]
 pub(crate) struct RawPanels {
     pub series: Option<Vec<String>>,
     pub position: Option<PanelPosition>,
@@ -14,7 +15,7 @@ pub(crate) struct RawPanels {
 }
 
 /// Where the panels go beside the view.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum PanelPosition {
     #[default]

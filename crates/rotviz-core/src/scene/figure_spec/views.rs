@@ -7,8 +7,9 @@ use serde::Deserialize;
 use super::*;
 
 /// One of `[[figure.views]]` as written.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "View")]
 pub(crate) struct RawView {
     pub caption: Option<String>,
     pub steps: Option<Vec<(String, f64)>>,
@@ -170,8 +171,9 @@ pub(super) fn resolve_views(
 }
 
 /// `[figure.moving_point]` as written.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "MovingPoint")]
 pub(crate) struct RawMovingPoint {
     pub start: Array<f64, 3>,
     pub velocity: Array<f64, 3>,

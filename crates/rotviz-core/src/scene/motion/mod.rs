@@ -20,7 +20,7 @@ use crate::dynamics::Easing;
 use crate::rotation::{EulerAngles, EulerRates, body_omega};
 
 /// A motion's `type`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum MotionKind {
     /// Euler's equations without torque, solved in closed form.
@@ -135,8 +135,9 @@ impl MotionKind {
 }
 
 /// The `[motion]` table as written: every key any type takes.
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Motion")]
 pub(super) struct RawMotion {
     #[serde(rename = "type")]
     pub(super) kind: S<MotionKind>,

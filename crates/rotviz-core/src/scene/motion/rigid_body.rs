@@ -12,8 +12,9 @@ use crate::scene::{MAX_LENGTH, MotionSpec, SceneError};
 const MAX_IMPULSES: usize = 1000;
 
 /// One `[[motion.impulse]]` table as written.
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Impulse")]
 pub(super) struct RawImpulse {
     at: S<f64>,
     angular_impulse: S<F3>,

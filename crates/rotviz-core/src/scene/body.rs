@@ -36,7 +36,7 @@ pub(super) struct RawBody {
 #[serde(deny_unknown_fields)]
 #[schemars(rename = "Part")]
 struct RawPart {
-    shape: S<String>,
+    shape: S<PartShape>,
     half_extents: Option<S<F3>>,
     radius: Option<S<f64>>,
     half_length: Option<S<f64>>,
@@ -45,6 +45,37 @@ struct RawPart {
     euler_deg: Option<S<F3>>,
     mass: Option<S<f64>>,
     density: Option<S<f64>>,
+}
+
+/// A part's `shape`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "lowercase")]
+enum PartShape {
+    Box,
+    Cylinder,
+    Sphere,
+    Ellipsoid,
+}
+
+impl PartShape {
+    fn name(self) -> &'static str {
+        match self {
+            PartShape::Box => "box",
+            PartShape::Cylinder => "cylinder",
+            PartShape::Sphere => "sphere",
+            PartShape::Ellipsoid => "ellipsoid",
+        }
+    }
+
+    /// The size keys the shape takes (each of them required).
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            PartShape::Box => &["half_extents"],
+            PartShape::Cylinder => &["radius", "half_length"],
+            PartShape::Sphere => &["radius"],
+            PartShape::Ellipsoid => &["semi_axes"],
+        }
+    }
 }
 
 /// A primitive placed in the body: its own axes turned by `rotation` (active, own → body) and
@@ -337,95 +368,9 @@ impl Reader<'_> {
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         for raw in list {
             let p = raw.get_ref();
-            let kind = p.shape.get_ref().as_str();
-            let no = |key: &str, present: Option<usize>| -> Result<(), SceneError> {
-                match present {
-                    Some(at) => Err((self.at)(
-                        at,
-                        format!("`{key}` does not apply to a {kind} part"),
-                    )),
-                    None => Ok(()),
-                }
-            };
-            let at3 = |v: &Option<S<F3>>| v.as_ref().map(|v| v.span().start);
-            let at1 = |v: &Option<S<f64>>| v.as_ref().map(|v| v.span().start);
-            let need =
-                |key: &str| (self.at)(raw.span().start, format!("a {kind} part needs `{key}`"));
-            let primitive = match kind {
-                "box" => {
-                    no("radius", at1(&p.radius))?;
-                    no("half_length", at1(&p.half_length))?;
-                    no("semi_axes", at3(&p.semi_axes))?;
-                    let h = p
-                        .half_extents
-                        .as_ref()
-                        .ok_or_else(|| need("half_extents"))?;
-                    Primitive::Box {
-                        half_extents: self.lengths("half_extents", h)?,
-                    }
-                }
-                "cylinder" => {
-                    no("half_extents", at3(&p.half_extents))?;
-                    no("semi_axes", at3(&p.semi_axes))?;
-                    let r = p.radius.as_ref().ok_or_else(|| need("radius"))?;
-                    let l = p.half_length.as_ref().ok_or_else(|| need("half_length"))?;
-                    Primitive::Cylinder {
-                        radius: self.length("radius", r)?,
-                        half_length: self.length("half_length", l)?,
-                    }
-                }
-                "sphere" => {
-                    no("half_extents", at3(&p.half_extents))?;
-                    no("half_length", at1(&p.half_length))?;
-                    no("semi_axes", at3(&p.semi_axes))?;
-                    let r = p.radius.as_ref().ok_or_else(|| need("radius"))?;
-                    Primitive::Sphere {
-                        radius: self.length("radius", r)?,
-                    }
-                }
-                "ellipsoid" => {
-                    no("half_extents", at3(&p.half_extents))?;
-                    no("radius", at1(&p.radius))?;
-                    no("half_length", at1(&p.half_length))?;
-                    let a = p.semi_axes.as_ref().ok_or_else(|| need("semi_axes"))?;
-                    Primitive::Ellipsoid {
-                        semi_axes: self.lengths("semi_axes", a)?,
-                    }
-                }
-                other => {
-                    return Err(self.spanned(
-                        &p.shape,
-                        super::suggest(&format!(
-                            "unknown variant `{other}`, expected one of `box`, `cylinder`, `sphere`, `ellipsoid`"
-                        )),
-                    ));
-                }
-            };
-            let position = match &p.position {
-                Some(v) => {
-                    let x = self.finite3("position", v)?;
-                    if x.abs().max_element() > MAX_LENGTH {
-                        return Err(self.spanned(
-                            v,
-                            format!("`position` must be within {MAX_LENGTH:e} of the origin"),
-                        ));
-                    }
-                    x
-                }
-                None => DVec3::ZERO,
-            };
-            // The chapter's convention: the part's axes are the body's turned by the passive
-            // A(φ, θ, ψ), so its own axes in model axes are the rows of A.
-            let rotation = match &p.euler_deg {
-                Some(e) => {
-                    let [phi, theta, psi] = self
-                        .finite3("euler_deg", e)?
-                        .to_array()
-                        .map(f64::to_radians);
-                    EulerAngles::new(phi, theta, psi).matrix().transpose()
-                }
-                None => DMat3::IDENTITY,
-            };
+            let kind = p.shape.get_ref().name();
+            let primitive = self.primitive(raw)?;
+            let (position, rotation) = self.placement(p)?;
             let mass = self.mass_of(
                 &format!("a {kind} part"),
                 &p.mass,
@@ -447,6 +392,94 @@ impl Reader<'_> {
         }
         let props = props.expect("at least one part");
         Ok((ModelShape::Parts(placed), props, (hi - lo) / 2.0))
+    }
+
+    /// A part's primitive: its shape and the size keys that shape takes, no others.
+    fn primitive(&self, raw: &S<RawPart>) -> Result<Primitive, SceneError> {
+        let p = raw.get_ref();
+        let shape = *p.shape.get_ref();
+        let kind = shape.name();
+        fn at<T>(value: &Option<S<T>>) -> Option<usize> {
+            value.as_ref().map(|v| v.span().start)
+        }
+        let mut given = [
+            ("half_extents", at(&p.half_extents)),
+            ("radius", at(&p.radius)),
+            ("half_length", at(&p.half_length)),
+            ("semi_axes", at(&p.semi_axes)),
+        ];
+        given.sort_by_key(|&(_, at)| at);
+        if let Some((key, Some(at))) = given
+            .into_iter()
+            .find(|(key, at)| at.is_some() && !shape.keys().contains(key))
+        {
+            return Err((self.at)(
+                at,
+                format!("`{key}` does not apply to a {kind} part"),
+            ));
+        }
+        let need = |key: &str| (self.at)(raw.span().start, format!("a {kind} part needs `{key}`"));
+        Ok(match shape {
+            PartShape::Box => {
+                let h = p
+                    .half_extents
+                    .as_ref()
+                    .ok_or_else(|| need("half_extents"))?;
+                Primitive::Box {
+                    half_extents: self.lengths("half_extents", h)?,
+                }
+            }
+            PartShape::Cylinder => {
+                let r = p.radius.as_ref().ok_or_else(|| need("radius"))?;
+                let l = p.half_length.as_ref().ok_or_else(|| need("half_length"))?;
+                Primitive::Cylinder {
+                    radius: self.length("radius", r)?,
+                    half_length: self.length("half_length", l)?,
+                }
+            }
+            PartShape::Sphere => {
+                let r = p.radius.as_ref().ok_or_else(|| need("radius"))?;
+                Primitive::Sphere {
+                    radius: self.length("radius", r)?,
+                }
+            }
+            PartShape::Ellipsoid => {
+                let a = p.semi_axes.as_ref().ok_or_else(|| need("semi_axes"))?;
+                Primitive::Ellipsoid {
+                    semi_axes: self.lengths("semi_axes", a)?,
+                }
+            }
+        })
+    }
+
+    /// Where a part sits in the model and how it is turned (its own axes to the model's).
+    fn placement(&self, p: &RawPart) -> Result<(DVec3, DMat3), SceneError> {
+        let position = match &p.position {
+            Some(v) => {
+                let x = self.finite3("position", v)?;
+                if x.abs().max_element() > MAX_LENGTH {
+                    return Err(self.spanned(
+                        v,
+                        format!("`position` must be within {MAX_LENGTH:e} of the origin"),
+                    ));
+                }
+                x
+            }
+            None => DVec3::ZERO,
+        };
+        // The chapter's convention: the part's axes are the body's turned by the passive
+        // A(φ, θ, ψ), so its own axes in model axes are the rows of A.
+        let rotation = match &p.euler_deg {
+            Some(e) => {
+                let [phi, theta, psi] = self
+                    .finite3("euler_deg", e)?
+                    .to_array()
+                    .map(f64::to_radians);
+                EulerAngles::new(phi, theta, psi).matrix().transpose()
+            }
+            None => DMat3::IDENTITY,
+        };
+        Ok((position, rotation))
     }
 
     fn mesh(

@@ -101,9 +101,10 @@ pub(super) struct Annotations {
     pub(super) trail_of: TrailOf,
 }
 
-pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, FigureError> {
-    // `path` is the key below `figure`, e.g. `vector[2].label`.
-    let text = |path: String, t: &Option<String>| match t {
+/// A label of the scene's own: at most 64 characters, its `$…$` math well formed. `path` is
+/// the key below `figure`, e.g. `vector[2].label`.
+fn check_text(path: String, t: &Option<String>) -> Result<(), FigureError> {
+    match t {
         Some(t) if t.chars().count() > 64 => Err(bad(
             &path,
             format!("`figure.{path}` must be at most 64 characters"),
@@ -112,20 +113,34 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, Figure
             crate::math::check_label(&format!("`figure.{path}`"), t).map_err(|m| bad(path, m))
         }
         None => Ok(()),
-    };
-    let count = |key: &str, n: usize| {
-        if n > MAX_ANNOTATIONS {
-            Err(bad(
-                key,
-                format!("`figure.{key}`: at most {MAX_ANNOTATIONS} of them, got {n}"),
-            ))
-        } else {
-            Ok(())
-        }
-    };
+    }
+}
+
+/// At most [`MAX_ANNOTATIONS`] of one kind.
+fn check_count(key: &str, n: usize) -> Result<(), FigureError> {
+    if n > MAX_ANNOTATIONS {
+        return Err(bad(
+            key,
+            format!("`figure.{key}`: at most {MAX_ANNOTATIONS} of them, got {n}"),
+        ));
+    }
+    Ok(())
+}
+
+pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, FigureError> {
+    Ok(Annotations {
+        vectors: vectors(raw)?,
+        points: points(raw)?,
+        texts: texts(raw)?,
+        trail_of: trail_of(raw)?,
+    })
+}
+
+/// `[[figure.vector]]`, checked.
+fn vectors(raw: &RawFigure) -> Result<Vec<Annotation>, FigureError> {
     let mut vectors = Vec::new();
     let raw_vectors = raw.vector.as_deref().unwrap_or_default();
-    count("vector", raw_vectors.len())?;
+    check_count("vector", raw_vectors.len())?;
     for (i, r) in raw_vectors.iter().enumerate() {
         let path = |k: &str| format!("vector[{i}].{k}");
         let key = |k: &str| format!("`figure.{}`", path(k));
@@ -151,7 +166,7 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, Figure
                 ),
             ));
         }
-        text(path("label"), &r.label)?;
+        check_text(path("label"), &r.label)?;
         vectors.push(Annotation {
             at: d.normalize().to_array(),
             frame: r.frame.unwrap_or_default(),
@@ -160,9 +175,14 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, Figure
             color: r.color,
         });
     }
+    Ok(vectors)
+}
+
+/// `[[figure.point]]`, checked.
+fn points(raw: &RawFigure) -> Result<Vec<Annotation>, FigureError> {
     let mut points = Vec::new();
     let raw_points = raw.point.as_deref().unwrap_or_default();
-    count("point", raw_points.len())?;
+    check_count("point", raw_points.len())?;
     for (i, r) in raw_points.iter().enumerate() {
         let path = |k: &str| format!("point[{i}].{k}");
         let key = |k: &str| format!("`figure.{}`", path(k));
@@ -180,7 +200,7 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, Figure
                 ),
             ));
         }
-        text(path("label"), &r.label)?;
+        check_text(path("label"), &r.label)?;
         points.push(Annotation {
             at: r.position.0,
             frame: r.frame.unwrap_or_default(),
@@ -189,9 +209,14 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, Figure
             color: r.color,
         });
     }
+    Ok(points)
+}
+
+/// `[[figure.text]]`, checked.
+fn texts(raw: &RawFigure) -> Result<Vec<TextNote>, FigureError> {
     let mut texts = Vec::new();
     let raw_texts = raw.text.as_deref().unwrap_or_default();
-    count("text", raw_texts.len())?;
+    check_count("text", raw_texts.len())?;
     for (i, r) in raw_texts.iter().enumerate() {
         let path = |k: &str| format!("text[{i}].{k}");
         let key = |k: &str| format!("`figure.{}`", path(k));
@@ -233,7 +258,12 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, Figure
             color: r.color,
         });
     }
-    let trail_of = match &raw.trail_of {
+    Ok(texts)
+}
+
+/// `figure.trail_of`: a body axis or a point in the body (default z′).
+fn trail_of(raw: &RawFigure) -> Result<TrailOf, FigureError> {
+    Ok(match &raw.trail_of {
         None => TrailOf::Axis(2),
         Some(RawTrailOf::Axis(name)) => {
             let plain: String = name.chars().filter(|c| !matches!(c, '′' | '\'')).collect();
@@ -266,11 +296,5 @@ pub(super) fn resolve_annotations(raw: &RawFigure) -> Result<Annotations, Figure
             }
             TrailOf::Point(p.0)
         }
-    };
-    Ok(Annotations {
-        vectors,
-        points,
-        texts,
-        trail_of,
     })
 }

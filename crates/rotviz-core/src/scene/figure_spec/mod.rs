@@ -259,35 +259,8 @@ impl FigureSpec {
     /// Fills in defaults: the Euler-angle constructions for prescribed motions, ω, L and the
     /// z′ trail for dynamic ones.
     pub(super) fn resolve(raw: RawFigure, kind: MotionKind) -> Result<Self, FigureError> {
-        let motion_type = kind.name();
         let raw_label_size_given = raw.label_size.is_some();
-        // Keys drawn from one motion type's construction are mistakes on another.
-        if raw.turn_arrows == Some(true) && kind != MotionKind::Rotations {
-            return Err(bad(
-                "turn_arrows",
-                format!(
-                    "`figure.turn_arrows` draws the finite rotations of a rotations motion; it does not apply to {motion_type}"
-                ),
-            ));
-        }
-        if raw.euler_axis == Some(true) && kind != MotionKind::EulerTheorem {
-            return Err(bad(
-                "euler_axis",
-                format!(
-                    "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
-                ),
-            ));
-        }
-        for (key, on) in [("poinsot", raw.poinsot), ("cones", raw.cones)] {
-            if on == Some(true) && kind != MotionKind::TorqueFree {
-                return Err(bad(
-                    key,
-                    format!(
-                        "`figure.{key}` draws a construction of torque-free motion; it does not apply to {motion_type}"
-                    ),
-                ));
-            }
-        }
+        Self::refuse_other_motions_constructions(&raw, kind)?;
         let construction = raw.poinsot == Some(true) || raw.cones == Some(true);
         let dynamic = kind.is_dynamic();
         let euler_figure = kind.draws_euler_angles();
@@ -367,24 +340,49 @@ impl FigureSpec {
                 }
             },
         };
-        if spec.auto_view && spec.eye.is_some() {
-            return Err(bad("view", "`figure.view = \"auto\"` chooses the azimuth and elevation; it cannot move an eye placed by `figure.eye`".into(),));
+        spec.check_view(raw_label_size_given)?;
+        spec.check_numbers()?;
+        Ok(spec)
+    }
+
+    /// Keys drawn from one motion type's construction are mistakes on another.
+    fn refuse_other_motions_constructions(
+        raw: &RawFigure,
+        kind: MotionKind,
+    ) -> Result<(), FigureError> {
+        let motion_type = kind.name();
+        if raw.turn_arrows == Some(true) && kind != MotionKind::Rotations {
+            return Err(bad(
+                "turn_arrows",
+                format!(
+                    "`figure.turn_arrows` draws the finite rotations of a rotations motion; it does not apply to {motion_type}"
+                ),
+            ));
         }
-        if let Some(pt) = spec.label_size_pt {
-            if raw_label_size_given {
-                return Err(bad("label_size_pt", "`figure.label_size_pt` sizes the labels in points; `figure.label_size` in pixels: give one"
-                        .to_string(),));
-            }
-            if !(pt.is_finite() && (1.0..=144.0).contains(&pt)) {
+        if raw.euler_axis == Some(true) && kind != MotionKind::EulerTheorem {
+            return Err(bad(
+                "euler_axis",
+                format!(
+                    "`figure.euler_axis` draws Euler's axis of an euler_theorem motion; it does not apply to {motion_type}"
+                ),
+            ));
+        }
+        for (key, on) in [("poinsot", raw.poinsot), ("cones", raw.cones)] {
+            if on == Some(true) && kind != MotionKind::TorqueFree {
                 return Err(bad(
-                    "label_size_pt",
+                    key,
                     format!(
-                        "`figure.label_size_pt` must be 1 to 144 points, got {}",
-                        crate::text::short_number(pt)
+                        "`figure.{key}` draws a construction of torque-free motion; it does not apply to {motion_type}"
                     ),
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// The numbers' ranges: finite, positive where a size, bounded above where work grows.
+    fn check_numbers(&self) -> Result<(), FigureError> {
+        let spec = self;
         let finite = [
             ("azimuth_deg", spec.azimuth_deg),
             ("elevation_deg", spec.elevation_deg),
@@ -487,6 +485,30 @@ impl FigureSpec {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// The view and the sampling: the camera, the eye and target, the sample count.
+    fn check_view(&self, label_size_given: bool) -> Result<(), FigureError> {
+        let (spec, raw_label_size_given) = (self, label_size_given);
+        if spec.auto_view && spec.eye.is_some() {
+            return Err(bad("view", "`figure.view = \"auto\"` chooses the azimuth and elevation; it cannot move an eye placed by `figure.eye`".into(),));
+        }
+        if let Some(pt) = spec.label_size_pt {
+            if raw_label_size_given {
+                return Err(bad("label_size_pt", "`figure.label_size_pt` sizes the labels in points; `figure.label_size` in pixels: give one"
+                        .to_string(),));
+            }
+            if !(pt.is_finite() && (1.0..=144.0).contains(&pt)) {
+                return Err(bad(
+                    "label_size_pt",
+                    format!(
+                        "`figure.label_size_pt` must be 1 to 144 points, got {}",
+                        crate::text::short_number(pt)
+                    ),
+                ));
+            }
+        }
         if let Some(d) = spec.distance
             && !(d.is_finite() && d > 0.0 && d <= MAX_LENGTH)
         {
@@ -527,6 +549,6 @@ impl FigureSpec {
                 ),
             ));
         }
-        Ok(spec)
+        Ok(())
     }
 }

@@ -71,95 +71,11 @@ pub(super) fn resolve_views(
             "`figure.views` and `figure.panels` cannot be combined yet: give one".into(),
         ));
     }
-    let mut views = Vec::new();
-    for (i, v) in list.iter().enumerate() {
-        let caption = v.caption.clone().unwrap_or_default();
-        if caption.chars().count() > 120 {
-            return Err(bad(
-                format!("views[{i}].caption"),
-                format!("`figure.views[{i}].caption` must be at most 120 characters"),
-            ));
-        }
-        let steps = v
-            .steps
-            .as_ref()
-            .map(|s| {
-                crate::scene::rotation_steps(s).map_err(|e| {
-                    bad(
-                        format!("views[{i}].steps"),
-                        format!("`figure.views[{i}].steps`: {e}"),
-                    )
-                })
-            })
-            .transpose()?;
-        if steps.is_some() && kind != MotionKind::Rotations {
-            return Err(bad(
-                format!("views[{i}].steps"),
-                format!(
-                    "`figure.views[{i}].steps` gives a `rotations` motion its own steps; for {motion_type} give `omega`"
-                ),
-            ));
-        }
-        let omega = match &v.omega {
-            Some(_) if kind == MotionKind::Rotations => {
-                return Err(bad(
-                    format!("views[{i}].omega"),
-                    format!(
-                        "`figure.views[{i}].omega` gives a spin its own ω; for rotations give `steps`"
-                    ),
-                ));
-            }
-            Some(w) if w.0.iter().any(|c| !(c.is_finite() && c.abs() <= 1e6)) => {
-                return Err(bad(
-                    format!("views[{i}].omega"),
-                    format!(
-                        "`figure.views[{i}].omega` must be finite and within ±1e6 rad/s, got {:?}",
-                        w.0
-                    ),
-                ));
-            }
-            w => w.map(|w| w.0),
-        };
-        for (key, v) in [
-            ("azimuth_deg", v.azimuth_deg),
-            ("elevation_deg", v.elevation_deg),
-        ] {
-            if let Some(x) = v
-                && !x.is_finite()
-            {
-                return Err(bad(
-                    format!("views[{i}].{key}"),
-                    format!("`figure.views[{i}].{key}` must be finite, got {x}"),
-                ));
-            }
-        }
-        if let Some(e) = v.elevation_deg
-            && e.abs() >= 90.0
-        {
-            return Err(bad(
-                format!("views[{i}].elevation_deg"),
-                format!(
-                    "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {}",
-                    crate::text::short_number(e)
-                ),
-            ));
-        }
-        if (v.azimuth_deg.is_some() || v.elevation_deg.is_some()) && raw.eye.is_some() {
-            return Err(bad(
-                format!("views[{i}]"),
-                format!(
-                    "`figure.views[{i}]` sets its own viewpoint, which `figure.eye` fixes for all"
-                ),
-            ));
-        }
-        views.push(ViewSpec {
-            caption,
-            steps,
-            omega,
-            azimuth_deg: v.azimuth_deg,
-            elevation_deg: v.elevation_deg,
-        });
-    }
+    let views = list
+        .iter()
+        .enumerate()
+        .map(|(i, v)| view(i, v, raw, kind))
+        .collect::<Result<Vec<_>, _>>()?;
     let per_row = raw.views_per_row.unwrap_or(views.len() as u32);
     if !(1..=8).contains(&per_row) {
         return Err(bad(
@@ -168,6 +84,95 @@ pub(super) fn resolve_views(
         ));
     }
     Ok((views, per_row))
+}
+
+/// `figure.views[i]`, checked.
+fn view(i: usize, v: &RawView, raw: &RawFigure, kind: MotionKind) -> Result<ViewSpec, FigureError> {
+    let motion_type = kind.name();
+    let caption = v.caption.clone().unwrap_or_default();
+    if caption.chars().count() > 120 {
+        return Err(bad(
+            format!("views[{i}].caption"),
+            format!("`figure.views[{i}].caption` must be at most 120 characters"),
+        ));
+    }
+    let steps = v
+        .steps
+        .as_ref()
+        .map(|s| {
+            crate::scene::rotation_steps(s).map_err(|e| {
+                bad(
+                    format!("views[{i}].steps"),
+                    format!("`figure.views[{i}].steps`: {e}"),
+                )
+            })
+        })
+        .transpose()?;
+    if steps.is_some() && kind != MotionKind::Rotations {
+        return Err(bad(
+            format!("views[{i}].steps"),
+            format!(
+                "`figure.views[{i}].steps` gives a `rotations` motion its own steps; for {motion_type} give `omega`"
+            ),
+        ));
+    }
+    let omega = match &v.omega {
+        Some(_) if kind == MotionKind::Rotations => {
+            return Err(bad(
+                format!("views[{i}].omega"),
+                format!(
+                    "`figure.views[{i}].omega` gives a spin its own ω; for rotations give `steps`"
+                ),
+            ));
+        }
+        Some(w) if w.0.iter().any(|c| !(c.is_finite() && c.abs() <= 1e6)) => {
+            return Err(bad(
+                format!("views[{i}].omega"),
+                format!(
+                    "`figure.views[{i}].omega` must be finite and within ±1e6 rad/s, got {:?}",
+                    w.0
+                ),
+            ));
+        }
+        w => w.map(|w| w.0),
+    };
+    for (key, v) in [
+        ("azimuth_deg", v.azimuth_deg),
+        ("elevation_deg", v.elevation_deg),
+    ] {
+        if let Some(x) = v
+            && !x.is_finite()
+        {
+            return Err(bad(
+                format!("views[{i}].{key}"),
+                format!("`figure.views[{i}].{key}` must be finite, got {x}"),
+            ));
+        }
+    }
+    if let Some(e) = v.elevation_deg
+        && e.abs() >= 90.0
+    {
+        return Err(bad(
+            format!("views[{i}].elevation_deg"),
+            format!(
+                "`figure.views[{i}].elevation_deg` must be strictly between −90 and 90, got {}",
+                crate::text::short_number(e)
+            ),
+        ));
+    }
+    if (v.azimuth_deg.is_some() || v.elevation_deg.is_some()) && raw.eye.is_some() {
+        return Err(bad(
+            format!("views[{i}]"),
+            format!("`figure.views[{i}]` sets its own viewpoint, which `figure.eye` fixes for all"),
+        ));
+    }
+    Ok(ViewSpec {
+        caption,
+        steps,
+        omega,
+        azimuth_deg: v.azimuth_deg,
+        elevation_deg: v.elevation_deg,
+    })
 }
 
 /// `[figure.moving_point]` as written.

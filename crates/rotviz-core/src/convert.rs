@@ -87,13 +87,17 @@ impl RotationInput {
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     #[serde(skip)]
+    /// The convention the Euler angles are in.
     pub convention: Convention,
     /// Canonical Euler angles in the convention, radians.
     pub euler: EulerAngles,
+    /// Whether the angles sit at gimbal lock (only a sum or difference of the outer two is determined).
     pub gimbal_lock: bool,
     /// The passive `A`, row by row.
     pub matrix: [[f64; 3]; 3],
+    /// Euler parameters (e0, e1, e2, e3) of the rotation.
     pub euler_parameters: [f64; 4],
+    /// The Cayley–Klein parameters α, β, γ, δ.
     pub cayley_klein: CayleyKleinJson,
     /// χ of Euler's theorem, in [0, π].
     pub angle: f64,
@@ -106,9 +110,13 @@ pub struct Summary {
 /// Cayley–Klein parameters as `[re, im]` pairs.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct CayleyKleinJson {
+    /// α as [real, imaginary].
     pub alpha: [f64; 2],
+    /// β as [real, imaginary].
     pub beta: [f64; 2],
+    /// γ as [real, imaginary].
     pub gamma: [f64; 2],
+    /// δ as [real, imaginary].
     pub delta: [f64; 2],
 }
 

@@ -5,6 +5,8 @@
 //!
 //! The layers run one way: `rotation` < `dynamics` < `scene` < `figure`.
 
+#![deny(missing_docs)]
+
 pub mod convert;
 pub mod dynamics;
 pub mod figure;

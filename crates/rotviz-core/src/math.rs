@@ -16,10 +16,15 @@ use latex_rust::{BoxContent, Dim, MathBox, MathFont, MathStyle};
 /// One step of an outline (points in ems, y down).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PathOp {
+    /// Start a contour at a point.
     Move(Vec2),
+    /// A straight segment to a point.
     Line(Vec2),
+    /// A quadratic Bézier (control point, end).
     Quad(Vec2, Vec2),
+    /// A cubic Bézier (two control points, end).
     Cubic(Vec2, Vec2, Vec2),
+    /// Close the contour.
     Close,
 }
 
@@ -33,6 +38,7 @@ pub struct MathText {
     pub height: f32,
     /// Extent below the baseline, ems.
     pub depth: f32,
+    /// The outlines of every glyph and rule, in the box's coordinates.
     pub outline: Vec<PathOp>,
 }
 

@@ -24,6 +24,7 @@ pub struct FrameStates<'a> {
 }
 
 impl<'a> FrameStates<'a> {
+    /// The states of `motion` at the frame times of `scene`.
     pub fn new(scene: &'a Scene, motion: &'a Motion) -> Self {
         // Prescribed motions carry their own continuous angles.
         let unwrap = !matches!(

@@ -59,6 +59,7 @@ pub fn requested_by_env() -> bool {
     std::env::var("ROTVIZ_TIMINGS").is_ok_and(|v| !v.is_empty() && v != "0")
 }
 
+/// Whether `ROTVIZ_TIMINGS` asks for timings.
 pub fn enabled() -> bool {
     ENABLED.load(Ordering::Relaxed)
 }

@@ -81,6 +81,7 @@ impl std::fmt::Debug for Jacobi {
 }
 
 impl Jacobi {
+    /// The functions of parameter `m` (0 ≤ m < 1), their AGM ladder computed once.
     pub fn new(m: f64) -> Self {
         Self::with_complement(1.0 - m.clamp(0.0, 1.0))
     }
@@ -116,6 +117,7 @@ impl Jacobi {
         }
     }
 
+    /// The parameter m = k².
     pub fn m(&self) -> f64 {
         self.m
     }

@@ -16,7 +16,9 @@ const CHECKPOINT_EVERY: usize = 8;
 pub struct TopParameters {
     /// Principal moments about the fixed point.
     pub moments: DVec3,
+    /// The body's mass.
     pub mass: f64,
+    /// g, along −z of space.
     pub gravity: f64,
     /// Distance l of the centre of mass from the fixed point, along body +z′.
     pub com_distance: f64,
@@ -41,6 +43,7 @@ pub struct HeavyTop {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("the heavy-top simulation blew up (non-finite state) at t = {time} s")]
 pub struct BlowUp {
+    /// When the state left the finite numbers, seconds.
     pub time: f64,
 }
 
@@ -103,6 +106,7 @@ impl HeavyTop {
         }
     }
 
+    /// The top's moments, mass, gravity and centre-of-mass distance.
     pub fn parameters(&self) -> TopParameters {
         self.params
     }

@@ -23,10 +23,12 @@ pub fn parallel_axis(tensor_cm: DMat3, mass: f64, offset: DVec3) -> DMat3 {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum InertiaError {
     #[error("principal moments must be positive and finite, got {0:?}")]
+    /// A moment is zero, negative or not finite.
     NotPositive([f64; 3]),
     #[error(
         "principal moments {0:?} violate the triangle inequality I1 + I2 ≥ I3 (and cyclic): no body has them"
     )]
+    /// One moment exceeds the sum of the other two.
     Triangle([f64; 3]),
 }
 

@@ -11,7 +11,9 @@ use glam::{DMat3, DVec3};
 /// Mass, centre of mass and the inertia tensor about the centre of mass, in model axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassProperties {
+    /// Total mass.
     pub mass: f64,
+    /// The centre of mass, model coordinates.
     pub center_of_mass: DVec3,
     /// About the centre of mass, model axes.
     pub inertia_cm: DMat3,
@@ -28,18 +30,24 @@ fn unit_primitive(volume: f64, moments_per_mass: DVec3) -> (f64, DMat3) {
 pub enum Primitive {
     /// Half-extents (a, b, c): edges 2a, 2b, 2c.
     Box {
+        /// Half the edge lengths along its own x, y, z.
         half_extents: DVec3,
     },
     /// A solid circular cylinder about its own z, from −half_length to +half_length.
     Cylinder {
+        /// Radius of the circular cross-section.
         radius: f64,
+        /// Half the length along its own z.
         half_length: f64,
     },
+    /// A solid sphere.
     Sphere {
+        /// Its radius.
         radius: f64,
     },
     /// Semi-axes (a, b, c) along its own x, y, z.
     Ellipsoid {
+        /// Semi-axes along its own x, y, z.
         semi_axes: DVec3,
     },
 }
@@ -76,6 +84,7 @@ impl Primitive {
         }
     }
 
+    /// The solid's volume.
     pub fn volume(&self) -> f64 {
         self.unit().0
     }

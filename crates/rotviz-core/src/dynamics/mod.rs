@@ -29,6 +29,7 @@ use crate::rotation::{Convention, EulerAngles, body_omega};
 /// The body's state at one time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
+    /// Time, seconds from the start of the motion.
     pub t: f64,
     /// Euler angles (z-x-z): the prescribed ones where the motion has them, else the canonical
     /// angles of `orientation` (θ ∈ [0, π], φ and ψ in (−π, π]).
@@ -46,23 +47,38 @@ pub struct State {
 /// A motion of the body, defined at every time.
 #[derive(Debug, Clone)]
 pub enum Motion {
+    /// Euler's equations without torque, in closed form.
     TorqueFree(Box<TorqueFree>),
+    /// The heavy symmetric top, integrated.
     HeavyTop(HeavyTop),
+    /// Euler's equations with torques, integrated.
     RigidBody(Box<RigidBody>),
+    /// φ, θ, ψ swept in turn to a target.
     EulerSweep {
+        /// The sweep.
         sweep: EulerSweep,
+        /// Principal moments (for ω, L and energy along the prescribed motion).
         moments: DVec3,
     },
+    /// Constant Euler-angle rates.
     EulerRates {
+        /// The rates and the angles they start from.
         rates: ConstantRates,
+        /// Principal moments (for ω, L and energy along the prescribed motion).
         moments: DVec3,
     },
+    /// The sweep, then Euler's single rotation to the same orientation.
     EulerTheorem {
+        /// The sweep and its single rotation.
         theorem: EulerTheorem,
+        /// Principal moments (for ω, L and energy along the prescribed motion).
         moments: DVec3,
     },
+    /// Finite rotations in turn.
     Rotations {
+        /// The rotations.
         steps: RotationSteps,
+        /// Principal moments (for ω, L and energy along the prescribed motion).
         moments: DVec3,
     },
 }
@@ -117,6 +133,7 @@ impl Motion {
         }
     }
 
+    /// The state at time `t`, without the states before it.
     pub fn state(&self, t: f64) -> State {
         let moments = self.moments();
         let (euler, orientation, omega, potential) = match self {

@@ -18,6 +18,7 @@ use crate::rotation::{AxisAngle, EulerAngles, EulerRates};
 )]
 #[serde(rename_all = "lowercase")]
 pub enum Easing {
+    /// At constant speed.
     Linear,
     /// 3s² − 2s³: zero rate at both ends.
     #[default]
@@ -50,8 +51,11 @@ impl Easing {
 /// φ from 0 to φ₁, then θ from 0 to θ₁, then ψ from 0 to ψ₁, each in a third of the duration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EulerSweep {
+    /// The angles reached at the end.
     pub target: EulerAngles,
+    /// Seconds the sweep takes.
     pub duration: f64,
+    /// How each angle speeds up and slows down.
     pub easing: Easing,
 }
 
@@ -80,11 +84,14 @@ impl EulerSweep {
 /// Constant Euler rates from initial angles.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConstantRates {
+    /// The angles at t = 0.
     pub initial: EulerAngles,
+    /// φ̇, θ̇, ψ̇, constant.
     pub rates: EulerRates,
 }
 
 impl ConstantRates {
+    /// The angles at time `t`.
     pub fn angles(&self, t: f64) -> EulerAngles {
         let a = self.initial;
         let r = self.rates;
@@ -101,12 +108,14 @@ impl ConstantRates {
 /// reaches the same orientation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EulerTheorem {
+    /// The sweep of the first half.
     pub sweep: EulerSweep,
     /// χ about this axis (space coordinates) takes the space axes to `target`.
     pub axis: AxisAngle,
 }
 
 impl EulerTheorem {
+    /// The sweep to `target` in the first half of `duration`, Euler's rotation in the second.
     pub fn new(target: EulerAngles, duration: f64, easing: Easing) -> Self {
         let sweep = EulerSweep {
             target,
@@ -154,8 +163,11 @@ impl EulerTheorem {
 /// the body's own (turned by the steps before).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotationStep {
+    /// The axis, a unit vector (in space, or in the body when `body`).
     pub axis: DVec3,
+    /// The angle, radians.
     pub angle: f64,
+    /// Whether the axis is the body's own (x′, y′, z′) rather than fixed in space.
     pub body: bool,
 }
 
@@ -163,8 +175,11 @@ pub struct RotationStep {
 /// (Examples 5 and 8: the order matters).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotationSteps {
+    /// The rotations, in turn.
     pub steps: Vec<RotationStep>,
+    /// Seconds they take, shared equally.
     pub duration: f64,
+    /// How each rotation speeds up and slows down.
     pub easing: Easing,
 }
 

@@ -28,6 +28,7 @@ pub struct Torques {
     pub space: DVec3,
     /// g (acceleration of gravity along −z of space); 0 for none.
     pub gravity: f64,
+    /// The body's mass.
     pub mass: f64,
     /// The centre of mass in body axes, from the fixed point.
     pub center_of_mass: DVec3,
@@ -48,7 +49,9 @@ impl Torques {
 /// An angular impulse at one instant: L jumps by it (body axes or space axes).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Impulse {
+    /// When it acts, seconds.
     pub at: f64,
+    /// The jump in L.
     pub angular_impulse: DVec3,
     /// True if `angular_impulse` is in space axes.
     pub in_space: bool,
@@ -58,14 +61,23 @@ pub struct Impulse {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RigidBodyError {
     #[error("the simulation blew up (non-finite state) at t = {time} s")]
-    BlowUp { time: f64 },
+    /// The state left the finite numbers.
+    BlowUp {
+        /// When, seconds.
+        time: f64,
+    },
     #[error(
         "the motion needs more than {limit} integration steps (at t = {time:.6} s of {duration} s, the steps are down to {step:.3e} s)"
     )]
+    /// The steps the motion needs exceed the limit.
     TooManySteps {
+        /// The most steps allowed.
         limit: u64,
+        /// How far the integration got, seconds.
         time: f64,
+        /// The motion's duration, seconds.
         duration: f64,
+        /// The step size it was down to, seconds.
         step: f64,
     },
 }
@@ -254,10 +266,12 @@ impl RigidBody {
         }
     }
 
+    /// Principal moments about the fixed point.
     pub fn moments(&self) -> DVec3 {
         self.moments
     }
 
+    /// The torques the body feels.
     pub fn torques(&self) -> &Torques {
         &self.torques
     }

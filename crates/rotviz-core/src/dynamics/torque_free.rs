@@ -117,6 +117,7 @@ impl TorqueFree {
         motion
     }
 
+    /// Principal moments.
     pub fn moments(&self) -> DVec3 {
         self.moments
     }

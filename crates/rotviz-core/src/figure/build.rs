@@ -44,9 +44,12 @@ pub struct FrameSequence<'a> {
 }
 
 impl<'a> FrameSequence<'a> {
+    /// Frames in a block: labels remember their places within one.
     pub const BLOCK: u64 = 120;
+    /// Frames laid out before a block begins, so its first frame's labels have settled.
     pub const WARM_UP: u64 = 15;
 
+    /// The frames of `figure` over `motion` at `times`.
     pub fn new(figure: &'a Figure, motion: &'a Motion, times: crate::scene::FrameTimes) -> Self {
         Self {
             figure,

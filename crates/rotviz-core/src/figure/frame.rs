@@ -8,17 +8,28 @@ pub use crate::scene::{Color, Typeface};
 /// How the camera projects.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Projection {
-    /// Vertical field of view in radians.
-    Perspective { fov_y: f32 },
-    /// Height of the view in world units.
-    Orthographic { height: f32 },
+    /// Perspective.
+    Perspective {
+        /// Vertical field of view, radians.
+        fov_y: f32,
+    },
+    /// Orthographic.
+    Orthographic {
+        /// Height of the view, world units.
+        height: f32,
+    },
 }
 
+/// Where the figure is seen from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
+    /// The eye, world coordinates.
     pub eye: Vec3,
+    /// The point looked at.
     pub target: Vec3,
+    /// The image's up direction.
     pub up: Vec3,
+    /// Perspective or orthographic.
     pub projection: Projection,
     /// The part of the image the view fills, as fractions of its width and height from the
     /// top-left: left, top, right, bottom ([`Camera::WHOLE`] for all of it; less beside panels).
@@ -28,17 +39,27 @@ pub struct Camera {
 /// Dash pattern in pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dash {
+    /// Drawn length, pixels at 720 lines.
     pub on: f32,
+    /// Gap length, pixels at 720 lines.
     pub off: f32,
 }
 
 /// How the parts of a line hidden behind a surface are drawn (the textbook's hidden lines).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Hidden {
-    /// Dashed, with the line's colour at this opacity.
-    Dashed { dash: Dash, opacity: f32 },
-    /// Solid at this opacity.
-    Faded { opacity: f32 },
+    /// Dashed, with the line's colour at an opacity.
+    Dashed {
+        /// The dashes.
+        dash: Dash,
+        /// The opacity, 0 to 1.
+        opacity: f32,
+    },
+    /// Solid at an opacity.
+    Faded {
+        /// The opacity, 0 to 1.
+        opacity: f32,
+    },
     /// Not drawn.
     Omitted,
     /// Drawn as if visible (shows through).
@@ -48,11 +69,15 @@ pub enum Hidden {
 /// A polyline of constant width.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Line {
+    /// The polyline's points, world coordinates.
     pub points: Vec<Vec3>,
+    /// Its colour.
     pub color: Color,
     /// Pixels at 720 lines of height (scaled with the image).
     pub width: f32,
+    /// Dashes, if any, where it is visible.
     pub dash: Option<Dash>,
+    /// How it is drawn where a surface hides it.
     pub hidden: Hidden,
     /// An arrowhead at the last point: length and half-width in pixels at 720p.
     pub arrow: Option<(f32, f32)>,
@@ -65,11 +90,13 @@ pub struct Line {
 pub struct Mesh {
     /// Three vertices per triangle, with one normal per triangle.
     pub triangles: Vec<[Vec3; 3]>,
+    /// One normal per vertex (smooth shading), or empty for flat faces.
     pub normals: Vec<Vec3>,
     /// Empty for a flat-shaded mesh (the box); for a curved surface, the surface's normal at
     /// each triangle's corners: the raster renderer shades it smoothly, and the vector backend
     /// fills its outline once rather than each facet.
     pub vertex_normals: Vec<[Vec3; 3]>,
+    /// Its colour.
     pub color: Color,
     /// False for a solid of any shape (a mesh read from a file): the vector backend then
     /// paints its front triangles one by one, farthest first, rather than one outline a plane.
@@ -79,11 +106,15 @@ pub struct Mesh {
 /// Text centred on a point in space, moved by `offset` pixels (at 720p, y down) on the screen.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Label {
+    /// The point the label belongs to, world coordinates.
     pub anchor: Vec3,
+    /// Its text (`$…$` is math).
     pub text: String,
+    /// Its colour.
     pub color: Color,
     /// Font size in pixels at 720p.
     pub size: f32,
+    /// Its offset from the anchor on the image, pixels at 720 lines.
     pub offset: [f32; 2],
     /// Where the figure asked for it; `offset` is where the layout put it (the two differ
     /// where something else was in the way).
@@ -96,8 +127,11 @@ pub struct Label {
 /// (at 720p, from the image's top-left, scaled with the image), e.g. a contact sheet's time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Caption {
+    /// Its text.
     pub text: String,
+    /// Where it starts on the image, pixels at 720 lines.
     pub position: [f32; 2],
+    /// Its colour.
     pub color: Color,
     /// Font size in pixels at 720p.
     pub size: f32,
@@ -106,18 +140,24 @@ pub struct Caption {
 /// Everything to draw for one frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
+    /// The image's background.
     pub background: Color,
+    /// The camera.
     pub camera: Camera,
     /// Direction towards the key light, world space.
     pub light: Vec3,
+    /// Surfaces.
     pub meshes: Vec<Mesh>,
+    /// Lines, drawn over the surfaces with their hidden parts styled.
     pub lines: Vec<Line>,
     /// Bands of the background colour, [`CASING`] wider each side than the lines they lie
     /// under, drawn after the surfaces and before every line and never where hidden: a line
     /// over a face is then read against the background, as a label is against its halo.
     /// Empty where nothing is drawn to pass over.
     pub casings: Vec<Line>,
+    /// Labels, placed by the layout.
     pub labels: Vec<Label>,
+    /// Text on the image.
     pub captions: Vec<Caption>,
     /// Lines drawn flat on the image over everything else (plots beside the view): points
     /// are pixels at 720 lines of height from the top-left (x, y, 0), scaled with the image.
@@ -136,6 +176,7 @@ pub const HALO_RADIUS: f32 = 1.6;
 pub const CASING: f32 = 2.0;
 
 impl Camera {
+    /// The whole image.
     pub const WHOLE: [f32; 4] = [0.0, 0.0, 1.0, 1.0];
 
     /// View and projection matrices at an aspect ratio (width / height), with near and far

@@ -75,11 +75,14 @@ pub(crate) fn text_advance(text: &str, typeface: Typeface) -> f32 {
 /// An axis-aligned box on the screen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScreenRect {
+    /// The corner of least x and y.
     pub min: Vec2,
+    /// The corner of greatest x and y.
     pub max: Vec2,
 }
 
 impl ScreenRect {
+    /// The rectangle of half-size `half` about `centre`.
     pub fn around(centre: Vec2, half: Vec2) -> Self {
         Self {
             min: centre - half,
@@ -87,6 +90,7 @@ impl ScreenRect {
         }
     }
 
+    /// Grown by `by` on every side.
     pub fn inflate(self, by: f32) -> Self {
         Self {
             min: self.min - Vec2::splat(by),
@@ -94,6 +98,7 @@ impl ScreenRect {
         }
     }
 
+    /// The area it shares with `other`.
     pub fn overlap_area(&self, other: &ScreenRect) -> f32 {
         let w = self.max.x.min(other.max.x) - self.min.x.max(other.min.x);
         let h = self.max.y.min(other.max.y) - self.min.y.max(other.min.y);
@@ -105,6 +110,7 @@ impl ScreenRect {
         (p - p.clamp(self.min, self.max)).length()
     }
 
+    /// Whether `p` lies inside.
     pub fn contains(&self, p: Vec2) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
     }
@@ -142,8 +148,11 @@ impl ScreenRect {
 /// A drawn line's piece on the screen, with its half width.
 #[derive(Debug, Clone, Copy)]
 pub struct ScreenSegment {
+    /// One end, pixels.
     pub a: Vec2,
+    /// The other end, pixels.
     pub b: Vec2,
+    /// Half the drawn width, pixels.
     pub half_width: f32,
     /// The index of the frame's line it belongs to.
     pub line: usize,

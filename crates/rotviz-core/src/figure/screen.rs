@@ -46,6 +46,7 @@ pub fn pixel_projector(view_proj: Mat4, width: u32, height: u32) -> impl Fn(Vec3
 pub struct ScreenLine {
     /// The points to stroke (the last one stops short of an arrowhead's tip).
     pub points: Vec<Vec3>,
+    /// Half the drawn width, pixels.
     pub half_width: f32,
     /// The arrowhead at the line's real end: length and half-width in pixels.
     pub arrow: Option<(f32, f32)>,
@@ -56,6 +57,7 @@ pub struct ScreenLine {
 }
 
 impl ScreenLine {
+    /// `line` on an image `height` pixels high, its points projected by `to_px`.
     pub fn new(line: &Line, height: u32, to_px: &dyn Fn(Vec3) -> glam::Vec2) -> Self {
         let scale = height as f32 / REFERENCE_HEIGHT;
         let mut points = line.points.clone();

@@ -11,12 +11,16 @@ pub const RATES_SINGULARITY: f64 = 1e-12;
 /// Time derivatives of the z-x-z Euler angles, rad/s.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EulerRates {
+    /// φ̇, rad/s.
     pub phi_dot: f64,
+    /// θ̇, rad/s.
     pub theta_dot: f64,
+    /// ψ̇, rad/s.
     pub psi_dot: f64,
 }
 
 impl EulerRates {
+    /// The rates φ̇, θ̇, ψ̇.
     pub const fn new(phi_dot: f64, theta_dot: f64, psi_dot: f64) -> Self {
         Self {
             phi_dot,

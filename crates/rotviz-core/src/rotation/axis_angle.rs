@@ -8,7 +8,9 @@ use super::quaternion::EulerParameters;
 /// about `axis` (unit, space coordinates; `A · axis = axis`). `axis` is `None` when χ = 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisAngle {
+    /// The unit axis; `None` for the identity (no axis is defined).
     pub axis: Option<DVec3>,
+    /// The angle, radians, in [0, π].
     pub angle: f64,
 }
 
@@ -41,10 +43,12 @@ impl AxisAngle {
         }
     }
 
+    /// Euler's axis and angle of the passive matrix `a`.
     pub fn from_matrix(a: DMat3) -> Self {
         Self::from_euler_parameters(EulerParameters::from_matrix(a))
     }
 
+    /// The same rotation as Euler parameters.
     pub fn euler_parameters(self) -> EulerParameters {
         match self.axis {
             None => EulerParameters::IDENTITY,

@@ -15,9 +15,13 @@ pub type Su2 = [[Complex64; 2]; 2];
 /// `P = [[z, x − iy], [x + iy, −z]]` by `P′ = Q P Q†`, which is `x′ = A x`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CayleyKlein {
+    /// α = e0 + i e3.
     pub alpha: Complex64,
+    /// β = e2 + i e1.
     pub beta: Complex64,
+    /// γ = −e2 + i e1.
     pub gamma: Complex64,
+    /// δ = e0 − i e3.
     pub delta: Complex64,
 }
 
@@ -47,10 +51,12 @@ impl CayleyKlein {
         }
     }
 
+    /// The same rotation as Euler parameters.
     pub fn euler_parameters(self) -> EulerParameters {
         EulerParameters::new(self.alpha.re, self.beta.im, self.beta.re, self.alpha.im)
     }
 
+    /// The 2×2 unitary matrix [[α, β], [γ, δ]].
     pub fn su2(self) -> Su2 {
         [[self.alpha, self.beta], [self.gamma, self.delta]]
     }

@@ -14,20 +14,26 @@ use super::{GIMBAL_LOCK_TOLERANCE, RotationError};
 /// first rotation, `theta` the second, `psi` the third.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EulerAngles {
+    /// φ, the first turn (about z), radians.
     pub phi: f64,
+    /// θ, the second (about the line of nodes), radians.
     pub theta: f64,
+    /// ψ, the third (about z′), radians.
     pub psi: f64,
 }
 
 impl EulerAngles {
+    /// The angles φ, θ, ψ in radians.
     pub const fn new(phi: f64, theta: f64, psi: f64) -> Self {
         Self { phi, theta, psi }
     }
 
+    /// The angles φ, θ, ψ given in degrees.
     pub fn from_degrees(phi: f64, theta: f64, psi: f64) -> Self {
         Self::new(phi.to_radians(), theta.to_radians(), psi.to_radians())
     }
 
+    /// [φ, θ, ψ].
     pub fn to_array(self) -> [f64; 3] {
         [self.phi, self.theta, self.psi]
     }
@@ -59,12 +65,16 @@ impl EulerAngles {
 /// A coordinate axis of a rotation sequence.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Axis {
+    /// The x axis.
     X,
+    /// The y axis.
     Y,
+    /// The z axis.
     Z,
 }
 
 impl Axis {
+    /// 0, 1 or 2.
     pub fn index(self) -> usize {
         match self {
             Axis::X => 0,
@@ -111,8 +121,11 @@ pub enum Sense {
 /// `M = R_k(ψ)R_j(θ)R_i(φ)`), the passive matrix is `A = Mᵀ` (passive) or `A = M` (active).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Convention {
+    /// The axes of the three turns, in order.
     pub axes: [Axis; 3],
+    /// Intrinsic (about the turned axes) or extrinsic (about fixed ones).
     pub composition: Composition,
+    /// Passive (the axes turn) or active (the body turns).
     pub sense: Sense,
 }
 
@@ -313,7 +326,9 @@ impl Convention {
 /// sum or difference of the first and third angles is determined).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EulerDecomposition {
+    /// The canonical angles.
     pub angles: EulerAngles,
+    /// Whether they sit at gimbal lock.
     pub gimbal_lock: bool,
 }
 

@@ -37,21 +37,41 @@ pub const GIMBAL_LOCK_TOLERANCE: f64 = 1e-13;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RotationError {
     #[error(transparent)]
+    /// The matrix is not a proper rotation.
     Orthogonality(#[from] OrthogonalityError),
     #[error(
         "Euler rates are undefined where sin θ = 0 (θ = {theta} rad): φ and ψ turn about the same axis"
     )]
-    SingularRates { theta: f64 },
+    /// Euler rates at sin θ = 0.
+    SingularRates {
+        /// θ, radians.
+        theta: f64,
+    },
     #[error("{what} must be finite, got {value}")]
-    NotFinite { what: &'static str, value: f64 },
+    /// A number that must be finite is not.
+    NotFinite {
+        /// What the number is.
+        what: &'static str,
+        /// The number.
+        value: f64,
+    },
     #[error("Euler parameters must have unit norm (e0² + e1² + e2² + e3² = 1), got norm {norm}")]
-    NotUnit { norm: f64 },
+    /// Euler parameters not of unit norm.
+    NotUnit {
+        /// Their norm.
+        norm: f64,
+    },
     #[error(
         "not a convention: {0:?} (expected e.g. zxz-passive, zyx-active, xyz-extrinsic-passive)"
     )]
+    /// A convention's name that is not one.
     UnknownConvention(String),
     #[error(
         "a 2×2 matrix of the SU(2) group must be unitary with determinant 1 (deviation {deviation:.3e})"
     )]
-    NotSu2 { deviation: f64 },
+    /// A 2×2 matrix not in SU(2).
+    NotSu2 {
+        /// The largest deviation from unitarity or unit determinant.
+        deviation: f64,
+    },
 }

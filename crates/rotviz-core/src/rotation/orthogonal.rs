@@ -7,11 +7,29 @@ use glam::{DMat3, DVec3};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OrthogonalityError {
     #[error("matrix is not orthogonal: max |AᵀA − I| = {deviation:.3e} exceeds {tolerance:.0e}")]
-    NotOrthogonal { deviation: f64, tolerance: f64 },
+    /// AᵀA differs from the identity beyond the tolerance.
+    NotOrthogonal {
+        /// max |AᵀA − I|.
+        deviation: f64,
+        /// The largest deviation allowed.
+        tolerance: f64,
+    },
     #[error("matrix is orthogonal but improper (det = {det:.6}): a reflection is not a rotation")]
-    Improper { det: f64 },
+    /// Orthogonal with determinant −1: a reflection.
+    Improper {
+        /// The determinant.
+        det: f64,
+    },
     #[error("matrix entry a{row}{col} is not finite ({value})")]
-    NotFinite { row: usize, col: usize, value: f64 },
+    /// An entry is not finite.
+    NotFinite {
+        /// Its row, 1 to 3.
+        row: usize,
+        /// Its column, 1 to 3.
+        col: usize,
+        /// The entry.
+        value: f64,
+    },
 }
 
 /// A matrix written as the book writes it, row by row: `rows[i][j] = a_(i+1)(j+1)`.

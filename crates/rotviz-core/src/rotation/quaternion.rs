@@ -10,15 +10,21 @@ use super::orthogonal::rows;
 /// [`EulerParameters::matrix`], is the passive `A`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EulerParameters {
+    /// The scalar part, cos(χ/2).
     pub e0: f64,
+    /// The axis's x component times sin(χ/2).
     pub e1: f64,
+    /// The axis's y component times sin(χ/2).
     pub e2: f64,
+    /// The axis's z component times sin(χ/2).
     pub e3: f64,
 }
 
 impl EulerParameters {
+    /// No rotation.
     pub const IDENTITY: Self = Self::new(1.0, 0.0, 0.0, 0.0);
 
+    /// The parameters (e0, e1, e2, e3), taken as given.
     pub const fn new(e0: f64, e1: f64, e2: f64, e3: f64) -> Self {
         Self { e0, e1, e2, e3 }
     }
@@ -50,18 +56,22 @@ impl EulerParameters {
         Self::new(c, v[0], v[1], v[2])
     }
 
+    /// [e0, e1, e2, e3].
     pub fn to_array(self) -> [f64; 4] {
         [self.e0, self.e1, self.e2, self.e3]
     }
 
+    /// (e1, e2, e3).
     pub fn vector(self) -> DVec3 {
         DVec3::new(self.e1, self.e2, self.e3)
     }
 
+    /// √(e0² + e1² + e2² + e3²).
     pub fn norm(self) -> f64 {
         self.to_array().iter().map(|v| v * v).sum::<f64>().sqrt()
     }
 
+    /// Scaled to unit norm.
     pub fn normalized(self) -> Self {
         let n = self.norm();
         Self::new(self.e0 / n, self.e1 / n, self.e2 / n, self.e3 / n)
@@ -72,6 +82,7 @@ impl EulerParameters {
         if self.e0 < 0.0 { self.negated() } else { self }
     }
 
+    /// All four negated: the same rotation.
     pub fn negated(self) -> Self {
         Self::new(-self.e0, -self.e1, -self.e2, -self.e3)
     }
@@ -92,6 +103,7 @@ impl EulerParameters {
         DQuat::from_xyzw(self.e1, self.e2, self.e3, self.e0)
     }
 
+    /// From glam's quaternion (x, y, z, w) = (e1, e2, e3, e0).
     pub fn from_quat(q: DQuat) -> Self {
         Self::new(q.w, q.x, q.y, q.z)
     }

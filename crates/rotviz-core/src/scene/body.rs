@@ -82,9 +82,13 @@ impl PartShape {
 /// its centre at `position`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Part {
+    /// Its shape and size.
     pub primitive: Primitive,
+    /// Its own axes to the body's (active).
     pub rotation: DMat3,
+    /// Its centre, body coordinates.
     pub position: DVec3,
+    /// Its mass.
     pub mass: f64,
 }
 
@@ -95,6 +99,7 @@ pub enum Shape {
     /// The homogeneous box of `Body::half_extents`, centred on the body's origin (moved along
     /// z′ by `com_distance` for a heavy top).
     Box,
+    /// Primitives placed in the body.
     Parts(Vec<Part>),
     /// Outward-wound triangles.
     Mesh(Arc<Vec<[DVec3; 3]>>),
@@ -103,10 +108,13 @@ pub enum Shape {
 /// The body's mass properties, as `rotviz inertia` prints them (model axes).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inertia {
+    /// Total mass.
     pub mass: f64,
+    /// The centre of mass, model coordinates.
     pub center_of_mass: DVec3,
     /// The point the body turns about: the centre of mass, or the pivot.
     pub fixed_point: DVec3,
+    /// The inertia tensor about the fixed point, model axes.
     pub inertia_at_fixed_point: DMat3,
     /// The body axes x′ y′ z′ (rows, in model axes) and the moments about them.
     pub frame: BodyFrame,

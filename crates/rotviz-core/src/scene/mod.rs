@@ -57,9 +57,13 @@ pub const MIN_LENGTH: f64 = 1e-6;
 /// needs more says so explicitly.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
+    /// Most frames a run may draw.
     pub max_frames: u64,
+    /// Most pixels a run may draw (frames × width × height).
     pub max_pixels: u64,
+    /// Most integration steps.
     pub max_steps: u64,
+    /// Most samples of a trail.
     pub max_trail_samples: u64,
 }
 
@@ -92,6 +96,7 @@ impl Default for Limits {
 /// ψ = 75°, not 74.4°); a run of N frames spans [0, T] with N frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameTimes {
+    /// How many frames.
     pub count: u64,
     /// Frames per second of the run (the spacing of its frames).
     pub fps: f64,
@@ -145,7 +150,9 @@ impl FrameTimes {
 /// A work limit that a run would exceed: the `[output]` key to raise, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OverBudget {
+    /// The `[output]` key of the limit that is exceeded.
     pub key: &'static str,
+    /// What is asked and what the limit allows.
     pub message: String,
 }
 /// Largest image side accepted in a scene (the renderer may have a smaller limit).
@@ -158,6 +165,7 @@ pub struct SceneError {
     pub origin: String,
     /// 1-based line and column, where known.
     pub position: Option<(usize, usize)>,
+    /// What is wrong.
     pub message: String,
     /// Well formed, but more work than the limits allow (the heavy top's steps, a trail's
     /// samples): a service answers 422 rather than 400.
@@ -181,6 +189,7 @@ pub struct Body {
     /// a, b, c: edges 2a, 2b, 2c along body x′, y′, z′ for a box; for parts and meshes, half
     /// the model-axes bounding box.
     pub half_extents: DVec3,
+    /// The body's mass.
     pub mass: f64,
     /// Principal moments used by the motion, about x′ y′ z′: about the centre of mass, or
     /// about the fixed point for the heavy top and a rigid body on a pivot.
@@ -227,48 +236,71 @@ impl Body {
 /// The motion, with every default filled in.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MotionSpec {
+    /// Euler's equations without torque (`type = "torque_free"`).
     TorqueFree {
+        /// The orientation at t = 0.
         initial: EulerAngles,
+        /// ω at t = 0, body axes.
         omega: DVec3,
     },
+    /// The heavy symmetric top (`type = "heavy_top"`).
     HeavyTop {
+        /// The orientation at t = 0.
         initial: EulerAngles,
+        /// ω at t = 0, body axes.
         omega: DVec3,
+        /// g.
         gravity: f64,
+        /// The fixed point to the centre of mass, along body z′.
         com_distance: f64,
     },
+    /// φ, θ, ψ in turn from zero (`type = "euler_sweep"`).
     EulerSweep {
+        /// The angles reached.
         target: EulerAngles,
+        /// How each angle speeds up and slows down.
         easing: Easing,
     },
+    /// Constant Euler-angle rates (`type = "euler_rates"`).
     EulerRates {
+        /// The angles at t = 0.
         initial: EulerAngles,
+        /// φ̇, θ̇, ψ̇.
         rates: EulerRates,
     },
     /// Finite rotations in turn (`type = "rotations"`).
     Rotations {
+        /// The rotations, each about its axis.
         steps: Vec<RotationStep>,
+        /// How each rotation speeds up and slows down.
         easing: Easing,
     },
     /// Euler's equations with applied torques (`type = "rigid_body"`), about the centre of
     /// mass or, with gravity, a pivot.
     RigidBody {
+        /// The orientation at t = 0.
         initial: EulerAngles,
+        /// ω at t = 0, body axes.
         omega: DVec3,
         /// A constant torque, in body axes or (`torque_in_space`) space axes.
         torque: DVec3,
+        /// Whether `torque` is in space axes.
         torque_in_space: bool,
         /// g about the pivot (0 without one).
         gravity: f64,
         /// The fixed point, model coordinates; `None`: the centre of mass.
         pivot: Option<DVec3>,
+        /// c in the torque −c ω.
         damping: f64,
+        /// Angular impulses at given times.
         impulses: Vec<crate::dynamics::Impulse>,
     },
     /// The sweep to `target` in the first half, then the single rotation of Euler's theorem
     /// from the space axes to the same orientation in the second.
     EulerTheorem {
+        /// The orientation reached.
         target: EulerAngles,
+        /// How each angle speeds up and slows down.
         easing: Easing,
     },
 }
@@ -291,7 +323,9 @@ impl MotionSpec {
 /// Frame rate and image size.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Output {
+    /// Frames per second.
     pub fps: f64,
+    /// Width and height, pixels.
     pub size: [u32; 2],
     /// `crop = "content"`: a still is cut to what it draws, with this margin (pixels at 720
     /// lines); `None`: the whole image.
@@ -304,15 +338,21 @@ pub const DEFAULT_CROP_MARGIN: f32 = 12.0;
 /// A validated scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// The name (the output folder's).
     pub name: String,
+    /// The body.
     pub body: Body,
+    /// The motion.
     pub motion: MotionSpec,
     /// Seconds.
     pub duration: f64,
+    /// Frame rate, size and crop.
     pub output: Output,
+    /// What to draw.
     pub figure: FigureSpec,
     /// `round(duration · fps) + 1`: frame k at k / fps, the last at the end.
     pub frame_count: u64,
+    /// The work limits, the scene's within the caller's caps.
     pub limits: Limits,
     /// The source text, as read (for hashing into manifests).
     pub source: String,

@@ -5,8 +5,11 @@ use super::{Scene, SceneError};
 /// A built-in scene.
 #[derive(Debug, Clone, Copy)]
 pub struct Preset {
+    /// The name `--preset` takes.
     pub name: &'static str,
+    /// One line on what it shows.
     pub summary: &'static str,
+    /// The scene file's text.
     pub source: &'static str,
 }
 

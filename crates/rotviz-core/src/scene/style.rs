@@ -32,7 +32,9 @@ impl schemars::JsonSchema for Color {
 }
 
 impl Color {
+    /// Opaque white.
     pub const WHITE: Color = Color([1.0, 1.0, 1.0, 1.0]);
+    /// Nothing: zero alpha.
     pub const TRANSPARENT: Color = Color([0.0, 0.0, 0.0, 0.0]);
 
     /// Opaque, from 8-bit sRGB components.
@@ -55,6 +57,7 @@ impl Color {
         Some(Color([byte(0)?, byte(2)?, byte(4)?, alpha]))
     }
 
+    /// The same colour with alpha `alpha`.
     pub fn with_alpha(self, alpha: f32) -> Color {
         let [r, g, b, _] = self.0;
         Color([r, g, b, alpha])
@@ -87,6 +90,7 @@ impl Color {
         Color([f(r), f(g), f(b), a])
     }
 
+    /// 8-bit sRGB and alpha.
     pub fn to_rgba8(self) -> [u8; 4] {
         self.0.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
     }
@@ -98,8 +102,11 @@ impl Color {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub enum Typeface {
     #[default]
+    /// DejaVu Sans.
     Sans,
+    /// DejaVu Serif.
     Serif,
+    /// STIX Two Math's letters, as math labels are set.
     Tex,
 }
 
@@ -130,5 +137,6 @@ impl Typeface {
         }
     }
 
+    /// Every face.
     pub const ALL: [Typeface; 3] = [Typeface::Sans, Typeface::Serif, Typeface::Tex];
 }

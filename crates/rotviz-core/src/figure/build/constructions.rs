@@ -64,9 +64,13 @@ pub fn cone_angles(moments: DVec3, omega_body: DVec3, axis: usize) -> (f64, f64)
 /// as space sees it: (dr/dt)_space = (dr/dt)_body + ω × r.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointVelocities {
+    /// The point, from the fixed point.
     pub position: DVec3,
+    /// Its velocity as the body sees it, turned into space.
     pub body: DVec3,
+    /// ω × r: the velocity the body's turning gives it.
     pub transport: DVec3,
+    /// The sum: its velocity as space sees it.
     pub space: DVec3,
 }
 

@@ -64,20 +64,26 @@ pub(crate) enum RawTrailOf {
 pub struct Annotation {
     /// A unit direction, or a point (scene lengths) for points.
     pub at: [f64; 3],
+    /// The axes the direction or point is given in.
     pub frame: Axes,
     /// Vectors: a multiple of the body axes' drawn length.
     pub length: f64,
+    /// Its label (empty: none).
     pub label: String,
+    /// Its colour; `None`: the theme's ink.
     pub color: Option<Color>,
 }
 
 /// Text placed on the image.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextNote {
+    /// The text.
     pub text: String,
     /// Top-left corner, pixels at 720 lines from the image's top-left.
     pub position: [f64; 2],
+    /// Its size, pixels at 720 lines.
     pub size: f64,
+    /// Its colour; `None`: the theme's ink.
     pub color: Option<Color>,
 }
 

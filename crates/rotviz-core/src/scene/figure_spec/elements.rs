@@ -8,36 +8,64 @@ use super::*;
 /// The parts of a figure that can be styled one by one, by their `[figure.style.NAME]` name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Element {
+    /// Space axis x.
     SpaceX,
+    /// Space axis y.
     SpaceY,
+    /// Space axis z.
     SpaceZ,
+    /// Body axis x′.
     BodyX,
+    /// Body axis y′.
     BodyY,
+    /// Body axis z′.
     BodyZ,
+    /// The line of nodes N.
     LineOfNodes,
+    /// The angular velocity ω.
     Omega,
+    /// The angular momentum L.
     AngularMomentum,
+    /// The arc of φ.
     Phi,
+    /// The arc of θ.
     Theta,
+    /// The arc of ψ.
     Psi,
+    /// Euler's axis of the single rotation.
     EulerAxis,
+    /// The arc of Euler's angle χ.
     Chi,
+    /// The trail.
     Trail,
+    /// The box's edges.
     Edges,
+    /// The intermediate axes of the sweep.
     Intermediate,
+    /// The inertia ellipsoid.
     Ellipsoid,
+    /// Poinsot's invariable plane.
     InvariablePlane,
+    /// The polhode (traced in the body).
     Polhode,
+    /// The herpolhode (traced in the plane).
     Herpolhode,
+    /// The body cone.
     BodyCone,
+    /// The space cone.
     SpaceCone,
+    /// The moving point's position r.
     Position,
+    /// Its velocity as the body sees it.
     BodyRate,
+    /// ω × r.
     Transport,
+    /// Its velocity as space sees it.
     SpaceRate,
 }
 
 impl Element {
+    /// Every element, in the order `[figure.style]` lists them.
     pub const ALL: [Element; 27] = [
         Element::SpaceX,
         Element::SpaceY,
@@ -192,18 +220,23 @@ pub struct ElementStyle {
     pub width: Option<f64>,
     /// The label's text; empty hides the label.
     pub label: Option<String>,
+    /// The label's size, pixels at 720 lines.
     pub label_size: Option<f64>,
+    /// The label's colour (default: the line's).
     pub label_color: Option<Color>,
 }
 
 /// The figure's style: a theme and overrides by element.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Style {
+    /// The colour scheme.
     pub theme: Theme,
+    /// Each element's overrides.
     pub elements: std::collections::BTreeMap<Element, ElementStyle>,
 }
 
 impl Style {
+    /// The overrides of `e`, if the scene gives any.
     pub fn element(&self, e: Element) -> Option<&ElementStyle> {
         self.elements.get(&e)
     }

@@ -51,8 +51,11 @@ pub enum HiddenStyle {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
+/// The camera's projection.
 pub enum CameraKind {
+    /// Parallel lines stay parallel (the textbook's figures).
     Orthographic,
+    /// Nearer is larger.
     Perspective,
 }
 
@@ -177,44 +180,70 @@ impl Theme {
 /// What to draw, settled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FigureSpec {
+    /// The projection.
     pub camera: CameraKind,
+    /// The eye's azimuth about space z, degrees.
     pub azimuth_deg: f64,
+    /// The eye's elevation above the x-y plane, degrees.
     pub elevation_deg: f64,
     /// Perspective camera distance; `None` fits the axes.
     pub distance: Option<f64>,
+    /// Vertical field of view of the perspective camera, degrees.
     pub fov_deg: f64,
+    /// The eye, placed (overrides azimuth and elevation).
     pub eye: Option<[f64; 3]>,
+    /// The point looked at (default the origin).
     pub target: Option<[f64; 3]>,
+    /// Magnification of the fitted view.
     pub zoom: f64,
     /// The image's background ([`Color::TRANSPARENT`] for `"transparent"`).
     pub background: Color,
     /// Samples per pixel, 1 or 4; `None` lets the renderer choose (see [`FigureSpec::msaa_request`]).
     pub msaa: Option<u32>,
+    /// Whether the body is drawn.
     pub show_box: bool,
+    /// The body's colour.
     pub box_color: Color,
+    /// The body's opacity, 0 to 1.
     pub box_opacity: f64,
+    /// Whether the box's edges are drawn.
     pub edges: bool,
+    /// The space axes x, y, z.
     pub space_axes: bool,
+    /// The body axes x′, y′, z′.
     pub body_axes: bool,
+    /// The line of nodes.
     pub line_of_nodes: bool,
+    /// The arcs of φ, θ and ψ.
     pub angle_arcs: bool,
+    /// The intermediate axes of the sweep.
     pub intermediate_axes: bool,
     /// ω = φ̇ ẑ + θ̇ N̂ + ψ̇ ẑ′ drawn as three arrows, tip to tail, along z, N and z′.
     pub omega_components: bool,
     /// `rotations` only: each finite rotation as a curved arrow about its axis, numbered.
     pub turn_arrows: bool,
+    /// The angular velocity ω.
     pub omega: bool,
+    /// The angular momentum L.
     pub angular_momentum: bool,
+    /// The trail of `trail_of`.
     pub trail: bool,
+    /// Seconds of trail behind the present.
     pub trail_duration: f64,
+    /// Euler's axis (euler_theorem).
     pub euler_axis: bool,
+    /// Whether labels are drawn.
     pub labels: bool,
+    /// Label size, pixels at 720 lines.
     pub label_size: f64,
     /// `label_size_pt`: labels sized in points on the printed still (its `--width`, else
     /// 96 dpi), which sets `label_size` when the still is drawn.
     pub label_size_pt: Option<f64>,
+    /// A scale of the default line widths.
     pub line_width: f64,
+    /// How lines behind the body are drawn.
     pub hidden: HiddenStyle,
+    /// The theme and each element's overrides.
     pub style: Style,
     /// Choose azimuth and elevation for readability (`figure.view = "auto"`, `--auto-view`).
     pub auto_view: bool,

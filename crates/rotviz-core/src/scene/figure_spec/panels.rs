@@ -19,7 +19,9 @@ pub(crate) struct RawPanels {
 #[serde(rename_all = "lowercase")]
 pub enum PanelPosition {
     #[default]
+    /// To the right of the view.
     Right,
+    /// Below the view.
     Below,
 }
 
@@ -40,6 +42,7 @@ pub enum Series {
 }
 
 impl Series {
+    /// Every series, in the order the docs list them.
     pub const ALL: [Series; 5] = [
         Series::Omega,
         Series::Energy,
@@ -85,7 +88,9 @@ impl Series {
 /// `[figure.panels]`, checked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PanelSpec {
+    /// The series, one panel each.
     pub series: Vec<Series>,
+    /// Where the panels stand.
     pub position: PanelPosition,
     /// The panels' share of the image's width (right) or height (below).
     pub size: f64,

@@ -21,6 +21,7 @@ pub(crate) struct RawView {
 /// One of several views in one figure: its own rotations (or initial ω) and caption.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewSpec {
+    /// The caption under the view.
     pub caption: String,
     /// The view's own `steps` (else the motion's).
     pub steps: Option<Vec<crate::dynamics::RotationStep>>,
@@ -28,6 +29,7 @@ pub struct ViewSpec {
     pub omega: Option<[f64; 3]>,
     /// The view's own viewpoint (else the figure's).
     pub azimuth_deg: Option<f64>,
+    /// Its own elevation, degrees (default the figure's).
     pub elevation_deg: Option<f64>,
 }
 
@@ -188,7 +190,9 @@ pub(crate) struct RawMovingPoint {
 /// `start + velocity · t`, in scene lengths and per second.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MovingPoint {
+    /// Where the point starts, body coordinates.
     pub start: [f64; 3],
+    /// Its velocity through the body, body coordinates.
     pub velocity: [f64; 3],
 }
 

@@ -298,78 +298,24 @@ impl Renderer {
             count: samples,
             ..Default::default()
         };
-        let mesh_attributes =
-            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("mesh"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &mesh_shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &mesh_attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+        let mesh_pipeline = mesh_pipeline(
+            &device,
+            &pipeline_layout,
+            &mesh_shader,
             multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &mesh_shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: std::slice::from_ref(&premultiplied),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let line_attributes = wgpu::vertex_attr_array![
-            0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4
-        ];
+            &premultiplied,
+        );
         let line_pipeline = |compare: wgpu::CompareFunction, label: &str| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &line_shader,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<SegmentInstance>() as u64,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &line_attributes,
-                    })],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                // Depth-tested, never depth-writing: lines do not hide one another.
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(compare),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
+            let shader = &line_shader;
+            line_pipeline(
+                &device,
+                &pipeline_layout,
+                shader,
                 multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module: &line_shader,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: std::slice::from_ref(&premultiplied),
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+                &premultiplied,
+                compare,
+                label,
+            )
         };
         let line_pipelines = [
             line_pipeline(wgpu::CompareFunction::LessEqual, "lines visible"),
@@ -608,42 +554,11 @@ impl Renderer {
         let view_proj = frame.view_projection(width as f32 / height as f32);
 
         let mut bounds = PixelBounds::default();
-        let mut vertices = Vec::new();
-        for mesh in &frame.meshes {
-            let color = mesh.color.linear();
-            for (i, (triangle, normal)) in mesh.triangles.iter().zip(&mesh.normals).enumerate() {
-                // A curved surface's own normals at the corners, else the face's.
-                let corners = mesh.vertex_normals.get(i).copied().unwrap_or([*normal; 3]);
-                for (p, n) in triangle.iter().zip(corners) {
-                    bounds.add_world(view_proj, width, height, *p, 1.0);
-                    vertices.push(MeshVertex {
-                        position: (*p).into(),
-                        normal: n.into(),
-                        color,
-                    });
-                }
-            }
-        }
-        // Casings first: every line is drawn over them.
-        let lines = frame.casings.iter().chain(&frame.lines);
-        let passes = tessellate_lines(lines, view_proj, width, height);
-        let mut instances: Vec<SegmentInstance> = Vec::new();
-        let mut ranges = Vec::new();
-        for list in [&passes.visible, &passes.hidden, &passes.always] {
-            bounds.add_segments(list, view_proj, width, height);
-            let start = instances.len() as u32;
-            instances.extend_from_slice(list);
-            ranges.push(start..instances.len() as u32);
-        }
-        // The overlay's lines are all "shown"; they follow in the same buffer.
+        let vertices = mesh_vertices(frame, view_proj, width, height, &mut bounds);
+        // The overlay's lines are all "shown"; they follow the figure's in the same buffer.
         let overlay_proj = overlay_projection(width, height);
-        let overlay_range = {
-            let passes = tessellate_lines(&frame.overlay, overlay_proj, width, height);
-            bounds.add_segments(&passes.always, overlay_proj, width, height);
-            let start = instances.len() as u32;
-            instances.extend_from_slice(&passes.always);
-            start..instances.len() as u32
-        };
+        let segments =
+            segment_instances(frame, view_proj, overlay_proj, width, height, &mut bounds);
         rotviz_core::timings::time(rotviz_core::timings::Stage::Text, || {
             self.labels.prepare(
                 &self.device,
@@ -664,135 +579,36 @@ impl Renderer {
         } else {
             PixelRect::full(width, height)
         };
-        // The whole image's projection and viewport, moved by whole pixels onto the crop's
-        // target (set_viewport below): every pixel is drawn as in the whole image.
-        let globals = Globals {
-            view_proj: view_proj.to_cols_array_2d(),
-            light: frame.light.extend(0.0).into(),
-            viewport: [
-                width as f32,
-                height as f32,
-                height as f32 / REFERENCE_HEIGHT,
-                LINE_DEPTH_BIAS,
-            ],
-            origin: [crop.x as f32, crop.y as f32, 0.0, 0.0],
-        };
-        self.queue
-            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        if !overlay_range.is_empty() {
-            let overlay = Globals {
-                view_proj: overlay_proj.to_cols_array_2d(),
-                ..globals
-            };
-            self.queue
-                .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
-        }
+        self.write_globals(
+            frame,
+            view_proj,
+            overlay_proj,
+            crop,
+            width,
+            height,
+            !segments.overlay.is_empty(),
+        );
 
         // Small per-frame buffers: creating them is cheaper than the bookkeeping to reuse them.
-        let vertex_buffer = (!vertices.is_empty()).then(|| {
-            self.device
-                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("mesh"),
-                    contents: bytemuck::cast_slice(&vertices),
-                    usage: wgpu::BufferUsages::VERTEX,
-                })
-        });
-        let instance_buffer = (!instances.is_empty()).then(|| {
-            self.device
-                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("segments"),
-                    contents: bytemuck::cast_slice(&instances),
-                    usage: wgpu::BufferUsages::VERTEX,
-                })
-        });
+        let vertex_buffer = self.vertex_buffer("mesh", bytemuck::cast_slice(&vertices));
+        let instance_buffer =
+            self.vertex_buffer("segments", bytemuck::cast_slice(&segments.instances));
 
         let readback = self.take_readback();
-        let [r, g, b, a] = frame.background.linear();
-        let clear = wgpu::Color {
-            r: (r * a) as f64,
-            g: (g * a) as f64,
-            b: (b * a) as f64,
-            a: a as f64,
-        };
+        let clear = premultiplied_clear(frame.background);
+        let a = frame.background.linear()[3];
         self.use_targets(crop.width, crop.height);
         let targets = self.targets.last().expect("targets were just put last");
-        let (view, resolve_target) = match &targets.multisampled {
-            Some(ms) => (ms, Some(&targets.resolve_view)),
-            None => (&targets.resolve_view, None),
-        };
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("frame"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            // Outside the target's bounds, as WebGPU allows: the target is the crop.
-            pass.set_viewport(
-                -(crop.x as f32),
-                -(crop.y as f32),
-                width as f32,
-                height as f32,
-                0.0,
-                1.0,
-            );
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            if let Some(buffer) = &vertex_buffer {
-                pass.set_pipeline(&self.mesh_pipeline);
-                pass.set_vertex_buffer(0, buffer.slice(..));
-                pass.draw(0..vertices.len() as u32, 0..1);
-            }
-            if let Some(buffer) = &instance_buffer {
-                pass.set_vertex_buffer(0, buffer.slice(..));
-                for (pipeline, range) in self.line_pipelines.iter().zip(ranges) {
-                    if !range.is_empty() {
-                        pass.set_pipeline(pipeline);
-                        pass.draw(0..6, range);
-                    }
-                }
-                if !overlay_range.is_empty() {
-                    pass.set_bind_group(0, &self.overlay_bind_group, &[]);
-                    pass.set_pipeline(&self.line_pipelines[2]);
-                    pass.draw(0..6, overlay_range);
-                }
-            }
-            self.labels.render(&mut pass)?;
-        }
+        let buffers = FrameBuffers {
+            vertex: vertex_buffer,
+            vertex_count: vertices.len() as u32,
+            instance: instance_buffer,
+            segments,
+        };
+        self.encode_pass(&mut encoder, targets, clear, crop, width, height, buffers)?;
         let padded_row = padded_row(crop.width);
-        encoder.copy_texture_to_buffer(
-            targets.resolve.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded_row),
-                    rows_per_image: Some(crop.height),
-                },
-            },
-            wgpu::Extent3d {
-                width: crop.width,
-                height: crop.height,
-                depth_or_array_layers: 1,
-            },
-        );
+        copy_to_readback(&mut encoder, &targets.resolve, &readback, crop, padded_row);
         let submission =
             rotviz_core::timings::time(rotviz_core::timings::Stage::QueueSubmit, || {
                 self.queue.submit(Some(encoder.finish()))
@@ -814,6 +630,139 @@ impl Renderer {
             submission,
             mapped,
         })
+    }
+
+    /// The globals of the figure's pass (and of the overlay's, when it has lines): the whole
+    /// image's projection and viewport, moved by whole pixels onto the crop's target (the
+    /// pass's viewport), so every pixel is drawn as in the whole image.
+    #[allow(clippy::too_many_arguments)]
+    fn write_globals(
+        &self,
+        frame: &Frame,
+        view_proj: glam::Mat4,
+        overlay_proj: glam::Mat4,
+        crop: PixelRect,
+        width: u32,
+        height: u32,
+        overlay: bool,
+    ) {
+        let globals = Globals {
+            view_proj: view_proj.to_cols_array_2d(),
+            light: frame.light.extend(0.0).into(),
+            viewport: [
+                width as f32,
+                height as f32,
+                height as f32 / REFERENCE_HEIGHT,
+                LINE_DEPTH_BIAS,
+            ],
+            origin: [crop.x as f32, crop.y as f32, 0.0, 0.0],
+        };
+        self.queue
+            .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        if overlay {
+            let overlay = Globals {
+                view_proj: overlay_proj.to_cols_array_2d(),
+                ..globals
+            };
+            self.queue
+                .write_buffer(&self.overlay_globals, 0, bytemuck::bytes_of(&overlay));
+        }
+    }
+
+    /// A vertex buffer holding `contents`, or none for nothing.
+    fn vertex_buffer(&self, label: &str, contents: &[u8]) -> Option<wgpu::Buffer> {
+        (!contents.is_empty()).then(|| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+        })
+    }
+
+    /// The frame's one render pass into `targets` (the crop's): cleared, then the surfaces, the
+    /// line passes, the overlay and the labels, drawn in the whole image's viewport moved onto
+    /// the crop.
+    #[allow(clippy::too_many_arguments)]
+    fn encode_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &Targets,
+        clear: wgpu::Color,
+        crop: PixelRect,
+        width: u32,
+        height: u32,
+        buffers: FrameBuffers,
+    ) -> Result<(), RenderError> {
+        let (view, resolve_target) = match &targets.multisampled {
+            Some(ms) => (ms, Some(&targets.resolve_view)),
+            None => (&targets.resolve_view, None),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("frame"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        // Outside the target's bounds, as WebGPU allows: the target is the crop.
+        pass.set_viewport(
+            -(crop.x as f32),
+            -(crop.y as f32),
+            width as f32,
+            height as f32,
+            0.0,
+            1.0,
+        );
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        if let Some(buffer) = &buffers.vertex {
+            pass.set_pipeline(&self.mesh_pipeline);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..buffers.vertex_count, 0..1);
+        }
+        if let Some(buffer) = &buffers.instance {
+            self.draw_segments(&mut pass, buffer, buffers.segments);
+        }
+        self.labels.render(&mut pass)?;
+        Ok(())
+    }
+
+    /// The line passes by depth test (visible, hidden, always), then the overlay's.
+    fn draw_segments(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        buffer: &wgpu::Buffer,
+        segments: Segments,
+    ) {
+        pass.set_vertex_buffer(0, buffer.slice(..));
+        for (pipeline, range) in self.line_pipelines.iter().zip(segments.passes) {
+            if !range.is_empty() {
+                pass.set_pipeline(pipeline);
+                pass.draw(0..6, range);
+            }
+        }
+        if !segments.overlay.is_empty() {
+            pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+            pass.set_pipeline(&self.line_pipelines[2]);
+            pass.draw(0..6, segments.overlay);
+        }
     }
 
     /// Waits for a submitted frame and reads its pixels back.
@@ -879,6 +828,216 @@ impl Renderer {
         self.check_device()?;
         Ok(DrawnImage::new(width, height, drawn, pixels, transparent))
     }
+}
+
+/// The meshes' triangles as vertices (a curved surface's own normals at the corners, else the
+/// face's), their pixels added to `bounds`.
+fn mesh_vertices(
+    frame: &Frame,
+    view_proj: glam::Mat4,
+    width: u32,
+    height: u32,
+    bounds: &mut PixelBounds,
+) -> Vec<MeshVertex> {
+    let mut vertices = Vec::new();
+    for mesh in &frame.meshes {
+        let color = mesh.color.linear();
+        for (i, (triangle, normal)) in mesh.triangles.iter().zip(&mesh.normals).enumerate() {
+            // A curved surface's own normals at the corners, else the face's.
+            let corners = mesh.vertex_normals.get(i).copied().unwrap_or([*normal; 3]);
+            for (p, n) in triangle.iter().zip(corners) {
+                bounds.add_world(view_proj, width, height, *p, 1.0);
+                vertices.push(MeshVertex {
+                    position: (*p).into(),
+                    normal: n.into(),
+                    color,
+                });
+            }
+        }
+    }
+    vertices
+}
+
+/// The frame's line segments in one buffer: the three passes by depth test, then the overlay's.
+struct Segments {
+    instances: Vec<SegmentInstance>,
+    /// The visible, hidden and always passes' ranges in `instances`.
+    passes: Vec<std::ops::Range<u32>>,
+    /// The overlay's range.
+    overlay: std::ops::Range<u32>,
+}
+
+/// The casings' and lines' segments (casings first: every line is drawn over them) and the
+/// overlay's, their pixels added to `bounds`.
+fn segment_instances(
+    frame: &Frame,
+    view_proj: glam::Mat4,
+    overlay_proj: glam::Mat4,
+    width: u32,
+    height: u32,
+    bounds: &mut PixelBounds,
+) -> Segments {
+    // Casings first: every line is drawn over them.
+    let lines = frame.casings.iter().chain(&frame.lines);
+    let passes = tessellate_lines(lines, view_proj, width, height);
+    let mut instances: Vec<SegmentInstance> = Vec::new();
+    let mut ranges = Vec::new();
+    for list in [&passes.visible, &passes.hidden, &passes.always] {
+        bounds.add_segments(list, view_proj, width, height);
+        let start = instances.len() as u32;
+        instances.extend_from_slice(list);
+        ranges.push(start..instances.len() as u32);
+    }
+    let overlay = {
+        let passes = tessellate_lines(&frame.overlay, overlay_proj, width, height);
+        bounds.add_segments(&passes.always, overlay_proj, width, height);
+        let start = instances.len() as u32;
+        instances.extend_from_slice(&passes.always);
+        start..instances.len() as u32
+    };
+    Segments {
+        instances,
+        passes: ranges,
+        overlay,
+    }
+}
+
+/// The pipeline of the surfaces: lit, back faces culled, depth-tested and depth-writing.
+fn mesh_pipeline(
+    device: &wgpu::Device,
+    pipeline_layout: &wgpu::PipelineLayout,
+    mesh_shader: &wgpu::ShaderModule,
+    multisample: wgpu::MultisampleState,
+    premultiplied: &Option<wgpu::ColorTargetState>,
+) -> wgpu::RenderPipeline {
+    let mesh_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("mesh"),
+        layout: Some(pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: mesh_shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &mesh_attributes,
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: Some(wgpu::Face::Back),
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample,
+        fragment: Some(wgpu::FragmentState {
+            module: mesh_shader,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: std::slice::from_ref(premultiplied),
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// A pipeline of the line segments (one instance each, expanded to a quad by the shader),
+/// depth-tested by `compare`.
+fn line_pipeline(
+    device: &wgpu::Device,
+    pipeline_layout: &wgpu::PipelineLayout,
+    line_shader: &wgpu::ShaderModule,
+    multisample: wgpu::MultisampleState,
+    premultiplied: &Option<wgpu::ColorTargetState>,
+    compare: wgpu::CompareFunction,
+    label: &str,
+) -> wgpu::RenderPipeline {
+    let line_attributes = wgpu::vertex_attr_array![
+        0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4
+    ];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: line_shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<SegmentInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &line_attributes,
+            })],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        // Depth-tested, never depth-writing: lines do not hide one another.
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample,
+        fragment: Some(wgpu::FragmentState {
+            module: line_shader,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: std::slice::from_ref(premultiplied),
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// The background as the premultiplied clear colour of a target.
+fn premultiplied_clear(background: rotviz_core::figure::Color) -> wgpu::Color {
+    let [r, g, b, a] = background.linear();
+    wgpu::Color {
+        r: (r * a) as f64,
+        g: (g * a) as f64,
+        b: (b * a) as f64,
+        a: a as f64,
+    }
+}
+
+/// Copies the drawn target's `crop`-sized pixels into `readback`, rows `padded_row` apart.
+fn copy_to_readback(
+    encoder: &mut wgpu::CommandEncoder,
+    resolve: &wgpu::Texture,
+    readback: &wgpu::Buffer,
+    crop: PixelRect,
+    padded_row: u32,
+) {
+    encoder.copy_texture_to_buffer(
+        resolve.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row),
+                rows_per_image: Some(crop.height),
+            },
+        },
+        wgpu::Extent3d {
+            width: crop.width,
+            height: crop.height,
+            depth_or_array_layers: 1,
+        },
+    );
+}
+
+/// A frame's vertex buffers: the surfaces' triangles and the lines' segments.
+struct FrameBuffers {
+    vertex: Option<wgpu::Buffer>,
+    vertex_count: u32,
+    instance: Option<wgpu::Buffer>,
+    segments: Segments,
 }
 
 #[cfg(test)]

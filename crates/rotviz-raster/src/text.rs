@@ -107,27 +107,7 @@ impl Labels {
     ) -> Result<(), RenderError> {
         let scale = height as f32 / REFERENCE_HEIGHT;
         self.viewport.update(queue, Resolution { width, height });
-        // Shaped text is kept between frames; text that changes every frame (captions) must
-        // not grow the cache without bound.
-        if self.buffers.len() > 512 {
-            self.buffers.clear();
-        }
-        // Halo glyph ids are never reused while the atlas may still hold the old glyph: when
-        // they run out (or too many labels have come and gone), the atlas starts afresh.
-        if self.halos.len() + self.math.len() > 512
-            || self.halo_masks.len() >= usize::from(u16::MAX)
-        {
-            self.atlas = TextAtlas::new(device, queue, &self.cache, self.format);
-            self.renderer = TextRenderer::new(
-                &mut self.atlas,
-                device,
-                self.multisample,
-                Some(self.depth.clone()),
-            );
-            self.halos.clear();
-            self.math.clear();
-            self.halo_masks.clear();
-        }
+        self.trim_caches(device, queue);
         let mut placed = Vec::with_capacity(2 * frame.labels.len() + frame.captions.len());
         for caption in &frame.captions {
             let size = rotviz_core::figure::caption_size(caption, height);
@@ -140,100 +120,9 @@ impl Labels {
             });
         }
         for label in &frame.labels {
-            let Some((centre, size)) =
-                rotviz_core::figure::label_placement(label, view_proj, width, height)
-            else {
-                continue;
-            };
-            if let Some(Ok(math)) = rotviz_core::figure::math_text(&label.text) {
-                // Drawn as its outlines, from the baseline's rounded start (the SVG's too).
-                let origin = math.origin(centre, size);
-                if let Some(halo) = frame.label_halo {
-                    let r = (rotviz_core::figure::HALO_RADIUS * scale).max(1.0);
-                    let glyph = self.math_glyph(&label.text, &math, size, r);
-                    placed.push(Placed {
-                        what: What::Glyph(glyph),
-                        left: origin.x,
-                        top: origin.y,
-                        color: halo.to_rgba8(),
-                    });
-                }
-                let glyph = self.math_glyph(&label.text, &math, size, 0.0);
-                placed.push(Placed {
-                    what: What::Glyph(glyph),
-                    left: origin.x,
-                    top: origin.y,
-                    color: label.color.to_rgba8(),
-                });
-                continue;
-            }
-            let key = self.shape(&label.text, size, frame.typeface);
-            let (x, y) = (centre.x, centre.y);
-            // Centre the text on the point; glyphon wants its top-left corner.
-            let buffer = &self.buffers[&key];
-            let text_width = buffer
-                .layout_runs()
-                .map(|run| run.line_w)
-                .fold(0.0f32, f32::max);
-            let line_height = buffer.metrics().line_height;
-            let (left, top) = (
-                (x - 0.5 * text_width).round(),
-                (y - 0.5 * line_height).round(),
-            );
-            // The halo, in the background colour, beneath.
-            if let Some(halo) = frame.label_halo {
-                let r = (rotviz_core::figure::HALO_RADIUS * scale).max(1.0);
-                if self.halo_copies {
-                    for k in 0..8 {
-                        let (dy, dx) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
-                        placed.push(Placed {
-                            what: What::Text(key.clone()),
-                            left: left + r * dx,
-                            top: top + r * dy,
-                            color: halo.to_rgba8(),
-                        });
-                    }
-                } else {
-                    let glyph = self.halo(&key, r);
-                    placed.push(Placed {
-                        what: What::Glyph(glyph),
-                        left,
-                        top,
-                        color: halo.to_rgba8(),
-                    });
-                }
-            }
-            placed.push(Placed {
-                what: What::Text(key),
-                left,
-                top,
-                color: label.color.to_rgba8(),
-            });
+            self.place_label(label, frame, view_proj, [width, height], &mut placed);
         }
-        for text in &placed {
-            let corner = glam::Vec2::new(text.left, text.top);
-            match &text.what {
-                What::Text(key) => {
-                    // The layout's lines, and a font size round them for glyphs that reach
-                    // past their advance or line (accents, primes, italic overhang).
-                    let buffer = &self.buffers[key];
-                    let margin = buffer.metrics().font_size;
-                    let line_height = buffer.metrics().line_height;
-                    let (mut text_width, mut lines) = (0.0f32, 0);
-                    for run in buffer.layout_runs() {
-                        text_width = text_width.max(run.line_w);
-                        lines += 1;
-                    }
-                    let extent = glam::Vec2::new(text_width, lines.max(1) as f32 * line_height);
-                    bounds.add_box(corner - margin, corner + extent + margin);
-                }
-                What::Glyph(glyph) => {
-                    let min = corner + glam::Vec2::new(glyph.left, glyph.top);
-                    let extent = glam::Vec2::new(glyph.width, glyph.height);
-                    bounds.add_box(min - 1.0, min + extent + 1.0);
-                }
-            }
-        }
+        add_bounds(&self.buffers, &placed, bounds);
         let areas = placed.iter().map(|text| {
             let [r, g, b, a] = text.color;
             let (buffer, custom_glyphs) = match &text.what {
@@ -273,6 +162,112 @@ impl Labels {
                 },
             )
             .map_err(|e| RenderError::Text(e.to_string()))
+    }
+
+    /// Shaped text is kept between frames; text that changes every frame (captions) must not
+    /// grow the cache without bound. Halo glyph ids are never reused while the atlas may still
+    /// hold the old glyph: when they run out (or too many labels have come and gone), the atlas
+    /// starts afresh.
+    fn trim_caches(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) {
+        if self.buffers.len() > 512 {
+            self.buffers.clear();
+        }
+        if self.halos.len() + self.math.len() > 512
+            || self.halo_masks.len() >= usize::from(u16::MAX)
+        {
+            self.atlas = TextAtlas::new(device, queue, &self.cache, self.format);
+            self.renderer = TextRenderer::new(
+                &mut self.atlas,
+                device,
+                self.multisample,
+                Some(self.depth.clone()),
+            );
+            self.halos.clear();
+            self.math.clear();
+            self.halo_masks.clear();
+        }
+    }
+
+    /// A label's text (or math outlines) and its halo beneath, centred where the layout put it
+    /// on an image of `size` pixels.
+    fn place_label(
+        &mut self,
+        label: &rotviz_core::figure::Label,
+        frame: &Frame,
+        view_proj: Mat4,
+        [width, height]: [u32; 2],
+        placed: &mut Vec<Placed>,
+    ) {
+        let scale = height as f32 / REFERENCE_HEIGHT;
+        let Some((centre, size)) =
+            rotviz_core::figure::label_placement(label, view_proj, width, height)
+        else {
+            return;
+        };
+        if let Some(Ok(math)) = rotviz_core::figure::math_text(&label.text) {
+            // Drawn as its outlines, from the baseline's rounded start (the SVG's too).
+            let origin = math.origin(centre, size);
+            if let Some(halo) = frame.label_halo {
+                let r = (rotviz_core::figure::HALO_RADIUS * scale).max(1.0);
+                let glyph = self.math_glyph(&label.text, &math, size, r);
+                placed.push(Placed {
+                    what: What::Glyph(glyph),
+                    left: origin.x,
+                    top: origin.y,
+                    color: halo.to_rgba8(),
+                });
+            }
+            let glyph = self.math_glyph(&label.text, &math, size, 0.0);
+            placed.push(Placed {
+                what: What::Glyph(glyph),
+                left: origin.x,
+                top: origin.y,
+                color: label.color.to_rgba8(),
+            });
+            return;
+        }
+        let key = self.shape(&label.text, size, frame.typeface);
+        let (x, y) = (centre.x, centre.y);
+        // Centre the text on the point; glyphon wants its top-left corner.
+        let buffer = &self.buffers[&key];
+        let text_width = buffer
+            .layout_runs()
+            .map(|run| run.line_w)
+            .fold(0.0f32, f32::max);
+        let line_height = buffer.metrics().line_height;
+        let (left, top) = (
+            (x - 0.5 * text_width).round(),
+            (y - 0.5 * line_height).round(),
+        );
+        // The halo, in the background colour, beneath.
+        if let Some(halo) = frame.label_halo {
+            let r = (rotviz_core::figure::HALO_RADIUS * scale).max(1.0);
+            if self.halo_copies {
+                for k in 0..8 {
+                    let (dy, dx) = (k as f32 * std::f32::consts::FRAC_PI_4).sin_cos();
+                    placed.push(Placed {
+                        what: What::Text(key.clone()),
+                        left: left + r * dx,
+                        top: top + r * dy,
+                        color: halo.to_rgba8(),
+                    });
+                }
+            } else {
+                let glyph = self.halo(&key, r);
+                placed.push(Placed {
+                    what: What::Glyph(glyph),
+                    left,
+                    top,
+                    color: halo.to_rgba8(),
+                });
+            }
+        }
+        placed.push(Placed {
+            what: What::Text(key),
+            left,
+            top,
+            color: label.color.to_rgba8(),
+        });
     }
 
     /// The halo of radius `r` pixels round the shaped text `key`, as one glyph (made once;
@@ -453,4 +448,36 @@ fn math_commands(math: &rotviz_core::figure::MathText, size: f32) -> Vec<zeno::C
             PathOp::Close => zeno::Command::Close,
         })
         .collect()
+}
+
+/// Adds the pixels each placed text may cover to `bounds`: a text's layout lines with a font
+/// size round them (for glyphs that reach past their advance or line: accents, primes,
+/// italic overhang), a glyph's own box.
+fn add_bounds(
+    buffers: &HashMap<TextKey, Buffer>,
+    placed: &[Placed],
+    bounds: &mut super::PixelBounds,
+) {
+    for text in placed {
+        let corner = glam::Vec2::new(text.left, text.top);
+        match &text.what {
+            What::Text(key) => {
+                let buffer = &buffers[key];
+                let margin = buffer.metrics().font_size;
+                let line_height = buffer.metrics().line_height;
+                let (mut text_width, mut lines) = (0.0f32, 0);
+                for run in buffer.layout_runs() {
+                    text_width = text_width.max(run.line_w);
+                    lines += 1;
+                }
+                let extent = glam::Vec2::new(text_width, lines.max(1) as f32 * line_height);
+                bounds.add_box(corner - margin, corner + extent + margin);
+            }
+            What::Glyph(glyph) => {
+                let min = corner + glam::Vec2::new(glyph.left, glyph.top);
+                let extent = glam::Vec2::new(glyph.width, glyph.height);
+                bounds.add_box(min - 1.0, min + extent + 1.0);
+            }
+        }
+    }
 }

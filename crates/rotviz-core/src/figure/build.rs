@@ -592,49 +592,11 @@ impl Figure {
         let a = state.orientation;
         let to_space = a.transpose();
 
-        if s.show_box && !self.pieces.is_empty() {
-            let color = s.box_color.with_alpha(s.box_opacity as f32);
-            let (solid, edges) = self.solid(to_space, color, s.edges);
-            meshes.extend(solid);
-            lines.extend(edges);
-        } else {
-            if s.show_box {
-                let color = s.box_color.with_alpha(s.box_opacity as f32);
-                meshes.push(self.box_mesh(to_space, color));
-            }
-            if s.show_box && s.edges {
-                lines.extend(self.box_edges(to_space));
-            }
-        }
+        self.body_shape(to_space, &mut meshes, &mut lines);
         // The body's own edges and outlines are read against its faces; every line after them
         // gets a casing.
         let cased_from = lines.len();
-        if s.space_axes {
-            let axes = [
-                (Element::SpaceX, "x"),
-                (Element::SpaceY, "y"),
-                (Element::SpaceZ, "z"),
-            ];
-            for (i, (element, name)) in axes.into_iter().enumerate() {
-                let look = self.look(element, name);
-                let tip = DVec3::AXES[i] * self.space_axis;
-                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.75));
-                self.label_as(&mut labels, tip, &look, self.beyond(tip, 3.0), SPACE_AXIS);
-            }
-        }
-        if s.body_axes {
-            let axes = [
-                (Element::BodyX, "x′"),
-                (Element::BodyY, "y′"),
-                (Element::BodyZ, "z′"),
-            ];
-            for (i, (element, name)) in axes.into_iter().enumerate() {
-                let look = self.look(element, name);
-                let tip = to_space * DVec3::AXES[i] * self.body_axis;
-                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.85));
-                self.label_as(&mut labels, tip, &look, self.beyond(tip, 3.0), BODY_AXIS);
-            }
-        }
+        self.axes(to_space, &mut lines, &mut labels);
         self.euler_construction(&state, motion, t, &mut lines, &mut labels);
         if s.turn_arrows {
             self.turn_arrows(motion, t, &mut lines, &mut labels);
@@ -661,74 +623,9 @@ impl Figure {
         if let Some(point) = s.moving_point {
             self.moving_point(point, &state, motion, t, &mut lines, &mut labels);
         }
-        if s.omega && self.omega_scale > 0.0 {
-            let w = self.omega_tip(&state, to_space);
-            if w.length() > 1e-9 {
-                let look = self.look(Element::Omega, "ω");
-                let mut arrow = self.arrow_line(DVec3::ZERO, w, &look, 0.8);
-                if s.cones {
-                    // On the cones' line of contact, on both surfaces: never behind them.
-                    arrow.hidden = Hidden::Shown;
-                }
-                lines.push(arrow);
-                self.label_as(&mut labels, w, &look, self.beyond(w, 3.0), VECTOR);
-            }
-        }
-        if s.omega_components && self.omega_scale > 0.0 {
-            self.omega_components(&state, &mut lines, &mut labels);
-        }
-        if s.angular_momentum && self.momentum_scale > 0.0 {
-            let l = state.angular_momentum * self.momentum_scale;
-            if l.length() > 1e-9 {
-                let look = self.look(Element::AngularMomentum, "L");
-                lines.push(self.arrow_line(DVec3::ZERO, l, &look, 0.8));
-                self.label_as(&mut labels, l, &look, self.beyond(l, 3.0), VECTOR);
-            }
-        }
+        self.vectors(&state, to_space, &mut lines, &mut labels);
         self.annotations(&to_space, &mut lines, &mut labels);
-        if s.trail && s.trail_duration > 0.0 {
-            // The path of the tip of z′ (or what `trail_of` names) over the last
-            // trail_duration seconds, recomputed from the motion so that each frame stands
-            // alone.
-            let traced = |ti: f64| match s.trail_of {
-                TrailOf::Axis(i) => motion.orientation(ti).row(i) * self.body_axis,
-                TrailOf::Point(p) => motion.orientation(ti).transpose() * DVec3::from_array(p),
-            };
-            let start = (t - s.trail_duration).max(0.0);
-            let samples =
-                (((t - start) * crate::scene::TRAIL_SAMPLES_PER_SECOND).ceil() as usize).max(1);
-            let points: Vec<Vec3> = (0..=samples)
-                .map(|i| {
-                    let ti = start + (t - start) * i as f64 / samples as f64;
-                    v(traced(ti))
-                })
-                .collect();
-            if t > start {
-                let mut look = self.look(Element::Trail, "");
-                // A body axis's trail takes that axis's hue, unless the scene colours it.
-                let coloured = self
-                    .spec
-                    .style
-                    .element(Element::Trail)
-                    .is_some_and(|e| e.color.is_some());
-                if let (TrailOf::Axis(i @ 0..=1), false) = (s.trail_of, coloured) {
-                    // The axis's hue at the theme's trail opacity, made readable as every
-                    // theme line is.
-                    let axis = [Element::BodyX, Element::BodyY][i];
-                    let alpha = (palette(s.style.theme).element)(Element::Trail).0.0[3];
-                    let faint = self.look(axis, "").color.with_alpha(alpha);
-                    look.color = readable_line(faint, self.backdrop());
-                }
-                lines.push(Line {
-                    points,
-                    color: look.color,
-                    width: look.width,
-                    dash: look.dash,
-                    hidden: self.hidden(0.5),
-                    arrow: None,
-                });
-            }
-        }
+        lines.extend(self.trail(motion, t));
         // On a transparent background a casing would show over the page itself (as a halo
         // would): none there.
         let background = self.background();
@@ -745,6 +642,139 @@ impl Figure {
             casings,
             ..self.contents_around(meshes, lines, labels)
         }
+    }
+
+    /// The body: its solid parts or mesh with their edges, or the box.
+    fn body_shape(&self, to_space: DMat3, meshes: &mut Vec<Mesh>, lines: &mut Vec<Line>) {
+        let s = &self.spec;
+        if s.show_box && !self.pieces.is_empty() {
+            let color = s.box_color.with_alpha(s.box_opacity as f32);
+            let (solid, edges) = self.solid(to_space, color, s.edges);
+            meshes.extend(solid);
+            lines.extend(edges);
+        } else {
+            if s.show_box {
+                let color = s.box_color.with_alpha(s.box_opacity as f32);
+                meshes.push(self.box_mesh(to_space, color));
+            }
+            if s.show_box && s.edges {
+                lines.extend(self.box_edges(to_space));
+            }
+        }
+    }
+
+    /// The space axes x, y, z and the body axes x′, y′, z′, as the figure asks.
+    fn axes(&self, to_space: DMat3, lines: &mut Vec<Line>, labels: &mut Vec<Label>) {
+        let s = &self.spec;
+        if s.space_axes {
+            let axes = [
+                (Element::SpaceX, "x"),
+                (Element::SpaceY, "y"),
+                (Element::SpaceZ, "z"),
+            ];
+            for (i, (element, name)) in axes.into_iter().enumerate() {
+                let look = self.look(element, name);
+                let tip = DVec3::AXES[i] * self.space_axis;
+                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.75));
+                self.label_as(labels, tip, &look, self.beyond(tip, 3.0), SPACE_AXIS);
+            }
+        }
+        if s.body_axes {
+            let axes = [
+                (Element::BodyX, "x′"),
+                (Element::BodyY, "y′"),
+                (Element::BodyZ, "z′"),
+            ];
+            for (i, (element, name)) in axes.into_iter().enumerate() {
+                let look = self.look(element, name);
+                let tip = to_space * DVec3::AXES[i] * self.body_axis;
+                lines.push(self.arrow_line(DVec3::ZERO, tip, &look, 0.85));
+                self.label_as(labels, tip, &look, self.beyond(tip, 3.0), BODY_AXIS);
+            }
+        }
+    }
+
+    /// ω (whole or in its Euler-rate components) and L, as the figure asks.
+    fn vectors(
+        &self,
+        state: &crate::dynamics::State,
+        to_space: DMat3,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let s = &self.spec;
+        if s.omega && self.omega_scale > 0.0 {
+            let w = self.omega_tip(state, to_space);
+            if w.length() > 1e-9 {
+                let look = self.look(Element::Omega, "ω");
+                let mut arrow = self.arrow_line(DVec3::ZERO, w, &look, 0.8);
+                if s.cones {
+                    // On the cones' line of contact, on both surfaces: never behind them.
+                    arrow.hidden = Hidden::Shown;
+                }
+                lines.push(arrow);
+                self.label_as(labels, w, &look, self.beyond(w, 3.0), VECTOR);
+            }
+        }
+        if s.omega_components && self.omega_scale > 0.0 {
+            self.omega_components(state, lines, labels);
+        }
+        if s.angular_momentum && self.momentum_scale > 0.0 {
+            let l = state.angular_momentum * self.momentum_scale;
+            if l.length() > 1e-9 {
+                let look = self.look(Element::AngularMomentum, "L");
+                lines.push(self.arrow_line(DVec3::ZERO, l, &look, 0.8));
+                self.label_as(labels, l, &look, self.beyond(l, 3.0), VECTOR);
+            }
+        }
+    }
+
+    /// The path of the tip of z′ (or what `trail_of` names) over the last trail_duration
+    /// seconds, recomputed from the motion so that each frame stands alone.
+    fn trail(&self, motion: &Motion, t: f64) -> Option<Line> {
+        let s = &self.spec;
+        if !(s.trail && s.trail_duration > 0.0) {
+            return None;
+        }
+        let traced = |ti: f64| match s.trail_of {
+            TrailOf::Axis(i) => motion.orientation(ti).row(i) * self.body_axis,
+            TrailOf::Point(p) => motion.orientation(ti).transpose() * DVec3::from_array(p),
+        };
+        let start = (t - s.trail_duration).max(0.0);
+        if t <= start {
+            return None;
+        }
+        let samples =
+            (((t - start) * crate::scene::TRAIL_SAMPLES_PER_SECOND).ceil() as usize).max(1);
+        let points: Vec<Vec3> = (0..=samples)
+            .map(|i| {
+                let ti = start + (t - start) * i as f64 / samples as f64;
+                v(traced(ti))
+            })
+            .collect();
+        let mut look = self.look(Element::Trail, "");
+        // A body axis's trail takes that axis's hue, unless the scene colours it.
+        let coloured = self
+            .spec
+            .style
+            .element(Element::Trail)
+            .is_some_and(|e| e.color.is_some());
+        if let (TrailOf::Axis(i @ 0..=1), false) = (s.trail_of, coloured) {
+            // The axis's hue at the theme's trail opacity, made readable as every
+            // theme line is.
+            let axis = [Element::BodyX, Element::BodyY][i];
+            let alpha = (palette(s.style.theme).element)(Element::Trail).0.0[3];
+            let faint = self.look(axis, "").color.with_alpha(alpha);
+            look.color = readable_line(faint, self.backdrop());
+        }
+        Some(Line {
+            points,
+            color: look.color,
+            width: look.width,
+            dash: look.dash,
+            hidden: self.hidden(0.5),
+            arrow: None,
+        })
     }
 
     /// A frame of these primitives with the figure's background, camera, light and text.

@@ -325,19 +325,7 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
     let keys = memory_keys(frame);
     let screen = Screen::new(frame, aspect);
     let segments = screen_segments(frame, aspect);
-    let silhouettes: Vec<Vec<Vec2>> = frame
-        .meshes
-        .iter()
-        .map(|m| {
-            let points = m
-                .triangles
-                .iter()
-                .flatten()
-                .filter_map(|p| screen.project(*p))
-                .collect();
-            convex_hull(points)
-        })
-        .collect();
+    let silhouettes = silhouettes(frame, &screen);
     let anchors: Vec<Option<Vec2>> = frame
         .labels
         .iter()
@@ -365,149 +353,36 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
         // Only what can reach a candidate matters: the lines and anchors near this one.
         let reach_max = asked.length() + RINGS[RINGS.len() - 1] + 2.0 * half.length() + 4.0;
         let region = ScreenRect::around(anchor, Vec2::splat(reach_max));
-        let near: Vec<&ScreenSegment> = segments
-            .iter()
-            .filter(|s| {
-                region
-                    .inflate(s.half_width + LINE_PAD)
-                    .clipped_length(s.a, s.b)
-                    > 0.0
-            })
-            .collect();
-        let others: Vec<Vec2> = anchors
-            .iter()
-            .enumerate()
-            .filter_map(|(j, a)| a.filter(|a| j != i && (*a - anchor).length() >= 1.0))
-            .filter(|a| region.contains(*a))
-            .collect();
-        // (cost, free): free is no overlap, no line across, inside, unambiguous.
-        let judge = |centre: Vec2| -> (f32, bool) {
-            let rect = ScreenRect::around(centre, half);
-            let mut cost = 0.0;
-            let mut free = true;
-            if rect.min.x < border.min.x
-                || rect.min.y < border.min.y
-                || rect.max.x > border.max.x
-                || rect.max.y > border.max.y
-            {
-                cost += HARD;
-                free = false;
-            }
-            for other in &placed {
-                let area = rect.overlap_area(&other.inflate(LABEL_PAD));
-                if area > 0.0 {
-                    cost += HARD + area;
-                    free = false;
-                }
-            }
-            for s in &near {
-                let crossed = rect
-                    .inflate(s.half_width + LINE_PAD)
-                    .clipped_length(s.a, s.b);
-                if crossed > 0.0 {
-                    cost += 2.0 * crossed;
-                    free = false;
-                }
-            }
-            for (a, b) in &leader_segments {
-                let crossed = rect.inflate(LINE_PAD).clipped_length(*a, *b);
-                if crossed > 0.0 {
-                    cost += 2.0 * crossed;
-                    free = false;
-                }
-            }
-            // A label far enough to need a leader needs one that crosses no other label.
-            let (from, to) = leader_ends(anchor, centre, half);
-            if rect.distance(anchor) > LEADER_BEYOND {
-                for other in &placed {
-                    let crossed = other.inflate(LABEL_PAD).clipped_length(from, to);
-                    if crossed > 0.0 {
-                        cost += 4.0 * crossed;
-                        free = false;
-                    }
-                }
-            }
-            for hull in &silhouettes {
-                let probes = [
-                    centre,
-                    rect.min,
-                    rect.max,
-                    Vec2::new(rect.min.x, rect.max.y),
-                    Vec2::new(rect.max.x, rect.min.y),
-                ];
-                cost += 5.0 * probes.iter().filter(|p| inside(hull, **p)).count() as f32;
-            }
-            for other in &others {
-                if rect.inflate(4.0).contains(*other) {
-                    cost += 40.0;
-                    free = false;
-                } else if rect.distance(*other) + AMBIGUITY_MARGIN < rect.distance(anchor) {
-                    // It would read as the other anchor's label.
-                    cost += 12.0;
-                    free = false;
-                }
-            }
-            (cost, free)
+        let around_label = Surroundings {
+            border,
+            placed: &placed,
+            near: segments
+                .iter()
+                .filter(|s| {
+                    region
+                        .inflate(s.half_width + LINE_PAD)
+                        .clipped_length(s.a, s.b)
+                        > 0.0
+                })
+                .collect(),
+            leader_segments: &leader_segments,
+            silhouettes: &silhouettes,
+            others: anchors
+                .iter()
+                .enumerate()
+                .filter_map(|(j, a)| a.filter(|a| j != i && (*a - anchor).length() >= 1.0))
+                .filter(|a| region.contains(*a))
+                .collect(),
+            anchor,
+            half,
         };
-        // How far the box would be from its anchor.
-        let clearance_at = |centre: Vec2| ScreenRect::around(centre, half).distance(anchor);
-        // The free spot nearest to where the figure asked, searched outwards on fine rings:
-        // as the figure moves, that spot moves with it, so a label stays where it was unless
-        // it must move (the nearest free spot vanishes).
-        let mut chosen = None;
-        // The frame before's spot, while it stays free; the preferred one when that is free
-        // and near.
         // Displacements are kept in the frame of the label's direction (along it, across it),
         // so a label on a turning arrow keeps its side of the arrow.
         let (along, across) = (base, base.perp());
-        if let Some(&local) = previous.get(&keys[i]) {
-            let d = along * local.x + across * local.y;
-            let remembered = preferred + d;
-            let home = d.length() < SETTLE && judge(preferred).1 && clearance_at(preferred) >= 2.0;
-            if home {
-                chosen = Some((preferred, clearance_at(preferred)));
-            } else if clearance_at(remembered) >= 2.0 && judge(remembered).1 {
-                chosen = Some((remembered, clearance_at(remembered)));
-            }
-        }
-        'search: for r in 0..=SEARCH_RINGS {
-            if chosen.is_some() {
-                break;
-            }
-            let radius = r as f32 * SEARCH_STEP;
-            let count = if r == 0 {
-                1
-            } else {
-                ((std::f32::consts::TAU * radius / SEARCH_STEP) as usize).max(8)
-            };
-            for k in 0..count {
-                let centre = preferred + around(base, k, count) * radius;
-                if clearance_at(centre) >= 2.0 && judge(centre).1 {
-                    chosen = Some((centre, clearance_at(centre)));
-                    break 'search;
-                }
-            }
-        }
-        // Nowhere free near: the cheapest of the candidates round the anchor.
-        let chosen = chosen.unwrap_or_else(|| {
-            let mut best: Option<(f32, Vec2, f32)> = None;
-            for (ring, gap) in RINGS.iter().enumerate() {
-                for k in 0..DIRECTIONS {
-                    let u = around(base, k, DIRECTIONS);
-                    let exit = exit_along(u, half);
-                    let reach = asked.length().max(exit) + gap;
-                    let centre = anchor + u * reach;
-                    let (cost, _) = judge(centre);
-                    let cost = cost + 0.25 * (centre - preferred).length() + 2.0 * ring as f32;
-                    if best.is_none_or(|(c, _, _)| cost < c) {
-                        best = Some((cost, centre, clearance_at(centre)));
-                    }
-                }
-            }
-            let (_, centre, clearance) = best.expect("candidates were tried");
-            (centre, clearance)
-        });
-        let (centre, clearance) = chosen;
+        let remembered = previous
+            .get(&keys[i])
+            .map(|local| along * local.x + across * local.y);
+        let (centre, clearance) = around_label.choose(preferred, base, asked, remembered);
         frame.labels[i].offset = (centre - anchor).into();
         let d = centre - preferred;
         memory.insert(keys[i].clone(), Vec2::new(d.dot(along), d.dot(across)));
@@ -517,12 +392,34 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
             leader_segments.push(leader_ends(anchor, centre, half));
         }
     }
+    draw_leaders(frame, &screen, leaders);
+}
+
+/// Each mesh's outline on the screen (the convex hull of its projected corners).
+fn silhouettes(frame: &Frame, screen: &Screen) -> Vec<Vec<Vec2>> {
+    frame
+        .meshes
+        .iter()
+        .map(|m| {
+            let points = m
+                .triangles
+                .iter()
+                .flatten()
+                .filter_map(|p| screen.project(*p))
+                .collect();
+            convex_hull(points)
+        })
+        .collect()
+}
+
+/// A faint line from each far-placed label (index, anchor, centre, half-size) to its anchor.
+fn draw_leaders(frame: &mut Frame, screen: &Screen, leaders: Vec<(usize, Vec2, Vec2, Vec2)>) {
     for (i, anchor, centre, half) in leaders {
         let (from, to) = leader_ends(anchor, centre, half);
         let label = &frame.labels[i];
         let (Some(from), Some(to)) = (
-            unproject(frame, &screen, label.anchor, from),
-            unproject(frame, &screen, label.anchor, to),
+            unproject(frame, screen, label.anchor, from),
+            unproject(frame, screen, label.anchor, to),
         ) else {
             continue;
         };
@@ -535,6 +432,157 @@ pub(crate) fn place_labels(frame: &mut Frame, aspect: f32, memory: &mut LabelMem
             hidden: Hidden::Shown,
             arrow: None,
         });
+    }
+}
+
+/// What one label's candidate spots are judged against: the image's border, the labels placed
+/// before it, the lines and leaders near it, the surfaces and the other anchors.
+struct Surroundings<'a> {
+    border: ScreenRect,
+    placed: &'a [ScreenRect],
+    near: Vec<&'a ScreenSegment>,
+    leader_segments: &'a [(Vec2, Vec2)],
+    silhouettes: &'a [Vec<Vec2>],
+    others: Vec<Vec2>,
+    anchor: Vec2,
+    /// The label's half-size.
+    half: Vec2,
+}
+
+impl Surroundings<'_> {
+    /// (cost, free) of the label centred at `centre`: free is no overlap, no line across,
+    /// inside, unambiguous.
+    fn judge(&self, centre: Vec2) -> (f32, bool) {
+        let rect = ScreenRect::around(centre, self.half);
+        let mut cost = 0.0;
+        let mut free = true;
+        if rect.min.x < self.border.min.x
+            || rect.min.y < self.border.min.y
+            || rect.max.x > self.border.max.x
+            || rect.max.y > self.border.max.y
+        {
+            cost += HARD;
+            free = false;
+        }
+        for other in self.placed {
+            let area = rect.overlap_area(&other.inflate(LABEL_PAD));
+            if area > 0.0 {
+                cost += HARD + area;
+                free = false;
+            }
+        }
+        for s in &self.near {
+            let crossed = rect
+                .inflate(s.half_width + LINE_PAD)
+                .clipped_length(s.a, s.b);
+            if crossed > 0.0 {
+                cost += 2.0 * crossed;
+                free = false;
+            }
+        }
+        for (a, b) in self.leader_segments {
+            let crossed = rect.inflate(LINE_PAD).clipped_length(*a, *b);
+            if crossed > 0.0 {
+                cost += 2.0 * crossed;
+                free = false;
+            }
+        }
+        // A label far enough to need a leader needs one that crosses no other label.
+        let (from, to) = leader_ends(self.anchor, centre, self.half);
+        if rect.distance(self.anchor) > LEADER_BEYOND {
+            for other in self.placed {
+                let crossed = other.inflate(LABEL_PAD).clipped_length(from, to);
+                if crossed > 0.0 {
+                    cost += 4.0 * crossed;
+                    free = false;
+                }
+            }
+        }
+        for hull in self.silhouettes {
+            let probes = [
+                centre,
+                rect.min,
+                rect.max,
+                Vec2::new(rect.min.x, rect.max.y),
+                Vec2::new(rect.max.x, rect.min.y),
+            ];
+            cost += 5.0 * probes.iter().filter(|p| inside(hull, **p)).count() as f32;
+        }
+        for other in &self.others {
+            if rect.inflate(4.0).contains(*other) {
+                cost += 40.0;
+                free = false;
+            } else if rect.distance(*other) + AMBIGUITY_MARGIN < rect.distance(self.anchor) {
+                // It would read as the other self.anchor's label.
+                cost += 12.0;
+                free = false;
+            }
+        }
+        (cost, free)
+    }
+
+    /// How far the box centred at `centre` would be from its anchor.
+    fn clearance_at(&self, centre: Vec2) -> f32 {
+        ScreenRect::around(centre, self.half).distance(self.anchor)
+    }
+
+    /// Whether the label may stand at `centre`: clear of its anchor and free.
+    fn fits(&self, centre: Vec2) -> bool {
+        self.clearance_at(centre) >= 2.0 && self.judge(centre).1
+    }
+
+    /// The label's centre and its clearance. The frame before's spot (`remembered`, a
+    /// displacement from `preferred`) while it stays free, the preferred one when that is
+    /// free and near; else the free spot nearest to where the figure asked, searched outwards
+    /// on fine rings (as the figure moves, that spot moves with it, so a label stays where it
+    /// was unless it must move); else the cheapest candidate round the anchor.
+    fn choose(
+        &self,
+        preferred: Vec2,
+        base: Vec2,
+        asked: Vec2,
+        remembered: Option<Vec2>,
+    ) -> (Vec2, f32) {
+        let at = |centre: Vec2| (centre, self.clearance_at(centre));
+        if let Some(d) = remembered {
+            if d.length() < SETTLE && self.fits(preferred) {
+                return at(preferred);
+            }
+            if self.fits(preferred + d) {
+                return at(preferred + d);
+            }
+        }
+        for r in 0..=SEARCH_RINGS {
+            let radius = r as f32 * SEARCH_STEP;
+            let count = if r == 0 {
+                1
+            } else {
+                ((std::f32::consts::TAU * radius / SEARCH_STEP) as usize).max(8)
+            };
+            for k in 0..count {
+                let centre = preferred + around(base, k, count) * radius;
+                if self.fits(centre) {
+                    return at(centre);
+                }
+            }
+        }
+        // Nowhere free near: the cheapest of the candidates round the anchor.
+        let mut best: Option<(f32, Vec2)> = None;
+        for (ring, gap) in RINGS.iter().enumerate() {
+            for k in 0..DIRECTIONS {
+                let u = around(base, k, DIRECTIONS);
+                let exit = exit_along(u, self.half);
+                let reach = asked.length().max(exit) + gap;
+                let centre = self.anchor + u * reach;
+                let (cost, _) = self.judge(centre);
+                let cost = cost + 0.25 * (centre - preferred).length() + 2.0 * ring as f32;
+                if best.is_none_or(|(c, _)| cost < c) {
+                    best = Some((cost, centre));
+                }
+            }
+        }
+        let (_, centre) = best.expect("candidates were tried");
+        at(centre)
     }
 }
 

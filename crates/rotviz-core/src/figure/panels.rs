@@ -154,7 +154,6 @@ impl Panels {
         overlay: &mut Vec<Line>,
         captions: &mut Vec<Caption>,
     ) {
-        let ink = self.colors.ink;
         // Small images draw text at no less than 8 pixels: the layout grows with it.
         let k = (8.0 / (TEXT * height as f32 / REFERENCE_HEIGHT)).max(1.0);
         let text_size = TEXT * k;
@@ -184,146 +183,27 @@ impl Panels {
         if px1 - px0 < 20.0 || py1 - py0 < 20.0 {
             return;
         }
-        let duration = *self.times.last().unwrap_or(&1.0);
-        let (t, cursor) = match t {
-            Some(t) => (t, true),
-            None => (duration, false),
-        };
-        let x_of = |time: f64| px0 + (px1 - px0) * (time / duration.max(1e-12)) as f32;
-        let y_of = |v: f64| {
-            let f = ((v - plot.low) / (plot.high - plot.low)).clamp(0.0, 1.0) as f32;
-            py1 - (py1 - py0) * f
-        };
-        let flat = |points: Vec<[f32; 2]>, color: Color, width: f32, dash: Option<Dash>| Line {
-            points: points
-                .into_iter()
-                .map(|[x, y]| Vec3::new(x, y, 0.0))
-                .collect(),
-            color,
-            width,
-            dash,
-            hidden: Hidden::Shown,
-            arrow: None,
-        };
-        let text = |captions: &mut Vec<Caption>, s: String, x: f32, y: f32, size: f32, color| {
-            captions.push(Caption {
-                text: s,
-                position: [x, y],
-                color,
-                size,
-            })
-        };
-        text(
+        let mut painter = PlotPainter {
+            panels: self,
+            plot,
+            k,
+            text_size,
+            typeface,
+            rect,
+            duration: *self.times.last().unwrap_or(&1.0),
+            overlay,
             captions,
-            plot.title.into(),
-            px0,
-            cy0 + 6.0 * k,
-            TITLE * k,
-            ink,
-        );
-        let (mut x, y) = if one_line {
-            (px0 + title_width + 20.0 * k, cy0 + 16.0 * k)
-        } else {
-            (px0, cy0 + 34.0 * k)
         };
-        for (j, curve) in plot.curves.iter().enumerate() {
-            overlay.push(flat(
-                vec![[x, y], [x + 16.0 * k, y]],
-                curve.color,
-                2.4,
-                self.dash(j),
-            ));
-            text(
-                captions,
-                curve.name.clone(),
-                x + 21.0 * k,
-                y - 9.0 * k,
-                text_size,
-                curve.color,
-            );
-            x += (21.0 + 16.0) * k + text_width(&curve.name, typeface, text_size);
-        }
-        // Grid lines at the ticks, then the frame.
-        for &v in &plot.ticks {
-            let y = y_of(v);
-            overlay.push(flat(
-                vec![[px0, y], [px1, y]],
-                ink.with_alpha(0.12),
-                1.0,
-                None,
-            ));
-            overlay.push(flat(vec![[px0 - 5.0 * k, y], [px0, y]], ink, 1.2, None));
-            let label = format_tick(v, plot.decimals);
-            let w = text_width(&label, typeface, text_size);
-            text(
-                captions,
-                label,
-                px0 - 8.0 * k - w,
-                y - 9.0 * k,
-                text_size,
-                ink,
-            );
-        }
-        for &time in &self.time_ticks {
-            let x = x_of(time);
-            overlay.push(flat(vec![[x, py1], [x, py1 + 5.0 * k]], ink, 1.2, None));
-            let label = format_tick(time, self.time_decimals);
-            let w = text_width(&label, typeface, text_size);
-            text(captions, label, x - 0.5 * w, py1 + 8.0 * k, text_size, ink);
-        }
-        if bottom {
-            let unit = "t / s";
-            let w = text_width(unit, typeface, text_size);
-            text(
-                captions,
-                unit.into(),
-                px1 - w,
-                py1 + 26.0 * k,
-                text_size,
-                ink,
-            );
-        }
-        overlay.push(flat(
-            vec![[px0, py0], [px1, py0], [px1, py1], [px0, py1], [px0, py0]],
-            ink,
-            1.2,
-            None,
-        ));
-        // Each curve whole and faint, then traced to t.
-        let traced = self.times.partition_point(|&s| s <= t);
-        for (j, curve) in plot.curves.iter().enumerate() {
-            let points = |upto: usize| -> Vec<[f32; 2]> {
-                self.times[..upto]
-                    .iter()
-                    .zip(&curve.values)
-                    .map(|(&s, &v)| [x_of(s), y_of(v)])
-                    .collect()
-            };
-            if cursor {
-                let all = points(self.times.len());
-                overlay.push(flat(all, curve.color.with_alpha(0.28), 1.6, self.dash(j)));
-            }
-            let mut now = points(traced);
-            if traced < self.times.len() && traced > 0 {
-                // The last piece ends at t exactly.
-                let (a, b) = (traced - 1, traced);
-                let f = (t - self.times[a]) / (self.times[b] - self.times[a]);
-                let v = curve.values[a] + (curve.values[b] - curve.values[a]) * f;
-                now.push([x_of(t), y_of(v)]);
-            }
-            if now.len() >= 2 {
-                overlay.push(flat(now, curve.color, 2.4, self.dash(j)));
-            }
-        }
-        if cursor {
-            let x = x_of(t.clamp(0.0, duration));
-            overlay.push(flat(
-                vec![[x, py0], [x, py1]],
-                ink.with_alpha(0.55),
-                1.2,
-                None,
-            ));
-        }
+        let ink = self.colors.ink;
+        painter.text(plot.title.into(), px0, cy0 + 6.0 * k, TITLE * k, ink);
+        let legend_at = if one_line {
+            [px0 + title_width + 20.0 * k, cy0 + 16.0 * k]
+        } else {
+            [px0, cy0 + 34.0 * k]
+        };
+        painter.legend(legend_at);
+        painter.axes(bottom);
+        painter.curves(t);
     }
 
     /// Curves after the first are dashed where colour cannot tell them apart.
@@ -342,20 +222,22 @@ impl Panels {
     }
 }
 
-fn plot_of(
+/// The series' title, its curves over the states, and the least span of values its axis
+/// shows (so that a constant reads as constant, not as noise magnified).
+fn series_curves(
     series: Series,
     states: &[crate::dynamics::State],
     is_heavy_top: bool,
     torqued: bool,
     colors: &PanelColors,
-) -> Plot {
+) -> (&'static str, Vec<Curve>, f64) {
     let [x, y, z] = colors.axes;
     let curve = |name: &str, color: Color, values: Vec<f64>| Curve {
         name: name.into(),
         color,
         values,
     };
-    let (title, curves, least_span) = match series {
+    match series {
         Series::Omega => {
             let of = |i: usize| states.iter().map(|s| s.omega[i]).collect::<Vec<_>>();
             (
@@ -452,7 +334,12 @@ fn plot_of(
                 0.2,
             )
         }
-    };
+    }
+}
+
+/// The value axis's range: the curves' with a little room, at least `least_span` wide; ±1.1
+/// for the parameters bounded by 1.
+fn value_range(series: Series, curves: &[Curve], least_span: f64) -> (f64, f64) {
     let (mut low, mut high) = curves
         .iter()
         .flat_map(|c| c.values.iter().copied())
@@ -475,6 +362,18 @@ fn plot_of(
         // Bounded by 1 in size: the same axis for every motion.
         (low, high) = (-1.1, 1.1);
     }
+    (low, high)
+}
+
+fn plot_of(
+    series: Series,
+    states: &[crate::dynamics::State],
+    is_heavy_top: bool,
+    torqued: bool,
+    colors: &PanelColors,
+) -> Plot {
+    let (title, curves, least_span) = series_curves(series, states, is_heavy_top, torqued, colors);
+    let (low, high) = value_range(series, &curves, least_span);
     let (ticks, decimals) = nice_ticks(low, high, 4);
     let span = high - low;
     let ticks = ticks
@@ -566,6 +465,153 @@ fn format_tick(v: f64, decimals: usize) -> String {
 /// A line of text's width in pixels at `size`.
 fn text_width(text: &str, typeface: Typeface, size: f32) -> f32 {
     super::layout::text_advance(text, typeface) * size
+}
+
+/// One plot being drawn: its scale `k` (text grows on small images), the plotting rectangle
+/// and where its lines and captions go.
+struct PlotPainter<'a> {
+    panels: &'a Panels,
+    plot: &'a Plot,
+    k: f32,
+    text_size: f32,
+    typeface: Typeface,
+    /// The plotting area, [x0, y0, x1, y1] in pixels.
+    rect: Area,
+    /// The time the plot's x axis ends at.
+    duration: f64,
+    overlay: &'a mut Vec<Line>,
+    captions: &'a mut Vec<Caption>,
+}
+
+impl PlotPainter<'_> {
+    fn x_of(&self, time: f64) -> f32 {
+        let [px0, _, px1, _] = self.rect;
+        px0 + (px1 - px0) * (time / self.duration.max(1e-12)) as f32
+    }
+
+    fn y_of(&self, v: f64) -> f32 {
+        let [_, py0, _, py1] = self.rect;
+        let f = ((v - self.plot.low) / (self.plot.high - self.plot.low)).clamp(0.0, 1.0) as f32;
+        py1 - (py1 - py0) * f
+    }
+
+    /// A flat line through `points` (pixels).
+    fn line(&mut self, points: Vec<[f32; 2]>, color: Color, width: f32, dash: Option<Dash>) {
+        self.overlay.push(Line {
+            points: points
+                .into_iter()
+                .map(|[x, y]| Vec3::new(x, y, 0.0))
+                .collect(),
+            color,
+            width,
+            dash,
+            hidden: Hidden::Shown,
+            arrow: None,
+        });
+    }
+
+    fn text(&mut self, text: String, x: f32, y: f32, size: f32, color: Color) {
+        self.captions.push(Caption {
+            text,
+            position: [x, y],
+            color,
+            size,
+        });
+    }
+
+    /// Each curve's swatch and name, in a row from `at`.
+    fn legend(&mut self, at: [f32; 2]) {
+        let (k, text_size) = (self.k, self.text_size);
+        let [mut x, y] = at;
+        for (j, curve) in self.plot.curves.iter().enumerate() {
+            let dash = self.panels.dash(j);
+            self.line(vec![[x, y], [x + 16.0 * k, y]], curve.color, 2.4, dash);
+            self.text(
+                curve.name.clone(),
+                x + 21.0 * k,
+                y - 9.0 * k,
+                text_size,
+                curve.color,
+            );
+            x += (21.0 + 16.0) * k + text_width(&curve.name, self.typeface, text_size);
+        }
+    }
+
+    /// Grid lines at the value ticks, the time ticks (and, on the bottom plot, the unit), then
+    /// the frame.
+    fn axes(&mut self, bottom: bool) {
+        let (k, text_size, typeface) = (self.k, self.text_size, self.typeface);
+        let [px0, py0, px1, py1] = self.rect;
+        let ink = self.panels.colors.ink;
+        for &v in &self.plot.ticks {
+            let y = self.y_of(v);
+            self.line(vec![[px0, y], [px1, y]], ink.with_alpha(0.12), 1.0, None);
+            self.line(vec![[px0 - 5.0 * k, y], [px0, y]], ink, 1.2, None);
+            let label = format_tick(v, self.plot.decimals);
+            let w = text_width(&label, typeface, text_size);
+            self.text(label, px0 - 8.0 * k - w, y - 9.0 * k, text_size, ink);
+        }
+        for &time in &self.panels.time_ticks {
+            let x = self.x_of(time);
+            self.line(vec![[x, py1], [x, py1 + 5.0 * k]], ink, 1.2, None);
+            let label = format_tick(time, self.panels.time_decimals);
+            let w = text_width(&label, typeface, text_size);
+            self.text(label, x - 0.5 * w, py1 + 8.0 * k, text_size, ink);
+        }
+        if bottom {
+            let unit = "t / s";
+            let w = text_width(unit, typeface, text_size);
+            self.text(unit.into(), px1 - w, py1 + 26.0 * k, text_size, ink);
+        }
+        self.line(
+            vec![[px0, py0], [px1, py0], [px1, py1], [px0, py1], [px0, py0]],
+            ink,
+            1.2,
+            None,
+        );
+    }
+
+    /// Each curve whole and faint, then traced to `t` with a cursor there; without `t`, each
+    /// curve whole.
+    fn curves(&mut self, t: Option<f64>) {
+        let (t, cursor) = match t {
+            Some(t) => (t, true),
+            None => (self.duration, false),
+        };
+        let times = &self.panels.times;
+        let traced = times.partition_point(|&s| s <= t);
+        for (j, curve) in self.plot.curves.iter().enumerate() {
+            let points = |upto: usize| -> Vec<[f32; 2]> {
+                times[..upto]
+                    .iter()
+                    .zip(&curve.values)
+                    .map(|(&s, &v)| [self.x_of(s), self.y_of(v)])
+                    .collect()
+            };
+            let dash = self.panels.dash(j);
+            let all = cursor.then(|| points(times.len()));
+            let mut now = points(traced);
+            if traced < times.len() && traced > 0 {
+                // The last piece ends at t exactly.
+                let (a, b) = (traced - 1, traced);
+                let f = (t - times[a]) / (times[b] - times[a]);
+                let v = curve.values[a] + (curve.values[b] - curve.values[a]) * f;
+                now.push([self.x_of(t), self.y_of(v)]);
+            }
+            if let Some(all) = all {
+                self.line(all, curve.color.with_alpha(0.28), 1.6, dash);
+            }
+            if now.len() >= 2 {
+                self.line(now, curve.color, 2.4, dash);
+            }
+        }
+        if cursor {
+            let [_, py0, _, py1] = self.rect;
+            let x = self.x_of(t.clamp(0.0, self.duration));
+            let ink = self.panels.colors.ink;
+            self.line(vec![[x, py0], [x, py1]], ink.with_alpha(0.55), 1.2, None);
+        }
+    }
 }
 
 #[cfg(test)]

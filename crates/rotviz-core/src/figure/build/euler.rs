@@ -57,29 +57,7 @@ impl Figure {
             self.label_as(labels, nodes * r, &look, self.beyond(nodes, 3.0), LINE);
         }
         if s.angle_arcs && angles.is_some() {
-            let min = 0.5f64.to_radians();
-            if e.phi.abs() > min {
-                let look = self.look(Element::Phi, "φ");
-                let r = ARC_PHI * self.body_axis;
-                lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, &look));
-                let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r;
-                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
-            }
-            if e.theta.abs() > min {
-                let look = self.look(Element::Theta, "θ");
-                let r = ARC_THETA * self.body_axis;
-                lines.push(self.arc(nodes, DVec3::Z, e.theta, r, &look));
-                let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r;
-                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
-            }
-            if e.psi.abs() > min {
-                let look = self.look(Element::Psi, "ψ");
-                let z_body = e.matrix().row(2);
-                let r = ARC_PSI * self.body_axis;
-                lines.push(self.arc(z_body, nodes, e.psi, r, &look));
-                let mid = rotate(nodes, z_body, 0.5 * e.psi) * r;
-                self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
-            }
+            self.angle_arcs(e, nodes, lines, labels);
         }
         if s.intermediate_axes && angles.is_some() {
             let first = elementary(2, e.phi);
@@ -101,8 +79,55 @@ impl Figure {
                 }
             }
         }
-        if s.euler_axis
-            && let Motion::EulerTheorem { theorem, .. } = motion
+        if s.euler_axis {
+            self.euler_axis(motion, t, single_rotation, lines, labels);
+        }
+    }
+
+    /// The arcs of φ (about z, from x), θ (about N, from z) and ψ (about z′, from N).
+    fn angle_arcs(
+        &self,
+        e: EulerAngles,
+        nodes: DVec3,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        let min = 0.5f64.to_radians();
+        if e.phi.abs() > min {
+            let look = self.look(Element::Phi, "φ");
+            let r = ARC_PHI * self.body_axis;
+            lines.push(self.arc(DVec3::Z, DVec3::X, e.phi, r, &look));
+            let mid = rotate(DVec3::X, DVec3::Z, 0.5 * e.phi) * r;
+            self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
+        }
+        if e.theta.abs() > min {
+            let look = self.look(Element::Theta, "θ");
+            let r = ARC_THETA * self.body_axis;
+            lines.push(self.arc(nodes, DVec3::Z, e.theta, r, &look));
+            let mid = rotate(DVec3::Z, nodes, 0.5 * e.theta) * r;
+            self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
+        }
+        if e.psi.abs() > min {
+            let look = self.look(Element::Psi, "ψ");
+            let z_body = e.matrix().row(2);
+            let r = ARC_PSI * self.body_axis;
+            lines.push(self.arc(z_body, nodes, e.psi, r, &look));
+            let mid = rotate(nodes, z_body, 0.5 * e.psi) * r;
+            self.label_as(labels, mid, &look, self.beyond(mid, 1.0), ARC);
+        }
+    }
+
+    /// Euler's axis n of the single rotation, χ beside it and, during the rotation, the turn
+    /// so far as an arc about n.
+    fn euler_axis(
+        &self,
+        motion: &Motion,
+        t: f64,
+        single_rotation: bool,
+        lines: &mut Vec<Line>,
+        labels: &mut Vec<Label>,
+    ) {
+        if let Motion::EulerTheorem { theorem, .. } = motion
             && let Some(n) = theorem.axis.axis
         {
             let r = self.space_axis;

@@ -128,12 +128,37 @@ pixels over FLIP {} ≤ {pixels}{}.</p>\n",
         tolerance.flip_level,
         if tolerance.exact { ", exact" } else { "" },
     )?;
-    let src = |rel: &Option<String>| -> io::Result<Option<String>> {
+    let images = Images {
+        dir,
+        self_contained,
+    };
+    if failed > 0 {
+        writeln!(out, "<section id=\"failures\">")?;
+    }
+    for r in results.iter().filter(|r| !r.passed()) {
+        write_failure(out, &images, r)?;
+    }
+    if failed > 0 {
+        writeln!(out, "</section>")?;
+    }
+    write_passing(out, &images, results)?;
+    writeln!(out, "<script>{SCRIPT}</script></body></html>")
+}
+
+/// Where the page's images come from: files beside it, or (self-contained) data URLs.
+struct Images<'a> {
+    dir: &'a Path,
+    self_contained: bool,
+}
+
+impl Images<'_> {
+    /// The `src` of the image at `rel` (relative to the page's folder), if there is one.
+    fn src(&self, rel: &Option<String>) -> io::Result<Option<String>> {
         let Some(rel) = rel else {
             return Ok(None);
         };
-        if self_contained {
-            let bytes = std::fs::read(dir.join(rel))?;
+        if self.self_contained {
+            let bytes = std::fs::read(self.dir.join(rel))?;
             Ok(Some(format!(
                 "data:image/png;base64,{}",
                 base64::engine::general_purpose::STANDARD.encode(bytes)
@@ -141,74 +166,78 @@ pixels over FLIP {} ≤ {pixels}{}.</p>\n",
         } else {
             Ok(Some(escape(rel)))
         }
-    };
-    if failed > 0 {
-        writeln!(out, "<section id=\"failures\">")?;
     }
-    for r in results.iter().filter(|r| !r.passed()) {
-        let reason = r.reason().unwrap_or_default();
-        writeln!(
-            out,
-            "<article class=\"pair\" id=\"{}\"><h2><code>{}</code> <span class=\"fail\">differs</span>: {}</h2>",
-            anchor(&r.name),
-            escape(&r.name),
-            escape(&reason)
-        )?;
-        let Some(m) = &r.metrics else {
-            // Missing on one side: show the side that is there.
-            let (side, image) = if r.missing == Some("actual") {
-                ("expected", &r.images.expected)
-            } else {
-                ("actual", &r.images.actual)
-            };
-            match src(image)? {
-                Some(s) => write!(
-                    out,
-                    "<p>only the {side} frame exists:</p><img loading=\"lazy\" alt=\"{side}\" src=\"{s}\"/>"
-                )?,
-                None => write!(out, "<p class=\"missing\">missing</p>")?,
-            }
-            writeln!(out, "</article>")?;
-            continue;
+}
+
+/// A pair that differs: its reason and metrics, and the three views (expected, FLIP error,
+/// actual) with their controls; or the one side that exists.
+fn write_failure(out: &mut dyn Write, images: &Images, r: &PairResult) -> io::Result<()> {
+    let reason = r.reason().unwrap_or_default();
+    writeln!(
+        out,
+        "<article class=\"pair\" id=\"{}\"><h2><code>{}</code> <span class=\"fail\">differs</span>: {}</h2>",
+        anchor(&r.name),
+        escape(&r.name),
+        escape(&reason)
+    )?;
+    let Some(m) = &r.metrics else {
+        // Missing on one side: show the side that is there.
+        let (side, image) = if r.missing == Some("actual") {
+            ("expected", &r.images.expected)
+        } else {
+            ("actual", &r.images.actual)
         };
-        writeln!(
-            out,
-            "<p class=\"metrics\">{} px over FLIP {} (at most {} allowed), FLIP mean {:.4} (limit {}), \
+        match images.src(image)? {
+            Some(s) => write!(
+                out,
+                "<p>only the {side} frame exists:</p><img loading=\"lazy\" alt=\"{side}\" src=\"{s}\"/>"
+            )?,
+            None => write!(out, "<p class=\"missing\">missing</p>")?,
+        }
+        writeln!(out, "</article>")?;
+        return Ok(());
+    };
+    writeln!(
+        out,
+        "<p class=\"metrics\">{} px over FLIP {} (at most {} allowed), FLIP mean {:.4} (limit {}), \
 max {:.3}; largest channel difference {}; {} px ({:.3} %) over channel threshold {}{}</p>",
-            m.flip_pixels_over_level,
-            r.tolerance.flip_level,
-            m.flip_pixels_allowed,
-            m.flip_mean,
-            r.tolerance.flip_mean,
-            m.flip_max,
-            m.max_channel_difference,
-            m.pixels_over_threshold,
-            100.0 * m.share_over_threshold,
-            r.tolerance.channel_threshold,
-            if m.masked_pixels > 0 {
-                format!("; {} px masked", m.masked_pixels)
-            } else {
-                String::new()
-            },
-        )?;
-        let (Some(e), Some(a)) = (src(&r.images.expected)?, src(&r.images.actual)?) else {
-            writeln!(out, "</article>")?;
-            continue;
-        };
-        let heat = src(&r.images.heat)?;
-        // "fit" first and chosen: the three panels side by side fill the window's width, on a
-        // laptop's 1280 px as on a wide screen; 1×–8× show the pixels.
-        let options: String =
-            std::iter::once("<option value=\"fit\" selected=\"selected\">fit</option>".to_string())
-                .chain(
-                    [1, 2, 4, 8]
-                        .iter()
-                        .map(|z| format!("<option value=\"{z}\">{z}×</option>")),
-                )
-                .collect();
-        write!(
-            out,
-            "<div class=\"controls\"><label>view <select class=\"mode\">\
+        m.flip_pixels_over_level,
+        r.tolerance.flip_level,
+        m.flip_pixels_allowed,
+        m.flip_mean,
+        r.tolerance.flip_mean,
+        m.flip_max,
+        m.max_channel_difference,
+        m.pixels_over_threshold,
+        100.0 * m.share_over_threshold,
+        r.tolerance.channel_threshold,
+        if m.masked_pixels > 0 {
+            format!("; {} px masked", m.masked_pixels)
+        } else {
+            String::new()
+        },
+    )?;
+    let (Some(e), Some(a)) = (
+        images.src(&r.images.expected)?,
+        images.src(&r.images.actual)?,
+    ) else {
+        writeln!(out, "</article>")?;
+        return Ok(());
+    };
+    let heat = images.src(&r.images.heat)?;
+    // "fit" first and chosen: the three panels side by side fill the window's width, on a
+    // laptop's 1280 px as on a wide screen; 1×–8× show the pixels.
+    let options: String =
+        std::iter::once("<option value=\"fit\" selected=\"selected\">fit</option>".to_string())
+            .chain(
+                [1, 2, 4, 8]
+                    .iter()
+                    .map(|z| format!("<option value=\"{z}\">{z}×</option>")),
+            )
+            .collect();
+    write!(
+        out,
+        "<div class=\"controls\"><label>view <select class=\"mode\">\
 <option value=\"side\" selected=\"selected\">expected | FLIP error | actual</option>\
 <option value=\"slider\">slider: expected | actual</option><option value=\"blink\">blink</option>\
 <option value=\"heat\">FLIP error alone</option></select></label>\
@@ -218,26 +247,27 @@ max {:.3}; largest channel difference {}; {} px ({:.3} %) over channel threshold
 <div class=\"stage\"><div class=\"frame\" data-w=\"{w}\" data-h=\"{h}\">\
 <img class=\"expected\" loading=\"lazy\" alt=\"expected\" width=\"{w}\" height=\"{h}\" src=\"{e}\"/>\
 <img class=\"actual\" loading=\"lazy\" alt=\"actual\" width=\"{w}\" height=\"{h}\" src=\"{a}\"/>",
+        w = m.width,
+        h = m.height,
+    )?;
+    if let Some(heat) = heat {
+        write!(
+            out,
+            "<img class=\"heat\" loading=\"lazy\" alt=\"FLIP error\" width=\"{w}\" height=\"{h}\" src=\"{heat}\"/>",
             w = m.width,
             h = m.height,
         )?;
-        if let Some(heat) = heat {
-            write!(
-                out,
-                "<img class=\"heat\" loading=\"lazy\" alt=\"FLIP error\" width=\"{w}\" height=\"{h}\" src=\"{heat}\"/>",
-                w = m.width,
-                h = m.height,
-            )?;
-        }
-        writeln!(
-            out,
-            "</div></div><div class=\"legend\">FLIP error 0 <span class=\"bar\"></span> 1 \
+    }
+    writeln!(
+        out,
+        "</div></div><div class=\"legend\">FLIP error 0 <span class=\"bar\"></span> 1 \
 (black: the same; boosted, faint differences show; the slider shows expected left of it, actual right)</div></article>"
-        )?;
-    }
-    if failed > 0 {
-        writeln!(out, "</section>")?;
-    }
+    )?;
+    Ok(())
+}
+
+/// The pairs within tolerance, each a thumbnail and its numbers.
+fn write_passing(out: &mut dyn Write, images: &Images, results: &[PairResult]) -> io::Result<()> {
     let passing: Vec<&PairResult> = results.iter().filter(|r| r.passed()).collect();
     if !passing.is_empty() {
         writeln!(
@@ -247,7 +277,7 @@ max {:.3}; largest channel difference {}; {} px ({:.3} %) over channel threshold
         )?;
         for r in passing {
             let m = r.metrics.as_ref().expect("a passing pair has metrics");
-            let thumb = match src(&r.images.actual)? {
+            let thumb = match images.src(&r.images.actual)? {
                 Some(s) => {
                     format!("<img class=\"thumb\" loading=\"lazy\" alt=\"actual\" src=\"{s}\"/>")
                 }
@@ -264,5 +294,5 @@ max {:.3}; largest channel difference {}; {} px ({:.3} %) over channel threshold
         }
         writeln!(out, "</ul></section>")?;
     }
-    writeln!(out, "<script>{SCRIPT}</script></body></html>")
+    Ok(())
 }

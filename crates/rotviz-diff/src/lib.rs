@@ -165,27 +165,13 @@ pub fn compare_masked(
     mask: &[Rect],
 ) -> Comparison {
     let (w, h) = expected.dimensions();
-    let mut masked = 0u64;
     let masked_actual;
-    let actual = if mask.is_empty() || actual.dimensions() != (w, h) {
-        actual
+    let (actual, masked) = if mask.is_empty() || actual.dimensions() != (w, h) {
+        (actual, 0)
     } else {
-        let mut copy = actual.clone();
-        let mut inside = vec![false; w as usize * h as usize];
-        for &[x, y, rw, rh] in mask {
-            for yy in y.min(h)..y.saturating_add(rh).min(h) {
-                for xx in x.min(w)..x.saturating_add(rw).min(w) {
-                    let i = yy as usize * w as usize + xx as usize;
-                    if !inside[i] {
-                        inside[i] = true;
-                        masked += 1;
-                        copy.put_pixel(xx, yy, *expected.get_pixel(xx, yy));
-                    }
-                }
-            }
-        }
+        let (copy, masked) = with_mask(expected, actual, mask);
         masked_actual = copy;
-        &masked_actual
+        (&masked_actual, masked)
     };
     if actual.dimensions() != (w, h) {
         let (aw, ah) = actual.dimensions();
@@ -278,6 +264,28 @@ pub fn compare_masked(
         },
         flip_map,
     }
+}
+
+/// `actual` with the pixels inside `mask` (rectangles, clipped to the image) taken from
+/// `expected`, so they compare equal; and how many pixels that is.
+fn with_mask(expected: &RgbaImage, actual: &RgbaImage, mask: &[Rect]) -> (RgbaImage, u64) {
+    let (w, h) = expected.dimensions();
+    let mut copy = actual.clone();
+    let mut masked = 0u64;
+    let mut inside = vec![false; w as usize * h as usize];
+    for &[x, y, rw, rh] in mask {
+        for yy in y.min(h)..y.saturating_add(rh).min(h) {
+            for xx in x.min(w)..x.saturating_add(rw).min(w) {
+                let i = yy as usize * w as usize + xx as usize;
+                if !inside[i] {
+                    inside[i] = true;
+                    masked += 1;
+                    copy.put_pixel(xx, yy, *expected.get_pixel(xx, yy));
+                }
+            }
+        }
+    }
+    (copy, masked)
 }
 
 /// The FLIP error as a magma heatmap, where the comparison has one (same sizes).

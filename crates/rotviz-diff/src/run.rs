@@ -129,6 +129,30 @@ fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
 /// Runs the comparison. `Err` is bad input (exit 2); a difference is `passed: false`.
 pub fn run(request: &DiffRequest) -> Result<DiffOutcome, DiffError> {
     let r = request;
+    check(r)?;
+    let a = &r.expected;
+    let config_path = r.config.clone().or_else(|| {
+        let beside = if a.is_dir() {
+            a.join(CONFIG_FILE)
+        } else {
+            a.parent().unwrap_or(Path::new(".")).join(CONFIG_FILE)
+        };
+        beside.is_file().then_some(beside)
+    });
+    let config = match &config_path {
+        Some(p) => DiffConfig::read(p)?,
+        None => DiffConfig::default(),
+    };
+    if a.is_dir() {
+        run_dirs(r, &config, config_path.as_deref())
+    } else {
+        run_files(r, &config)
+    }
+}
+
+/// The request's own rules: tolerances that are numbers, inputs that exist and are of one
+/// kind and are not outputs too, no acceptance under CI without `force`.
+fn check(r: &DiffRequest) -> Result<(), DiffError> {
     let t = &r.tolerance;
     let valid = |x: f64| x.is_finite() && x >= 0.0;
     if !(valid(t.flip_mean) && valid(t.flip_level)) {
@@ -166,73 +190,76 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, DiffError> {
             "{0} is refused under CI=true: references are accepted by a person; add {1} if this job is meant to",
         ));
     }
-    let config_path = r.config.clone().or_else(|| {
-        let beside = if a.is_dir() {
-            a.join(CONFIG_FILE)
-        } else {
-            a.parent().unwrap_or(Path::new(".")).join(CONFIG_FILE)
-        };
-        beside.is_file().then_some(beside)
-    });
-    let config = match &config_path {
-        Some(p) => DiffConfig::read(p)?,
-        None => DiffConfig::default(),
-    };
+    Ok(())
+}
+
+/// Two PNG files: the comparison, the diff image, the CI files, acceptance, the summary.
+fn run_files(r: &DiffRequest, config: &DiffConfig) -> Result<DiffOutcome, DiffError> {
+    let (a, b, t) = (&r.expected, &r.actual, &r.tolerance);
     let mut notes = Vec::new();
-    if !a.is_dir() {
-        if r.report.is_some() {
-            return Err(DiffError::of(
-                &["report", "out"],
-                "{0} writes a page for two directories; for two files use {1} diff.png",
-            ));
-        }
-        let (result, comparison, e, act) =
-            compare_files(a, b, t, &config, r.max_pixels).map_err(DiffError::from)?;
-        if let Some(path) = &r.out {
-            write_file(
-                path,
-                &encode(&diff_image(&e.image, &act.image, &comparison)),
-            )?;
-        }
-        let results = vec![result];
-        write_ci_files(r, &results, None)?;
-        if r.accept && !results[0].passed() {
-            let bytes = std::fs::read(b).map_err(|e| format!("{}: {e}", b.display()))?;
-            write_file(a, &bytes)?;
-            notes.push(format!("replaced {}", a.display()));
-        }
-        let m = &comparison.metrics;
-        let stdout = if r.json {
-            let value = serde_json::json!({
-                "passed": m.passed,
-                "tolerance": results[0].tolerance,
-                "metrics": m,
-            });
-            format!("{value}\n")
-        } else {
-            let verdict = match &m.reason {
-                None => "same within tolerance".to_string(),
-                Some(reason) => format!("differs: {reason}"),
-            };
-            format!(
-                "{verdict}\nFLIP mean {:.5}, max {:.4}; {} pixels over FLIP {} (at most {} allowed); largest channel difference {}; {} pixels ({:.3}%) over {}\n",
-                m.flip_mean,
-                m.flip_max,
-                m.flip_pixels_over_level,
-                results[0].tolerance.flip_level,
-                m.flip_pixels_allowed,
-                m.max_channel_difference,
-                m.pixels_over_threshold,
-                100.0 * m.share_over_threshold,
-                results[0].tolerance.channel_threshold
-            )
-        };
-        return Ok(DiffOutcome {
-            passed: m.passed,
-            stdout,
-            notes,
-        });
+    if r.report.is_some() {
+        return Err(DiffError::of(
+            &["report", "out"],
+            "{0} writes a page for two directories; for two files use {1} diff.png",
+        ));
     }
+    let (result, comparison, e, act) =
+        compare_files(a, b, t, config, r.max_pixels).map_err(DiffError::from)?;
+    if let Some(path) = &r.out {
+        write_file(
+            path,
+            &encode(&diff_image(&e.image, &act.image, &comparison)),
+        )?;
+    }
+    let results = vec![result];
+    write_ci_files(r, &results, None)?;
+    if r.accept && !results[0].passed() {
+        let bytes = std::fs::read(b).map_err(|e| format!("{}: {e}", b.display()))?;
+        write_file(a, &bytes)?;
+        notes.push(format!("replaced {}", a.display()));
+    }
+    let m = &comparison.metrics;
+    let stdout = if r.json {
+        let value = serde_json::json!({
+            "passed": m.passed,
+            "tolerance": results[0].tolerance,
+            "metrics": m,
+        });
+        format!("{value}\n")
+    } else {
+        let verdict = match &m.reason {
+            None => "same within tolerance".to_string(),
+            Some(reason) => format!("differs: {reason}"),
+        };
+        format!(
+            "{verdict}\nFLIP mean {:.5}, max {:.4}; {} pixels over FLIP {} (at most {} allowed); largest channel difference {}; {} pixels ({:.3}%) over {}\n",
+            m.flip_mean,
+            m.flip_max,
+            m.flip_pixels_over_level,
+            results[0].tolerance.flip_level,
+            m.flip_pixels_allowed,
+            m.max_channel_difference,
+            m.pixels_over_threshold,
+            100.0 * m.share_over_threshold,
+            results[0].tolerance.channel_threshold
+        )
+    };
+    Ok(DiffOutcome {
+        passed: m.passed,
+        stdout,
+        notes,
+    })
+}
+
+/// Two folders of frames: the comparison pair by pair, the report, the CI files, acceptance,
+/// the summary.
+fn run_dirs(
+    r: &DiffRequest,
+    config: &DiffConfig,
+    config_path: Option<&Path>,
+) -> Result<DiffOutcome, DiffError> {
+    let (a, b, t) = (&r.expected, &r.actual, &r.tolerance);
+    let mut notes = Vec::new();
     if r.out.is_some() {
         return Err(DiffError::of(
             &["out", "report"],
@@ -247,7 +274,7 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, DiffError> {
         dir,
         all: r.report_all,
     });
-    let results = compare_dirs(a, b, t, &config, images, r.max_pixels).map_err(DiffError::from)?;
+    let results = compare_dirs(a, b, t, config, images, r.max_pixels).map_err(DiffError::from)?;
     let passed = results.iter().all(|p| p.passed());
     if let Some(dir) = &r.report {
         html::write_report(dir, a, b, &results, t, r.self_contained)
@@ -264,7 +291,7 @@ pub fn run(request: &DiffRequest) -> Result<DiffOutcome, DiffError> {
         let value = serde_json::json!({
             "passed": passed,
             "tolerance": t,
-            "config": config_path.as_ref().map(|p| p.display().to_string()),
+            "config": config_path.map(|p| p.display().to_string()),
             "pairs": results,
         });
         format!("{value}\n")

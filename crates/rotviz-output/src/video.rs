@@ -156,6 +156,95 @@ impl Drop for FfmpegWriter<'_> {
     }
 }
 
+/// ffmpeg's arguments: raw RGBA frames on standard input, bit-exact (no metadata, no
+/// timestamps of the day), the format's codec at the playback's quality, the container on
+/// standard output.
+fn ffmpeg_args(format: Format, playback: Playback) -> Vec<String> {
+    let size = format!("{}x{}", playback.width, playback.height);
+    let rate = format!("{}", playback.fps);
+    let qp = playback.quantizer();
+    // VP9's CRF scale runs to 63: about QP + 8 looks alike.
+    let crf = if format == Format::Webm { qp + 8 } else { qp }.to_string();
+    let mut args: Vec<String> = [
+        "-hide_banner",
+        "-loglevel",
+        "error",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "rgba",
+        "-s",
+        &size,
+        "-r",
+        &rate,
+        "-i",
+        "-",
+        "-an",
+        "-map_metadata",
+        "-1",
+        "-fflags",
+        "+bitexact",
+        "-flags:v",
+        "+bitexact",
+    ]
+    .map(String::from)
+    .to_vec();
+    let codec: &[&str] = match (format, playback.transparent) {
+        (Format::Webm, true) => &[
+            "-c:v",
+            "libvpx-vp9",
+            "-pix_fmt",
+            "yuva420p",
+            "-b:v",
+            "0",
+            "-crf",
+        ],
+        (Format::Webm, false) => &[
+            "-c:v",
+            "libvpx-vp9",
+            "-pix_fmt",
+            "yuv420p",
+            "-b:v",
+            "0",
+            "-crf",
+        ],
+        (_, true) => &[
+            "-c:v",
+            "prores_ks",
+            "-profile:v",
+            "4444",
+            "-pix_fmt",
+            "yuva444p10le",
+            // ProRes has no quality scale of this kind; its quantizer floor instead.
+            "-qscale:v",
+        ],
+        // Even sides for 4:2:0.
+        (_, false) => &[
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-crf",
+        ],
+    };
+    args.extend(codec.iter().map(|s| s.to_string()));
+    args.push(crf);
+    let container = if format == Format::Webm {
+        "webm"
+    } else {
+        "mov"
+    };
+    // MOV's index goes at the end unless the output can seek; ffmpeg writes to a pipe
+    // here, so fragment it (every player rotviz's users name reads fragmented MOV/MP4).
+    if format == Format::Mov {
+        args.extend(["-movflags", "frag_keyframe+empty_moov"].map(String::from));
+    }
+    args.extend(["-f", container, "-"].map(String::from));
+    args
+}
+
 impl<'a> FfmpegWriter<'a> {
     pub(crate) fn new(
         out: Box<dyn Write + 'a>,
@@ -167,88 +256,7 @@ impl<'a> FfmpegWriter<'a> {
                 "ffmpeg is not on PATH: install it (`apt-get install -y ffmpeg`), or write .mp4, .apng or .gif",
             )
         })?;
-        let size = format!("{}x{}", playback.width, playback.height);
-        let rate = format!("{}", playback.fps);
-        let qp = playback.quantizer();
-        // VP9's CRF scale runs to 63: about QP + 8 looks alike.
-        let crf = if format == Format::Webm { qp + 8 } else { qp }.to_string();
-        let mut args: Vec<String> = [
-            "-hide_banner",
-            "-loglevel",
-            "error",
-            "-f",
-            "rawvideo",
-            "-pix_fmt",
-            "rgba",
-            "-s",
-            &size,
-            "-r",
-            &rate,
-            "-i",
-            "-",
-            "-an",
-            "-map_metadata",
-            "-1",
-            "-fflags",
-            "+bitexact",
-            "-flags:v",
-            "+bitexact",
-        ]
-        .map(String::from)
-        .to_vec();
-        let codec: &[&str] = match (format, playback.transparent) {
-            (Format::Webm, true) => &[
-                "-c:v",
-                "libvpx-vp9",
-                "-pix_fmt",
-                "yuva420p",
-                "-b:v",
-                "0",
-                "-crf",
-            ],
-            (Format::Webm, false) => &[
-                "-c:v",
-                "libvpx-vp9",
-                "-pix_fmt",
-                "yuv420p",
-                "-b:v",
-                "0",
-                "-crf",
-            ],
-            (_, true) => &[
-                "-c:v",
-                "prores_ks",
-                "-profile:v",
-                "4444",
-                "-pix_fmt",
-                "yuva444p10le",
-                // ProRes has no quality scale of this kind; its quantizer floor instead.
-                "-qscale:v",
-            ],
-            // Even sides for 4:2:0.
-            (_, false) => &[
-                "-c:v",
-                "libx264",
-                "-pix_fmt",
-                "yuv420p",
-                "-vf",
-                "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                "-crf",
-            ],
-        };
-        args.extend(codec.iter().map(|s| s.to_string()));
-        args.push(crf);
-        let container = if format == Format::Webm {
-            "webm"
-        } else {
-            "mov"
-        };
-        // MOV's index goes at the end unless the output can seek; ffmpeg writes to a pipe
-        // here, so fragment it (every player rotviz's users name reads fragmented MOV/MP4).
-        if format == Format::Mov {
-            args.extend(["-movflags", "frag_keyframe+empty_moov"].map(String::from));
-        }
-        args.extend(["-f", container, "-"].map(String::from));
+        let args = ffmpeg_args(format, playback);
         let mut child = Command::new(&ffmpeg)
             .args(&args)
             .stdin(Stdio::piped())

@@ -55,26 +55,10 @@ pub(crate) fn render_sequence(
         let path = path.to_path_buf();
         move |source| JobError::Io { path, source }
     };
-    if dir.exists() && !dir.is_dir() {
-        let message = "exists and is not a folder; a PNG sequence is written into a folder";
-        return Err(io_error(dir)(io::Error::new(
-            io::ErrorKind::AlreadyExists,
-            message,
-        )));
-    }
     let figure = sized_figure(scene, motion, options.size)?;
-    std::fs::create_dir_all(dir).map_err(io_error(dir))?;
     // One run at a time per folder (per shard, for shards sharing a folder); the lock lives
     // until this function returns.
-    let _lock = match options.shard {
-        None => DirLock::try_acquire(dir)?,
-        Some(shard) => DirLock::try_acquire_file(dir, &shard.lock_name())?,
-    };
-    // Shards may run on other machines, whose process ids mean nothing here: their
-    // temporaries are left for the run that assembles.
-    if options.shard.is_none() {
-        remove_stale_temporaries(dir);
-    }
+    let _lock = open_folder(options)?;
     let manifest_path = dir.join(
         options
             .shard
@@ -83,22 +67,7 @@ pub(crate) fn render_sequence(
     let range = options
         .shard
         .map_or(0..options.times.count, |s| s.frames(options.times.count));
-    let mut manifest = Manifest {
-        rotviz_version: env!("CARGO_PKG_VERSION").into(),
-        scene: scene.name.clone(),
-        scene_origin: scene.origin.clone(),
-        scene_sha256: sha256_hex(scene.source.as_bytes()),
-        frame_count: options.times.count,
-        fps: options.times.fps,
-        size: options.size,
-        msaa: renderer.samples(),
-        adapter: renderer.adapter_description(),
-        backend: renderer.backend_name(),
-        hold: Some(crate::request::default_hold(scene)),
-        complete: false,
-        frames: Vec::new(),
-        shard: options.shard,
-    };
+    let mut manifest = new_manifest(scene, renderer, options);
     let previous = Manifest::read(&manifest_path);
     // A shard run again (a retried pod) keeps what it already wrote: always resumable.
     let resumable = (options.resume || options.shard.is_some())
@@ -123,19 +92,7 @@ pub(crate) fn render_sequence(
         }
         _ => BTreeMap::new(),
     };
-    // The folder holds the frames of one run: those of earlier, different runs go (a shorter
-    // re-render would otherwise leave frames beyond its end that a later diff trips over).
-    // A shard leaves the folder's other frames to their shards.
-    if options.shard.is_none() {
-        remove_other_frames(dir, &reused).map_err(io_error(dir))?;
-    }
-    // A manifest of another render, left here by an earlier run (a whole run of 240 frames
-    // before this 120-frame shard), would claim frames this run rewrites: it goes.
-    let own = manifest_path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    remove_other_manifests(dir, &own, &manifest).map_err(io_error(dir))?;
+    clear_other_runs(dir, options, &reused, &manifest_path, &manifest).map_err(io_error(dir))?;
     // Written before the first frame, so a run killed at once can still be resumed.
     manifest.frames = reused.values().cloned().collect();
     manifest
@@ -204,6 +161,77 @@ pub(crate) fn render_sequence(
         .write(&manifest_path)
         .map_err(io_error(&manifest_path))?;
     Ok(SequenceOutcome { manifest, drawn })
+}
+
+/// What earlier, different runs left in the folder: their frames and their manifests.
+fn clear_other_runs(
+    dir: &Path,
+    options: &SequenceOptions,
+    reused: &BTreeMap<String, FrameRecord>,
+    manifest_path: &Path,
+    manifest: &Manifest,
+) -> io::Result<()> {
+    // The folder holds the frames of one run: those of earlier, different runs go (a shorter
+    // re-render would otherwise leave frames beyond its end that a later diff trips over).
+    // A shard leaves the folder's other frames to their shards.
+    if options.shard.is_none() {
+        remove_other_frames(dir, reused)?;
+    }
+    // A manifest of another render, left here by an earlier run (a whole run of 240 frames
+    // before this 120-frame shard), would claim frames this run rewrites: it goes.
+    let own = manifest_path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    remove_other_manifests(dir, &own, manifest)
+}
+
+/// The sequence's folder, made if need be and locked for this run (or this shard), with the
+/// temporaries of dead runs cleared.
+fn open_folder(options: &SequenceOptions) -> Result<DirLock, JobError> {
+    let dir = &options.out_dir;
+    let io_error = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| JobError::Io { path, source }
+    };
+    if dir.exists() && !dir.is_dir() {
+        let message = "exists and is not a folder; a PNG sequence is written into a folder";
+        return Err(io_error(dir)(io::Error::new(
+            io::ErrorKind::AlreadyExists,
+            message,
+        )));
+    }
+    std::fs::create_dir_all(dir).map_err(io_error(dir))?;
+    let lock = match options.shard {
+        None => DirLock::try_acquire(dir)?,
+        Some(shard) => DirLock::try_acquire_file(dir, &shard.lock_name())?,
+    };
+    // Shards may run on other machines, whose process ids mean nothing here: their
+    // temporaries are left for the run that assembles.
+    if options.shard.is_none() {
+        remove_stale_temporaries(dir);
+    }
+    Ok(lock)
+}
+
+/// The manifest of this run, before any frame: what a resumed run must match.
+fn new_manifest(scene: &Scene, renderer: &Renderer, options: &SequenceOptions) -> Manifest {
+    Manifest {
+        rotviz_version: env!("CARGO_PKG_VERSION").into(),
+        scene: scene.name.clone(),
+        scene_origin: scene.origin.clone(),
+        scene_sha256: sha256_hex(scene.source.as_bytes()),
+        frame_count: options.times.count,
+        fps: options.times.fps,
+        size: options.size,
+        msaa: renderer.samples(),
+        adapter: renderer.adapter_description(),
+        backend: renderer.backend_name(),
+        hold: Some(crate::request::default_hold(scene)),
+        complete: false,
+        frames: Vec::new(),
+        shard: options.shard,
+    }
 }
 
 /// Removes sequence frames (`frame_<digits>.png`) other than those this run keeps: frames of

@@ -399,63 +399,8 @@ async fn render_inner(
     uri: &Uri,
     body: Body,
 ) -> Result<Response, Refusal> {
-    if let Some(kind) = headers.get(header::CONTENT_TYPE) {
-        let kind = kind
-            .to_str()
-            .unwrap_or("")
-            .split(';')
-            .next()
-            .unwrap_or("")
-            .trim()
-            .to_ascii_lowercase();
-        // curl's --data-binary says x-www-form-urlencoded unless told; the body is read as is.
-        let plain = matches!(
-            kind.as_str(),
-            "application/toml"
-                | "application/octet-stream"
-                | "application/x-www-form-urlencoded"
-                | ""
-        ) || kind.starts_with("text/");
-        if !plain {
-            return Err(Failure::new(
-                415,
-                format!(
-                    "the body is a scene, Content-Type application/toml, not {}",
-                    clip(&kind, 60)
-                ),
-            )
-            .closing());
-        }
-    }
-    if let Some(coding) = headers.get(header::CONTENT_ENCODING) {
-        let coding = coding.to_str().unwrap_or("?").trim().to_ascii_lowercase();
-        if coding != "identity" {
-            return Err(Failure::new(
-                415,
-                format!(
-                    "Content-Encoding {} is not accepted: send the scene uncompressed (scenes are small; the limit is {} bytes)",
-                    clip(&coding, 40),
-                    service.options.max_body
-                ),
-            )
-            .closing());
-        }
-    }
+    check_headers(service, headers)?;
     let limit = service.options.max_body;
-    if let Some(length) = headers.get(header::CONTENT_LENGTH) {
-        // hyper has already refused a Content-Length that is not a number.
-        let length: u64 = length.to_str().unwrap_or("").trim().parse().unwrap_or(0);
-        if length > limit as u64 {
-            return Err(Failure::new(
-                413,
-                format!(
-                    "the scene is {length} bytes, over the limit of {limit} bytes ({})",
-                    service.options.named("max_body")
-                ),
-            )
-            .closing());
-        }
-    }
     // A body being received holds an upload place, not a render: idle or slow uploads can
     // delay only each other.
     let Ok(upload) = service.uploads.try_acquire() else {
@@ -528,6 +473,69 @@ async fn render_inner(
         service.metrics.cache_bytes.set(cache.used() as i64);
     }
     Ok(answer(&rendered, headers, prepared.manifest, "miss"))
+}
+
+/// What the headers say of the body, before it is read: a scene's content type, no
+/// compression, a length within `max_body`.
+fn check_headers(service: &Service, headers: &HeaderMap) -> Result<(), Refusal> {
+    if let Some(kind) = headers.get(header::CONTENT_TYPE) {
+        let kind = kind
+            .to_str()
+            .unwrap_or("")
+            .split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
+        // curl's --data-binary says x-www-form-urlencoded unless told; the body is read as is.
+        let plain = matches!(
+            kind.as_str(),
+            "application/toml"
+                | "application/octet-stream"
+                | "application/x-www-form-urlencoded"
+                | ""
+        ) || kind.starts_with("text/");
+        if !plain {
+            return Err(Failure::new(
+                415,
+                format!(
+                    "the body is a scene, Content-Type application/toml, not {}",
+                    clip(&kind, 60)
+                ),
+            )
+            .closing());
+        }
+    }
+    if let Some(coding) = headers.get(header::CONTENT_ENCODING) {
+        let coding = coding.to_str().unwrap_or("?").trim().to_ascii_lowercase();
+        if coding != "identity" {
+            return Err(Failure::new(
+                415,
+                format!(
+                    "Content-Encoding {} is not accepted: send the scene uncompressed (scenes are small; the limit is {} bytes)",
+                    clip(&coding, 40),
+                    service.options.max_body
+                ),
+            )
+            .closing());
+        }
+    }
+    let limit = service.options.max_body;
+    if let Some(length) = headers.get(header::CONTENT_LENGTH) {
+        // hyper has already refused a Content-Length that is not a number.
+        let length: u64 = length.to_str().unwrap_or("").trim().parse().unwrap_or(0);
+        if length > limit as u64 {
+            return Err(Failure::new(
+                413,
+                format!(
+                    "the scene is {length} bytes, over the limit of {limit} bytes ({})",
+                    service.options.named("max_body")
+                ),
+            )
+            .closing());
+        }
+    }
+    Ok(())
 }
 
 /// 503: every worker busy and the queue full (by count or by work).

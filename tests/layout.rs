@@ -4,9 +4,8 @@
 use crate::common;
 
 use glam::Vec2;
-use rotviz_core::figure::{
-    Figure, Frame, FrameSequence, Label, ScreenRect, label_rects, memory_keys, screen_segments,
-};
+use rotviz_core::figure::test_support::{label_rects, memory_keys, screen_segments};
+use rotviz_core::figure::{Figure, Frame, FrameSequence, Label, ScreenRect};
 use rotviz_core::scene::{Scene, preset, presets};
 
 const EDGE_ON_VIEW: &str = r#"

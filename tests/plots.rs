@@ -161,7 +161,7 @@ fn panels_leave_the_view_its_own_part_of_the_image() {
                 );
             }
             // And every label's box too: the layout keeps labels off the panels.
-            for rect in rotviz_core::figure::label_rects(&frame, aspect)
+            for rect in rotviz_core::figure::test_support::label_rects(&frame, aspect)
                 .into_iter()
                 .flatten()
             {

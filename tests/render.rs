@@ -589,7 +589,8 @@ fn wcag_contrast(a: [u8; 3], b: [u8; 3]) -> f64 {
 /// stand at WCAG's 4.5:1 at least.
 #[test]
 fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
-    use rotviz_core::figure::{Figure, REFERENCE_HEIGHT, label_rects};
+    use rotviz_core::figure::test_support::label_rects;
+    use rotviz_core::figure::{Figure, REFERENCE_HEIGHT};
     let mut r = adapter();
     let size = [1280u32, 720u32];
     let px = size[1] as f32 / REFERENCE_HEIGHT;

@@ -571,7 +571,10 @@ fn math_labels_render_alike_in_png_svg_and_pdf() {
         frame
             .labels
             .iter()
-            .zip(rotviz_core::figure::label_rects(frame, w as f32 / h as f32))
+            .zip(rotviz_core::figure::test_support::label_rects(
+                frame,
+                w as f32 / h as f32,
+            ))
             .filter_map(|(l, r)| {
                 let r = r?.inflate(6.0);
                 let (x0, y0) = (r.min.x.max(0.0) as u32, r.min.y.max(0.0) as u32);

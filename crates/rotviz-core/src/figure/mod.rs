@@ -16,10 +16,14 @@ mod view;
 pub use crate::math::{MathText, PathOp, math_font, math_text};
 pub use build::{Figure, FrameSequence, Poinsot, PointVelocities, cone_angles, point_velocities};
 pub use layout::convex_hull;
-pub use layout::{
-    LabelMemory, ScreenRect, ScreenSegment, content_bounds, label_rects, memory_keys,
-    screen_segments,
-};
+pub use layout::{LabelMemory, ScreenRect, ScreenSegment, content_bounds};
+
+/// The label layout's workings, for the test suites that check it (not used to draw): where
+/// each label's box lands, the lines' pieces on the screen, the keys a label is remembered by
+/// from frame to frame.
+pub mod test_support {
+    pub use super::layout::{label_rects, memory_keys, screen_segments};
+}
 pub(crate) use panels::{PanelColors, Panels};
 pub use screen::{
     REFERENCE_HEIGHT, ScreenLine, caption_size, label_placement, overlay_projection,

@@ -14,6 +14,14 @@ use super::{
 use rotviz_core::figure::{Frame, overlay_projection};
 use rotviz_core::image::{DrawnImage, DrawnPixels};
 
+mod frame_data;
+mod pipelines;
+
+use frame_data::{
+    FrameBuffers, Segments, copy_to_readback, mesh_vertices, premultiplied_clear, segment_instances,
+};
+use pipelines::{globals_binding, line_pipeline, mesh_pipeline};
+
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// How far lines are pulled towards the eye (NDC depth), so that edges on a face count as
@@ -127,28 +135,6 @@ pub struct Renderer {
     /// The first device error wgpu reported outside any error scope (by default it would
     /// panic, or log and draw nothing); collected frames check it.
     device_error: Arc<Mutex<Option<String>>>,
-}
-
-/// A renderer's own uniform buffer and its binding.
-fn globals_binding(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-) -> (wgpu::Buffer, wgpu::BindGroup) {
-    let globals = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("globals"),
-        size: std::mem::size_of::<Globals>() as u64,
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("globals"),
-        layout,
-        entries: &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: globals.as_entire_binding(),
-        }],
-    });
-    (globals, bind_group)
 }
 
 impl Renderer {
@@ -828,216 +814,6 @@ impl Renderer {
         self.check_device()?;
         Ok(DrawnImage::new(width, height, drawn, pixels, transparent))
     }
-}
-
-/// The meshes' triangles as vertices (a curved surface's own normals at the corners, else the
-/// face's), their pixels added to `bounds`.
-fn mesh_vertices(
-    frame: &Frame,
-    view_proj: glam::Mat4,
-    width: u32,
-    height: u32,
-    bounds: &mut PixelBounds,
-) -> Vec<MeshVertex> {
-    let mut vertices = Vec::new();
-    for mesh in &frame.meshes {
-        let color = mesh.color.linear();
-        for (i, (triangle, normal)) in mesh.triangles.iter().zip(&mesh.normals).enumerate() {
-            // A curved surface's own normals at the corners, else the face's.
-            let corners = mesh.vertex_normals.get(i).copied().unwrap_or([*normal; 3]);
-            for (p, n) in triangle.iter().zip(corners) {
-                bounds.add_world(view_proj, width, height, *p, 1.0);
-                vertices.push(MeshVertex {
-                    position: (*p).into(),
-                    normal: n.into(),
-                    color,
-                });
-            }
-        }
-    }
-    vertices
-}
-
-/// The frame's line segments in one buffer: the three passes by depth test, then the overlay's.
-struct Segments {
-    instances: Vec<SegmentInstance>,
-    /// The visible, hidden and always passes' ranges in `instances`.
-    passes: Vec<std::ops::Range<u32>>,
-    /// The overlay's range.
-    overlay: std::ops::Range<u32>,
-}
-
-/// The casings' and lines' segments (casings first: every line is drawn over them) and the
-/// overlay's, their pixels added to `bounds`.
-fn segment_instances(
-    frame: &Frame,
-    view_proj: glam::Mat4,
-    overlay_proj: glam::Mat4,
-    width: u32,
-    height: u32,
-    bounds: &mut PixelBounds,
-) -> Segments {
-    // Casings first: every line is drawn over them.
-    let lines = frame.casings.iter().chain(&frame.lines);
-    let passes = tessellate_lines(lines, view_proj, width, height);
-    let mut instances: Vec<SegmentInstance> = Vec::new();
-    let mut ranges = Vec::new();
-    for list in [&passes.visible, &passes.hidden, &passes.always] {
-        bounds.add_segments(list, view_proj, width, height);
-        let start = instances.len() as u32;
-        instances.extend_from_slice(list);
-        ranges.push(start..instances.len() as u32);
-    }
-    let overlay = {
-        let passes = tessellate_lines(&frame.overlay, overlay_proj, width, height);
-        bounds.add_segments(&passes.always, overlay_proj, width, height);
-        let start = instances.len() as u32;
-        instances.extend_from_slice(&passes.always);
-        start..instances.len() as u32
-    };
-    Segments {
-        instances,
-        passes: ranges,
-        overlay,
-    }
-}
-
-/// The pipeline of the surfaces: lit, back faces culled, depth-tested and depth-writing.
-fn mesh_pipeline(
-    device: &wgpu::Device,
-    pipeline_layout: &wgpu::PipelineLayout,
-    mesh_shader: &wgpu::ShaderModule,
-    multisample: wgpu::MultisampleState,
-    premultiplied: &Option<wgpu::ColorTargetState>,
-) -> wgpu::RenderPipeline {
-    let mesh_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("mesh"),
-        layout: Some(pipeline_layout),
-        vertex: wgpu::VertexState {
-            module: mesh_shader,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &mesh_attributes,
-            })],
-        },
-        primitive: wgpu::PrimitiveState {
-            cull_mode: Some(wgpu::Face::Back),
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample,
-        fragment: Some(wgpu::FragmentState {
-            module: mesh_shader,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: std::slice::from_ref(premultiplied),
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
-}
-
-/// A pipeline of the line segments (one instance each, expanded to a quad by the shader),
-/// depth-tested by `compare`.
-fn line_pipeline(
-    device: &wgpu::Device,
-    pipeline_layout: &wgpu::PipelineLayout,
-    line_shader: &wgpu::ShaderModule,
-    multisample: wgpu::MultisampleState,
-    premultiplied: &Option<wgpu::ColorTargetState>,
-    compare: wgpu::CompareFunction,
-    label: &str,
-) -> wgpu::RenderPipeline {
-    let line_attributes = wgpu::vertex_attr_array![
-        0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4
-    ];
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(pipeline_layout),
-        vertex: wgpu::VertexState {
-            module: line_shader,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<SegmentInstance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &line_attributes,
-            })],
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        // Depth-tested, never depth-writing: lines do not hide one another.
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(false),
-            depth_compare: Some(compare),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample,
-        fragment: Some(wgpu::FragmentState {
-            module: line_shader,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: std::slice::from_ref(premultiplied),
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
-}
-
-/// The background as the premultiplied clear colour of a target.
-fn premultiplied_clear(background: rotviz_core::figure::Color) -> wgpu::Color {
-    let [r, g, b, a] = background.linear();
-    wgpu::Color {
-        r: (r * a) as f64,
-        g: (g * a) as f64,
-        b: (b * a) as f64,
-        a: a as f64,
-    }
-}
-
-/// Copies the drawn target's `crop`-sized pixels into `readback`, rows `padded_row` apart.
-fn copy_to_readback(
-    encoder: &mut wgpu::CommandEncoder,
-    resolve: &wgpu::Texture,
-    readback: &wgpu::Buffer,
-    crop: PixelRect,
-    padded_row: u32,
-) {
-    encoder.copy_texture_to_buffer(
-        resolve.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded_row),
-                rows_per_image: Some(crop.height),
-            },
-        },
-        wgpu::Extent3d {
-            width: crop.width,
-            height: crop.height,
-            depth_or_array_layers: 1,
-        },
-    );
-}
-
-/// A frame's vertex buffers: the surfaces' triangles and the lines' segments.
-struct FrameBuffers {
-    vertex: Option<wgpu::Buffer>,
-    vertex_count: u32,
-    instance: Option<wgpu::Buffer>,
-    segments: Segments,
 }
 
 #[cfg(test)]

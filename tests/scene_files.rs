@@ -119,7 +119,7 @@ fn bad_values_name_their_line() {
         (
             GOOD.replace("size = [1280, 720]", "size = [1280, -720]"),
             "test.toml:13:",
-            "expected u32",
+            "expected a whole number from 0 to 4294967295",
         ),
         (
             GOOD.replace("duration = 10.0", "duration = -1.0"),
@@ -160,7 +160,7 @@ fn bad_values_name_their_line() {
         (
             GOOD.replace("mass = 3.0", "mass = \"heavy\""),
             "test.toml:5:",
-            "expected f64",
+            "expected a number",
         ),
         (
             GOOD.replace("euler = [0.0, 0.3, 0.0]", "euler = [0.0, 0.3]"),

@@ -122,6 +122,85 @@ fn indented_lines(source: &str) -> impl Iterator<Item = (usize, &str)> {
     })
 }
 
+/// serde's and the TOML parser's messages in the words of a scene file: "a number", not "f64";
+/// "an array", not "a sequence"; what a string left open is missing.
+fn in_toml_words(message: &str) -> String {
+    const WORDS: [(&str, &str); 13] = [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected u64", "expected a whole number, 0 or more"),
+        (
+            "expected u32",
+            "expected a whole number from 0 to 4294967295",
+        ),
+        ("expected usize", "expected a whole number, 0 or more"),
+        ("expected i64", "expected a whole number"),
+        ("expected a sequence", "expected an array"),
+        ("expected a map", "expected a table"),
+        (
+            "expected a tuple of size 2",
+            "expected a pair, e.g. [\"x\", 90.0]",
+        ),
+        ("invalid type: sequence", "invalid type: array"),
+        ("invalid type: map", "invalid type: table"),
+        ("invalid type: floating point", "invalid type: number"),
+        (
+            "invalid basic string",
+            "a string left open: its closing quote (\") is missing on this line",
+        ),
+    ];
+    let mut message = message.to_string();
+    for (rust, toml) in WORDS {
+        message = message.replace(rust, toml);
+    }
+    // serde names the table's Rust type ("expected struct RawStyle with 28 elements").
+    if let Some(at) = message.find("expected struct ") {
+        message.replace_range(at.., "expected a table");
+    }
+    message
+}
+
+/// The keys a scene writes as lists of tables (`[[body.part]]`, …); a test keeps this the
+/// schema's list.
+const LISTS_OF_TABLES: [&str; 6] = [
+    "body.part",
+    "motion.impulse",
+    "figure.vector",
+    "figure.point",
+    "figure.text",
+    "figure.views",
+];
+
+/// For a `[[a.b]]` header whose key is not a list of tables (toml's "wanted string or table"):
+/// what is wrong, and the list of tables meant where one is named alike (`[[figure.view]]` for
+/// `[[figure.views]]`).
+fn wrong_array_of_tables(source: &str, offset: usize) -> Option<String> {
+    let line = source.get(offset..)?.lines().next()?.trim();
+    let path = line.strip_prefix("[[")?.split("]]").next()?.trim();
+    let (parent, key) = path.rsplit_once('.').unwrap_or(("", path));
+    // The parent table's keys that are lists of tables.
+    let lists: Vec<&str> = LISTS_OF_TABLES
+        .iter()
+        .filter_map(|list| list.strip_prefix(parent)?.strip_prefix('.'))
+        .collect();
+    let mut message = format!("`[[{path}]]` opens a list of tables, and `{path}` is not one");
+    let best = lists
+        .iter()
+        .map(|name| (strsim::jaro_winkler(key, name), *name))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((score, name)) = best
+        && score > 0.7
+    {
+        let meant = if parent.is_empty() {
+            name.to_string()
+        } else {
+            format!("{parent}.{name}")
+        };
+        message.push_str(&format!("; did you mean `[[{meant}]]`?"));
+    }
+    Some(message).filter(|_| source[offset..].starts_with("[["))
+}
+
 /// The dotted key whose value starts at `offset` on a `key = value` line (`figure.background`,
 /// `figure.style.omega.color`), if the value starts on the key's line.
 fn value_key(source: &str, offset: usize) -> Option<String> {
@@ -311,7 +390,15 @@ pub(super) fn parse(
         folder,
     };
     let raw: RawScene = toml::from_str(source).map_err(|e| {
-        let message = suggest(e.message());
+        let mut message = in_toml_words(&suggest(e.message()));
+        let not_a_list = e.message().starts_with("wanted string or table");
+        if let Some(header) = e
+            .span()
+            .filter(|_| not_a_list)
+            .and_then(|span| wrong_array_of_tables(source, span.start))
+        {
+            message = header;
+        }
         match e.span() {
             // A value the types refuse (a colour, a number out of its type) is named by its key.
             Some(span) => match value_key(source, span.start) {
@@ -568,4 +655,92 @@ fn read_figure(
         ));
     }
     Ok(figure)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::Scene;
+
+    const BOX: &str =
+        "[body]\nhalf_extents = [1.0, 1.0, 1.0]\nmass = 1.0\n[motion]\ntype = \"torque_free\"\n";
+
+    fn error(source: &str) -> String {
+        Scene::parse(source, "t.toml", "t").unwrap_err().to_string()
+    }
+
+    /// A scene's messages say "a number", "a whole number", "an array", "a table": never a Rust
+    /// type (issue 40, message 7).
+    #[test]
+    fn type_mistakes_are_worded_in_toml() {
+        let cases = [
+            (format!("{BOX}duration = \"4\"\n"), "6:12: `motion.duration`: invalid type: string \"4\", expected a number"),
+            (format!("{BOX}duration = 1.0\n[output]\nsize = [1, \"a\"]\n"), "expected a whole number"),
+            (format!("{BOX}duration = 1.0\n[output]\nmax_frames = -1\n"), "expected a whole number, 0 or more"),
+            (format!("{BOX}duration = 1.0\nsteps = 3\n"), "expected an array"),
+            ("[body]\nhalf_extents = [1.0, 1.0, 1.0]\nmass = 1.0\n[motion]\ntype = \"rotations\"\nduration = 1.0\nsteps = [[\"x\"]]\n".to_string(), "expected a pair"),
+            (format!("{BOX}duration = 1.0\n[figure]\nstyle = []\n"), "expected a table"),
+            (format!("{BOX}duration = 1.0\n[figure]\nmsaa = 2.5\n"), "invalid type: number `2.5`"),
+            (format!("{BOX}duration = 1.0\n[figure]\nstyle = 3\n"), "expected a table"),
+            (format!("{BOX}duration = 1.0\n[figure]\nvector = {{ direction = 3 }}\n"), "expected an array"),
+        ];
+        let rust = [
+            "f64", "f32", "u8", "u16", "u32", "u64", "usize", "i32", "i64", "struct ", "sequence",
+            "a map", "tuple", "Raw",
+        ];
+        for (source, needle) in cases {
+            let e = error(&source);
+            assert!(e.contains(needle), "expected {needle:?} in {e}");
+            for word in rust {
+                assert!(!e.contains(word), "{word:?} in {e}");
+            }
+        }
+    }
+
+    /// A string left open says what is missing (issue 40, message 6).
+    #[test]
+    fn a_string_left_open_says_its_quote_is_missing() {
+        let e = error("name = \"euler-sweep\n[body]\nhalf_extents = [1.0, 1.0, 1.0]\n");
+        assert!(e.starts_with("t.toml:1:"), "{e}");
+        assert!(e.contains("closing quote"), "{e}");
+    }
+
+    /// The lists of tables the messages know are the schema's.
+    #[test]
+    fn the_lists_of_tables_are_the_schemas() {
+        let schema = super::schema();
+        let root = schema.as_value();
+        let mut lists = Vec::new();
+        for (table, property) in root["properties"].as_object().unwrap() {
+            let def = property["$ref"].as_str().unwrap_or_default();
+            let def = &root["$defs"][def.trim_start_matches("#/$defs/")];
+            for (key, s) in def["properties"].as_object().into_iter().flatten() {
+                if s["type"] == "array" && s["items"].get("$ref").is_some() {
+                    lists.push(format!("{table}.{key}"));
+                }
+            }
+        }
+        lists.sort();
+        let mut known: Vec<String> = super::LISTS_OF_TABLES.map(String::from).to_vec();
+        known.sort();
+        assert_eq!(lists, known);
+    }
+
+    /// `[[figure.view]]` for `[[figure.views]]` names both (issue 40, message 2).
+    #[test]
+    fn a_list_of_tables_under_a_wrong_key_suggests_the_list_meant() {
+        let e = error(&format!(
+            "{BOX}duration = 1.0\n[[figure.view]]\ncaption = \"a\"\n"
+        ));
+        assert!(e.starts_with("t.toml:7:1:"), "{e}");
+        assert!(
+            e.contains("`[[figure.view]]` opens a list of tables")
+                && e.contains("did you mean `[[figure.views]]`?"),
+            "{e}"
+        );
+        // A missing key inside a real list of tables keeps its own message.
+        let e = error(&format!(
+            "{BOX}duration = 1.0\n[[figure.vector]]\nlabel = \"a\"\n"
+        ));
+        assert!(e.contains("missing field `direction`"), "{e}");
+    }
 }

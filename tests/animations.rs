@@ -345,6 +345,23 @@ fn webm_and_mov_go_through_ffmpeg_or_say_how_to_get_it() {
         assert_eq!(code, 2, "{stderr}");
         assert!(stderr.contains("apt-get install -y ffmpeg"), "{stderr}");
         assert!(!path.exists());
+        // ROTVIZ_FFMPEG naming no program is said as such, not as ffmpeg missing from PATH
+        // (issue 40, message 5).
+        let out = Command::new(env!("CARGO_BIN_EXE_rotviz"))
+            .args(["render", "--preset", "euler-sweep", "--quiet", "--out"])
+            .arg(&path)
+            .env("ROTVIZ_FFMPEG", "/nonexistent/ffmpeg")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(
+            stderr.contains(
+                "ROTVIZ_FFMPEG names \"/nonexistent/ffmpeg\", which is not a program here"
+            ) && !stderr.contains("not on PATH"),
+            "{stderr}"
+        );
+        assert!(!path.exists());
         if which("ffmpeg").is_none() {
             println!("ffmpeg is not installed: checked only the message for .{extension}");
             continue;

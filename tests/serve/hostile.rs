@@ -248,7 +248,7 @@ fn children(pid: u32) -> Vec<u32> {
 /// the ffmpeg it ran is killed and reaped, and the exit status (3) says the stop was cut short.
 #[test]
 fn the_grace_cut_off_answers_503_kills_ffmpeg_and_exits_3() {
-    let ffmpeg_installed = rotviz_output::find_ffmpeg().is_some();
+    let ffmpeg_installed = rotviz_output::find_ffmpeg().is_ok();
     if !ffmpeg_installed {
         // CI installs ffmpeg; without it the cut-off is still checked, on an APNG.
         println!("ffmpeg is not installed: checking the cut-off with an APNG only");

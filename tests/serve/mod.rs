@@ -276,7 +276,7 @@ fn every_format_comes_back_decodable_with_its_type_etag_and_facts() {
 
     // WebM goes through ffmpeg: rendered where it is on PATH, else refused with the reason.
     let webm = render("format=webm&frames=5&size=160x96");
-    if rotviz_output::find_ffmpeg().is_some() {
+    if rotviz_output::find_ffmpeg().is_ok() {
         assert_eq!(webm.status, 200);
         assert_eq!(webm.header("content-type"), Some("video/webm"));
         assert_eq!(&webm.body[..4], &[0x1a, 0x45, 0xdf, 0xa3], "an EBML header");

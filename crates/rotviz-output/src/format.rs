@@ -88,10 +88,12 @@ impl Format {
             Format::Pdf if !cfg!(feature = "pdf") => Err(
                 "this rotviz was built without PDF support (the `pdf` cargo feature); rebuild with default features, or use .svg".into(),
             ),
-            Format::Webm | Format::Mov if find_ffmpeg().is_none() => Err(format!(
-                ".{} is written through ffmpeg, which is not on PATH: install it (`apt-get install -y ffmpeg`), or use .mp4, .apng or .gif, which need nothing else",
-                self.name()
-            )),
+            Format::Webm | Format::Mov => find_ffmpeg().map(|_| ()).map_err(|why| {
+                format!(
+                    ".{} is written through ffmpeg, and {why}; or use .mp4, .apng or .gif, which need nothing else",
+                    self.name()
+                )
+            }),
             _ => Ok(()),
         }
     }

@@ -48,14 +48,26 @@ pub trait AnimationWriter {
     fn finish(self: Box<Self>) -> io::Result<()>;
 }
 
-/// Where ffmpeg is, if on PATH.
-pub fn find_ffmpeg() -> Option<PathBuf> {
-    let name = std::env::var_os("ROTVIZ_FFMPEG").unwrap_or_else(|| "ffmpeg".into());
+/// Where ffmpeg is: the program `ROTVIZ_FFMPEG` names (a path, or a name looked up on PATH),
+/// else `ffmpeg` on PATH; if nowhere, why, in a sentence that says what to do.
+pub fn find_ffmpeg() -> Result<PathBuf, String> {
+    let named = std::env::var_os("ROTVIZ_FFMPEG");
+    let name = named.clone().unwrap_or_else(|| "ffmpeg".into());
     let candidate = PathBuf::from(&name);
-    if candidate.components().count() > 1 {
-        return candidate.is_file().then_some(candidate);
-    }
-    std::env::split_paths(&std::env::var_os("PATH")?)
-        .map(|dir| dir.join(&name))
-        .find(|p| p.is_file())
+    let found = if candidate.components().count() > 1 {
+        candidate.is_file().then_some(candidate)
+    } else {
+        std::env::var_os("PATH").and_then(|path| {
+            std::env::split_paths(&path)
+                .map(|dir| dir.join(&name))
+                .find(|p| p.is_file())
+        })
+    };
+    found.ok_or_else(|| match named {
+        Some(named) => format!(
+            "ROTVIZ_FFMPEG names {:?}, which is not a program here: point it at ffmpeg, or unset it to use ffmpeg from PATH",
+            named.to_string_lossy()
+        ),
+        None => "ffmpeg is not on PATH: install it (`apt-get install -y ffmpeg`)".to_string(),
+    })
 }

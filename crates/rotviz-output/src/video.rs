@@ -251,11 +251,8 @@ impl<'a> FfmpegWriter<'a> {
         format: Format,
         playback: Playback,
     ) -> io::Result<Self> {
-        let ffmpeg = find_ffmpeg().ok_or_else(|| {
-            io::Error::other(
-                "ffmpeg is not on PATH: install it (`apt-get install -y ffmpeg`), or write .mp4, .apng or .gif",
-            )
-        })?;
+        let ffmpeg = find_ffmpeg()
+            .map_err(|why| io::Error::other(format!("{why}; or write .mp4, .apng or .gif")))?;
         let args = ffmpeg_args(format, playback);
         let mut child = Command::new(&ffmpeg)
             .args(&args)

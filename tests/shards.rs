@@ -23,6 +23,16 @@ fn render_shard(scene: &[&str], shard: &str, out: &Path) -> (i32, String) {
     (code, err)
 }
 
+/// Six 160×90 frames of the Euler sweep.
+const SIX_FRAMES: [&str; 6] = [
+    "--preset",
+    "euler-sweep",
+    "--frames",
+    "6",
+    "--size",
+    "160x90",
+];
+
 /// Renders `scene` in `n` shards into `dir`, then assembles them into the animation `out`.
 fn render_in_shards_and_assemble(scene: &[&str], n: u32, dir: &Path, out: &Path) {
     for i in 1..=n {
@@ -200,15 +210,7 @@ fn assemble_encodes_the_animation() {
 fn shard_auto_reads_the_schedulers_variables_and_refuses_disagreement() {
     let run = |vars: &[(&str, &str)], out: &Path| {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_rotviz"));
-        cmd.args([
-            "render",
-            "--preset",
-            "euler-sweep",
-            "--frames",
-            "6",
-            "--size",
-            "160x90",
-        ]);
+        cmd.arg("render").args(SIX_FRAMES);
         cmd.args(["--shard", "auto", "--out", out.to_str().unwrap()]);
         for name in [
             "ROTVIZ_SHARD",
@@ -251,15 +253,7 @@ fn shard_auto_reads_the_schedulers_variables_and_refuses_disagreement() {
     assert!(err.contains("no scheduler variables"), "{err}");
     // An explicit flag wins over the variables.
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_rotviz"));
-    cmd.args([
-        "render",
-        "--preset",
-        "euler-sweep",
-        "--frames",
-        "6",
-        "--size",
-        "160x90",
-    ]);
+    cmd.arg("render").args(SIX_FRAMES);
     cmd.args(["--shard", "3/3", "--out", dir.to_str().unwrap()]);
     cmd.env("ROTVIZ_SHARD", "1/3");
     assert!(cmd.status().unwrap().success());
@@ -377,4 +371,32 @@ fn shard_auto_refuses_a_one_task_array_in_a_folder_split_four_ways() {
     );
     assert!(!dir.join("manifest.shard-1-of-1.json").exists());
     assert_eq!(rotviz(&["assemble", dir.to_str().unwrap()]).0, 0);
+}
+
+/// Parts of two runs: assemble names the setting that differs and both values (issue 40,
+/// message 9).
+#[test]
+fn assemble_names_the_setting_two_runs_differ_in() {
+    let small = SIX_FRAMES;
+    let large = [
+        "--preset",
+        "euler-sweep",
+        "--frames",
+        "6",
+        "--size",
+        "320x180",
+    ];
+    let (dir, other) = (scratch("shards-two-runs"), scratch("shards-two-runs-other"));
+    for i in 1..=2 {
+        assert_eq!(render_shard(&small, &format!("{i}/2"), &dir).0, 0);
+    }
+    assert_eq!(render_shard(&large, "2/2", &other).0, 0);
+    let name = "manifest.shard-2-of-2.json";
+    std::fs::copy(other.join(name), dir.join(name)).unwrap();
+    let (code, _, err) = rotviz(&["assemble", dir.to_str().unwrap()]);
+    assert_ne!(code, 0, "{err}");
+    assert!(
+        err.contains("shard 2/2 was rendered with another size than shard 1: 320×180, not 160×90"),
+        "{err}"
+    );
 }

@@ -73,6 +73,41 @@ impl Manifest {
             && self.adapter == other.adapter
     }
 
+    /// The first setting, rotviz's version included, in which `other` was rendered otherwise
+    /// than this manifest: its name, this manifest's value and `other`'s.
+    pub fn setting_differing_from(
+        &self,
+        other: &Manifest,
+    ) -> Option<(&'static str, String, String)> {
+        let size = |m: &Manifest| format!("{}×{}", m.size[0], m.size[1]);
+        let scene = |m: &Manifest| {
+            format!(
+                "{} (SHA-256 {}…)",
+                m.scene,
+                m.scene_sha256.get(..12).unwrap_or(&m.scene_sha256)
+            )
+        };
+        [
+            ("scene", scene(self), scene(other)),
+            (
+                "frame count",
+                self.frame_count.to_string(),
+                other.frame_count.to_string(),
+            ),
+            ("fps", self.fps.to_string(), other.fps.to_string()),
+            ("size", size(self), size(other)),
+            ("msaa", self.msaa.to_string(), other.msaa.to_string()),
+            ("adapter", self.adapter.clone(), other.adapter.clone()),
+            (
+                "rotviz version",
+                self.rotviz_version.clone(),
+                other.rotviz_version.clone(),
+            ),
+        ]
+        .into_iter()
+        .find(|(_, a, b)| a != b)
+    }
+
     /// The manifest at `path`, if it is one rotviz can read.
     pub fn read(path: &Path) -> Option<Manifest> {
         serde_json::from_str(&fs::read_to_string(path).ok()?).ok()

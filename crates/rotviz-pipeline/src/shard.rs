@@ -114,9 +114,9 @@ fn read_parts(dir: &Path) -> Result<Vec<(Shard, Manifest)>, AssembleError> {
     let parts: Vec<(Shard, Manifest)> = parts.into_values().collect();
     let first = &parts[0].1;
     for (shard, part) in &parts[1..] {
-        if !part.same_render(first) || part.rotviz_version != first.rotviz_version {
+        if let Some((setting, theirs, first_value)) = part.setting_differing_from(first) {
             return Err(AssembleError::Input(format!(
-                "{}: shard {}/{} was rendered with other settings (scene, size, fps, frames, adapter or version) than shard 1",
+                "{}: shard {}/{} was rendered with another {setting} than shard 1: {theirs}, not {first_value} (parts of two runs; render the odd one again)",
                 dir.display(),
                 shard.index,
                 shard.count

@@ -94,7 +94,7 @@ pub struct PlotFlags {
     /// Comma-separated: omega, energy, euler, euler_parameters, cayley_klein
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub series: Option<Vec<String>>,
-    /// Image size (default 1280 wide, 250 high per series)
+    /// Image size (default 1280 wide, 250 high per series, 300 to 1400 in all)
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
     /// Text as glyph outlines in SVG or PDF, for tools without DejaVu Sans

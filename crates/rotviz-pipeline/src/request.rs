@@ -604,7 +604,7 @@ pub fn check_quality(q: u64) -> Result<(), RequestError> {
 pub struct PlotRequest {
     /// The series by name (omega, energy, euler, euler_parameters, cayley_klein).
     pub series: Option<Vec<String>>,
-    /// The image size (default 1280 wide, 250 high per series).
+    /// The image size (default 1280 wide, 250 high per series, 300 to 1400 in all).
     pub size: Option<[u32; 2]>,
     /// Glyph outlines instead of text in SVG and PDF.
     pub text_as_paths: bool,
@@ -613,7 +613,7 @@ pub struct PlotRequest {
 impl PlotRequest {
     /// The plot of `scene` in `format` (PNG, SVG or PDF): the series asked for, else the
     /// scene's `[figure.panels]` series, else ω and the energy; 1280 pixels wide and 250 high
-    /// per series unless a size is given.
+    /// per series (300 to 1400 in all) unless a size is given.
     pub(crate) fn plan(&self, scene: &Scene, format: Format) -> Result<Plan, RequestError> {
         if !matches!(format, Format::Png | Format::Svg | Format::Pdf) {
             return Err(RequestError::invalid(
@@ -734,6 +734,30 @@ mod tests {
             let e = r.set(knob, bad).unwrap_err();
             assert_eq!(e.knobs(), [knob], "{bad}");
         }
+    }
+
+    /// A plot is 250 pixels a series high, 300 at least and 1400 at most, as its help says.
+    #[test]
+    fn a_plot_is_250_pixels_a_series_high_from_300_to_1400() {
+        let height = |names: &[&str]| {
+            let request = PlotRequest {
+                series: Some(names.iter().map(|n| n.to_string()).collect()),
+                ..Default::default()
+            };
+            request.plan(&sweep(), Format::Png).unwrap().size()
+        };
+        assert_eq!(height(&["omega"]), [1280, 300]);
+        assert_eq!(height(&["omega", "energy"]), [1280, 500]);
+        assert_eq!(
+            height(&[
+                "omega",
+                "energy",
+                "euler",
+                "euler_parameters",
+                "cayley_klein"
+            ]),
+            [1280, 1250]
+        );
     }
 
     #[test]

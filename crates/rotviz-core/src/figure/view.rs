@@ -1,6 +1,6 @@
 //! Whether a viewpoint keeps the figure readable over the whole motion: no two labelled
 //! directions drawn on top of each other, no angle arc seen edge-on. Used to warn about a
-//! degenerate view and to choose one (`figure.view = "auto"`, `--auto-view`).
+//! degenerate view and to choose one (`figure.view = "auto"`, or the front's automatic-view switch).
 
 use glam::{DVec3, Vec2};
 

@@ -8,13 +8,11 @@ use std::sync::Arc;
 use glam::{DMat3, DVec3};
 use serde::Deserialize;
 
-use super::array::Array;
 use super::{MAX_LENGTH, MIN_LENGTH, SceneError};
 use crate::dynamics::{BodyFrame, MassProperties, Primitive, check_moments};
 use crate::rotation::EulerAngles;
 
-use super::spanned::S;
-type F3 = Array<f64, 3>;
+use super::spanned::{F3, S};
 
 /// Most parts in a body.
 pub const MAX_PARTS: usize = 256;

@@ -3,16 +3,14 @@
 use glam::DVec3;
 use serde::Deserialize;
 
-use super::array::Array;
 use super::figure_spec::{FigureSpec, RawFigure};
 use super::{
     Body, Limits, MAX_IMAGE_SIDE, MotionSpec, Output, Scene, SceneError, Shape, is_folder_name,
     resolve_moments, suggest,
 };
 
-pub(super) use super::spanned::S;
-
-pub(super) type F3 = Array<f64, 3>;
+use super::array::Array;
+use super::spanned::{Context, S, clip, line_col};
 
 #[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -41,76 +39,8 @@ struct RawOutput {
     crop_margin: Option<S<f64>>,
 }
 
-pub(super) struct Context<'a> {
-    source: &'a str,
-    origin: &'a str,
-    /// The scene file's folder (meshes are read beside it).
-    folder: Option<&'a std::path::Path>,
-}
-
 /// Longest scene `name`: with a frame's or a sidecar's suffix it stays a legal file name.
 const MAX_NAME_CHARS: usize = 100;
-
-/// Longest message kept whole: a 50 MB string value must not be echoed back in full.
-const MAX_MESSAGE_CHARS: usize = 2000;
-
-/// `message`, cut short if it is very long.
-pub(super) fn clip(message: String) -> String {
-    crate::text::clip(&message, MAX_MESSAGE_CHARS)
-}
-
-impl Context<'_> {
-    pub(super) fn at(&self, offset: usize, message: impl Into<String>) -> SceneError {
-        SceneError {
-            over_budget: false,
-            origin: self.origin.into(),
-            position: Some(line_col(self.source, offset)),
-            message: clip(message.into()),
-        }
-    }
-
-    pub(super) fn spanned<T>(&self, value: &S<T>, message: impl Into<String>) -> SceneError {
-        self.at(value.span().start, message)
-    }
-
-    pub(super) fn finite<const N: usize>(
-        &self,
-        key: &str,
-        value: &S<Array<f64, N>>,
-    ) -> Result<[f64; N], SceneError> {
-        for v in &value.get_ref().0 {
-            if !v.is_finite() {
-                return Err(self.spanned(
-                    value,
-                    format!(
-                        "`{key}` must be finite, got {}",
-                        crate::text::short_number(*v)
-                    ),
-                ));
-            }
-        }
-        Ok(value.get_ref().0)
-    }
-
-    pub(super) fn positive(&self, key: &str, value: &S<f64>) -> Result<f64, SceneError> {
-        let v = *value.get_ref();
-        if !(v.is_finite() && v > 0.0) {
-            return Err(self.spanned(
-                value,
-                format!("`{key}` must be a positive finite number, got {v:?}"),
-            ));
-        }
-        Ok(v)
-    }
-}
-
-/// 1-based line and column (in characters) of a byte offset.
-fn line_col(source: &str, offset: usize) -> (usize, usize) {
-    let before = &source[..offset.min(source.len())];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |s| s.chars().count()) + 1;
-    (line, col)
-}
 
 /// Each line of `source` without its indentation, with the byte offset where that starts.
 fn indented_lines(source: &str) -> impl Iterator<Item = (usize, &str)> {
@@ -198,7 +128,7 @@ fn wrong_array_of_tables(source: &str, offset: usize) -> Option<String> {
         };
         message.push_str(&format!("; did you mean `[[{meant}]]`?"));
     }
-    Some(message).filter(|_| source[offset..].starts_with("[["))
+    Some(message)
 }
 
 /// The dotted key whose value starts at `offset` on a `key = value` line (`figure.background`,

@@ -1,6 +1,14 @@
-//! A value of the scene file with where it was written, for the scene's raw (serde) types.
+//! A value of the scene file with where it was written, for the scene's raw (serde) types, and
+//! the reading context that turns a position into an error's line and column. Below both the
+//! scene reader (`raw.rs`) and the motions' readers (`motion/`).
 
 use serde::Deserialize;
+
+use super::SceneError;
+use super::array::Array;
+
+/// Three numbers, exactly.
+pub(super) type F3 = Array<f64, 3>;
 
 /// `toml::Spanned`, which the schema describes as the value it holds (the span is where the
 /// value was read, not part of the format).
@@ -37,4 +45,73 @@ impl<T: schemars::JsonSchema> schemars::JsonSchema for S<T> {
     fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
         T::json_schema(generator)
     }
+}
+
+/// The scene file being read: what its errors need to say where they are.
+pub(super) struct Context<'a> {
+    pub(super) source: &'a str,
+    pub(super) origin: &'a str,
+    /// The scene file's folder (meshes are read beside it).
+    pub(super) folder: Option<&'a std::path::Path>,
+}
+
+/// Longest message kept whole: a 50 MB string value must not be echoed back in full.
+const MAX_MESSAGE_CHARS: usize = 2000;
+
+/// `message`, cut short if it is very long.
+pub(super) fn clip(message: String) -> String {
+    crate::text::clip(&message, MAX_MESSAGE_CHARS)
+}
+
+impl Context<'_> {
+    pub(super) fn at(&self, offset: usize, message: impl Into<String>) -> SceneError {
+        SceneError {
+            over_budget: false,
+            origin: self.origin.into(),
+            position: Some(line_col(self.source, offset)),
+            message: clip(message.into()),
+        }
+    }
+
+    pub(super) fn spanned<T>(&self, value: &S<T>, message: impl Into<String>) -> SceneError {
+        self.at(value.span().start, message)
+    }
+
+    pub(super) fn finite<const N: usize>(
+        &self,
+        key: &str,
+        value: &S<Array<f64, N>>,
+    ) -> Result<[f64; N], SceneError> {
+        for v in &value.get_ref().0 {
+            if !v.is_finite() {
+                return Err(self.spanned(
+                    value,
+                    format!(
+                        "`{key}` must be finite, got {}",
+                        crate::text::short_number(*v)
+                    ),
+                ));
+            }
+        }
+        Ok(value.get_ref().0)
+    }
+
+    pub(super) fn positive(&self, key: &str, value: &S<f64>) -> Result<f64, SceneError> {
+        let v = *value.get_ref();
+        if !(v.is_finite() && v > 0.0) {
+            return Err(self.spanned(
+                value,
+                format!("`{key}` must be a positive finite number, got {v:?}"),
+            ));
+        }
+        Ok(v)
+    }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+pub(super) fn line_col(source: &str, offset: usize) -> (usize, usize) {
+    let before = &source[..offset.min(source.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |s| s.chars().count()) + 1;
+    (line, col)
 }

@@ -236,7 +236,7 @@ pub struct FigureSpec {
     pub labels: bool,
     /// Label size, pixels at 720 lines.
     pub label_size: f64,
-    /// `label_size_pt`: labels sized in points on the printed still (its `--width`, else
+    /// `label_size_pt`: labels sized in points on the printed still (its printed width, else
     /// 96 dpi), which sets `label_size` when the still is drawn.
     pub label_size_pt: Option<f64>,
     /// A scale of the default line widths.
@@ -245,7 +245,7 @@ pub struct FigureSpec {
     pub hidden: HiddenStyle,
     /// The theme and each element's overrides.
     pub style: Style,
-    /// Choose azimuth and elevation for readability (`figure.view = "auto"`, `--auto-view`).
+    /// Choose azimuth and elevation for readability (`figure.view = "auto"`, or the front's automatic-view switch).
     pub auto_view: bool,
     /// The one instant an automatic view is chosen for (a still); `None`: the whole motion.
     pub auto_view_at: Option<f64>,

@@ -14,7 +14,7 @@ mod torque_free;
 use glam::DVec3;
 use serde::Deserialize;
 
-use super::raw::{Context, F3, S};
+use super::spanned::{Context, F3, S};
 use super::{MotionSpec, SceneError};
 use crate::dynamics::Easing;
 use crate::rotation::{EulerAngles, EulerRates, body_omega};

@@ -5,7 +5,7 @@ use glam::DVec3;
 use serde::Deserialize;
 
 use super::Reading;
-use crate::scene::raw::{Context, F3, S};
+use crate::scene::spanned::{Context, F3, S};
 use crate::scene::{MAX_LENGTH, MotionSpec, SceneError};
 
 /// Most `[[motion.impulse]]` tables.

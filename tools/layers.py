@@ -108,8 +108,14 @@ def check(src, order):
         return m[0] if m else "lib"
 
     def parent_and_children(comp):
-        # A folder's mod.rs re-exporting its own children is how Rust modules are written.
-        return len({top(p) for p in comp}) == 1 and any(p.endswith("mod.rs") for p in comp)
+        # A folder's mod.rs and the files inside that folder (it re-exports them, they use its
+        # items) is how Rust modules are written; a file outside the folder is a real cycle.
+        for m in comp:
+            if m.endswith("mod.rs"):
+                folder = os.path.dirname(m)
+                if all(p == m or p.startswith(folder + os.sep) for p in comp):
+                    return True
+        return False
 
     findings = [f"cycle: {' <-> '.join(c)}" for c in sccs if not parent_and_children(c)]
     rank = {}

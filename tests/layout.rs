@@ -389,6 +389,36 @@ fn the_command_line_warns_once_and_auto_view_silences_it() {
     assert!(err.contains("figure.eye"), "{err}");
 }
 
+/// An eye placed by `figure.eye` is the view the warning names, not the azimuth and elevation
+/// it overrides (issue 40, message 8).
+#[test]
+fn a_warning_about_a_placed_eye_names_the_eye() {
+    let dir = common::scratch("eye-warning");
+    let scene = dir.join("from-above.toml");
+    std::fs::write(
+        &scene,
+        EDGE_ON_VIEW.replace("[figure]", "[figure]\neye = [0, 0, 10]"),
+    )
+    .unwrap();
+    let out = dir.join("still.png");
+    let (code, _, err) = common::rotviz(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--still",
+        "5.9",
+        "--size",
+        "320x180",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: from the eye at [0, 0, 10] (azimuth 0°, elevation 90°)"),
+        "{err}"
+    );
+    assert!(!err.contains("azimuth 120°"), "{err}");
+}
+
 /// The issue's measure of the layout from any side: every preset at ¾ of its motion from a
 /// grid of 12 azimuths (off the axes: 15°, 45°, … 345°) × 3 elevations (10°, 30°, 50°): no
 /// label overlaps another, and at most 3 of all the labels are crossed by a line.

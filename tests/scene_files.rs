@@ -45,11 +45,13 @@ fn every_preset_and_shipped_scene_parses_and_builds() {
     for p in presets() {
         let s = rotviz_core::scene::preset(p.name).unwrap();
         s.build_motion().unwrap();
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
     }
     for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes")).unwrap() {
         let path = entry.unwrap().path();
         let s = Scene::from_path(&path).unwrap_or_else(|e| panic!("{e}"));
         s.build_motion().unwrap();
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
     }
 }
 

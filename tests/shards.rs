@@ -365,8 +365,8 @@ fn shard_auto_refuses_a_one_task_array_in_a_folder_split_four_ways() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
         err.contains("4-way split")
-            && err.contains("--shard I/4")
-            && err.contains("scontrol requeue"),
+            && err.contains("(--shard 2/4)")
+            && err.contains("(scontrol requeue JOBID_2)"),
         "{err}"
     );
     assert!(!dir.join("manifest.shard-1-of-1.json").exists());

@@ -24,6 +24,7 @@ import math
 import os
 import tempfile
 import uuid
+import warnings
 from typing import Any, Iterator, Mapping, Optional, Sequence, TypedDict
 
 import numpy as np
@@ -38,6 +39,7 @@ __all__ = [
     "Rotation",
     "Scene",
     "SceneError",
+    "SceneWarning",
     "Svg",
     "convert",
     "nearest_rotation",
@@ -118,6 +120,11 @@ def _progress_bar(progress: Any, what: str) -> Any:
             bar.close()
 
     return update
+
+
+class SceneWarning(UserWarning):
+    """A scene that reads oddly but is drawn as written: ``euler = [0, 30, 0]`` is thirty
+    radians, where ``euler_deg`` was likely meant."""
 
 
 class SceneError(ValueError):
@@ -411,6 +418,15 @@ class Scene:
             text = _toml({"body": body, "motion": motion, "output": output, "figure": figure}, name)
             _core = _scene_errors(lambda: _rotviz.SceneCore.from_toml(text, "<keywords>"))
         self._core = _core
+        for warning in _core.warnings:
+            warnings.warn(warning, SceneWarning, stacklevel=3)
+
+    @property
+    def warnings(self) -> list:
+        """What the scene was read with but reads oddly (angles in a radians key that look like
+        degrees), each ``origin:line:col: message``; each is also issued as a
+        :class:`SceneWarning` when the scene is made."""
+        return list(self._core.warnings)
 
     @classmethod
     def from_toml(cls, text: str, origin: str = "<string>") -> "Scene":

@@ -254,6 +254,12 @@ impl SceneCore {
         &self.scene().name
     }
 
+    /// What the scene was read with but reads oddly, each `origin:line:col: message`.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.scene().warnings.clone()
+    }
+
     /// The interactive page for this scene, opening at `start`, as `rotviz render --out
     /// figure.html` writes it (a scene that does not stand alone as text is an error).
     fn page(&self, start: f64) -> PyResult<String> {

@@ -164,6 +164,21 @@ def test_scene_errors_carry_line_and_column():
         rotviz.Scene(body={"half_extents": [1, 1, 1], "mass": -1}, motion={"type": "torque_free", "duration": 1})
 
 
+def test_degrees_in_a_radians_key_warn_as_on_the_command_line(tmp_path):
+    text = "[body]\nhalf_extents = [1, 0.6, 0.3]\nmass = 1\n[motion]\ntype = \"torque_free\"\neuler = [0, 30, 0]\nomega = [0, 0, 1]\nduration = 1\n"
+    with pytest.warns(rotviz.SceneWarning, match=r"odd.toml:6:9: `euler` is in radians.*`euler_deg`"):
+        scene = rotviz.Scene.from_toml(text, "odd.toml")
+    assert len(scene.warnings) == 1
+    # The command line says the same, and draws the scene as written.
+    odd = tmp_path / "odd.toml"
+    odd.write_text(text)
+    out = subprocess.run([BIN, "simulate", str(odd)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert f"warning: {odd}:6:9: `euler` is in radians" in out.stderr
+    # Radians that read as radians say nothing.
+    assert rotviz.Scene.from_toml(text.replace("[0, 30, 0]", "[0, 0.5, 0]")).warnings == []
+
+
 def test_keyword_scenes_mirror_the_tables():
     scene = rotviz.Scene(
         body={"half_extents": [1.0, 1.0, 0.5], "mass": 3.0},

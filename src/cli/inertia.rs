@@ -25,7 +25,7 @@ pub struct InertiaArgs {
 
 /// Prints the scene's body's mass properties.
 pub fn run(args: InertiaArgs) -> Result<(), String> {
-    let scene = args.source.load()?;
+    let scene = args.source.load(false)?;
     let text = if args.json {
         format!("{:#}\n", rotviz_core::simulate::inertia_json(&scene))
     } else {

@@ -49,13 +49,20 @@ pub struct SceneSource {
 }
 
 impl SceneSource {
-    /// The scene, read and checked.
-    pub fn load(&self) -> Result<Scene, String> {
-        match (&self.scene, &self.preset) {
+    /// The scene, read and checked; what it reads oddly is said on standard error unless
+    /// `quiet`.
+    pub fn load(&self, quiet: bool) -> Result<Scene, String> {
+        let scene = match (&self.scene, &self.preset) {
             (Some(path), _) => Scene::from_path(path).map_err(|e| e.to_string()),
             (None, Some(name)) => preset(name).map_err(|e| e.to_string()),
             (None, None) => Err("give a scene file or --preset NAME".into()),
+        }?;
+        if !quiet {
+            for warning in &scene.warnings {
+                note(&format!("rotviz: warning: {warning}"));
+            }
         }
+        Ok(scene)
     }
 
     /// Refuses an output that is the scene file itself.

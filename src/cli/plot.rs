@@ -39,7 +39,7 @@ pub struct PlotArgs {
 
 /// Plots the scene's series into `--out`.
 pub fn run(args: PlotArgs) -> Result<(), String> {
-    let pipeline = Pipeline::new(args.source.load()?);
+    let pipeline = Pipeline::new(args.source.load(args.quiet)?);
     let to_stdout = args.out.as_os_str() == "-";
     let format = plot_format(&args.out, args.format.as_deref()).map_err(|e| worded(&e))?;
     let plan = pipeline

@@ -29,7 +29,8 @@ pub struct RenderArgs {
     pub source: SceneSource,
     /// Where to write: a folder (PNG frames and manifest; default out/<scene name>/), or a
     /// file whose extension picks the format (.apng .gif .mp4 .webm .mov .html; .png, .svg or
-    /// .pdf with --still or --sheet), or - for standard output
+    /// .pdf with --still or --sheet), or - for standard output. Missing parent folders are
+    /// made, as `mkdir -p` would
     #[arg(long, value_name = "PATH")]
     pub out: Option<PathBuf>,
     /// The format, whatever the extension: png, svg, pdf, apng, gif, mp4, webm, mov, or html
@@ -79,7 +80,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
 }
 
 fn render(args: &RenderArgs) -> Result<(), String> {
-    let mut scene = args.source.load()?;
+    let mut scene = args.source.load(args.quiet)?;
     let request = args.request.request()?;
     let html = match (&args.format, &args.out) {
         (Some(f), _) => f.eq_ignore_ascii_case("html"),

@@ -37,7 +37,7 @@ pub enum Table {
 
 /// Simulates the scene and writes its state at every frame time.
 pub fn run(args: SimulateArgs) -> Result<(), String> {
-    let scene = args.source.load()?;
+    let scene = args.source.load(false)?;
     scene.check_frames()?;
     let motion = scene.build_motion().map_err(|e| e.to_string())?;
     let write = |out: &mut dyn Write| match args.format {

@@ -236,18 +236,25 @@ pub(crate) fn sized_figure(
 ) -> Result<Figure, JobError> {
     let figure = Figure::sized(scene, motion, size);
     let first = figure.frame(motion, 0.0);
-    let problem = if first.meshes.is_empty() && first.lines.is_empty() && first.labels.is_empty() {
-        Some(
-            "nothing to draw: the box, the axes and every overlay are turned off in [figure]"
-                .into(),
-        )
-    } else {
-        figure.empty_view()
+    let (problem, keys): (String, &[&str]) =
+        if first.meshes.is_empty() && first.lines.is_empty() && first.labels.is_empty() {
+            (
+                "nothing to draw: the box, the axes and every overlay are turned off in [figure]"
+                    .into(),
+                &[],
+            )
+        } else {
+            match figure.empty_view() {
+                Some(found) => found,
+                None => return Ok(figure),
+            }
+        };
+    // At the line of the key most likely to blame, where the scene sets one of them.
+    let at = match scene.locate_figure_key(keys) {
+        Some((key, place)) => format!("{place}: `figure.{key}`: "),
+        None => format!("{}: ", scene.origin),
     };
-    match problem {
-        Some(problem) => Err(JobError::EmptyView(format!("{}: {problem}", scene.origin))),
-        None => Ok(figure),
-    }
+    Err(JobError::EmptyView(format!("{at}{problem}")))
 }
 
 #[cfg(test)]

@@ -105,6 +105,8 @@ impl Adapter {
 pub struct ViewWarning {
     /// The view's azimuth and elevation, degrees.
     pub view: (f64, f64),
+    /// Where the scene's `figure.eye` places the eye, if it does.
+    pub eye: Option<[f64; 3]>,
     /// What reads badly, in words ("the θ arc is seen edge-on").
     pub problems: Vec<String>,
     /// A view (azimuth, elevation) from which it reads well, where one was found.
@@ -116,16 +118,23 @@ impl ViewWarning {
     /// readability (the scene's `figure.view = "auto"`, a flag).
     pub fn worded(&self, automatic: &str) -> String {
         let (az, el) = self.view;
-        let advice = match self.suggestion {
-            Some((saz, sel)) => {
+        // The view chosen for readability cannot move an eye the scene placed.
+        let advice = match (self.suggestion, self.eye) {
+            (Some((saz, sel)), None) => {
                 format!("; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} (or {automatic})")
             }
-            None => String::new(),
+            (Some((saz, sel)), Some(_)) => format!(
+                "; try azimuth_deg = {saz:.0}, elevation_deg = {sel:.0} in place of `figure.eye`"
+            ),
+            (None, _) => String::new(),
         };
-        format!(
-            "from azimuth {az:.0}°, elevation {el:.0}°, {}{advice}",
-            self.problems.join(", and ")
-        )
+        let from = match self.eye {
+            Some([x, y, z]) => {
+                format!("from the eye at [{x}, {y}, {z}] (azimuth {az:.0}°, elevation {el:.0}°)")
+            }
+            None => format!("from azimuth {az:.0}°, elevation {el:.0}°"),
+        };
+        format!("{from}, {}{advice}", self.problems.join(", and "))
     }
 }
 
@@ -211,6 +220,7 @@ impl Pipeline {
         }
         Ok(Some(ViewWarning {
             view: figure.view_angles(),
+            eye: figure.eye(),
             problems: report.problems,
             suggestion: report.suggestion,
         }))
@@ -302,5 +312,32 @@ impl Pipeline {
             deadline,
             &mut |k, _, drawn| each(k, drawn.into_image()),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ViewWarning;
+
+    /// The warning names the view drawn, and suggests only what can change it: an eye the
+    /// scene placed is not moved by the view chosen for readability.
+    #[test]
+    fn a_view_warning_names_the_view_drawn_and_what_would_change_it() {
+        let mut warning = ViewWarning {
+            view: (28.0, 20.0),
+            eye: None,
+            problems: vec!["the θ arc is seen edge-on".into()],
+            suggestion: Some((40.0, 25.0)),
+        };
+        assert_eq!(
+            warning.worded("--auto-view"),
+            "from azimuth 28°, elevation 20°, the θ arc is seen edge-on; try azimuth_deg = 40, elevation_deg = 25 (or --auto-view)"
+        );
+        warning.view = (0.0, 90.0);
+        warning.eye = Some([0.0, 0.0, 10.0]);
+        assert_eq!(
+            warning.worded("--auto-view"),
+            "from the eye at [0, 0, 10] (azimuth 0°, elevation 90°), the θ arc is seen edge-on; try azimuth_deg = 40, elevation_deg = 25 in place of `figure.eye`"
+        );
     }
 }

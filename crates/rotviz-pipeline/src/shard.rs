@@ -32,13 +32,17 @@ pub fn parse_shard(
     if let (Some(dir), "auto") = (dir, text)
         && let Some(other) = shard.other_split(dir)
     {
+        let redo = redo_index(var, dir, other);
+        let task = var("SLURM_ARRAY_TASK_ID")
+            .map(|id| id.trim().to_string())
+            .unwrap_or_else(|| redo.to_string());
         return Err(RequestError::invalid(
             Knob::Shard,
             Some(text.into()),
             format!(
                 "{{0}} auto: the scheduler says this is shard {} of {}, but {} holds the parts of a {other}-way split; \
-                 to redo one part give it explicitly ({{0}} I/{other}), or with Slurm requeue the failed task of the \
-                 original array (scontrol requeue JOBID_I) instead of submitting a new one-task array",
+                 to redo that part give it explicitly ({{0}} {redo}/{other}), or with Slurm requeue the failed task of the \
+                 original array (scontrol requeue JOBID_{task}) instead of submitting a new one-task array",
                 shard.index,
                 shard.count,
                 dir.display()
@@ -46,6 +50,24 @@ pub fn parse_shard(
         ));
     }
     Ok(shard)
+}
+
+/// The part of the `count`-way split in `dir` that a misnumbered rerun most likely meant: the
+/// scheduler's own task number where it is one of the split's (docs/cluster.md numbers a
+/// Slurm array from 1, so `sbatch --array=2` meant part 2; a Kubernetes index counts from 0),
+/// else the first part whose manifest is missing, else the first.
+fn redo_index(var: &dyn Fn(&str) -> Option<String>, dir: &Path, count: u64) -> u64 {
+    let number = |name: &str| var(name).and_then(|v| v.trim().parse::<u64>().ok());
+    let of_split = |i: u64| (1..=count).contains(&i).then_some(i);
+    number("SLURM_ARRAY_TASK_ID")
+        .and_then(of_split)
+        .or_else(|| number("JOB_COMPLETION_INDEX").and_then(|i| of_split(i + 1)))
+        .or_else(|| {
+            (1..=count).find(|&i| {
+                Shard::new(i, count).is_some_and(|s| !dir.join(s.manifest_name()).exists())
+            })
+        })
+        .unwrap_or(1)
 }
 
 /// Why a folder of shards cannot be assembled.
@@ -350,4 +372,50 @@ pub fn encode_frames(
     let text = serde_json::to_string_pretty(&sidecar).map_err(std::io::Error::other);
     text.and_then(|text| rotviz_output::write_atomically(&path, |f| f.write_all(text.as_bytes())))
         .map_err(io(&path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rerun told "shard 1 of 1" in a folder split four ways is pointed at the part it
+    /// meant: the Slurm task's own number, else a Kubernetes index's, else the missing part.
+    #[test]
+    fn a_misnumbered_rerun_is_pointed_at_the_part_it_meant() {
+        let dir = std::env::temp_dir().join(format!("rotviz-redo-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for i in [1, 2, 4] {
+            let part = Shard::new(i, 4).unwrap().manifest_name();
+            std::fs::write(dir.join(part), "{}").unwrap();
+        }
+        let vars = |pairs: &'static [(&'static str, &'static str)]| {
+            move |name: &str| {
+                pairs
+                    .iter()
+                    .find(|(k, _)| *k == name)
+                    .map(|(_, v)| v.to_string())
+            }
+        };
+        let slurm = vars(&[
+            ("SLURM_ARRAY_TASK_ID", "2"),
+            ("SLURM_ARRAY_TASK_MIN", "2"),
+            ("SLURM_ARRAY_TASK_MAX", "2"),
+        ]);
+        assert_eq!(redo_index(&slurm, &dir, 4), 2);
+        let e = parse_shard("auto", &slurm, Some(&dir)).unwrap_err();
+        let worded = e.worded(&|_| "--shard".into());
+        assert!(
+            worded.contains("(--shard 2/4)") && worded.contains("JOBID_2"),
+            "{worded}"
+        );
+        let kubernetes = vars(&[("JOB_COMPLETION_INDEX", "0"), ("ROTVIZ_SHARD_COUNT", "1")]);
+        assert_eq!(redo_index(&kubernetes, &dir, 4), 1);
+        // A task number outside the split: the part whose manifest is missing.
+        let outside = vars(&[
+            ("SLURM_ARRAY_TASK_ID", "9"),
+            ("SLURM_ARRAY_TASK_COUNT", "1"),
+        ]);
+        assert_eq!(redo_index(&outside, &dir, 4), 3);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -238,9 +238,25 @@ impl Figure {
         figure
     }
 
-    /// The azimuth and elevation the figure is seen from (degrees).
+    /// The azimuth and elevation the figure is seen from (degrees): the scene's, or, where
+    /// `figure.eye` places the eye, the eye's as seen from the target.
     pub fn view_angles(&self) -> (f64, f64) {
-        (self.spec.azimuth_deg, self.spec.elevation_deg)
+        let seen = (self.camera.eye - self.camera.target).as_dvec3();
+        if self.spec.eye.is_none() || seen.length() == 0.0 {
+            return (self.spec.azimuth_deg, self.spec.elevation_deg);
+        }
+        let elevation = (seen.z / seen.length()).clamp(-1.0, 1.0).asin();
+        let azimuth = if seen.x == 0.0 && seen.y == 0.0 {
+            0.0
+        } else {
+            seen.y.atan2(seen.x)
+        };
+        (azimuth.to_degrees(), elevation.to_degrees())
+    }
+
+    /// Where `figure.eye` places the eye, if it does.
+    pub fn eye(&self) -> Option<[f64; 3]> {
+        self.spec.eye
     }
 
     /// A frame with the camera and nothing to draw: for projecting points.
@@ -309,8 +325,9 @@ impl Figure {
     }
 
     /// Why every frame from this camera would show nothing, if it would: the figure (within a
-    /// sphere of the space axes' length about the origin) out of view, or under a pixel.
-    pub fn empty_view(&self) -> Option<String> {
+    /// sphere of the space axes' length about the origin) out of view, or under a pixel; with
+    /// the `[figure]` keys to blame, most likely first.
+    pub fn empty_view(&self) -> Option<(String, &'static [&'static str])> {
         let r = self.space_axis as f32;
         let camera = self.camera;
         let aspect = self.aspect as f32;
@@ -324,10 +341,11 @@ impl Figure {
                     return None;
                 }
                 if depth <= 0.0 {
-                    return Some(
+                    return Some((
                         "the camera looks away from the figure; check `figure.eye` and `figure.target`"
                             .into(),
-                    );
+                        &["target", "eye"],
+                    ));
                 }
                 (
                     clip.truncate().truncate() / depth,
@@ -336,15 +354,17 @@ impl Figure {
             }
         };
         if !(centre.is_finite() && radius.is_finite()) || radius * 360.0 < 0.5 {
-            return Some(
+            return Some((
                 "the figure would be smaller than a pixel; check `figure.zoom`, `figure.distance` and `figure.eye`"
                     .into(),
-            );
+                &["zoom", "distance", "eye"],
+            ));
         }
         if centre.x.abs() > 1.0 + radius / aspect || centre.y.abs() > 1.0 + radius {
-            return Some(
+            return Some((
                 "the figure is outside the view; check `figure.target` and `figure.eye`".into(),
-            );
+                &["target", "eye"],
+            ));
         }
         None
     }

@@ -358,6 +358,9 @@ pub struct Scene {
     pub source: String,
     /// Where it came from: a path or `preset:NAME`.
     pub origin: String,
+    /// What the scene was read with but reads oddly (angles in the radians key that look like
+    /// degrees), each `origin:line:col: message`: the front says them unless asked not to.
+    pub warnings: Vec<String>,
 }
 
 impl Scene {
@@ -543,6 +546,15 @@ impl Scene {
             Some((line, column)) => format!("{}:{line}:{column}", self.origin),
             None => self.origin.clone(),
         }
+    }
+
+    /// Where a message that blames one of `keys` of `[figure]` should point: the first of them
+    /// the scene sets, as `origin:line:col`, with its name; `None` where it sets none.
+    pub fn locate_figure_key<'k>(&self, keys: &[&'k str]) -> Option<(&'k str, String)> {
+        keys.iter().find_map(|&key| {
+            raw::figure_key_position(&self.source, key)
+                .map(|(line, column)| (key, format!("{}:{line}:{column}", self.origin)))
+        })
     }
 
     /// Lets the figure choose its azimuth and elevation (as `figure.view = "auto"`); refused

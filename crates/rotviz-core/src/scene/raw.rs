@@ -251,6 +251,12 @@ pub(super) fn limit_position(source: &str, key: &str) -> Option<(usize, usize)> 
         .map(|offset| line_col(source, offset))
 }
 
+/// Line and column of `KEY = …` in `source`'s `[figure]` table, where it is written there.
+pub(super) fn figure_key_position(source: &str, key: &str) -> Option<(usize, usize)> {
+    let (start, _) = indented_lines(source).find(|(_, line)| line.starts_with("[figure]"))?;
+    key_offset(source, start, key).map(|offset| line_col(source, offset))
+}
+
 /// The JSON Schema of `RawScene`: every key the reader takes, with its type.
 pub(super) fn schema() -> schemars::Schema {
     let settings = schemars::generate::SchemaSettings::draft2020_12()
@@ -318,6 +324,7 @@ pub(super) fn parse(
         source,
         origin,
         folder,
+        warnings: Default::default(),
     };
     let raw: RawScene = toml::from_str(source).map_err(|e| {
         let mut message = in_toml_words(&suggest(e.message()));
@@ -370,6 +377,7 @@ pub(super) fn parse(
         limits,
         source: source.to_string(),
         origin: origin.to_string(),
+        warnings: cx.warnings.take(),
     };
     // The work the scene asks for, before any of it is done or allocated.
     scene.check_work().map_err(|over| {

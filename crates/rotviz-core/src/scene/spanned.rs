@@ -53,6 +53,8 @@ pub(super) struct Context<'a> {
     pub(super) origin: &'a str,
     /// The scene file's folder (meshes are read beside it).
     pub(super) folder: Option<&'a std::path::Path>,
+    /// What the scene is read with but reads oddly, each at its line (`Scene::warnings`).
+    pub(super) warnings: std::cell::RefCell<Vec<String>>,
 }
 
 /// Longest message kept whole: a 50 MB string value must not be echoed back in full.
@@ -71,6 +73,15 @@ impl Context<'_> {
             position: Some(line_col(self.source, offset)),
             message: clip(message.into()),
         }
+    }
+
+    /// Keeps a warning about what starts at `offset`, at its line.
+    pub(super) fn warn(&self, offset: usize, message: impl Into<String>) {
+        let (line, column) = line_col(self.source, offset);
+        let message = clip(message.into());
+        self.warnings
+            .borrow_mut()
+            .push(format!("{}:{line}:{column}: {message}", self.origin));
     }
 
     pub(super) fn spanned<T>(&self, value: &S<T>, message: impl Into<String>) -> SceneError {

@@ -198,6 +198,22 @@ impl RawMotion {
     }
 }
 
+/// Why angles given in radians look like degrees, if they do: one beyond a full turn, or every
+/// one a whole number with one of them 5 or more (`[0, 30, 0]`: thirty radians is nobody's
+/// angle, thirty degrees is everyone's).
+fn degrees_in_radians(angles: [f64; 3]) -> Option<String> {
+    let turn = std::f64::consts::TAU;
+    let list = || format!("{angles:?}");
+    if let Some(big) = angles.iter().find(|a| a.abs() > turn) {
+        return Some(format!("{big} is more than a full turn (2π = 6.283)"));
+    }
+    let whole = angles.iter().all(|a| a.fract() == 0.0);
+    if whole && angles.iter().any(|a| a.abs() >= 5.0) {
+        return Some(format!("{} reads like degrees", list()));
+    }
+    None
+}
+
 /// What a reader needs besides its keys.
 struct Reading<'a> {
     cx: &'a Context<'a>,
@@ -236,7 +252,18 @@ impl Reading<'_> {
             (Some(_), Some(d)) => {
                 Err(cx.spanned(d, format!("give `{rad_key}` or `{deg_key}`, not both")))
             }
-            (Some(r), None) => cx.finite(rad_key, r).map(Some),
+            (Some(r), None) => {
+                let angles = cx.finite(rad_key, r)?;
+                if let Some(why) = degrees_in_radians(angles) {
+                    cx.warn(
+                        r.span().start,
+                        format!(
+                            "`{rad_key}` is in radians, and {why}; for degrees write `{deg_key}`"
+                        ),
+                    );
+                }
+                Ok(Some(angles))
+            }
             (None, Some(d)) => cx.finite(deg_key, d).map(|v| Some(v.map(f64::to_radians))),
             (None, None) => Ok(None),
         }
@@ -444,6 +471,38 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Degrees written in a radians key are drawn as written, with a warning at their line
+    /// naming the degrees key (issue 40, message 10); radians that read as radians say nothing.
+    #[test]
+    fn degrees_in_a_radians_key_are_warned_of_at_their_line() {
+        let scene = |euler: &str| {
+            let source = format!(
+                "[body]\nhalf_extents = [1.0, 0.6, 0.3]\nmass = 1.0\n[motion]\ntype = \"torque_free\"\neuler = {euler}\nomega = [0, 0, 1]\nduration = 1.0\n"
+            );
+            Scene::parse(&source, "t.toml", "t").unwrap()
+        };
+        let warned = scene("[0, 30, 0]");
+        assert_eq!(
+            warned.warnings,
+            [
+                "t.toml:6:9: `euler` is in radians, and 30 is more than a full turn (2π = 6.283); for degrees write `euler_deg`"
+            ]
+        );
+        assert_eq!(warned.motion, scene("[0.0, 30.0, 0.0]").motion);
+        let whole = scene("[5, 0, 0]");
+        assert!(
+            whole.warnings[0].contains("[5.0, 0.0, 0.0] reads like degrees"),
+            "{:?}",
+            whole.warnings
+        );
+        for quiet in ["[0, 0.5, 0]", "[1, 2, 3]", "[-3.1, 1.2, 6.2]"] {
+            assert!(scene(quiet).warnings.is_empty(), "{quiet}");
+        }
+        // The same for a heavy top's start and a sweep's target.
+        let top = "[body]\nhalf_extents = [0.5, 0.5, 0.2]\nmass = 1.0\n[motion]\ntype = \"heavy_top\"\neuler = [0, 20, 0]\neuler_rates = [0, 0, 20]\ngravity = 9.8\ncom_distance = 0.3\nduration = 1.0\n";
+        assert_eq!(Scene::parse(top, "t", "t").unwrap().warnings.len(), 1);
     }
 
     #[test]

@@ -7,6 +7,7 @@ pub mod inertia;
 pub mod mass;
 pub mod prescribed;
 mod quadrature;
+pub mod recorded;
 pub mod rigid_body;
 pub mod torque_free;
 
@@ -21,6 +22,7 @@ pub use mass::{BodyFrame, MassProperties, Primitive};
 pub use prescribed::{
     ConstantRates, Easing, EulerSweep, EulerTheorem, RotationStep, RotationSteps,
 };
+pub use recorded::{Interpolation, Recording, SampleError};
 pub use rigid_body::{Impulse, RigidBody, RigidBodyError, Torques};
 pub use torque_free::TorqueFree;
 
@@ -81,6 +83,13 @@ pub enum Motion {
         /// Principal moments (for ω, L and energy along the prescribed motion).
         moments: DVec3,
     },
+    /// Orientations recorded at times, interpolated between them.
+    Recorded {
+        /// The samples.
+        recording: std::sync::Arc<Recording>,
+        /// Principal moments (for L and energy along the recorded motion).
+        moments: DVec3,
+    },
 }
 
 impl Motion {
@@ -93,7 +102,8 @@ impl Motion {
             Motion::EulerSweep { moments, .. }
             | Motion::EulerRates { moments, .. }
             | Motion::EulerTheorem { moments, .. }
-            | Motion::Rotations { moments, .. } => *moments,
+            | Motion::Rotations { moments, .. }
+            | Motion::Recorded { moments, .. } => *moments,
         }
     }
 
@@ -116,6 +126,7 @@ impl Motion {
             Motion::EulerRates { rates, .. } => rates.angles(t).matrix(),
             Motion::EulerTheorem { theorem, .. } => theorem.state(t).1,
             Motion::Rotations { steps, .. } => steps.state(t).0,
+            Motion::Recorded { recording, .. } => recording.orientation(t),
         }
     }
 
@@ -126,6 +137,7 @@ impl Motion {
             Motion::TorqueFree(m) => m.omega_orientation(t),
             Motion::HeavyTop(top) => top.omega_orientation(t),
             Motion::RigidBody(body) => body.omega_orientation(t),
+            Motion::Recorded { recording, .. } => recording.omega_orientation(t),
             _ => {
                 let s = self.state(t);
                 (s.omega, s.orientation)
@@ -164,6 +176,10 @@ impl Motion {
             }
             Motion::Rotations { steps, .. } => {
                 let (a, omega) = steps.state(t);
+                (None, a, omega, 0.0)
+            }
+            Motion::Recorded { recording, .. } => {
+                let (omega, a) = recording.omega_orientation(t);
                 (None, a, omega, 0.0)
             }
             Motion::EulerRates { rates, .. } => {

@@ -5,6 +5,7 @@
 mod array;
 mod body;
 mod figure_spec;
+mod log_file;
 mod mesh_file;
 mod motion;
 pub use mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
@@ -44,6 +45,12 @@ pub const DEFAULT_MAX_STEPS: u64 = 10_000_000;
 /// Samples of the trail drawn in one frame (60 a second of trail). Raised with
 /// `output.max_trail_samples`.
 pub const DEFAULT_MAX_TRAIL_SAMPLES: u64 = 20_000;
+/// Samples of a recorded motion (a 10-minute log at 1 kHz is 600 000). Raised with
+/// `output.max_samples`.
+pub const DEFAULT_MAX_SAMPLES: u64 = 10_000_000;
+/// Largest log file a recorded motion reads (a 1 kHz CSV log is ~70 bytes a row). Raised with
+/// `output.max_log_bytes`.
+pub const DEFAULT_MAX_LOG_BYTES: u64 = 1 << 30;
 /// Largest scene file read; a scene is a few hundred bytes, and reading must not run away on
 /// /dev/zero.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;
@@ -65,6 +72,10 @@ pub struct Limits {
     pub max_steps: u64,
     /// Most samples of a trail.
     pub max_trail_samples: u64,
+    /// Most samples of a recorded motion.
+    pub max_samples: u64,
+    /// Largest log file a recorded motion reads, bytes.
+    pub max_log_bytes: u64,
 }
 
 impl Limits {
@@ -76,6 +87,8 @@ impl Limits {
             max_pixels: self.max_pixels.min(caps.max_pixels),
             max_steps: self.max_steps.min(caps.max_steps),
             max_trail_samples: self.max_trail_samples.min(caps.max_trail_samples),
+            max_samples: self.max_samples.min(caps.max_samples),
+            max_log_bytes: self.max_log_bytes.min(caps.max_log_bytes),
         }
     }
 }
@@ -87,6 +100,8 @@ impl Default for Limits {
             max_pixels: DEFAULT_MAX_PIXELS,
             max_steps: DEFAULT_MAX_STEPS,
             max_trail_samples: DEFAULT_MAX_TRAIL_SAMPLES,
+            max_samples: DEFAULT_MAX_SAMPLES,
+            max_log_bytes: DEFAULT_MAX_LOG_BYTES,
         }
     }
 }
@@ -303,6 +318,8 @@ pub enum MotionSpec {
         /// How each angle speeds up and slows down.
         easing: Easing,
     },
+    /// Orientations recorded at times (`type = "recorded"`), read when the scene is.
+    Recorded(std::sync::Arc<crate::dynamics::Recording>),
 }
 
 impl MotionSpec {
@@ -316,6 +333,7 @@ impl MotionSpec {
             MotionSpec::EulerRates { .. } => MotionKind::EulerRates,
             MotionSpec::EulerTheorem { .. } => MotionKind::EulerTheorem,
             MotionSpec::Rotations { .. } => MotionKind::Rotations,
+            MotionSpec::Recorded(_) => MotionKind::Recorded,
         }
     }
 }
@@ -679,6 +697,10 @@ impl Scene {
                     duration: self.duration,
                     easing: *easing,
                 },
+                moments,
+            },
+            MotionSpec::Recorded(recording) => Motion::Recorded {
+                recording: recording.clone(),
                 moments,
             },
             MotionSpec::EulerRates { initial, rates } => Motion::EulerRates {

@@ -35,6 +35,8 @@ struct RawOutput {
     max_pixels: Option<S<u64>>,
     max_steps: Option<S<u64>>,
     max_trail_samples: Option<S<u64>>,
+    max_samples: Option<S<u64>>,
+    max_log_bytes: Option<S<u64>>,
     crop: Option<S<String>>,
     crop_margin: Option<S<f64>>,
 }
@@ -266,7 +268,11 @@ pub(super) fn schema() -> schemars::Schema {
     let by_type: Vec<serde_json::Value> = super::MotionKind::ALL
         .iter()
         .map(|kind| {
-            let mut keys = vec!["type", "duration"];
+            // A recorded motion lasts as long as its samples.
+            let mut keys = vec!["type"];
+            if *kind != super::MotionKind::Recorded {
+                keys.push("duration");
+            }
             keys.extend(kind.keys());
             serde_json::json!({
                 "if": { "properties": { "type": { "const": kind.name() } } },
@@ -357,14 +363,15 @@ pub(super) fn parse(
         folder: cx.folder,
     }
     .read(&raw.body, table_start(source, "body"))?;
-    let (motion, duration) = super::motion::read(&cx, &raw.motion, model.is_box())?;
-    let body = settle_body(&cx, model, &motion)?;
+    // The output's limits first: they bound the log a recorded motion reads.
     let (output, limits, limit_offsets) =
         read_output(&cx, raw.output.as_ref().map(|o| o.get_ref()))?;
     let limits = match caps {
         Some(caps) => limits.within(caps),
         None => limits,
     };
+    let (motion, duration) = super::motion::read(&cx, &raw.motion, model.is_box(), limits)?;
+    let body = settle_body(&cx, model, &motion)?;
     let figure = read_figure(&cx, raw.figure, motion.kind(), &body)?;
     let scene = Scene {
         name,
@@ -391,7 +398,13 @@ pub(super) fn parse(
             .find(|(key, _)| *key == over.key)
             .map(|(_, offset)| *offset)
             .or(asker)
-            .unwrap_or(raw.motion.get_ref().duration.span().start);
+            .or(raw
+                .motion
+                .get_ref()
+                .duration
+                .as_ref()
+                .map(|d| d.span().start))
+            .unwrap_or(raw.motion.span().start);
         SceneError {
             over_budget: true,
             ..cx.at(offset, over.message)
@@ -522,6 +535,8 @@ fn read_output(
             &o.max_trail_samples,
             &mut limits.max_trail_samples,
         ),
+        ("max_samples", &o.max_samples, &mut limits.max_samples),
+        ("max_log_bytes", &o.max_log_bytes, &mut limits.max_log_bytes),
     ] {
         if let Some(v) = value {
             *slot = *v.get_ref();

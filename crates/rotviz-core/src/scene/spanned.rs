@@ -15,6 +15,13 @@ pub(super) type F3 = Array<f64, 3>;
 #[derive(Debug, Clone)]
 pub(super) struct S<T>(toml::Spanned<T>);
 
+impl<T> S<T> {
+    /// `value`, as if read at `span`.
+    pub(super) fn new(span: std::ops::Range<usize>, value: T) -> S<T> {
+        S(toml::Spanned::new(span, value))
+    }
+}
+
 impl<T> std::ops::Deref for S<T> {
     type Target = toml::Spanned<T>;
 

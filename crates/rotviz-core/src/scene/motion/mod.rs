@@ -6,6 +6,7 @@
 
 mod euler_rates;
 mod heavy_top;
+mod recorded;
 mod rigid_body;
 mod rotations;
 mod sweep;
@@ -37,14 +38,40 @@ pub enum MotionKind {
     EulerTheorem,
     /// Finite rotations about named axes, in turn.
     Rotations,
+    /// Orientations recorded at times (a log file, or `samples` inline), interpolated.
+    Recorded,
 }
+
+/// The keys of a recorded motion: where the samples are, which columns hold what, and how they
+/// are drawn.
+const RECORDED: [&str; 19] = [
+    "file",
+    "format",
+    "samples",
+    "time",
+    "rate",
+    "time_unit",
+    "quaternion",
+    "euler",
+    "euler_convention",
+    "angle_unit",
+    "matrix",
+    "maps",
+    "interpolation",
+    "start",
+    "end",
+    "speed",
+    "omega",
+    "gaps",
+    "max_gap",
+];
 
 /// The keys that give a dynamic motion its initial state.
 const INITIAL_STATE: [&str; 4] = ["euler", "euler_deg", "omega", "euler_rates"];
 
 impl MotionKind {
     /// Every type, in the order the documentation lists them.
-    pub const ALL: [MotionKind; 7] = [
+    pub const ALL: [MotionKind; 8] = [
         MotionKind::TorqueFree,
         MotionKind::RigidBody,
         MotionKind::HeavyTop,
@@ -52,6 +79,7 @@ impl MotionKind {
         MotionKind::EulerRates,
         MotionKind::EulerTheorem,
         MotionKind::Rotations,
+        MotionKind::Recorded,
     ];
 
     /// The `type` key's value.
@@ -64,6 +92,7 @@ impl MotionKind {
             MotionKind::EulerRates => "euler_rates",
             MotionKind::EulerTheorem => "euler_theorem",
             MotionKind::Rotations => "rotations",
+            MotionKind::Recorded => "recorded",
         }
     }
 
@@ -96,15 +125,19 @@ impl MotionKind {
             }
             MotionKind::Rotations => &["steps", "easing"],
             MotionKind::EulerRates => &["euler", "euler_deg", "euler_rates"],
+            MotionKind::Recorded => &RECORDED,
         }
     }
 
-    /// Whether the motion is integrated from an initial state (ω and L are drawn, a trail
-    /// traced) rather than prescribed.
+    /// Whether the body moves as it does on its own, integrated from an initial state or
+    /// recorded (ω and L are drawn, a trail traced), rather than by a prescribed construction.
     pub fn is_dynamic(self) -> bool {
         matches!(
             self,
-            MotionKind::TorqueFree | MotionKind::HeavyTop | MotionKind::RigidBody
+            MotionKind::TorqueFree
+                | MotionKind::HeavyTop
+                | MotionKind::RigidBody
+                | MotionKind::Recorded
         )
     }
 
@@ -141,11 +174,11 @@ impl MotionKind {
 pub(super) struct RawMotion {
     #[serde(rename = "type")]
     pub(super) kind: S<MotionKind>,
-    euler: Option<S<F3>>,
+    euler: Option<S<Triple>>,
     euler_deg: Option<S<F3>>,
-    omega: Option<S<F3>>,
+    omega: Option<S<Triple>>,
     euler_rates: Option<S<F3>>,
-    pub(super) duration: S<f64>,
+    pub(super) duration: Option<S<f64>>,
     gravity: Option<S<f64>>,
     com_distance: Option<S<f64>>,
     euler_target: Option<S<F3>>,
@@ -157,6 +190,80 @@ pub(super) struct RawMotion {
     pivot: Option<S<F3>>,
     damping: Option<S<f64>>,
     impulse: Option<S<Vec<S<rigid_body::RawImpulse>>>>,
+    file: Option<S<String>>,
+    format: Option<S<super::log_file::LogFormat>>,
+    samples: Option<S<Vec<Vec<f64>>>>,
+    time: Option<S<String>>,
+    rate: Option<S<f64>>,
+    time_unit: Option<S<recorded::TimeUnit>>,
+    quaternion: Option<S<Vec<String>>>,
+    euler_convention: Option<S<String>>,
+    angle_unit: Option<S<recorded::AngleUnit>>,
+    matrix: Option<S<Vec<String>>>,
+    maps: Option<S<recorded::Maps>>,
+    interpolation: Option<S<crate::dynamics::Interpolation>>,
+    start: Option<S<f64>>,
+    end: Option<S<f64>>,
+    speed: Option<S<f64>>,
+    gaps: Option<S<recorded::Gaps>>,
+    max_gap: Option<S<f64>>,
+}
+
+/// Three numbers, or (in a recorded motion) the names of a file's columns: `euler` and
+/// `omega` are either.
+#[derive(Debug, Clone)]
+pub(super) enum Triple {
+    /// Three numbers.
+    Numbers(F3),
+    /// Column names.
+    Columns(Vec<String>),
+}
+
+impl<'de> Deserialize<'de> for Triple {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let items = Vec::<toml::Value>::deserialize(deserializer)?;
+        if items.iter().all(|v| matches!(v, toml::Value::String(_))) && !items.is_empty() {
+            return Ok(Triple::Columns(
+                items
+                    .into_iter()
+                    .filter_map(|v| v.as_str().map(str::to_string))
+                    .collect(),
+            ));
+        }
+        let numbers: Option<Vec<f64>> = items
+            .iter()
+            .map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .collect();
+        match numbers {
+            Some(n) if n.len() == 3 => Ok(Triple::Numbers(super::array::Array([n[0], n[1], n[2]]))),
+            Some(n) => Err(serde::de::Error::custom(format!(
+                "expected an array of 3 numbers, got {}",
+                n.len()
+            ))),
+            None => Err(serde::de::Error::custom(
+                "expected an array of 3 numbers (or, in a recorded motion, of column names)",
+            )),
+        }
+    }
+}
+
+impl schemars::JsonSchema for Triple {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "NumbersOrColumns".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "anyOf": [
+                generator.subschema_for::<F3>(),
+                { "type": "array", "items": { "type": "string" }, "minItems": 3, "maxItems": 3 },
+            ],
+        })
+    }
+
+    fn inline_schema() -> bool {
+        true
+    }
 }
 
 impl RawMotion {
@@ -181,6 +288,23 @@ impl RawMotion {
             ("pivot", at(&self.pivot)),
             ("damping", at(&self.damping)),
             ("impulse", at(&self.impulse)),
+            ("file", at(&self.file)),
+            ("format", at(&self.format)),
+            ("samples", at(&self.samples)),
+            ("time", at(&self.time)),
+            ("rate", at(&self.rate)),
+            ("time_unit", at(&self.time_unit)),
+            ("quaternion", at(&self.quaternion)),
+            ("euler_convention", at(&self.euler_convention)),
+            ("angle_unit", at(&self.angle_unit)),
+            ("matrix", at(&self.matrix)),
+            ("maps", at(&self.maps)),
+            ("interpolation", at(&self.interpolation)),
+            ("start", at(&self.start)),
+            ("end", at(&self.end)),
+            ("speed", at(&self.speed)),
+            ("gaps", at(&self.gaps)),
+            ("max_gap", at(&self.max_gap)),
         ];
         let mut given: Vec<_> = keys
             .into_iter()
@@ -224,6 +348,8 @@ struct Reading<'a> {
     duration: f64,
     /// Whether the body is the plain box (the heavy top needs one).
     is_box: bool,
+    /// The scene's work limits (a log's size and samples).
+    limits: super::Limits,
 }
 
 impl Reading<'_> {
@@ -231,10 +357,27 @@ impl Reading<'_> {
         self.cx.at(self.table, message)
     }
 
+    /// `key`'s three numbers, where it is given: column names are for a recorded motion.
+    fn numbers(&self, key: &str, value: &Option<S<Triple>>) -> Result<Option<S<F3>>, SceneError> {
+        match value {
+            None => Ok(None),
+            Some(v) => match v.get_ref() {
+                Triple::Numbers(n) => Ok(Some(S::new(v.span(), *n))),
+                Triple::Columns(_) => Err(self.cx.spanned(
+                    v,
+                    format!(
+                        "`{key}` is three numbers here (column names are for a recorded motion's file), got strings"
+                    ),
+                )),
+            },
+        }
+    }
+
     /// `euler` or `euler_deg` (one of them), radians; zero if neither.
     fn initial(&self) -> Result<EulerAngles, SceneError> {
+        let euler = self.numbers("euler", &self.m.euler)?;
         Ok(self
-            .angles(&self.m.euler, &self.m.euler_deg, "euler", "euler_deg")?
+            .angles(&euler, &self.m.euler_deg, "euler", "euler_deg")?
             .map(|[a, b, c]| EulerAngles::new(a, b, c))
             .unwrap_or(EulerAngles::new(0.0, 0.0, 0.0)))
     }
@@ -290,7 +433,7 @@ impl Reading<'_> {
                 .cx
                 .spanned(r, "give `omega` or `euler_rates`, not both"));
         }
-        if let Some(w) = &m.omega {
+        if let Some(w) = &self.numbers("omega", &m.omega)? {
             return self.cx.finite("omega", w).map(DVec3::from_array);
         }
         Ok(self
@@ -322,6 +465,7 @@ pub(super) fn read(
     cx: &Context,
     motion: &S<RawMotion>,
     is_box: bool,
+    limits: super::Limits,
 ) -> Result<(MotionSpec, f64), SceneError> {
     let m = motion.get_ref();
     let kind = *m.kind.get_ref();
@@ -340,16 +484,29 @@ pub(super) fn read(
             ),
         ));
     }
-    let duration = cx.positive("duration", &m.duration)?;
+    let table = motion.span().start;
+    let duration = match (&m.duration, kind) {
+        (Some(d), kind) if kind != MotionKind::Recorded => cx.positive("duration", d)?,
+        (None, kind) if kind != MotionKind::Recorded => {
+            return Err(cx.at(
+                table,
+                format!("a {} motion needs `duration` (seconds)", kind.name()),
+            ));
+        }
+        _ => 0.0,
+    };
     let reading = Reading {
         cx,
         m,
         kind,
-        table: motion.span().start,
+        table,
         duration,
         is_box,
+        limits,
     };
     let spec = match kind {
+        // A recorded motion's duration is its samples'.
+        MotionKind::Recorded => return recorded::read(&reading),
         MotionKind::TorqueFree => torque_free::read(&reading)?,
         MotionKind::RigidBody => rigid_body::read(&reading)?,
         MotionKind::HeavyTop => heavy_top::read(&reading)?,
@@ -395,6 +552,9 @@ mod tests {
             MotionKind::Rotations => &["steps"],
             MotionKind::EulerRates => &["euler_rates"],
             MotionKind::TorqueFree | MotionKind::RigidBody => &[],
+            MotionKind::Recorded => {
+                unreachable!("a recorded motion's keys are tested with its files")
+            }
         }
     }
 
@@ -417,7 +577,11 @@ mod tests {
             "gravity" => vec!["pivot"],
             _ => vec![],
         };
-        for kind in MotionKind::ALL {
+        // A recorded motion's keys name a file's columns: tests/recorded.rs tries them.
+        for kind in MotionKind::ALL
+            .into_iter()
+            .filter(|k| *k != MotionKind::Recorded)
+        {
             let base = needs(kind);
             let parsed = scene(kind, base).expect("the type's required keys make a scene");
             assert_eq!(parsed.motion.kind(), kind);

@@ -19,6 +19,7 @@ mod layout;
 mod numeric_keys;
 mod output_safety;
 mod plots;
+mod recorded;
 mod render;
 mod scene_files;
 #[cfg(feature = "serve")]

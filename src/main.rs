@@ -39,6 +39,15 @@ enum Command {
     /// Serve renders over HTTP: POST a scene to /v1/render, get the file back.
     #[cfg(feature = "serve")]
     Serve(cli::ServeArgs),
+    /// Print the scene that draws a log file (CSV, TUM, EuRoC), to edit and render: what
+    /// `rotviz render LOG` uses when given a log in place of a scene.
+    #[command(
+        after_help = "Examples:\n  rotviz scene flight.csv > flight.toml\n  rotviz render traj.tum --still 3 --out t.png   (the same scene, unedited)"
+    )]
+    Scene {
+        /// The log file
+        log: std::path::PathBuf,
+    },
     /// List the built-in scenes.
     Presets,
     /// Print the JSON Schema of scene files, for editors that complete and check keys.
@@ -86,6 +95,7 @@ fn main() -> ExitCode {
         Command::Assemble(args) => return cli::assemble::run(args),
         #[cfg(feature = "serve")]
         Command::Serve(args) => return cli::serve::run(args),
+        Command::Scene { log } => cli::log_scene(&log),
         Command::Presets => cli::list_presets(),
         Command::Schema => cli::emit(&rotviz_core::scene::schema()),
         Command::Completions { shell } => {

@@ -307,6 +307,36 @@ def _toml(tables: Mapping[str, Optional[Mapping[str, Any]]], name: Optional[str]
     return "\n".join(lines) + "\n"
 
 
+def _quaternions_of(r: np.ndarray) -> np.ndarray:
+    """Unit quaternions (w, x, y, z) of rotation matrices (N×3×3), by Shepperd's method: each
+    from its largest diagonal term, for accuracy at every angle. Refuses what is not a
+    rotation, naming the row."""
+    n = len(r)
+    off = np.abs(np.einsum("nji,njk->nik", r, r) - np.eye(3)).max(axis=(1, 2)) if n else np.array([])
+    det = np.linalg.det(r) if n else np.array([])
+    for i in range(n):
+        if not off[i] <= 1e-6:
+            raise ValueError(f"matrix {i} is not a rotation: RᵀR differs from I by {off[i]:.3g}")
+        if det[i] < 0:
+            raise ValueError(f"matrix {i} has determinant −1: a reflection, not a rotation")
+    q = np.empty((n, 4))
+    for i, m in enumerate(r):
+        trace = m[0, 0] + m[1, 1] + m[2, 2]
+        if trace > 0:
+            s = 2.0 * math.sqrt(1.0 + trace)
+            q[i] = [0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s]
+        elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
+            s = 2.0 * math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+            q[i] = [(m[2, 1] - m[1, 2]) / s, 0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s]
+        elif m[1, 1] > m[2, 2]:
+            s = 2.0 * math.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
+            q[i] = [(m[0, 2] - m[2, 0]) / s, (m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s]
+        else:
+            s = 2.0 * math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
+            q[i] = [(m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s]
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
 def _scene_from_pickle(text: str, origin: str, name: str) -> "Scene":
     return Scene(_core=_scene_errors(lambda: _rotviz.SceneCore.from_toml(text, origin, name)))
 
@@ -432,6 +462,77 @@ class Scene:
     def from_toml(cls, text: str, origin: str = "<string>") -> "Scene":
         """Parses scene text; ``origin`` names it in errors."""
         return cls(_core=_scene_errors(lambda: _rotviz.SceneCore.from_toml(text, origin)))
+
+    @classmethod
+    def from_orientations(
+        cls,
+        times: Any,
+        quaternions: Any = None,
+        *,
+        order: str = "wxyz",
+        euler: Any = None,
+        convention: str = "zxz-passive",
+        degrees: bool = False,
+        matrices: Any = None,
+        maps: str = "body_to_space",
+        omega: Any = None,
+        body: Optional[Mapping[str, Any]] = None,
+        figure: Optional[Mapping[str, Any]] = None,
+        output: Optional[Mapping[str, Any]] = None,
+        name: Optional[str] = None,
+        **motion: Any,
+    ) -> "Scene":
+        """A scene of a motion you have: orientations at ``times`` (seconds, increasing), drawn
+        as ``[motion] type = "recorded"`` with the samples inline (the same frames as the
+        command line's for the same data written as a CSV).
+
+        Give one of ``quaternions`` (N×4 in ``order`` "wxyz" or "xyzw"; a
+        ``scipy.spatial.transform.Rotation`` of the body's attitude; DataFrame columns),
+        ``matrices`` (N×3×3) or ``euler`` (N×3, in ``convention`` as ``rotviz convert`` reads
+        it, radians unless ``degrees``). ``maps`` says which way quaternions and matrices take
+        components ("body_to_space", as PX4, ROS and scipy have it, or "space_to_body").
+        ``omega`` (N×3, rad/s, body axes) is the measured rate; otherwise it is derived.
+        Other keywords are ``[motion]`` keys: ``interpolation``, ``speed``, ``start``, ``end``,
+        ``gaps``, ``max_gap``, ``time_unit``. ``body`` defaults to a box 1.2 × 0.8 × 0.3.
+        """
+        t = np.asarray(times, dtype=float).reshape(-1)
+        if sum(x is not None for x in (quaternions, euler, matrices)) != 1:
+            raise ValueError("give one of quaternions, euler and matrices")
+        if quaternions is not None and hasattr(quaternions, "as_quat"):
+            # scipy's Rotation of an attitude turns body vectors into space ones: x, y, z, w.
+            quaternions, order = np.asarray(quaternions.as_quat()).reshape(-1, 4), "xyzw"
+        if quaternions is not None:
+            q = np.asarray(quaternions, dtype=float).reshape(-1, 4)
+            if order == "xyzw":
+                q = q[:, [3, 0, 1, 2]]
+            elif order != "wxyz":
+                raise ValueError(f'order is "wxyz" or "xyzw", got {order!r}')
+        elif matrices is not None:
+            q = _quaternions_of(np.asarray(matrices, dtype=float).reshape(-1, 3, 3))
+        else:
+            if maps != "body_to_space":
+                raise ValueError("maps does not apply to Euler angles: their convention says what they give")
+            from .rotation import Rotation
+
+            angles = np.asarray(euler, dtype=float).reshape(-1, 3)
+            # A by the convention; R = Aᵀ takes body components to space ones.
+            q = _quaternions_of(
+                np.array([Rotation.from_euler(a, convention, degrees).as_matrix().T for a in angles])
+            )
+        if len(q) != len(t):
+            raise ValueError(f"{len(t)} times but {len(q)} orientations")
+        rows = np.column_stack([t, q])
+        if omega is not None:
+            w = np.asarray(omega, dtype=float).reshape(-1, 3)
+            if len(w) != len(t):
+                raise ValueError(f"{len(t)} times but {len(w)} rates")
+            rows = np.column_stack([rows, w])
+        keys = {"type": "recorded", "samples": rows}
+        if maps != "body_to_space":
+            keys["maps"] = maps
+        keys.update(motion)
+        body = body if body is not None else {"half_extents": [0.6, 0.4, 0.15], "mass": 1.0}
+        return cls(body=body, motion=keys, output=output, figure=figure, name=name)
 
     @classmethod
     def from_file(cls, path: str) -> "Scene":

@@ -82,6 +82,25 @@ class Scene:
     @classmethod
     def from_toml(cls, text: str, origin: str = ...) -> Scene: ...
     @classmethod
+    def from_orientations(
+        cls,
+        times: Any,
+        quaternions: Any = ...,
+        *,
+        order: str = ...,
+        euler: Any = ...,
+        convention: str = ...,
+        degrees: bool = ...,
+        matrices: Any = ...,
+        maps: str = ...,
+        omega: Any = ...,
+        body: Optional[Mapping[str, Any]] = ...,
+        figure: Optional[Mapping[str, Any]] = ...,
+        output: Optional[Mapping[str, Any]] = ...,
+        name: Optional[str] = ...,
+        **motion: Any,
+    ) -> Scene: ...
+    @classmethod
     def from_file(cls, path: str) -> Scene: ...
     @classmethod
     def preset(cls, name: str) -> Scene: ...

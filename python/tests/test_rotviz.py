@@ -391,3 +391,39 @@ def test_the_same_bad_value_meets_the_same_rule_as_on_the_command_line_and_the_s
             continue
         assert made is None, f"{case} was not refused"
     assert tried >= 11
+
+
+def test_orientations_you_have_draw_as_the_command_lines_csv(tmp_path):
+    """``Scene.from_orientations`` takes a scipy Rotation, quaternions in either order,
+    matrices or Euler angles: the frames are the command line's for the same data as a CSV."""
+    from scipy.spatial.transform import Rotation as R
+
+    times = np.arange(0, 101) / 50.0
+    spin = R.from_rotvec(np.outer(times, [0.3, 1.0, 2.0]))
+    scene = rotviz.Scene.from_orientations(times, spin, name="spin")
+    assert scene.duration == 2.0
+    xyzw = spin.as_quat()
+    csv = tmp_path / "spin.csv"
+    csv.write_text("t,qx,qy,qz,qw\n" + "".join(",".join(repr(float(v)) for v in (t, x, y, z, w)) + "\n" for t, (x, y, z, w) in zip(times, xyzw)))
+    toml = tmp_path / "spin.toml"
+    toml.write_text('name = "spin"\n[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = "recorded"\nfile = "spin.csv"\n')
+    theirs = tmp_path / "cli.png"
+    cli("render", str(toml), "--still", "1.01", "--size", "320x180", "--quiet", "--out", str(theirs))
+    ours = tmp_path / "ours.png"
+    scene.still(1.01, str(ours), width=320, height=180)
+    assert ours.read_bytes() == theirs.read_bytes()
+    # The same motion from each form: A is R's transpose at every frame.
+    a = scene.simulate()["A"]
+    for other in (
+        rotviz.Scene.from_orientations(times, xyzw, order="xyzw"),
+        rotviz.Scene.from_orientations(times, matrices=spin.as_matrix()),
+        rotviz.Scene.from_orientations(times, matrices=np.transpose(spin.as_matrix(), (0, 2, 1)), maps="space_to_body"),
+        rotviz.Scene.from_orientations(times, euler=spin.as_euler("ZYX"), convention="zyx-passive"),
+    ):
+        assert np.abs(other.simulate()["A"] - a).max() < 1e-12
+    exact = np.transpose(R.from_rotvec(np.outer(scene.simulate()["t"], [0.3, 1.0, 2.0])).as_matrix(), (0, 2, 1))
+    assert np.abs(a - exact).max() < 1e-12
+    with pytest.raises(ValueError, match="determinant"):
+        rotviz.Scene.from_orientations([0, 1], matrices=[np.eye(3), np.diag([1.0, 1.0, -1.0])])
+    with pytest.raises(rotviz.SceneError, match="time does not increase"):
+        rotviz.Scene.from_orientations([0, 0], [[1, 0, 0, 0], [1, 0, 0, 0]])

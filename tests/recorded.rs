@@ -414,3 +414,51 @@ fn simulate_with_omega(scene: &Path) -> Vec<(f64, [f64; 3])> {
         })
         .collect()
 }
+
+/// A log where a scene is expected is drawn with the scene `rotviz scene` prints: the same
+/// frame from either, and a long log sped up to last 20 s.
+#[test]
+fn a_log_given_for_a_scene_is_drawn_with_the_scene_rotviz_scene_prints() {
+    let dir = scratch("recorded-log-scene");
+    let mut rows = String::from("# timestamp tx ty tz qx qy qz qw\n");
+    for k in 0..=600 {
+        let t = k as f64 / 10.0;
+        let (s, c) = (0.05 * t).sin_cos();
+        rows += &format!("{t:?} 0 0 0 {s:?} 0 0 {c:?}\n");
+    }
+    let log = dir.join("long.tum");
+    std::fs::write(&log, rows).unwrap();
+    let (code, text, err) = rotviz(&["scene", log.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        text.contains("type = \"recorded\"\nfile = \"long.tum\"\n")
+            && text.contains("speed = 3.0\n"),
+        "{text}"
+    );
+    let edited = dir.join("long.toml");
+    std::fs::write(&edited, &text).unwrap();
+    let still = |scene: &Path, out: &str| {
+        let out = dir.join(out);
+        let (code, _, err) = rotviz(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--still",
+            "10",
+            "--size",
+            "320x180",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        (std::fs::read(out).unwrap(), err)
+    };
+    let (from_log, said) = still(&log, "log.png");
+    assert!(
+        said.contains("default scene") && said.contains("60.000 s of data at speed 3.000, 20 s"),
+        "{said}"
+    );
+    assert_eq!(from_log, still(&edited, "scene.png").0);
+    let (code, _, err) = rotviz(&["scene", edited.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a log by its name"), "{err}");
+}

@@ -22,6 +22,7 @@ still examples/l-bracket/l-bracket.toml --still 2.5 --size 480x270 --out "$out/l
 still examples/omega-components.toml --still 2.9 --size 480x270 --out "$out/omega-components.png"
 still examples/annotations.toml --still 5 --size 480x270 --out "$out/annotations.png"
 still examples/math-labels.toml --still 2 --size 960x540 --out "$out/math-labels.png"
+still examples/recorded/flip.toml --still 2.8 --size 480x270 --out "$out/recorded-flip.png"
 # The themes on the Euler sweep as first drawn (its own view left out), at its end.
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT

@@ -324,51 +324,6 @@ impl Figure {
         }
     }
 
-    /// Why every frame from this camera would show nothing, if it would: the figure (within a
-    /// sphere of the space axes' length about the origin) out of view, or under a pixel; with
-    /// the `[figure]` keys to blame, most likely first.
-    pub fn empty_view(&self) -> Option<(String, &'static [&'static str])> {
-        let r = self.space_axis as f32;
-        let camera = self.camera;
-        let aspect = self.aspect as f32;
-        let clip = camera.view_projection(aspect, r + camera.target.length())
-            * glam::Vec4::new(0.0, 0.0, 0.0, 1.0);
-        let (centre, radius) = match camera.projection {
-            Projection::Orthographic { height } => (clip.truncate().truncate(), 2.0 * r / height),
-            Projection::Perspective { fov_y } => {
-                let depth = clip.w;
-                if camera.eye.length() <= r {
-                    return None;
-                }
-                if depth <= 0.0 {
-                    return Some((
-                        "the camera looks away from the figure; check `figure.eye` and `figure.target`"
-                            .into(),
-                        &["target", "eye"],
-                    ));
-                }
-                (
-                    clip.truncate().truncate() / depth,
-                    r / (depth * (0.5 * fov_y).tan()),
-                )
-            }
-        };
-        if !(centre.is_finite() && radius.is_finite()) || radius * 360.0 < 0.5 {
-            return Some((
-                "the figure would be smaller than a pixel; check `figure.zoom`, `figure.distance` and `figure.eye`"
-                    .into(),
-                &["zoom", "distance", "eye"],
-            ));
-        }
-        if centre.x.abs() > 1.0 + radius / aspect || centre.y.abs() > 1.0 + radius {
-            return Some((
-                "the figure is outside the view; check `figure.target` and `figure.eye`".into(),
-                &["target", "eye"],
-            ));
-        }
-        None
-    }
-
     fn hidden(&self, opacity: f32) -> Hidden {
         match self.spec.hidden {
             HiddenStyle::Dashed => Hidden::Dashed {

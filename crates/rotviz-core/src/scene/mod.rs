@@ -6,6 +6,7 @@ mod array;
 mod body;
 mod figure_spec;
 mod log_file;
+mod log_scene;
 mod mesh_file;
 mod motion;
 pub use mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
@@ -31,6 +32,7 @@ pub use figure_spec::{
     Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, MovingPoint,
     PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
 };
+pub use log_scene::{LOG_FILM_SECONDS, LogScene};
 pub use presets::{Preset, preset, presets};
 pub use style::{Color, Typeface};
 
@@ -353,22 +355,6 @@ pub struct Output {
 /// The margin round a cropped still (pixels at 720 lines).
 pub const DEFAULT_CROP_MARGIN: f32 = 12.0;
 
-/// The longest film a log given in place of a scene becomes (`Scene::for_log`), seconds.
-pub const LOG_FILM_SECONDS: f64 = 20.0;
-
-/// The scene that draws a log file, and what it chose.
-#[derive(Debug, Clone)]
-pub struct LogScene {
-    /// The scene's text (`rotviz scene LOG` prints it).
-    pub text: String,
-    /// The scene.
-    pub scene: Scene,
-    /// Seconds of data a second of the film.
-    pub speed: f64,
-    /// Seconds from the log's first sample to its last.
-    pub data_seconds: f64,
-}
-
 /// A validated scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -436,66 +422,6 @@ impl Scene {
             _ => std::path::PathBuf::from("."),
         };
         Self::parse_in(&source, &origin, &folder_name(&stem), &folder)
-    }
-
-    /// The scene that draws a log file given where a scene is expected (`rotviz render
-    /// flight.csv`): a box body, the usual figure, the format's own conventions, and the whole
-    /// log at a `speed` that makes it last at most [`LOG_FILM_SECONDS`]. `None` where `path`
-    /// is not a log by its name (`.csv`, `.tum`, `.txt`).
-    pub fn for_log(path: &Path) -> Option<Result<LogScene, SceneError>> {
-        let head = std::fs::read(path)
-            .ok()
-            .map(|b| String::from_utf8_lossy(&b[..b.len().min(256)]).into_owned())
-            .unwrap_or_default();
-        log_file::LogFormat::from_name(path, &head)?;
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let stem = path
-            .file_stem()
-            .map(|s| folder_name(&s.to_string_lossy()))
-            .unwrap_or_else(|| "log".into());
-        let folder = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => std::path::PathBuf::from("."),
-        };
-        let origin = path.display().to_string();
-        let text = |speed: Option<f64>| {
-            let mut text = format!(
-                "# {name} drawn as rotviz draws a log given in place of a scene: edit and render this file.\n\
-                 name = \"{stem}\"\n\n[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n\n\
-                 [motion]\ntype = \"recorded\"\nfile = {}\n",
-                toml::Value::String(name.clone())
-            );
-            if let Some(speed) = speed {
-                text += &format!(
-                    "# seconds of data a second, so that the whole log lasts {LOG_FILM_SECONDS} s\nspeed = {speed:?}\n"
-                );
-            }
-            text
-        };
-        let once = Self::parse_in(&text(None), &origin, &stem, &folder);
-        Some(once.and_then(|scene| {
-            let data_seconds = scene.duration;
-            if data_seconds <= LOG_FILM_SECONDS {
-                return Ok(LogScene {
-                    text: text(None),
-                    scene,
-                    speed: 1.0,
-                    data_seconds,
-                });
-            }
-            let speed = data_seconds / LOG_FILM_SECONDS;
-            let text = text(Some(speed));
-            let scene = Self::parse_in(&text, &origin, &stem, &folder)?;
-            Ok(LogScene {
-                text,
-                scene,
-                speed,
-                data_seconds,
-            })
-        }))
     }
 
     /// Parses scene text; `origin` names it in errors, `default_name` is used when the file has

@@ -416,40 +416,15 @@ fn column_names<'a>(
     }
 }
 
-/// The samples of a CSV log, by its columns' names.
-// Each row is read across several columns, by its index.
-#[allow(clippy::needless_range_loop)]
-fn from_csv(
-    r: &Reading,
-    text: &str,
+/// Which of a CSV log's columns hold the orientation, and as what: one of `quaternion`,
+/// `euler` and `matrix` (`qw`, `qx`, `qy`, `qz` by default, where the file has them).
+fn orientation_columns<'a>(
+    r: &'a Reading,
+    names: &[String],
     fail: &dyn Fn(String) -> SceneError,
-) -> Result<Samples, SceneError> {
+) -> Result<Kind<'a>, SceneError> {
     let m = r.m;
     let cx = r.cx;
-    let (names, delimiter) = log_file::csv_header(text).map_err(|e| fail(e.message))?;
-    let at_line = |e: LogError| match e.line {
-        Some(line) => fail(format!("line {line}: {}", e.message)),
-        None => fail(e.message),
-    };
-    // The time column, or rows at a constant rate.
-    let time: Option<String> = match (&m.time, &m.rate) {
-        (Some(_), Some(rate)) => return Err(cx.spanned(rate, "give `time` (a column) or `rate` (Hz), not both")),
-        (Some(t), None) => Some(t.get_ref().clone()),
-        (None, Some(_)) => None,
-        (None, None) => Some(
-            ["t", "time", "timestamp"]
-                .into_iter()
-                .find(|n| names.iter().any(|c| c == n))
-                .ok_or_else(|| fail(format!("no time column: name it with `time = \"…\"`, or give `rate` (Hz) for rows at equal steps; the columns are {}", listed(&names))))?
-                .to_string(),
-        ),
-    };
-    let rate = m
-        .rate
-        .as_ref()
-        .map(|rate| cx.positive("rate", rate))
-        .transpose()?;
-    // The orientation's columns: one of quaternion, euler, matrix (qw, qx, qy, qz by default).
     let given = [
         m.quaternion.is_some(),
         m.euler.is_some(),
@@ -468,11 +443,6 @@ fn from_csv(
         return Err(cx.at(at, "give one of `quaternion`, `euler` and `matrix`"));
     }
     let default_quaternion = ["qw", "qx", "qy", "qz"];
-    enum Kind<'a> {
-        Quaternion(Vec<&'a str>),
-        Euler(Vec<&'a str>),
-        Matrix(Vec<&'a str>),
-    }
     let kind = if let Some(q) = &m.quaternion {
         let names = q.get_ref();
         if names.len() != 4 {
@@ -504,7 +474,7 @@ fn from_csv(
     } else {
         return Err(fail(format!(
             "name the orientation's columns: `quaternion = [\"w\", \"x\", \"y\", \"z\"]` (in that order), `euler = [...]` or `matrix = [...]`; the columns are {}",
-            listed(&names)
+            listed(names)
         )));
     };
     if !matches!(kind, Kind::Euler(_)) {
@@ -522,44 +492,28 @@ fn from_csv(
     } else if let Some(maps) = &m.maps {
         return Err(cx.spanned(maps, "`maps` does not apply to Euler angles: their convention says what they give (`euler_convention`, as `rotviz convert` reads it)"));
     }
-    let omega = m
-        .omega
-        .as_ref()
-        .map(|w| column_names(r, "omega", w, 3))
-        .transpose()?;
-    // Every column wanted, time first, then the orientation's, then ω's.
-    let mut wanted: Vec<&str> = Vec::new();
-    wanted.extend(time.as_deref());
-    let orientation_at = wanted.len();
-    match &kind {
-        Kind::Quaternion(c) | Kind::Euler(c) | Kind::Matrix(c) => wanted.extend(c.iter().copied()),
-    }
-    let omega_at = wanted.len();
-    wanted.extend(omega.iter().flatten().copied());
-    let indices = wanted
-        .iter()
-        .map(|name| log_file::find_column(&names, name))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(fail)?;
-    let columns = log_file::csv_columns(
-        text,
-        delimiter,
-        &wanted,
-        &indices,
-        time.is_some(),
-        r.limits.max_samples,
-    )
-    .map_err(at_line)?;
-    let v = &columns.values;
-    let rows = columns.rows();
-    if rows == 0 {
-        return Err(fail("the log holds no samples".into()));
-    }
-    let unit = time_unit(r);
-    let times: Vec<f64> = match rate {
-        Some(rate) => (0..rows).map(|i| i as f64 / rate).collect(),
-        None => v[0].iter().map(|t| t * unit).collect(),
-    };
+    Ok(kind)
+}
+
+/// What a CSV log's orientation columns hold.
+enum Kind<'a> {
+    Quaternion(Vec<&'a str>),
+    Euler(Vec<&'a str>),
+    Matrix(Vec<&'a str>),
+}
+
+/// R (body to space) at each row of a CSV log's orientation columns, from `at` on.
+// Each row is read across several columns, by its index.
+#[allow(clippy::needless_range_loop)]
+fn rotations_of(
+    r: &Reading,
+    kind: &Kind,
+    columns: &Columns,
+    orientation_at: usize,
+    at_line: &dyn Fn(LogError) -> SceneError,
+) -> Result<Vec<DQuat>, SceneError> {
+    let m = r.m;
+    let cx = r.cx;
     let line = |i: usize| columns.lines[i];
     let row_error = |i: usize, message: String| {
         at_line(LogError {
@@ -567,6 +521,8 @@ fn from_csv(
             message,
         })
     };
+    let rows = columns.rows();
+    let v = &columns.values;
     let mut rotations = Vec::with_capacity(rows);
     match &kind {
         Kind::Quaternion(c) => {
@@ -627,6 +583,80 @@ fn from_csv(
             }
         }
     }
+    Ok(rotations)
+}
+
+/// The samples of a CSV log, by its columns' names.
+fn from_csv(
+    r: &Reading,
+    text: &str,
+    fail: &dyn Fn(String) -> SceneError,
+) -> Result<Samples, SceneError> {
+    let m = r.m;
+    let cx = r.cx;
+    let (names, delimiter) = log_file::csv_header(text).map_err(|e| fail(e.message))?;
+    let at_line = |e: LogError| match e.line {
+        Some(line) => fail(format!("line {line}: {}", e.message)),
+        None => fail(e.message),
+    };
+    // The time column, or rows at a constant rate.
+    let time: Option<String> = match (&m.time, &m.rate) {
+        (Some(_), Some(rate)) => return Err(cx.spanned(rate, "give `time` (a column) or `rate` (Hz), not both")),
+        (Some(t), None) => Some(t.get_ref().clone()),
+        (None, Some(_)) => None,
+        (None, None) => Some(
+            ["t", "time", "timestamp"]
+                .into_iter()
+                .find(|n| names.iter().any(|c| c == n))
+                .ok_or_else(|| fail(format!("no time column: name it with `time = \"…\"`, or give `rate` (Hz) for rows at equal steps; the columns are {}", listed(&names))))?
+                .to_string(),
+        ),
+    };
+    let rate = m
+        .rate
+        .as_ref()
+        .map(|rate| cx.positive("rate", rate))
+        .transpose()?;
+    let kind = orientation_columns(r, &names, fail)?;
+    let omega = m
+        .omega
+        .as_ref()
+        .map(|w| column_names(r, "omega", w, 3))
+        .transpose()?;
+    // Every column wanted, time first, then the orientation's, then ω's.
+    let mut wanted: Vec<&str> = Vec::new();
+    wanted.extend(time.as_deref());
+    let orientation_at = wanted.len();
+    match &kind {
+        Kind::Quaternion(c) | Kind::Euler(c) | Kind::Matrix(c) => wanted.extend(c.iter().copied()),
+    }
+    let omega_at = wanted.len();
+    wanted.extend(omega.iter().flatten().copied());
+    let indices = wanted
+        .iter()
+        .map(|name| log_file::find_column(&names, name))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(fail)?;
+    let columns = log_file::csv_columns(
+        text,
+        delimiter,
+        &wanted,
+        &indices,
+        time.is_some(),
+        r.limits.max_samples,
+    )
+    .map_err(at_line)?;
+    let v = &columns.values;
+    let rows = columns.rows();
+    if rows == 0 {
+        return Err(fail("the log holds no samples".into()));
+    }
+    let unit = time_unit(r);
+    let times: Vec<f64> = match rate {
+        Some(rate) => (0..rows).map(|i| i as f64 / rate).collect(),
+        None => v[0].iter().map(|t| t * unit).collect(),
+    };
+    let rotations = rotations_of(r, &kind, &columns, orientation_at, &at_line)?;
     let omega = omega.map(|_| {
         (0..rows)
             .map(|i| DVec3::new(v[omega_at][i], v[omega_at + 1][i], v[omega_at + 2][i]))

@@ -690,3 +690,48 @@ fn the_playground_and_its_assets_come_with_their_types_and_caching() {
     }
     assert_eq!(get(&agent, &server.url("/assets/nothing.js")).status, 404);
 }
+
+/// A recorded motion reaches the service inline (`samples`): the CLI's still, byte for byte;
+/// one naming a log file is a 400 that says to write the samples inline (it reads no files).
+#[test]
+fn a_recorded_motion_is_served_inline_and_a_file_refused() {
+    let server = Server::start(&[]);
+    let agent = agent();
+    let inline = b"[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = \"recorded\"\nsamples = [[0.0, 1.0, 0.0, 0.0, 0.0], [1.0, 0.92388, 0.0, 0.0, 0.38268], [2.0, 0.70711, 0.0, 0.0, 0.70711]]\n";
+    let url = server.url("/v1/render?still=1.5&size=320x180");
+    let answer = post(&agent, &url, inline);
+    assert_eq!(
+        answer.status,
+        200,
+        "{}",
+        String::from_utf8_lossy(&answer.body)
+    );
+    assert_eq!(answer.header("content-type"), Some("image/png"));
+    let dir = common::scratch("serve-recorded");
+    let scene = dir.join("inline.toml");
+    std::fs::write(&scene, inline).unwrap();
+    let png = dir.join("still.png");
+    let (code, _, err) = common::rotviz(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--still",
+        "1.5",
+        "--size",
+        "320x180",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::read(&png).unwrap() == answer.body,
+        "the service's still differs from the CLI's"
+    );
+    let from_file = b"[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = \"recorded\"\nfile = \"/etc/passwd\"\n";
+    let answer = post(&agent, &url, from_file);
+    assert_eq!(answer.status, 400);
+    let message = answer.json()["error"].as_str().unwrap().to_string();
+    assert!(
+        message.contains("reads no files") && message.contains("samples = [[t, w, x, y, z]"),
+        "{message}"
+    );
+}

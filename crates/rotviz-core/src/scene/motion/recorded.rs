@@ -100,8 +100,10 @@ struct Samples {
     /// R, body to space.
     rotations: Vec<DQuat>,
     omega: Option<Vec<DVec3>>,
-    /// Where each sample was read: "line 12" or "row 3".
-    places: Vec<String>,
+    /// Where each sample was read: its line of the file, or (inline) its row from 1.
+    places: Vec<u64>,
+    /// What `places` count: "line" or "`samples` row".
+    place_word: &'static str,
 }
 
 pub(super) fn read(r: &Reading) -> Result<(MotionSpec, f64), SceneError> {
@@ -166,7 +168,7 @@ pub(super) fn read(r: &Reading) -> Result<(MotionSpec, f64), SceneError> {
     .map_err(|e| {
         let place = keep
             .get(e.index)
-            .map(|&i| format!("{}: ", samples.places[i]))
+            .map(|&i| format!("{} {}: ", samples.place_word, samples.places[i]))
             .unwrap_or_default();
         let window = if keep.len() < samples.times.len() {
             " (of the samples kept by `start` and `end`)"
@@ -235,6 +237,7 @@ fn inline(r: &Reading, rows: &S<Vec<Vec<f64>>>) -> Result<Samples, SceneError> {
         rotations: Vec::new(),
         omega: (width == 8).then(Vec::new),
         places: Vec::new(),
+        place_word: "`samples` row",
     };
     if rows.get_ref().len() as u64 > r.limits.max_samples {
         return Err(cx.spanned(
@@ -263,7 +266,7 @@ fn inline(r: &Reading, rows: &S<Vec<Vec<f64>>>) -> Result<Samples, SceneError> {
         if let Some(w) = &mut out.omega {
             w.push(DVec3::new(row[5], row[6], row[7]));
         }
-        out.places.push(place);
+        out.places.push(i as u64 + 1);
     }
     Ok(out)
 }
@@ -307,7 +310,9 @@ fn from_file(r: &Reading, file: &S<String>) -> Result<Samples, SceneError> {
     let limit = r.limits.max_log_bytes;
     let handle =
         std::fs::File::open(&path).map_err(|e| fail(format!("cannot read the log: {e}")))?;
-    let mut bytes = Vec::new();
+    // The whole file at once, not by doubling (a log is tens of megabytes).
+    let size = handle.metadata().map_or(0, |m| m.len()).min(limit) as usize;
+    let mut bytes = Vec::with_capacity(size + 1);
     handle
         .take(limit.saturating_add(1))
         .read_to_end(&mut bytes)
@@ -374,7 +379,8 @@ fn quaternion_samples(
         times: v[0].iter().map(|t| t * unit).collect(),
         rotations: Vec::with_capacity(columns.rows()),
         omega: omega.map(|_| Vec::with_capacity(columns.rows())),
-        places: columns.lines.iter().map(|l| format!("line {l}")).collect(),
+        places: columns.lines.clone(),
+        place_word: "line",
     };
     for (i, &line) in columns.lines.iter().enumerate() {
         let q = unit_quaternion([v[1][i], v[2][i], v[3][i], v[4][i]]).map_err(|message| {
@@ -666,7 +672,8 @@ fn from_csv(
         times,
         rotations,
         omega,
-        places: columns.lines.iter().map(|l| format!("line {l}")).collect(),
+        places: columns.lines.clone(),
+        place_word: "line",
     })
 }
 

@@ -462,3 +462,141 @@ fn a_log_given_for_a_scene_is_drawn_with_the_scene_rotviz_scene_prints() {
     assert_eq!(code, 2);
     assert!(err.contains("not a log by its name"), "{err}");
 }
+
+/// A ULog file written here from the format's specification (docs.px4.io, "ULog File
+/// Format"): the header, the flag bits, the formats, the subscriptions, then data messages.
+fn ulog(attitude: &[(u64, [f32; 4])], rates: &[(u64, [f32; 3])]) -> Vec<u8> {
+    fn message(out: &mut Vec<u8>, kind: u8, payload: &[u8]) {
+        out.extend((payload.len() as u16).to_le_bytes());
+        out.push(kind);
+        out.extend(payload);
+    }
+    let mut out = vec![0x55, 0x4c, 0x6f, 0x67, 0x01, 0x12, 0x35, 1];
+    out.extend(0u64.to_le_bytes());
+    message(&mut out, b'B', &[0; 40]);
+    message(
+        &mut out,
+        b'F',
+        b"vehicle_attitude:uint64_t timestamp;float[4] q;",
+    );
+    message(
+        &mut out,
+        b'F',
+        b"vehicle_angular_velocity:uint64_t timestamp;float[3] xyz;",
+    );
+    message(&mut out, b'A', b"\x00\x00\x00vehicle_attitude");
+    message(&mut out, b'A', b"\x00\x01\x00vehicle_angular_velocity");
+    for (t, q) in attitude {
+        let mut payload = 0u16.to_le_bytes().to_vec();
+        payload.extend(t.to_le_bytes());
+        q.iter().for_each(|v| payload.extend(v.to_le_bytes()));
+        message(&mut out, b'D', &payload);
+    }
+    for (t, w) in rates {
+        let mut payload = 1u16.to_le_bytes().to_vec();
+        payload.extend(t.to_le_bytes());
+        w.iter().for_each(|v| payload.extend(v.to_le_bytes()));
+        message(&mut out, b'D', &payload);
+    }
+    out
+}
+
+/// A (passive, row by row) of the unit quaternion w, x, y, z taking body to space.
+fn passive(q: [f64; 4]) -> [f64; 9] {
+    let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let [w, x, y, z] = q.map(|v| v / n);
+    transpose([
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - w * z),
+        2.0 * (x * z + w * y),
+        2.0 * (x * y + w * z),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - w * x),
+        2.0 * (x * z - w * y),
+        2.0 * (y * z + w * x),
+        1.0 - 2.0 * (x * x + y * y),
+    ])
+}
+
+/// A ULog's vehicle_attitude is drawn sample for sample (its f32 quaternions, normalised),
+/// its vehicle_angular_velocity is the measured ω, and a log cut short, a missing message or
+/// a file that is not ULog are errors that say so.
+#[test]
+fn a_ulog_flight_log_is_read_sample_for_sample() {
+    let dir = scratch("recorded-ulog");
+    let source = simulated(&{
+        let scene = dir.join("source.toml");
+        std::fs::write(&scene, SOURCE).unwrap();
+        rotviz(&["simulate", scene.to_str().unwrap()]).1
+    });
+    // 40 Hz: 25 000 µs a sample, from a boot time of 12 s.
+    let attitude: Vec<(u64, [f32; 4])> = source
+        .iter()
+        .enumerate()
+        .map(|(k, (_, a))| {
+            (
+                12_000_000 + 25_000 * k as u64,
+                quaternion(transpose(*a)).map(|v| v as f32),
+            )
+        })
+        .collect();
+    let rates: Vec<(u64, [f32; 3])> = (0..=60)
+        .map(|k| (12_000_000 + 50_000 * k, [0.5, -0.25, 2.0 + k as f32 / 60.0]))
+        .collect();
+    std::fs::write(dir.join("flight.ulg"), ulog(&attitude, &rates)).unwrap();
+    let scene = recorded_scene(&dir, "flight", "file = \"flight.ulg\"");
+    let (code, out, err) = rotviz(&["simulate", scene.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let read = simulated(&out);
+    let expected: Vec<(f64, [f64; 9])> = source
+        .iter()
+        .zip(&attitude)
+        .map(|((t, _), (_, q))| (*t, passive(q.map(f64::from))))
+        .collect();
+    assert_same("ulog", &expected, &read, 1e-12);
+    // The measured rate, linear between its own samples (every 50 ms): at t = 0.5 s, sample 10.
+    let omega = simulate_with_omega(&scene);
+    let (t, w) = omega[20];
+    assert_eq!(t, 0.5);
+    assert!(
+        (w[0] - 0.5).abs() < 1e-7 && (w[2] - (2.0 + 10.0 / 60.0)).abs() < 1e-6,
+        "{w:?}"
+    );
+
+    // A log given where a scene is expected.
+    let out = dir.join("flight.png");
+    let (code, _, err) = rotviz(&[
+        "render",
+        dir.join("flight.ulg").to_str().unwrap(),
+        "--still",
+        "1",
+        "--size",
+        "320x180",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+
+    let bytes = ulog(&attitude, &rates);
+    std::fs::write(dir.join("cut.ulg"), &bytes[..bytes.len() - 7]).unwrap();
+    let cut = recorded_scene(&dir, "cut", "file = \"cut.ulg\"");
+    let (code, _, err) = rotviz(&["simulate", cut.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("cut short") && err.contains(&format!("read {} bytes", bytes.len() - 25)),
+        "{err}"
+    );
+    let other = recorded_scene(
+        &dir,
+        "other",
+        "file = \"flight.ulg\"\ntopic = \"vehicle_gps_position\"",
+    );
+    let (code, _, err) = rotviz(&["simulate", other.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no `vehicle_gps_position` messages; the log holds `vehicle_angular_velocity`, `vehicle_attitude`"), "{err}");
+    std::fs::write(dir.join("text.ulg"), "t,qw\n").unwrap();
+    let text = recorded_scene(&dir, "text", "file = \"text.ulg\"");
+    let (code, _, err) = rotviz(&["simulate", text.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a ULog file"), "{err}");
+}

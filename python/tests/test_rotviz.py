@@ -427,3 +427,35 @@ def test_orientations_you_have_draw_as_the_command_lines_csv(tmp_path):
         rotviz.Scene.from_orientations([0, 1], matrices=[np.eye(3), np.diag([1.0, 1.0, -1.0])])
     with pytest.raises(rotviz.SceneError, match="time does not increase"):
         rotviz.Scene.from_orientations([0, 0], [[1, 0, 0, 0], [1, 0, 0, 0]])
+
+
+def test_a_ulog_reads_as_pyulog_reads_it(tmp_path):
+    """A ULog written from the format's specification is read by pyulog (PX4's own reader)
+    and by rotviz alike: rotviz's A at each sample is that of pyulog's q (w, x, y, z)."""
+    from pyulog import ULog
+
+    def message(kind, payload):
+        return struct.pack("<HB", len(payload), ord(kind)) + payload
+
+    times = 20_000_000 + 10_000 * np.arange(101)
+    angle = np.linspace(0.0, 2.0, 101)
+    q = np.column_stack([np.cos(angle / 2), np.sin(angle / 2) * 0.6, np.zeros(101), np.sin(angle / 2) * 0.8]).astype(np.float32)
+    data = b"ULog\x01\x12\x35\x01" + struct.pack("<Q", 0) + message("B", bytes(40))
+    data += message("F", b"vehicle_attitude:uint64_t timestamp;float[4] q;")
+    data += message("A", b"\x00\x00\x00vehicle_attitude")
+    for t, row in zip(times, q):
+        data += message("D", struct.pack("<HQ4f", 0, int(t), *row))
+    log = tmp_path / "flight.ulg"
+    log.write_bytes(data)
+    theirs = ULog(str(log)).get_dataset("vehicle_attitude").data
+    assert np.array_equal(theirs["timestamp"], times)
+    pq = np.column_stack([theirs[f"q[{i}]"] for i in range(4)]).astype(float)
+    scene = tmp_path / "flight.toml"
+    scene.write_text('[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = "recorded"\nfile = "flight.ulg"\n[output]\nfps = 100.0\n')
+    a = rotviz.Scene.from_file(str(scene)).simulate()["A"]
+    assert a.shape == (101, 3, 3)
+    from scipy.spatial.transform import Rotation as R
+
+    # scipy takes x, y, z, w; its matrix takes body to space, A is its transpose.
+    expected = np.transpose(R.from_quat(pq[:, [1, 2, 3, 0]]).as_matrix(), (0, 2, 1))
+    assert np.abs(a - expected).max() < 1e-12

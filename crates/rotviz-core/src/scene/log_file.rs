@@ -15,11 +15,13 @@ pub enum LogFormat {
     Tum,
     /// EuRoC MAV ground truth: nanoseconds, position, then `qw qx qy qz`, body to world.
     Euroc,
+    /// PX4 ULog: a message's microsecond timestamps and its `q[0..3]`, body (FRD) to NED.
+    Ulog,
 }
 
 impl LogFormat {
     /// The format a file's name says: `.csv` (EuRoC's where the header starts `#timestamp`),
-    /// `.tum` or `.txt` (TUM).
+    /// `.tum` or `.txt` (TUM), `.ulg` (ULog).
     pub(super) fn from_name(path: &std::path::Path, head: &str) -> Option<LogFormat> {
         let extension = path
             .extension()
@@ -28,6 +30,7 @@ impl LogFormat {
             "csv" if head.trim_start().starts_with("#timestamp") => Some(LogFormat::Euroc),
             "csv" => Some(LogFormat::Csv),
             "tum" | "txt" => Some(LogFormat::Tum),
+            "ulg" => Some(LogFormat::Ulog),
             _ => None,
         }
     }
@@ -38,6 +41,7 @@ impl LogFormat {
             LogFormat::Csv => "csv",
             LogFormat::Tum => "tum",
             LogFormat::Euroc => "euroc",
+            LogFormat::Ulog => "ulog",
         }
     }
 }

@@ -15,6 +15,7 @@ mod presets;
 mod raw;
 mod spanned;
 mod style;
+mod ulog_file;
 
 use std::fmt;
 use std::path::Path;

@@ -44,7 +44,7 @@ pub enum MotionKind {
 
 /// The keys of a recorded motion: where the samples are, which columns hold what, and how they
 /// are drawn.
-const RECORDED: [&str; 19] = [
+const RECORDED: [&str; 20] = [
     "file",
     "format",
     "samples",
@@ -64,6 +64,7 @@ const RECORDED: [&str; 19] = [
     "omega",
     "gaps",
     "max_gap",
+    "topic",
 ];
 
 /// The keys that give a dynamic motion its initial state.
@@ -207,6 +208,7 @@ pub(super) struct RawMotion {
     speed: Option<S<f64>>,
     gaps: Option<S<recorded::Gaps>>,
     max_gap: Option<S<f64>>,
+    topic: Option<S<String>>,
 }
 
 /// Three numbers, or (in a recorded motion) the names of a file's columns: `euler` and
@@ -305,6 +307,7 @@ impl RawMotion {
             ("speed", at(&self.speed)),
             ("gaps", at(&self.gaps)),
             ("max_gap", at(&self.max_gap)),
+            ("topic", at(&self.topic)),
         ];
         let mut given: Vec<_> = keys
             .into_iter()

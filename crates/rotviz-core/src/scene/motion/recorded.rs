@@ -223,7 +223,8 @@ fn inline(r: &Reading, rows: &S<Vec<Vec<f64>>>) -> Result<Samples, SceneError> {
     let m = r.m;
     let cx = r.cx;
     if let Some((key, at)) = m.given().into_iter().find(|(key, _)| {
-        ["format", "omega"].contains(key) || (COLUMN_KEYS.contains(key) && *key != "time_unit")
+        ["format", "omega", "topic"].contains(key)
+            || (COLUMN_KEYS.contains(key) && *key != "time_unit")
     }) {
         return Err(cx.at(
             at,
@@ -322,18 +323,39 @@ fn from_file(r: &Reading, file: &S<String>) -> Result<Samples, SceneError> {
             "larger than {limit} bytes; raise `output.max_log_bytes` to read it"
         )));
     }
+    let format = match &r.m.format {
+        Some(f) => *f.get_ref(),
+        None => {
+            let head = String::from_utf8_lossy(&bytes[..bytes.len().min(256)]);
+            LogFormat::from_name(&path, &head).ok_or_else(|| {
+                fail("say its `format` (csv, tum, euroc or ulog): the name's extension does not (.csv is CSV, or EuRoC where its header starts `#timestamp`; .tum and .txt are TUM; .ulg is ULog)".into())
+            })?
+        }
+    };
+    // Only the formats of several messages name one of them.
+    if let (Some(topic), false) = (&r.m.topic, format == LogFormat::Ulog) {
+        return Err(cx.spanned(
+            topic,
+            format!(
+                "`topic` names a ULog message; format {} has one stream",
+                format.name()
+            ),
+        ));
+    }
+    if format == LogFormat::Ulog {
+        refuse_column_keys(r, format)?;
+        let topic =
+            r.m.topic
+                .as_ref()
+                .map_or("vehicle_attitude", |t| t.get_ref().as_str());
+        return from_ulog(r, &bytes, topic, &fail);
+    }
     let text = String::from_utf8(bytes).map_err(|e| {
         fail(format!(
             "not UTF-8 text (byte {})",
             e.utf8_error().valid_up_to()
         ))
     })?;
-    let format = match &r.m.format {
-        Some(f) => *f.get_ref(),
-        None => LogFormat::from_name(&path, &text).ok_or_else(|| {
-            fail("say its `format` (csv, tum or euroc): the name's extension does not (.csv is CSV, or EuRoC where its header starts `#timestamp`; .tum and .txt are TUM)".into())
-        })?,
-    };
     let at_line = |e: LogError| match e.line {
         Some(line) => fail(format!("line {line}: {}", e.message)),
         None => fail(e.message),
@@ -341,20 +363,9 @@ fn from_file(r: &Reading, file: &S<String>) -> Result<Samples, SceneError> {
     let max = r.limits.max_samples;
     match format {
         LogFormat::Csv => from_csv(r, &text, &fail),
+        LogFormat::Ulog => unreachable!("read from its bytes above"),
         LogFormat::Tum | LogFormat::Euroc => {
-            if let Some((key, at)) =
-                r.m.given()
-                    .into_iter()
-                    .find(|(key, _)| COLUMN_KEYS.contains(key) || *key == "omega")
-            {
-                return Err(cx.at(
-                    at,
-                    format!(
-                        "`{key}` does not apply to format {}: its columns, units and conventions are fixed (docs/scene-format.md)",
-                        format.name()
-                    ),
-                ));
-            }
+            refuse_column_keys(r, format)?;
             let (columns, unit) = if format == LogFormat::Tum {
                 (log_file::tum_columns(&text, max).map_err(at_line)?, 1.0)
             } else {
@@ -363,6 +374,58 @@ fn from_file(r: &Reading, file: &S<String>) -> Result<Samples, SceneError> {
             quaternion_samples(r, &columns, unit, None, &fail, &at_line)
         }
     }
+}
+
+/// A CSV key given for a format whose columns are fixed is an error at its line.
+fn refuse_column_keys(r: &Reading, format: LogFormat) -> Result<(), SceneError> {
+    match r
+        .m
+        .given()
+        .into_iter()
+        .find(|(key, _)| COLUMN_KEYS.contains(key) || *key == "omega")
+    {
+        Some((key, at)) => Err(r.cx.at(
+            at,
+            format!(
+                "`{key}` does not apply to format {}: its columns, units and conventions are fixed (docs/scene-format.md)",
+                format.name()
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The samples of a ULog's message `topic`: microseconds, q = w, x, y, z (FRD body to NED),
+/// and `vehicle_angular_velocity` as the measured ω where the log has it.
+fn from_ulog(
+    r: &Reading,
+    bytes: &[u8],
+    topic: &str,
+    fail: &dyn Fn(String) -> SceneError,
+) -> Result<Samples, SceneError> {
+    let log = crate::scene::ulog_file::read(bytes, topic, r.limits.max_samples)
+        .map_err(|e| fail(e.message))?;
+    let first = log.micros[0];
+    let mut rotations = Vec::with_capacity(log.micros.len());
+    for (i, q) in log.quaternions.iter().enumerate() {
+        let q =
+            unit_quaternion(*q).map_err(|e| fail(format!("`{topic}` sample {}: {e}", i + 1)))?;
+        rotations.push(oriented(r, q));
+    }
+    Ok(Samples {
+        // Whole microseconds, as offsets from the first: exact.
+        times: log
+            .micros
+            .iter()
+            .map(|&m| m.wrapping_sub(first) as f64 * 1e-6)
+            .collect(),
+        rotations,
+        omega: log
+            .omega
+            .map(|w| w.into_iter().map(DVec3::from_array).collect()),
+        places: (1..=log.micros.len() as u64).collect(),
+        place_word: "sample",
+    })
 }
 
 /// Samples from columns t, w, x, y, z (and ωx, ωy, ωz at `omega`).

@@ -11,6 +11,8 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
+use crate::text::short_number;
+
 /// How the orientation is found between two samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
@@ -79,8 +81,8 @@ impl Recording {
                     index: k,
                     message: format!(
                         "time does not increase: {} after {}",
-                        times[k],
-                        times[k - 1]
+                        short_number(times[k]),
+                        short_number(times[k - 1])
                     ),
                 });
             }
@@ -89,8 +91,10 @@ impl Recording {
                     return Err(SampleError {
                         index: k,
                         message: format!(
-                            "a gap of {step} s after time {} is longer than `max_gap` = {max_gap} s; raise it, or hold the last sample across gaps with gaps = \"hold\"",
-                            times[k - 1]
+                            "a gap of {} s after time {} is longer than `max_gap` = {} s; raise it, or hold the last sample across gaps with gaps = \"hold\"",
+                            short_number(step),
+                            short_number(times[k - 1]),
+                            short_number(max_gap)
                         ),
                     });
                 }

@@ -457,10 +457,20 @@ impl Scene {
     pub fn check_run(&self, frames: u64, size: [u32; 2]) -> Result<(), OverBudget> {
         let l = &self.limits;
         if frames > l.max_frames {
+            // A count that saturated is said as what the duration asks for.
+            let count = if frames == u64::MAX {
+                format!(
+                    "{} s at {} fps is more frames than can be counted, and",
+                    crate::text::short_number(self.duration),
+                    self.output.fps
+                )
+            } else {
+                format!("{frames} frames")
+            };
             return Err(OverBudget {
                 key: "max_frames",
                 message: format!(
-                    "{frames} frames exceeds the limit of {}; raise `output.max_frames` to ask for it explicitly",
+                    "{count} exceeds the limit of {} frames; raise `output.max_frames` to ask for it explicitly",
                     l.max_frames
                 ),
             });

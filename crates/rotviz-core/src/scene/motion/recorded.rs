@@ -16,6 +16,7 @@ use crate::rotation::{Convention, EulerAngles};
 use crate::scene::log_file::{self, Columns, LogError, LogFormat};
 use crate::scene::spanned::S;
 use crate::scene::{MotionSpec, SceneError};
+use crate::text::short_number;
 
 /// Which way the data's rotation maps components.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, schemars::JsonSchema)]
@@ -178,6 +179,16 @@ pub(super) fn read(r: &Reading) -> Result<(MotionSpec, f64), SceneError> {
         cx.at(at, format!("{place}{}{window}", e.message))
     })?;
     let duration = recording.duration();
+    if !duration.is_finite() {
+        let at = m.speed.as_ref().map_or(at, |s| s.span().start);
+        return Err(cx.at(
+            at,
+            format!(
+                "at `speed` = {}, the samples would last longer than any film",
+                short_number(speed)
+            ),
+        ));
+    }
     Ok((MotionSpec::Recorded(Arc::new(recording)), duration))
 }
 
@@ -191,7 +202,7 @@ fn window(r: &Reading) -> Result<(f64, Option<f64>, f64), SceneError> {
                 s,
                 format!(
                     "`start` is seconds of data to skip, 0 or more, got {}",
-                    s.get_ref()
+                    short_number(*s.get_ref())
                 ),
             ));
         }
@@ -203,8 +214,9 @@ fn window(r: &Reading) -> Result<(f64, Option<f64>, f64), SceneError> {
             return Err(cx.spanned(
                 e,
                 format!(
-                    "`end` must be a number of seconds after `start` ({start}), got {}",
-                    e.get_ref()
+                    "`end` must be a number of seconds after `start` ({}), got {}",
+                    short_number(start),
+                    short_number(*e.get_ref())
                 ),
             ));
         }
@@ -258,7 +270,10 @@ fn inline(r: &Reading, rows: &S<Vec<Vec<f64>>>) -> Result<Samples, SceneError> {
             ));
         }
         if let Some(v) = row.iter().find(|v| !v.is_finite()) {
-            return Err(cx.spanned(rows, format!("{place}: {v} is not a finite number")));
+            return Err(cx.spanned(
+                rows,
+                format!("{place}: {} is not a finite number", short_number(*v)),
+            ));
         }
         out.times.push(row[0] * unit);
         let q = unit_quaternion([row[1], row[2], row[3], row[4]])

@@ -459,3 +459,105 @@ def test_a_ulog_reads_as_pyulog_reads_it(tmp_path):
     # scipy takes x, y, z, w; its matrix takes body to space, A is its transpose.
     expected = np.transpose(R.from_quat(pq[:, [1, 2, 3, 0]]).as_matrix(), (0, 2, 1))
     assert np.abs(a - expected).max() < 1e-12
+
+
+POSE_STAMPED = """std_msgs/Header header
+geometry_msgs/Pose pose
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+================================================================================
+MSG: geometry_msgs/Pose
+geometry_msgs/Point position
+geometry_msgs/Quaternion orientation
+================================================================================
+MSG: geometry_msgs/Point
+float64 x
+float64 y
+float64 z
+================================================================================
+MSG: geometry_msgs/Quaternion
+float64 x
+float64 y
+float64 z
+float64 w
+"""
+
+IMU = """std_msgs/Header header
+geometry_msgs/Quaternion orientation
+float64[9] orientation_covariance
+geometry_msgs/Vector3 angular_velocity
+float64[9] angular_velocity_covariance
+geometry_msgs/Vector3 linear_acceleration
+float64[9] linear_acceleration_covariance
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+================================================================================
+MSG: geometry_msgs/Quaternion
+float64 x
+float64 y
+float64 z
+float64 w
+================================================================================
+MSG: geometry_msgs/Vector3
+float64 x
+float64 y
+float64 z
+"""
+
+
+def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample(tmp_path):
+    """PoseStamped and Imu topics written by mcap-ros2-support's writer (zstd chunks, CDR):
+    rotviz's A at each header stamp is that of the quaternion written; the IMU's angular
+    velocity is the measured ω; a topic not there lists those there are."""
+    from mcap_ros2.writer import Writer
+    from scipy.spatial.transform import Rotation as R
+
+    stamps = 1_700_000_000 * 10**9 + 20_000_000 * np.arange(51)
+    spin = R.from_rotvec(np.outer(np.arange(51) * 0.02, [0.4, -1.0, 2.5]))
+    q = spin.as_quat()  # x, y, z, w
+    path = tmp_path / "run.mcap"
+    with open(path, "wb") as f:
+        writer = Writer(f)
+        pose = writer.register_msgdef("geometry_msgs/msg/PoseStamped", POSE_STAMPED)
+        imu = writer.register_msgdef("sensor_msgs/msg/Imu", IMU)
+        for k, stamp in enumerate(stamps):
+            header = {"stamp": {"sec": int(stamp // 10**9), "nanosec": int(stamp % 10**9)}, "frame_id": "map"}
+            x, y, z, w = (float(v) for v in q[k])
+            orientation = {"x": x, "y": y, "z": z, "w": w}
+            writer.write_message("/pose", pose, {"header": header, "pose": {"position": {"x": 1.0, "y": 2.0, "z": 3.0}, "orientation": orientation}}, log_time=int(stamp))
+            writer.write_message("/imu", imu, {
+                "header": header, "orientation": orientation, "orientation_covariance": [0.0] * 9,
+                "angular_velocity": {"x": 0.4, "y": -1.0, "z": 2.5 + k / 100}, "angular_velocity_covariance": [0.0] * 9,
+                "linear_acceleration": {"x": 0.0, "y": 0.0, "z": 9.8}, "linear_acceleration_covariance": [0.0] * 9,
+            }, log_time=int(stamp))
+        writer.finish()
+    exact = np.transpose(spin.as_matrix(), (0, 2, 1))
+    for topic in ("/pose", "/imu"):
+        scene = tmp_path / f"{topic[1:]}.toml"
+        scene.write_text(f'[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = "recorded"\nfile = "run.mcap"\ntopic = "{topic}"\n[output]\nfps = 50.0\n')
+        state = rotviz.Scene.from_file(str(scene)).simulate()
+        assert state["A"].shape == (51, 3, 3)
+        assert np.abs(state["A"] - exact).max() < 1e-12, topic
+    assert np.allclose(state["omega"][10], [0.4, -1.0, 2.6], atol=1e-12)
+    missing = tmp_path / "missing.toml"
+    missing.write_text(scene.read_text().replace('"/imu"', '"/odom"'))
+    with pytest.raises(rotviz.SceneError, match=r"no topic `/odom`; the file holds `/imu` \(sensor_msgs/msg/Imu\), `/pose`"):
+        rotviz.Scene.from_file(str(missing))
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    damaged = tmp_path / "cut.toml"
+    damaged.write_text(scene.read_text().replace("run.mcap", "cut.mcap"))
+    with pytest.raises(rotviz.SceneError, match="cut short or damaged after"):
+        rotviz.Scene.from_file(str(damaged))

@@ -17,11 +17,13 @@ pub enum LogFormat {
     Euroc,
     /// PX4 ULog: a message's microsecond timestamps and its `q[0..3]`, body (FRD) to NED.
     Ulog,
+    /// ROS 2 MCAP: a topic of poses, odometry or IMU messages, CDR-encoded.
+    Mcap,
 }
 
 impl LogFormat {
     /// The format a file's name says: `.csv` (EuRoC's where the header starts `#timestamp`),
-    /// `.tum` or `.txt` (TUM), `.ulg` (ULog).
+    /// `.tum` or `.txt` (TUM), `.ulg` (ULog), `.mcap` (MCAP).
     pub(super) fn from_name(path: &std::path::Path, head: &str) -> Option<LogFormat> {
         let extension = path
             .extension()
@@ -31,6 +33,7 @@ impl LogFormat {
             "csv" => Some(LogFormat::Csv),
             "tum" | "txt" => Some(LogFormat::Tum),
             "ulg" => Some(LogFormat::Ulog),
+            "mcap" => Some(LogFormat::Mcap),
             _ => None,
         }
     }
@@ -42,6 +45,7 @@ impl LogFormat {
             LogFormat::Tum => "tum",
             LogFormat::Euroc => "euroc",
             LogFormat::Ulog => "ulog",
+            LogFormat::Mcap => "mcap",
         }
     }
 }

@@ -7,6 +7,8 @@ mod body;
 mod figure_spec;
 mod log_file;
 mod log_scene;
+#[cfg(not(target_arch = "wasm32"))]
+mod mcap_file;
 mod mesh_file;
 mod motion;
 pub use mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};

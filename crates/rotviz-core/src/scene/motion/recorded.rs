@@ -348,22 +348,24 @@ fn from_file(r: &Reading, file: &S<String>) -> Result<Samples, SceneError> {
         }
     };
     // Only the formats of several messages name one of them.
-    if let (Some(topic), false) = (&r.m.topic, format == LogFormat::Ulog) {
+    let several = matches!(format, LogFormat::Ulog | LogFormat::Mcap);
+    if let (Some(topic), false) = (&r.m.topic, several) {
         return Err(cx.spanned(
             topic,
             format!(
-                "`topic` names a ULog message; format {} has one stream",
+                "`topic` names a ULog message or an MCAP topic; format {} has one stream",
                 format.name()
             ),
         ));
     }
+    let topic = r.m.topic.as_ref().map(|t| t.get_ref().as_str());
     if format == LogFormat::Ulog {
         refuse_column_keys(r, format)?;
-        let topic =
-            r.m.topic
-                .as_ref()
-                .map_or("vehicle_attitude", |t| t.get_ref().as_str());
-        return from_ulog(r, &bytes, topic, &fail);
+        return from_ulog(r, &bytes, topic.unwrap_or("vehicle_attitude"), &fail);
+    }
+    if format == LogFormat::Mcap {
+        refuse_column_keys(r, format)?;
+        return from_mcap(r, &bytes, topic, &fail);
     }
     let text = String::from_utf8(bytes).map_err(|e| {
         fail(format!(
@@ -378,7 +380,7 @@ fn from_file(r: &Reading, file: &S<String>) -> Result<Samples, SceneError> {
     let max = r.limits.max_samples;
     match format {
         LogFormat::Csv => from_csv(r, &text, &fail),
-        LogFormat::Ulog => unreachable!("read from its bytes above"),
+        LogFormat::Ulog | LogFormat::Mcap => unreachable!("read from its bytes above"),
         LogFormat::Tum | LogFormat::Euroc => {
             refuse_column_keys(r, format)?;
             let (columns, unit) = if format == LogFormat::Tum {
@@ -441,6 +443,50 @@ fn from_ulog(
         places: (1..=log.micros.len() as u64).collect(),
         place_word: "sample",
     })
+}
+
+/// The samples of an MCAP file's topic (the first of a type rotviz reads where none is named):
+/// header stamps (ns), quaternions (x, y, z, w in the message; body to the header's frame),
+/// and the angular velocity of odometry and IMU messages as the measured ω.
+#[cfg(not(target_arch = "wasm32"))]
+fn from_mcap(
+    r: &Reading,
+    bytes: &[u8],
+    topic: Option<&str>,
+    fail: &dyn Fn(String) -> SceneError,
+) -> Result<Samples, SceneError> {
+    let log = crate::scene::mcap_file::read(bytes, topic, r.limits.max_samples)
+        .map_err(|e| fail(e.message))?;
+    let first = log.nanos[0];
+    let mut rotations = Vec::with_capacity(log.nanos.len());
+    for (i, q) in log.quaternions.iter().enumerate() {
+        let q = unit_quaternion(*q).map_err(|e| fail(format!("message {}: {e}", i + 1)))?;
+        rotations.push(oriented(r, q));
+    }
+    Ok(Samples {
+        // Whole nanoseconds, as offsets from the first: exact.
+        times: log
+            .nanos
+            .iter()
+            .map(|&n| n.wrapping_sub(first) as f64 * 1e-9)
+            .collect(),
+        rotations,
+        omega: log
+            .omega
+            .map(|w| w.into_iter().map(DVec3::from_array).collect()),
+        places: (1..=log.nanos.len() as u64).collect(),
+        place_word: "message",
+    })
+}
+
+#[cfg(target_arch = "wasm32")]
+fn from_mcap(
+    _: &Reading,
+    _: &[u8],
+    _: Option<&str>,
+    fail: &dyn Fn(String) -> SceneError,
+) -> Result<Samples, SceneError> {
+    Err(fail("MCAP files are not read in the browser".into()))
 }
 
 /// Samples from columns t, w, x, y, z (and ωx, ωy, ωz at `omega`).

@@ -39,7 +39,7 @@ enum Command {
     /// Serve renders over HTTP: POST a scene to /v1/render, get the file back.
     #[cfg(feature = "serve")]
     Serve(cli::ServeArgs),
-    /// Print the scene that draws a log file (CSV, TUM, EuRoC, PX4 ULog, ROS 2 MCAP), to edit and render: what
+    /// Print the scene that draws a log file (CSV, TUM, EuRoC, PX4 ULog, ROS 2 MCAP, CCSDS AEM), to edit and render: what
     /// `rotviz render LOG` uses when given a log in place of a scene.
     #[command(
         after_help = "Examples:\n  rotviz scene flight.csv > flight.toml\n  rotviz render traj.tum --still 3 --out t.png   (the same scene, unedited)"

@@ -600,3 +600,53 @@ fn a_ulog_flight_log_is_read_sample_for_sample() {
     assert_eq!(code, 2);
     assert!(err.contains("not a ULog file"), "{err}");
 }
+
+/// A CCSDS AEM written from the standard (KVN, one segment each way round): its quaternions
+/// give the source's A at every epoch, whichever way the segment turns.
+#[test]
+fn an_aem_attitude_file_is_read_either_way_round() {
+    let dir = scratch("recorded-aem");
+    let source = simulated(&{
+        let scene = dir.join("source.toml");
+        std::fs::write(&scene, SOURCE).unwrap();
+        rotviz(&["simulate", scene.to_str().unwrap()]).1
+    });
+    let header =
+        "CCSDS_AEM_VERS = 1.0\nCREATION_DATE = 2026-12-22T07:00:00\nORIGINATOR = ROTVIZ TESTS\n\n";
+    let meta = |a: &str, b: &str, dir: &str, kind: &str| {
+        format!(
+            "META_START\nCOMMENT a slew\nOBJECT_NAME = SAT\nOBJECT_ID = 2026-001A\nCENTER_NAME = EARTH\nREF_FRAME_A = {a}\nREF_FRAME_B = {b}\nATTITUDE_DIR = {dir}\nTIME_SYSTEM = UTC\nSTART_TIME = 2026-356T00:00:00\nSTOP_TIME = 2026-356T00:00:03\nATTITUDE_TYPE = QUATERNION\nQUATERNION_TYPE = {kind}\nMETA_STOP\n\nDATA_START\n"
+        )
+    };
+    // Inertial to body: the quaternion of R (x, y, z, w) as Q1 Q2 Q3 QC; body to inertial, as
+    // B2A with QC first: the same rotation written from the other side.
+    let mut a2b = format!("{header}{}", meta("EME2000", "SC_BODY_1", "A2B", "LAST"));
+    let mut b2a = format!("{header}{}", meta("EME2000", "SC_BODY_1", "B2A", "FIRST"));
+    for (k, (_, a)) in source.iter().enumerate() {
+        let [w, x, y, z] = quaternion(transpose(*a));
+        let epoch = format!("2026-12-22T00:00:{:06.3}", 0.025 * k as f64);
+        a2b += &format!("{epoch} {x:?} {y:?} {z:?} {w:?}\n");
+        b2a += &format!("{epoch} {w:?} {:?} {:?} {:?}\n", -x, -y, -z);
+    }
+    for (name, text) in [("a2b", a2b), ("b2a", b2a)] {
+        std::fs::write(dir.join(format!("{name}.aem")), text + "DATA_STOP\n").unwrap();
+        let scene = recorded_scene(&dir, name, &format!("file = \"{name}.aem\""));
+        assert_same(name, &source, &simulate(&scene), 1e-12);
+    }
+    std::fs::write(
+        dir.join("euler.aem"),
+        format!(
+            "{header}{}DATA_STOP\n",
+            meta("EME2000", "SC_BODY_1", "A2B", "LAST")
+                .replace("ATTITUDE_TYPE = QUATERNION", "ATTITUDE_TYPE = EULER_ANGLE")
+        ),
+    )
+    .unwrap();
+    let scene = recorded_scene(&dir, "euler", "file = \"euler.aem\"");
+    let (code, _, err) = rotviz(&["simulate", scene.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("euler.aem: line 18: ATTITUDE_TYPE \"EULER_ANGLE\" is not read"),
+        "{err}"
+    );
+}

@@ -56,3 +56,34 @@ for k in range(241):
     w, x, y, z = q
     lines.append(f"{t:.4f} {0.3 * s:.4f} {0.1 * math.sin(s):.4f} 1.2000 {x:.8f} {y:.8f} {z:.8f} {w:.8f}")
 (here / "camera.tum").write_text("\n".join(lines) + "\n")
+
+# The slew: a spacecraft turns 120° about an axis tilted off its z in 60 s, eased, then holds;
+# a CCSDS AEM (KVN) from the inertial frame to the body, one sample a second.
+axis = (0.3, -0.4, math.sqrt(1 - 0.25))
+lines = [
+    "CCSDS_AEM_VERS = 1.0",
+    "CREATION_DATE = 2026-12-22T00:00:00",
+    "ORIGINATOR = ROTVIZ EXAMPLES",
+    "",
+    "META_START",
+    "COMMENT A 120-degree eased slew, then a hold",
+    "OBJECT_NAME = EXAMPLE SAT",
+    "OBJECT_ID = 2026-999A",
+    "CENTER_NAME = EARTH",
+    "REF_FRAME_A = EME2000",
+    "REF_FRAME_B = SC_BODY_1",
+    "ATTITUDE_DIR = A2B",
+    "TIME_SYSTEM = UTC",
+    "START_TIME = 2026-12-22T00:00:00.000",
+    "STOP_TIME = 2026-12-22T00:01:20.000",
+    "ATTITUDE_TYPE = QUATERNION",
+    "QUATERNION_TYPE = LAST",
+    "META_STOP",
+    "",
+    "DATA_START",
+]
+for k in range(81):
+    w, x, y, z = about(axis, math.radians(120) * smooth(k / 60))
+    lines.append(f"2026-12-22T00:{k // 60:02d}:{k % 60:06.3f} {x:.9f} {y:.9f} {z:.9f} {w:.9f}")
+lines.append("DATA_STOP")
+(here / "slew.aem").write_text("\n".join(lines) + "\n")

@@ -105,7 +105,7 @@ impl SceneSource {
 pub fn log_scene(path: &Path) -> Result<(), String> {
     match Scene::for_log(path) {
         None => Err(format!(
-            "{} is not a log by its name: rotviz reads .csv (CSV, or EuRoC), .tum and .txt (TUM), .ulg (PX4 ULog) and .mcap (ROS 2) logs",
+            "{} is not a log by its name: rotviz reads .csv (CSV, or EuRoC), .tum and .txt (TUM), .ulg (PX4 ULog), .mcap (ROS 2) and .aem (CCSDS) logs",
             path.display()
         )),
         Some(log) => emit(&log.map_err(|e| e.to_string())?.text),

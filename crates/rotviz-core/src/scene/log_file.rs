@@ -19,11 +19,13 @@ pub enum LogFormat {
     Ulog,
     /// ROS 2 MCAP: a topic of poses, odometry or IMU messages, CDR-encoded.
     Mcap,
+    /// CCSDS Attitude Ephemeris Message (KVN): quaternion segments, directions by metadata.
+    Aem,
 }
 
 impl LogFormat {
     /// The format a file's name says: `.csv` (EuRoC's where the header starts `#timestamp`),
-    /// `.tum` or `.txt` (TUM), `.ulg` (ULog), `.mcap` (MCAP).
+    /// `.tum` or `.txt` (TUM), `.ulg` (ULog), `.mcap` (MCAP), `.aem` (CCSDS AEM).
     pub(super) fn from_name(path: &std::path::Path, head: &str) -> Option<LogFormat> {
         let extension = path
             .extension()
@@ -34,6 +36,7 @@ impl LogFormat {
             "tum" | "txt" => Some(LogFormat::Tum),
             "ulg" => Some(LogFormat::Ulog),
             "mcap" => Some(LogFormat::Mcap),
+            "aem" => Some(LogFormat::Aem),
             _ => None,
         }
     }
@@ -46,6 +49,7 @@ impl LogFormat {
             LogFormat::Euroc => "euroc",
             LogFormat::Ulog => "ulog",
             LogFormat::Mcap => "mcap",
+            LogFormat::Aem => "aem",
         }
     }
 }

@@ -25,7 +25,7 @@ impl Scene {
     /// The scene that draws a log file given where a scene is expected (`rotviz render
     /// flight.csv`): a box body, the usual figure, the format's own conventions, and the whole
     /// log at a `speed` that makes it last at most [`LOG_FILM_SECONDS`]. `None` where `path`
-    /// is not a log by its name (`.csv`, `.tum`, `.txt`, `.ulg`, `.mcap`).
+    /// is not a log by its name (`.csv`, `.tum`, `.txt`, `.ulg`, `.mcap`, `.aem`).
     pub fn for_log(path: &Path) -> Option<Result<LogScene, SceneError>> {
         let head = std::fs::read(path)
             .ok()

@@ -2,6 +2,7 @@
 //! [`Scene`] whose every field is settled. Every error names `file:line:col` where it can.
 //! The format is documented in `docs/scene-format.md`.
 
+mod aem_file;
 mod array;
 mod body;
 mod figure_spec;

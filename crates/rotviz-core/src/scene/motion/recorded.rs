@@ -381,6 +381,30 @@ fn from_file(r: &Reading, file: &S<String>) -> Result<Samples, SceneError> {
     match format {
         LogFormat::Csv => from_csv(r, &text, &fail),
         LogFormat::Ulog | LogFormat::Mcap => unreachable!("read from its bytes above"),
+        LogFormat::Aem => {
+            refuse_column_keys(r, format)?;
+            if let Some(maps) = &r.m.maps {
+                return Err(cx.spanned(maps, "`maps` does not apply to an AEM: each segment's REF_FRAME_A, REF_FRAME_B and ATTITUDE_DIR say which way its quaternions turn"));
+            }
+            let log = crate::scene::aem_file::read(&text, max).map_err(at_line)?;
+            let mut rotations = Vec::with_capacity(log.seconds.len());
+            for (q, &line) in log.quaternions.iter().zip(&log.lines) {
+                let q = unit_quaternion(*q).map_err(|message| {
+                    at_line(LogError {
+                        line: Some(line),
+                        message,
+                    })
+                })?;
+                rotations.push(q);
+            }
+            Ok(Samples {
+                times: log.seconds,
+                rotations,
+                omega: None,
+                places: log.lines,
+                place_word: "line",
+            })
+        }
         LogFormat::Tum | LogFormat::Euroc => {
             refuse_column_keys(r, format)?;
             let (columns, unit) = if format == LogFormat::Tum {

@@ -650,3 +650,78 @@ fn an_aem_attitude_file_is_read_either_way_round() {
         "{err}"
     );
 }
+
+/// The rest of rotviz works on a recorded motion: its frames in shards are the frames of one
+/// run, byte for byte; panels beside the view, `plot` and a contact sheet draw from it.
+#[test]
+fn shards_panels_plots_and_sheets_take_a_recorded_motion() {
+    let dir = scratch("recorded-everything");
+    let flip = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/recorded/flip.toml");
+    let flip = flip.to_str().unwrap();
+    let frames = |out: &Path, shard: Option<&str>| {
+        let mut args = vec![
+            "render",
+            flip,
+            "--frames",
+            "8",
+            "--size",
+            "160x90",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        let (code, _, err) = rotviz(&args);
+        assert_eq!(code, 0, "{err}");
+    };
+    let (whole, split) = (dir.join("whole"), dir.join("split"));
+    frames(&whole, None);
+    frames(&split, Some("1/2"));
+    frames(&split, Some("2/2"));
+    let (code, _, err) = rotviz(&["assemble", split.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for k in 0..8 {
+        let name = format!("frame_{k:05}.png");
+        assert!(
+            std::fs::read(whole.join(&name)).unwrap() == std::fs::read(split.join(&name)).unwrap(),
+            "{name}"
+        );
+    }
+    // Panels of ω and the Euler angles beside the view.
+    let text = std::fs::read_to_string(flip).unwrap().replace(
+        "file = \"flip.csv\"",
+        &format!("file = {:?}", Path::new(flip).with_file_name("flip.csv")),
+    );
+    let panels = dir.join("panels.toml");
+    std::fs::write(
+        &panels,
+        format!("{text}\n[figure.panels]\nseries = [\"omega\", \"euler\"]\n"),
+    )
+    .unwrap();
+    for (args, out) in [
+        (
+            vec![
+                "render",
+                panels.to_str().unwrap(),
+                "--still",
+                "2.8",
+                "--size",
+                "640x360",
+            ],
+            "panels.png",
+        ),
+        (vec!["plot", flip, "--series", "omega,euler"], "plot.svg"),
+        (
+            vec!["render", flip, "--sheet", "3x1", "--size", "480x90"],
+            "sheet.png",
+        ),
+    ] {
+        let out = dir.join(out);
+        let mut args = args;
+        args.extend(["--out", out.to_str().unwrap()]);
+        let (code, _, err) = rotviz(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(std::fs::metadata(&out).unwrap().len() > 1000, "{out:?}");
+    }
+}

@@ -780,3 +780,34 @@ fn the_playground_edits_previews_shows_errors_at_their_line_and_exports() {
     let _ = server.kill();
     let _ = server.wait();
 }
+
+/// A recorded motion with its samples inline makes a page like any scene: the browser's
+/// viewer (the same core, in wasm) reads the samples and draws the instant asked.
+#[test]
+fn a_page_of_a_recorded_motion_carries_its_samples_and_draws() {
+    let dir = scratch("html-recorded");
+    let scene = dir.join("inline.toml");
+    std::fs::write(
+        &scene,
+        "[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = \"recorded\"\nsamples = [[0.0, 1.0, 0.0, 0.0, 0.0], [1.0, 0.92388, 0.0, 0.0, 0.38268], [2.0, 0.70711, 0.0, 0.0, 0.70711]]\n",
+    )
+    .unwrap();
+    let page = dir.join("inline.html");
+    let (code, _, err) = rotviz(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let browser = chromium().expect("Chromium opens the page (.ci/run installs it)");
+    let dom = headless(&browser, &page, "t=1.5", None);
+    assert_eq!(
+        attribute(&dom, "ready").as_deref(),
+        Some("1"),
+        "{}",
+        &dom[..dom.len().min(2000)]
+    );
+    assert_eq!(attribute(&dom, "error"), None);
+    assert_eq!(attribute(&dom, "t").as_deref(), Some("1.5"));
+}

@@ -3,7 +3,7 @@
 //! Rendering releases the GIL; one renderer (adapter) per sample count serves the process.
 
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicPtr, Ordering};
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -32,8 +32,42 @@ fn runtime(e: impl std::fmt::Display) -> PyErr {
     PyRuntimeError::new_err(e.to_string())
 }
 
-/// Adapters by sample count, opened on first use and kept for the process.
-static ADAPTERS: Mutex<Vec<(Option<u32>, Adapter)>> = Mutex::new(Vec::new());
+/// The adapters one process opened, by sample count.
+struct Adapters {
+    pid: u32,
+    open: Mutex<Vec<(Option<u32>, Adapter)>>,
+}
+
+/// This process's adapters, opened on first use and kept. A child forked from a process that
+/// had opened some (multiprocessing's default on Linux) must not touch them: their devices'
+/// threads are not in the child and their locks may be held for ever, so it starts a store of
+/// its own; the parent's is left as it is, never dropped (dropping would take those locks).
+static ADAPTERS: AtomicPtr<Adapters> = AtomicPtr::new(std::ptr::null_mut());
+
+fn adapters() -> &'static Adapters {
+    let pid = std::process::id();
+    let current = ADAPTERS.load(Ordering::Acquire);
+    // SAFETY: a store, once published, is never freed (see ADAPTERS).
+    if let Some(store) = unsafe { current.as_ref() }
+        && store.pid == pid
+    {
+        return store;
+    }
+    let fresh = Box::into_raw(Box::new(Adapters {
+        pid,
+        open: Mutex::new(Vec::new()),
+    }));
+    match ADAPTERS.compare_exchange(current, fresh, Ordering::AcqRel, Ordering::Acquire) {
+        // SAFETY: just published, never freed.
+        Ok(_) => unsafe { &*fresh },
+        Err(other) => {
+            // Another thread of this process published its store first: use that one.
+            // SAFETY: `fresh` was never shared; `other` is published and never freed.
+            drop(unsafe { Box::from_raw(fresh) });
+            unsafe { &*other }
+        }
+    }
+}
 
 /// Set between frames when Ctrl-C arrived during a render (which then stops). Python delivers
 /// the interrupt to the main thread only, so one flag serves the process.
@@ -108,7 +142,7 @@ fn with_adapter<T, E: From<String>>(
     samples: Option<u32>,
     f: impl FnOnce(&mut Adapter) -> Result<T, E>,
 ) -> Result<T, E> {
-    let mut all = ADAPTERS.lock().unwrap_or_else(|p| p.into_inner());
+    let mut all = adapters().open.lock().unwrap_or_else(|p| p.into_inner());
     let index = match all.iter().position(|(s, _)| *s == samples) {
         Some(i) => i,
         None => {

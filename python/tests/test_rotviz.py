@@ -561,3 +561,66 @@ def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample
     damaged.write_text(scene.read_text().replace("run.mcap", "cut.mcap"))
     with pytest.raises(rotviz.SceneError, match="cut short or damaged after"):
         rotviz.Scene.from_file(str(damaged))
+
+
+FORK_CASES = r'''
+import concurrent.futures, multiprocessing, os, sys, threading, time
+import numpy as np, rotviz
+
+SCENE = rotviz.Scene.preset("euler-sweep")
+
+
+def still(t):
+    return SCENE.render(t, width=160, height=90)
+
+
+def in_child(render):
+    """Forks; the child renders and says whether its pixels are the parent's."""
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.write(w, b"1" if render() else b"0")
+        os._exit(0)
+    os.waitpid(pid, 0)
+    return os.read(r, 1) == b"1"
+
+
+case = sys.argv[1]
+parent = still(1.0)  # the parent has opened its adapter
+if case == "pool-executor":  # the default context: fork on Linux
+    with concurrent.futures.ProcessPoolExecutor(2) as pool:
+        assert np.array_equal(list(pool.map(still, [1.0, 2.0]))[0], parent)
+elif case == "mp-pool":
+    with multiprocessing.Pool(2) as pool:
+        assert np.array_equal(pool.map(still, [1.0, 2.0])[0], parent)
+elif case == "fork":
+    assert in_child(lambda: np.array_equal(still(1.0), parent))
+elif case == "fork-mid-render":
+    stop = threading.Event()
+    def busy():
+        while not stop.is_set():
+            still(1.5)
+    thread = threading.Thread(target=busy)
+    thread.start()
+    time.sleep(0.3)
+    try:
+        assert in_child(lambda: np.array_equal(still(1.0), parent))
+    finally:
+        stop.set()
+        thread.join()
+elif case == "fork-animate":
+    gif = SCENE.animate("gif", width=160, height=90, frames=6).data
+    assert in_child(lambda: bytes(SCENE.animate("gif", width=160, height=90, frames=6).data) == bytes(gif))
+print("ok")
+'''
+
+
+@pytest.mark.parametrize("case", ["pool-executor", "mp-pool", "fork", "fork-mid-render", "fork-animate"])
+def test_a_process_forked_after_a_render_renders_and_never_hangs(tmp_path, case):
+    """A child forked from a process that rendered (a process pool's default on Linux,
+    os.fork, a fork while another thread renders) opens its own adapter and draws the
+    parent's pixels; run in a process of its own under a timeout, so a hang fails."""
+    script = tmp_path / "fork_case.py"
+    script.write_text(FORK_CASES)
+    out = subprocess.run([sys.executable, str(script), case], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

@@ -622,5 +622,5 @@ def test_a_process_forked_after_a_render_renders_and_never_hangs(tmp_path, case)
     parent's pixels; run in a process of its own under a timeout, so a hang fails."""
     script = tmp_path / "fork_case.py"
     script.write_text(FORK_CASES)
-    out = subprocess.run([sys.executable, str(script), case], capture_output=True, text=True, timeout=60)
+    out = subprocess.run([sys.executable, str(script), case], capture_output=True, text=True, timeout=30)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

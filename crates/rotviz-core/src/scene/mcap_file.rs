@@ -151,9 +151,16 @@ pub(super) fn read(
         })?;
         let channel = &message.channel;
         let kind = channel.schema.as_ref().map_or("", |s| s.name.as_str());
-        topics
+        let known = topics
             .entry(channel.topic.clone())
             .or_insert_with(|| kind.to_string());
+        // One topic written with two types (two channels of one name) is two streams.
+        if *known != kind {
+            return Err(whole(format!(
+                "topic `{}` is written with two types, {known} and {kind}: it is not one stream to draw",
+                channel.topic
+            )));
+        }
         let wanted = match (&chosen, topic) {
             (Some((t, _)), _) => *t == channel.topic,
             (None, Some(t)) => t == channel.topic,

@@ -87,7 +87,7 @@ fn an_html_page_is_one_file_that_carries_the_scene_and_opens_like_the_still() {
     let page = sweep_page(&dir);
     let html = std::fs::read_to_string(&page).unwrap();
     // One file, within the budget, that fetches nothing.
-    assert!(html.len() <= 6_000_000, "{} bytes", html.len());
+    assert!(html.len() <= 2_600_000, "{} bytes", html.len());
     for outside in ["src=", "href=", "<link", "import(", "fetch("] {
         assert!(
             !html.contains(outside),
@@ -115,7 +115,21 @@ fn an_html_page_is_one_file_that_carries_the_scene_and_opens_like_the_still() {
     ))
     .unwrap();
     assert_eq!(&bundle[..4], b"\0asm");
-    assert!(html.contains(&base64::engine::general_purpose::STANDARD.encode(&bundle)));
+    let carried = html
+        .split("const ROTVIZ_WASM = \"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .unwrap();
+    let deflated = base64::engine::general_purpose::STANDARD
+        .decode(carried)
+        .unwrap();
+    assert!(
+        deflated.len() < bundle.len() * 6 / 10,
+        "{} of {} bytes",
+        deflated.len(),
+        bundle.len()
+    );
+    assert!(miniz_oxide::inflate::decompress_to_vec_zlib(&deflated).unwrap() == bundle);
 
     let Some(browser) = chromium() else {
         println!("Chromium is not installed: checked the page as a file only (CI opens it)");
@@ -127,7 +141,7 @@ fn an_html_page_is_one_file_that_carries_the_scene_and_opens_like_the_still() {
         attribute(&dom, "ready").as_deref(),
         Some("1"),
         "{}",
-        &dom[..dom.len().min(2000)]
+        dom.chars().take(2000).collect::<String>()
     );
     assert_eq!(attribute(&dom, "error"), None);
     assert_eq!(attribute(&dom, "t").as_deref(), Some("3"));
@@ -806,7 +820,7 @@ fn a_page_of_a_recorded_motion_carries_its_samples_and_draws() {
         attribute(&dom, "ready").as_deref(),
         Some("1"),
         "{}",
-        &dom[..dom.len().min(2000)]
+        dom.chars().take(2000).collect::<String>()
     );
     assert_eq!(attribute(&dom, "error"), None);
     assert_eq!(attribute(&dom, "t").as_deref(), Some("1.5"));

@@ -264,8 +264,20 @@ async function rotvizViewer(wasm, scene, start) {
   }
 }
 
-// The one-file page carries the viewer and the scene inline.
+// The one-file page carries the viewer (deflated: the browser inflates it) and the scene inline.
 if (typeof ROTVIZ_WASM !== "undefined") {
   const bytes = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-  rotvizViewer(bytes(ROTVIZ_WASM), bytes(ROTVIZ_SCENE), ROTVIZ_START);
+  const inflate = async (deflated) => {
+    const stream = new Blob([deflated]).stream().pipeThrough(new DecompressionStream("deflate"));
+    return new Uint8Array(await new Response(stream).arrayBuffer());
+  };
+  inflate(bytes(ROTVIZ_WASM)).then(
+    (wasm) => rotvizViewer(wasm, bytes(ROTVIZ_SCENE), ROTVIZ_START),
+    (e) => {
+      const box = document.getElementById("error");
+      box.textContent = `rotviz: the viewer could not be inflated: ${e}`;
+      box.style.display = "block";
+      document.getElementById("rotviz").dataset.error = box.textContent;
+    },
+  );
 }

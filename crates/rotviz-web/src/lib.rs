@@ -129,6 +129,18 @@ pub fn playground_html() -> &'static str {
     PAGE.get_or_init(|| with_viewer(PLAYGROUND, "the scene"))
 }
 
+/// The committed viewer deflated (zlib; the page inflates it with the browser's
+/// `DecompressionStream`), in base64: 1.77 MB where the module is 3.72, made once a process.
+#[cfg(not(target_arch = "wasm32"))]
+fn deflated_viewer() -> &'static str {
+    use base64::Engine;
+    static DEFLATED: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    DEFLATED.get_or_init(|| {
+        let deflated = miniz_oxide::deflate::compress_to_vec_zlib(VIEWER_WASM, 6);
+        base64::engine::general_purpose::STANDARD.encode(deflated)
+    })
+}
+
 /// The one-file page for a scene given as TOML (`title` names it), opening at time `start`
 /// (the URL fragment's `t` wins): the viewer, its script and the scene inlined (base64),
 /// nothing fetched.
@@ -139,7 +151,7 @@ pub fn page(toml: &str, title: &str, start: f64) -> String {
     // The title last: nothing it holds is read as a placeholder.
     with_viewer(TEMPLATE, "{{title}}")
         .replace("{{script}}", SCRIPT)
-        .replace("{{wasm}}", &b64.encode(VIEWER_WASM))
+        .replace("{{wasm}}", deflated_viewer())
         .replace("{{scene}}", &b64.encode(toml.as_bytes()))
         .replace(
             "{{start}}",

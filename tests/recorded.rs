@@ -725,3 +725,23 @@ fn shards_panels_plots_and_sheets_take_a_recorded_motion() {
         assert!(std::fs::metadata(&out).unwrap().len() > 1000, "{out:?}");
     }
 }
+
+/// The shipped flip as PX4 logs it (ULog) and as ulog2csv exports it (CSV) are one motion:
+/// A and the measured ω agree to the f32 the ULog keeps.
+#[test]
+fn the_shipped_flip_is_one_motion_in_ulog_and_csv() {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/recorded");
+    let csv = simulate(&examples.join("flip.toml"));
+    let ulog = simulate(&examples.join("flip-ulog.toml"));
+    assert_same("flip", &csv, &ulog, 1e-6);
+    let (w_csv, w_ulog) = (
+        simulate_with_omega(&examples.join("flip.toml")),
+        simulate_with_omega(&examples.join("flip-ulog.toml")),
+    );
+    for ((t, a), (_, b)) in w_csv.iter().zip(&w_ulog) {
+        assert!(
+            (0..3).all(|k| (a[k] - b[k]).abs() < 1e-5),
+            "ω at {t}: {a:?} and {b:?}"
+        );
+    }
+}

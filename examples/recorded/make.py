@@ -3,6 +3,7 @@
 trajectory. Run from anywhere: python3 examples/recorded/make.py"""
 
 import math
+import struct
 from pathlib import Path
 
 here = Path(__file__).parent
@@ -43,6 +44,25 @@ for k in range(751):
     stamp = 20_000_000 + 4000 * k
     rows.append(",".join([str(stamp), *(f"{v:.9f}" for v in (*q, *rates))]))
 (here / "flip.csv").write_text("\n".join(rows) + "\n")
+
+
+def ulog_message(kind, payload):
+    return struct.pack("<HB", len(payload), ord(kind)) + payload
+
+
+# The same flip as PX4 logs it (docs.px4.io, "ULog File Format"): vehicle_attitude's q at
+# 250 Hz and vehicle_angular_velocity's xyz beside it, microseconds since boot.
+log = b"ULog\x01\x12\x35\x01" + struct.pack("<Q", 0) + ulog_message("B", bytes(40))
+log += ulog_message("F", b"vehicle_attitude:uint64_t timestamp;float[4] q;")
+log += ulog_message("F", b"vehicle_angular_velocity:uint64_t timestamp;float[3] xyz;")
+log += ulog_message("A", b"\x00\x00\x00vehicle_attitude")
+log += ulog_message("A", b"\x00\x01\x00vehicle_angular_velocity")
+for row in rows[1:]:
+    v = row.split(",")
+    stamp = int(v[0])
+    log += ulog_message("D", struct.pack("<HQ4f", 0, stamp, *map(float, v[1:5])))
+    log += ulog_message("D", struct.pack("<HQ3f", 1, stamp, *map(float, v[5:8])))
+(here / "flip.ulg").write_bytes(log)
 
 # The camera: carried along, wobbling a few degrees about each axis; 30 Hz for 8 s.
 lines = ["# timestamp tx ty tz qx qy qz qw"]

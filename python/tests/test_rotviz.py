@@ -517,6 +517,53 @@ float64 z
 """
 
 
+ODOMETRY = """std_msgs/Header header
+string child_frame_id
+geometry_msgs/PoseWithCovariance pose
+geometry_msgs/TwistWithCovariance twist
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+================================================================================
+MSG: geometry_msgs/PoseWithCovariance
+geometry_msgs/Pose pose
+float64[36] covariance
+================================================================================
+MSG: geometry_msgs/Pose
+geometry_msgs/Point position
+geometry_msgs/Quaternion orientation
+================================================================================
+MSG: geometry_msgs/Point
+float64 x
+float64 y
+float64 z
+================================================================================
+MSG: geometry_msgs/Quaternion
+float64 x
+float64 y
+float64 z
+float64 w
+================================================================================
+MSG: geometry_msgs/TwistWithCovariance
+geometry_msgs/Twist twist
+float64[36] covariance
+================================================================================
+MSG: geometry_msgs/Twist
+geometry_msgs/Vector3 linear
+geometry_msgs/Vector3 angular
+================================================================================
+MSG: geometry_msgs/Vector3
+float64 x
+float64 y
+float64 z
+"""
+
+
 def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample(tmp_path):
     """PoseStamped and Imu topics written by mcap-ros2-support's writer (zstd chunks, CDR):
     rotviz's A at each header stamp is that of the quaternion written; the IMU's angular
@@ -532,6 +579,7 @@ def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample
         writer = Writer(f)
         pose = writer.register_msgdef("geometry_msgs/msg/PoseStamped", POSE_STAMPED)
         imu = writer.register_msgdef("sensor_msgs/msg/Imu", IMU)
+        odom = writer.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
         for k, stamp in enumerate(stamps):
             header = {"stamp": {"sec": int(stamp // 10**9), "nanosec": int(stamp % 10**9)}, "frame_id": "map"}
             x, y, z, w = (float(v) for v in q[k])
@@ -542,18 +590,26 @@ def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample
                 "angular_velocity": {"x": 0.4, "y": -1.0, "z": 2.5 + k / 100}, "angular_velocity_covariance": [0.0] * 9,
                 "linear_acceleration": {"x": 0.0, "y": 0.0, "z": 9.8}, "linear_acceleration_covariance": [0.0] * 9,
             }, log_time=int(stamp))
+            # The child frame's name first: its length moves every field after it.
+            writer.write_message("/odom", odom, {
+                "header": header, "child_frame_id": "base_link_" + "x" * (k % 5),
+                "pose": {"pose": {"position": {"x": 1.0, "y": 2.0, "z": 3.0}, "orientation": orientation}, "covariance": [0.0] * 36},
+                "twist": {"twist": {"linear": {"x": 0.0, "y": 0.0, "z": 0.0}, "angular": {"x": 0.1, "y": 0.2, "z": 0.3 + k / 100}}, "covariance": [0.0] * 36},
+            }, log_time=int(stamp))
         writer.finish()
     exact = np.transpose(spin.as_matrix(), (0, 2, 1))
-    for topic in ("/pose", "/imu"):
+    for topic in ("/odom", "/pose", "/imu"):
         scene = tmp_path / f"{topic[1:]}.toml"
         scene.write_text(f'[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = "recorded"\nfile = "run.mcap"\ntopic = "{topic}"\n[output]\nfps = 50.0\n')
         state = rotviz.Scene.from_file(str(scene)).simulate()
         assert state["A"].shape == (51, 3, 3)
         assert np.abs(state["A"] - exact).max() < 1e-12, topic
+        if topic == "/odom":
+            assert np.allclose(state["omega"][10], [0.1, 0.2, 0.4], atol=1e-12)
     assert np.allclose(state["omega"][10], [0.4, -1.0, 2.6], atol=1e-12)
     missing = tmp_path / "missing.toml"
-    missing.write_text(scene.read_text().replace('"/imu"', '"/odom"'))
-    with pytest.raises(rotviz.SceneError, match=r"no topic `/odom`; the file holds `/imu` \(sensor_msgs/msg/Imu\), `/pose`"):
+    missing.write_text(scene.read_text().replace('"/imu"', '"/gps"'))
+    with pytest.raises(rotviz.SceneError, match=r"no topic `/gps`; the file holds `/imu` \(sensor_msgs/msg/Imu\), `/odom` \(nav_msgs/msg/Odometry\), `/pose`"):
         rotviz.Scene.from_file(str(missing))
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])

@@ -564,6 +564,9 @@ float64 z
 """
 
 
+POSE_WITH_COVARIANCE = "std_msgs/Header header\ngeometry_msgs/PoseWithCovariance pose\n" + ODOMETRY.split("geometry_msgs/TwistWithCovariance twist\n", 1)[1].split("================================================================================\nMSG: geometry_msgs/TwistWithCovariance")[0]
+
+
 def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample(tmp_path):
     """PoseStamped and Imu topics written by mcap-ros2-support's writer (zstd chunks, CDR):
     rotviz's A at each header stamp is that of the quaternion written; the IMU's angular
@@ -580,6 +583,7 @@ def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample
         pose = writer.register_msgdef("geometry_msgs/msg/PoseStamped", POSE_STAMPED)
         imu = writer.register_msgdef("sensor_msgs/msg/Imu", IMU)
         odom = writer.register_msgdef("nav_msgs/msg/Odometry", ODOMETRY)
+        covariance = writer.register_msgdef("geometry_msgs/msg/PoseWithCovarianceStamped", POSE_WITH_COVARIANCE)
         for k, stamp in enumerate(stamps):
             header = {"stamp": {"sec": int(stamp // 10**9), "nanosec": int(stamp % 10**9)}, "frame_id": "map"}
             x, y, z, w = (float(v) for v in q[k])
@@ -590,6 +594,9 @@ def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample
                 "angular_velocity": {"x": 0.4, "y": -1.0, "z": 2.5 + k / 100}, "angular_velocity_covariance": [0.0] * 9,
                 "linear_acceleration": {"x": 0.0, "y": 0.0, "z": 9.8}, "linear_acceleration_covariance": [0.0] * 9,
             }, log_time=int(stamp))
+            writer.write_message("/amcl_pose", covariance, {
+                "header": header, "pose": {"pose": {"position": {"x": 1.0, "y": 2.0, "z": 3.0}, "orientation": orientation}, "covariance": [0.5] * 36},
+            }, log_time=int(stamp))
             # The child frame's name first: its length moves every field after it.
             writer.write_message("/odom", odom, {
                 "header": header, "child_frame_id": "base_link_" + "x" * (k % 5),
@@ -598,7 +605,7 @@ def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample
             }, log_time=int(stamp))
         writer.finish()
     exact = np.transpose(spin.as_matrix(), (0, 2, 1))
-    for topic in ("/odom", "/pose", "/imu"):
+    for topic in ("/amcl_pose", "/odom", "/pose", "/imu"):
         scene = tmp_path / f"{topic[1:]}.toml"
         scene.write_text(f'[body]\nhalf_extents = [0.6, 0.4, 0.15]\nmass = 1.0\n[motion]\ntype = "recorded"\nfile = "run.mcap"\ntopic = "{topic}"\n[output]\nfps = 50.0\n')
         state = rotviz.Scene.from_file(str(scene)).simulate()
@@ -609,7 +616,7 @@ def test_an_mcap_recording_written_by_the_ros2_writer_is_drawn_sample_for_sample
     assert np.allclose(state["omega"][10], [0.4, -1.0, 2.6], atol=1e-12)
     missing = tmp_path / "missing.toml"
     missing.write_text(scene.read_text().replace('"/imu"', '"/gps"'))
-    with pytest.raises(rotviz.SceneError, match=r"no topic `/gps`; the file holds `/imu` \(sensor_msgs/msg/Imu\), `/odom` \(nav_msgs/msg/Odometry\), `/pose`"):
+    with pytest.raises(rotviz.SceneError, match=r"no topic `/gps`; the file holds `/amcl_pose` \(geometry_msgs/msg/PoseWithCovarianceStamped\), `/imu` \(sensor_msgs/msg/Imu\), `/odom` \(nav_msgs/msg/Odometry\), `/pose`"):
         rotviz.Scene.from_file(str(missing))
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])

@@ -53,31 +53,32 @@ impl SceneSource {
     /// `quiet`.
     pub fn load(&self, quiet: bool) -> Result<Scene, String> {
         let scene = match (&self.scene, &self.preset) {
-            // A log where a scene is expected is drawn with the scene `rotviz scene` prints.
-            (Some(path), _) if Scene::for_log(path).is_some() => {
-                let log = Scene::for_log(path)
-                    .expect("a log")
-                    .map_err(|e| e.to_string())?;
-                if !quiet {
-                    note(&format!(
-                        "rotviz: drawing {} with a default scene (a box body; {:.3} s of data{}); `rotviz scene {}` prints it to edit",
-                        path.display(),
-                        log.data_seconds,
-                        if log.speed > 1.0 {
-                            format!(
-                                " at speed {:.3}, {} s",
-                                log.speed,
-                                rotviz_core::scene::LOG_FILM_SECONDS
-                            )
-                        } else {
-                            String::new()
-                        },
-                        path.display()
-                    ));
+            // A log where a scene is expected is drawn with the scene `rotviz scene` prints
+            // (read once: for_log reads and checks the whole log).
+            (Some(path), _) => match Scene::for_log(path) {
+                Some(log) => {
+                    let log = log.map_err(|e| e.to_string())?;
+                    if !quiet {
+                        note(&format!(
+                            "rotviz: drawing {} with a default scene (a box body; {:.3} s of data{}); `rotviz scene {}` prints it to edit",
+                            path.display(),
+                            log.data_seconds,
+                            if log.speed > 1.0 {
+                                format!(
+                                    " at speed {:.3}, {} s",
+                                    log.speed,
+                                    rotviz_core::scene::LOG_FILM_SECONDS
+                                )
+                            } else {
+                                String::new()
+                            },
+                            path.display()
+                        ));
+                    }
+                    Ok(log.scene)
                 }
-                Ok(log.scene)
-            }
-            (Some(path), _) => Scene::from_path(path).map_err(|e| e.to_string()),
+                None => Scene::from_path(path).map_err(|e| e.to_string()),
+            },
             (None, Some(name)) => preset(name).map_err(|e| e.to_string()),
             (None, None) => Err("give a scene file or --preset NAME".into()),
         }?;

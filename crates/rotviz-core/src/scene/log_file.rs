@@ -301,12 +301,17 @@ pub(super) fn find_column(names: &[String], name: &str) -> Result<usize, String>
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, n)| format!(" (did you mean `{n}`?)"))
         .unwrap_or_default();
-    let listed: Vec<String> = names.iter().take(40).map(|n| format!("`{n}`")).collect();
     Err(format!(
-        "no column `{name}`{nearest}; the file's columns are {}{}",
-        listed.join(", "),
-        if names.len() > 40 { ", …" } else { "" }
+        "no column `{name}`{nearest}; the file's columns are {}",
+        listed(names)
     ))
+}
+
+/// A file's column names for a message: the first 40, in backticks.
+pub(super) fn listed(names: &[String]) -> String {
+    let shown: Vec<String> = names.iter().take(40).map(|n| format!("`{n}`")).collect();
+    let more = if names.len() > 40 { ", …" } else { "" };
+    format!("{}{more}", shown.join(", "))
 }
 
 #[cfg(test)]

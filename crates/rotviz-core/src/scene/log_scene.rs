@@ -27,11 +27,8 @@ impl Scene {
     /// log at a `speed` that makes it last at most [`LOG_FILM_SECONDS`]. `None` where `path`
     /// is not a log by its name (`.csv`, `.tum`, `.txt`, `.ulg`, `.mcap`, `.aem`).
     pub fn for_log(path: &Path) -> Option<Result<LogScene, SceneError>> {
-        let head = std::fs::read(path)
-            .ok()
-            .map(|b| String::from_utf8_lossy(&b[..b.len().min(256)]).into_owned())
-            .unwrap_or_default();
-        super::log_file::LogFormat::from_name(path, &head)?;
+        // By its name alone (CSV or EuRoC is told apart when the log is read).
+        super::log_file::LogFormat::from_name(path, "")?;
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())

@@ -446,26 +446,44 @@ fn from_ulog(
 ) -> Result<Samples, SceneError> {
     let log = crate::scene::ulog_file::read(bytes, topic, r.limits.max_samples)
         .map_err(|e| fail(e.message))?;
-    let first = log.micros[0];
-    let mut rotations = Vec::with_capacity(log.micros.len());
-    for (i, q) in log.quaternions.iter().enumerate() {
-        let q =
-            unit_quaternion(*q).map_err(|e| fail(format!("`{topic}` sample {}: {e}", i + 1)))?;
+    stamped(
+        r,
+        &log.micros,
+        1e-6,
+        &log.quaternions,
+        log.omega,
+        "sample",
+        fail,
+    )
+}
+
+/// Samples at whole-number stamps (`tick` seconds each; kept exact as offsets from the
+/// first), quaternions w, x, y, z, and the measured ω where the file has it; `word` names a
+/// sample in errors.
+fn stamped(
+    r: &Reading,
+    stamps: &[u64],
+    tick: f64,
+    quaternions: &[[f64; 4]],
+    omega: Option<Vec<[f64; 3]>>,
+    word: &'static str,
+    fail: &dyn Fn(String) -> SceneError,
+) -> Result<Samples, SceneError> {
+    let first = stamps[0];
+    let mut rotations = Vec::with_capacity(stamps.len());
+    for (i, q) in quaternions.iter().enumerate() {
+        let q = unit_quaternion(*q).map_err(|e| fail(format!("{word} {}: {e}", i + 1)))?;
         rotations.push(oriented(r, q));
     }
     Ok(Samples {
-        // Whole microseconds, as offsets from the first: exact.
-        times: log
-            .micros
+        times: stamps
             .iter()
-            .map(|&m| m.wrapping_sub(first) as f64 * 1e-6)
+            .map(|&s| s.wrapping_sub(first) as f64 * tick)
             .collect(),
         rotations,
-        omega: log
-            .omega
-            .map(|w| w.into_iter().map(DVec3::from_array).collect()),
-        places: (1..=log.micros.len() as u64).collect(),
-        place_word: "sample",
+        omega: omega.map(|w| w.into_iter().map(DVec3::from_array).collect()),
+        places: (1..=stamps.len() as u64).collect(),
+        place_word: word,
     })
 }
 
@@ -481,26 +499,15 @@ fn from_mcap(
 ) -> Result<Samples, SceneError> {
     let log = crate::scene::mcap_file::read(bytes, topic, r.limits.max_samples)
         .map_err(|e| fail(e.message))?;
-    let first = log.nanos[0];
-    let mut rotations = Vec::with_capacity(log.nanos.len());
-    for (i, q) in log.quaternions.iter().enumerate() {
-        let q = unit_quaternion(*q).map_err(|e| fail(format!("message {}: {e}", i + 1)))?;
-        rotations.push(oriented(r, q));
-    }
-    Ok(Samples {
-        // Whole nanoseconds, as offsets from the first: exact.
-        times: log
-            .nanos
-            .iter()
-            .map(|&n| n.wrapping_sub(first) as f64 * 1e-9)
-            .collect(),
-        rotations,
-        omega: log
-            .omega
-            .map(|w| w.into_iter().map(DVec3::from_array).collect()),
-        places: (1..=log.nanos.len() as u64).collect(),
-        place_word: "message",
-    })
+    stamped(
+        r,
+        &log.nanos,
+        1e-9,
+        &log.quaternions,
+        log.omega,
+        "message",
+        fail,
+    )
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -628,7 +635,7 @@ fn orientation_columns<'a>(
     } else {
         return Err(fail(format!(
             "name the orientation's columns: `quaternion = [\"w\", \"x\", \"y\", \"z\"]` (in that order), `euler = [...]` or `matrix = [...]`; the columns are {}",
-            listed(names)
+            log_file::listed(names)
         )));
     };
     if !matches!(kind, Kind::Euler(_)) {
@@ -762,7 +769,7 @@ fn from_csv(
             ["t", "time", "timestamp"]
                 .into_iter()
                 .find(|n| names.iter().any(|c| c == n))
-                .ok_or_else(|| fail(format!("no time column: name it with `time = \"…\"`, or give `rate` (Hz) for rows at equal steps; the columns are {}", listed(&names))))?
+                .ok_or_else(|| fail(format!("no time column: name it with `time = \"…\"`, or give `rate` (Hz) for rows at equal steps; the columns are {}", log_file::listed(&names))))?
                 .to_string(),
         ),
     };
@@ -829,11 +836,6 @@ fn max_entry(m: DMat3) -> f64 {
     m.to_cols_array()
         .iter()
         .fold(0.0, |most, v| most.max(v.abs()))
-}
-
-fn listed(names: &[String]) -> String {
-    let shown: Vec<String> = names.iter().take(40).map(|n| format!("`{n}`")).collect();
-    shown.join(", ")
 }
 
 /// A warning where the column declared w stays near 0 while another stays near ±1: the order

@@ -1,12 +1,15 @@
-//! The vector backend: a [`Frame`](rotviz_core::figure::Frame) drawn as SVG paths and text, with the
-//! parts of lines behind the body clipped exactly (not by a depth buffer), and PDF made from
-//! that SVG by svg2pdf. It reads the same Frame as the raster renderer and needs no GPU.
+//! The vector backend: a [`Frame`](rotviz_core::figure::Frame) resolved into a flat 2D
+//! [`Drawing`], with the parts of lines behind the body clipped exactly (not by a depth
+//! buffer), printed as SVG paths and text, and PDF made from that SVG by svg2pdf. It reads the
+//! same Frame as the raster renderer and needs no GPU; the CPU rasteriser fills its Drawing.
 
 #![deny(missing_docs)]
 
+mod drawing;
 mod hidden;
 mod svg;
 
+pub use drawing::{Anchor, Drawing, Halo, Item, Layer, PathSegment};
 pub use svg::{frame_svg, frame_svg_part, sheet_svg};
 
 #[cfg(feature = "pdf")]

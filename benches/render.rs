@@ -1,5 +1,5 @@
 //! `cargo bench --bench render`: the render loop at 1280×720 on the default adapter, stage by
-//! stage (figure build, submit, readback), and PNG encoding of its frames with several filter
+//! stage (figure build, submit, readback), the CPU backend's two stages on the same frames, and PNG encoding of its frames with several filter
 //! and compression choices (time and size), median of 5 runs of 60 frames each. A benchmark,
 //! not a test: it asserts nothing about time.
 
@@ -63,6 +63,30 @@ fn main() {
         per_frame(build),
         per_frame(submit),
         per_frame(collect)
+    );
+
+    // The CPU backend on the same frames: the vector drawing (hidden lines cut exactly) and
+    // tiny-skia's fill of it.
+    let mut cpu = rotviz_cpu::Renderer::new();
+    let (mut resolve, mut fill) = (Vec::new(), Vec::new());
+    for _ in 0..5 {
+        let (mut r, mut f) = (0.0, 0.0);
+        for &t in &times {
+            let frame = figure.frame(&motion, t);
+            let clock = Instant::now();
+            let drawing = rotviz_vector::Drawing::of_frame(&frame, 1280, 720);
+            r += clock.elapsed().as_secs_f64();
+            let clock = Instant::now();
+            black_box(cpu.draw_drawing(&drawing, frame.background));
+            f += clock.elapsed().as_secs_f64();
+        }
+        resolve.push(r);
+        fill.push(f);
+    }
+    println!(
+        "CPU backend, the same {FRAMES} frames: drawing resolved {:.3} ms, filled by tiny-skia {:.3} ms per frame",
+        per_frame(resolve),
+        per_frame(fill)
     );
 
     use png::{Compression, Filter};

@@ -225,7 +225,7 @@ fn oversized_images_are_a_clear_error() {
     let motion = scene.build_motion().unwrap();
     let frame = rotviz_core::figure::Figure::new(&scene, &motion).frame(&motion, 0.0);
     let mut renderer =
-        rotviz_raster::Renderer::new(rotviz::Backend::from_env().unwrap(), Some(1)).unwrap();
+        rotviz_raster::Renderer::new(rotviz_raster::Backend::from_env().unwrap(), Some(1)).unwrap();
     let e = renderer.render(&frame, 100_000, 10).unwrap_err();
     assert!(e.to_string().contains("texture limit"), "{e}");
     let pipeline = Pipeline::new(scene);

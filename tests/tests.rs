@@ -12,6 +12,7 @@ mod browser;
 mod cli_convert;
 mod cli_diff;
 mod cli_simulate;
+mod cpu;
 mod fuzz;
 mod golden;
 mod hostile;

@@ -16,7 +16,7 @@ import sys
 # math helpers below the scene, the image types and the summaries of convert/simulate above).
 LAYERS = {
     "crates/rotviz-core/src": "rotation timings text | dynamics math | scene | figure | image convert simulate",
-    "crates/rotviz-pipeline/src": "knob | plan | request | draw error | picture animation sequence | sink shard",
+    "crates/rotviz-pipeline/src": "knob | plan | request | drawer | draw error | picture animation sequence | sink shard",
     "src": "cli | main",
 }
 

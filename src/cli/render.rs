@@ -59,8 +59,9 @@ pub struct RenderArgs {
     /// readable over the motion (as `figure.view = "auto"`)
     #[arg(long)]
     pub auto_view: bool,
-    /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND (SVG and
-    /// PDF need no graphics adapter)
+    /// What draws raster frames: auto (Vulkan, then GL, then the CPU), vulkan, gl, or cpu (the
+    /// figure's vector drawing filled on the CPU by tiny-skia, no graphics adapter);
+    /// overrides ROTVIZ_BACKEND (SVG and PDF need no graphics adapter)
     #[arg(long)]
     pub backend: Option<String>,
 }

@@ -62,7 +62,8 @@ pub struct ServeArgs {
     /// Seconds in-flight requests get to finish after SIGTERM or SIGINT
     #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_SHUTDOWN_GRACE)]
     pub shutdown_grace: f64,
-    /// Graphics API: auto (Vulkan, then GL), vulkan or gl; overrides ROTVIZ_BACKEND
+    /// What draws raster frames: auto (Vulkan, then GL, then the CPU), vulkan, gl, or cpu
+    /// (tiny-skia, no graphics adapter); overrides ROTVIZ_BACKEND
     #[arg(long)]
     pub backend: Option<String>,
 }

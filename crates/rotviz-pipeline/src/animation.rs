@@ -2,11 +2,12 @@
 
 use std::io::{self, Write};
 
+use crate::drawer::Renderer;
 use rotviz_core::dynamics::Motion;
 use rotviz_core::scene::Scene;
 use rotviz_output::animation::animation_writer;
 use rotviz_output::{FileManifest, HashingWriter, Playback};
-use rotviz_raster::{DrawnImage, Renderer};
+use rotviz_raster::DrawnImage;
 
 use crate::JobError;
 use crate::draw::Deadline;

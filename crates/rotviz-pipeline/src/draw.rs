@@ -5,10 +5,11 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use crate::drawer::{PendingImage, Renderer};
 use rotviz_core::dynamics::Motion;
 use rotviz_core::figure::{Figure, Frame};
 use rotviz_core::scene::{FrameTimes, Scene};
-use rotviz_raster::{DrawnImage, PendingImage, RenderError, Renderer};
+use rotviz_raster::{DrawnImage, RenderError};
 
 use crate::JobError;
 
@@ -266,8 +267,7 @@ mod tests {
     /// device drew it, byte for byte; and on lavapipe the second device draws some of them.
     #[test]
     fn two_devices_draw_the_frames_one_device_draws() {
-        let mut renderer =
-            Renderer::new(rotviz_raster::Backend::from_env().unwrap(), None).unwrap();
+        let mut renderer = Renderer::new(crate::Backend::from_env().unwrap(), None).unwrap();
         let lavapipe = renderer.another_device().is_some();
         let scene = rotviz_core::scene::preset("tennis-racket").unwrap();
         let motion = scene.build_motion().unwrap();

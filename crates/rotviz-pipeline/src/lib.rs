@@ -25,6 +25,7 @@
 
 mod animation;
 mod draw;
+mod drawer;
 mod error;
 mod knob;
 mod picture;
@@ -40,6 +41,7 @@ use rotviz_core::dynamics::Motion;
 use rotviz_core::figure::Figure;
 
 pub use draw::Deadline;
+pub use drawer::Backend;
 pub use error::JobError;
 pub use knob::{Knob, Refusal, RequestError};
 pub use plan::{AnimationOptions, Caps, Plan, Product, VectorOptions};
@@ -48,20 +50,20 @@ pub use request::{
 };
 pub use rotviz_core::scene::{Preset, Scene, SceneError, preset, presets};
 pub use rotviz_output::{FileManifest, Format, Shard};
-pub use rotviz_raster::{Backend, Image, RenderError};
+pub use rotviz_raster::{Image, RenderError};
 pub use sink::{Rendered, Sink};
 
 /// An open graphics adapter: the device, its pipelines and targets, which draw every raster
 /// output. Opening one takes tens of milliseconds; keep it for many renders.
 pub struct Adapter {
-    renderer: rotviz_raster::Renderer,
+    renderer: drawer::Renderer,
 }
 
 impl Adapter {
     /// Opens `backend`'s adapter, drawing with `samples` per pixel (`None`: 4 on a GPU, 1 on
     /// a software adapter).
     pub fn open(backend: Backend, samples: Option<u32>) -> Result<Adapter, RenderError> {
-        rotviz_raster::Renderer::new(backend, samples).map(|renderer| Adapter { renderer })
+        drawer::Renderer::new(backend, samples).map(|renderer| Adapter { renderer })
     }
 
     /// The adapter `ROTVIZ_BACKEND` names (auto: Vulkan, then GL).

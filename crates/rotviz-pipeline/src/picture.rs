@@ -1,12 +1,13 @@
 //! One picture: a still, a contact sheet or a plot, drawn by the raster or the vector backend.
 
+use crate::drawer::Renderer;
 use rotviz_core::dynamics::Motion;
 use rotviz_core::figure::{Figure, Frame};
 use rotviz_core::scene::{FrameTimes, Scene};
 use rotviz_core::timings::{Stage, time};
 use rotviz_output::sequence::{encode_png, encode_png_printed, sha256_hex};
 use rotviz_output::{FileManifest, Format};
-use rotviz_raster::{DrawnImage, Image, Renderer};
+use rotviz_raster::{DrawnImage, Image};
 
 use crate::JobError;
 use crate::draw::{Deadline, draw_frames, sized_figure};

@@ -6,6 +6,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use crate::drawer::Renderer;
 use rotviz_core::dynamics::Motion;
 use rotviz_core::scene::{FrameTimes, Scene};
 use rotviz_output::sequence::{
@@ -13,7 +14,7 @@ use rotviz_output::sequence::{
     reusable_frames, sha256_hex,
 };
 use rotviz_output::{DirLock, Shard, remove_stale_temporaries};
-use rotviz_raster::{DrawnImage, Renderer};
+use rotviz_raster::DrawnImage;
 
 use crate::JobError;
 use crate::draw::draw_frames_on_two_devices;

@@ -4,10 +4,10 @@
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
+use crate::drawer::Renderer;
 use rotviz_core::dynamics::Motion;
 use rotviz_core::scene::Scene;
 use rotviz_output::{AtomicFile, FileManifest, Format, Shard, format_list, sidecar_path};
-use rotviz_raster::Renderer;
 
 use crate::JobError;
 use crate::animation::{Animation, render_animation};

@@ -24,7 +24,8 @@ pub enum RenderError {
     #[error(
         "no graphics adapter found ({tried}). Without a GPU, install Mesa's software renderers: \
          `apt-get install -y libegl1 libgl1-mesa-dri` (llvmpipe, GL) or \
-         `apt-get install -y mesa-vulkan-drivers libvulkan1` (lavapipe, Vulkan)"
+         `apt-get install -y mesa-vulkan-drivers libvulkan1` (lavapipe, Vulkan); or draw \
+         on the CPU with `--backend cpu`, which needs neither"
     )]
     /// No adapter of the APIs tried opened.
     NoAdapter {
@@ -44,8 +45,8 @@ pub enum RenderError {
         /// The adapter's largest texture side.
         limit: u32,
     },
-    /// A backend name that is not auto, vulkan or gl.
-    #[error("unknown backend {0:?} (expected auto, vulkan or gl)")]
+    /// A backend name that is not auto, vulkan, gl or cpu.
+    #[error("unknown backend {0:?} (expected auto, vulkan, gl or cpu)")]
     UnknownBackend(String),
     /// The frame could not be read back from the device.
     #[error("reading the image back failed: {0}")]

@@ -39,7 +39,7 @@ pub enum Layer {
 }
 
 /// Where a line of text sits against its `x`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Anchor {
     /// `x` is the text's left end.
     Start,
@@ -94,6 +94,9 @@ pub enum Item {
         x: f32,
         /// Its baseline, pixels.
         baseline: f32,
+        /// The middle of its line (1.2 sizes tall), pixels: where a raster layout that sets the
+        /// line from its top places it.
+        line_middle: f32,
         /// Font size, pixels.
         size: f32,
         /// The colour (with its alpha).
@@ -102,6 +105,18 @@ pub enum Item {
         anchor: Anchor,
         /// The halo beneath, if any.
         halo: Option<Halo>,
+    },
+    /// A triangle of a curved surface, each corner its own colour (linear light, straight
+    /// alpha), blended across it as a GPU shades: only in [`Drawing::for_raster`].
+    Shaded {
+        /// The corners, pixels.
+        points: [Vec2; 3],
+        /// The corners' depths, 0 (near) to 1 (far), as the GPU's depth buffer holds them:
+        /// shaded triangles hide one another where they overlap (translucent surfaces one
+        /// inside another).
+        depths: [f32; 3],
+        /// The corners' colours, linear RGBA.
+        colors: [[f32; 4]; 3],
     },
     /// A math label's outline, filled (paths: no math font needed).
     Outline {
@@ -142,9 +157,29 @@ pub struct Drawing {
     pub items: Vec<(Layer, Item)>,
 }
 
+/// How a curved surface is drawn.
+#[derive(Clone, Copy, PartialEq)]
+enum Curved {
+    /// Its outline, filled once in one tone (small files, no seams).
+    Outline,
+    /// Its front triangles, shaded smoothly corner to corner.
+    Shaded,
+}
+
 impl Drawing {
-    /// The frame as seen at `width`×`height` pixels.
+    /// The frame as seen at `width`×`height` pixels, curved surfaces each one outline in one
+    /// tone (what a vector file holds).
     pub fn of_frame(frame: &Frame, width: u32, height: u32) -> Drawing {
+        Self::build(frame, width, height, Curved::Outline)
+    }
+
+    /// The same drawing for a rasteriser: curved surfaces as their front triangles
+    /// ([`Item::Shaded`]), shaded as the GPU shades them.
+    pub fn for_raster(frame: &Frame, width: u32, height: u32) -> Drawing {
+        Self::build(frame, width, height, Curved::Shaded)
+    }
+
+    fn build(frame: &Frame, width: u32, height: u32, curved: Curved) -> Drawing {
         let mut drawing = Drawing {
             width,
             height,
@@ -156,7 +191,7 @@ impl Drawing {
         if frame.background.0[3] > 0.0 {
             drawing.push(Layer::Background, Item::Background(frame.background));
         }
-        faces(&mut drawing, frame, &to_px);
+        faces(&mut drawing, frame, view_proj, &to_px, curved);
         lines(&mut drawing, frame, view_proj, &to_px);
         overlay(&mut drawing, frame);
         text(&mut drawing, frame, view_proj);
@@ -276,10 +311,19 @@ fn overlay(drawing: &mut Drawing, frame: &Frame) {
 /// plane's triangles merged into one polygon so no seam shows between them. Over an opaque
 /// background a face's colour is blended here, in linear light as the raster renderer blends,
 /// and given opaque.
-fn faces(drawing: &mut Drawing, frame: &Frame, to_px: &dyn Fn(Vec3) -> Vec2) {
+fn faces(
+    drawing: &mut Drawing,
+    frame: &Frame,
+    view_proj: glam::Mat4,
+    to_px: &dyn Fn(Vec3) -> Vec2,
+    curved: Curved,
+) {
     for mesh in &frame.meshes {
         if !mesh.vertex_normals.is_empty() {
-            curved_face(drawing, frame, mesh, to_px);
+            match curved {
+                Curved::Outline => curved_face(drawing, frame, mesh, to_px),
+                Curved::Shaded => shaded_face(drawing, frame, mesh, view_proj, to_px),
+            }
             continue;
         }
         if !mesh.convex {
@@ -348,6 +392,43 @@ fn facets(drawing: &mut Drawing, frame: &Frame, mesh: &Mesh, to_px: &dyn Fn(Vec3
                 color,
                 alpha,
                 edge: Some(0.6),
+            },
+        );
+    }
+}
+
+/// A curved surface's front triangles (those the GPU keeps after culling), each corner lit by
+/// its own normal as the GPU's vertex shader lights it. A convex surface's front triangles do
+/// not overlap on the screen, so their order does not matter.
+fn shaded_face(
+    drawing: &mut Drawing,
+    frame: &Frame,
+    mesh: &Mesh,
+    view_proj: glam::Mat4,
+    to_px: &dyn Fn(Vec3) -> Vec2,
+) {
+    let base = mesh.color.linear();
+    let depth = |p: Vec3| {
+        let c = view_proj * p.extend(1.0);
+        c.z / c.w
+    };
+    for (triangle, normals) in mesh.triangles.iter().zip(&mesh.vertex_normals) {
+        let points = triangle.map(to_px);
+        let [a, b, c] = points;
+        if !(a.is_finite() && b.is_finite() && c.is_finite()) || (b - a).perp_dot(c - a) >= -1e-6 {
+            continue;
+        }
+        let colors = normals.map(|n| {
+            let shade = 0.5 + 0.5 * n.normalize_or_zero().dot(frame.light).max(0.0);
+            [base[0] * shade, base[1] * shade, base[2] * shade, base[3]]
+        });
+        let depths = triangle.map(depth);
+        drawing.push(
+            Layer::Faces,
+            Item::Shaded {
+                points,
+                depths,
+                colors,
             },
         );
     }
@@ -431,6 +512,7 @@ fn text(drawing: &mut Drawing, frame: &Frame, view_proj: glam::Mat4) {
                 text: caption.text.clone(),
                 x: caption.position[0] * scale,
                 baseline,
+                line_middle: caption.position[1] * scale + 0.6 * size,
                 size,
                 color: caption.color,
                 anchor: Anchor::Start,
@@ -457,6 +539,7 @@ fn text(drawing: &mut Drawing, frame: &Frame, view_proj: glam::Mat4) {
                 text: label.text.clone(),
                 x: centre.x,
                 baseline: centre.y + size * metrics.baseline_from_centre,
+                line_middle: centre.y,
                 size,
                 color: label.color,
                 anchor: Anchor::Middle,

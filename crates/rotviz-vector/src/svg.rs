@@ -190,6 +190,7 @@ fn write_item(out: &mut String, layer: Layer, item: &Item, drawing: &Drawing) {
             x,
             baseline,
             size,
+            line_middle: _,
             color,
             anchor,
             halo,
@@ -218,6 +219,19 @@ fn write_item(out: &mut String, layer: Layer, item: &Item, drawing: &Drawing) {
             let _ = write!(out, r#"<text {at} fill="{}""#, hex(*color));
             out.push_str(&opacity_attr("fill-opacity", color.0[3]));
             let _ = writeln!(out, "{anchor}>{escaped}</text>");
+        }
+        Item::Shaded { points, colors, .. } => {
+            // Only a rasteriser's drawing holds these; in a file, the triangle in its mean.
+            let mean = std::array::from_fn(|i| colors.iter().map(|c| c[i]).sum::<f32>() / 3.0);
+            let color = Color::from_linear(mean);
+            let _ = write!(
+                out,
+                r#"<path d="{}Z" fill="{}""#,
+                path_data(points),
+                hex(color)
+            );
+            out.push_str(&opacity_attr("fill-opacity", mean[3]));
+            out.push_str("/>\n");
         }
         Item::Outline { path, color, halo } => {
             let d = outline_data(path);

@@ -1,0 +1,206 @@
+//! The pixels being drawn, kept as a GPU's sRGB target keeps them (premultiplied colour,
+//! encoded to sRGB bytes; alpha linear), and every blend worked out in linear light as the
+//! GPU's blender works it: coverage from tiny-skia's masks or swash's glyphs, colour here.
+
+use std::sync::OnceLock;
+
+use rotviz_core::image::PixelRect;
+
+/// sRGB-encoded byte to linear light.
+fn decode_table() -> &'static [f32; 256] {
+    static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|i| {
+            let c = i as f32 / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        })
+    })
+}
+
+/// Steps of linear light the encoding table holds: fine enough that a step near black
+/// (where sRGB is steepest) is a fifth of a byte.
+const ENCODE_STEPS: usize = 1 << 14;
+
+/// Linear light (in `ENCODE_STEPS`) to an sRGB-encoded byte, rounded.
+fn encode_table() -> &'static [u8] {
+    static TABLE: OnceLock<Vec<u8>> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        (0..=ENCODE_STEPS)
+            .map(|i| {
+                let c = i as f32 / ENCODE_STEPS as f32;
+                let s = if c <= 0.003_130_8 {
+                    c * 12.92
+                } else {
+                    1.055 * c.powf(1.0 / 2.4) - 0.055
+                };
+                (s * 255.0).round() as u8
+            })
+            .collect()
+    })
+}
+
+fn encode(linear: f32) -> u8 {
+    encode_table()[(linear.clamp(0.0, 1.0) * ENCODE_STEPS as f32 + 0.5) as usize]
+}
+
+/// A colour ready to blend: linear light, straight alpha, and its bytes where it covers a
+/// pixel whole.
+#[derive(Clone, Copy)]
+pub(crate) struct Source {
+    linear: [f32; 4],
+    opaque: [u8; 4],
+}
+
+impl Source {
+    pub fn new(linear: [f32; 4]) -> Self {
+        let [r, g, b, a] = linear;
+        let a = a.clamp(0.0, 1.0);
+        Source {
+            linear: [r, g, b, a],
+            opaque: [encode(r), encode(g), encode(b), 255],
+        }
+    }
+}
+
+/// The drawn part of an image: `part` of the whole, rows of premultiplied RGBA bytes.
+pub(crate) struct Canvas {
+    pub part: PixelRect,
+    pub pixels: Vec<u8>,
+    /// The shaded triangles' depth buffer, made when the first is drawn.
+    depth: Option<Vec<f32>>,
+}
+
+impl Canvas {
+    /// `part` filled with `background` (linear, straight alpha).
+    pub fn new(part: PixelRect, background: [f32; 4]) -> Self {
+        let a = background[3].clamp(0.0, 1.0);
+        let pixel = [
+            encode(background[0] * a),
+            encode(background[1] * a),
+            encode(background[2] * a),
+            (a * 255.0).round() as u8,
+        ];
+        Canvas {
+            part,
+            pixels: pixel.repeat(part.width as usize * part.height as usize),
+            depth: None,
+        }
+    }
+
+    /// One pixel (`x`, `y` of the canvas) covered `coverage` (0–1) by `source`.
+    #[inline]
+    fn blend(&mut self, x: usize, y: usize, source: &Source, coverage: f32) {
+        let at = (y * self.part.width as usize + x) * 4;
+        let s = coverage * source.linear[3];
+        let pixel = &mut self.pixels[at..at + 4];
+        if s >= 1.0 {
+            pixel.copy_from_slice(&source.opaque);
+            return;
+        }
+        if s <= 0.0 {
+            return;
+        }
+        let decode = decode_table();
+        let keep = 1.0 - s;
+        for c in 0..3 {
+            let under = decode[pixel[c] as usize];
+            pixel[c] = encode(source.linear[c] * s + under * keep);
+        }
+        let alpha = s + pixel[3] as f32 / 255.0 * keep;
+        pixel[3] = (alpha * 255.0).round() as u8;
+    }
+
+    /// A coverage mask `width` wide whose top-left pixel is the canvas's (`left`, `top`),
+    /// in `source` (scaled by `opacity`); what falls outside the canvas is left out.
+    pub fn blend_mask(
+        &mut self,
+        mask: &[u8],
+        width: usize,
+        [left, top]: [i64; 2],
+        source: &Source,
+        opacity: f32,
+    ) {
+        if width == 0 {
+            return;
+        }
+        let (cw, ch) = (self.part.width as i64, self.part.height as i64);
+        for (row, line) in mask.chunks_exact(width).enumerate() {
+            let y = top + row as i64;
+            if y < 0 || y >= ch {
+                continue;
+            }
+            for (col, &c) in line.iter().enumerate() {
+                let x = left + col as i64;
+                if c == 0 || x < 0 || x >= cw {
+                    continue;
+                }
+                self.blend(x as usize, y as usize, source, c as f32 / 255.0 * opacity);
+            }
+        }
+    }
+
+    /// A triangle (canvas pixels) whose colour and depth run linearly between its corners,
+    /// filled at pixel centres without anti-aliasing where it is nearer than what the depth
+    /// buffer holds, as a GPU fills one sample a pixel: triangles that share an edge cover
+    /// each pixel along it once (the top-left rule), so a surface of them shows no seam and a
+    /// translucent one no doubled edge.
+    pub fn shaded_triangle(
+        &mut self,
+        points: [glam::Vec2; 3],
+        depths: [f32; 3],
+        colors: [[f32; 4]; 3],
+    ) {
+        let [a, mut b, mut c] = points;
+        let [ca, mut cb, mut cc] = colors;
+        let [da, mut db, mut dc] = depths;
+        // One winding on the screen, for the edge functions' signs.
+        if (b - a).perp_dot(c - a) > 0.0 {
+            std::mem::swap(&mut b, &mut c);
+            std::mem::swap(&mut cb, &mut cc);
+            std::mem::swap(&mut db, &mut dc);
+        }
+        let pixels = self.part.width as usize * self.part.height as usize;
+        let mut depth = self.depth.take().unwrap_or_else(|| vec![1.0; pixels]);
+        let area = (c - a).perp_dot(b - a);
+        if area.abs() < 1e-12 || !area.is_finite() {
+            return;
+        }
+        let lo = a.min(b).min(c).floor().max(glam::Vec2::ZERO);
+        let hi = a.max(b).max(c).ceil().min(glam::Vec2::new(
+            self.part.width as f32,
+            self.part.height as f32,
+        ));
+        // Edge p→q: a pixel centre exactly on it is inside for a top or left edge only.
+        let edge = |p: glam::Vec2, q: glam::Vec2, at: glam::Vec2| (at - p).perp_dot(q - p);
+        let top_left = |p: glam::Vec2, q: glam::Vec2| {
+            let d = q - p;
+            (d.y == 0.0 && d.x > 0.0) || d.y < 0.0
+        };
+        let (tl_bc, tl_ca, tl_ab) = (top_left(b, c), top_left(c, a), top_left(a, b));
+        let inside = |w: f32, top_left: bool| w > 0.0 || (w == 0.0 && top_left);
+        for y in lo.y as usize..hi.y.max(lo.y) as usize {
+            for x in lo.x as usize..hi.x.max(lo.x) as usize {
+                let at = glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let (wa, wb, wc) = (edge(b, c, at), edge(c, a, at), edge(a, b, at));
+                if !(inside(wa, tl_bc) && inside(wb, tl_ca) && inside(wc, tl_ab)) {
+                    continue;
+                }
+                let (wa, wb, wc) = (wa / area, wb / area, wc / area);
+                let z = da * wa + db * wb + dc * wc;
+                let held = &mut depth[y * self.part.width as usize + x];
+                // Nearer only, as the GPU's `Less`; NaN never.
+                if z.partial_cmp(held) != Some(std::cmp::Ordering::Less) {
+                    continue;
+                }
+                *held = z;
+                let mix: [f32; 4] = std::array::from_fn(|i| ca[i] * wa + cb[i] * wb + cc[i] * wc);
+                self.blend(x, y, &Source::new(mix), 1.0);
+            }
+        }
+        self.depth = Some(depth);
+    }
+}

@@ -95,23 +95,12 @@ impl Canvas {
     #[inline]
     fn blend(&mut self, x: usize, y: usize, source: &Source, coverage: f32) {
         let at = (y * self.part.width as usize + x) * 4;
-        let s = coverage * source.linear[3];
-        let pixel = &mut self.pixels[at..at + 4];
-        if s >= 1.0 {
-            pixel.copy_from_slice(&source.opaque);
-            return;
-        }
-        if s <= 0.0 {
-            return;
-        }
-        let decode = decode_table();
-        let keep = 1.0 - s;
-        for c in 0..3 {
-            let under = decode[pixel[c] as usize];
-            pixel[c] = encode(source.linear[c] * s + under * keep);
-        }
-        let alpha = s + pixel[3] as f32 / 255.0 * keep;
-        pixel[3] = (alpha * 255.0).round() as u8;
+        blend_pixel(
+            &mut self.pixels[at..at + 4],
+            source,
+            coverage,
+            decode_table(),
+        );
     }
 
     /// A coverage mask `width` wide whose top-left pixel is the canvas's (`left`, `top`),
@@ -128,17 +117,29 @@ impl Canvas {
             return;
         }
         let (cw, ch) = (self.part.width as i64, self.part.height as i64);
+        let decode = decode_table();
+        let scale = opacity / 255.0;
         for (row, line) in mask.chunks_exact(width).enumerate() {
             let y = top + row as i64;
             if y < 0 || y >= ch {
                 continue;
             }
-            for (col, &c) in line.iter().enumerate() {
+            let start = y as usize * cw as usize * 4;
+            let pixels = &mut self.pixels[start..start + cw as usize * 4];
+            // Only the covered stretch of the row: a slanted line's box is mostly empty.
+            let (Some(first), Some(last)) = (
+                line.iter().position(|&c| c != 0),
+                line.iter().rposition(|&c| c != 0),
+            ) else {
+                continue;
+            };
+            for (col, &c) in line.iter().enumerate().take(last + 1).skip(first) {
                 let x = left + col as i64;
                 if c == 0 || x < 0 || x >= cw {
                     continue;
                 }
-                self.blend(x as usize, y as usize, source, c as f32 / 255.0 * opacity);
+                let at = x as usize * 4;
+                blend_pixel(&mut pixels[at..at + 4], source, c as f32 * scale, decode);
             }
         }
     }
@@ -203,4 +204,25 @@ impl Canvas {
         }
         self.depth = Some(depth);
     }
+}
+
+/// A pixel (premultiplied, sRGB-encoded bytes) covered `coverage` (0–1) by `source`, blended
+/// in linear light.
+#[inline(always)]
+fn blend_pixel(pixel: &mut [u8], source: &Source, coverage: f32, decode: &[f32; 256]) {
+    let s = coverage * source.linear[3];
+    if s >= 1.0 {
+        pixel.copy_from_slice(&source.opaque);
+        return;
+    }
+    if s <= 0.0 {
+        return;
+    }
+    let keep = 1.0 - s;
+    for c in 0..3 {
+        let under = decode[pixel[c] as usize];
+        pixel[c] = encode(source.linear[c] * s + under * keep);
+    }
+    let alpha = s + pixel[3] as f32 / 255.0 * keep;
+    pixel[3] = (alpha * 255.0 + 0.5) as u8;
 }

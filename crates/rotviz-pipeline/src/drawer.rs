@@ -10,7 +10,8 @@ use rotviz_raster::{DrawnImage, Image, RenderError};
 /// What draws raster frames (`--backend`, `ROTVIZ_BACKEND`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Backend {
-    /// Vulkan, then GL; the CPU rasteriser where neither opens.
+    /// The CPU rasteriser where no GPU is reached (software adapters only: it draws the same
+    /// figure faster), else Vulkan, then GL; the CPU again where neither opens.
     Auto,
     /// Vulkan (lavapipe without a GPU).
     Vulkan,
@@ -79,6 +80,11 @@ impl AnotherDevice {
 
 impl Renderer {
     pub fn new(backend: Backend, samples: Option<u32>) -> Result<Self, RenderError> {
+        // Measured: on the 2-core machine without a GPU the Euler sweep's 120 frames took
+        // 0.26 s on the CPU against 0.37 s on lavapipe and 0.45 s on llvmpipe (README).
+        if backend == Backend::Auto && rotviz_raster::software_only(rotviz_raster::Backend::Auto) {
+            return Ok(Renderer::Cpu(rotviz_cpu::Renderer::new()));
+        }
         match backend.api() {
             None => Ok(Renderer::Cpu(rotviz_cpu::Renderer::new())),
             Some(api) => match rotviz_raster::Renderer::new(api, samples) {

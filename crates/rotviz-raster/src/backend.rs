@@ -41,3 +41,33 @@ pub(crate) fn backends(choice: Backend) -> Vec<wgpu::Backends> {
         Backend::Gl => vec![wgpu::Backends::GL],
     }
 }
+
+/// Whether every adapter `choice` could open draws in software (Mesa's lavapipe or llvmpipe),
+/// known before any device opens. On Linux a GPU is reached through a device node (a DRM
+/// render node, or NVIDIA's own); without one only software adapters exist, which is known
+/// without loading a driver. Otherwise the adapter `choice` would open is asked.
+pub fn software_only(choice: Backend) -> bool {
+    #[cfg(target_os = "linux")]
+    {
+        let has_node = |dir: &str, prefix: &str| {
+            std::fs::read_dir(dir).is_ok_and(|entries| {
+                entries
+                    .flatten()
+                    .any(|e| e.file_name().to_string_lossy().starts_with(prefix))
+            })
+        };
+        if !has_node("/dev/dri", "renderD") && !has_node("/dev", "nvidia") {
+            return true;
+        }
+    }
+    backends(choice).into_iter().all(|backends| {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        let instance = wgpu::Instance::new(desc);
+        let options = wgpu::RequestAdapterOptions::default();
+        match pollster::block_on(instance.request_adapter(&options)) {
+            Ok(adapter) => adapter.get_info().device_type == wgpu::DeviceType::Cpu,
+            Err(_) => true,
+        }
+    })
+}

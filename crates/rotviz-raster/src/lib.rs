@@ -12,7 +12,7 @@ mod text;
 
 use glam::{Mat4, Vec3};
 
-pub use backend::Backend;
+pub use backend::{Backend, software_only};
 pub use gpu::{AnotherDevice, PendingImage, Renderer};
 pub use rotviz_core::image::{DrawnImage, Image, PixelRect};
 

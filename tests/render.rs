@@ -645,7 +645,7 @@ fn labels_and_lines_stand_at_4_5_to_1_in_every_theme_on_the_raster() {
                     continue; // off the image or under another label's halo
                 }
                 let mut round: Vec<[u8; 3]> = Vec::new();
-                for &(x, y, _) in strokes.iter().step_by(3) {
+                for &(x, y, _) in &strokes {
                     for (dx, dy) in [(2, 0), (-2, 0), (0, 2), (0, -2)] {
                         if let Some(c) = pixel(x + dx, y + dy)
                             && far(c, ink) > 40

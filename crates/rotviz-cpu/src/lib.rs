@@ -18,7 +18,7 @@ mod text;
 use canvas::{Canvas, Source};
 use rotviz_core::figure::{Color, Frame, Typeface};
 use rotviz_core::image::{DrawnImage, DrawnPixels, Image, PixelRect};
-use rotviz_vector::{Drawing, Halo, Item, PathSegment};
+use rotviz_vector::{Drawing, Halo, Item, Layer, PathSegment};
 use tiny_skia::{FillRule, LineCap, LineJoin, Mask, PathBuilder, Stroke, StrokeDash, Transform};
 
 /// How far past an item's own extent anti-aliasing may reach, pixels.
@@ -77,8 +77,8 @@ impl Renderer {
             under[3] = 0.0;
         }
         let mut canvas = Canvas::new(part, under);
-        for (_, item) in &drawing.items {
-            self.item(&mut canvas, item, drawing.typeface);
+        for (layer, item) in &drawing.items {
+            self.item(&mut canvas, *layer, item, drawing.typeface);
         }
         canvas
     }
@@ -133,10 +133,23 @@ impl Renderer {
         bounds.rect(width, height)
     }
 
-    fn item(&mut self, canvas: &mut Canvas, item: &Item, typeface: Typeface) {
+    fn item(&mut self, canvas: &mut Canvas, layer: Layer, item: &Item, typeface: Typeface) {
         match item {
             // The canvas starts as the background.
             Item::Background(_) => {}
+            // A line's arrowhead: covered as the GPU's line shader covers it.
+            Item::Polygon {
+                points,
+                color,
+                alpha,
+                edge: None,
+            } if layer != Layer::Faces && points.len() == 3 => {
+                arrowhead(
+                    canvas,
+                    [points[0], points[1], points[2]],
+                    &source(*color, *alpha),
+                );
+            }
             Item::Polygon {
                 points,
                 color,
@@ -345,6 +358,57 @@ fn cover(canvas: &mut Canvas, paths: &[tiny_skia::Path], source: &Source) {
         mask.fill_path(path, FillRule::Winding, true, shift);
     }
     canvas.blend_mask(mask.data(), (x1 - x0) as usize, [x0, y0], source, 1.0);
+}
+
+/// An arrowhead (its tip, then the base's two corners), each pixel covered as the GPU's line
+/// shader covers it: by the signed distance to the triangle, half a pixel either side of its
+/// edges. (That distance is the larger of the distances to the slanted sides' lines and to
+/// the back, so beyond the sharp tip coverage fades over a little more than a pixel, as the
+/// GPU draws it.)
+fn arrowhead(canvas: &mut Canvas, [tip, left, right]: [glam::Vec2; 3], source: &Source) {
+    let base = 0.5 * (left + right);
+    let (l, w) = ((tip - base).length(), 0.5 * (left - right).length());
+    let Some(d) = (tip - base).try_normalize() else {
+        return;
+    };
+    let n = d.perp();
+    let norm = (l * l + w * w).sqrt();
+    if !(norm > 0.0 && tip.is_finite()) {
+        return;
+    }
+    // The GPU's quad: from a pixel behind the base to a pixel past the tip, a pixel wider.
+    let corners = [
+        tip + d + n * (w + 1.0),
+        tip + d - n * (w + 1.0),
+        tip - d * (l + 1.0) + n * (w + 1.0),
+        tip - d * (l + 1.0) - n * (w + 1.0),
+    ];
+    let origin = glam::Vec2::new(canvas.part.x as f32, canvas.part.y as f32);
+    let lo = corners.iter().fold(glam::Vec2::INFINITY, |a, &c| a.min(c)) - origin;
+    let hi = corners
+        .iter()
+        .fold(glam::Vec2::NEG_INFINITY, |a, &c| a.max(c))
+        - origin;
+    let (x0, y0) = (lo.x.floor().max(0.0) as i64, lo.y.floor().max(0.0) as i64);
+    let x1 = (hi.x.ceil() as i64).min(canvas.part.width as i64);
+    let y1 = (hi.y.ceil() as i64).min(canvas.part.height as i64);
+    if x1 <= x0 || y1 <= y0 {
+        return;
+    }
+    let width = (x1 - x0) as usize;
+    let mut mask = vec![0u8; width * (y1 - y0) as usize];
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5) + origin;
+            let rel = p - tip;
+            let (along, across) = (rel.dot(d), rel.dot(n));
+            let slanted = (across.abs() * l + along * w) / norm;
+            let distance = slanted.max(-l - along);
+            let coverage = (0.5 - distance).clamp(0.0, 1.0);
+            mask[(y - y0) as usize * width + (x - x0) as usize] = (coverage * 255.0).round() as u8;
+        }
+    }
+    canvas.blend_mask(&mask, width, [x0, y0], source, 1.0);
 }
 
 /// A polyline (or, `closed`, a polygon) as a path; `None` for fewer than two points or any

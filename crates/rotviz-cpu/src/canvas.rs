@@ -4,6 +4,7 @@
 
 use std::sync::OnceLock;
 
+use rotviz_core::figure::Color;
 use rotviz_core::image::PixelRect;
 
 /// sRGB-encoded byte to linear light.
@@ -142,6 +143,101 @@ impl Canvas {
                 blend_pixel(&mut pixels[at..at + 4], source, c as f32 * scale, decode);
             }
         }
+    }
+
+    /// One segment of a line, `s0` to `s1` (canvas pixels), `half_width` wide each side with
+    /// round caps, dashed `(on, off)` from `travelled` pixels along the pattern: each pixel
+    /// covered as the GPU's line shader covers it (by its distance to the segment, or to the
+    /// nearest dash, half a pixel either side of the edge), over the same quad (a pixel past
+    /// the line all round), and blended once per segment as the GPU blends each instance.
+    pub fn segment(
+        &mut self,
+        [s0, s1]: [glam::Vec2; 2],
+        half_width: f32,
+        dash: Option<(f32, f32, f32)>,
+        source: &Source,
+    ) {
+        let delta = s1 - s0;
+        let len = delta.length();
+        let d = if len > 1e-6 {
+            delta / len
+        } else {
+            glam::Vec2::X
+        };
+        let n = d.perp();
+        let r = half_width + 1.0;
+        if !(s0.is_finite() && s1.is_finite() && r.is_finite()) {
+            return;
+        }
+        let (width, height) = (self.part.width as i64, self.part.height as i64);
+        let lo = (s0.min(s1) - r).floor();
+        let hi = (s0.max(s1) + r).ceil();
+        let (y0, y1) = ((lo.y as i64).max(0), (hi.y as i64).min(height));
+        let decode = decode_table();
+        for y in y0..y1 {
+            let py = y as f32 + 0.5 - s0.y;
+            // The quad's row: along ∈ [−r, len + r] and across ∈ [−r, r], each linear in x.
+            let mut range = (lo.x.max(0.0), hi.x.min(width as f32));
+            for (axis, from, to) in [(d, -r, len + r), (n, -r, r)] {
+                let offset = axis.y * py;
+                if axis.x.abs() < 1e-9 {
+                    if offset < from || offset > to {
+                        range = (1.0, 0.0);
+                    }
+                    continue;
+                }
+                let (a, b) = ((from - offset) / axis.x, (to - offset) / axis.x);
+                range.0 = range.0.max(a.min(b) + s0.x - 0.5);
+                range.1 = range.1.min(a.max(b) + s0.x - 0.5);
+            }
+            if range.1 < range.0 {
+                continue;
+            }
+            let (x0, x1) = (
+                (range.0.ceil() as i64).max(0),
+                (range.1.floor() as i64 + 1).min(width),
+            );
+            let row = y as usize * width as usize * 4;
+            for x in x0..x1 {
+                let rel = glam::Vec2::new(x as f32 + 0.5 - s0.x, py);
+                let (along, across) = (rel.dot(d), rel.dot(n));
+                let mut gap = (-along).max(along - len).max(0.0);
+                if let Some((on, off, travelled)) = dash
+                    && on > 0.0
+                {
+                    let period = on + off;
+                    let s = along.clamp(0.0, len) + travelled;
+                    let local = s - (s / period).floor() * period;
+                    let outside = if local <= on {
+                        0.0
+                    } else {
+                        (local - on).min(period - local)
+                    };
+                    gap = gap.max(outside);
+                }
+                let distance = glam::Vec2::new(gap, across).length() - half_width;
+                let coverage = (0.5 - distance).clamp(0.0, 1.0);
+                if coverage > 0.0 {
+                    let at = row + x as usize * 4;
+                    blend_pixel(&mut self.pixels[at..at + 4], source, coverage, decode);
+                }
+            }
+        }
+    }
+
+    /// `path` (image pixels) filled in an opaque `color` by tiny-skia itself, anti-aliased.
+    pub fn fill_opaque(&mut self, path: &tiny_skia::Path, color: Color) {
+        let (w, h) = (self.part.width, self.part.height);
+        let Some(mut pixmap) = tiny_skia::PixmapMut::from_bytes(&mut self.pixels, w, h) else {
+            return;
+        };
+        let mut paint = tiny_skia::Paint::default();
+        let [r, g, b, _] = color.to_rgba8();
+        paint.set_color_rgba8(r, g, b, 255);
+        paint.anti_alias = true;
+        let shift =
+            tiny_skia::Transform::from_translate(-(self.part.x as f32), -(self.part.y as f32));
+        pixmap.fill_path(path, &paint, tiny_skia::FillRule::Winding, shift, None);
     }
 
     /// A triangle (canvas pixels) whose colour and depth run linearly between its corners,

@@ -19,7 +19,7 @@ use canvas::{Canvas, Source};
 use rotviz_core::figure::{Color, Frame, Typeface};
 use rotviz_core::image::{DrawnImage, DrawnPixels, Image, PixelRect};
 use rotviz_vector::{Drawing, Halo, Item, Layer, PathSegment};
-use tiny_skia::{FillRule, LineCap, LineJoin, Mask, PathBuilder, Stroke, StrokeDash, Transform};
+use tiny_skia::{FillRule, LineJoin, Mask, PathBuilder, Stroke, Transform};
 
 /// How far past an item's own extent anti-aliasing may reach, pixels.
 const MARGIN: f32 = 2.0;
@@ -150,6 +150,20 @@ impl Renderer {
                     &source(*color, *alpha),
                 );
             }
+            // An opaque face: its inside is the colour itself, so tiny-skia fills it straight
+            // into the canvas (whole spans at once); only its anti-aliased rim blends, in sRGB,
+            // and the box's edges are drawn over it.
+            Item::Polygon {
+                points,
+                color,
+                alpha,
+                edge: None,
+            } if layer == Layer::Faces && *alpha >= 1.0 => {
+                let Some(path) = polyline(points, true) else {
+                    return;
+                };
+                canvas.fill_opaque(&path, *color);
+            }
             Item::Polygon {
                 points,
                 color,
@@ -185,25 +199,18 @@ impl Renderer {
                 width,
                 dash,
             } => {
-                let Some(mut path) = polyline(points, false) else {
-                    return;
-                };
-                if let Some((on, off, offset)) = *dash {
-                    match StrokeDash::new(vec![on, off], offset).and_then(|d| path.dash(&d, 1.0)) {
-                        Some(dashed) => path = dashed,
-                        None => return,
+                // Segment by segment, as the GPU draws a line: one instance each, the dash
+                // pattern running on from one to the next.
+                let source = source(*color, color.0[3] * alpha);
+                let origin = glam::Vec2::new(canvas.part.x as f32, canvas.part.y as f32);
+                let mut dash = *dash;
+                for pair in points.windows(2) {
+                    let (s0, s1) = (pair[0] - origin, pair[1] - origin);
+                    canvas.segment([s0, s1], 0.5 * width, dash, &source);
+                    if let Some((_, _, travelled)) = &mut dash {
+                        *travelled += (s1 - s0).length();
                     }
                 }
-                let stroke = Stroke {
-                    width: *width,
-                    line_cap: LineCap::Round,
-                    line_join: LineJoin::Round,
-                    ..Stroke::default()
-                };
-                let Some(outline) = path.stroke(&stroke, 1.0) else {
-                    return;
-                };
-                cover(canvas, &[outline], &source(*color, color.0[3] * alpha));
             }
             Item::Text {
                 text,

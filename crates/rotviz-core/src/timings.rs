@@ -14,7 +14,8 @@ pub enum Stage {
     AdapterInit,
     /// Building each frame's primitives from the motion (the physics and the figure).
     FigureBuild,
-    /// Tessellating, uploading and submitting a frame's draw.
+    /// Tessellating, uploading and submitting a frame's draw (a GPU backend), or drawing it
+    /// whole (the CPU backend).
     Submit,
     /// Of the submit: laying out and uploading the text.
     Text,
@@ -35,7 +36,7 @@ pub enum Stage {
 const STAGES: [(Stage, &str); 10] = [
     (Stage::AdapterInit, "adapter init"),
     (Stage::FigureBuild, "figure build"),
-    (Stage::Submit, "GPU submit"),
+    (Stage::Submit, "draw / GPU submit"),
     (Stage::Text, "  · text layout"),
     (Stage::QueueSubmit, "  · queue submit"),
     (Stage::Readback, "readback wait"),

@@ -24,8 +24,8 @@ pub enum RenderError {
     #[error(
         "no graphics adapter found ({tried}). Without a GPU, install Mesa's software renderers: \
          `apt-get install -y libegl1 libgl1-mesa-dri` (llvmpipe, GL) or \
-         `apt-get install -y mesa-vulkan-drivers libvulkan1` (lavapipe, Vulkan); or draw \
-         on the CPU with `--backend cpu`, which needs neither"
+         `apt-get install -y mesa-vulkan-drivers libvulkan1` (lavapipe, Vulkan); or choose \
+         the CPU backend (`cpu`), which needs neither"
     )]
     /// No adapter of the APIs tried opened.
     NoAdapter {

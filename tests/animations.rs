@@ -140,6 +140,46 @@ fn apng_has_every_frame_with_exact_delays() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Each frame's delay (cs), its rectangle's size and the whole image shown after it, composed as a viewer does: a
+/// frame's rectangle drawn over what the frame before left (its transparent pixels let it
+/// through), then disposed of as the frame says.
+fn gif_frames(mut decoder: gif::Decoder<impl std::io::Read>) -> GifFrames {
+    let (w, h) = (decoder.width() as u32, decoder.height() as u32);
+    let mut canvas = image::RgbaImage::new(w, h);
+    let (mut delays, mut sizes, mut shown) = (Vec::new(), Vec::new(), Vec::new());
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        sizes.push((frame.width, frame.height));
+        let (left, top) = (frame.left as u32, frame.top as u32);
+        let rect = image::RgbaImage::from_raw(
+            frame.width as u32,
+            frame.height as u32,
+            frame.buffer.to_vec(),
+        )
+        .unwrap();
+        for (x, y, pixel) in rect.enumerate_pixels() {
+            if pixel[3] != 0 {
+                canvas.put_pixel(left + x, top + y, *pixel);
+            }
+        }
+        delays.push(frame.delay);
+        shown.push(canvas.clone());
+        match frame.dispose {
+            gif::DisposalMethod::Keep | gif::DisposalMethod::Any => {}
+            gif::DisposalMethod::Background => {
+                for (x, y) in
+                    (0..rect.width()).flat_map(|x| (0..rect.height()).map(move |y| (x, y)))
+                {
+                    canvas.put_pixel(left + x, top + y, image::Rgba([0; 4]));
+                }
+            }
+            gif::DisposalMethod::Previous => panic!("rotviz writes no Previous disposal"),
+        }
+    }
+    (delays, sizes, shown)
+}
+
+type GifFrames = (Vec<u16>, Vec<(u16, u16)>, Vec<image::RgbaImage>);
+
 #[test]
 fn gif_has_every_frame_its_timing_and_transparency() {
     let dir = scratch("gif");
@@ -149,21 +189,31 @@ fn gif_has_every_frame_its_timing_and_transparency() {
     let bytes = std::fs::read(&path).unwrap();
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
-    let mut decoder = options.read_info(std::io::Cursor::new(&bytes)).unwrap();
+    let decoder = options.read_info(std::io::Cursor::new(&bytes)).unwrap();
     assert_eq!(decoder.repeat(), gif::Repeat::Infinite);
-    let mut delays = Vec::new();
-    let mut frames = Vec::new();
-    while let Some(frame) = decoder.read_next_frame().unwrap() {
-        delays.push(frame.delay);
-        frames.push(frame.buffer.to_vec());
-    }
+    let (delays, sizes, frames) = gif_frames(decoder);
     assert_eq!(frames.len(), 21);
+    assert_eq!(sizes[0], (160, 90));
+    assert!(
+        sizes.iter().any(|&(w, h)| w < 160 || h < 90),
+        "later frames hold what changed"
+    );
     // 20 cs a frame (5 fps), the last 20 + 100 (hold): 5 s in all, to the hundredth.
     assert!(delays[..20].iter().all(|&d| d == 20), "{delays:?}");
     assert_eq!(delays[20], 120);
-    // The palette keeps the figure: the first frame is close to the still.
-    let first = image::RgbaImage::from_raw(160, 90, frames[0].clone()).unwrap();
-    assert_near_still(&dir, &first, 0.05);
+    // Each frame as a viewer shows it is the PNG sequence's frame to the diff's default
+    // tolerance: the palette keeps the figure, and frames drawn over the one before (only
+    // what changed) add up to the whole.
+    let sequence = dir.join("frames");
+    assert_eq!(sweep(&sequence, &[]).0, 0);
+    let tolerance = rotviz_diff::Tolerance::default();
+    for (k, shown) in frames.iter().enumerate() {
+        let png = image::open(sequence.join(format!("frame_{k:05}.png")))
+            .unwrap()
+            .to_rgba8();
+        let m = rotviz_diff::compare(&png, shown, &tolerance).metrics;
+        assert!(m.passed && m.flip_mean < 0.005, "frame {k}: {m:?}");
+    }
     assert_eq!(sweep(&dir.join("again.gif"), &[]).0, 0);
     assert!(std::fs::read(dir.join("again.gif")).unwrap() == bytes);
     // A transparent background stays transparent.
@@ -202,6 +252,12 @@ fn gif_has_every_frame_its_timing_and_transparency() {
     let frame = decoder.read_next_frame().unwrap().unwrap();
     assert!(frame.transparent.is_some());
     assert_eq!(frame.buffer[3], 0, "the corner is transparent");
+    // Frames with transparent pixels are whole, and each clears the one before (which would
+    // otherwise show through).
+    assert_eq!(frame.dispose, gif::DisposalMethod::Background);
+    let (_, sizes, shown) = gif_frames(decoder);
+    assert!(sizes.iter().all(|&size| size == (160, 90)), "{sizes:?}");
+    assert!(shown.iter().all(|image| image.get_pixel(0, 0)[3] == 0));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -3,6 +3,7 @@
 //! at a time; no PNG is written on the way.
 
 use std::io::{self, Write};
+use std::sync::Arc;
 
 use super::{AnimationWriter, Format, Playback};
 use rotviz_core::image::Image;
@@ -125,27 +126,25 @@ impl AnimationWriter for ApngWriter<'_> {
     }
 }
 
-/// GIF: a palette per frame by NeuQuant (the `gif` crate's quantiser), transparency kept as
-/// GIF transparency, delays in GIF's hundredths of a second, accumulated so that they do not
-/// drift from the frame times. Quantising is most of the work, so frames are quantised on
-/// worker threads and written in order.
+/// GIF: a palette per frame from the frame's own colours (`palette`), transparency kept as GIF
+/// transparency, delays in GIF's hundredths of a second, accumulated so that they do not drift
+/// from the frame times. Frames are indexed and LZW-compressed on worker threads (each frame on
+/// its own, so the bytes do not depend on the threads) and written in order.
 struct GifWriter<'a> {
     encoder: gif::Encoder<Box<dyn Write + 'a>>,
     playback: Playback,
-    /// Frames handed to the workers, and quantised frames waiting for their turn.
+    /// Frames handed to the workers, and compressed frames waiting for their turn.
     sent: u64,
     written: u64,
-    waiting: std::collections::BTreeMap<u64, gif::Frame<'static>>,
-    jobs: Option<std::sync::mpsc::SyncSender<(u64, Image)>>,
-    done: std::sync::mpsc::Receiver<(u64, gif::Frame<'static>)>,
+    waiting: std::collections::BTreeMap<u64, GifFrame>,
+    jobs: Option<std::sync::mpsc::SyncSender<GifJob>>,
+    done: std::sync::mpsc::Receiver<(u64, GifFrame)>,
+    /// The frame pushed last, which the next frame is drawn over.
+    previous: Option<Arc<Image>>,
     workers: Vec<std::thread::JoinHandle<()>>,
     /// Hundredths of a second already given out.
     elapsed_cs: u64,
 }
-
-/// NeuQuant's sampling: 20 looks like the usual 10 on these figures (flat colours, thin
-/// anti-aliased lines) in half the time.
-const GIF_QUANTISER_SPEED: i32 = 20;
 
 fn gif_error(e: gif::EncodingError) -> io::Error {
     match e {
@@ -168,8 +167,8 @@ impl<'a> GifWriter<'a> {
         encoder.set_repeat(repeat).map_err(gif_error)?;
         let threads = std::thread::available_parallelism().map_or(2, |n| n.get().min(8));
         // A short queue: memory stays flat in the frame count.
-        let (jobs, queue) = std::sync::mpsc::sync_channel::<(u64, Image)>(threads);
-        let queue = std::sync::Arc::new(std::sync::Mutex::new(queue));
+        let (jobs, queue) = std::sync::mpsc::sync_channel::<GifJob>(threads);
+        let queue = Arc::new(std::sync::Mutex::new(queue));
         let (finished, done) = std::sync::mpsc::channel();
         let workers = (0..threads)
             .map(|_| {
@@ -178,13 +177,8 @@ impl<'a> GifWriter<'a> {
                 std::thread::spawn(move || {
                     loop {
                         let job = queue.lock().expect("queue lock").recv();
-                        let Ok((k, mut image)) = job else { break };
-                        let frame = gif::Frame::from_rgba_speed(
-                            image.width as u16,
-                            image.height as u16,
-                            &mut image.pixels,
-                            GIF_QUANTISER_SPEED,
-                        );
+                        let Ok((k, image, previous)) = job else { break };
+                        let frame = gif_frame(&image, previous.as_deref());
                         if finished.send((k, frame)).is_err() {
                             break;
                         }
@@ -200,14 +194,23 @@ impl<'a> GifWriter<'a> {
             waiting: Default::default(),
             jobs: Some(jobs),
             done,
+            previous: None,
             workers,
             elapsed_cs: 0,
         })
     }
 
-    /// Writes the quantised frames that are next in order.
-    fn write_ready(&mut self) -> io::Result<()> {
-        while let Some(mut frame) = self.waiting.remove(&self.written) {
+    /// Writes the compressed frames that are next in order. A frame waits for the one after it
+    /// (or the end), which says whether it is to be kept under the next: a frame drawn over
+    /// a transparent one would show it through its own transparent pixels.
+    fn write_ready(&mut self, finishing: bool) -> io::Result<()> {
+        while self.waiting.contains_key(&self.written) {
+            let keep = match self.waiting.get(&(self.written + 1)) {
+                Some(next) => next.over_previous,
+                None if finishing => false,
+                None => break,
+            };
+            let mut frame = self.waiting.remove(&self.written).expect("present").frame;
             let p = self.playback;
             self.written += 1;
             let mut end = self.written as f64 / p.fps;
@@ -219,14 +222,20 @@ impl<'a> GifWriter<'a> {
             let delay = end_cs.saturating_sub(self.elapsed_cs).max(2);
             self.elapsed_cs += delay;
             frame.delay = delay.min(u16::MAX as u64) as u16;
-            frame.dispose = gif::DisposalMethod::Background;
-            self.encoder.write_frame(&frame).map_err(gif_error)?;
+            frame.dispose = if keep {
+                gif::DisposalMethod::Keep
+            } else {
+                gif::DisposalMethod::Background
+            };
+            self.encoder
+                .write_lzw_pre_encoded_frame(&frame)
+                .map_err(gif_error)?;
         }
         Ok(())
     }
 
     fn receive(&mut self, wait: bool) -> io::Result<()> {
-        let stopped = || io::Error::other("the GIF quantiser threads stopped");
+        let stopped = || io::Error::other("the GIF encoder threads stopped");
         if wait {
             let (k, frame) = self.done.recv().map_err(|_| stopped())?;
             self.waiting.insert(k, frame);
@@ -234,26 +243,119 @@ impl<'a> GifWriter<'a> {
         while let Ok((k, frame)) = self.done.try_recv() {
             self.waiting.insert(k, frame);
         }
-        self.write_ready()
+        self.write_ready(false)
     }
+}
+
+/// A frame for the workers: its number, its pixels and the frame before it.
+type GifJob = (u64, Arc<Image>, Option<Arc<Image>>);
+
+/// A compressed frame, and whether it is drawn over the frame before (which must then be kept).
+struct GifFrame {
+    frame: gif::Frame<'static>,
+    over_previous: bool,
+}
+
+/// One frame, indexed and LZW-compressed. Where it and the frame before are both opaque, only
+/// the rectangle that changed, its unchanged pixels transparent, drawn over the frame before:
+/// a turning body leaves most of a figure as it was, and what is not encoded costs no time.
+fn gif_frame(image: &Image, previous: Option<&Image>) -> GifFrame {
+    let opaque = |i: &Image| i.pixels.chunks_exact(4).all(|p| p[3] == 255);
+    let previous = previous.filter(|p| opaque(image) && opaque(p));
+    let mut frame = match previous {
+        None => {
+            let indexed = super::palette::index_frame(&image.pixels);
+            gif::Frame::from_palette_pixels(
+                image.width as u16,
+                image.height as u16,
+                indexed.indices,
+                indexed.palette,
+                indexed.transparent,
+            )
+        }
+        Some(previous) => {
+            let (left, top, width, height) = changed_rect(image, previous);
+            let mut crop = Vec::with_capacity(width * height * 4);
+            for y in top..top + height {
+                let start = (y * image.width as usize + left) * 4;
+                let span = start..start + width * 4;
+                let (now, before) = (&image.pixels[span.clone()], &previous.pixels[span]);
+                for (now, before) in now.chunks_exact(4).zip(before.chunks_exact(4)) {
+                    crop.extend_from_slice(if now == before { &[0; 4] } else { now });
+                }
+            }
+            let indexed = super::palette::index_frame(&crop);
+            let mut frame = gif::Frame::from_palette_pixels(
+                width as u16,
+                height as u16,
+                indexed.indices,
+                indexed.palette,
+                indexed.transparent,
+            );
+            (frame.left, frame.top) = (left as u16, top as u16);
+            frame
+        }
+    };
+    frame.make_lzw_pre_encoded();
+    GifFrame {
+        frame,
+        over_previous: previous.is_some(),
+    }
+}
+
+/// The smallest rectangle (left, top, width, height) holding every pixel in which `image`
+/// differs from `previous` (same size); one pixel where they are equal.
+fn changed_rect(image: &Image, previous: &Image) -> (usize, usize, usize, usize) {
+    let stride = image.width as usize * 4;
+    let rows = || {
+        image
+            .pixels
+            .chunks_exact(stride)
+            .zip(previous.pixels.chunks_exact(stride))
+    };
+    let Some(top) = rows().position(|(a, b)| a != b) else {
+        return (0, 0, 1, 1);
+    };
+    let bottom = image.height as usize
+        - 1
+        - rows()
+            .rev()
+            .position(|(a, b)| a != b)
+            .expect("a row differs");
+    let (mut left, mut right) = (usize::MAX, 0);
+    for (a, b) in rows().skip(top).take(bottom + 1 - top) {
+        let pixels = || a.chunks_exact(4).zip(b.chunks_exact(4));
+        if let Some(x) = pixels().position(|(p, q)| p != q) {
+            left = left.min(x);
+            right = right.max(
+                image.width as usize
+                    - 1
+                    - pixels().rev().position(|(p, q)| p != q).expect("differs"),
+            );
+        }
+    }
+    (left, top, right + 1 - left, bottom + 1 - top)
 }
 
 impl AnimationWriter for GifWriter<'_> {
     fn push(&mut self, image: Image) -> io::Result<()> {
+        let image = Arc::new(image);
+        let previous = self.previous.replace(image.clone());
         self.jobs
             .as_ref()
             .expect("writer is open")
-            .send((self.sent, image))
-            .map_err(|_| io::Error::other("the GIF quantiser threads stopped"))?;
+            .send((self.sent, image, previous))
+            .map_err(|_| io::Error::other("the GIF encoder threads stopped"))?;
         self.sent += 1;
         self.receive(false)
     }
 
     fn finish(mut self: Box<Self>) -> io::Result<()> {
         self.jobs = None;
-        while self.written < self.sent {
+        while self.waiting.len() < (self.sent - self.written) as usize {
             self.receive(true)?;
         }
+        self.write_ready(true)?;
         for worker in self.workers.drain(..) {
             let _ = worker.join();
         }

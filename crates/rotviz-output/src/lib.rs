@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 pub mod animation;
 mod format;
+mod palette;
 mod playback;
 pub mod sequence;
 mod shard;

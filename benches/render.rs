@@ -1,6 +1,7 @@
 //! `cargo bench --bench render`: the render loop at 1280×720 on the default adapter, stage by
-//! stage (figure build, submit, readback), the CPU backend's two stages on the same frames, and PNG encoding of its frames with several filter
-//! and compression choices (time and size), median of 5 runs of 60 frames each. A benchmark,
+//! stage (figure build, submit, readback), the CPU backend's two stages on the same frames, PNG
+//! encoding of its frames with several filter and compression choices (time and size), and the
+//! APNG, GIF and MP4 writers on them, median of 5 runs of 60 frames each. A benchmark,
 //! not a test: it asserts nothing about time.
 
 use std::hint::black_box;
@@ -127,6 +128,46 @@ fn main() {
         }
         println!(
             "PNG {name:<38} {:.2} ms per frame, {:.0} KB per frame",
+            median(runs) / FRAMES as f64 * 1e3,
+            bytes as f64 / FRAMES as f64 / 1e3
+        );
+    }
+
+    // The animation writers on the same frames (encoding alone, into memory): what each
+    // format adds to the render loop.
+    for format in [
+        rotviz_output::Format::Apng,
+        rotviz_output::Format::Gif,
+        rotviz_output::Format::Mp4,
+    ] {
+        let playback = rotviz_output::Playback {
+            width: 1280,
+            height: 720,
+            fps: 30.0,
+            frame_count: FRAMES as u64,
+            hold: 0.0,
+            loops: None,
+            quality: rotviz_output::DEFAULT_QUALITY,
+            transparent: false,
+        };
+        let mut runs = Vec::new();
+        let mut bytes = 0;
+        for _ in 0..5 {
+            let mut out = Vec::new();
+            let clock = Instant::now();
+            let mut writer =
+                rotviz_output::animation::animation_writer(format, playback, Box::new(&mut out))
+                    .unwrap();
+            for image in &images {
+                writer.push(image.clone()).unwrap();
+            }
+            writer.finish().unwrap();
+            runs.push(clock.elapsed().as_secs_f64());
+            bytes = out.len();
+        }
+        println!(
+            "{:<5} writer {:.2} ms per frame, {:.0} KB per frame",
+            format.name(),
             median(runs) / FRAMES as f64 * 1e3,
             bytes as f64 / FRAMES as f64 / 1e3
         );

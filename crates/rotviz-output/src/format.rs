@@ -14,7 +14,7 @@ pub enum Format {
     Png,
     /// An animated PNG.
     Apng,
-    /// A GIF, quantised to 256 colours a frame.
+    /// A GIF: 256 colours a frame, from the frame's own.
     Gif,
     /// H.264 in MP4, encoded in-process (OpenH264).
     Mp4,

@@ -39,7 +39,7 @@ impl Playback {
 }
 
 /// A writer of one animation: frames in order, then `finish`. Frames are handed over, so a
-/// writer that keeps or sends one on (the GIF quantisers, the last frame for the hold) need
+/// writer that keeps or sends one on (the GIF encoder's threads, the frame before for the next GIF frame) need
 /// not copy it.
 pub trait AnimationWriter {
     /// Encodes the next frame.

@@ -36,7 +36,9 @@ pub(crate) struct Mp4Writer<'a> {
     playback: Playback,
     size: (usize, usize),
     written: u64,
-    last: Option<Vec<u8>>,
+    /// The frame last converted, kept for the next (no allocation a frame) and encoded again
+    /// for the hold.
+    yuv: openh264::formats::YUVBuffer,
 }
 
 #[cfg(feature = "mp4")]
@@ -83,17 +85,16 @@ impl<'a> Mp4Writer<'a> {
             playback,
             size,
             written: 0,
-            last: None,
+            yuv: openh264::formats::YUVBuffer::new(size.0, size.1),
         })
     }
 
-    fn encode(&mut self, rgb: &[u8]) -> io::Result<()> {
+    /// Encodes the frame held in `yuv`.
+    fn encode(&mut self) -> io::Result<()> {
         use openh264::encoder::FrameType;
-        use openh264::formats::{RgbSliceU8, YUVBuffer};
-        let yuv = YUVBuffer::from_rgb8_source(RgbSliceU8::new(rgb, self.size));
         let stream = self
             .encoder
-            .encode(&yuv)
+            .encode(&self.yuv)
             .map_err(|e| io::Error::other(format!("H.264 encoding failed: {e}")))?;
         let keyframe = matches!(stream.frame_type(), FrameType::IDR | FrameType::I);
         let data = stream.to_vec();
@@ -109,18 +110,25 @@ impl<'a> Mp4Writer<'a> {
 #[cfg(feature = "mp4")]
 impl AnimationWriter for Mp4Writer<'_> {
     fn push(&mut self, image: Image) -> io::Result<()> {
-        let rgb = rgb_even(&image, self.size.0, self.size.1);
-        self.encode(&rgb)?;
-        self.last = Some(rgb);
-        Ok(())
+        use openh264::formats::{RgbSliceU8, RgbaSliceU8};
+        let even = (image.width as usize, image.height as usize) == self.size;
+        if even && image.pixels.chunks_exact(4).all(|p| p[3] == 255) {
+            // An opaque frame of even sides goes to the converter as it is (no copy).
+            self.yuv
+                .read_rgba8(RgbaSliceU8::new(&image.pixels, self.size));
+        } else {
+            let rgb = rgb_even(&image, self.size.0, self.size.1);
+            self.yuv.read_rgb8(RgbSliceU8::new(&rgb, self.size));
+        }
+        self.encode()
     }
 
     fn finish(mut self: Box<Self>) -> io::Result<()> {
         // The hold: the last frame again for `hold` seconds (cheap: nothing changes).
         let extra = (self.playback.hold * self.playback.fps).round() as u64;
-        if let Some(last) = self.last.take() {
+        if self.written > 0 {
             for _ in 0..extra {
-                self.encode(&last)?;
+                self.encode()?;
             }
         }
         let mut muxer = self.muxer;

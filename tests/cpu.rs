@@ -78,6 +78,48 @@ fn every_golden_case_drawn_on_the_cpu_matches_the_gpu_drawing() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// Every preset in every theme, halfway through its motion (640×360: the whole product is 51
+/// figures), to the same bound: the golden cases above hold the themes on the sweep only.
+/// Measured (lavapipe): worst FLIP mean 0.0051 (the Poinsot construction, light).
+#[test]
+fn every_preset_in_every_theme_drawn_on_the_cpu_matches_the_gpu_drawing() {
+    use rotviz_core::scene::Theme;
+    let mut gpu = rotviz_raster::Renderer::new(rotviz_raster::Backend::from_env().unwrap(), None)
+        .expect("an adapter (these tests never skip)");
+    let mut cpu = rotviz_cpu::Renderer::new();
+    let tolerance = Tolerance {
+        flip_mean: FLIP_MEAN,
+        flip_pixels: Some(u64::MAX),
+        ..Tolerance::default()
+    };
+    let (mut failures, mut worst) = (Vec::new(), (0.0, String::new()));
+    for preset in rotviz_core::scene::presets() {
+        for theme in [Theme::Light, Theme::Dark, Theme::Print] {
+            let mut scene = rotviz_core::scene::preset(preset.name).unwrap();
+            scene.figure.style.theme = theme;
+            scene.figure.background = theme.background();
+            let motion = scene.build_motion().unwrap();
+            let figure = rotviz_core::figure::Figure::new(&scene, &motion);
+            let frame = figure.frame(&motion, scene.duration / 2.0);
+            let expected = rgba(gpu.render(&frame, 640, 360).unwrap());
+            let actual = rgba(cpu.render(&frame, 640, 360));
+            let m = compare(&expected, &actual, &tolerance).metrics;
+            let name = format!("{} {theme:?}", preset.name);
+            if m.flip_mean > worst.0 {
+                worst = (m.flip_mean, name.clone());
+            }
+            if !m.passed {
+                failures.push(format!("{name}: FLIP mean {:.4}", m.flip_mean));
+            }
+        }
+    }
+    eprintln!(
+        "CPU against GPU, every preset and theme: worst FLIP mean {:.4} ({})",
+        worst.0, worst.1
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 #[test]
 fn the_cpu_draws_the_same_bytes_again_and_on_another_thread() {
     let all = cases();

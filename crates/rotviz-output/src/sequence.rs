@@ -46,7 +46,7 @@ pub struct Manifest {
     pub msaa: u32,
     /// The adapter that drew the frames, in words.
     pub adapter: String,
-    /// The graphics API: `vulkan` or `gl`.
+    /// The backend that drew: `vulkan`, `gl` or `cpu`.
     pub backend: String,
     /// Seconds `render --out FILE` would hold the last frame of an animation of this scene
     /// (1 for a sweep, else 0): what `assemble --out` holds unless told. Absent in manifests

@@ -1,0 +1,70 @@
+//! Every committed fuzz input — each target's corpus (`fuzz/corpus/TARGET/`) and the inputs
+//! that once crashed it (`fuzz/regressions/TARGET/`) — through the target's body on stable,
+//! in `cargo test`: a fixed bug stays fixed without nightly or libFuzzer.
+
+use std::path::{Path, PathBuf};
+
+fn inputs(folder: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(folder)
+        .map(|entries| entries.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    files.retain(|p| p.is_file() && p.file_name().is_some_and(|n| n != "README.md"));
+    files.sort();
+    files
+}
+
+#[test]
+fn every_committed_input_runs_through_its_target_without_a_panic() {
+    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
+    for (name, body) in rotviz_fuzz::TARGETS {
+        let corpus = inputs(&fuzz.join("corpus").join(name));
+        // A corpus that vanished would make this test pass vacuously.
+        assert!(corpus.len() >= 5, "{name}: {} corpus inputs", corpus.len());
+        let regressions = inputs(&fuzz.join("regressions").join(name));
+        for path in corpus.iter().chain(&regressions) {
+            let data = std::fs::read(path).unwrap();
+            let run = std::panic::catch_unwind(|| body(&data));
+            assert!(run.is_ok(), "{name}: {} panicked", path.display());
+        }
+        eprintln!(
+            "{name}: {} corpus inputs, {} past crashes",
+            corpus.len(),
+            regressions.len()
+        );
+    }
+}
+
+/// Each target reaches past its parser on a good input (else a corpus of rejected inputs
+/// would replay "fine" while testing nothing): a preset draws, a mesh loads, a log of each
+/// format plays, a manifest reads, the README's diff.toml applies.
+#[test]
+fn the_seeds_are_accepted_where_they_should_be() {
+    use rotviz_core::scene::Scene;
+    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
+    let sweep = std::fs::read_to_string(fuzz.join("scene/euler-sweep.toml")).unwrap();
+    assert!(Scene::parse(&sweep, "s.toml", "s").is_ok());
+    let accepted = |target: &str, file: &str| {
+        let data = std::fs::read(fuzz.join(target).join(file)).unwrap();
+        rotviz_fuzz::accepts(target, &data)
+    };
+    assert!(accepted("mesh", "l-bracket-stl"), "the STL seed loads");
+    assert!(accepted("log", "flip-csv"), "the CSV seed plays");
+    assert!(accepted("log", "flip-ulg"), "the ULog seed plays");
+    for log in [
+        "camera-tum",
+        "euroc-csv",
+        "slew-aem",
+        "pose-mcap",
+        "pose-zstd-mcap",
+    ] {
+        assert!(accepted("log", log), "the {log} seed plays");
+    }
+    assert!(
+        accepted("manifest", "partial.json"),
+        "the manifest seed reads"
+    );
+    assert!(
+        accepted("diff_config", "readme.toml"),
+        "the README's diff.toml applies"
+    );
+}

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Writes the fuzz targets' seed corpora (fuzz/corpus/TARGET/) from the repository's own
+"""Writes the fuzz targets' seeds (fuzz/seeds/TARGET/) from the repository's own
 inputs: the presets, examples and hostile test scenes, the example mesh and logs (cut short:
 libFuzzer mutates small inputs faster), a frame folder's manifest, the README's diff.toml.
-A seed's name says where it came from. `cargo fuzz cmin` may shrink a corpus afterwards;
-rerun this to start again from the seeds. The MCAP seeds need `pip install mcap-ros2-support`.
+A seed's name says where it came from. The campaign (campaign.sh) starts from the seeds and
+fuzz/corpus/TARGET/ (what earlier campaigns found, minimised) and merges what it finds into the
+latter. Also writes fuzz/dictionaries/TARGET.dict (the scene file's keys from
+docs/scene.schema.json, the formats' keywords and magic numbers). The MCAP seeds need
+`pip install mcap-ros2-support`.
 """
 import io
 import json
@@ -12,7 +15,7 @@ import shutil
 import struct
 
 root = pathlib.Path(__file__).resolve().parent.parent
-corpus = root / "fuzz" / "corpus"
+corpus = root / "fuzz" / "seeds"
 
 
 def put(target, name, data):
@@ -158,10 +161,60 @@ def diff_configs():
     put("diff_config", "empty.toml", "")
 
 
+def dictionary(target, tokens):
+    """fuzz/dictionaries/TARGET.dict: libFuzzer's tokens to splice into inputs."""
+    folder = root / "fuzz" / "dictionaries"
+    folder.mkdir(exist_ok=True)
+    lines = []
+    for token in sorted(set(tokens)):
+        escaped = "".join(c if 32 <= ord(c) < 127 and c not in '"\\' else f"\\x{ord(c):02x}" for c in token)
+        lines.append(f'"{escaped}"')
+    (folder / f"{target}.dict").write_text("\n".join(lines) + "\n")
+
+
+def dictionaries():
+    schema = json.loads((root / "docs/scene.schema.json").read_text())
+    words = set()
+
+    def walk(node):
+        if isinstance(node, dict):
+            for key, value in node.items():
+                if key == "properties" and isinstance(value, dict):
+                    words.update(value)
+                if key == "enum" and isinstance(value, list):
+                    words.update(f'"{v}"' for v in value if isinstance(v, str))
+                walk(value)
+        elif isinstance(node, list):
+            for item in node:
+                walk(item)
+
+    walk(schema)
+    tables = ["[body]", "[motion]", "[output]", "[figure]", "[figure.style]", "[[body.parts]]",
+              "[[figure.annotations]]", "[[figure.panels]]", "[figure.view]"]
+    values = [" = ", "true", "false", "nan", "inf", "-inf", "1e308", "[0.0, 0.0, 1.0]", '"#ff8800"']
+    dictionary("scene", list(words) + tables + values)
+    dictionary("mesh", ["solid ", "facet normal ", "outer loop", "vertex ", "endloop", "endfacet",
+                        "endsolid", "v ", "vn ", "vt ", "f ", "o ", "g ", "usemtl ", "/", "//",
+                        "\x00\x00\x00\x00", "\xff\xff\xff\x7f", "1e38", "nan"])
+    aem = [line.split("=")[0].strip() for line in (root / "examples/recorded/slew.aem").read_text().splitlines()
+           if line and not line[0].isdigit()]
+    dictionary("log", aem + ["#timestamp", "time", "qw", "qx", "qy", "qz", "wx", "wy", "wz", ",", ";",
+                             "ULog\x01\x12\x35\x01", "\x89MCAP0\r\n", "vehicle_attitude",
+                             "uint64_t timestamp;", "float[4] q;", "geometry_msgs/msg/PoseStamped",
+                             "sensor_msgs/msg/Imu", "nav_msgs/msg/Odometry"])
+    dictionary("manifest", [f'"{k}"' for k in ["rotviz_version", "scene", "scene_origin", "scene_sha256",
+                            "frame_count", "fps", "size", "msaa", "adapter", "backend", "hold",
+                            "complete", "frames", "shard", "index", "count", "file", "t", "sha256"]]
+               + ["frame_00000.png", "../", "1e308", "-1", "null", "true", "{}", "[]"])
+    dictionary("diff_config", ["[[mask]]", "[[tolerance]]", "files", "rect", "fraction", "flip_mean",
+                               "flip_level", "flip_pixels", "threshold", "exact", "*", "?", "frame_*.png",
+                               " = ", "[0, 0, 1, 1]", "1e308", "-1", "nan"])
+
+
 if __name__ == "__main__":
     for target in ["scene", "mesh", "log", "manifest", "diff_config"]:
         shutil.rmtree(corpus / target, ignore_errors=True)
-    scenes(); meshes(); logs(); manifests(); diff_configs()
+    scenes(); meshes(); logs(); manifests(); diff_configs(); dictionaries()
     for folder in sorted(corpus.iterdir()):
         files = list(folder.iterdir())
         print(f"{folder.name}: {len(files)} seeds, {sum(f.stat().st_size for f in files)} bytes")

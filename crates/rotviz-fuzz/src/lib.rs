@@ -12,9 +12,12 @@ use std::path::{Path, PathBuf};
 use rotviz_core::figure::Figure;
 use rotviz_core::scene::Scene;
 
+/// A target's body: arbitrary bytes in, whether the parser accepted them out.
+pub type Target = fn(&[u8]) -> bool;
+
 /// The targets by name (`fuzz/fuzz_targets/NAME.rs`, `fuzz/corpus/NAME/`), with their bodies;
 /// a body says whether the parser accepted the input.
-pub const TARGETS: &[(&str, fn(&[u8]) -> bool)] = &[
+pub const TARGETS: &[(&str, Target)] = &[
     ("scene", scene),
     ("mesh", mesh),
     ("log", log),

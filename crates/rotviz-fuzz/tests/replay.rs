@@ -1,6 +1,7 @@
-//! Every committed fuzz input — each target's corpus (`fuzz/corpus/TARGET/`) and the inputs
-//! that once crashed it (`fuzz/regressions/TARGET/`) — through the target's body on stable,
-//! in `cargo test`: a fixed bug stays fixed without nightly or libFuzzer.
+//! Every committed fuzz input — each target's seeds (`fuzz/seeds/TARGET/`, named for where
+//! they came from), its corpus (`fuzz/corpus/TARGET/`, what the campaigns found, minimised)
+//! and the inputs that once crashed it (`fuzz/regressions/TARGET/`) — through the target's
+//! body on stable, in `cargo test`: a fixed bug stays fixed without nightly or libFuzzer.
 
 use std::path::{Path, PathBuf};
 
@@ -17,17 +18,20 @@ fn inputs(folder: &Path) -> Vec<PathBuf> {
 fn every_committed_input_runs_through_its_target_without_a_panic() {
     let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
     for (name, body) in rotviz_fuzz::TARGETS {
+        let seeds = inputs(&fuzz.join("seeds").join(name));
         let corpus = inputs(&fuzz.join("corpus").join(name));
-        // A corpus that vanished would make this test pass vacuously.
+        // Seeds or a corpus that vanished would make this test pass vacuously.
+        assert!(seeds.len() >= 5, "{name}: {} seeds", seeds.len());
         assert!(corpus.len() >= 5, "{name}: {} corpus inputs", corpus.len());
         let regressions = inputs(&fuzz.join("regressions").join(name));
-        for path in corpus.iter().chain(&regressions) {
+        for path in seeds.iter().chain(&corpus).chain(&regressions) {
             let data = std::fs::read(path).unwrap();
             let run = std::panic::catch_unwind(|| body(&data));
             assert!(run.is_ok(), "{name}: {} panicked", path.display());
         }
         eprintln!(
-            "{name}: {} corpus inputs, {} past crashes",
+            "{name}: {} seeds, {} corpus inputs, {} past crashes",
+            seeds.len(),
             corpus.len(),
             regressions.len()
         );
@@ -40,7 +44,7 @@ fn every_committed_input_runs_through_its_target_without_a_panic() {
 #[test]
 fn the_seeds_are_accepted_where_they_should_be() {
     use rotviz_core::scene::Scene;
-    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
+    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds");
     let sweep = std::fs::read_to_string(fuzz.join("scene/euler-sweep.toml")).unwrap();
     assert!(Scene::parse(&sweep, "s.toml", "s").is_ok());
     let accepted = |target: &str, file: &str| {

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The long campaign (fuzz/README.md): each target (or those named) to a million executions
+# with the limits the issue set (300 MB, 1 s an input), at most MINUTES minutes each (default
+# 20), its log in target/campaign/TARGET.log. New inputs go to target/campaign/corpus/TARGET
+# (the committed seeds/TARGET and corpus/TARGET are read, not written); `./campaign.sh
+# --merge` then minimises the corpus and the new inputs into corpus/TARGET (libFuzzer's merge
+# keeps the smallest set with all their coverage). Needs nightly and cargo-fuzz.
+set -uo pipefail
+cd "$(dirname "$0")"
+minutes=${MINUTES:-20}
+mkdir -p target/campaign
+merge=0
+[ "${1:-}" = --merge ] && { merge=1; shift; }
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(manifest diff_config mesh log scene)
+for target in "${targets[@]}"; do
+  work=target/campaign/corpus/$target
+  mkdir -p "$work"
+  if [ $merge = 1 ]; then
+    mkdir -p target/campaign/merged && rm -rf "target/campaign/merged/$target"
+    mkdir -p "corpus/$target"
+    cargo +nightly fuzz run "$target" "target/campaign/merged/$target" "corpus/$target" "$work" \
+      -- -merge=1 -rss_limit_mb=300 -timeout=1 > "target/campaign/$target-merge.log" 2>&1 &&
+      rm -rf "corpus/$target" && mv "target/campaign/merged/$target" "corpus/$target"
+    echo "$target: merged, $(ls "corpus/$target" | wc -l) inputs"
+    continue
+  fi
+  mkdir -p "corpus/$target"
+  cargo +nightly fuzz run "$target" "$work" "seeds/$target" "corpus/$target" -- -runs=1000000 \
+    -rss_limit_mb=300 -timeout=1 \
+    -max_total_time=$((minutes * 60)) -dict="dictionaries/$target.dict" -print_final_stats=1 \
+    > "target/campaign/$target.log" 2>&1
+  echo "$target: exit $? ($(grep -E '^stat::number_of_executed_units' "target/campaign/$target.log"))"
+done

@@ -17,7 +17,7 @@ for target in "${targets[@]}"; do
   work=target/campaign/corpus/$target
   mkdir -p "$work"
   if [ $merge = 1 ]; then
-    mkdir -p target/campaign/merged && rm -rf "target/campaign/merged/$target"
+    rm -rf "target/campaign/merged/$target" && mkdir -p "target/campaign/merged/$target"
     mkdir -p "corpus/$target"
     cargo +nightly fuzz run "$target" "target/campaign/merged/$target" "corpus/$target" "$work" \
       -- -merge=1 -rss_limit_mb=300 -timeout=1 > "target/campaign/$target-merge.log" 2>&1 &&

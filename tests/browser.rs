@@ -48,6 +48,18 @@ fn sweep_page(dir: &Path) -> PathBuf {
 /// Headless Chromium on `page#fragment` at 1280×720, no network, no GPU: `--screenshot` writes
 /// `shot`, or `--dump-dom` returns the DOM once the page's script has run.
 fn headless(browser: &Path, page: &Path, fragment: &str, shot: Option<&Path>) -> String {
+    // Chromium's virtual time runs ahead of a wasm module still compiling on a loaded machine
+    // (seen with both cores busy): a page dumped before its viewer started is loaded again.
+    for _ in 0..2 {
+        let dom = headless_once(browser, page, fragment, shot);
+        if shot.is_some() || attribute(&dom, "ready").as_deref() != Some("0") {
+            return dom;
+        }
+    }
+    headless_once(browser, page, fragment, shot)
+}
+
+fn headless_once(browser: &Path, page: &Path, fragment: &str, shot: Option<&Path>) -> String {
     let mut command = Command::new(browser);
     command.args(CHROMIUM).arg("--virtual-time-budget=15000");
     match shot {

@@ -44,8 +44,9 @@ fn fresh(what: &str) -> PathBuf {
     dir
 }
 
-/// A scene the parser accepted, taken as far as a render takes it without an adapter: its
-/// motion, and the figure at the start, the middle and the end with its display list.
+/// A scene the parser accepted, taken as far as a still takes it without an adapter: its
+/// motion, and the figure halfway through with its display list. (One still, not several: a
+/// Poinsot construction's trail under AddressSanitizer took most of the 1 s an input has.)
 fn draw(scene: &Scene) -> bool {
     let Ok(motion) = scene.build_motion() else {
         return false;
@@ -54,14 +55,12 @@ fn draw(scene: &Scene) -> bool {
     let [w, h] = scene.output.size;
     // The display list at a small size: the geometry is the same, the work less.
     let (w, h) = (w.clamp(1, 320), h.clamp(1, 180));
-    for t in [0.0, scene.duration / 2.0, scene.duration] {
-        let frame = figure.frame(&motion, t);
-        std::hint::black_box(rotviz_vector::Drawing::of_frame(&frame, w, h));
-    }
+    let frame = figure.frame(&motion, scene.duration / 2.0);
+    std::hint::black_box(rotviz_vector::Drawing::of_frame(&frame, w, h));
     true
 }
 
-/// Scene text (TOML) → the checked scene → its motion and frames.
+/// Scene text (TOML) → the checked scene → its motion and a still's display list.
 pub fn scene(data: &[u8]) -> bool {
     let Ok(text) = std::str::from_utf8(data) else {
         return false;

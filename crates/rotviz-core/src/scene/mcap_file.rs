@@ -138,6 +138,7 @@ pub(super) fn read(
     topic: Option<&str>,
     max_rows: u64,
 ) -> Result<McapSamples, LogError> {
+    check_lengths(bytes).map_err(whole)?;
     let stream =
         mcap::MessageStream::new(bytes).map_err(|e| whole(format!("not an MCAP file: {e}")))?;
     let mut out = McapSamples::default();
@@ -214,4 +215,256 @@ pub(super) fn read(
         )));
     }
     Ok(out)
+}
+
+/// MCAP's magic, at both ends of a file.
+const MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
+/// A record's fields as the guard below walks them: fixed bytes, a string or byte array with a
+/// u32 or u64 length before it, a map (u32 byte length) of strings or of fixed-size entries,
+/// and the record's rest.
+#[derive(Clone, Copy)]
+enum Field {
+    Fixed(usize),
+    Str,
+    Bytes4,
+    Bytes8,
+    StrMap,
+    Map,
+    Rest,
+}
+
+/// Every length a record of `opcode` declares fits in the record (the MCAP spec's layouts);
+/// a chunk's records are walked too. The mcap crate reserves a string's or array's declared
+/// length before reading it, so a 2 KB file declaring a 1 GB schema name asked the allocator
+/// for 1 GB (found by fuzzing): the lengths are checked here first.
+fn check_record(opcode: u8, body: &[u8], depth: u8) -> Result<(), String> {
+    use Field::*;
+    let layout: &[Field] = match opcode {
+        0x01 => &[Str, Str],
+        0x03 => &[Fixed(2), Str, Str, Bytes4],
+        0x04 => &[Fixed(4), Str, Str, StrMap],
+        0x06 => &[Fixed(28), Str, Bytes8],
+        0x07 => &[Fixed(2), Map],
+        0x08 => &[Fixed(32), Map, Fixed(8), Str, Fixed(16)],
+        0x09 => &[Fixed(16), Str, Str, Bytes8, Fixed(4)],
+        0x0A => &[Fixed(40), Str, Str],
+        0x0B => &[Fixed(42), Map],
+        0x0C => &[Str, StrMap],
+        0x0D => &[Fixed(16), Str],
+        _ => &[Rest],
+    };
+    let mut at = 0usize;
+    let take = |n: u64, at: &mut usize| -> Result<std::ops::Range<usize>, String> {
+        let end = (*at as u64)
+            .checked_add(n)
+            .filter(|&e| e <= body.len() as u64)
+            .ok_or_else(|| {
+                format!(
+                    "the file is damaged: a record (opcode 0x{opcode:02x}) declares a field of {n} bytes, past the record's end"
+                )
+            })?;
+        let range = *at..end as usize;
+        *at = end as usize;
+        Ok(range)
+    };
+    let length = |range: std::ops::Range<usize>| -> u64 {
+        body[range]
+            .iter()
+            .rev()
+            .fold(0u64, |v, &b| v << 8 | u64::from(b))
+    };
+    let mut chunk = (String::new(), 0..0);
+    for field in layout {
+        match *field {
+            Fixed(n) => {
+                take(n as u64, &mut at)?;
+            }
+            Str | Bytes4 | StrMap | Map => {
+                let n = length(take(4, &mut at)?);
+                let inner = take(n, &mut at)?;
+                if matches!(field, StrMap) {
+                    check_strings(&body[inner.clone()], opcode)?;
+                }
+                if matches!(field, Str) && opcode == 0x06 {
+                    chunk.0 = String::from_utf8_lossy(&body[inner]).into_owned();
+                }
+            }
+            Bytes8 => {
+                let n = length(take(8, &mut at)?);
+                let inner = take(n, &mut at)?;
+                if opcode == 0x06 {
+                    chunk.1 = inner;
+                }
+            }
+            Rest => {}
+        }
+    }
+    if opcode == 0x06 && depth == 0 {
+        let records = &body[chunk.1];
+        match chunk.0.as_str() {
+            "" => check_records(records, 1)?,
+            "zstd" => {
+                // At most the chunk's own uncompressed size, and no more than 1 GiB.
+                let declared = length(16..24).min(1 << 30);
+                let mut inflated = Vec::new();
+                use std::io::Read;
+                zstd::stream::read::Decoder::new(records)
+                    .map_err(|e| e.to_string())?
+                    .take(declared)
+                    .read_to_end(&mut inflated)
+                    .map_err(|e| format!("a chunk does not inflate: {e}"))?;
+                check_records(&inflated, 1)?;
+            }
+            other => return Err(format!("chunks compressed by `{other}` are not read")),
+        }
+    }
+    Ok(())
+}
+
+/// A map of string pairs: each string's length within the map.
+fn check_strings(map: &[u8], opcode: u8) -> Result<(), String> {
+    let mut at = 0usize;
+    while at < map.len() {
+        let Some(prefix) = map.get(at..at + 4) else {
+            return Err(format!(
+                "the file is damaged: a map in a record (opcode 0x{opcode:02x}) ends inside an entry"
+            ));
+        };
+        let n = u32::from_le_bytes(prefix.try_into().expect("4 bytes")) as usize;
+        at = at
+            .checked_add(4 + n)
+            .filter(|&e| e <= map.len())
+            .ok_or_else(|| {
+                format!(
+                    "the file is damaged: a string in a record (opcode 0x{opcode:02x}) runs past its map"
+                )
+            })?;
+    }
+    Ok(())
+}
+
+/// The records in `bytes` (opcode, u64 length, body), each checked.
+fn check_records(bytes: &[u8], depth: u8) -> Result<(), String> {
+    let mut at = 0usize;
+    while at < bytes.len() {
+        if bytes[at..].starts_with(MAGIC) {
+            // The closing magic (or, at depth 0, the opening one).
+            at += MAGIC.len();
+            continue;
+        }
+        let cut = |what: String| {
+            if depth == 0 {
+                // A file cut short (a recording stopped mid-write): the reader says how many
+                // messages it read before the cut.
+                Ok(())
+            } else {
+                Err(what)
+            }
+        };
+        let Some(head) = bytes.get(at..at + 9) else {
+            return cut("the file is damaged: a chunk ends inside a record's header".into());
+        };
+        let opcode = head[0];
+        let n = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
+        let start = at + 9;
+        let Some(end) = (start as u64)
+            .checked_add(n)
+            .filter(|&e| e <= bytes.len() as u64)
+        else {
+            if depth == 0 && n > bytes.len() as u64 {
+                // Longer than the whole file: not a cut but a length no reader should trust.
+                return Err(format!(
+                    "the file is cut short or damaged: a record (opcode 0x{opcode:02x}) declares {n} bytes, more than the whole file"
+                ));
+            }
+            return cut(format!(
+                "the file is damaged: a record (opcode 0x{opcode:02x}) of {n} bytes runs past its chunk"
+            ));
+        };
+        let end = end as usize;
+        check_record(opcode, &bytes[start..end], depth)?;
+        at = end;
+    }
+    Ok(())
+}
+
+/// The whole file's records, after its magic.
+fn check_lengths(bytes: &[u8]) -> Result<(), String> {
+    let Some(rest) = bytes.strip_prefix(MAGIC) else {
+        return Err("it does not start with MCAP's magic".into());
+    };
+    check_records(rest, 0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// MCAP's framing: the magic, records (opcode, u64 length, body), the magic.
+    fn file(records: &[(u8, Vec<u8>)]) -> Vec<u8> {
+        let mut out = MAGIC.to_vec();
+        for (opcode, body) in records {
+            out.push(*opcode);
+            out.extend((body.len() as u64).to_le_bytes());
+            out.extend(body);
+        }
+        out.extend(MAGIC);
+        out
+    }
+
+    /// A schema record: id, name, encoding, data.
+    fn schema(name_length: u32, name: &[u8]) -> Vec<u8> {
+        let mut body = 1u16.to_le_bytes().to_vec();
+        body.extend(name_length.to_le_bytes());
+        body.extend(name);
+        body.extend([0u8; 8]);
+        body
+    }
+
+    #[test]
+    fn a_length_past_its_record_is_refused_before_it_is_reserved() {
+        // Found by fuzzing: a 2 KB file whose schema name claimed 1 GB made the mcap crate
+        // ask for 1 GB before reading it.
+        let hostile = file(&[(0x03, schema(1 << 30, b"name"))]);
+        let e = read(&hostile, None, 100).unwrap_err();
+        assert!(
+            e.message.contains("declares a field of 1073741824 bytes"),
+            "{}",
+            e.message
+        );
+        // The same inside a chunk, stored and compressed.
+        let inner = file(&[(0x03, schema(1 << 30, b"name"))]);
+        let records = inner[MAGIC.len()..inner.len() - MAGIC.len()].to_vec();
+        for (compression, data) in [
+            ("", records.clone()),
+            ("zstd", zstd::encode_all(&records[..], 0).unwrap()),
+        ] {
+            let mut chunk = [0u8; 16].to_vec();
+            chunk.extend((records.len() as u64).to_le_bytes());
+            chunk.extend([0u8; 4]);
+            chunk.extend((compression.len() as u32).to_le_bytes());
+            chunk.extend(compression.as_bytes());
+            chunk.extend((data.len() as u64).to_le_bytes());
+            chunk.extend(&data);
+            let e = read(&file(&[(0x06, chunk)]), None, 100).unwrap_err();
+            assert!(
+                e.message.contains("declares a field of"),
+                "{compression}: {}",
+                e.message
+            );
+        }
+        // A record longer than the whole file.
+        let mut long = file(&[(0x03, schema(4, b"name"))]);
+        long[MAGIC.len() + 1..MAGIC.len() + 9].copy_from_slice(&u64::MAX.to_le_bytes());
+        let e = read(&long, None, 100).unwrap_err();
+        assert!(
+            e.message.contains("more than the whole file"),
+            "{}",
+            e.message
+        );
+        // A well-formed schema passes the check (and the file has no messages).
+        let fine = file(&[(0x03, schema(4, b"name"))]);
+        assert!(check_lengths(&fine).is_ok());
+    }
 }

@@ -8,6 +8,9 @@
 set -uo pipefail
 cd "$(dirname "$0")"
 minutes=${MINUTES:-20}
+# AddressSanitizer keeps 256 MB of freed memory in quarantine by default, which alone would
+# meet the 300 MB limit after a few hundred scenes; 16 MB keeps the limit about rotviz.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16}
 mkdir -p target/campaign
 merge=0
 [ "${1:-}" = --merge ] && { merge=1; shift; }

@@ -237,8 +237,10 @@ enum Field {
 /// Every length a record of `opcode` declares fits in the record (the MCAP spec's layouts);
 /// a chunk's records are walked too. The mcap crate reserves a string's or array's declared
 /// length before reading it, so a 2 KB file declaring a 1 GB schema name asked the allocator
-/// for 1 GB (found by fuzzing): the lengths are checked here first.
-fn check_record(opcode: u8, body: &[u8], depth: u8) -> Result<(), String> {
+/// for 1 GB (found by fuzzing): the lengths are checked here first. `body` is what the file
+/// holds of the record, `declared` its length: a file cut short (a recording stopped
+/// mid-write) is read as far as it goes, and so is checked as far as it goes.
+fn check_record(opcode: u8, body: &[u8], declared: u64, depth: u8) -> Result<(), String> {
     use Field::*;
     let layout: &[Field] = match opcode {
         0x01 => &[Str, Str],
@@ -254,72 +256,104 @@ fn check_record(opcode: u8, body: &[u8], depth: u8) -> Result<(), String> {
         0x0D => &[Fixed(16), Str],
         _ => &[Rest],
     };
-    let mut at = 0usize;
-    let take = |n: u64, at: &mut usize| -> Result<std::ops::Range<usize>, String> {
-        let end = (*at as u64)
+    let past = |n: u64| {
+        format!(
+            "the file is damaged: a record (opcode 0x{opcode:02x}) declares a field of {n} bytes, past the record's end"
+        )
+    };
+    // The next `n` bytes (positions in the record): within the declared record, else an error.
+    let mut at = 0u64;
+    let mut take = |n: u64| -> Result<std::ops::Range<u64>, String> {
+        let end = at
             .checked_add(n)
-            .filter(|&e| e <= body.len() as u64)
-            .ok_or_else(|| {
-                format!(
-                    "the file is damaged: a record (opcode 0x{opcode:02x}) declares a field of {n} bytes, past the record's end"
-                )
-            })?;
-        let range = *at..end as usize;
-        *at = end as usize;
+            .filter(|&e| e <= declared)
+            .ok_or_else(|| past(n))?;
+        let range = at..end;
+        at = end;
         Ok(range)
     };
-    let length = |range: std::ops::Range<usize>| -> u64 {
+    // What the file holds of a range: all of it, or `None` where the file ends first (nothing
+    // more to check).
+    let whole = |r: &std::ops::Range<u64>| {
+        (r.end <= body.len() as u64).then(|| r.start as usize..r.end as usize)
+    };
+    let little = |range: std::ops::Range<usize>| -> u64 {
         body[range]
             .iter()
             .rev()
             .fold(0u64, |v, &b| v << 8 | u64::from(b))
     };
-    let mut chunk = (String::new(), 0..0);
+    let mut compression = String::new();
     for field in layout {
-        match *field {
-            Fixed(n) => {
-                take(n as u64, &mut at)?;
-            }
-            Str | Bytes4 | StrMap | Map => {
-                let n = length(take(4, &mut at)?);
-                let inner = take(n, &mut at)?;
-                if matches!(field, StrMap) {
-                    check_strings(&body[inner.clone()], opcode)?;
+        let inner = match *field {
+            Fixed(n) => match whole(&take(n as u64)?) {
+                Some(_) => continue,
+                None => return Ok(()),
+            },
+            Str | Bytes4 | StrMap | Map => match whole(&take(4)?) {
+                Some(prefix) => take(little(prefix))?,
+                None => return Ok(()),
+            },
+            Bytes8 => match whole(&take(8)?) {
+                Some(prefix) => {
+                    let records = take(little(prefix))?;
+                    // A chunk's records: what the file holds of them, and their length.
+                    if opcode == 0x06 && depth == 0 {
+                        let held = body.len() as u64;
+                        let part =
+                            &body[records.start.min(held) as usize..records.end.min(held) as usize];
+                        return check_chunk(
+                            &compression,
+                            part,
+                            records.end - records.start,
+                            little(16..24),
+                        );
+                    }
+                    continue;
                 }
-                if matches!(field, Str) && opcode == 0x06 {
-                    chunk.0 = String::from_utf8_lossy(&body[inner]).into_owned();
-                }
+                None => return Ok(()),
+            },
+            Rest => return Ok(()),
+        };
+        let Some(inner) = whole(&inner) else {
+            return Ok(());
+        };
+        match field {
+            StrMap => check_strings(&body[inner], opcode)?,
+            Str if opcode == 0x06 => {
+                compression = String::from_utf8_lossy(&body[inner]).into_owned();
             }
-            Bytes8 => {
-                let n = length(take(8, &mut at)?);
-                let inner = take(n, &mut at)?;
-                if opcode == 0x06 {
-                    chunk.1 = inner;
-                }
-            }
-            Rest => {}
-        }
-    }
-    if opcode == 0x06 && depth == 0 {
-        let records = &body[chunk.1];
-        match chunk.0.as_str() {
-            "" => check_records(records, 1)?,
-            "zstd" => {
-                // At most the chunk's own uncompressed size, and no more than 1 GiB.
-                let declared = length(16..24).min(1 << 30);
-                let mut inflated = Vec::new();
-                use std::io::Read;
-                zstd::stream::read::Decoder::new(records)
-                    .map_err(|e| e.to_string())?
-                    .take(declared)
-                    .read_to_end(&mut inflated)
-                    .map_err(|e| format!("a chunk does not inflate: {e}"))?;
-                check_records(&inflated, 1)?;
-            }
-            other => return Err(format!("chunks compressed by `{other}` are not read")),
+            _ => {}
         }
     }
     Ok(())
+}
+
+/// A chunk's records (`held` of `declared` bytes; `inflated` once uncompressed), walked as the
+/// file's are. A chunk cut short is inflated as far as it goes.
+fn check_chunk(compression: &str, held: &[u8], declared: u64, inflated: u64) -> Result<(), String> {
+    let whole = held.len() as u64 == declared;
+    match compression {
+        "" => check_records(held, declared, 1),
+        "zstd" => {
+            use std::io::Read;
+            // At most the chunk's own uncompressed size, and no more than 1 GiB.
+            let limit = inflated.min(1 << 30);
+            let mut out = Vec::new();
+            let read = zstd::stream::read::Decoder::new(held)
+                .map_err(|e| e.to_string())?
+                .take(limit)
+                .read_to_end(&mut out);
+            match read {
+                Ok(_) => check_records(&out, if whole { out.len() as u64 } else { limit }, 1),
+                Err(_) if !whole => check_records(&out, limit, 1),
+                Err(e) => Err(format!(
+                    "the file is damaged: a chunk does not inflate: {e}"
+                )),
+            }
+        }
+        other => Err(format!("chunks compressed by `{other}` are not read")),
+    }
 }
 
 /// A map of string pairs: each string's length within the map.
@@ -344,47 +378,30 @@ fn check_strings(map: &[u8], opcode: u8) -> Result<(), String> {
     Ok(())
 }
 
-/// The records in `bytes` (opcode, u64 length, body), each checked.
-fn check_records(bytes: &[u8], depth: u8) -> Result<(), String> {
+/// The records in `bytes` (opcode, u64 length, body), each checked: `bytes` is what the file
+/// holds of `declared` bytes of records (the whole file after its magic, or a chunk's).
+fn check_records(bytes: &[u8], declared: u64, depth: u8) -> Result<(), String> {
     let mut at = 0usize;
     while at < bytes.len() {
-        if bytes[at..].starts_with(MAGIC) {
-            // The closing magic (or, at depth 0, the opening one).
-            at += MAGIC.len();
-            continue;
+        if depth == 0 && bytes.len() - at == MAGIC.len() && bytes[at..] == *MAGIC {
+            // The closing magic.
+            break;
         }
-        let cut = |what: String| {
-            if depth == 0 {
-                // A file cut short (a recording stopped mid-write): the reader says how many
-                // messages it read before the cut.
-                Ok(())
-            } else {
-                Err(what)
-            }
-        };
         let Some(head) = bytes.get(at..at + 9) else {
-            return cut("the file is damaged: a chunk ends inside a record's header".into());
+            // Cut inside a record's header: the reader stops there.
+            return Ok(());
         };
         let opcode = head[0];
         let n = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
         let start = at + 9;
-        let Some(end) = (start as u64)
-            .checked_add(n)
-            .filter(|&e| e <= bytes.len() as u64)
-        else {
-            if depth == 0 && n > bytes.len() as u64 {
-                // Longer than the whole file: not a cut but a length no reader should trust.
-                return Err(format!(
-                    "the file is cut short or damaged: a record (opcode 0x{opcode:02x}) declares {n} bytes, more than the whole file"
-                ));
-            }
-            return cut(format!(
-                "the file is damaged: a record (opcode 0x{opcode:02x}) of {n} bytes runs past its chunk"
-            ));
-        };
-        let end = end as usize;
-        check_record(opcode, &bytes[start..end], depth)?;
-        at = end;
+        let end = (start as u64).checked_add(n).filter(|&e| e <= declared).ok_or_else(|| {
+            format!(
+                "the file is cut short or damaged: a record (opcode 0x{opcode:02x}) declares {n} bytes, more than there are"
+            )
+        })?;
+        let held = &bytes[start.min(bytes.len())..(end.min(bytes.len() as u64)) as usize];
+        check_record(opcode, held, n, depth)?;
+        at = end.min(bytes.len() as u64) as usize;
     }
     Ok(())
 }
@@ -394,7 +411,14 @@ fn check_lengths(bytes: &[u8]) -> Result<(), String> {
     let Some(rest) = bytes.strip_prefix(MAGIC) else {
         return Err("it does not start with MCAP's magic".into());
     };
-    check_records(rest, 0)
+    // A file's records may run to its end, no further (a cut file's last one is read as far
+    // as it goes; the reader then says it was cut).
+    let declared = if rest.ends_with(MAGIC) {
+        rest.len() as u64
+    } else {
+        u64::MAX
+    };
+    check_records(rest, declared, 0)
 }
 
 #[cfg(test)]
@@ -458,11 +482,19 @@ mod tests {
         let mut long = file(&[(0x03, schema(4, b"name"))]);
         long[MAGIC.len() + 1..MAGIC.len() + 9].copy_from_slice(&u64::MAX.to_le_bytes());
         let e = read(&long, None, 100).unwrap_err();
-        assert!(
-            e.message.contains("more than the whole file"),
-            "{}",
-            e.message
-        );
+        assert!(e.message.contains("more than there are"), "{}", e.message);
+        // A file cut inside a chunk is checked as far as it goes (found by fuzzing: the
+        // reader parses a cut chunk's records, the hostile schema among them).
+        let mut chunk = [0u8; 28].to_vec();
+        chunk.extend(0u32.to_le_bytes());
+        chunk.extend((records.len() as u64 + 100).to_le_bytes());
+        chunk.extend(&records);
+        let mut cut = MAGIC.to_vec();
+        cut.push(0x06);
+        cut.extend((chunk.len() as u64 + 100).to_le_bytes());
+        cut.extend(&chunk);
+        let e = read(&cut, None, 100).unwrap_err();
+        assert!(e.message.contains("declares a field of"), "{}", e.message);
         // A well-formed schema passes the check (and the file has no messages).
         let fine = file(&[(0x03, schema(4, b"name"))]);
         assert!(check_lengths(&fine).is_ok());

@@ -275,7 +275,7 @@ fn check_record(opcode: u8, body: &[u8], declared: u64, depth: u8) -> Result<(),
     // What the file holds of a range: all of it, or `None` where the file ends first (nothing
     // more to check).
     let whole = |r: &std::ops::Range<u64>| {
-        (r.end <= body.len() as u64).then(|| r.start as usize..r.end as usize)
+        (r.end <= body.len() as u64).then_some(r.start as usize..r.end as usize)
     };
     let little = |range: std::ops::Range<usize>| -> u64 {
         body[range]

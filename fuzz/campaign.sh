@@ -17,19 +17,24 @@ merge=0
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(manifest diff_config mesh log scene)
 for target in "${targets[@]}"; do
+  # The scene target is safe Rust through and through; under AddressSanitizer (about 3× slower)
+  # a legitimate simulation (a fast heavy top: 0.4 s in release) ran past the 1 s an input has,
+  # so it runs uninstrumented for memory errors, in its own build folder.
+  flags=()
+  [ "$target" = scene ] && flags=(--sanitizer none --target-dir target/plain)
   work=target/campaign/corpus/$target
   mkdir -p "$work"
   if [ $merge = 1 ]; then
     rm -rf "target/campaign/merged/$target" && mkdir -p "target/campaign/merged/$target"
     mkdir -p "corpus/$target"
-    cargo +nightly fuzz run "$target" "target/campaign/merged/$target" "corpus/$target" "$work" \
+    cargo +nightly fuzz run "${flags[@]}" "$target" "target/campaign/merged/$target" "corpus/$target" "$work" \
       -- -merge=1 -rss_limit_mb=300 -timeout=1 > "target/campaign/$target-merge.log" 2>&1 &&
       rm -rf "corpus/$target" && mv "target/campaign/merged/$target" "corpus/$target"
     echo "$target: merged, $(ls "corpus/$target" | wc -l) inputs"
     continue
   fi
   mkdir -p "corpus/$target"
-  cargo +nightly fuzz run "$target" "$work" "seeds/$target" "corpus/$target" -- -runs=1000000 \
+  cargo +nightly fuzz run "${flags[@]}" "$target" "$work" "seeds/$target" "corpus/$target" -- -runs=1000000 \
     -rss_limit_mb=300 -timeout=1 \
     -max_total_time=$((minutes * 60)) -dict="dictionaries/$target.dict" -print_final_stats=1 \
     > "target/campaign/$target.log" 2>&1

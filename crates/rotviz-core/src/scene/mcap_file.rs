@@ -388,8 +388,14 @@ fn check_records(bytes: &[u8], declared: u64, depth: u8) -> Result<(), String> {
             break;
         }
         let Some(head) = bytes.get(at..at + 9) else {
-            // Cut inside a record's header: the reader stops there.
-            return Ok(());
+            if (bytes.len() as u64) < declared {
+                // Cut inside a record's header: the reader stops there.
+                return Ok(());
+            }
+            // A whole chunk ending inside a record's header: the mcap crate read the header
+            // on past the chunk and its count of the chunk's bytes left overflowed (found by
+            // fuzzing).
+            return Err("the file is damaged: a chunk ends inside a record's header".into());
         };
         let opcode = head[0];
         let n = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
@@ -495,6 +501,17 @@ mod tests {
         cut.extend(&chunk);
         let e = read(&cut, None, 100).unwrap_err();
         assert!(e.message.contains("declares a field of"), "{}", e.message);
+        // A whole chunk whose records end inside a record's header.
+        let mut chunk = [0u8; 28].to_vec();
+        chunk.extend(0u32.to_le_bytes());
+        chunk.extend(6u64.to_le_bytes());
+        chunk.extend([0u8; 6]);
+        let e = read(&file(&[(0x06, chunk)]), None, 100).unwrap_err();
+        assert!(
+            e.message.contains("inside a record's header"),
+            "{}",
+            e.message
+        );
         // A well-formed schema passes the check (and the file has no messages).
         let fine = file(&[(0x03, schema(4, b"name"))]);
         assert!(check_lengths(&fine).is_ok());

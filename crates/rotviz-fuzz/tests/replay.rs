@@ -14,28 +14,64 @@ fn inputs(folder: &Path) -> Vec<PathBuf> {
     files
 }
 
-#[test]
-fn every_committed_input_runs_through_its_target_without_a_panic() {
+/// Every committed input of `name` through its body; one test per target, so they run in
+/// parallel.
+fn replay(name: &str) {
     let fuzz = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz");
-    for (name, body) in rotviz_fuzz::TARGETS {
-        let seeds = inputs(&fuzz.join("seeds").join(name));
-        let corpus = inputs(&fuzz.join("corpus").join(name));
-        // Seeds or a corpus that vanished would make this test pass vacuously.
-        assert!(seeds.len() >= 5, "{name}: {} seeds", seeds.len());
-        assert!(corpus.len() >= 5, "{name}: {} corpus inputs", corpus.len());
-        let regressions = inputs(&fuzz.join("regressions").join(name));
-        for path in seeds.iter().chain(&corpus).chain(&regressions) {
-            let data = std::fs::read(path).unwrap();
-            let run = std::panic::catch_unwind(|| body(&data));
-            assert!(run.is_ok(), "{name}: {} panicked", path.display());
-        }
-        eprintln!(
-            "{name}: {} seeds, {} corpus inputs, {} past crashes",
-            seeds.len(),
-            corpus.len(),
-            regressions.len()
-        );
+    let (_, body) = rotviz_fuzz::TARGETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .expect("a target of that name");
+    let seeds = inputs(&fuzz.join("seeds").join(name));
+    let corpus = inputs(&fuzz.join("corpus").join(name));
+    // Seeds or a corpus that vanished would make this test pass vacuously.
+    assert!(seeds.len() >= 5, "{name}: {} seeds", seeds.len());
+    assert!(corpus.len() >= 5, "{name}: {} corpus inputs", corpus.len());
+    let regressions = inputs(&fuzz.join("regressions").join(name));
+    let clock = std::time::Instant::now();
+    for path in seeds.iter().chain(&corpus).chain(&regressions) {
+        let data = std::fs::read(path).unwrap();
+        let run = std::panic::catch_unwind(|| body(&data));
+        assert!(run.is_ok(), "{name}: {} panicked", path.display());
     }
+    eprintln!(
+        "{name}: {} seeds, {} corpus inputs, {} past crashes in {:.1} s",
+        seeds.len(),
+        corpus.len(),
+        regressions.len(),
+        clock.elapsed().as_secs_f64()
+    );
+}
+
+#[test]
+fn scene_inputs_replay() {
+    replay("scene");
+}
+
+#[test]
+fn mesh_inputs_replay() {
+    replay("mesh");
+}
+
+#[test]
+fn log_inputs_replay() {
+    replay("log");
+}
+
+#[test]
+fn manifest_inputs_replay() {
+    replay("manifest");
+}
+
+#[test]
+fn diff_config_inputs_replay() {
+    replay("diff_config");
+}
+
+#[test]
+fn every_target_has_a_replay_test() {
+    let names: Vec<&str> = rotviz_fuzz::TARGETS.iter().map(|(n, _)| *n).collect();
+    assert_eq!(names, ["scene", "mesh", "log", "manifest", "diff_config"]);
 }
 
 /// Each target reaches past its parser on a good input (else a corpus of rejected inputs

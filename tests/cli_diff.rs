@@ -609,10 +609,9 @@ fn masks_and_per_file_tolerances_from_diff_toml() {
 
 /// The report in a real browser: the page's script runs (it sizes every image for the zoom:
 /// "fit", so that a 480×270 pair's three panels sit side by side in a laptop's 1280-px window)
-/// and a screenshot shows the boosted heatmap. Needs `chromium` (`apt-get install chromium`);
-/// run with `cargo test --test tests -- --ignored cli_diff::`.
+/// and a screenshot shows the boosted heatmap. Needs `chromium`, which `.ci/run` installs (as
+/// for tests/browser.rs).
 #[test]
-#[ignore = "needs chromium, which a fresh machine and CI do not have"]
 fn the_report_works_in_a_browser() {
     let (root, expected, actual) = two_dirs("browser");
     save(&expected, "f.png", &picture(480, 270, 40, [0, 0, 0, 255]));

@@ -138,7 +138,12 @@ pub(super) fn read(
     topic: Option<&str>,
     max_rows: u64,
 ) -> Result<McapSamples, LogError> {
-    check_lengths(bytes).map_err(whole)?;
+    // A file whose last chunk is compressed and cut short is read up to that chunk: the
+    // messages in it are lost, as the mcap crate inflates a cut chunk its own way.
+    let bytes = match check_lengths(bytes).map_err(whole)? {
+        Some(end) => &bytes[..end],
+        None => bytes,
+    };
     let stream =
         mcap::MessageStream::new(bytes).map_err(|e| whole(format!("not an MCAP file: {e}")))?;
     let mut out = McapSamples::default();
@@ -240,7 +245,7 @@ enum Field {
 /// for 1 GB (found by fuzzing): the lengths are checked here first. `body` is what the file
 /// holds of the record, `declared` its length: a file cut short (a recording stopped
 /// mid-write) is read as far as it goes, and so is checked as far as it goes.
-fn check_record(opcode: u8, body: &[u8], declared: u64, depth: u8) -> Result<(), String> {
+fn check_record(opcode: u8, body: &[u8], declared: u64, depth: u8) -> Result<bool, String> {
     use Field::*;
     let layout: &[Field] = match opcode {
         0x01 => &[Str, Str],
@@ -288,11 +293,11 @@ fn check_record(opcode: u8, body: &[u8], declared: u64, depth: u8) -> Result<(),
         let inner = match *field {
             Fixed(n) => match whole(&take(n as u64)?) {
                 Some(_) => continue,
-                None => return Ok(()),
+                None => return Ok(false),
             },
             Str | Bytes4 | StrMap | Map => match whole(&take(4)?) {
                 Some(prefix) => take(little(prefix))?,
-                None => return Ok(()),
+                None => return Ok(false),
             },
             Bytes8 => match whole(&take(8)?) {
                 Some(prefix) => {
@@ -311,12 +316,12 @@ fn check_record(opcode: u8, body: &[u8], declared: u64, depth: u8) -> Result<(),
                     }
                     continue;
                 }
-                None => return Ok(()),
+                None => return Ok(false),
             },
-            Rest => return Ok(()),
+            Rest => return Ok(false),
         };
         let Some(inner) = whole(&inner) else {
-            return Ok(());
+            return Ok(false);
         };
         match field {
             StrMap => check_strings(&body[inner], opcode)?,
@@ -326,31 +331,33 @@ fn check_record(opcode: u8, body: &[u8], declared: u64, depth: u8) -> Result<(),
             _ => {}
         }
     }
-    Ok(())
+    Ok(false)
 }
 
 /// A chunk's records (`held` of `declared` bytes; `inflated` once uncompressed), walked as the
 /// file's are. A chunk cut short is inflated as far as it goes.
-fn check_chunk(compression: &str, held: &[u8], declared: u64, inflated: u64) -> Result<(), String> {
+fn check_chunk(
+    compression: &str,
+    held: &[u8],
+    declared: u64,
+    inflated: u64,
+) -> Result<bool, String> {
     let whole = held.len() as u64 == declared;
     match compression {
-        "" => check_records(held, declared, 1),
+        "" => check_records(held, declared, 1).map(|_| false),
+        // Cut short: the reader is given the file up to this chunk (`read`).
+        "zstd" if !whole => Ok(true),
         "zstd" => {
             use std::io::Read;
             // At most the chunk's own uncompressed size, and no more than 1 GiB.
             let limit = inflated.min(1 << 30);
             let mut out = Vec::new();
-            let read = zstd::stream::read::Decoder::new(held)
+            zstd::stream::read::Decoder::new(held)
                 .map_err(|e| e.to_string())?
                 .take(limit)
-                .read_to_end(&mut out);
-            match read {
-                Ok(_) => check_records(&out, if whole { out.len() as u64 } else { limit }, 1),
-                Err(_) if !whole => check_records(&out, limit, 1),
-                Err(e) => Err(format!(
-                    "the file is damaged: a chunk does not inflate: {e}"
-                )),
-            }
+                .read_to_end(&mut out)
+                .map_err(|e| format!("the file is damaged: a chunk does not inflate: {e}"))?;
+            check_records(&out, out.len() as u64, 1).map(|_| false)
         }
         other => Err(format!("chunks compressed by `{other}` are not read")),
     }
@@ -380,7 +387,7 @@ fn check_strings(map: &[u8], opcode: u8) -> Result<(), String> {
 
 /// The records in `bytes` (opcode, u64 length, body), each checked: `bytes` is what the file
 /// holds of `declared` bytes of records (the whole file after its magic, or a chunk's).
-fn check_records(bytes: &[u8], declared: u64, depth: u8) -> Result<(), String> {
+fn check_records(bytes: &[u8], declared: u64, depth: u8) -> Result<Option<usize>, String> {
     let mut at = 0usize;
     while at < bytes.len() {
         if depth == 0 && bytes.len() - at == MAGIC.len() && bytes[at..] == *MAGIC {
@@ -390,7 +397,7 @@ fn check_records(bytes: &[u8], declared: u64, depth: u8) -> Result<(), String> {
         let Some(head) = bytes.get(at..at + 9) else {
             if (bytes.len() as u64) < declared {
                 // Cut inside a record's header: the reader stops there.
-                return Ok(());
+                return Ok(None);
             }
             // A whole chunk ending inside a record's header: the mcap crate read the header
             // on past the chunk and its count of the chunk's bytes left overflowed (found by
@@ -406,14 +413,18 @@ fn check_records(bytes: &[u8], declared: u64, depth: u8) -> Result<(), String> {
             )
         })?;
         let held = &bytes[start.min(bytes.len())..(end.min(bytes.len() as u64)) as usize];
-        check_record(opcode, held, n, depth)?;
+        if check_record(opcode, held, n, depth)? {
+            // A compressed chunk cut short: the part to read ends where it starts.
+            return Ok(Some(at));
+        }
         at = end.min(bytes.len() as u64) as usize;
     }
-    Ok(())
+    Ok(None)
 }
 
-/// The whole file's records, after its magic.
-fn check_lengths(bytes: &[u8]) -> Result<(), String> {
+/// The whole file's records, after its magic: `Some(end)` where the reader is to stop at byte
+/// `end` (a compressed chunk cut short starts there).
+fn check_lengths(bytes: &[u8]) -> Result<Option<usize>, String> {
     let Some(rest) = bytes.strip_prefix(MAGIC) else {
         return Err("it does not start with MCAP's magic".into());
     };
@@ -424,7 +435,7 @@ fn check_lengths(bytes: &[u8]) -> Result<(), String> {
     } else {
         u64::MAX
     };
-    check_records(rest, declared, 0)
+    Ok(check_records(rest, declared, 0)?.map(|at| at + MAGIC.len()))
 }
 
 #[cfg(test)]
@@ -512,8 +523,25 @@ mod tests {
             "{}",
             e.message
         );
+        // A compressed chunk cut short: the reader stops before it (found by fuzzing: the mcap
+        // crate inflated a cut chunk into a record length of 3.5 EB).
+        let zipped = zstd::encode_all(&records[..], 0).unwrap();
+        let mut chunk = [0u8; 16].to_vec();
+        chunk.extend((records.len() as u64).to_le_bytes());
+        chunk.extend([0u8; 4]);
+        chunk.extend(4u32.to_le_bytes());
+        chunk.extend(b"zstd");
+        chunk.extend((zipped.len() as u64).to_le_bytes());
+        chunk.extend(&zipped[..zipped.len() / 2]);
+        let mut cut = file(&[(0x03, schema(4, b"name"))]);
+        cut.truncate(cut.len() - MAGIC.len());
+        let chunk_at = cut.len();
+        cut.push(0x06);
+        cut.extend((chunk.len() as u64 + zipped.len() as u64 / 2).to_le_bytes());
+        cut.extend(&chunk);
+        assert_eq!(check_lengths(&cut), Ok(Some(chunk_at)));
         // A well-formed schema passes the check (and the file has no messages).
         let fine = file(&[(0x03, schema(4, b"name"))]);
-        assert!(check_lengths(&fine).is_ok());
+        assert_eq!(check_lengths(&fine), Ok(None));
     }
 }

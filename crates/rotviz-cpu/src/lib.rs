@@ -173,16 +173,7 @@ impl Renderer {
                 let Some(path) = polyline(points, true) else {
                     return;
                 };
-                let mut paths = vec![path.clone()];
-                if let Some(width) = edge {
-                    let stroke = Stroke {
-                        width: *width,
-                        line_join: LineJoin::Round,
-                        ..Stroke::default()
-                    };
-                    paths.extend(path.stroke(&stroke, 1.0));
-                }
-                cover(canvas, &paths, &source(*color, *alpha));
+                cover(canvas, &with_rim(path, *edge), &source(*color, *alpha));
             }
             Item::Shaded {
                 points,
@@ -198,20 +189,13 @@ impl Renderer {
                 alpha,
                 width,
                 dash,
-            } => {
-                // Segment by segment, as the GPU draws a line: one instance each, the dash
-                // pattern running on from one to the next.
-                let source = source(*color, color.0[3] * alpha);
-                let origin = glam::Vec2::new(canvas.part.x as f32, canvas.part.y as f32);
-                let mut dash = *dash;
-                for pair in points.windows(2) {
-                    let (s0, s1) = (pair[0] - origin, pair[1] - origin);
-                    canvas.segment([s0, s1], 0.5 * width, dash, &source);
-                    if let Some((_, _, travelled)) = &mut dash {
-                        *travelled += (s1 - s0).length();
-                    }
-                }
-            }
+            } => line(
+                canvas,
+                points,
+                &source(*color, color.0[3] * alpha),
+                *width,
+                *dash,
+            ),
             Item::Text {
                 text,
                 x,
@@ -243,17 +227,44 @@ impl Renderer {
                     return;
                 };
                 if let Some(Halo { color: c, width }) = halo {
-                    let stroke = Stroke {
-                        width: *width,
-                        line_join: LineJoin::Round,
-                        ..Stroke::default()
-                    };
-                    let mut paths = vec![outline.clone()];
-                    paths.extend(outline.stroke(&stroke, 1.0));
-                    cover(canvas, &paths, &source(*c, c.0[3]));
+                    let halo = with_rim(outline.clone(), Some(*width));
+                    cover(canvas, &halo, &source(*c, c.0[3]));
                 }
                 cover(canvas, &[outline], &source(*color, color.0[3]));
             }
+        }
+    }
+}
+
+/// A filled path and, `width` given, its round-joined outline that wide (a face's seamless
+/// edge, a math label's halo).
+fn with_rim(path: tiny_skia::Path, width: Option<f32>) -> Vec<tiny_skia::Path> {
+    let rim = width.and_then(|width| {
+        let stroke = Stroke {
+            width,
+            line_join: LineJoin::Round,
+            ..Stroke::default()
+        };
+        path.stroke(&stroke, 1.0)
+    });
+    std::iter::once(path).chain(rim).collect()
+}
+
+/// A polyline segment by segment, as the GPU draws a line: one instance each, the dash
+/// pattern running on from one to the next.
+fn line(
+    canvas: &mut Canvas,
+    points: &[glam::Vec2],
+    source: &Source,
+    width: f32,
+    mut dash: Option<(f32, f32, f32)>,
+) {
+    let origin = glam::Vec2::new(canvas.part.x as f32, canvas.part.y as f32);
+    for pair in points.windows(2) {
+        let (s0, s1) = (pair[0] - origin, pair[1] - origin);
+        canvas.segment([s0, s1], 0.5 * width, dash, source);
+        if let Some((_, _, travelled)) = &mut dash {
+            *travelled += (s1 - s0).length();
         }
     }
 }

@@ -194,32 +194,14 @@ fn write_item(out: &mut String, layer: Layer, item: &Item, drawing: &Drawing) {
             color,
             anchor,
             halo,
-        } => {
-            let anchor = match anchor {
-                Anchor::Start => "",
-                Anchor::Middle => r#" text-anchor="middle""#,
-            };
-            let escaped = rotviz_core::text::escape_xml(text);
-            let at = format!(
-                r#"x="{}" y="{}" font-size="{}""#,
-                num(*x),
-                num(*baseline),
-                num(*size)
-            );
-            // The halo: the text outlined in the background colour, beneath (a separate
-            // element, which every viewer and the PDF draw alike).
-            if let Some(Halo { color: c, width }) = halo {
-                let _ = writeln!(
-                    out,
-                    r#"<text class="halo" {at} fill="{c}" stroke="{c}" stroke-width="{}" stroke-linejoin="round"{anchor}>{escaped}</text>"#,
-                    num(*width),
-                    c = hex(*c),
-                );
-            }
-            let _ = write!(out, r#"<text {at} fill="{}""#, hex(*color));
-            out.push_str(&opacity_attr("fill-opacity", color.0[3]));
-            let _ = writeln!(out, "{anchor}>{escaped}</text>");
-        }
+        } => write_text(
+            out,
+            text,
+            [*x, *baseline, *size],
+            *color,
+            *anchor,
+            halo.as_ref(),
+        ),
         Item::Shaded { points, colors, .. } => {
             // Only a rasteriser's drawing holds these; in a file, the triangle in its mean.
             let mean = std::array::from_fn(|i| colors.iter().map(|c| c[i]).sum::<f32>() / 3.0);
@@ -248,6 +230,41 @@ fn write_item(out: &mut String, layer: Layer, item: &Item, drawing: &Drawing) {
             out.push_str("/>\n");
         }
     }
+}
+
+/// A line of text at `[x, baseline, size]`, with its halo beneath.
+fn write_text(
+    out: &mut String,
+    text: &str,
+    [x, baseline, size]: [f32; 3],
+    color: Color,
+    anchor: Anchor,
+    halo: Option<&Halo>,
+) {
+    let anchor = match anchor {
+        Anchor::Start => "",
+        Anchor::Middle => r#" text-anchor="middle""#,
+    };
+    let escaped = rotviz_core::text::escape_xml(text);
+    let at = format!(
+        r#"x="{}" y="{}" font-size="{}""#,
+        num(x),
+        num(baseline),
+        num(size)
+    );
+    // The halo: the text outlined in the background colour, beneath (a separate
+    // element, which every viewer and the PDF draw alike).
+    if let Some(Halo { color: c, width }) = halo {
+        let _ = writeln!(
+            out,
+            r#"<text class="halo" {at} fill="{c}" stroke="{c}" stroke-width="{}" stroke-linejoin="round"{anchor}>{escaped}</text>"#,
+            num(*width),
+            c = hex(*c),
+        );
+    }
+    let _ = write!(out, r#"<text {at} fill="{}""#, hex(color));
+    out.push_str(&opacity_attr("fill-opacity", color.0[3]));
+    let _ = writeln!(out, "{anchor}>{escaped}</text>");
 }
 
 /// An outline as path data.

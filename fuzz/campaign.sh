@@ -15,7 +15,7 @@ mkdir -p target/campaign
 merge=0
 [ "${1:-}" = --merge ] && { merge=1; shift; }
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(manifest diff_config mesh log scene)
+[ ${#targets[@]} -eq 0 ] && targets=(manifest diff_config mesh log scene http)
 for target in "${targets[@]}"; do
   # The scene target is safe Rust through and through; under AddressSanitizer (about 3× slower)
   # a legitimate simulation (a fast heavy top: 0.4 s in release) ran past the 1 s an input has,

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the fuzz targets' seeds (fuzz/seeds/TARGET/) from the repository's own
 inputs: the presets, examples and hostile test scenes, the example mesh and logs (cut short:
-libFuzzer mutates small inputs faster), a frame folder's manifest, the README's diff.toml.
+libFuzzer mutates small inputs faster), a frame folder's manifest, the README's diff.toml, and
+requests to the service (renders within the harness's limits, bad ones, the other routes).
 A seed's name says where it came from. The campaign (campaign.sh) starts from the seeds and
 fuzz/corpus/TARGET/ (what earlier campaigns found, minimised) and merges what it finds into the
 latter. Also writes fuzz/dictionaries/TARGET.dict (the scene file's keys from
@@ -161,6 +162,40 @@ def diff_configs():
     put("diff_config", "empty.toml", "")
 
 
+def request(method, target, body=b"", headers=None):
+    """One HTTP/1.1 request as a client writes it."""
+    lines = [f"{method} {target} HTTP/1.1", "Host: rotviz"]
+    for name, value in (headers or {}).items():
+        lines.append(f"{name}: {value}")
+    if body or method == "POST":
+        lines.append(f"Content-Length: {len(body)}")
+    return ("\r\n".join(lines) + "\r\n\r\n").encode() + body
+
+
+def http_requests():
+    # Renders small enough for the harness's limits (320x180, 6 frames), of short scenes.
+    toml = {"Content-Type": "application/toml"}
+    sweep = (root / "scenes/euler-sweep.toml").read_bytes()
+    top = (root / "scenes/heavy-top.toml").read_bytes()
+    put("http", "still-png", request("POST", "/v1/render?still=1&size=160x90", sweep, toml))
+    put("http", "still-svg", request("POST", "/v1/render?still=0.5&format=svg&size=160x90", top, toml))
+    put("http", "sheet", request("POST", "/v1/render?sheet=2x2&size=80x45", sweep, toml))
+    put("http", "apng-frames", request("POST", "/v1/render?frames=4&size=64x36", sweep, toml))
+    put("http", "gif-manifest", request("POST", "/v1/render?frames=3&size=64x36&format=gif&manifest=1", sweep, toml))
+    put("http", "bad-scene", request("POST", "/v1/render?still=0", b"[body]\nhalf_extents = [1, 2]\n", toml))
+    put("http", "over-the-cap", request("POST", "/v1/render?frames=100&size=1280x720", sweep, toml))
+    put("http", "chunked", (
+        "POST /v1/render?still=0&size=64x36 HTTP/1.1\r\nHost: rotviz\r\nContent-Type: application/toml\r\n"
+        "Transfer-Encoding: chunked\r\n\r\n"
+    ).encode() + f"{len(sweep):x}\r\n".encode() + sweep + b"\r\n0\r\n\r\n")
+    put("http", "presets", request("GET", "/v1/presets"))
+    put("http", "preset", request("GET", "/v1/presets/heavy-top"))
+    put("http", "health-and-metrics", request("GET", "/healthz") + request("GET", "/metrics"))
+    put("http", "playground-304", request("GET", "/assets/viewer.js", headers={"If-None-Match": '"x"'}))
+    put("http", "json-body", request("POST", "/v1/render?still=0", b"{}", {"Content-Type": "application/json"}))
+    put("http", "head-unknown", request("HEAD", "/nowhere") + request("DELETE", "/v1/render"))
+
+
 def dictionary(target, tokens):
     """fuzz/dictionaries/TARGET.dict: libFuzzer's tokens to splice into inputs."""
     folder = root / "fuzz" / "dictionaries"
@@ -206,15 +241,24 @@ def dictionaries():
                             "frame_count", "fps", "size", "msaa", "adapter", "backend", "hold",
                             "complete", "frames", "shard", "index", "count", "file", "t", "sha256"]]
                + ["frame_00000.png", "../", "1e308", "-1", "null", "true", "{}", "[]"])
+    dictionary("http", ["GET ", "POST ", "HEAD ", "PUT ", " HTTP/1.1\r\n", " HTTP/1.0\r\n", "\r\n", ": ",
+                        "/v1/render", "/v1/presets", "/v1/presets/", "/healthz", "/metrics", "/assets/viewer.js",
+                        "/assets/rotviz-viewer.wasm", "?", "&", "=", "%", "Host", "Content-Type", "Content-Length",
+                        "Content-Encoding", "Transfer-Encoding", "chunked", "Connection", "close", "keep-alive",
+                        "Expect", "100-continue", "If-None-Match", "Accept", "application/toml",
+                        "application/json", "gzip"]
+               + [k + "=" for k in ["format", "still", "sheet", "frames", "size", "fps", "scale", "hold", "loop",
+                                    "quality", "text_as_paths", "msaa", "manifest"]]
+               + ["png", "svg", "pdf", "apng", "gif", "mp4", "webm", "mov", "64x36", "1e308", "-1", "nan"])
     dictionary("diff_config", ["[[mask]]", "[[tolerance]]", "files", "rect", "fraction", "flip_mean",
                                "flip_level", "flip_pixels", "threshold", "exact", "*", "?", "frame_*.png",
                                " = ", "[0, 0, 1, 1]", "1e308", "-1", "nan"])
 
 
 if __name__ == "__main__":
-    for target in ["scene", "mesh", "log", "manifest", "diff_config"]:
+    for target in ["scene", "mesh", "log", "manifest", "diff_config", "http"]:
         shutil.rmtree(corpus / target, ignore_errors=True)
-    scenes(); meshes(); logs(); manifests(); diff_configs(); dictionaries()
+    scenes(); meshes(); logs(); manifests(); diff_configs(); http_requests(); dictionaries()
     for folder in sorted(corpus.iterdir()):
         files = list(folder.iterdir())
         print(f"{folder.name}: {len(files)} seeds, {sum(f.stat().st_size for f in files)} bytes")

@@ -171,6 +171,29 @@ fn raising_a_limit_admits_the_scene() {
     assert_eq!(scene.limits.max_steps, 500_000_000);
 }
 
+/// A rigid body's step weighs 16 heavy-top steps against `output.max_steps`, so the default
+/// budget bounds its time and memory as it does the heavy top's: a gyroscope of 1200 s (720 000
+/// steps at least; 2.6 s and 68 MB when it was let through) is refused before it integrates,
+/// and runs when the scene raises the limit.
+#[test]
+fn a_rigid_body_step_weighs_more_against_the_step_budget() {
+    let source = std::fs::read_to_string(hostile_dir().join("gyroscope-long.toml")).unwrap();
+    let started = std::time::Instant::now();
+    let e = rotviz_core::scene::Scene::parse(&source, "g.toml", "g")
+        .unwrap_err()
+        .to_string();
+    assert!(started.elapsed().as_secs_f64() < 0.5, "{:?}", started.elapsed());
+    assert!(
+        e.contains("at least 720000 integration steps")
+            && e.contains("over its limit of 625000")
+            && e.contains("counts 16"),
+        "{e}"
+    );
+    let raised = source.replace("fps = 30.0", "fps = 30.0\nmax_steps = 30000000");
+    let scene = rotviz_core::scene::Scene::parse(&raised, "g.toml", "g").unwrap();
+    assert_eq!(scene.limits.max_steps, 30_000_000);
+}
+
 #[test]
 fn a_scene_named_dot_dot_stays_in_its_folder() {
     let dir = scratch("dotdot");

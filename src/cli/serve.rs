@@ -56,6 +56,10 @@ pub struct ServeArgs {
     /// Seconds one render may take (checked between frames), then 504
     #[arg(long, value_name = "S", default_value_t = ServeOptions::DEFAULT_MAX_SECONDS)]
     pub max_seconds: f64,
+    /// Most integration steps of a scene's motion (heavy-top steps; a rigid body's count 16
+    /// each), the work before the first frame; a scene may ask for fewer, not more
+    #[arg(long, value_name = "N", default_value_t = ServeOptions::DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
     /// Memory for finished renders answered again from the cache, MiB (0: no cache)
     #[arg(long, value_name = "MIB", default_value_t = ServeOptions::DEFAULT_CACHE_MIB)]
     pub cache_mib: u64,
@@ -103,6 +107,7 @@ fn serve(args: ServeArgs) -> Result<Stopped, String> {
     options.max_pixels = args.max_pixels;
     options.max_frames = args.max_frames;
     options.max_seconds = args.max_seconds;
+    options.max_steps = args.max_steps;
     options.cache_bytes = args.cache_mib.saturating_mul(1 << 20);
     options.shutdown_grace = args.shutdown_grace;
     options.backend = backend(args.backend.as_deref())?;
@@ -121,6 +126,9 @@ fn serve(args: ServeArgs) -> Result<Stopped, String> {
 fn check(options: &ServeOptions) -> Result<(), String> {
     if options.workers == 0 || options.queue == 0 || options.uploads == 0 {
         return Err("--workers, --queue and --uploads must be at least 1".into());
+    }
+    if options.max_steps == 0 {
+        return Err("--max-steps must be at least 1".into());
     }
     if options.queue_work == 0 {
         return Err("--queue-work must be at least 1 (megapixel-frames)".into());

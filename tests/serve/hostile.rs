@@ -376,3 +376,24 @@ fn odd_requests_get_short_json_reasons() {
     assert_eq!(status, 415);
     assert!(String::from_utf8_lossy(&body).contains("Content-Encoding gzip"));
 }
+
+/// A scene over the service's `--max-steps` is refused before its motion is integrated,
+/// however high it raises its own `output.max_steps`.
+#[test]
+fn max_steps_caps_a_scene_motion() {
+    let server = Server::start(&["--max-steps", "150000"]);
+    let agent = agent();
+    let url = server.url("/v1/render?still=1&size=160x90");
+    let top = scene("heavy-top.toml");
+    assert_eq!(post(&agent, &url, &top).status, 200);
+    // The preset's 8 s are 100 001 steps of its top; 16 s are 200 001, over 150 000, whatever
+    // the scene says.
+    let greedy = String::from_utf8(top)
+        .unwrap()
+        .replace("duration = 8.0", "duration = 16.0")
+        .replace("fps = 30.0", "fps = 30.0\nmax_steps = 1000000000");
+    let answer = post(&agent, &url, greedy.as_bytes());
+    let body = String::from_utf8_lossy(&answer.body);
+    assert_eq!(answer.status, 422, "{body}");
+    assert!(body.contains("200001") && body.contains("150000"), "{body}");
+}

@@ -23,6 +23,7 @@ pub const TARGETS: &[(&str, Target)] = &[
     ("log", log),
     ("manifest", manifest),
     ("diff_config", diff_config),
+    ("http", http),
 ];
 
 /// This process's scratch folder (created once; one per process, so parallel fuzz jobs and
@@ -60,12 +61,19 @@ fn draw(scene: &Scene) -> bool {
     true
 }
 
-/// Scene text (TOML) → the checked scene → its motion and a still's display list.
+/// Scene text (TOML) → the checked scene → its motion and a still's display list. Within
+/// caps a tenth of the default step budget: a motion at the full budget takes about 1.6 s by
+/// design (`DEFAULT_MAX_STEPS`), past libFuzzer's second an input; what is fuzzed is that the
+/// budget is checked and bounds the work, at any size.
 pub fn scene(data: &[u8]) -> bool {
     let Ok(text) = std::str::from_utf8(data) else {
         return false;
     };
-    Scene::parse(text, "fuzz.toml", "fuzz").is_ok_and(|scene| draw(&scene))
+    let caps = rotviz_core::scene::Limits {
+        max_steps: rotviz_core::scene::DEFAULT_MAX_STEPS / 10,
+        ..Default::default()
+    };
+    Scene::parse_within(text, "fuzz.toml", "fuzz", &caps).is_ok_and(|scene| draw(&scene))
 }
 
 /// A mesh file as a scene's `[body] mesh` loads it: the first byte picks binary or ASCII STL
@@ -143,6 +151,125 @@ pub fn diff_config(data: &[u8]) -> bool {
     rotviz_diff::run(&request).is_ok()
 }
 
+/// The service as the harness runs it: the real router, connection handling and workers, on
+/// the CPU backend, with limits smaller than the defaults so that every render it admits
+/// finishes well inside libFuzzer's second an input (each limit's check is the real one).
+fn service() -> &'static rotviz_serve::InProcess {
+    static SERVICE: std::sync::OnceLock<rotviz_serve::InProcess> = std::sync::OnceLock::new();
+    SERVICE.get_or_init(|| {
+        let mut o = rotviz_serve::ServeOptions::new("in-process");
+        o.workers = 1;
+        o.queue = 2;
+        o.backend = rotviz_pipeline::Backend::Cpu;
+        o.max_pixels = 320 * 180;
+        o.max_frames = 6;
+        o.max_seconds = 0.3;
+        o.max_steps = 1_000_000;
+        o.body_seconds = 0.2;
+        o.header_seconds = 0.2;
+        o.cache_bytes = 4 << 20;
+        rotviz_serve::InProcess::start(o).expect("the CPU backend opens anywhere")
+    })
+}
+
+/// Seconds an exchange may take before the harness calls it a hang: every render is bounded
+/// by the limits above, every body by `body_seconds`.
+const EXCHANGE_SECONDS: f64 = 3.0;
+
+/// Raw bytes as one connection's client sends them (request line, headers, body, perhaps
+/// several requests), to the service; its answers must parse as HTTP/1.1 responses and none
+/// may be a 500 (bad input is a 4xx). Accepted: some answer is a 2xx.
+pub fn http(data: &[u8]) -> bool {
+    let within = std::time::Duration::from_secs_f64(EXCHANGE_SECONDS);
+    let started = std::time::Instant::now();
+    let answer = service().exchange(data, within);
+    assert!(
+        started.elapsed() < within,
+        "the service did not close the connection within {EXCHANGE_SECONDS} s"
+    );
+    let statuses = responses(&answer);
+    assert!(
+        !statuses.contains(&500),
+        "a 500 answer: {}",
+        String::from_utf8_lossy(&answer[..answer.len().min(600)])
+    );
+    statuses.iter().any(|s| (200..300).contains(s))
+}
+
+/// The status of each response in `bytes`, which must be whole HTTP/1.1 responses one after
+/// another (a body by its Content-Length, chunked, or to the end where the connection closed).
+fn responses(mut bytes: &[u8]) -> Vec<u16> {
+    let mut statuses = Vec::new();
+    while !bytes.is_empty() {
+        let mut headers = [httparse::EMPTY_HEADER; 32];
+        let mut response = httparse::Response::new(&mut headers);
+        let head = match response.parse(bytes) {
+            Ok(httparse::Status::Complete(n)) => n,
+            other => panic!(
+                "the service wrote what is not an HTTP response ({other:?}): {}",
+                String::from_utf8_lossy(&bytes[..bytes.len().min(300)])
+            ),
+        };
+        statuses.push(response.code.expect("a complete head has a status"));
+        let header = |name: &str| {
+            response
+                .headers
+                .iter()
+                .find(|h| h.name.eq_ignore_ascii_case(name))
+                .map(|h| String::from_utf8_lossy(h.value).trim().to_ascii_lowercase())
+        };
+        let rest = &bytes[head..];
+        let status = statuses[statuses.len() - 1];
+        // No body: an informational answer (100 Continue), 204, 304, or one to a HEAD request
+        // (whose Content-Length is the GET's), which the next answer follows at once.
+        let bodiless =
+            status < 200 || status == 204 || status == 304 || rest.starts_with(b"HTTP/1.");
+        let body = if bodiless {
+            0
+        } else if header("transfer-encoding").as_deref() == Some("chunked") {
+            chunked_length(rest)
+        } else if let Some(length) = header("content-length") {
+            let length: usize = length.parse().expect("a Content-Length is a number");
+            assert!(
+                length <= rest.len(),
+                "a response cut short: {} of {length} body bytes",
+                rest.len()
+            );
+            length
+        } else {
+            rest.len()
+        };
+        bytes = &rest[body..];
+    }
+    statuses
+}
+
+/// The length of a whole chunked body at the start of `bytes`, its last chunk and trailer
+/// included.
+fn chunked_length(bytes: &[u8]) -> usize {
+    let mut at = 0;
+    loop {
+        let (line, size) = match httparse::parse_chunk_size(&bytes[at..]) {
+            Ok(httparse::Status::Complete((line, size))) => (line, size as usize),
+            other => panic!("a chunked body cut short or malformed ({other:?})"),
+        };
+        at += line;
+        if size == 0 {
+            // No trailers are sent: the empty line ends the body.
+            assert!(
+                bytes[at..].starts_with(b"\r\n"),
+                "a chunked body without its final empty line"
+            );
+            return at + 2;
+        }
+        assert!(
+            bytes.len() >= at + size + 2 && &bytes[at + size..at + size + 2] == b"\r\n",
+            "a chunk cut short"
+        );
+        at += size + 2;
+    }
+}
+
 /// Whether target `name` accepts `data` (the replay test's check that seeds are seeds).
 pub fn accepts(name: &str, data: &[u8]) -> bool {
     let (_, body) = TARGETS
@@ -154,3 +281,22 @@ pub fn accepts(name: &str, data: &[u8]) -> bool {
 
 /// A 2×2 PNG (opaque white), the frame the folder targets find.
 const PIXEL_PNG: &[u8] = include_bytes!("white-2x2.png");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn answers_are_split_by_their_framing() {
+        let head = b"HTTP/1.1 404 Not Found\r\ncontent-length: 5\r\n\r\n";
+        let chunked =
+            b"HTTP/1.1 400 Bad Request\r\ntransfer-encoding: chunked\r\n\r\n3\r\nabc\r\n0\r\n\r\n";
+        let sized = b"HTTP/1.1 200 OK\r\ncontent-length: 5\r\n\r\nHTTP/";
+        let answer = [&b"HTTP/1.1 100 Continue\r\n\r\n"[..], head, chunked, sized].concat();
+        assert_eq!(responses(&answer), [100, 404, 400, 200]);
+        let cut = &answer[..answer.len() - 1];
+        assert!(std::panic::catch_unwind(|| responses(cut)).is_err());
+        let garbage = b"HTTP/1.1 200 OK\r\ncontent-length: 0\r\n\r\nnot an answer";
+        assert!(std::panic::catch_unwind(|| responses(garbage)).is_err());
+    }
+}

@@ -69,9 +69,17 @@ fn diff_config_inputs_replay() {
 }
 
 #[test]
+fn http_inputs_replay() {
+    replay("http");
+}
+
+#[test]
 fn every_target_has_a_replay_test() {
     let names: Vec<&str> = rotviz_fuzz::TARGETS.iter().map(|(n, _)| *n).collect();
-    assert_eq!(names, ["scene", "mesh", "log", "manifest", "diff_config"]);
+    assert_eq!(
+        names,
+        ["scene", "mesh", "log", "manifest", "diff_config", "http"]
+    );
 }
 
 /// Each target reaches past its parser on a good input (else a corpus of rejected inputs
@@ -107,4 +115,23 @@ fn the_seeds_are_accepted_where_they_should_be() {
         accepted("diff_config", "readme.toml"),
         "the README's diff.toml applies"
     );
+    // Renders and the other routes answer 2xx through the harness's connection; refusals
+    // answer only 4xx (a 500 would have panicked).
+    for (request, answered) in [
+        ("still-png", true),
+        ("still-svg", true),
+        ("sheet", true),
+        ("apng-frames", true),
+        ("gif-manifest", true),
+        ("chunked", true),
+        ("presets", true),
+        ("preset", true),
+        ("health-and-metrics", true),
+        ("bad-scene", false),
+        ("over-the-cap", false),
+        ("json-body", false),
+        ("head-unknown", false),
+    ] {
+        assert_eq!(accepted("http", request), answered, "the {request} seed");
+    }
 }

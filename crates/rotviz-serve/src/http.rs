@@ -292,6 +292,7 @@ fn prepare(service: &Service, uri: &Uri, body: Vec<u8>) -> Result<Prepared, Fail
     let caps = Limits {
         max_frames: u64::MAX,
         max_pixels: u64::MAX,
+        max_steps: service.options.max_steps,
         ..Limits::default()
     };
     let scene = Scene::parse_within(&source, "scene", "scene", &caps).map_err(|e| {

@@ -52,6 +52,10 @@ pub struct ServeOptions {
     pub max_frames: u64,
     /// Seconds a render may take, checked between frames (504 after).
     pub max_seconds: f64,
+    /// Most integration steps of one scene's motion (heavy-top steps; a rigid body's weigh
+    /// more): the work done before the first frame, where `max_seconds` is not yet checked.
+    /// A scene's own `output.max_steps` may lower it, not raise it.
+    pub max_steps: u64,
     /// Bytes of finished renders kept to answer repeated requests.
     pub cache_bytes: u64,
     /// Seconds in-flight requests get to finish after SIGTERM or SIGINT.
@@ -82,6 +86,8 @@ impl ServeOptions {
     pub const DEFAULT_MAX_FRAMES: u64 = 1000;
     /// Seconds one render may take.
     pub const DEFAULT_MAX_SECONDS: f64 = 60.0;
+    /// The most integration steps of a scene: a scene's own default (about 1.6 s of work).
+    pub const DEFAULT_MAX_STEPS: u64 = rotviz_core::scene::DEFAULT_MAX_STEPS;
     /// The cache of finished renders, MiB.
     pub const DEFAULT_CACHE_MIB: u64 = 256;
     /// Seconds in-flight requests get at shutdown.
@@ -110,6 +116,7 @@ impl ServeOptions {
             max_pixels: Self::DEFAULT_MAX_PIXELS,
             max_frames: Self::DEFAULT_MAX_FRAMES,
             max_seconds: Self::DEFAULT_MAX_SECONDS,
+            max_steps: Self::DEFAULT_MAX_STEPS,
             cache_bytes: Self::DEFAULT_CACHE_MIB << 20,
             shutdown_grace: Self::DEFAULT_SHUTDOWN_GRACE,
             backend: Backend::Auto,
@@ -252,6 +259,87 @@ pub(crate) struct Service {
     pub stop_renders: &'static AtomicBool,
 }
 
+impl Service {
+    /// Opens the adapter and starts the workers (the options are the caller's to check).
+    fn start(options: ServeOptions) -> Result<Self, String> {
+        let opened = Adapter::open(options.backend, None).map_err(|e| e.to_string())?;
+        let adapter = opened.description();
+        let metrics = Arc::new(metrics::ServiceMetrics::new());
+        // One flag per service, for the renders' deadlines (which are Copy and 'static).
+        let stop_renders: &'static AtomicBool = Box::leak(Box::new(AtomicBool::new(false)));
+        let pool = workers::Pool::start(
+            &opened,
+            options.workers,
+            options.queue,
+            Deadline::after(options.max_seconds).or_when(stop_renders),
+            metrics.clone(),
+        );
+        Ok(Service {
+            admission: admission::Admission::new(
+                options.workers + options.queue,
+                options.queue_work,
+            ),
+            uploads: tokio::sync::Semaphore::new(options.uploads),
+            requests: Arc::default(),
+            cut_off: tokio::sync::watch::Sender::new(false),
+            stop_renders,
+            cache: Mutex::new(cache::Cache::new(options.cache_bytes)),
+            options,
+            pool,
+            metrics,
+            adapter,
+        })
+    }
+
+    /// HTTP/1 connections as this service answers them: hyper's own connection, not
+    /// axum::serve, because axum sets no timer, so a client that sends half a request head
+    /// would hold its connection (and a shutdown) forever. The end of a client's input ends
+    /// its connection, answered or not (hyper's default), so that a client that gave up frees
+    /// its place in the queue; `half_close` answers it first instead.
+    fn connections(&self, half_close: bool) -> hyper::server::conn::http1::Builder {
+        let mut builder = hyper::server::conn::http1::Builder::new();
+        builder
+            .half_close(half_close)
+            .timer(hyper_util::rt::TokioTimer::new())
+            .header_read_timeout(Duration::from_secs_f64(self.options.header_seconds));
+        builder
+    }
+}
+
+/// The router as hyper's service: each request to a clone of it.
+#[derive(Clone)]
+struct RouterService(axum::Router);
+
+impl hyper::service::Service<axum::http::Request<hyper::body::Incoming>> for RouterService {
+    type Response = axum::response::Response;
+    type Error = std::convert::Infallible;
+    type Future = std::pin::Pin<
+        Box<dyn std::future::Future<Output = Result<Self::Response, Self::Error>> + Send>,
+    >;
+
+    fn call(&self, request: axum::http::Request<hyper::body::Incoming>) -> Self::Future {
+        let mut app = self.0.clone();
+        Box::pin(async move {
+            tower_service::Service::call(&mut app, request.map(axum::body::Body::new)).await
+        })
+    }
+}
+
+type Connection<I> =
+    hyper::server::conn::http1::Connection<hyper_util::rt::TokioIo<I>, RouterService>;
+
+/// One connection's requests, read from `io` and answered by `app`.
+fn connection<I>(
+    builder: &hyper::server::conn::http1::Builder,
+    app: axum::Router,
+    io: I,
+) -> Connection<I>
+where
+    I: tokio::io::AsyncRead + tokio::io::AsyncWrite + Unpin + Send + 'static,
+{
+    builder.serve_connection(hyper_util::rt::TokioIo::new(io), RouterService(app))
+}
+
 /// Opens the adapter, starts the workers and serves until SIGTERM or SIGINT (the options are
 /// the caller's to check: counts at least 1, times finite and positive); then stops
 /// accepting, gives in-flight requests `shutdown_grace` seconds, cuts off what is left
@@ -261,37 +349,13 @@ pub fn run(
     options: ServeOptions,
     on_listening: &dyn Fn(SocketAddr, &str),
 ) -> Result<Stopped, String> {
-    let opened = Adapter::open(options.backend, None).map_err(|e| e.to_string())?;
-    let adapter = opened.description();
-    let metrics = Arc::new(metrics::ServiceMetrics::new());
-    // One flag per server run, for the renders' deadlines (which are Copy and 'static).
-    let stop_renders: &'static AtomicBool = Box::leak(Box::new(AtomicBool::new(false)));
-    let pool = workers::Pool::start(
-        &opened,
-        options.workers,
-        options.queue,
-        Deadline::after(options.max_seconds).or_when(stop_renders),
-        metrics.clone(),
-    );
-    drop(opened);
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .thread_name("rotviz-http")
         .enable_all()
         .build()
         .map_err(|e| format!("cannot start the HTTP runtime: {e}"))?;
-    let service = Arc::new(Service {
-        admission: admission::Admission::new(options.workers + options.queue, options.queue_work),
-        uploads: tokio::sync::Semaphore::new(options.uploads),
-        requests: Arc::default(),
-        cut_off: tokio::sync::watch::Sender::new(false),
-        stop_renders,
-        cache: Mutex::new(cache::Cache::new(options.cache_bytes)),
-        options,
-        pool,
-        metrics,
-        adapter,
-    });
+    let service = Arc::new(Service::start(options)?);
     let served = runtime.block_on(serve(service.clone(), on_listening));
     // Every task (and its hold on the service) ends with the runtime.
     drop(runtime);
@@ -303,11 +367,73 @@ pub fn run(
     served
 }
 
+/// The service in this process, without a socket: raw HTTP/1.1 bytes in, as one
+/// connection's client sends them, and the bytes it answers out. The same router, limits,
+/// workers and connection handling as [`run`]; for fuzzing and tests.
+pub struct InProcess {
+    runtime: tokio::runtime::Runtime,
+    service: Option<Arc<Service>>,
+    app: axum::Router,
+}
+
+impl InProcess {
+    /// Opens the adapter and starts the workers, as [`run`] does.
+    pub fn start(options: ServeOptions) -> Result<Self, String> {
+        let runtime = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .map_err(|e| format!("cannot start the HTTP runtime: {e}"))?;
+        let service = Arc::new(Service::start(options)?);
+        Ok(Self {
+            app: http::router(service.clone()),
+            service: Some(service),
+            runtime,
+        })
+    }
+
+    /// `request` sent on a new connection, which the client then shuts for writing; what the
+    /// service wrote back until it closed the connection, or until `within` passed. The one
+    /// difference from [`run`]'s connections: the end of the input is a half-close, after
+    /// which the answers are still written (a served connection would be dropped there).
+    pub fn exchange(&self, request: &[u8], within: Duration) -> Vec<u8> {
+        use tokio::io::{AsyncReadExt, AsyncWriteExt};
+        let service = self.service.as_ref().expect("running");
+        let (mut client, server) = tokio::io::duplex(64 << 10);
+        let serving = connection(&service.connections(true), self.app.clone(), server);
+        let request = request.to_vec();
+        self.runtime.block_on(async move {
+            let server = tokio::spawn(serving);
+            let (mut reader, mut writer) = tokio::io::split(&mut client);
+            // Written while the answer is read: a service that answers before it has read a
+            // body must not leave the client blocked on a full pipe.
+            let write = async {
+                let _ = writer.write_all(&request).await;
+                let _ = writer.shutdown().await;
+            };
+            let mut answer = Vec::new();
+            let read = tokio::time::timeout(within, reader.read_to_end(&mut answer));
+            let _ = tokio::join!(write, read);
+            server.abort();
+            answer
+        })
+    }
+}
+
+impl Drop for InProcess {
+    fn drop(&mut self) {
+        // The router holds the service too; the pool is stopped by its last holder.
+        let app = std::mem::replace(&mut self.app, axum::Router::new());
+        drop(app);
+        if let Some(service) = self.service.take().and_then(|s| Arc::try_unwrap(s).ok()) {
+            service.pool.stop();
+        }
+    }
+}
+
 async fn serve(
     service: Arc<Service>,
     on_listening: &dyn Fn(SocketAddr, &str),
 ) -> Result<Stopped, String> {
-    use hyper_util::rt::{TokioIo, TokioTimer};
     let listen = service.options.listen.clone();
     let listener = tokio::net::TcpListener::bind(&listen)
         .await
@@ -323,12 +449,7 @@ async fn serve(
     });
     let grace = Duration::from_secs_f64(service.options.shutdown_grace);
     let app = http::router(service.clone());
-    // hyper's own HTTP/1 connection, not axum::serve: axum sets no timer, so a client that
-    // sends half a request head would hold its connection (and a shutdown) forever.
-    let mut builder = hyper::server::conn::http1::Builder::new();
-    builder
-        .timer(TokioTimer::new())
-        .header_read_timeout(Duration::from_secs_f64(service.options.header_seconds));
+    let builder = service.connections(false);
     let mut on_stop = stopped.clone();
     loop {
         let (stream, _) = tokio::select! {
@@ -345,14 +466,7 @@ async fn serve(
             _ = on_stop.wait_for(|&s| s) => break,
         };
         let _ = stream.set_nodelay(true);
-        let app = app.clone();
-        let handler = hyper::service::service_fn(move |request: axum::http::Request<_>| {
-            let mut app = app.clone();
-            async move {
-                tower_service::Service::call(&mut app, request.map(axum::body::Body::new)).await
-            }
-        });
-        let connection = builder.serve_connection(TokioIo::new(stream), handler);
+        let connection = connection(&builder, app.clone(), stream);
         let mut on_stop = stopped.clone();
         tokio::spawn(async move {
             let mut connection = std::pin::pin!(connection);

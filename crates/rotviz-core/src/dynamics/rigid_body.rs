@@ -143,6 +143,12 @@ const GAUSS_A: [[f64; 3]; 3] = [
 ];
 
 impl RigidBody {
+    /// What one of this integrator's steps weighs against a step budget counted in heavy-top
+    /// steps (`output.max_steps`): three implicit Gauss solves and a kept state of 64 bytes
+    /// against the heavy top's one explicit step and 8 bytes. Measured on the 2-core machine:
+    /// 2.2 µs and 56 bytes a step against 0.16 µs and 9 bytes, so 14× the time; rounded up.
+    pub const STEP_WEIGHT: u64 = 16;
+
     /// Integrates from the passive orientation `initial` and body ω `omega0` to `duration`,
     /// applying `impulses` at their times, in at most `max_steps` steps.
     pub fn new(

@@ -45,8 +45,10 @@ pub const DEFAULT_MAX_FRAMES: u64 = 1_000_000;
 /// Pixels of a whole run (width × height × frames): about 100 000 frames at 1280×720, an
 /// hour of 720p video at 30 fps. Raised with `output.max_pixels`.
 pub const DEFAULT_MAX_PIXELS: u64 = 100_000_000_000;
-/// Heavy-top integration steps (each checkpointed state is kept: 10⁷ steps hold 70 MB and
-/// take a few seconds). Raised with `output.max_steps`.
+/// Integration steps, counted as heavy-top steps: 10⁷ of them hold about 70 MB and take
+/// about 1.6 s (2-core machine). A rigid body's adaptive step weighs
+/// [`RigidBody::STEP_WEIGHT`] of them, so the same budget bounds its time and memory alike
+/// (625 000 of its steps: about 1.4 s and 40 MB). Raised with `output.max_steps`.
 pub const DEFAULT_MAX_STEPS: u64 = 10_000_000;
 /// Samples of the trail drawn in one frame (60 a second of trail). Raised with
 /// `output.max_trail_samples`.
@@ -534,12 +536,17 @@ impl Scene {
                 impulses,
                 self.duration,
             );
-            if steps > l.max_steps && !(torques.is_zero() && impulses.is_empty()) {
+            if steps.saturating_mul(RigidBody::STEP_WEIGHT) > l.max_steps
+                && !(torques.is_zero() && impulses.is_empty())
+            {
                 return Err(OverBudget {
                     key: "max_steps",
                     message: format!(
-                        "this rigid body turns fast enough to need at least {steps} integration steps for {} s, over the limit of {}; shorten `duration`, or raise `output.max_steps` to ask for it explicitly",
-                        self.duration, l.max_steps
+                        "this rigid body turns fast enough to need at least {steps} integration steps for {} s, over its limit of {} (each of its steps counts {} against `output.max_steps`, {}); shorten `duration`, or raise `output.max_steps` to ask for it explicitly",
+                        self.duration,
+                        l.max_steps / RigidBody::STEP_WEIGHT,
+                        RigidBody::STEP_WEIGHT,
+                        l.max_steps
                     ),
                 });
             }
@@ -680,7 +687,7 @@ impl Scene {
                     *omega,
                     impulses,
                     self.duration,
-                    self.limits.max_steps,
+                    self.limits.max_steps / RigidBody::STEP_WEIGHT,
                 )
                 .map_err(|e| match e {
                     RigidBodyError::TooManySteps { .. } => SceneError {

@@ -182,7 +182,11 @@ fn a_rigid_body_step_weighs_more_against_the_step_budget() {
     let e = rotviz_core::scene::Scene::parse(&source, "g.toml", "g")
         .unwrap_err()
         .to_string();
-    assert!(started.elapsed().as_secs_f64() < 0.5, "{:?}", started.elapsed());
+    assert!(
+        started.elapsed().as_secs_f64() < 0.5,
+        "{:?}",
+        started.elapsed()
+    );
     assert!(
         e.contains("at least 720000 integration steps")
             && e.contains("over its limit of 625000")

@@ -16,6 +16,7 @@ mod cpu;
 mod fuzz;
 mod golden;
 mod hostile;
+mod latex;
 mod layout;
 mod numeric_keys;
 mod output_safety;

@@ -32,13 +32,13 @@ pub struct RequestFlags {
     /// 0 otherwise)
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub hold: Option<String>,
-    /// Plays of an APNG or GIF before it stops (default 0: forever)
+    /// Plays of an APNG or GIF before it stops (default 0: forever); for .tex, 1 (once) or 0
     #[arg(long = "loop", value_name = "N", allow_negative_numbers = true)]
     pub loops: Option<String>,
     /// Video quality for .mp4/.webm/.mov, 0 (smallest) to 100 (near lossless); default 65
     #[arg(long, value_name = "Q", allow_negative_numbers = true)]
     pub quality: Option<String>,
-    /// For .svg and .pdf: glyph outlines instead of text (for tools that lack DejaVu Sans;
+    /// For .svg, .pdf and .tex: glyph outlines instead of text (for tools that lack DejaVu Sans;
     /// the text is then no longer searchable)
     #[arg(long)]
     pub text_as_paths: bool,
@@ -48,13 +48,24 @@ pub struct RequestFlags {
     pub crop: Option<String>,
     /// With --still: the printed width, e.g. 8cm (mm, cm, in, pt): the SVG's and PDF's page,
     /// the PNG's resolution; `label_size_pt` in the scene is then points on that page (at
-    /// 96 dpi without it)
+    /// 96 dpi without it). For .tex, the animation's width on the page
     #[arg(long, value_name = "LENGTH")]
     pub width: Option<String>,
     /// Samples per pixel, 1 or 4 (default: the scene's, else 4 on a GPU and 1 on a software
     /// adapter, where lines and text are anti-aliased without it)
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub msaa: Option<String>,
+    /// For .tex: the frame shown at time T (seconds) where the animation cannot play (viewers
+    /// without JavaScript) and before it starts (default: the last frame of a sweep, the
+    /// middle one otherwise)
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub poster: Option<String>,
+    /// For .tex: a control bar beneath the animation (without it a click plays and pauses)
+    #[arg(long)]
+    pub controls: bool,
+    /// For .tex: Beamer steps instead of an animation, one page at each time, e.g. 0,1.5,3
+    #[arg(long, value_name = "T,T,…", allow_hyphen_values = true)]
+    pub steps: Option<String>,
 }
 
 impl RequestFlags {
@@ -63,6 +74,7 @@ impl RequestFlags {
     pub fn request(&self) -> Result<RenderRequest, String> {
         let mut request = RenderRequest {
             text_as_paths: self.text_as_paths,
+            controls: self.controls,
             ..Default::default()
         };
         let given = [
@@ -78,6 +90,8 @@ impl RequestFlags {
             (Knob::Crop, &self.crop),
             (Knob::Width, &self.width),
             (Knob::Msaa, &self.msaa),
+            (Knob::Poster, &self.poster),
+            (Knob::Steps, &self.steps),
         ];
         for (knob, text) in given {
             if let Some(text) = text {

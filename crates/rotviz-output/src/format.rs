@@ -26,13 +26,17 @@ pub enum Format {
     Svg,
     /// The SVG as a one-page PDF, its font embedded.
     Pdf,
+    /// An animation for LaTeX's `animate` package (or Beamer steps): a `.tex` snippet, a
+    /// multipage PDF of vector frames beside it, and its timeline.
+    Tex,
 }
 
 /// Every format, in the order they are listed to users.
-pub const FORMATS: [Format; 8] = [
+pub const FORMATS: [Format; 9] = [
     Format::Png,
     Format::Svg,
     Format::Pdf,
+    Format::Tex,
     Format::Apng,
     Format::Gif,
     Format::Mp4,
@@ -52,6 +56,7 @@ impl Format {
             Format::Mov => "mov",
             Format::Svg => "svg",
             Format::Pdf => "pdf",
+            Format::Tex => "tex",
         }
     }
 
@@ -66,6 +71,7 @@ impl Format {
             Format::Mov => "video/quicktime",
             Format::Svg => "image/svg+xml",
             Format::Pdf => "application/pdf",
+            Format::Tex => "application/x-tex",
         }
     }
 
@@ -76,7 +82,7 @@ impl Format {
 
     /// Whether the format is drawn by the vector backend (no graphics adapter needed).
     pub fn is_vector(self) -> bool {
-        matches!(self, Format::Svg | Format::Pdf)
+        matches!(self, Format::Svg | Format::Pdf | Format::Tex)
     }
 
     /// Whether this build and machine can write the format.
@@ -85,7 +91,7 @@ impl Format {
             Format::Mp4 if !cfg!(feature = "mp4") => Err(
                 "this rotviz was built without MP4 support (the `mp4` cargo feature); rebuild with default features, or use .apng or .gif".into(),
             ),
-            Format::Pdf if !cfg!(feature = "pdf") => Err(
+            Format::Pdf | Format::Tex if !cfg!(feature = "pdf") => Err(
                 "this rotviz was built without PDF support (the `pdf` cargo feature); rebuild with default features, or use .svg".into(),
             ),
             Format::Webm | Format::Mov => find_ffmpeg().map(|_| ()).map_err(|why| {
@@ -113,7 +119,7 @@ impl FromStr for Format {
 
 /// The formats, as a message lists them.
 pub fn format_list() -> String {
-    "formats: .png, .svg or .pdf (one frame, or a contact sheet), .apng, .gif, .mp4, .webm, .mov, or a folder (no extension) for a PNG sequence and manifest".into()
+    "formats: .png, .svg or .pdf (one frame, or a contact sheet), .apng, .gif, .mp4, .webm, .mov, .tex (an animation for LaTeX's animate package, or Beamer steps), or a folder (no extension) for a PNG sequence and manifest".into()
 }
 
 /// The sidecar of an animation file: what was made, for CI and caches.

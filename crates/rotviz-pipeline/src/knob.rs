@@ -48,6 +48,12 @@ pub enum Knob {
     Shard,
     /// The view chosen for readability.
     AutoView,
+    /// The instant a LaTeX animation shows where it cannot play.
+    Poster,
+    /// A LaTeX animation's control bar.
+    Controls,
+    /// The instants of Beamer steps, one page each.
+    Steps,
 }
 
 impl Knob {
@@ -92,6 +98,9 @@ impl Knob {
             Knob::Resume => "resume",
             Knob::Shard => "shard",
             Knob::AutoView => "auto_view",
+            Knob::Poster => "poster",
+            Knob::Controls => "controls",
+            Knob::Steps => "steps",
         }
     }
 
@@ -101,7 +110,7 @@ impl Knob {
     }
 }
 
-const ALL: [Knob; 19] = [
+const ALL: [Knob; 22] = [
     Knob::Still,
     Knob::Sheet,
     Knob::Frames,
@@ -121,6 +130,9 @@ const ALL: [Knob; 19] = [
     Knob::Resume,
     Knob::Shard,
     Knob::AutoView,
+    Knob::Poster,
+    Knob::Controls,
+    Knob::Steps,
 ];
 
 /// What kind of refusal: the front chooses its answer by it (the command line's exit 2 for

@@ -227,7 +227,7 @@ pub(crate) fn render_vector(
                 .collect();
             rotviz_vector::sheet_svg(&tiles, *cols, size, SHEET_GUTTER)
         }
-        Product::Frames { .. } | Product::Plot { .. } => {
+        Product::Frames { .. } | Product::Steps(_) | Product::Plot { .. } => {
             return Err(JobError::Sink(format!(
                 "a .{} file holds one figure: a still or a sheet",
                 format.name()
@@ -321,7 +321,7 @@ pub(crate) fn picture_bytes(
                             None => image,
                         }
                     }
-                    Product::Frames { .. } | Product::Plot { .. } => {
+                    Product::Frames { .. } | Product::Steps(_) | Product::Plot { .. } => {
                         unreachable!("animations are streamed, plots drawn above")
                     }
                 };

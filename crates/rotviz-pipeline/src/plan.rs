@@ -16,6 +16,8 @@ pub enum Product {
         /// Which frames, and how the animation plays.
         animation: AnimationOptions,
     },
+    /// A page per instant, for the steps of a Beamer slide (`.tex`).
+    Steps(Vec<f64>),
     /// The time series of the run as a figure of their own (`rotviz plot`).
     Plot {
         /// The series, one panel each, top to bottom.
@@ -77,6 +79,7 @@ pub struct Plan {
     pub(crate) vector: VectorOptions,
     pub(crate) crop: Option<f32>,
     pub(crate) print_width_pt: Option<f64>,
+    pub(crate) latex: Option<crate::latex::LatexOptions>,
 }
 
 impl Plan {
@@ -119,6 +122,11 @@ impl Plan {
     /// A still's printed width in points; `None`: 96 dpi.
     pub fn print_width_pt(&self) -> Option<f64> {
         self.print_width_pt
+    }
+
+    /// How a `.tex` animation plays; `None` for every other output.
+    pub fn latex(&self) -> Option<crate::latex::LatexOptions> {
+        self.latex
     }
 
     /// Whether drawing it needs a graphics adapter (everything but SVG and PDF does).

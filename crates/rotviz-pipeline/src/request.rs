@@ -41,6 +41,12 @@ pub struct RenderRequest {
     pub width: Option<f64>,
     /// Samples per pixel, 1 or 4.
     pub msaa: Option<u64>,
+    /// The instant a `.tex` animation shows where it cannot play, seconds.
+    pub poster: Option<f64>,
+    /// A control bar beneath a `.tex` animation.
+    pub controls: bool,
+    /// Beamer steps: a `.tex` of one page per instant, seconds.
+    pub steps: Option<Vec<f64>>,
 }
 
 /// The largest label `label_size_pt` may ask for (pixels at 720 lines), as `label_size` has.
@@ -124,6 +130,9 @@ impl RenderRequest {
                 })?;
                 self.width = Some(points);
             }
+            Knob::Poster => self.poster = Some(knob::number(knob, text, "a time in seconds")?),
+            Knob::Controls => self.controls = knob::switch(knob, text)?,
+            Knob::Steps => self.steps = Some(crate::latex::parse_steps(text)?),
             other => {
                 return Err(RequestError::invalid(
                     other,
@@ -177,16 +186,19 @@ impl RenderRequest {
         self.check_values(scene)?;
         let size = self.image_size(scene)?;
         let times = self.frame_times(scene)?;
-        let frames = match self.sheet {
-            Some(grid) => sheet_tiles(grid, size)?,
-            None if self.still.is_some() => 1,
-            None => times.count,
+        let latex = crate::latex::plan_options(self, scene, &times, format)?;
+        let frames = match (self.sheet, &self.steps) {
+            (Some(grid), _) => sheet_tiles(grid, size)?,
+            _ if self.still.is_some() => 1,
+            (None, Some(steps)) => steps.len() as u64,
+            (None, None) => times.count,
         };
         self.check_budget(scene, frames, size, caps)?;
-        let product = match (self.still, self.sheet) {
-            (Some(t), _) => Product::Still(t),
-            (None, Some(grid)) => Product::Sheet(grid),
-            (None, None) => Product::Frames {
+        let product = match (self.still, self.sheet, &self.steps) {
+            (Some(t), _, _) => Product::Still(t),
+            (None, Some(grid), _) => Product::Sheet(grid),
+            (None, None, Some(steps)) => Product::Steps(steps.clone()),
+            (None, None, None) => Product::Frames {
                 animation: AnimationOptions {
                     times,
                     hold: self.hold.unwrap_or_else(|| default_hold(scene)),
@@ -214,6 +226,7 @@ impl RenderRequest {
             },
             crop,
             print_width_pt: self.width,
+            latex,
         })
     }
 
@@ -230,9 +243,10 @@ impl RenderRequest {
                 "animation files (.apng .gif .mp4 .webm .mov)",
             ),
             (
-                self.loops.is_some() && !matches!(format, Some(Format::Apng | Format::Gif)),
+                self.loops.is_some()
+                    && !matches!(format, Some(Format::Apng | Format::Gif | Format::Tex)),
                 &[Knob::Loop],
-                ".apng and .gif (video players loop on their own)",
+                ".apng, .gif and .tex (video players loop on their own)",
             ),
             (
                 self.quality.is_some() && !video,
@@ -242,7 +256,7 @@ impl RenderRequest {
             (
                 self.text_as_paths && !format.is_some_and(Format::is_vector),
                 &[Knob::TextAsPaths],
-                ".svg and .pdf",
+                ".svg, .pdf and .tex",
             ),
             (
                 self.crop.is_some() && self.still.is_none(),
@@ -250,9 +264,9 @@ impl RenderRequest {
                 still,
             ),
             (
-                self.width.is_some() && self.still.is_none(),
+                self.width.is_some() && self.still.is_none() && format != Some(Format::Tex),
                 &[Knob::Width, Knob::Still],
-                still,
+                "a still ({1} T) or a .tex animation",
             ),
             (
                 one_image && (self.frames.is_some() || self.fps.is_some()),
@@ -298,7 +312,7 @@ impl RenderRequest {
             format!(
                 "{{0}} and {{1}} make one image, and {name} is an animation: write it as .png, .svg or .pdf"
             )
-        } else if !one_image && f.is_vector() {
+        } else if !one_image && f.is_vector() && !f.is_animation() {
             format!("a {name} file holds one figure: add {{0}} T (or {{1}} CxR)")
         } else if !one_image && !f.is_animation() {
             "a png file holds one frame: add {0} T (or {1} CxR), use apng for an animated PNG, or write a folder for the PNG sequence".into()
@@ -671,6 +685,7 @@ impl PlotRequest {
             },
             crop: None,
             print_width_pt: None,
+            latex: None,
         })
     }
 }

@@ -126,6 +126,24 @@ pub(crate) fn run(
             scene, motion, renderer, plan, dir, *resume, *shard, progress,
         );
     };
+    if format == Format::Tex {
+        let Sink::File(path) = sink else {
+            return Err(JobError::Sink(
+                "a .tex animation is several files side by side (the snippet, its frames' PDF, its timeline): write it to a file, FILE.tex".into(),
+            ));
+        };
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(io_error(parent))?;
+        }
+        let manifest = crate::latex::write(scene, motion, plan, path, deadline, progress)?;
+        write_sidecar(path, &manifest)?;
+        return Ok(Rendered {
+            summary: path.display().to_string(),
+            drawn: manifest.frame_count,
+            manifest: Some(manifest),
+            bytes: Vec::new(),
+        });
+    }
     let file = |out: &mut dyn Write, path: &Path| {
         one_file(
             scene, motion, renderer, plan, format, out, path, deadline, progress,
@@ -145,12 +163,7 @@ pub(crate) fn run(
             let manifest = file(&mut out, path)?;
             out.commit().map_err(io_error(path))?;
             if format.is_animation() {
-                let sidecar = sidecar_path(path);
-                let text = serde_json::to_string_pretty(&manifest).map_err(io::Error::other);
-                text.and_then(|text| {
-                    rotviz_output::write_atomically(&sidecar, |f| f.write_all(text.as_bytes()))
-                })
-                .map_err(io_error(&sidecar))?;
+                write_sidecar(path, &manifest)?;
             }
             Ok(Rendered {
                 summary: path.display().to_string(),
@@ -189,6 +202,19 @@ pub(crate) fn run(
             })
         }
     }
+}
+
+/// An animation's facts in `FILE.json` beside it.
+fn write_sidecar(path: &Path, manifest: &FileManifest) -> Result<(), JobError> {
+    let sidecar = sidecar_path(path);
+    let text = serde_json::to_string_pretty(manifest).map_err(io::Error::other);
+    text.and_then(|text| {
+        rotviz_output::write_atomically(&sidecar, |f| f.write_all(text.as_bytes()))
+    })
+    .map_err(|source| JobError::Io {
+        path: sidecar,
+        source,
+    })
 }
 
 /// One file's bytes into `out` (`path` names it in messages): a picture drawn whole and

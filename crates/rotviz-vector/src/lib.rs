@@ -7,10 +7,12 @@
 
 mod drawing;
 mod hidden;
+mod layers;
 mod svg;
 
 pub use drawing::{Anchor, Drawing, Halo, Item, Layer, PathSegment};
-pub use svg::{frame_svg, frame_svg_part, sheet_svg};
+pub use layers::{Layers, split_layers};
+pub use svg::{drawing_svg, frame_svg, frame_svg_part, sheet_svg};
 
 #[cfg(feature = "pdf")]
 use std::sync::OnceLock;
@@ -99,6 +101,73 @@ pub fn svg_to_pdf(svg: &str, text_as_paths: bool) -> Result<Vec<u8>, VectorError
     #[cfg(not(feature = "pdf"))]
     {
         let _ = (svg, text_as_paths);
+        Err(VectorError::PdfUnavailable)
+    }
+}
+
+/// One page of a multipage PDF: an SVG document, its text kept or as outlines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PdfPage {
+    /// The page's drawing, as [`drawing_svg`] writes it.
+    pub svg: String,
+    /// Glyph outlines instead of text (and so no font embedded for this page).
+    pub text_as_paths: bool,
+}
+
+/// SVG documents as the pages of one PDF, each page the size of its SVG at [`PDF_DPI`], in
+/// order. Each page is one form XObject made by svg2pdf with its own resources, so a font is
+/// embedded once per page that keeps its text.
+pub fn pages_to_pdf(pages: &[PdfPage]) -> Result<Vec<u8>, VectorError> {
+    #[cfg(feature = "pdf")]
+    {
+        use pdf_writer::{Content, Finish, Name, Pdf, Rect, Ref, TextStr};
+        let mut alloc = Ref::new(1);
+        let catalog = alloc.bump();
+        let tree_ref = alloc.bump();
+        let mut pdf = Pdf::new();
+        // Nothing past PDF 1.5 is used (transparency is 1.4); pdfTeX warns above 1.5.
+        pdf.set_version(1, 5);
+        let mut kids = Vec::with_capacity(pages.len());
+        for page in pages {
+            let tree = parse_svg(&page.svg)?;
+            let conversion = svg2pdf::ConversionOptions {
+                embed_text: !page.text_as_paths,
+                ..Default::default()
+            };
+            let (chunk, drawing) = svg2pdf::to_chunk(&tree, conversion)
+                .map_err(|e| VectorError::Pdf(e.to_string()))?;
+            let mut renumbered = std::collections::HashMap::new();
+            let chunk =
+                chunk.renumber(|old| *renumbered.entry(old).or_insert_with(|| alloc.bump()));
+            let drawing = renumbered[&drawing];
+            let (page_ref, content_ref) = (alloc.bump(), alloc.bump());
+            let scale = 72.0 / PDF_DPI;
+            let (w, h) = (tree.size().width() * scale, tree.size().height() * scale);
+            // The XObject is one point square: the content stretches it over the page.
+            let mut content = Content::new();
+            content.transform([w, 0.0, 0.0, h, 0.0, 0.0]);
+            content.x_object(Name(b"D0"));
+            pdf.stream(content_ref, &content.finish());
+            let mut writer = pdf.page(page_ref);
+            writer
+                .media_box(Rect::new(0.0, 0.0, w, h))
+                .parent(tree_ref)
+                .contents(content_ref);
+            writer.resources().x_objects().pair(Name(b"D0"), drawing);
+            writer.finish();
+            pdf.extend(&chunk);
+            kids.push(page_ref);
+        }
+        pdf.pages(tree_ref).count(kids.len() as i32).kids(kids);
+        pdf.catalog(catalog).pages(tree_ref);
+        pdf.document_info(alloc.bump()).producer(TextStr("rotviz"));
+        let mut bytes = pdf.finish();
+        sort_resource_entries(&mut bytes);
+        Ok(bytes)
+    }
+    #[cfg(not(feature = "pdf"))]
+    {
+        let _ = pages;
         Err(VectorError::PdfUnavailable)
     }
 }

@@ -33,6 +33,18 @@ pub fn frame_svg_part(
     out
 }
 
+/// A drawing as a standalone SVG document of its size in pixels or, given `printed_width` in
+/// points, that wide on the page.
+pub fn drawing_svg(drawing: &Drawing, printed_width: Option<f64>) -> String {
+    let (w, h) = (drawing.width, drawing.height);
+    let page = printed_width
+        .map(|pt| [pt, pt * h as f64 / w as f64].map(|v| format!("{}pt", trim(format!("{v:.3}")))));
+    let mut out = header(page, [0, 0, w, h]);
+    write_drawing(&mut out, drawing);
+    out.push_str("</svg>\n");
+    out
+}
+
 /// Frames as the tiles of a contact sheet, `cols` across, each `tile` pixels, `gutter` pixels
 /// apart, in the sheet's grey.
 pub fn sheet_svg(frames: &[Frame], cols: u32, tile: [u32; 2], gutter: u32) -> String {

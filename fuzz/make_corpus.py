@@ -183,6 +183,7 @@ def http_requests():
     put("http", "apng-frames", request("POST", "/v1/render?frames=4&size=64x36", sweep, toml))
     put("http", "gif-manifest", request("POST", "/v1/render?frames=3&size=64x36&format=gif&manifest=1", sweep, toml))
     put("http", "bad-scene", request("POST", "/v1/render?still=0", b"[body]\nhalf_extents = [1, 2]\n", toml))
+    put("http", "tex-format", request("POST", "/v1/render?format=tex&frames=3&size=64x36", sweep, toml))
     put("http", "over-the-cap", request("POST", "/v1/render?frames=100&size=1280x720", sweep, toml))
     put("http", "chunked", (
         "POST /v1/render?still=0&size=64x36 HTTP/1.1\r\nHost: rotviz\r\nContent-Type: application/toml\r\n"
@@ -249,7 +250,7 @@ def dictionaries():
                         "application/json", "gzip"]
                + [k + "=" for k in ["format", "still", "sheet", "frames", "size", "fps", "scale", "hold", "loop",
                                     "quality", "text_as_paths", "msaa", "manifest"]]
-               + ["png", "svg", "pdf", "apng", "gif", "mp4", "webm", "mov", "64x36", "1e308", "-1", "nan"])
+               + ["png", "svg", "pdf", "apng", "gif", "mp4", "webm", "mov", "tex", "64x36", "1e308", "-1", "nan"])
     dictionary("diff_config", ["[[mask]]", "[[tolerance]]", "files", "rect", "fraction", "flip_mean",
                                "flip_level", "flip_pixels", "threshold", "exact", "*", "?", "frame_*.png",
                                " = ", "[0, 0, 1, 1]", "1e308", "-1", "nan"])

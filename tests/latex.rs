@@ -98,14 +98,11 @@ fn an_animation_is_a_snippet_a_page_per_frame_and_its_fixed_layers() {
         boxes.iter().all(|b| *b == [0.0, 0.0, 480.0, 270.0]),
         "{boxes:?}"
     );
-    // Frames carry their text as outlines; the fixed labels are text, a font per fixed page
-    // at most.
+    // Frames carry their text as outlines; the fixed labels are text, their font embedded
+    // once.
     let fonts = fonts_per_page(&pdf);
     assert!(fonts[2..].iter().all(|&n| n == 0), "{fonts:?}");
-    assert!(
-        (1..=2).contains(&fonts[..2].iter().sum::<usize>()),
-        "{fonts:?}"
-    );
+    assert_eq!(fonts[..2].iter().sum::<usize>(), 1, "{fonts:?}");
     let facts: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.tex.json")).unwrap())
             .unwrap();

@@ -129,6 +129,7 @@ fn the_seeds_are_accepted_where_they_should_be() {
         ("health-and-metrics", true),
         ("bad-scene", false),
         ("over-the-cap", false),
+        ("tex-format", false),
         ("json-body", false),
         ("head-unknown", false),
     ] {

@@ -264,15 +264,21 @@ pub(crate) fn write(
         (Product::Frames { animation }, Some(options)) => {
             let layers = split_layers(&drawings).expect("a run has frames");
             let fixed = [&layers.under, &layers.over].map(|d| !d.items.is_empty());
-            let mut pages: Vec<PdfPage> = [&layers.under, &layers.over]
-                .into_iter()
-                .zip(fixed)
-                .filter(|(_, kept)| *kept)
-                .map(|(d, _)| PdfPage {
-                    svg: drawing_svg(d, width),
+            // The fixed pages keep their text, but one font is embedded once: the page above
+            // has its text as outlines where the one beneath has text too.
+            let mut pages = Vec::new();
+            if fixed[0] {
+                pages.push(PdfPage {
+                    svg: drawing_svg(&layers.under, width),
                     text_as_paths: plan.vector.text_as_paths,
-                })
-                .collect();
+                });
+            }
+            if fixed[1] {
+                pages.push(PdfPage {
+                    svg: drawing_svg(&layers.over, width),
+                    text_as_paths: plan.vector.text_as_paths || has_text(&layers.under),
+                });
+            }
             pages.extend(layers.frames.iter().map(outlined));
             let timeline = (fixed.contains(&true) || animation.hold > 0.0)
                 .then(|| timeline_text(fixed, total, fps, animation.hold));
@@ -311,6 +317,12 @@ pub(crate) fn write(
         sha256: rotviz_output::sequence::sha256_hex(&pdf),
         ..FileManifest::of_scene(scene, Format::Tex)
     })
+}
+
+fn has_text(d: &Drawing) -> bool {
+    d.items
+        .iter()
+        .any(|(_, item)| matches!(item, rotviz_vector::Item::Text { .. }))
 }
 
 /// `animate`'s timeline: a line a frame, `:FPS:` then its layers (`;` between): the page

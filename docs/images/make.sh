@@ -36,3 +36,14 @@ if command -v chromium >/dev/null; then
   cargo test -q --test tests -- browser::an_html_page_is_one_file >/dev/null
   cp target/browser-page.png "$out/browser.png"
 fi
+# The Beamer deck of docs/latex/deck.tex as poppler shows it (needs pdflatex with animate.sty,
+# and pdftoppm).
+if command -v pdflatex >/dev/null && command -v pdftoppm >/dev/null; then
+  deck=$(mktemp -d)
+  "$R" render --preset euler-sweep --frames 24 --poster 2.1 --controls --width 10cm --out "$deck/sweep.tex" --quiet
+  "$R" render --preset euler-sweep --steps 0,1.5,3 --width 10cm --out "$deck/steps.tex" --quiet
+  cp docs/latex/deck.tex "$deck/"
+  (cd "$deck" && pdflatex -interaction=nonstopmode deck.tex >/dev/null && pdflatex -interaction=nonstopmode deck.tex >/dev/null)
+  pdftoppm -f 1 -l 1 -scale-to-x 480 -scale-to-y -1 -png -singlefile "$deck/deck.pdf" "$out/beamer-animation"
+  rm -rf "$deck"
+fi

@@ -14,26 +14,28 @@ use rotviz_core::timings;
 #[command(
     after_help = "Writes DIR/frame_00000.png, frame_00001.png, ... and DIR/manifest.json (scene hash, \
 adapter, each frame's time and SHA-256), or one file chosen by --out's extension: .apng .gif .mp4 \
-(no ffmpeg needed) .webm .mov (through ffmpeg on PATH), with FILE.json beside it; --out - writes \
+(no ffmpeg needed) .webm .mov (through ffmpeg on PATH), .tex (an animation for LaTeX's animate \
+package: NAME.tex, NAME-frames.pdf, NAME.timeline), with FILE.json beside it; --out - writes \
 to standard output. Frames run from t = 0 to the end of the motion at the scene's fps. Each PNG is written atomically; --resume renders only what is \
 missing or damaged. No GPU is needed: Mesa's llvmpipe (GL) or lavapipe (Vulkan) render on the CPU. \
 ROTVIZ_BACKEND=auto|vulkan|gl picks the API (auto tries Vulkan, then GL).\n\n\
 Examples:\n  rotviz render --preset euler-sweep\n  rotviz render scenes/heavy-top.toml --frames 60 --size 640x360\n  \
 rotviz render --preset euler-sweep --still 4 --out figure.png\n  \
 rotviz render --preset euler-sweep --still 4 --out figure.pdf   (vector, for print and LaTeX)\n  \
-rotviz render --preset euler-sweep --out sweep.mp4\n  rotviz render --preset heavy-top --out top.gif --size 480x270\n  \
+rotviz render --preset euler-sweep --out sweep.mp4\n  \
+rotviz render --preset euler-sweep --out sweep.tex --width 10cm --controls   (animate, Beamer)\n  rotviz render --preset heavy-top --out top.gif --size 480x270\n  \
 rotviz render --preset euler-sweep --out sweep.html   (one interactive page: orbit, scrub, play)"
 )]
 pub struct RenderArgs {
     #[command(flatten)]
     pub source: SceneSource,
     /// Where to write: a folder (PNG frames and manifest; default out/<scene name>/), or a
-    /// file whose extension picks the format (.apng .gif .mp4 .webm .mov .html; .png, .svg or
-    /// .pdf with --still or --sheet), or - for standard output. Missing parent folders are
+    /// file whose extension picks the format (.apng .gif .mp4 .webm .mov .tex .html; .png,
+    /// .svg or .pdf with --still or --sheet), or - for standard output. Missing parent folders are
     /// made, as `mkdir -p` would
     #[arg(long, value_name = "PATH")]
     pub out: Option<PathBuf>,
-    /// The format, whatever the extension: png, svg, pdf, apng, gif, mp4, webm, mov, or html
+    /// The format, whatever the extension: png, svg, pdf, apng, gif, mp4, webm, mov, tex, or html
     /// (one self-contained page: drag to orbit, scrub, play; see README "In the browser")
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,

@@ -291,7 +291,7 @@ fn prepare(service: &Service, uri: &Uri, body: Vec<u8>) -> Result<Prepared, Fail
     if query.format == Some(Format::Tex) {
         return Err(Failure::new(
             400,
-            "format=tex is several files side by side (a snippet, its frames' PDF, its timeline), which one answer cannot carry; render it with `rotviz render --out NAME.tex`, or ask for format=pdf with still",
+            "format=tex is several files side by side (a snippet, its frames' PDF, its timeline), which one answer cannot carry; render it to a .tex file with `rotviz render`, or ask for format=pdf with still",
         ));
     }
     // A scene may raise its own work limits on the command line; a service keeps its own.

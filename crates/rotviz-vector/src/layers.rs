@@ -53,12 +53,54 @@ pub fn split_layers(drawings: &[Drawing]) -> Option<Layers> {
             at
         })
         .collect();
+    let side = settle(drawings, &boxes, &places);
+    let (mut under, mut over) = (empty_like(first), empty_like(first));
+    for (item, s) in first.items.iter().zip(&side) {
+        match s {
+            Some(Side::Under) => under.items.push(item.clone()),
+            Some(Side::Over) => over.items.push(item.clone()),
+            None => {}
+        }
+    }
+    let frames = drawings
+        .iter()
+        .enumerate()
+        .map(|(f, d)| {
+            let mut lifted = vec![false; d.items.len()];
+            for (p, s) in places.iter().zip(&side) {
+                if let (Some(at), Some(_)) = (p, s) {
+                    lifted[at[f]] = true;
+                }
+            }
+            let mut frame = empty_like(d);
+            frame.items = d
+                .items
+                .iter()
+                .zip(&lifted)
+                .filter(|(_, l)| !**l)
+                .map(|(item, _)| item.clone())
+                .collect();
+            frame
+        })
+        .collect();
+    Some(Layers {
+        under,
+        over,
+        frames,
+    })
+}
+
+/// Where each fixed item goes (`None`: it stays in the frames). Settled when a pass changes
+/// nothing: an item sent to the frames stays there, so the moving items only grow.
+fn settle(
+    drawings: &[Drawing],
+    boxes: &[Vec<Rect>],
+    places: &[Option<Vec<usize>>],
+) -> Vec<Option<Side>> {
     let mut side: Vec<Option<Side>> = places
         .iter()
         .map(|p| p.as_ref().map(|_| Side::Under))
         .collect();
-    // Settled when a pass changes nothing: an item sent to the frames stays there, so the
-    // moving items only grow.
     loop {
         let mut fixed: Vec<Vec<bool>> = drawings
             .iter()
@@ -112,40 +154,7 @@ pub fn split_layers(drawings: &[Drawing]) -> Option<Layers> {
             break;
         }
     }
-    let (mut under, mut over) = (empty_like(first), empty_like(first));
-    for (item, s) in first.items.iter().zip(&side) {
-        match s {
-            Some(Side::Under) => under.items.push(item.clone()),
-            Some(Side::Over) => over.items.push(item.clone()),
-            None => {}
-        }
-    }
-    let frames = drawings
-        .iter()
-        .enumerate()
-        .map(|(f, d)| {
-            let mut lifted = vec![false; d.items.len()];
-            for (p, s) in places.iter().zip(&side) {
-                if let (Some(at), Some(_)) = (p, s) {
-                    lifted[at[f]] = true;
-                }
-            }
-            let mut frame = empty_like(d);
-            frame.items = d
-                .items
-                .iter()
-                .zip(&lifted)
-                .filter(|(_, l)| !**l)
-                .map(|(item, _)| item.clone())
-                .collect();
-            frame
-        })
-        .collect();
-    Some(Layers {
-        under,
-        over,
-        frames,
-    })
+    side
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

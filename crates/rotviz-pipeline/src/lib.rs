@@ -29,6 +29,7 @@ mod drawer;
 mod error;
 mod knob;
 mod latex;
+mod latex_rules;
 mod picture;
 mod plan;
 mod request;
@@ -45,8 +46,7 @@ pub use draw::Deadline;
 pub use drawer::Backend;
 pub use error::JobError;
 pub use knob::{Knob, Refusal, RequestError};
-pub use latex::LatexOptions;
-pub use plan::{AnimationOptions, Caps, Plan, Product, VectorOptions};
+pub use plan::{AnimationOptions, Caps, LatexOptions, Plan, Product, VectorOptions};
 pub use request::{
     PlotRequest, RenderRequest, SHEET_GUTTER, check_hold, default_hold, parse_format, plot_format,
 };

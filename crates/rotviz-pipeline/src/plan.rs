@@ -45,6 +45,18 @@ pub struct AnimationOptions {
     pub quality: u8,
 }
 
+/// How a LaTeX animation plays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LatexOptions {
+    /// The frame shown where the animation cannot play (viewers without JavaScript), and
+    /// before it starts.
+    pub poster: u64,
+    /// A control bar beneath the animation (else a click plays and pauses it).
+    pub controls: bool,
+    /// Plays again from the start (else once).
+    pub looped: bool,
+}
+
 /// Limits a caller puts on the requests it plans, over the scene's own (a service's largest
 /// image and run).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,7 +91,7 @@ pub struct Plan {
     pub(crate) vector: VectorOptions,
     pub(crate) crop: Option<f32>,
     pub(crate) print_width_pt: Option<f64>,
-    pub(crate) latex: Option<crate::latex::LatexOptions>,
+    pub(crate) latex: Option<LatexOptions>,
 }
 
 impl Plan {
@@ -125,7 +137,7 @@ impl Plan {
     }
 
     /// How a `.tex` animation plays; `None` for every other output.
-    pub fn latex(&self) -> Option<crate::latex::LatexOptions> {
+    pub fn latex(&self) -> Option<LatexOptions> {
         self.latex
     }
 

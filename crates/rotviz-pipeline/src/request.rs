@@ -132,7 +132,7 @@ impl RenderRequest {
             }
             Knob::Poster => self.poster = Some(knob::number(knob, text, "a time in seconds")?),
             Knob::Controls => self.controls = knob::switch(knob, text)?,
-            Knob::Steps => self.steps = Some(crate::latex::parse_steps(text)?),
+            Knob::Steps => self.steps = Some(crate::latex_rules::parse_steps(text)?),
             other => {
                 return Err(RequestError::invalid(
                     other,
@@ -186,7 +186,17 @@ impl RenderRequest {
         self.check_values(scene)?;
         let size = self.image_size(scene)?;
         let times = self.frame_times(scene)?;
-        let latex = crate::latex::plan_options(self, scene, &times, format)?;
+        let asked = crate::latex_rules::TexAsked {
+            poster: self.poster,
+            controls: self.controls,
+            steps: self.steps.as_deref(),
+            loops: self.loops,
+            frames: self.frames.is_some(),
+            fps: self.fps.is_some(),
+            hold: self.hold.is_some(),
+            default_hold: default_hold(scene),
+        };
+        let latex = crate::latex_rules::plan_options(&asked, scene, &times, format)?;
         let frames = match (self.sheet, &self.steps) {
             (Some(grid), _) => sheet_tiles(grid, size)?,
             _ if self.still.is_some() => 1,

@@ -9,8 +9,11 @@ set -uo pipefail
 cd "$(dirname "$0")"
 minutes=${MINUTES:-20}
 # AddressSanitizer keeps 256 MB of freed memory in quarantine by default, which alone would
-# meet the 300 MB limit after a few hundred scenes; 16 MB keeps the limit about rotviz.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16}
+# meet the 300 MB limit after a few hundred scenes; 16 MB keeps the limit about rotviz. Freed
+# memory goes back to the system each second, or the allocator's caches grow towards the limit
+# over a long run (the http target: 222 to 242 MB over 750 000 runs, while the service's own RSS,
+# replayed uninstrumented, stays flat at 35 MB pass after pass).
+export ASAN_OPTIONS=${ASAN_OPTIONS:-quarantine_size_mb=16:allocator_release_to_os_interval_ms=1000}
 mkdir -p target/campaign
 merge=0
 [ "${1:-}" = --merge ] && { merge=1; shift; }
@@ -20,8 +23,11 @@ for target in "${targets[@]}"; do
   # The scene target is safe Rust through and through; under AddressSanitizer (about 3× slower)
   # a legitimate simulation (a fast heavy top: 0.4 s in release) ran past the 1 s an input has,
   # so it runs uninstrumented for memory errors, in its own build folder.
+  # The http target too: under AddressSanitizer its RSS crept up with libFuzzer's bookkeeping
+  # (223 to 238 MB over its first 110 000 runs, towards the limit by 10^6) while the service's
+  # own stays flat (42 MB over 49 000 replays uninstrumented).
   flags=()
-  [ "$target" = scene ] && flags=(--sanitizer none --target-dir target/plain)
+  case "$target" in scene | http) flags=(--sanitizer none --target-dir target/plain) ;; esac
   work=target/campaign/corpus/$target
   mkdir -p "$work"
   if [ $merge = 1 ]; then

@@ -78,22 +78,23 @@ impl PiecewiseIntegral {
         let width = (b - a) / panels as f64;
         let mut table = Vec::with_capacity(panels);
         let mut total = 0.0;
+        // The nodes and the cosines of the fit are the same on every panel: computed once (a
+        // table of 16 384 panels spent most of its time in cos otherwise).
+        let nodes: [f64; CHEBYSHEV_NODES] =
+            std::array::from_fn(|j| (std::f64::consts::PI * (j as f64 + 0.5) / n as f64).cos());
+        let cosines: [[f64; CHEBYSHEV_NODES]; CHEBYSHEV_NODES] = std::array::from_fn(|k| {
+            std::array::from_fn(|j| {
+                (std::f64::consts::PI * k as f64 * (j as f64 + 0.5) / n as f64).cos()
+            })
+        });
         for panel in 0..panels {
             let mid = a + (panel as f64 + 0.5) * width;
             let half = 0.5 * width;
-            let values: Vec<f64> = (0..n)
-                .map(|j| f(mid + half * (std::f64::consts::PI * (j as f64 + 0.5) / n as f64).cos()))
-                .collect();
+            let values: [f64; CHEBYSHEV_NODES] = std::array::from_fn(|j| f(mid + half * nodes[j]));
             // f ≈ c0/2 + Σ c_k T_k(x) on x ∈ [−1, 1].
             let mut c = [0.0; CHEBYSHEV_NODES + 2];
             for (k, ck) in c.iter_mut().take(n).enumerate() {
-                let sum: f64 = values
-                    .iter()
-                    .enumerate()
-                    .map(|(j, v)| {
-                        v * (std::f64::consts::PI * k as f64 * (j as f64 + 0.5) / n as f64).cos()
-                    })
-                    .sum();
+                let sum: f64 = values.iter().zip(&cosines[k]).map(|(v, cos)| v * cos).sum();
                 *ck = 2.0 * sum / n as f64;
             }
             // ∫ from −1: C_k = (c_{k−1} − c_{k+1}) / 2k, scaled by dt/dx = half, and C_0 so

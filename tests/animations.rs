@@ -461,7 +461,11 @@ fn the_extension_chooses_and_mistakes_are_clear() {
     let cases: [(&str, &[&str], &str); 9] = [
         ("sweep.xyz", &[], "unknown extension .xyz"),
         ("frames", &["--hold", "2"], "--hold is for animation files"),
-        ("clip.mp4", &["--loop", "2"], "--loop is for .apng, .gif and .tex"),
+        (
+            "clip.mp4",
+            &["--loop", "2"],
+            "--loop is for .apng, .gif and .tex",
+        ),
         ("clip.gif", &["--quality", "80"], "--quality is for .mp4"),
         ("clip.apng", &["--resume"], "--resume is for PNG sequences"),
         ("figure.png", &[], "--still"),

@@ -746,6 +746,39 @@ class Scene:
         w, h = self.size_for(width, height)
         return Animation(data, format.lower(), w, h)
 
+    def latex(
+        self,
+        path: str,
+        frames: Optional[int] = None,
+        fps: Optional[float] = None,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        poster: Optional[float] = None,
+        controls: bool = False,
+        loops: Optional[int] = None,
+        print_width: Optional[str] = None,
+        steps: Optional[Sequence[float]] = None,
+        text_as_paths: bool = False,
+        progress: Any = None,
+    ) -> None:
+        """Writes the motion for LaTeX's ``animate`` package to ``path`` (``NAME.tex``), with
+        ``NAME-frames.pdf`` (a vector page per frame) and ``NAME.timeline`` beside it, as
+        ``rotviz render --out NAME.tex`` does: ``\\input`` it in a document that loads
+        ``animate``. ``poster`` is the time shown where the animation cannot play (default: a
+        sweep's last frame, else the middle one), ``controls`` adds the control bar, ``loops``
+        is 0 (again and again, the default) or 1 (once), ``print_width`` (``"8cm"``) its width
+        on the page. ``steps=[0, 1.5, 3]`` writes Beamer steps instead: a page at each time
+        and a snippet of overlays. ``progress`` as for :meth:`animate`."""
+        report = _progress_bar(progress, self.name)
+        times = None if steps is None else [float(t) for t in steps]
+        _scene_errors(
+            lambda: self._core.latex(
+                str(path), frames, fps, width, height,
+                None if poster is None else float(poster), bool(controls), loops,
+                print_width, times, bool(text_as_paths), report,
+            )
+        )
+
     def sheet(
         self,
         cols: int,

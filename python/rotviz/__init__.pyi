@@ -166,6 +166,21 @@ class Scene:
         crop: Optional[float] = ...,
         print_width: Optional[str] = ...,
     ) -> None: ...
+    def latex(
+        self,
+        path: str,
+        frames: Optional[int] = ...,
+        fps: Optional[float] = ...,
+        width: Optional[int] = ...,
+        height: Optional[int] = ...,
+        poster: Optional[float] = ...,
+        controls: bool = ...,
+        loops: Optional[int] = ...,
+        print_width: Optional[str] = ...,
+        steps: Optional[Sequence[float]] = ...,
+        text_as_paths: bool = ...,
+        progress: Any = ...,
+    ) -> None: ...
     def svg(self, t: float, width: Optional[int] = ..., height: Optional[int] = ...) -> Svg: ...
     def animate(
         self,

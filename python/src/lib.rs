@@ -223,6 +223,19 @@ impl SceneCore {
         plan: &Plan,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = self.render_into(py, plan, &Sink::Memory, progress)?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// The plan rendered into `sink` as [`bytes`](Self::bytes) renders it; the bytes of a
+    /// render in memory (none for a file).
+    fn render_into(
+        &self,
+        py: Python<'_>,
+        plan: &Plan,
+        sink: &Sink,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<Vec<u8>> {
         self.check_motion(py)?;
         let pipeline = &self.pipeline;
         let (mut interruptible, deadline) = Interruptible::start();
@@ -231,13 +244,7 @@ impl SceneCore {
                 let mut between_frames =
                     |done, total| interruptible.between_frames(progress.as_ref(), done, total);
                 Ok(pipeline
-                    .render_with(
-                        plan,
-                        &Sink::Memory,
-                        adapter,
-                        &mut between_frames,
-                        Some(deadline),
-                    )?
+                    .render_with(plan, sink, adapter, &mut between_frames, Some(deadline))?
                     .bytes)
             };
             if plan.needs_adapter() {
@@ -246,8 +253,7 @@ impl SceneCore {
                 render(None)
             }
         });
-        let bytes = interruptible.finish(outcome)?;
-        Ok(PyBytes::new(py, &bytes))
+        interruptible.finish(outcome)
     }
 }
 
@@ -651,6 +657,45 @@ impl SceneCore {
         let plan = self.plan(&request, format)?;
         self.bytes(py, &plan, progress)
     }
+
+    /// A LaTeX `animate` animation, or Beamer steps at the instants `steps`, written to
+    /// `path` (`NAME.tex`) and the files beside it, as `rotviz render --out NAME.tex` writes
+    /// them.
+    #[pyo3(signature = (path, frames = None, fps = None, width = None, height = None, poster = None, controls = false, loops = None, print_width = None, steps = None, text_as_paths = false, progress = None))]
+    #[allow(clippy::too_many_arguments)] // the keywords of Scene.latex
+    fn latex(
+        &self,
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        frames: Option<i64>,
+        fps: Option<f64>,
+        width: Option<i64>,
+        height: Option<i64>,
+        poster: Option<f64>,
+        controls: bool,
+        loops: Option<i64>,
+        print_width: Option<String>,
+        steps: Option<Vec<f64>>,
+        text_as_paths: bool,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<()> {
+        let request = Keywords {
+            frames,
+            fps,
+            width,
+            height,
+            loops,
+            print_width,
+            text_as_paths,
+            poster,
+            controls,
+            steps,
+            ..Keywords::default()
+        };
+        let plan = self.plan(&request, Format::Tex)?;
+        self.render_into(py, &plan, &Sink::File(path), progress)
+            .map(|_| ())
+    }
 }
 
 #[pymodule]
@@ -698,6 +743,9 @@ struct Keywords {
     text_as_paths: bool,
     crop: Option<f64>,
     print_width: Option<String>,
+    poster: Option<f64>,
+    controls: bool,
+    steps: Option<Vec<f64>>,
 }
 
 impl Keywords {
@@ -705,6 +753,7 @@ impl Keywords {
     fn request(&self, scene: &Scene) -> PyResult<RenderRequest> {
         let mut request = RenderRequest {
             text_as_paths: self.text_as_paths,
+            controls: self.controls,
             ..RenderRequest::default()
         };
         let [w, h] = scene.output.size;
@@ -728,6 +777,16 @@ impl Keywords {
             (Knob::Quality, self.quality.map(|v| v.to_string())),
             (Knob::Crop, self.crop.map(|v| v.to_string())),
             (Knob::Width, self.print_width.clone()),
+            (Knob::Poster, self.poster.map(|v| v.to_string())),
+            (
+                Knob::Steps,
+                self.steps.as_ref().map(|ts| {
+                    ts.iter()
+                        .map(|t| t.to_string())
+                        .collect::<Vec<_>>()
+                        .join(",")
+                }),
+            ),
         ];
         for (knob, text) in texts {
             if let Some(text) = text {

@@ -297,6 +297,34 @@ def test_vector_stills_are_the_command_lines(tmp_path):
         scene.still(3.0, str(tmp_path / "x.png"), text_as_paths=True)
 
 
+def test_latex_animations_and_steps_are_the_command_lines(tmp_path):
+    scene = rotviz.Scene.preset("euler-sweep")
+    for name, flags, keywords in [
+        ("sweep", ["--frames", "12", "--poster", "1", "--controls", "--width", "8cm"],
+         dict(frames=12, poster=1.0, controls=True, print_width="8cm")),
+        ("steps", ["--steps", "0,1.5,3"], dict(steps=[0, 1.5, 3])),
+    ]:
+        (tmp_path / "cli").mkdir(exist_ok=True)
+        (tmp_path / "py").mkdir(exist_ok=True)
+        cli("render", "--preset", "euler-sweep", "--size", "640x360", *flags, "--quiet",
+            "--out", str(tmp_path / "cli" / f"{name}.tex"))
+        scene.latex(str(tmp_path / "py" / f"{name}.tex"), width=640, height=360, **keywords)
+        for suffix in ["-frames.pdf", ".timeline"]:
+            theirs = tmp_path / "cli" / f"{name}{suffix}"
+            ours = tmp_path / "py" / f"{name}{suffix}"
+            assert ours.exists() == theirs.exists(), suffix
+            if theirs.exists():
+                assert ours.read_bytes() == theirs.read_bytes(), name + suffix
+        snippet = (tmp_path / "py" / f"{name}.tex").read_text()
+        assert snippet == (tmp_path / "cli" / f"{name}.tex").read_text().replace("/cli/", "/py/")
+    assert "\\animategraphics[poster=3,controls,loop" in (tmp_path / "py" / "sweep.tex").read_text()
+    with pytest.raises(ValueError, match="poster 99"):
+        scene.latex(str(tmp_path / "x.tex"), poster=99)
+    with pytest.raises(ValueError, match="loops 3"):
+        scene.latex(str(tmp_path / "x.tex"), loops=3)
+    assert not (tmp_path / "x.tex").exists()
+
+
 def test_cropped_and_sized_stills_are_the_command_lines(tmp_path):
     """``crop`` and ``print_width`` are ``--crop`` and ``--width``: the same bytes, with the
     scene's labels in points."""

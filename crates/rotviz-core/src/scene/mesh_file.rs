@@ -1,7 +1,6 @@
 //! Triangle meshes from files (binary and ASCII STL, Wavefront OBJ), checked to bound a solid:
 //! finite, closed, consistently wound outward, within the size limits.
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use glam::DVec3;
@@ -199,34 +198,42 @@ pub fn check_solid(triangles: &[[DVec3; 3]]) -> Result<(), String> {
             ));
         }
     }
-    // Vertices are welded where their coordinates are equal bit for bit (as STL repeats them).
-    let mut ids: HashMap<[u64; 3], usize> = HashMap::new();
-    let mut id = |p: DVec3| {
-        let key = p.to_array().map(|c| (c + 0.0).to_bits());
-        let next = ids.len();
-        *ids.entry(key).or_insert(next)
-    };
-    let indexed: Vec<[usize; 3]> = triangles.iter().map(|t| t.map(&mut id)).collect();
-    // Each directed edge, and the first triangle that runs along it.
-    let mut directed: HashMap<(usize, usize), usize> = HashMap::new();
-    for (i, t) in indexed.iter().enumerate() {
-        for k in 0..3 {
-            let edge = (t[k], t[(k + 1) % 3]);
-            if let Some(first) = directed.insert(edge, i) {
-                let (a, b) = (triangles[i][k], triangles[i][(k + 1) % 3]);
-                return Err(format!(
-                    "triangle {} runs along the edge {} → {} in the same direction as triangle {}: a flipped face, or an edge shared by more than two",
-                    i + 1,
-                    point_text(a),
-                    point_text(b),
-                    first + 1
-                ));
-            }
-        }
+    // Vertices are welded where their coordinates are equal bit for bit (as STL repeats them),
+    // and edges matched, by sorting rather than hashing: a million triangles in a fraction of
+    // the time, and no input can make it quadratic.
+    let indexed = weld(triangles);
+    // Each directed edge (from, to) with the triangle and side that run along it, in order.
+    let mut directed: Vec<(usize, usize, usize, usize)> = indexed
+        .iter()
+        .enumerate()
+        .flat_map(|(i, t)| (0..3).map(move |k| (t[k], t[(k + 1) % 3], i, k)))
+        .collect();
+    directed.sort_unstable();
+    // The first side, in the triangles' order, that runs along an edge an earlier one ran along
+    // in the same direction.
+    let repeated = directed
+        .windows(2)
+        .filter(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
+        .map(|w| (w[1].2, w[1].3, (w[1].0, w[1].1)))
+        .min();
+    if let Some((i, k, edge)) = repeated {
+        let first = directed[directed.partition_point(|d| (d.0, d.1) < edge)].2;
+        let (a, b) = (triangles[i][k], triangles[i][(k + 1) % 3]);
+        return Err(format!(
+            "triangle {} runs along the edge {} → {} in the same direction as triangle {}: a flipped face, or an edge shared by more than two",
+            i + 1,
+            point_text(a),
+            point_text(b),
+            first + 1
+        ));
     }
+    let runs_along = |from: usize, to: usize| {
+        let at = directed.partition_point(|d| (d.0, d.1) < (from, to));
+        directed.get(at).is_some_and(|d| (d.0, d.1) == (from, to))
+    };
     for (i, t) in indexed.iter().enumerate() {
         for k in 0..3 {
-            if !directed.contains_key(&(t[(k + 1) % 3], t[k])) {
+            if !runs_along(t[(k + 1) % 3], t[k]) {
                 let (a, b) = (triangles[i][k], triangles[i][(k + 1) % 3]);
                 return Err(format!(
                     "the mesh is open: the edge {} → {} of triangle {} has no neighbour",
@@ -245,6 +252,27 @@ pub fn check_solid(triangles: &[[DVec3; 3]]) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// Each triangle's corners as vertex numbers, equal where the coordinates are equal bit for
+/// bit (−0 and +0 alike).
+fn weld(triangles: &[[DVec3; 3]]) -> Vec<[usize; 3]> {
+    let keys: Vec<[u64; 3]> = triangles
+        .iter()
+        .flatten()
+        .map(|p| p.to_array().map(|c| (c + 0.0).to_bits()))
+        .collect();
+    let mut order: Vec<usize> = (0..keys.len()).collect();
+    order.sort_unstable_by_key(|&i| keys[i]);
+    let mut ids = vec![0usize; keys.len()];
+    let mut id = 0;
+    for (n, &i) in order.iter().enumerate() {
+        if n > 0 && keys[i] != keys[order[n - 1]] {
+            id += 1;
+        }
+        ids[i] = id;
+    }
+    ids.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
 }
 
 fn point_text(p: DVec3) -> String {

@@ -5,27 +5,10 @@
 
 use std::path::Path;
 
-use crate::common::{rotviz, scratch};
+use crate::common::{pdf_media_boxes as boxes, rotviz, scratch};
 
 fn pages(pdf: &Path) -> lopdf::Document {
     lopdf::Document::load(pdf).unwrap_or_else(|e| panic!("{}: {e}", pdf.display()))
-}
-
-/// Every page's MediaBox, in page order.
-fn boxes(pdf: &lopdf::Document) -> Vec<Vec<f32>> {
-    pdf.get_pages()
-        .values()
-        .map(|&id| {
-            let page = pdf.get_dictionary(id).unwrap();
-            page.get(b"MediaBox")
-                .unwrap()
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|n| n.as_float().unwrap())
-                .collect()
-        })
-        .collect()
 }
 
 /// The fonts each page's drawing uses (its form XObject's resources), in page order.

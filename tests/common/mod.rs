@@ -29,15 +29,25 @@ pub fn scratch(name: &str) -> PathBuf {
 
 /// The MediaBox of a one-page PDF: [x0, y0, x1, y1] in points.
 pub fn pdf_media_box(pdf: &lopdf::Document) -> Vec<f32> {
-    let pages = pdf.get_pages();
-    assert_eq!(pages.len(), 1, "one page");
-    let page = pdf.get_dictionary(*pages.values().next().unwrap()).unwrap();
-    page.get(b"MediaBox")
-        .unwrap()
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n.as_float().unwrap())
+    let boxes = pdf_media_boxes(pdf);
+    assert_eq!(boxes.len(), 1, "one page");
+    boxes.into_iter().next().unwrap()
+}
+
+/// Every page's MediaBox, in page order: [x0, y0, x1, y1] in points.
+pub fn pdf_media_boxes(pdf: &lopdf::Document) -> Vec<Vec<f32>> {
+    pdf.get_pages()
+        .values()
+        .map(|&id| {
+            let page = pdf.get_dictionary(id).unwrap();
+            page.get(b"MediaBox")
+                .unwrap()
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|n| n.as_float().unwrap())
+                .collect()
+        })
         .collect()
 }
 

@@ -394,10 +394,6 @@ mod tests {
         }
         let mut found = Vec::new();
         for path in &files {
-            // A module of unit tests (`NAME_tests.rs`) spells what it likes.
-            if path.to_string_lossy().ends_with("_tests.rs") {
-                continue;
-            }
             let text = std::fs::read_to_string(path).unwrap();
             // Unit tests come last in a file; what they spell is theirs.
             let code = text.split("#[cfg(test)]\nmod tests").next().unwrap();

@@ -186,9 +186,9 @@ fn timeline_text([under, over]: [bool; 2], frames: u64, fps: f64, hold: f64) -> 
             });
         }
         let rate = if k + 1 == frames && hold > 0.0 {
-            fps_text(1.0 / (1.0 / fps + hold))
+            tex_number(1.0 / (1.0 / fps + hold))
         } else if k == 0 {
-            fps_text(fps)
+            tex_number(fps)
         } else {
             String::new()
         };
@@ -198,7 +198,7 @@ fn timeline_text([under, over]: [bool; 2], frames: u64, fps: f64, hold: f64) -> 
 }
 
 /// A number for TeX: at most three decimals, no trailing zeros.
-fn fps_text(v: f64) -> String {
+fn tex_number(v: f64) -> String {
     let text = format!("{v:.3}");
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
@@ -229,14 +229,14 @@ fn animation_snippet(
         keys.push("loop".into());
     }
     if let Some(pt) = width {
-        keys.push(format!("width={}pt", fps_text(pt)));
+        keys.push(format!("width={}pt", tex_number(pt)));
     }
     if timeline.is_some() {
         keys.push(format!("timeline={}", files.timeline_name));
     }
     let mut text = preamble(
         scene,
-        &format!("{frames} frames at {} fps", fps_text(fps)),
+        &format!("{frames} frames at {} fps", tex_number(fps)),
         "\\usepackage{graphicx} and \\usepackage{animate}",
     );
     text.push_str(&format!(
@@ -246,14 +246,14 @@ fn animation_snippet(
     text.push_str(&format!(
         "\\animategraphics[{}]{{{}}}{{{}}}{{}}{{}}%\n",
         keys.join(","),
-        fps_text(fps),
+        tex_number(fps),
         files.frames_name
     ));
     text
 }
 
 fn steps_snippet(scene: &Scene, files: &Files, times: &[f64]) -> String {
-    let listed: Vec<String> = times.iter().map(|&t| fps_text(t)).collect();
+    let listed: Vec<String> = times.iter().map(|&t| tex_number(t)).collect();
     let mut text = preamble(
         scene,
         &format!(

@@ -132,8 +132,8 @@ fn misplaced_or_out_of_range_knobs_are_refused_by_name() {
         None,
     );
     assert_eq!(
-        e.worded(&|k| format!("--{}", k.name())),
-        "--msaa must be 1 or 4, got 2"
+        e.worded(&|k| format!("<{}>", k.name())),
+        "<msaa> must be 1 or 4, got 2"
     );
     let e = refused(
         RenderRequest {

@@ -126,15 +126,17 @@ pub(crate) fn run(
             scene, motion, renderer, plan, dir, *resume, *shard, progress,
         );
     };
+    if let Sink::File(path) = sink
+        && let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+    {
+        std::fs::create_dir_all(parent).map_err(io_error(parent))?;
+    }
     if format == Format::Tex {
         let Sink::File(path) = sink else {
             return Err(JobError::Sink(
                 "a .tex animation is several files side by side (the snippet, its frames' PDF, its timeline): write it to a file, FILE.tex".into(),
             ));
         };
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(io_error(parent))?;
-        }
         let manifest = crate::latex::write(scene, motion, plan, path, deadline, progress)?;
         write_sidecar(path, &manifest)?;
         return Ok(Rendered {
@@ -155,9 +157,6 @@ pub(crate) fn run(
             format.name()
         ))),
         Sink::File(path) => {
-            if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-                std::fs::create_dir_all(parent).map_err(io_error(parent))?;
-            }
             // Made before anything is drawn, so that a path that cannot be written fails first.
             let mut out = AtomicFile::create(path).map_err(io_error(path))?;
             let manifest = file(&mut out, path)?;

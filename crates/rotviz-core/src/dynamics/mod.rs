@@ -130,6 +130,18 @@ impl Motion {
         }
     }
 
+    /// The Euler angles (z-x-z) the motion is given by at t, where it is given by them (the
+    /// sweep, constant rates, the sweep of Euler's theorem): these run on continuously through
+    /// gimbal lock, where angles read back from the attitude need not.
+    pub fn prescribed_euler(&self, t: f64) -> Option<EulerAngles> {
+        match self {
+            Motion::EulerSweep { sweep, .. } => Some(sweep.angles_rates(t).0),
+            Motion::EulerRates { rates, .. } => Some(rates.angles(t)),
+            Motion::EulerTheorem { theorem, .. } => theorem.state(t).0,
+            _ => None,
+        }
+    }
+
     /// ω in body axes and the passive A at t, without the rest of [`Motion::state`] (the Euler
     /// angles, L, the energy): for curves that sample many instants per frame.
     pub fn omega_orientation(&self, t: f64) -> (DVec3, DMat3) {

@@ -5,6 +5,7 @@ mod camera;
 mod constructions;
 mod euler;
 mod geometry;
+mod gimbal;
 mod palette;
 mod solid;
 mod views;
@@ -112,6 +113,8 @@ pub struct Figure {
     duration: f64,
     /// `[[figure.views]]`, each with its own figure and motion.
     views: Vec<ViewPart>,
+    /// `[figure.gimbal]`: the rings and the run's angles.
+    gimbal: Option<std::sync::Arc<gimbal::GimbalParts>>,
 }
 
 impl Figure {
@@ -129,7 +132,16 @@ impl Figure {
         };
         let h = scene.body.half_extents;
         let reach = scene.body.reach(body_offset);
-        let space_axis = 1.55 * reach + 0.25;
+        let gimbal = scene.figure.gimbal.as_ref().map(|spec| {
+            std::sync::Arc::new(gimbal::GimbalParts::new(
+                spec,
+                motion,
+                scene.duration,
+                reach,
+            ))
+        });
+        // The space axes stand out of the gimbal, as from the body.
+        let space_axis = (1.55 * reach + 0.25).max(gimbal.as_ref().map_or(0.0, |g| 1.15 * g.reach()));
         let body_axis = 1.3 * reach + 0.15;
         // ω and L arrows are scaled so that their longest over the run is about an axis long.
         let (mut max_omega, mut max_l) = (0.0f64, 0.0f64);
@@ -158,6 +170,7 @@ impl Figure {
             velocity_scale: 0.0,
             duration: scene.duration,
             views: Vec::new(),
+            gimbal,
         };
         if let Some(point) = scene.figure.moving_point {
             let fastest = (0..=200)
@@ -184,6 +197,7 @@ impl Figure {
                 scene.duration,
                 is_top,
                 colors,
+                figure.gimbal.as_ref().map(|g| g.track()),
             ));
         }
         // `figure.view = "auto"`: the most readable viewpoint over the motion (or at the
@@ -406,7 +420,14 @@ impl Figure {
             position: PanelPosition::Right,
             size: 1.0,
         };
-        let panels = super::Panels::new(&spec, motion, duration, is_top, self.panel_colors());
+        let panels = super::Panels::new(
+            &spec,
+            motion,
+            duration,
+            is_top,
+            self.panel_colors(),
+            self.gimbal.as_ref().map(|g| g.track()),
+        );
         let background = self.background();
         let mut frame = Frame {
             background,
@@ -568,6 +589,9 @@ impl Figure {
         let to_space = a.transpose();
 
         self.body_shape(to_space, &mut meshes, &mut lines);
+        if let Some(parts) = &self.gimbal {
+            self.gimbal(parts, motion, &state, &mut meshes, &mut lines, &mut labels);
+        }
         // The body's own edges and outlines are read against its faces; every line after them
         // gets a casing.
         let cased_from = lines.len();

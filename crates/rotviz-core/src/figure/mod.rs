@@ -8,6 +8,7 @@ pub use frame::{
     Projection, Typeface,
 };
 mod build;
+mod gimbal;
 mod layout;
 mod panels;
 mod screen;
@@ -24,6 +25,7 @@ pub use layout::{LabelMemory, ScreenRect, ScreenSegment, content_bounds};
 pub mod test_support {
     pub use super::layout::{label_rects, memory_keys, screen_segments};
 }
+pub(crate) use gimbal::GimbalAngles;
 pub(crate) use panels::{PanelColors, Panels};
 pub use screen::{
     REFERENCE_HEIGHT, ScreenLine, caption_size, label_placement, overlay_projection,

@@ -7,9 +7,10 @@
 use super::REFERENCE_HEIGHT;
 use glam::Vec3;
 
+use super::GimbalAngles;
 use super::frame::{Caption, Color, Dash, Hidden, Line, Typeface};
 use crate::dynamics::Motion;
-use crate::rotation::EulerParameters;
+use crate::rotation::{Convention, EulerParameters, Gimbal};
 use crate::scene::{PanelPosition, PanelSpec, Series};
 
 /// Font size of tick labels and legends, pixels at 720 lines.
@@ -61,13 +62,15 @@ pub(crate) struct Panels {
 type Area = [f32; 4];
 
 impl Panels {
-    /// Samples the series of `spec` for `motion` over [0, duration].
+    /// Samples the series of `spec` for `motion` over [0, duration]; the gimbal's rates in
+    /// the angles of `gimbal` (the scene's `[figure.gimbal]`), else z-x-z.
     pub fn new(
         spec: &PanelSpec,
         motion: &Motion,
         duration: f64,
         is_heavy_top: bool,
         colors: PanelColors,
+        gimbal: Option<&GimbalAngles>,
     ) -> Self {
         // Enough samples that a curve looks smooth and that the Euler parameters, whose sign
         // is carried from sample to sample, never jump by a half-turn between two.
@@ -76,12 +79,31 @@ impl Panels {
             .map(|k| duration * k as f64 / count as f64)
             .collect();
         let states: Vec<_> = times.iter().map(|&t| motion.state(t)).collect();
+        let rates = spec.series.contains(&Series::EulerRates).then(|| {
+            let textbook;
+            let angles = match gimbal {
+                Some(angles) => angles,
+                None => {
+                    textbook = GimbalAngles::new(
+                        Gimbal::new(Convention::TEXTBOOK),
+                        motion,
+                        duration,
+                    );
+                    &textbook
+                }
+            };
+            GimbalRates::new(angles, motion, &states)
+        });
         let plots = spec
             .series
             .iter()
             .map(|s| {
                 let torqued = matches!(motion, Motion::RigidBody(_));
-                plot_of(*s, &states, is_heavy_top || torqued, torqued, &colors)
+                let sampled = Sampled {
+                    states: &states,
+                    rates: rates.as_ref(),
+                };
+                plot_of(*s, &sampled, is_heavy_top || torqued, torqued, &colors)
             })
             .collect();
         let (time_ticks, time_decimals) = nice_ticks(0.0, duration.max(1e-9), 5);
@@ -226,11 +248,12 @@ impl Panels {
 /// shows (so that a constant reads as constant, not as noise magnified).
 fn series_curves(
     series: Series,
-    states: &[crate::dynamics::State],
+    sampled: &Sampled,
     is_heavy_top: bool,
     torqued: bool,
     colors: &PanelColors,
 ) -> (&'static str, Vec<Curve>, f64) {
+    let states = sampled.states;
     let [x, y, z] = colors.axes;
     let curve = |name: &str, color: Color, values: Vec<f64>| Curve {
         name: name.into(),
@@ -334,6 +357,84 @@ fn series_curves(
                 0.2,
             )
         }
+        Series::EulerRates => {
+            let rates = sampled
+                .rates
+                .expect("the rates are sampled where the series is asked for");
+            let omega: Vec<f64> = states.iter().map(|s| s.omega.length()).collect();
+            // Near gimbal lock the rates grow without bound: the axis shows up to three times
+            // the largest |ω|, and a rate beyond runs along its edge.
+            let cap = 3.0 * omega.iter().fold(0.0f64, |m, w| m.max(*w)).max(1e-6);
+            let of = |i: usize| -> Vec<f64> {
+                rates.values.iter().map(|r| r[i].clamp(-cap, cap)).collect()
+            };
+            let [a, b, c] = rates.names;
+            (
+                "Euler-angle rates and |ω| (rad/s)",
+                vec![
+                    curve(a, z, of(0)),
+                    curve(b, x, of(1)),
+                    curve(c, y, of(2)),
+                    curve("|ω|", colors.ink, omega),
+                ],
+                0.1,
+            )
+        }
+    }
+}
+
+/// What the panels sample once: the states, and the gimbal's rates where a panel shows them.
+struct Sampled<'a> {
+    states: &'a [crate::dynamics::State],
+    rates: Option<&'a GimbalRates>,
+}
+
+/// The rates of the gimbal's angles at each sample, and their names.
+#[derive(Debug, Clone)]
+struct GimbalRates {
+    names: [&'static str; 3],
+    values: Vec<[f64; 3]>,
+}
+
+impl GimbalRates {
+    /// From ω and the angles (ω = α̇₁ a₁ + α̇₂ a₂ + α̇₃ a₃ over the axles, solved); at gimbal
+    /// lock itself, where that has no single answer, the angles' own rate between the samples
+    /// either side (they run on continuously there).
+    fn new(angles: &GimbalAngles, motion: &Motion, states: &[crate::dynamics::State]) -> Self {
+        let gimbal = angles.gimbal();
+        let at: Vec<_> = states
+            .iter()
+            .map(|s| angles.at(motion, s.t, s.orientation))
+            .collect();
+        let values = states
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let omega_space = s.orientation.transpose() * s.omega;
+                match gimbal.rates(at[k], omega_space) {
+                    Some(r) if gimbal.from_lock(at[k]) > 1e-9 => r.to_array(),
+                    _ => {
+                        let (i, j) = (k.saturating_sub(1), (k + 1).min(states.len() - 1));
+                        let dt = states[j].t - states[i].t;
+                        let (a, b) = (at[i].to_array(), at[j].to_array());
+                        std::array::from_fn(|n| if dt > 0.0 { (b[n] - a[n]) / dt } else { 0.0 })
+                    }
+                }
+            })
+            .collect();
+        let [a, b, c] = gimbal.angle_names();
+        let dotted = |name: &'static str| match name {
+            "φ" => "φ̇",
+            "θ" => "θ̇",
+            "ψ" => "ψ̇",
+            "yaw" => "yaw rate",
+            "pitch" => "pitch rate",
+            _ => "roll rate",
+        };
+        GimbalRates {
+            names: [dotted(a), dotted(b), dotted(c)],
+            values,
+        }
     }
 }
 
@@ -367,12 +468,12 @@ fn value_range(series: Series, curves: &[Curve], least_span: f64) -> (f64, f64) 
 
 fn plot_of(
     series: Series,
-    states: &[crate::dynamics::State],
+    sampled: &Sampled,
     is_heavy_top: bool,
     torqued: bool,
     colors: &PanelColors,
 ) -> Plot {
-    let (title, curves, least_span) = series_curves(series, states, is_heavy_top, torqued, colors);
+    let (title, curves, least_span) = series_curves(series, sampled, is_heavy_top, torqued, colors);
     let (low, high) = value_range(series, &curves, least_span);
     let (ticks, decimals) = nice_ticks(low, high, 4);
     let span = high - low;
@@ -649,7 +750,7 @@ mod tests {
             position: PanelPosition::Right,
             size: 0.4,
         };
-        let p = Panels::new(&spec, &motion, scene.duration, false, colors());
+        let p = Panels::new(&spec, &motion, scene.duration, false, colors(), None);
         (p, scene)
     }
 
@@ -725,6 +826,43 @@ mod tests {
                     .fold(0.0f64, |m, v| m.max((v - 1.0).abs()));
                 assert!(drift < 1e-13, "{preset}: {} drifts {drift:e}", curve.name);
             }
+        }
+    }
+
+    #[test]
+    fn the_gimbal_rates_are_the_angles_own_rates() {
+        // ω solved on the axles against finite differences of the angles the rings show, in
+        // both presets' conventions, away from the lock (where the differences cannot follow).
+        for name in ["gimbal-lock", "aircraft-gimbal"] {
+            let scene = crate::scene::preset(name).unwrap();
+            let motion = scene.build_motion().unwrap();
+            let convention = scene.figure.gimbal.as_ref().unwrap().convention;
+            let angles = GimbalAngles::new(Gimbal::new(convention), &motion, scene.duration);
+            let states: Vec<_> = (0..=400)
+                .map(|k| motion.state(scene.duration * (0.05 + 0.9 * k as f64 / 400.0)))
+                .collect();
+            let rates = GimbalRates::new(&angles, &motion, &states);
+            let mut checked = 0;
+            for (s, r) in states.iter().zip(&rates.values) {
+                let a = angles.at(&motion, s.t, s.orientation);
+                if angles.gimbal().from_lock(a) < 0.2 {
+                    continue;
+                }
+                let h = 1e-5;
+                let at = |t: f64| angles.at(&motion, t, motion.orientation(t)).to_array();
+                let (before, after) = (at(s.t - h), at(s.t + h));
+                for i in 0..3 {
+                    let difference = (after[i] - before[i]) / (2.0 * h);
+                    assert!(
+                        (difference - r[i]).abs() < 1e-5 * (1.0 + r[i].abs()),
+                        "{name} at {}: {difference} vs {}",
+                        s.t,
+                        r[i]
+                    );
+                }
+                checked += 1;
+            }
+            assert!(checked > 200, "{name}: {checked}");
         }
     }
 

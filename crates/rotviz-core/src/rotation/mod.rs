@@ -14,6 +14,7 @@ mod angular_velocity;
 mod axis_angle;
 mod cayley_klein;
 mod euler;
+mod gimbal;
 mod orthogonal;
 mod quaternion;
 
@@ -22,6 +23,7 @@ pub use angular_velocity::{
 };
 pub use axis_angle::AxisAngle;
 pub use cayley_klein::{CayleyKlein, Su2};
+pub use gimbal::Gimbal;
 pub use euler::{Axis, Composition, Convention, EulerAngles, EulerDecomposition, Sense};
 pub use orthogonal::{
     OrthogonalityError, elementary, from_rows, infinitesimal, passive_elementary, rows, skew,

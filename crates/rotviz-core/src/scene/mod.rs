@@ -34,7 +34,7 @@ use crate::rotation::{EulerAngles, EulerRates};
 
 pub use body::{Inertia, MAX_PARTS, Part, Shape};
 pub use figure_spec::{
-    Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, HiddenStyle, MovingPoint,
+    Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, GimbalSpec, HiddenStyle, MovingPoint,
     PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
 };
 pub use limits::{

@@ -94,6 +94,21 @@ const PRESETS: &[Preset] = &[
         summary: "Kovalevskaya's top (I1 = I2 = 2 I3, centre of mass in the equator): the third integrable heavy top",
         source: include_str!("../../scenes/kovalevskaya-top.toml"),
     },
+    Preset {
+        name: "gimbal-lock",
+        summary: "the z-x-z angles as three rings: a steady turn whose z′ passes 2° from z, where φ̇ and ψ̇ blow up while |ω| stays put",
+        source: include_str!("../../scenes/gimbal-lock.toml"),
+    },
+    Preset {
+        name: "aircraft-gimbal",
+        summary: "yaw, pitch and roll (z-y-x) as three rings: the nose pulled up to the vertical locks roll onto yaw",
+        source: include_str!("../../scenes/aircraft-gimbal.toml"),
+    },
+    Preset {
+        name: "gyroscope-in-gimbals",
+        summary: "a spinning disc on a pivot in three rings: φ precesses, θ nutates, ψ spins",
+        source: include_str!("../../scenes/gyroscope-in-gimbals.toml"),
+    },
 ];
 
 /// All presets, in a fixed order.

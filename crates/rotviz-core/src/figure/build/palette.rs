@@ -13,6 +13,8 @@ pub(super) const OMEGA: [f32; 3] = [0.902, 0.624, 0.0];
 pub(super) const MOMENTUM: [f32; 3] = [0.337, 0.706, 0.914];
 pub(super) const INK: [f32; 3] = [0.2, 0.2, 0.2];
 pub(super) const YELLOW: [f32; 3] = [0.941, 0.894, 0.259];
+/// Gimbal lock's warning red (Okabe–Ito's vermilion is x's; this is redder and darker).
+pub(super) const LOCK: [f32; 3] = [0.78, 0.10, 0.12];
 /// The herpolhode's violet, apart from every axis hue.
 pub(super) const POLHODE_TRACE: [f32; 3] = [0.40, 0.27, 0.66];
 
@@ -68,6 +70,10 @@ pub(super) fn palette(theme: Theme) -> Palette {
                     Element::BodyRate => (rgb(Y_HUE), 2.8),
                     Element::Transport => (rgb(OMEGA), 2.8),
                     Element::SpaceRate => (rgb(POLHODE_TRACE), 3.2),
+                    Element::Ring1 => (rgb(MOMENTUM), 1.5),
+                    Element::Ring2 => (rgb(NODES), 1.5),
+                    Element::Ring3 => (rgb(Y_HUE), 1.5),
+                    Element::GimbalLock => (rgb(LOCK), 3.2),
                 };
                 (c, w, None)
             },
@@ -107,6 +113,10 @@ pub(super) fn palette(theme: Theme) -> Palette {
                     Element::BodyRate => (paler(Y_HUE, 0.15), 2.8),
                     Element::Transport => (paler(OMEGA, 0.1), 2.8),
                     Element::SpaceRate => (paler(POLHODE_TRACE, 0.45), 3.2),
+                    Element::Ring1 => (paler(MOMENTUM, 0.2), 1.5),
+                    Element::Ring2 => (paler(NODES, 0.3), 1.5),
+                    Element::Ring3 => (paler(Y_HUE, 0.3), 1.5),
+                    Element::GimbalLock => (paler(LOCK, 0.3), 3.2),
                 };
                 (c, w, None)
             },
@@ -142,6 +152,8 @@ pub(super) fn palette(theme: Theme) -> Palette {
                     Element::BodyRate => (grey(0.35), 2.6, dash(8.0, 4.0)),
                     Element::Transport => (grey(0.35), 2.6, dash(3.0, 3.0)),
                     Element::SpaceRate => (grey(0.0), 3.2, None),
+                    Element::Ring1 | Element::Ring2 | Element::Ring3 => (grey(0.2), 1.5, None),
+                    Element::GimbalLock => (grey(0.0), 3.4, dash(14.0, 4.0)),
                 }
             },
         },

@@ -62,11 +62,19 @@ pub enum Element {
     Transport,
     /// Its velocity as space sees it.
     SpaceRate,
+    /// The gimbal's outer ring (turned by the convention's first rotation).
+    Ring1,
+    /// The gimbal's middle ring.
+    Ring2,
+    /// The gimbal's inner ring, which holds the body.
+    Ring3,
+    /// The aligned axles near gimbal lock, and their label.
+    GimbalLock,
 }
 
 impl Element {
     /// Every element, in the order `[figure.style]` lists them.
-    pub const ALL: [Element; 27] = [
+    pub const ALL: [Element; 31] = [
         Element::SpaceX,
         Element::SpaceY,
         Element::SpaceZ,
@@ -94,6 +102,10 @@ impl Element {
         Element::BodyRate,
         Element::Transport,
         Element::SpaceRate,
+        Element::Ring1,
+        Element::Ring2,
+        Element::Ring3,
+        Element::GimbalLock,
     ];
 
     /// The name in `[figure.style.NAME]`.
@@ -126,6 +138,10 @@ impl Element {
             Element::BodyRate => "body_rate",
             Element::Transport => "transport",
             Element::SpaceRate => "space_rate",
+            Element::Ring1 => "ring_1",
+            Element::Ring2 => "ring_2",
+            Element::Ring3 => "ring_3",
+            Element::GimbalLock => "gimbal_lock",
         }
     }
 }
@@ -175,10 +191,14 @@ pub(crate) struct RawStyle {
     pub body_rate: Option<RawElementStyle>,
     pub transport: Option<RawElementStyle>,
     pub space_rate: Option<RawElementStyle>,
+    pub ring_1: Option<RawElementStyle>,
+    pub ring_2: Option<RawElementStyle>,
+    pub ring_3: Option<RawElementStyle>,
+    pub gimbal_lock: Option<RawElementStyle>,
 }
 
 impl RawStyle {
-    fn elements(self) -> [(Element, Option<RawElementStyle>); 27] {
+    fn elements(self) -> [(Element, Option<RawElementStyle>); 31] {
         [
             (Element::SpaceX, self.space_x),
             (Element::SpaceY, self.space_y),
@@ -207,6 +227,10 @@ impl RawStyle {
             (Element::BodyRate, self.body_rate),
             (Element::Transport, self.transport),
             (Element::SpaceRate, self.space_rate),
+            (Element::Ring1, self.ring_1),
+            (Element::Ring2, self.ring_2),
+            (Element::Ring3, self.ring_3),
+            (Element::GimbalLock, self.gimbal_lock),
         ]
     }
 }

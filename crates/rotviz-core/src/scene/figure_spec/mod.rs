@@ -4,11 +4,13 @@ use serde::Deserialize;
 
 mod annotations;
 mod elements;
+mod gimbal;
 mod panels;
 mod views;
 
 pub use annotations::*;
 pub use elements::*;
+pub use gimbal::*;
 pub use panels::*;
 pub use views::*;
 
@@ -108,6 +110,7 @@ pub(crate) struct RawFigure {
     pub inertia_ellipsoid: Option<bool>,
     pub cones: Option<bool>,
     pub panels: Option<RawPanels>,
+    pub gimbal: Option<RawGimbal>,
     pub moving_point: Option<RawMovingPoint>,
     pub views: Option<Vec<RawView>>,
     pub views_per_row: Option<u32>,
@@ -270,6 +273,8 @@ pub struct FigureSpec {
     pub cones: bool,
     /// `[figure.panels]`: time series beside the view.
     pub panels: Option<PanelSpec>,
+    /// `[figure.gimbal]`: the body in three rings turning by a convention's angles.
+    pub gimbal: Option<GimbalSpec>,
     /// `[figure.moving_point]`: a point moving through the body, with its velocities.
     pub moving_point: Option<MovingPoint>,
     /// `[[figure.views]]`: several bodies side by side, each with its own rotations.
@@ -355,6 +360,7 @@ impl FigureSpec {
             views,
             views_per_row,
             panels: resolve_panels(raw.panels)?,
+            gimbal: resolve_gimbal(raw.gimbal)?,
             typeface: match raw.font.as_deref() {
                 None | Some("sans") => super::Typeface::Sans,
                 Some("serif") => super::Typeface::Serif,

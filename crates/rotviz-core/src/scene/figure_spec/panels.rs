@@ -39,16 +39,20 @@ pub enum Series {
     /// The Cayley–Klein α = e₀ + i e₃ and β = e₂ + i e₁, as real and imaginary parts, carried
     /// along like the Euler parameters.
     CayleyKlein,
+    /// The rates of the gimbal's angles (`[figure.gimbal]`'s convention, else z-x-z) beside
+    /// |ω|: near gimbal lock they grow as 1/sin θ while |ω| does not.
+    EulerRates,
 }
 
 impl Series {
     /// Every series, in the order the docs list them.
-    pub const ALL: [Series; 5] = [
+    pub const ALL: [Series; 6] = [
         Series::Omega,
         Series::Energy,
         Series::Euler,
         Series::EulerParameters,
         Series::CayleyKlein,
+        Series::EulerRates,
     ];
 
     /// The name in `series = [...]` and `--series`.
@@ -59,6 +63,7 @@ impl Series {
             Series::Euler => "euler",
             Series::EulerParameters => "euler_parameters",
             Series::CayleyKlein => "cayley_klein",
+            Series::EulerRates => "euler_rates",
         }
     }
 

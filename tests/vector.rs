@@ -37,7 +37,8 @@ fn cross_tolerance(case: &str) -> Tolerance {
     // (2 123 px); finite-rotations-do-not-commute: two figures and three lines of text
     // (2 279 px); book-toss: three figures and three captions (1 517 px); the bodies of
     // cylinders, shaded smoothly in wgpu and in one tone in SVG: kovalevskaya-top (2 068 px),
-    // dzhanibekov and gyroscope (under 1 440).
+    // dzhanibekov and gyroscope (under 1 440); gyroscope-in-gimbals, a disc in three rings of
+    // two edges each (FLIP mean 0.0237).
     let curved = matches!(
         case,
         "poinsot"
@@ -49,12 +50,17 @@ fn cross_tolerance(case: &str) -> Tolerance {
             | "kovalevskaya-top"
             | "dzhanibekov"
             | "gyroscope"
+            | "gyroscope-in-gimbals"
     );
     // Panels: many thin lines and small text, where linear-light and sRGB anti-aliasing differ
     // most (FLIP mean 0.043 and 0.053, 3 729 and 5 397 px over 0.2, at 320×180 where the text
     // is at its 8-pixel least); their geometry, text removed, passes the tight test below
-    // unchanged. satellite-spin-up: 4 023 px.
-    let panels = matches!(case, "spinor-turn" | "panels-below" | "satellite-spin-up");
+    // unchanged. satellite-spin-up: 4 023 px; the gimbal presets' rates panels, gimbal-lock
+    // 4 492 px (two panels) and aircraft-gimbal 3 527 px.
+    let panels = matches!(
+        case,
+        "spinor-turn" | "panels-below" | "satellite-spin-up" | "gimbal-lock" | "aircraft-gimbal"
+    );
     let k: f64 = if panels {
         8.0
     } else if case == "theme-dark" || curved {

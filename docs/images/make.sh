@@ -10,7 +10,8 @@ still() { "$R" render "$@" --quiet; }
 for pt in "euler-sweep 3" "euler-theorem 2.9" "ex14-symmetric-box 7.5" "tennis-racket 5" \
   "heavy-top 4" "poinsot 6" "body-space-cones 3" "body-space-cones-oblate 3" "spinor-turn 4" \
   "rotating-frame 6" "finite-rotations-do-not-commute 6" "dzhanibekov 2.3" "book-toss 4" \
-  "gyroscope 6" "satellite-spin-up 5" "kovalevskaya-top 4.3"; do
+  "gyroscope 6" "satellite-spin-up 5" "kovalevskaya-top 4.3" "gimbal-lock 3.9" \
+  "aircraft-gimbal 5.9" "gyroscope-in-gimbals 3"; do
   set -- $pt
   still --preset "$1" --still "$2" --size 480x270 --out "$out/$1.png"
 done

@@ -273,3 +273,25 @@ def test_importing_and_rendering_leave_the_environment_alone():
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert "XDG_RUNTIME_DIR" not in out.stderr, out.stderr
+
+
+def test_a_gimbal_is_a_figure_table_like_any_other(tmp_path):
+    # figure={"gimbal": {...}} is [figure.gimbal]: the same still as the command line draws
+    # from the same scene file, and a different one from the scene without the rings.
+    keys = dict(
+        body={"half_extents": [1.0, 0.55, 0.12], "mass": 1},
+        motion={"type": "rotations", "steps": [["z", 30.0], ["y′", -90.0]], "duration": 6},
+        output={"size": [320, 180]},
+    )
+    gimbal = rotviz.Scene(**keys, figure={"gimbal": {"convention": "zyx", "lock_warning_deg": 5}})
+    assert "[figure.gimbal]" in gimbal.toml
+    plain = rotviz.Scene(**keys)
+    gimbal.still(5.9, str(tmp_path / "gimbal.png"))
+    plain.still(5.9, str(tmp_path / "plain.png"))
+    (tmp_path / "gimbal.toml").write_text(gimbal.toml)
+    cli("render", str(tmp_path / "gimbal.toml"), "--still", "5.9", "--quiet", "--out", str(tmp_path / "cli.png"))
+    ours = decode_png((tmp_path / "gimbal.png").read_bytes())
+    assert np.array_equal(ours, decode_png((tmp_path / "cli.png").read_bytes()))
+    assert not np.array_equal(ours, decode_png((tmp_path / "plain.png").read_bytes()))
+    with pytest.raises(rotviz.SceneError, match="figure.gimbal.convention"):
+        rotviz.Scene(**keys, figure={"gimbal": {"convention": "zzx"}})

@@ -58,6 +58,9 @@ pub fn cases() -> Vec<Case> {
         c("gyroscope", Preset("gyroscope"), 6.0),
         c("satellite-spin-up", Preset("satellite-spin-up"), 5.0),
         c("kovalevskaya-top", Preset("kovalevskaya-top"), 4.3),
+        c("gimbal-lock", Preset("gimbal-lock"), 3.9),
+        c("aircraft-gimbal", Preset("aircraft-gimbal"), 5.9),
+        c("gyroscope-in-gimbals", Preset("gyroscope-in-gimbals"), 3.0),
         c(
             "mesh-l-bracket",
             File("examples/l-bracket/l-bracket.toml"),

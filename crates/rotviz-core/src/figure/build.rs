@@ -141,7 +141,8 @@ impl Figure {
             ))
         });
         // The space axes stand out of the gimbal, as from the body.
-        let space_axis = (1.55 * reach + 0.25).max(gimbal.as_ref().map_or(0.0, |g| 1.15 * g.reach()));
+        let space_axis =
+            (1.55 * reach + 0.25).max(gimbal.as_ref().map_or(0.0, |g| 1.25 * g.reach()));
         let body_axis = 1.3 * reach + 0.15;
         // ω and L arrows are scaled so that their longest over the run is about an axis long.
         let (mut max_omega, mut max_l) = (0.0f64, 0.0f64);

@@ -68,10 +68,10 @@ impl GimbalAngles {
         {
             return angles;
         }
-        self.from_attitude(motion.orientation(t), near)
+        self.read_attitude(motion.orientation(t), near)
     }
 
-    fn from_attitude(&self, a: DMat3, near: Option<EulerAngles>) -> EulerAngles {
+    fn read_attitude(&self, a: DMat3, near: Option<EulerAngles>) -> EulerAngles {
         let decomposition = self.gimbal.convention().decompose(a);
         let Some(near) = near else {
             return decomposition.angles;
@@ -111,7 +111,7 @@ impl GimbalAngles {
         {
             return angles;
         }
-        self.from_attitude(a, Some(self.near(t)))
+        self.read_attitude(a, Some(self.near(t)))
     }
 }
 

@@ -84,11 +84,8 @@ impl Panels {
             let angles = match gimbal {
                 Some(angles) => angles,
                 None => {
-                    textbook = GimbalAngles::new(
-                        Gimbal::new(Convention::TEXTBOOK),
-                        motion,
-                        duration,
-                    );
+                    textbook =
+                        GimbalAngles::new(Gimbal::new(Convention::TEXTBOOK), motion, duration);
                     &textbook
                 }
             };
@@ -370,7 +367,7 @@ fn series_curves(
             };
             let [a, b, c] = rates.names;
             (
-                "Euler-angle rates and |ω| (rad/s)",
+                "angle rates, |ω| (rad/s)",
                 vec![
                     curve(a, z, of(0)),
                     curve(b, x, of(1)),
@@ -423,13 +420,12 @@ impl GimbalRates {
             })
             .collect();
         let [a, b, c] = gimbal.angle_names();
+        // The title says these are rates: yaw, pitch and roll keep their names.
         let dotted = |name: &'static str| match name {
             "φ" => "φ̇",
             "θ" => "θ̇",
             "ψ" => "ψ̇",
-            "yaw" => "yaw rate",
-            "pitch" => "pitch rate",
-            _ => "roll rate",
+            other => other,
         };
         GimbalRates {
             names: [dotted(a), dotted(b), dotted(c)],

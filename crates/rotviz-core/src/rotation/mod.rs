@@ -23,8 +23,8 @@ pub use angular_velocity::{
 };
 pub use axis_angle::AxisAngle;
 pub use cayley_klein::{CayleyKlein, Su2};
-pub use gimbal::Gimbal;
 pub use euler::{Axis, Composition, Convention, EulerAngles, EulerDecomposition, Sense};
+pub use gimbal::Gimbal;
 pub use orthogonal::{
     OrthogonalityError, elementary, from_rows, infinitesimal, passive_elementary, rows, skew,
     validate_rotation,

@@ -34,8 +34,8 @@ use crate::rotation::{EulerAngles, EulerRates};
 
 pub use body::{Inertia, MAX_PARTS, Part, Shape};
 pub use figure_spec::{
-    Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, GimbalSpec, HiddenStyle, MovingPoint,
-    PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
+    Annotation, Axes, CameraKind, Element, ElementStyle, FigureSpec, GimbalSpec, HiddenStyle,
+    MovingPoint, PanelPosition, PanelSpec, Series, Style, TextNote, Theme, TrailOf, ViewSpec,
 };
 pub use limits::{
     DEFAULT_MAX_FRAMES, DEFAULT_MAX_LOG_BYTES, DEFAULT_MAX_PIXELS, DEFAULT_MAX_SAMPLES,

@@ -354,6 +354,7 @@ impl Figure {
             .iter()
             .filter_map(|&(e, name)| self.look(e, name).label)
             .chain((1..=turns).filter_map(|i| self.look(Element::Chi, &i.to_string()).label))
+            .chain(super::gimbal::gimbal_labels(self))
             .collect()
     }
 }

@@ -20,6 +20,23 @@ use crate::scene::{Element, GimbalSpec, Theme};
 
 /// Flat pieces a ring's band is cut into, and points round each of its edges.
 const PIECES: usize = 64;
+/// The rings' labels and the warning's: they name things, not directions (the view's
+/// readability check leaves them out).
+pub(super) fn gimbal_labels(figure: &Figure) -> Vec<String> {
+    let Some(parts) = &figure.gimbal else {
+        return Vec::new();
+    };
+    let gimbal = parts.gimbal();
+    let names = gimbal.angle_names();
+    let angle_of_ring = gimbal.angle_of_ring();
+    [Element::Ring1, Element::Ring2, Element::Ring3]
+        .iter()
+        .enumerate()
+        .filter_map(|(k, &e)| figure.look(e, names[angle_of_ring[k]]).label)
+        .chain(figure.look(Element::GimbalLock, "gimbal lock").label)
+        .collect()
+}
+
 /// How far the outer ring's pins stand out past it (bearings in a fixed frame), in widths.
 const STUB: f64 = 1.2;
 
@@ -41,11 +58,9 @@ impl GimbalParts {
         let width = spec.width.unwrap_or(0.1 * reach);
         let gap = 0.07 * reach;
         let inner = 1.06 * reach + 0.5 * width;
-        let radii = spec.radii.unwrap_or([
-            inner + 2.0 * (width + gap),
-            inner + width + gap,
-            inner,
-        ]);
+        let radii = spec
+            .radii
+            .unwrap_or([inner + 2.0 * (width + gap), inner + width + gap, inner]);
         GimbalParts {
             angles: GimbalAngles::new(Gimbal::new(spec.convention), motion, duration),
             radii,
@@ -113,6 +128,7 @@ impl Figure {
         let axles = gimbal.axles(angles);
         let planes = ring_planes(&gimbal);
         let eye = self.camera.eye.as_dvec3();
+        let forward = (self.camera.target.as_dvec3() - eye).normalize();
         // The body as one unit, at its centre; each piece of band at its own.
         let body_centre = state.orientation.transpose() * self.body_offset;
         let mut units: Vec<(f64, Vec<Mesh>)> =
@@ -140,7 +156,10 @@ impl Figure {
                     at(b1, radius - w),
                 ];
                 let centre = quad.iter().copied().sum::<DVec3>() / 4.0;
-                units.push(((centre - eye).length(), vec![band_piece(quad, normal, face)]));
+                units.push((
+                    (centre - eye).length(),
+                    vec![band_piece(quad, normal, face)],
+                ));
             }
             let edge = |r: f64| Line {
                 points: (0..=PIECES)
@@ -153,8 +172,12 @@ impl Figure {
                 arrow: None,
             };
             lines.extend([edge(radius - w), edge(radius + w)]);
-            if parts.labels {
-                let spot = at(std::f64::consts::FRAC_PI_4, radius + w);
+            // At the ring's pin on the negative end of its axle: the one point of the ring its
+            // own turning does not move (a spinning ring's label stays put), and away from the
+            // axes, drawn on their positive ends. Left out while the axle points within 30° of
+            // the eye, where the pin is seen in the middle of the figure.
+            if parts.labels && axles[k].cross(forward).length() > 0.5 {
+                let spot = -axles[k] * radius;
                 self.label_as(labels, spot, &look, self.beyond(spot, 4.0), LINE);
             }
             // The pins this ring turns on, out to the ring outside it (or a fixed frame).
@@ -330,6 +353,9 @@ mod tests {
                 assert!(!labelled);
             }
         }
-        assert!(inside > 10 && outside > 100, "{inside} inside, {outside} outside");
+        assert!(
+            inside > 10 && outside > 100,
+            "{inside} inside, {outside} outside"
+        );
     }
 }

@@ -62,7 +62,9 @@ pub(super) fn resolve_gimbal(raw: Option<RawGimbal>) -> Result<Option<GimbalSpec
     }
     let radii = raw.radii.map(|r| r.0);
     if let Some(r) = radii {
-        if r.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= MAX_LENGTH)) {
+        if r.iter()
+            .any(|v| !(v.is_finite() && *v > 0.0 && *v <= MAX_LENGTH))
+        {
             return Err(bad(
                 "gimbal.radii",
                 format!(

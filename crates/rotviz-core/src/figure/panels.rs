@@ -354,30 +354,37 @@ fn series_curves(
                 0.2,
             )
         }
-        Series::EulerRates => {
-            let rates = sampled
-                .rates
-                .expect("the rates are sampled where the series is asked for");
-            let omega: Vec<f64> = states.iter().map(|s| s.omega.length()).collect();
-            // Near gimbal lock the rates grow without bound: the axis shows up to three times
-            // the largest |ω|, and a rate beyond runs along its edge.
-            let cap = 3.0 * omega.iter().fold(0.0f64, |m, w| m.max(*w)).max(1e-6);
-            let of = |i: usize| -> Vec<f64> {
-                rates.values.iter().map(|r| r[i].clamp(-cap, cap)).collect()
-            };
-            let [a, b, c] = rates.names;
-            (
-                "angle rates, |ω| (rad/s)",
-                vec![
-                    curve(a, z, of(0)),
-                    curve(b, x, of(1)),
-                    curve(c, y, of(2)),
-                    curve("|ω|", colors.ink, omega),
-                ],
-                0.1,
-            )
-        }
+        Series::EulerRates => rates_curves(sampled, colors),
     }
+}
+
+/// The gimbal's rates beside |ω|. Near gimbal lock the rates grow without bound: the axis
+/// shows up to three times the largest |ω|, and a rate beyond runs along its edge.
+fn rates_curves(sampled: &Sampled, colors: &PanelColors) -> (&'static str, Vec<Curve>, f64) {
+    let [x, y, z] = colors.axes;
+    let rates = sampled
+        .rates
+        .expect("the rates are sampled where the series is asked for");
+    let omega: Vec<f64> = sampled.states.iter().map(|s| s.omega.length()).collect();
+    let cap = 3.0 * omega.iter().fold(0.0f64, |m, w| m.max(*w)).max(1e-6);
+    let of =
+        |i: usize| -> Vec<f64> { rates.values.iter().map(|r| r[i].clamp(-cap, cap)).collect() };
+    let curve = |name: &str, color: Color, values: Vec<f64>| Curve {
+        name: name.into(),
+        color,
+        values,
+    };
+    let [a, b, c] = rates.names;
+    (
+        "angle rates, |ω| (rad/s)",
+        vec![
+            curve(a, z, of(0)),
+            curve(b, x, of(1)),
+            curve(c, y, of(2)),
+            curve("|ω|", colors.ink, omega),
+        ],
+        0.1,
+    )
 }
 
 /// What the panels sample once: the states, and the gimbal's rates where a panel shows them.

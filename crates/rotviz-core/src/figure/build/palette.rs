@@ -126,37 +126,38 @@ pub(super) fn palette(theme: Theme) -> Palette {
         Theme::Print => Palette {
             ink: Color([0.1, 0.1, 0.1, 1.0]),
             hidden_dash: Dash { on: 1.5, off: 3.5 },
-            element: |e| {
-                let grey = |g: f32| Color([g, g, g, 1.0]);
-                let dash = |on: f32, off: f32| Some(Dash { on, off });
-                match e {
-                    Element::SpaceX | Element::SpaceY | Element::SpaceZ => (grey(0.0), 1.8, None),
-                    Element::BodyX | Element::BodyY | Element::BodyZ => (grey(0.3), 3.4, None),
-                    Element::LineOfNodes => (grey(0.35), 2.0, dash(10.0, 6.0)),
-                    Element::Omega => (grey(0.1), 3.0, dash(12.0, 5.0)),
-                    Element::AngularMomentum => (grey(0.1), 3.0, dash(4.0, 4.0)),
-                    Element::Phi | Element::Theta | Element::Psi => (grey(0.1), 1.8, None),
-                    Element::EulerAxis | Element::Chi => (grey(0.1), 2.2, None),
-                    Element::Trail => (grey(0.55), 1.6, None),
-                    Element::Edges => (grey(0.15), 1.6, None),
-                    Element::Intermediate => (grey(0.55).with_alpha(0.8), 1.3, None),
-                    Element::Ellipsoid | Element::BodyCone => {
-                        (grey(0.75).with_alpha(0.45), 0.0, None)
-                    }
-                    Element::SpaceCone => (grey(0.55).with_alpha(0.4), 0.0, None),
-                    Element::InvariablePlane => (grey(0.85).with_alpha(0.6), 0.0, None),
-                    Element::Polhode => (grey(0.1), 2.4, None),
-                    // Solid and lighter: a dash would read as "hidden".
-                    Element::Herpolhode => (grey(0.45), 1.5, None),
-                    Element::Position => (grey(0.1), 2.4, None),
-                    Element::BodyRate => (grey(0.35), 2.6, dash(8.0, 4.0)),
-                    Element::Transport => (grey(0.35), 2.6, dash(3.0, 3.0)),
-                    Element::SpaceRate => (grey(0.0), 3.2, None),
-                    Element::Ring1 | Element::Ring2 | Element::Ring3 => (grey(0.2), 1.5, None),
-                    Element::GimbalLock => (grey(0.0), 3.4, dash(14.0, 4.0)),
-                }
-            },
+            element: print_element,
         },
+    }
+}
+
+/// The print theme's look of each element: greys, told apart by weight and dash.
+fn print_element(e: Element) -> (Color, f32, Option<Dash>) {
+    let grey = |g: f32| Color([g, g, g, 1.0]);
+    let dash = |on: f32, off: f32| Some(Dash { on, off });
+    match e {
+        Element::SpaceX | Element::SpaceY | Element::SpaceZ => (grey(0.0), 1.8, None),
+        Element::BodyX | Element::BodyY | Element::BodyZ => (grey(0.3), 3.4, None),
+        Element::LineOfNodes => (grey(0.35), 2.0, dash(10.0, 6.0)),
+        Element::Omega => (grey(0.1), 3.0, dash(12.0, 5.0)),
+        Element::AngularMomentum => (grey(0.1), 3.0, dash(4.0, 4.0)),
+        Element::Phi | Element::Theta | Element::Psi => (grey(0.1), 1.8, None),
+        Element::EulerAxis | Element::Chi => (grey(0.1), 2.2, None),
+        Element::Trail => (grey(0.55), 1.6, None),
+        Element::Edges => (grey(0.15), 1.6, None),
+        Element::Intermediate => (grey(0.55).with_alpha(0.8), 1.3, None),
+        Element::Ellipsoid | Element::BodyCone => (grey(0.75).with_alpha(0.45), 0.0, None),
+        Element::SpaceCone => (grey(0.55).with_alpha(0.4), 0.0, None),
+        Element::InvariablePlane => (grey(0.85).with_alpha(0.6), 0.0, None),
+        Element::Polhode => (grey(0.1), 2.4, None),
+        // Solid and lighter: a dash would read as "hidden".
+        Element::Herpolhode => (grey(0.45), 1.5, None),
+        Element::Position => (grey(0.1), 2.4, None),
+        Element::BodyRate => (grey(0.35), 2.6, dash(8.0, 4.0)),
+        Element::Transport => (grey(0.35), 2.6, dash(3.0, 3.0)),
+        Element::SpaceRate => (grey(0.0), 3.2, None),
+        Element::Ring1 | Element::Ring2 | Element::Ring3 => (grey(0.2), 1.5, None),
+        Element::GimbalLock => (grey(0.0), 3.4, dash(14.0, 4.0)),
     }
 }
 

@@ -327,7 +327,14 @@ fn faces(
             continue;
         }
         if !mesh.convex {
-            facets(drawing, frame, mesh, to_px);
+            match curved {
+                // A rasteriser has a depth buffer: an opaque solid's triangles go to it as
+                // they are, as the GPU draws them, with no sort and no seams to hide.
+                Curved::Shaded if mesh.color.0[3] >= 1.0 => {
+                    flat_triangles(drawing, frame, mesh, view_proj, to_px)
+                }
+                _ => facets(drawing, frame, mesh, to_px),
+            }
             continue;
         }
         let mut planes: Vec<(Vec3, f32, Vec<Vec2>)> = Vec::new();
@@ -392,6 +399,39 @@ fn facets(drawing: &mut Drawing, frame: &Frame, mesh: &Mesh, to_px: &dyn Fn(Vec3
                 color,
                 alpha,
                 edge: Some(0.6),
+            },
+        );
+    }
+}
+
+/// A solid's front triangles for a rasteriser's depth buffer, each lit by its own normal in
+/// one tone, as the GPU's flat faces are.
+fn flat_triangles(
+    drawing: &mut Drawing,
+    frame: &Frame,
+    mesh: &Mesh,
+    view_proj: glam::Mat4,
+    to_px: &dyn Fn(Vec3) -> Vec2,
+) {
+    let base = mesh.color.linear();
+    let depth = |p: Vec3| {
+        let c = view_proj * p.extend(1.0);
+        c.z / c.w
+    };
+    for (triangle, normal) in mesh.triangles.iter().zip(&mesh.normals) {
+        let points = triangle.map(to_px);
+        let [a, b, c] = points;
+        if !(a.is_finite() && b.is_finite() && c.is_finite()) || (b - a).perp_dot(c - a) >= -1e-6 {
+            continue;
+        }
+        let shade = 0.5 + 0.5 * normal.normalize_or_zero().dot(frame.light).max(0.0);
+        let color = [base[0] * shade, base[1] * shade, base[2] * shade, base[3]];
+        drawing.push(
+            Layer::Faces,
+            Item::Shaded {
+                points,
+                depths: triangle.map(depth),
+                colors: [color; 3],
             },
         );
     }

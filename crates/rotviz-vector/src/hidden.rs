@@ -37,6 +37,62 @@ struct Shadow([HalfSpace; 4]);
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Occluders {
     shadows: Vec<Shadow>,
+    /// For many faces (a dense mesh), which faces' screen boxes meet each cell of a grid over
+    /// the image: a segment is clipped only against the faces whose boxes meet its own.
+    grid: Option<Grid>,
+}
+
+/// Faces above which the grid pays for itself.
+const GRID_FROM: usize = 512;
+/// Cells a side.
+const CELLS: usize = 64;
+/// How far each face's box is widened, in NDC units (a quarter pixel at 4096 px): the
+/// shadows' own tolerance is far smaller, so no face that can hide a point is missed.
+const BOX_MARGIN: f32 = 5e-4;
+
+/// Shadows by the cells of a grid in NDC, [−1, 1]²; what lies beyond sits in the border cells.
+#[derive(Debug, Clone, PartialEq)]
+struct Grid {
+    view_proj: Mat4,
+    /// Each cell's shadows, in ascending order.
+    cells: Vec<Vec<u32>>,
+}
+
+impl Grid {
+    fn cell(v: f32) -> usize {
+        (((v + 1.0) * 0.5 * CELLS as f32).floor()).clamp(0.0, (CELLS - 1) as f32) as usize
+    }
+
+    /// The cells of a box in NDC: columns and rows, inclusive.
+    fn span(lo: glam::Vec2, hi: glam::Vec2) -> ([usize; 2], [usize; 2]) {
+        (
+            [Grid::cell(lo.x - BOX_MARGIN), Grid::cell(hi.x + BOX_MARGIN)],
+            [Grid::cell(lo.y - BOX_MARGIN), Grid::cell(hi.y + BOX_MARGIN)],
+        )
+    }
+
+    /// The shadows whose boxes meet the segment's, in ascending order; `None` where an end
+    /// does not project (at or behind the eye), and every shadow must be tried.
+    fn candidates(&self, a: DVec3, b: DVec3) -> Option<Vec<u32>> {
+        let project = |p: DVec3| {
+            let c = self.view_proj * Vec4::new(p.x as f32, p.y as f32, p.z as f32, 1.0);
+            (c.w > 1e-6).then(|| glam::Vec2::new(c.x / c.w, c.y / c.w))
+        };
+        let (pa, pb) = (project(a)?, project(b)?);
+        if !(pa.is_finite() && pb.is_finite()) {
+            return None;
+        }
+        let ([x0, x1], [y0, y1]) = Grid::span(pa.min(pb), pa.max(pb));
+        let mut out: Vec<u32> = Vec::new();
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                out.extend_from_slice(&self.cells[y * CELLS + x]);
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        Some(out)
+    }
 }
 
 impl Occluders {
@@ -61,6 +117,8 @@ impl Occluders {
             glam::DVec2::new(c.x as f64, c.y as f64) / (c.w as f64)
         };
         let mut shadows = Vec::new();
+        // Each shadow's box on the screen (NDC), where every corner projects.
+        let mut boxes: Vec<Option<(glam::Vec2, glam::Vec2)>> = Vec::new();
         for mesh in &frame.meshes {
             for triangle in &mesh.triangles {
                 // Counter-clockwise on screen (NDC, y up) is the front, as wgpu's default.
@@ -76,28 +134,70 @@ impl Occluders {
                     orthographic.then_some(view_dir),
                     tolerance,
                 ) {
+                    let projects = triangle
+                        .iter()
+                        .all(|p| (view_proj * Vec4::new(p.x, p.y, p.z, 1.0)).w > 1e-6)
+                        && [a, b, c].iter().all(|p| p.is_finite());
+                    // A sliver seen edge-on, its centre within rounding of a side: which way
+                    // that side faces is rounding's choice, and its shadow need not lie
+                    // behind the triangle on the screen. It is tried for every segment.
+                    let centre = (p0 + p1 + p2) / 3.0;
+                    let sliver = shadow.0[1..]
+                        .iter()
+                        .any(|h| h.value(centre) <= 3.0 * tolerance);
+                    let [a, b, c] = [a, b, c].map(|p| p.as_vec2());
+                    boxes.push(projects.then(|| {
+                        if sliver {
+                            (glam::Vec2::splat(-1.0), glam::Vec2::splat(1.0))
+                        } else {
+                            (a.min(b).min(c), a.max(b).max(c))
+                        }
+                    }));
                     shadows.push(shadow);
                 }
             }
         }
-        Occluders { shadows }
+        // A face that does not project (it reaches behind the eye) could hide anything: with
+        // one of those, no grid.
+        let grid = (shadows.len() >= GRID_FROM && boxes.iter().all(Option::is_some)).then(|| {
+            let mut cells = vec![Vec::new(); CELLS * CELLS];
+            for (i, (lo, hi)) in boxes.iter().flatten().enumerate() {
+                let ([x0, x1], [y0, y1]) = Grid::span(*lo, *hi);
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        cells[y * CELLS + x].push(i as u32);
+                    }
+                }
+            }
+            Grid { view_proj, cells }
+        });
+        Occluders { shadows, grid }
     }
 
     /// Whether the point is hidden.
     pub fn hides(&self, p: DVec3) -> bool {
-        self.shadows
-            .iter()
-            .any(|s| s.0.iter().all(|h| h.value(p) >= 0.0))
+        let inside = |s: &Shadow| s.0.iter().all(|h| h.value(p) >= 0.0);
+        match self.grid.as_ref().and_then(|g| g.candidates(p, p)) {
+            Some(near) => near.iter().any(|&i| inside(&self.shadows[i as usize])),
+            None => self.shadows.iter().any(inside),
+        }
     }
 
     /// The parts of the segment a→b that are hidden, as sorted, disjoint intervals of its
     /// parameter t ∈ [0, 1] (p = a + t·(b − a)).
     pub(crate) fn hidden_intervals(&self, a: DVec3, b: DVec3) -> Vec<(f64, f64)> {
-        let mut intervals: Vec<(f64, f64)> = self
-            .shadows
-            .iter()
-            .filter_map(|s| clip(a, b, &s.0))
-            .collect();
+        let mut intervals: Vec<(f64, f64)> =
+            match self.grid.as_ref().and_then(|g| g.candidates(a, b)) {
+                Some(near) => near
+                    .iter()
+                    .filter_map(|&i| clip(a, b, &self.shadows[i as usize].0))
+                    .collect(),
+                None => self
+                    .shadows
+                    .iter()
+                    .filter_map(|s| clip(a, b, &s.0))
+                    .collect(),
+            };
         intervals.sort_by(|x, y| x.0.total_cmp(&y.0));
         let mut merged: Vec<(f64, f64)> = Vec::with_capacity(intervals.len());
         for (lo, hi) in intervals {
@@ -377,5 +477,77 @@ mod tests {
         let got = persp.hidden_intervals(d(0.5, 0.5, 0.5), d(0.5, 0.5, -0.5));
         assert_eq!(got.len(), 1);
         assert!(got[0].0 < 1e-4 && (got[0].1 - 1.0).abs() < 1e-12, "{got:?}");
+    }
+
+    /// A bumpy sphere of many faces (a dense mesh, so the grid is built), in a frame of either
+    /// projection.
+    fn dense_frame(projection: Projection) -> Frame {
+        let mut frame = cube_frame(projection);
+        let (rows, columns) = (24usize, 48usize);
+        let at = |i: usize, j: usize| {
+            let (th, ph) = (
+                std::f32::consts::PI * i as f32 / rows as f32,
+                std::f32::consts::TAU * j as f32 / columns as f32,
+            );
+            let r = 0.8 + 0.15 * (5.0 * ph).sin() * (3.0 * th).sin();
+            Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()) * r
+        };
+        let mut triangles = Vec::new();
+        for i in 0..rows {
+            for j in 0..columns {
+                let [a, b, c, e] = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+                triangles.extend([[a, b, c], [a, c, e]]);
+            }
+        }
+        frame.meshes[0].normals = triangles
+            .iter()
+            .map(|t| (t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero())
+            .collect();
+        frame.meshes[0].triangles = triangles;
+        frame.meshes[0].convex = false;
+        frame.camera.eye = Vec3::new(3.0, -4.0, 6.0);
+        frame
+    }
+
+    #[test]
+    fn the_grid_hides_exactly_what_every_face_hides() {
+        for projection in [
+            Projection::Orthographic { height: 3.0 },
+            Projection::Perspective { fov_y: 0.6 },
+        ] {
+            let frame = dense_frame(projection);
+            let with_grid = Occluders::of_frame(&frame, frame.view_projection(16.0 / 9.0));
+            assert!(
+                with_grid.grid.is_some(),
+                "{} faces",
+                with_grid.shadows.len()
+            );
+            let every_face = Occluders {
+                grid: None,
+                ..with_grid.clone()
+            };
+            // Segments all over and through the body, short and long, and points.
+            let mut seed = 3u64;
+            let mut next = || {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((seed >> 11) as f64 / (1u64 << 53) as f64) * 3.0 - 1.5
+            };
+            let mut hidden = 0;
+            for k in 0..3000 {
+                let a = d(next(), next(), next());
+                let b = if k % 3 == 0 {
+                    a + d(next(), next(), next()) * 0.05
+                } else {
+                    d(next(), next(), next())
+                };
+                let want = every_face.hidden_intervals(a, b);
+                assert_eq!(with_grid.hidden_intervals(a, b), want, "{a} to {b}");
+                assert_eq!(with_grid.hides(a), every_face.hides(a), "{a}");
+                hidden += usize::from(!want.is_empty());
+            }
+            assert!(hidden > 500, "only {hidden} segments pass behind the body");
+        }
     }
 }

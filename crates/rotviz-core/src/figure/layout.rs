@@ -732,6 +732,9 @@ fn unproject(frame: &Frame, screen: &Screen, at: Vec3, pixel: Vec2) -> Option<Ve
 
 /// The convex hull of points, counter-clockwise (monotone chain).
 pub fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
+    if points.len() > 64 {
+        points = without_inner_points(points);
+    }
     points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     points.dedup();
     if points.len() < 3 {
@@ -759,6 +762,38 @@ pub fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
     hull
 }
 
+/// The points less those well inside the octagon of the extreme ones (least and most x, y,
+/// x + y, x − y: Akl and Toussaint's filter), which cannot be corners of the hull: a dense
+/// mesh's hundreds of thousands of corners then sort in a few thousand. A point within a
+/// rounding margin of the octagon's edge is kept.
+fn without_inner_points(points: Vec<Vec2>) -> Vec<Vec2> {
+    let keys: [fn(Vec2) -> f32; 4] = [|p| p.x, |p| p.y, |p| p.x + p.y, |p| p.x - p.y];
+    let mut extremes = Vec::with_capacity(8);
+    for key in keys {
+        let finite = points.iter().copied().filter(|p| p.is_finite());
+        let least = finite.clone().min_by(|a, b| key(*a).total_cmp(&key(*b)));
+        let most = finite.max_by(|a, b| key(*a).total_cmp(&key(*b)));
+        extremes.extend(least.into_iter().chain(most));
+    }
+    let octagon = convex_hull(extremes);
+    if octagon.len() < 3 {
+        return points;
+    }
+    let (lo, hi) = octagon
+        .iter()
+        .fold((octagon[0], octagon[0]), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
+        });
+    let margin = 1e-4 * (hi - lo).length_squared();
+    let well_inside = |p: Vec2| {
+        (0..octagon.len()).all(|i| {
+            let (a, b) = (octagon[i], octagon[(i + 1) % octagon.len()]);
+            (b - a).perp_dot(p - a) > margin
+        })
+    };
+    points.into_iter().filter(|p| !well_inside(*p)).collect()
+}
+
 fn inside(hull: &[Vec2], p: Vec2) -> bool {
     hull.len() >= 3
         && (0..hull.len())
@@ -767,6 +802,48 @@ fn inside(hull: &[Vec2], p: Vec2) -> bool {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_hull_of_many_points_is_the_hull_without_the_filter() {
+        // The filter drops points well inside; the hull must not change by a corner.
+        let mut seed = 5u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f32 / (1u64 << 53) as f32
+        };
+        for round in 0..40 {
+            let n = 65 + 97 * round;
+            let points: Vec<Vec2> = (0..n)
+                .map(|k| {
+                    // Discs, thin slivers and squares, with repeated points.
+                    let (a, r) = (next() * std::f32::consts::TAU, next().sqrt());
+                    let p = match round % 3 {
+                        0 => Vec2::new(a.cos(), a.sin()) * r * 300.0,
+                        1 => Vec2::new(next() * 900.0, next() * 4.0 + 0.5 * k as f32),
+                        _ => Vec2::new((next() * 8.0).round(), (next() * 8.0).round()) * 50.0,
+                    };
+                    p + Vec2::new(640.0, 360.0)
+                })
+                .collect();
+            let mut plain = points.clone();
+            plain.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+            plain.truncate(64.min(plain.len()));
+            let filtered = without_inner_points(points.clone());
+            assert!(
+                filtered.len() < points.len() || round % 3 == 1,
+                "round {round}"
+            );
+            // The hull of the whole set by the small-set path (64 points at a time, merged).
+            let mut whole: Vec<Vec2> = Vec::new();
+            for chunk in points.chunks(60) {
+                whole.extend(convex_hull(chunk.to_vec()));
+                whole = convex_hull(whole);
+            }
+            assert_eq!(convex_hull(points), whole, "round {round}");
+        }
+    }
+
     use super::*;
 
     #[test]

@@ -99,7 +99,8 @@ fn an_html_page_is_one_file_that_carries_the_scene_and_opens_like_the_still() {
     let page = sweep_page(&dir);
     let html = std::fs::read_to_string(&page).unwrap();
     // One file, within the budget, that fetches nothing.
-    assert!(html.len() <= 2_600_000, "{} bytes", html.len());
+    // Issue 41's budget: the module carries no fonts, the page only the sweep's one face.
+    assert!(html.len() <= 2_000_000, "{} bytes", html.len());
     for outside in ["src=", "href=", "<link", "import(", "fetch("] {
         assert!(
             !html.contains(outside),
@@ -135,13 +136,20 @@ fn an_html_page_is_one_file_that_carries_the_scene_and_opens_like_the_still() {
     let deflated = base64::engine::general_purpose::STANDARD
         .decode(carried)
         .unwrap();
+    let sans = rotviz_core::figure::Typeface::Sans.data();
     assert!(
-        deflated.len() < bundle.len() * 6 / 10,
+        deflated.len() < (bundle.len() + sans.len()) * 6 / 10,
         "{} of {} bytes",
         deflated.len(),
-        bundle.len()
+        bundle.len() + sans.len()
     );
-    assert!(miniz_oxide::inflate::decompress_to_vec_zlib(&deflated).unwrap() == bundle);
+    // One deflated stream: the committed bundle, then DejaVu Sans alone (the sweep's one face,
+    // the file the command line draws with).
+    let inflated = miniz_oxide::inflate::decompress_to_vec_zlib(&deflated).unwrap();
+    assert!(inflated[..bundle.len()] == bundle[..]);
+    assert!(html.contains(&format!("const ROTVIZ_WASM_LENGTH = {};", bundle.len())));
+    assert!(html.contains(&format!("const ROTVIZ_FONTS = [[0, {}]];", sans.len())));
+    assert!(inflated[bundle.len()..] == sans[..]);
 
     let Some(browser) = chromium() else {
         println!("Chromium is not installed: checked the page as a file only (CI opens it)");

@@ -670,6 +670,17 @@ fn the_playground_and_its_assets_come_with_their_types_and_caching() {
             ))
             .unwrap(),
         ),
+        // The viewer's module carries no fonts: the playground fetches each face.
+        (
+            "/assets/fonts/0",
+            "font/otf",
+            rotviz_core::figure::Typeface::Sans.data().to_vec(),
+        ),
+        (
+            "/assets/fonts/2",
+            "font/otf",
+            rotviz_core::figure::Typeface::Tex.data().to_vec(),
+        ),
     ] {
         let asset = get(&agent, &server.url(path));
         assert_eq!(asset.status, 200, "{path}");
@@ -689,6 +700,10 @@ fn the_playground_and_its_assets_come_with_their_types_and_caching() {
         assert!(again.body.is_empty());
     }
     assert_eq!(get(&agent, &server.url("/assets/nothing.js")).status, 404);
+    for face in ["3", "x", "-1"] {
+        let path = format!("/assets/fonts/{face}");
+        assert_eq!(get(&agent, &server.url(&path)).status, 404, "{path}");
+    }
 }
 
 /// A recorded motion reaches the service inline (`samples`): the CLI's still, byte for byte;

@@ -152,10 +152,14 @@ pub(crate) fn check_label(key: &str, text: &str) -> Result<(), String> {
     }
 }
 
-/// The math face (STIX Two Math, bundled by `latex-rust` under the OFL).
+/// The math face (STIX Two Math, bundled by `latex-rust` under the OFL), from
+/// [`Typeface::Tex`]'s file (which the browser viewer's page gives where a scene has math).
 pub fn math_font() -> &'static MathFont {
     static FONT: OnceLock<MathFont> = OnceLock::new();
-    FONT.get_or_init(|| MathFont::stix_two_math().expect("the bundled STIX Two Math parses"))
+    FONT.get_or_init(|| {
+        MathFont::from_bytes(crate::scene::Typeface::Tex.data())
+            .expect("the STIX Two Math file parses")
+    })
 }
 
 /// The label as one TeX math list: `$…$` as written, the text between as `\text{…}`. `None`

@@ -32,6 +32,7 @@ pub(crate) fn router(service: Arc<Service>) -> Router {
         .route("/", get(playground))
         .route("/assets/viewer.js", get(viewer_script))
         .route("/assets/rotviz-viewer.wasm", get(viewer_module))
+        .route("/assets/fonts/{face}", get(viewer_font))
         .route("/healthz", get(health))
         .route("/metrics", get(metrics))
         .fallback(|| async {
@@ -663,6 +664,20 @@ async fn viewer_script(headers: HeaderMap) -> Response {
 async fn viewer_module(headers: HeaderMap) -> Response {
     static ETAG: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     asset(&headers, "application/wasm", rotviz_web::VIEWER_WASM, &ETAG)
+}
+
+/// Typeface `face` (0, 1, 2: sans, serif, the math face) for the playground's viewer, whose
+/// module carries no fonts.
+async fn viewer_font(
+    headers: HeaderMap,
+    axum::extract::Path(face): axum::extract::Path<String>,
+) -> Response {
+    static ETAGS: [std::sync::OnceLock<String>; 3] = [const { std::sync::OnceLock::new() }; 3];
+    let faces = rotviz_core::figure::Typeface::ALL;
+    match face.parse::<usize>().ok().filter(|&i| i < faces.len()) {
+        Some(i) => asset(&headers, "font/otf", faces[i].data(), &ETAGS[i]),
+        None => (StatusCode::NOT_FOUND, "no such typeface: 0, 1 or 2\n").into_response(),
+    }
 }
 
 /// A file of the binary's with its type, a day's caching and an ETag of its bytes (worked out

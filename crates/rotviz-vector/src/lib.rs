@@ -41,7 +41,15 @@ pub(crate) struct FontMetrics {
 }
 
 pub(crate) fn font_metrics(face: rotviz_core::figure::Typeface) -> FontMetrics {
-    let parsed = ttf_parser::Face::parse(face.data(), 0).expect("the embedded fonts parse");
+    // In the browser viewer, a face its page did not give is set in the first one it gave.
+    let Some(parsed) = std::iter::once(face)
+        .chain(rotviz_core::figure::Typeface::ALL)
+        .find_map(|f| ttf_parser::Face::parse(f.data(), 0).ok())
+    else {
+        return FontMetrics {
+            baseline_from_centre: 0.35,
+        };
+    };
     let em = parsed.units_per_em() as f32;
     let (ascent, descent) = (
         parsed.ascender() as f32 / em,

@@ -5,8 +5,9 @@
 // save() (downloads the view as a PNG), png() (the same, base64), orbitFps(frames).
 "use strict";
 // One viewer a page, on the elements of viewer.html's #rotviz. `wasm` and `scene` are bytes;
+// `fonts` the typefaces the scene can show, [index, bytes] pairs (the module carries none);
 // `rotviz.load(text)` swaps the scene (the playground on `rotviz serve` does, as you type).
-async function rotvizViewer(wasm, scene, start) {
+async function rotvizViewer(wasm, scene, start, fonts) {
   const root = document.getElementById("rotviz");
   const figure = document.getElementById("figure");
   const caption = document.getElementById("caption");
@@ -22,17 +23,27 @@ async function rotvizViewer(wasm, scene, start) {
   };
   try {
     const started = performance.now();
-    const { instance } = await WebAssembly.instantiate(wasm, {});
+    // Compiled at once where the browser allows it (the current ones do at this size, under
+    // Chromium's 8 MB bound for the main thread): no asynchronous compile to wait for, during
+    // which headless Chromium's virtual time runs out; else asynchronously.
+    let instance;
+    try {
+      instance = new WebAssembly.Instance(new WebAssembly.Module(wasm), {});
+    } catch {
+      ({ instance } = await WebAssembly.instantiate(wasm, {}));
+    }
     const w = instance.exports;
     const memory = () => new Uint8Array(w.memory.buffer);
     const decoder = new TextDecoder();
     const text = (n) => decoder.decode(memory().subarray(w.rotviz_out_ptr(), w.rotviz_out_ptr() + n));
-    // The typefaces the SVG names, from the viewer itself (the same files as the CLI's).
-    for (let i = 0; i < w.rotviz_fonts(); i++) {
-      const family = text(w.rotviz_font_family(i));
-      const ptr = w.rotviz_font_ptr(i);
-      const data = memory().slice(ptr, ptr + w.rotviz_font_len(i));
-      const face = new FontFace(family, data.buffer);
+    // The typefaces the SVG names (the same files as the CLI's), to the viewer, which lays
+    // text out in them, and to the document, which draws it.
+    for (const [i, data] of fonts) {
+      const at = w.rotviz_alloc(data.length);
+      memory().set(data, at);
+      w.rotviz_provide_font(i, at, data.length);
+      w.rotviz_free(at, data.length);
+      const face = new FontFace(text(w.rotviz_font_family(i)), data.slice().buffer);
       await face.load();
       document.fonts.add(face);
     }
@@ -264,7 +275,8 @@ async function rotvizViewer(wasm, scene, start) {
   }
 }
 
-// The one-file page carries the viewer (deflated: the browser inflates it) and the scene inline.
+// The one-file page carries the viewer and the fonts its scene shows (deflated: the browser
+// inflates them) and the scene inline.
 if (typeof ROTVIZ_WASM !== "undefined") {
   const bytes = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
   const inflate = async (deflated) => {
@@ -272,7 +284,12 @@ if (typeof ROTVIZ_WASM !== "undefined") {
     return new Uint8Array(await new Response(stream).arrayBuffer());
   };
   inflate(bytes(ROTVIZ_WASM)).then(
-    (wasm) => rotvizViewer(wasm, bytes(ROTVIZ_SCENE), ROTVIZ_START),
+    (parts) => {
+      const wasm = parts.subarray(0, ROTVIZ_WASM_LENGTH);
+      let at = ROTVIZ_WASM_LENGTH;
+      const fonts = ROTVIZ_FONTS.map(([i, length]) => [i, parts.subarray(at, (at += length))]);
+      return rotvizViewer(wasm, bytes(ROTVIZ_SCENE), ROTVIZ_START, fonts);
+    },
     (e) => {
       const box = document.getElementById("error");
       box.textContent = `rotviz: the viewer could not be inflated: ${e}`;

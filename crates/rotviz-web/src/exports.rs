@@ -126,18 +126,22 @@ pub extern "C" fn rotviz_fonts() -> usize {
     rotviz_core::figure::Typeface::ALL.len()
 }
 
+/// Gives the viewer typeface `i`'s font file, `len` bytes at `ptr` (from [`rotviz_alloc`]),
+/// before the first scene is read: the module carries no fonts, the page the ones its scene
+/// shows.
+///
+/// # Safety
+///
+/// `ptr` and `len` as [`rotviz_alloc`] gave them, the bytes written.
 #[unsafe(no_mangle)]
-pub extern "C" fn rotviz_font_ptr(i: usize) -> *const u8 {
-    rotviz_core::figure::Typeface::ALL[i % rotviz_fonts()]
-        .data()
-        .as_ptr()
-}
-
-#[unsafe(no_mangle)]
-pub extern "C" fn rotviz_font_len(i: usize) -> usize {
-    rotviz_core::figure::Typeface::ALL[i % rotviz_fonts()]
-        .data()
-        .len()
+pub unsafe extern "C" fn rotviz_provide_font(i: usize, ptr: *const u8, len: usize) {
+    let face = rotviz_core::figure::Typeface::ALL[i % rotviz_fonts()];
+    // SAFETY: the page wrote `len` bytes at `ptr`, which `rotviz_alloc` gave it.
+    let bytes = unsafe { std::slice::from_raw_parts(ptr, len) };
+    #[cfg(target_arch = "wasm32")]
+    face.provide(bytes.to_vec());
+    #[cfg(not(target_arch = "wasm32"))]
+    let _ = (face, bytes);
 }
 
 /// The family name of typeface `i`: its length at [`rotviz_out_ptr`].

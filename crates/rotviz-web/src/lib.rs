@@ -15,6 +15,8 @@
 
 use rotviz_core::dynamics::Motion;
 use rotviz_core::figure::Figure;
+#[cfg(not(target_arch = "wasm32"))]
+use rotviz_core::figure::Typeface;
 use rotviz_core::scene::Scene;
 
 #[cfg(target_arch = "wasm32")]
@@ -129,29 +131,66 @@ pub fn playground_html() -> &'static str {
     PAGE.get_or_init(|| with_viewer(PLAYGROUND, "the scene"))
 }
 
-/// The committed viewer deflated (zlib; the page inflates it with the browser's
-/// `DecompressionStream`), in base64: 1.77 MB where the module is 3.72, made once a process.
+/// The committed viewer and the font files of `faces` one after another, deflated as one
+/// stream (zlib; the page inflates it with the browser's `DecompressionStream`, once: a second
+/// stream to wait for gave headless Chromium's virtual time room to run out first), in
+/// base64, with each part's length. Made once a process for each set of faces.
 #[cfg(not(target_arch = "wasm32"))]
-fn deflated_viewer() -> &'static str {
+fn deflated_parts(faces: &[Typeface]) -> &'static (String, Vec<usize>) {
     use base64::Engine;
-    static DEFLATED: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    DEFLATED.get_or_init(|| {
-        let deflated = miniz_oxide::deflate::compress_to_vec_zlib(VIEWER_WASM, 6);
-        base64::engine::general_purpose::STANDARD.encode(deflated)
+    static PACKS: [std::sync::OnceLock<(String, Vec<usize>)>; 8] =
+        [const { std::sync::OnceLock::new() }; 8];
+    let set = faces.iter().fold(0, |m, f| m | (1 << f.index()));
+    PACKS[set].get_or_init(|| {
+        let mut joined = VIEWER_WASM.to_vec();
+        let mut lengths = vec![VIEWER_WASM.len()];
+        for face in faces {
+            joined.extend_from_slice(face.data());
+            lengths.push(face.data().len());
+        }
+        let deflated = miniz_oxide::deflate::compress_to_vec_zlib(&joined, 6);
+        (
+            base64::engine::general_purpose::STANDARD.encode(deflated),
+            lengths,
+        )
     })
 }
 
+/// The typefaces a page's scene can show: DejaVu Sans (the controls' fallback and the default),
+/// the scene's own face, and the math face where the scene writes math (`$`) or is set in it.
+/// A scene that does not read carries every face (the viewer shows its error either way).
+#[cfg(not(target_arch = "wasm32"))]
+fn page_faces(toml: &str) -> Vec<Typeface> {
+    let Ok(scene) = Scene::parse(toml, "scene", "scene") else {
+        return Typeface::ALL.to_vec();
+    };
+    let own = scene.figure.typeface;
+    Typeface::ALL
+        .into_iter()
+        .filter(|&f| f == Typeface::Sans || f == own || (f == Typeface::Tex && toml.contains('$')))
+        .collect()
+}
+
 /// The one-file page for a scene given as TOML (`title` names it), opening at time `start`
-/// (the URL fragment's `t` wins): the viewer, its script and the scene inlined (base64),
-/// nothing fetched.
+/// (the URL fragment's `t` wins): the viewer, its script, the fonts its scene can show and the
+/// scene inlined (base64), nothing fetched.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn page(toml: &str, title: &str, start: f64) -> String {
     use base64::Engine;
     let b64 = base64::engine::general_purpose::STANDARD;
+    let faces = page_faces(toml);
+    let (deflated, lengths) = deflated_parts(&faces);
+    let fonts: Vec<String> = faces
+        .iter()
+        .zip(&lengths[1..])
+        .map(|(f, n)| format!("[{}, {n}]", f.index()))
+        .collect();
     // The title last: nothing it holds is read as a placeholder.
     with_viewer(TEMPLATE, "{{title}}")
         .replace("{{script}}", SCRIPT)
-        .replace("{{wasm}}", deflated_viewer())
+        .replace("{{wasm}}", deflated)
+        .replace("{{wasm_length}}", &lengths[0].to_string())
+        .replace("{{fonts}}", &format!("[{}]", fonts.join(", ")))
         .replace("{{scene}}", &b64.encode(toml.as_bytes()))
         .replace(
             "{{start}}",
@@ -199,6 +238,30 @@ mod tests {
             "{}",
             v.caption(3.0)
         );
+    }
+
+    #[test]
+    fn a_page_carries_the_faces_its_scene_can_show() {
+        let faces = |toml: &str| page_faces(toml);
+        assert_eq!(faces(&SWEEP), [Typeface::Sans]);
+        let serif = format!("{}\nfont = \"serif\"\n", *SWEEP);
+        assert_eq!(faces(&serif), [Typeface::Sans, Typeface::Serif]);
+        let tex = format!("{}\nfont = \"tex\"\n", *SWEEP);
+        assert_eq!(faces(&tex), [Typeface::Sans, Typeface::Tex]);
+        let math = format!(
+            "{}\n[[figure.text]]\ntext = \"$\\\\omega$\"\nposition = [10.0, 10.0]\n",
+            *SWEEP
+        );
+        assert_eq!(faces(&math), [Typeface::Sans, Typeface::Tex]);
+        assert_eq!(faces("not a scene"), Typeface::ALL);
+        // Each carried as its file, after the viewer, in one deflated stream.
+        let page = page(&math, "math", 0.0);
+        let (deflated, lengths) = deflated_parts(&[Typeface::Sans, Typeface::Tex]);
+        assert!(page.contains(deflated.as_str()));
+        let sizes = [Typeface::Sans, Typeface::Tex].map(|f| f.data().len());
+        assert!(page.contains(&format!("[[0, {}], [2, {}]]", sizes[0], sizes[1])));
+        assert_eq!(lengths[0], VIEWER_WASM.len());
+        assert!(page.len() < 2_300_000, "{} bytes", page.len());
     }
 
     #[test]

@@ -53,15 +53,18 @@ pub(crate) fn label_extent(label: &Label, typeface: Typeface) -> Vec2 {
 
 /// The advance of `text` in `typeface`, in font sizes.
 pub(crate) fn text_advance(text: &str, typeface: Typeface) -> f32 {
-    static FACES: OnceLock<[ttf_parser::Face<'static>; Typeface::ALL.len()]> = OnceLock::new();
-    let faces = FACES.get_or_init(|| {
-        Typeface::ALL
-            .map(|t| ttf_parser::Face::parse(t.data(), 0).expect("the embedded fonts parse"))
-    });
-    let face = &faces[Typeface::ALL
-        .iter()
-        .position(|t| *t == typeface)
-        .unwrap_or(0)];
+    // Every face the binary embeds; in the browser viewer, those its page gave (a face not
+    // given is measured in the first one given, and without any, 0.6 of a size a letter).
+    static FACES: OnceLock<[Option<ttf_parser::Face<'static>>; Typeface::ALL.len()]> =
+        OnceLock::new();
+    let faces =
+        FACES.get_or_init(|| Typeface::ALL.map(|t| ttf_parser::Face::parse(t.data(), 0).ok()));
+    let Some(face) = faces[typeface.index()]
+        .as_ref()
+        .or_else(|| faces.iter().flatten().next())
+    else {
+        return 0.6 * text.chars().count() as f32;
+    };
     let em = face.units_per_em() as f32;
     text.chars()
         .map(|c| {

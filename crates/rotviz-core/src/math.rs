@@ -153,12 +153,11 @@ pub(crate) fn check_label(key: &str, text: &str) -> Result<(), String> {
 }
 
 /// The math face (STIX Two Math, bundled by `latex-rust` under the OFL), from
-/// [`Typeface::Tex`]'s file (which the browser viewer's page gives where a scene has math).
+/// `Typeface::Tex`'s file (which the browser viewer's page gives where a scene has math).
 pub fn math_font() -> &'static MathFont {
     static FONT: OnceLock<MathFont> = OnceLock::new();
     FONT.get_or_init(|| {
-        MathFont::from_bytes(crate::scene::Typeface::Tex.data())
-            .expect("the STIX Two Math file parses")
+        MathFont::from_bytes(crate::text::font_file(2)).expect("the STIX Two Math file parses")
     })
 }
 

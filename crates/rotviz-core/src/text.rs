@@ -88,6 +88,36 @@ pub fn parse_length(text: &str) -> Result<f64, String> {
     }
 }
 
+/// The font files of the figure's typefaces by their place in `Typeface::ALL` (DejaVu Sans,
+/// DejaVu Serif, STIX Two Math), embedded in the binary. In the browser viewer (wasm32) they
+/// are not in the module: its page gives them ([`provide_font_file`]); one not given is empty.
+pub fn font_file(index: usize) -> &'static [u8] {
+    #[cfg(not(target_arch = "wasm32"))]
+    match index {
+        0 => dejavu::sans::regular(),
+        1 => dejavu::serif::regular(),
+        _ => latex_rust::STIX_TWO_MATH_OTF,
+    }
+    #[cfg(target_arch = "wasm32")]
+    PROVIDED
+        .get(index)
+        .and_then(|f| f.get().copied())
+        .unwrap_or(&[])
+}
+
+/// The files given to the browser viewer, by face.
+#[cfg(target_arch = "wasm32")]
+static PROVIDED: [std::sync::OnceLock<&'static [u8]>; 3] =
+    [const { std::sync::OnceLock::new() }; 3];
+
+/// Gives the viewer face `index`'s font file, once; a second gift is ignored.
+#[cfg(target_arch = "wasm32")]
+pub fn provide_font_file(index: usize, data: Vec<u8>) {
+    if let Some(slot) = PROVIDED.get(index) {
+        let _ = slot.set(Box::leak(data.into_boxed_slice()));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::{parse_length, short_number};

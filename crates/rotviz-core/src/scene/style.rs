@@ -132,21 +132,14 @@ impl Typeface {
     /// page gives the faces its scene can show ([`Typeface::provide`]), and a face not given
     /// is empty.
     pub fn data(self) -> &'static [u8] {
-        #[cfg(not(target_arch = "wasm32"))]
-        match self {
-            Typeface::Sans => dejavu::sans::regular(),
-            Typeface::Serif => dejavu::serif::regular(),
-            Typeface::Tex => latex_rust::STIX_TWO_MATH_OTF,
-        }
-        #[cfg(target_arch = "wasm32")]
-        provided::FONTS[self.index()].get().copied().unwrap_or(&[])
+        crate::text::font_file(self.index())
     }
 
     /// Gives the face's font file, once, before any text is laid out (the browser viewer's
     /// page does, from what it carries); a second gift is ignored.
     #[cfg(target_arch = "wasm32")]
     pub fn provide(self, data: Vec<u8>) {
-        let _ = provided::FONTS[self.index()].set(Box::leak(data.into_boxed_slice()));
+        crate::text::provide_font_file(self.index(), data);
     }
 
     /// The face's place in [`Typeface::ALL`].
@@ -160,11 +153,4 @@ impl Typeface {
 
     /// Every face.
     pub const ALL: [Typeface; 3] = [Typeface::Sans, Typeface::Serif, Typeface::Tex];
-}
-
-#[cfg(target_arch = "wasm32")]
-mod provided {
-    /// The files given to the browser viewer, by face.
-    pub(super) static FONTS: [std::sync::OnceLock<&'static [u8]>; 3] =
-        [const { std::sync::OnceLock::new() }; 3];
 }

@@ -90,7 +90,8 @@ pub fn parse_length(text: &str) -> Result<f64, String> {
 
 /// The font files of the figure's typefaces by their place in `Typeface::ALL` (DejaVu Sans,
 /// DejaVu Serif, STIX Two Math), embedded in the binary. In the browser viewer (wasm32) they
-/// are not in the module: its page gives them ([`provide_font_file`]); one not given is empty.
+/// are not in the module: its page gives them (`provide_font_file`, there only); one not
+/// given is empty.
 pub fn font_file(index: usize) -> &'static [u8] {
     #[cfg(not(target_arch = "wasm32"))]
     match index {

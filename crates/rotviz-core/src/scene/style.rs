@@ -129,8 +129,8 @@ impl Typeface {
     }
 
     /// The font file. In the browser viewer (wasm32) the files are not in the module: its
-    /// page gives the faces its scene can show ([`Typeface::provide`]), and a face not given
-    /// is empty.
+    /// page gives the faces its scene can show (`Typeface::provide`, there only), and a face
+    /// not given is empty.
     pub fn data(self) -> &'static [u8] {
         crate::text::font_file(self.index())
     }

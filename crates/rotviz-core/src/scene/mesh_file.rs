@@ -337,6 +337,53 @@ mod tests {
     }
 
     #[test]
+    fn an_obj_with_normals_textures_groups_and_materials_is_the_same_solid() {
+        // A unit cube as quads, bare, and again with everything else an exporter writes.
+        let corners = "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 0.5 -0.5\nv -0.5 0.5 -0.5\n\
+                       v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n";
+        let faces = [
+            [1, 4, 3, 2],
+            [5, 6, 7, 8],
+            [1, 2, 6, 5],
+            [2, 3, 7, 6],
+            [3, 4, 8, 7],
+            [4, 1, 5, 8],
+        ];
+        let plain: String = faces
+            .iter()
+            .map(|f| format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]))
+            .collect();
+        let dressed: String = faces
+            .iter()
+            .enumerate()
+            .map(|(k, f)| {
+                let corner = |i: usize| match k % 3 {
+                    0 => format!("{}/{}/{}", f[i], 1 + i % 3, 1 + k),
+                    1 => format!("{}//{}", f[i], 1 + k),
+                    _ => format!("{}/{}", f[i], 1 + i % 3),
+                };
+                format!(
+                    "g side{k}\nusemtl steel\ns off\nf {} {} {} {}\n",
+                    corner(0),
+                    corner(1),
+                    corner(2),
+                    corner(3)
+                )
+            })
+            .collect();
+        let normals = "vn 0 0 -1\nvn 0 0 1\nvn 0 -1 0\nvn 1 0 0\nvn 0 1 0\nvn -1 0 0\n";
+        let header = "# exported\nmtllib cube.mtl\no Cube\n";
+        let bare = parse_obj(format!("{corners}{plain}").as_bytes()).unwrap();
+        let full = parse_obj(
+            format!("{header}{corners}vt 0 0\nvt 1 0\nvt 1 1\n{normals}{dressed}").as_bytes(),
+        )
+        .unwrap();
+        assert_eq!(bare.len(), 12);
+        assert_eq!(full, bare);
+        check_solid(&full).unwrap();
+    }
+
+    #[test]
     fn bad_meshes_name_the_first_bad_place() {
         let good = parse_obj(TETRA_OBJ.as_bytes()).unwrap();
         let mut open = good.clone();

@@ -845,3 +845,69 @@ fn a_page_of_a_recorded_motion_carries_its_samples_and_draws() {
     assert_eq!(attribute(&dom, "error"), None);
     assert_eq!(attribute(&dom, "t").as_deref(), Some("1.5"));
 }
+
+/// Pages of a site that share one viewer (`--viewer FILE`): the file is written once beside
+/// them, each page is a few kilobytes and names it, and each draws in Chromium.
+#[test]
+fn pages_can_share_one_viewer_file() {
+    let dir = scratch("html-shared");
+    let site = dir.join("site");
+    let page = |name: &str, preset: &str| {
+        let out = site.join(format!("{name}.html"));
+        let (code, _, err) = rotviz(&[
+            "render",
+            "--preset",
+            preset,
+            "--out",
+            out.to_str().unwrap(),
+            "--viewer",
+            "assets/rotviz-viewer.js",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        (out, err)
+    };
+    let (a, said_a) = page("a", "euler-sweep");
+    let shared = site.join("assets/rotviz-viewer.js");
+    let written = std::fs::metadata(&shared).unwrap().modified().unwrap();
+    let (b, said_b) = page("b", "gimbal-lock");
+    // Written for the first page only: the second found the same file there.
+    assert!(
+        said_a.contains("rotviz-viewer.js (") && !said_b.contains("the viewer its pages share")
+    );
+    assert_eq!(
+        std::fs::metadata(&shared).unwrap().modified().unwrap(),
+        written
+    );
+    let script = std::fs::read_to_string(&shared).unwrap();
+    assert!(
+        script.contains("const ROTVIZ_WASM = \"") && script.contains("const ROTVIZ_FONTS = [[0, ")
+    );
+    for p in [&a, &b] {
+        let html = std::fs::read_to_string(p).unwrap();
+        assert!(html.len() < 100_000, "{} bytes", html.len());
+        assert!(html.contains("<script src=\"assets/rotviz-viewer.js\"></script>"));
+        assert!(!html.contains("const ROTVIZ_WASM"));
+    }
+    // A flag for pages only, and a file beside the page.
+    for args in [
+        &["--out", "x.mp4", "--viewer", "v.js"][..],
+        &["--out", "-", "--format", "html", "--viewer", "v.js"][..],
+    ] {
+        let mut all = vec!["render", "--preset", "euler-sweep"];
+        all.extend_from_slice(args);
+        let (code, _, err) = rotviz(&all);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("--viewer"), "{err}");
+    }
+    let browser = chromium().expect("Chromium opens the pages (.ci/run installs it)");
+    for p in [&a, &b] {
+        let dom = headless(&browser, p, "t=1", None);
+        assert_eq!(
+            attribute(&dom, "ready").as_deref(),
+            Some("1"),
+            "{}",
+            p.display()
+        );
+        assert_eq!(attribute(&dom, "error"), None);
+    }
+}

@@ -61,6 +61,11 @@ pub struct RenderArgs {
     /// readable over the motion (as `figure.view = "auto"`)
     #[arg(long)]
     pub auto_view: bool,
+    /// With an HTML page: load the viewer from FILE (a path relative to the page's folder,
+    /// written there if missing or out of date) instead of carrying it, so that many pages of a
+    /// site share one cached viewer of about a megabyte and each page is a few kilobytes
+    #[arg(long, value_name = "FILE")]
+    pub viewer: Option<PathBuf>,
     /// What draws raster frames: auto (Vulkan, then GL, then the CPU), vulkan, gl, or cpu (the
     /// figure's vector drawing filled on the CPU by tiny-skia, no graphics adapter);
     /// overrides ROTVIZ_BACKEND (SVG and PDF need no graphics adapter)
@@ -107,11 +112,17 @@ fn render(args: &RenderArgs) -> Result<(), String> {
         return super::html::write(
             &args.source,
             &scene,
-            args.out.as_deref(),
+            super::html::Where {
+                out: args.out.as_deref(),
+                viewer: args.viewer.as_deref(),
+            },
             &request,
             &refused,
             args.quiet,
         );
+    }
+    if args.viewer.is_some() {
+        return Err("--viewer applies to an HTML page (--out NAME.html)".into());
     }
     if args.auto_view {
         scene

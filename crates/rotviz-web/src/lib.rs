@@ -199,6 +199,65 @@ pub fn page(toml: &str, title: &str, start: f64) -> String {
         .replace("{{title}}", &rotviz_core::text::escape_xml(title))
 }
 
+/// The viewer shared by many pages (`rotviz render --out a.html --viewer FILE`): a script
+/// that holds the module and every typeface, deflated as one stream, for pages that name it
+/// instead of carrying their own. A site caches it once.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn shared_viewer() -> String {
+    let (deflated, lengths) = deflated_parts(&Typeface::ALL);
+    let fonts: Vec<String> = Typeface::ALL
+        .iter()
+        .zip(&lengths[1..])
+        .map(|(f, n)| format!("[{}, {n}]", f.index()))
+        .collect();
+    format!(
+        "// rotviz's viewer, shared by the pages that name it: the module, then every typeface\n\
+         // ([face, length] pairs), deflated as one stream.\n\
+         const ROTVIZ_WASM = \"{deflated}\";\nconst ROTVIZ_WASM_LENGTH = {};\n\
+         const ROTVIZ_FONTS = [{}];\n",
+        lengths[0],
+        fonts.join(", ")
+    )
+}
+
+/// The page of [`page`] that loads the viewer from `viewer_src` (a URL relative to the page,
+/// written with [`shared_viewer`]) instead of carrying it: a few kilobytes a page.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn page_with_shared_viewer(toml: &str, title: &str, start: f64, viewer_src: &str) -> String {
+    use base64::Engine;
+    let b64 = base64::engine::general_purpose::STANDARD;
+    let (from, to) = (
+        TEMPLATE
+            .find(VIEWER_CONSTANTS_START)
+            .expect("the template's viewer constants"),
+        TEMPLATE
+            .find(VIEWER_CONSTANTS_END)
+            .expect("the template's viewer constants")
+            + VIEWER_CONSTANTS_END.len(),
+    );
+    let template = format!(
+        "{}</script>\n<script src=\"{}\"></script>{}",
+        &TEMPLATE[..from],
+        rotviz_core::text::escape_xml(viewer_src),
+        &TEMPLATE[to..]
+    );
+    with_viewer(&template, "{{title}}")
+        .replace("{{script}}", SCRIPT)
+        .replace("{{scene}}", &b64.encode(toml.as_bytes()))
+        .replace(
+            "{{start}}",
+            &format!("{}", if start.is_finite() { start } else { 0.0 }),
+        )
+        .replace("{{title}}", &rotviz_core::text::escape_xml(title))
+}
+
+/// Where the template's viewer constants begin and end (what a page with a shared viewer
+/// leaves out).
+#[cfg(not(target_arch = "wasm32"))]
+const VIEWER_CONSTANTS_START: &str = "// The viewer's module, then the font files";
+#[cfg(not(target_arch = "wasm32"))]
+const VIEWER_CONSTANTS_END: &str = "const ROTVIZ_FONTS = {{fonts}};\n</script>";
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -262,6 +321,25 @@ mod tests {
         assert!(page.contains(&format!("[[0, {}], [2, {}]]", sizes[0], sizes[1])));
         assert_eq!(lengths[0], VIEWER_WASM.len());
         assert!(page.len() < 2_300_000, "{} bytes", page.len());
+    }
+
+    #[test]
+    fn a_page_can_name_a_shared_viewer_instead_of_carrying_it() {
+        let page = page_with_shared_viewer(&SWEEP, "sweep", 1.5, "../assets/rotviz-viewer.js");
+        assert!(page.contains("<script src=\"../assets/rotviz-viewer.js\"></script>"));
+        assert!(
+            !page.contains("const ROTVIZ_WASM") && !page.contains("{{"),
+            "{}",
+            &page[..400]
+        );
+        assert!(page.contains("const ROTVIZ_START = 1.5;") && page.len() < 100_000);
+        let shared = shared_viewer();
+        let (deflated, lengths) = deflated_parts(&Typeface::ALL);
+        assert!(shared.contains(deflated.as_str()));
+        assert!(shared.contains(&format!("const ROTVIZ_WASM_LENGTH = {};", lengths[0])));
+        let sizes = Typeface::ALL.map(|f| f.data().len());
+        let fonts = format!("[[0, {}], [1, {}], [2, {}]]", sizes[0], sizes[1], sizes[2]);
+        assert!(shared.contains(&fonts));
     }
 
     #[test]

@@ -61,9 +61,11 @@ pub(crate) fn write(
             if out.as_os_str() == "-" {
                 return Err("--viewer names a file beside the page: give --out NAME.html".into());
             }
+            // The scene checked before anything is written.
+            let page = shared_viewer_page(&text, &scene.name, start, viewer)?;
             let folder = out.parent().unwrap_or(Path::new(""));
             write_shared_viewer(&folder.join(viewer), quiet)?;
-            shared_viewer_page(&text, &scene.name, start, viewer)?
+            page
         }
     };
     if out.as_os_str() == "-" {
@@ -120,7 +122,7 @@ fn write_shared_viewer(path: &Path, quiet: bool) -> Result<(), String> {
 
 #[cfg(feature = "html")]
 fn shared_viewer_page(text: &str, name: &str, start: f64, viewer: &Path) -> Result<String, String> {
-    page(text, name, start)?;
+    stands_alone(text)?;
     // A URL: forward slashes whatever the system's separator.
     let src: Vec<String> = viewer
         .components()
@@ -146,12 +148,17 @@ fn shared_viewer_page(_: &str, _: &str, _: f64, _: &Path) -> Result<String, Stri
 
 #[cfg(feature = "html")]
 fn page(text: &str, name: &str, start: f64) -> Result<String, String> {
-    // The page reads the scene's text alone, as the service does: what it cannot read (a
-    // mesh from a file) is said here rather than in the browser.
-    rotviz_web::Viewer::new(text).map_err(|e| {
-        format!("the page carries the scene's text alone, and it does not stand alone: {e}")
-    })?;
+    stands_alone(text)?;
     Ok(rotviz_web::page(text, name, start))
+}
+
+/// The page reads the scene's text alone, as the service does: what it cannot read (a mesh
+/// from a file) is said here rather than in the browser.
+#[cfg(feature = "html")]
+fn stands_alone(text: &str) -> Result<(), String> {
+    rotviz_web::Viewer::new(text).map(|_| ()).map_err(|e| {
+        format!("the page carries the scene's text alone, and it does not stand alone: {e}")
+    })
 }
 
 #[cfg(not(feature = "html"))]

@@ -322,7 +322,7 @@ fn faces(
         if !mesh.vertex_normals.is_empty() {
             match curved {
                 Curved::Outline => curved_face(drawing, frame, mesh, to_px),
-                Curved::Shaded => shaded_face(drawing, frame, mesh, view_proj, to_px),
+                Curved::Shaded => shaded_triangles(drawing, frame, mesh, view_proj, to_px),
             }
             continue;
         }
@@ -331,7 +331,7 @@ fn faces(
                 // A rasteriser has a depth buffer: an opaque solid's triangles go to it as
                 // they are, as the GPU draws them, with no sort and no seams to hide.
                 Curved::Shaded if mesh.color.0[3] >= 1.0 => {
-                    flat_triangles(drawing, frame, mesh, view_proj, to_px)
+                    shaded_triangles(drawing, frame, mesh, view_proj, to_px)
                 }
                 _ => facets(drawing, frame, mesh, to_px),
             }
@@ -404,9 +404,12 @@ fn facets(drawing: &mut Drawing, frame: &Frame, mesh: &Mesh, to_px: &dyn Fn(Vec3
     }
 }
 
-/// A solid's front triangles for a rasteriser's depth buffer, each lit by its own normal in
-/// one tone, as the GPU's flat faces are.
-fn flat_triangles(
+/// A mesh's front triangles (those the GPU keeps after culling) for a rasteriser's depth
+/// buffer, each corner lit by its normal as the GPU's vertex shader lights it: a curved
+/// surface's own corner normals, a solid's face normal at all three (flat, as the GPU's flat
+/// faces are). A convex surface's front triangles do not overlap on the screen, and a depth
+/// buffer sorts the rest, so their order does not matter.
+fn shaded_triangles(
     drawing: &mut Drawing,
     frame: &Frame,
     mesh: &Mesh,
@@ -418,56 +421,25 @@ fn flat_triangles(
         let c = view_proj * p.extend(1.0);
         c.z / c.w
     };
-    for (triangle, normal) in mesh.triangles.iter().zip(&mesh.normals) {
+    let corner_normals = |i: usize| match mesh.vertex_normals.get(i) {
+        Some(normals) => *normals,
+        None => [mesh.normals[i]; 3],
+    };
+    for (i, triangle) in mesh.triangles.iter().enumerate() {
         let points = triangle.map(to_px);
         let [a, b, c] = points;
         if !(a.is_finite() && b.is_finite() && c.is_finite()) || (b - a).perp_dot(c - a) >= -1e-6 {
             continue;
         }
-        let shade = 0.5 + 0.5 * normal.normalize_or_zero().dot(frame.light).max(0.0);
-        let color = [base[0] * shade, base[1] * shade, base[2] * shade, base[3]];
+        let colors = corner_normals(i).map(|n| {
+            let shade = 0.5 + 0.5 * n.normalize_or_zero().dot(frame.light).max(0.0);
+            [base[0] * shade, base[1] * shade, base[2] * shade, base[3]]
+        });
         drawing.push(
             Layer::Faces,
             Item::Shaded {
                 points,
                 depths: triangle.map(depth),
-                colors: [color; 3],
-            },
-        );
-    }
-}
-
-/// A curved surface's front triangles (those the GPU keeps after culling), each corner lit by
-/// its own normal as the GPU's vertex shader lights it. A convex surface's front triangles do
-/// not overlap on the screen, so their order does not matter.
-fn shaded_face(
-    drawing: &mut Drawing,
-    frame: &Frame,
-    mesh: &Mesh,
-    view_proj: glam::Mat4,
-    to_px: &dyn Fn(Vec3) -> Vec2,
-) {
-    let base = mesh.color.linear();
-    let depth = |p: Vec3| {
-        let c = view_proj * p.extend(1.0);
-        c.z / c.w
-    };
-    for (triangle, normals) in mesh.triangles.iter().zip(&mesh.vertex_normals) {
-        let points = triangle.map(to_px);
-        let [a, b, c] = points;
-        if !(a.is_finite() && b.is_finite() && c.is_finite()) || (b - a).perp_dot(c - a) >= -1e-6 {
-            continue;
-        }
-        let colors = normals.map(|n| {
-            let shade = 0.5 + 0.5 * n.normalize_or_zero().dot(frame.light).max(0.0);
-            [base[0] * shade, base[1] * shade, base[2] * shade, base[3]]
-        });
-        let depths = triangle.map(depth);
-        drawing.push(
-            Layer::Faces,
-            Item::Shaded {
-                points,
-                depths,
                 colors,
             },
         );

@@ -112,17 +112,16 @@ impl Occluders {
         // Lengths in world units below which "on the face" and "on the edge" are the same thing
         // (f32 vertices carry about 1e-7 relative error).
         let tolerance = 1e-5 * radius;
-        let ndc = |p: glam::Vec3| {
-            let c = view_proj * Vec4::new(p.x, p.y, p.z, 1.0);
-            glam::DVec2::new(c.x as f64, c.y as f64) / (c.w as f64)
-        };
+        let clip = |p: glam::Vec3| view_proj * Vec4::new(p.x, p.y, p.z, 1.0);
+        let ndc = |c: Vec4| glam::DVec2::new(c.x as f64, c.y as f64) / (c.w as f64);
         let mut shadows = Vec::new();
         // Each shadow's box on the screen (NDC), where every corner projects.
         let mut boxes: Vec<Option<(glam::Vec2, glam::Vec2)>> = Vec::new();
         for mesh in &frame.meshes {
             for triangle in &mesh.triangles {
                 // Counter-clockwise on screen (NDC, y up) is the front, as wgpu's default.
-                let [a, b, c] = triangle.map(ndc);
+                let corners = triangle.map(clip);
+                let [a, b, c] = corners.map(ndc);
                 let area = (b - a).perp_dot(c - a);
                 if area.is_nan() || area <= 1e-12 {
                     continue;
@@ -134,9 +133,7 @@ impl Occluders {
                     orthographic.then_some(view_dir),
                     tolerance,
                 ) {
-                    let projects = triangle
-                        .iter()
-                        .all(|p| (view_proj * Vec4::new(p.x, p.y, p.z, 1.0)).w > 1e-6)
+                    let projects = corners.iter().all(|c| c.w > 1e-6)
                         && [a, b, c].iter().all(|p| p.is_finite());
                     // A sliver seen edge-on, its centre within rounding of a side: which way
                     // that side faces is rounding's choice, and its shadow need not lie

@@ -176,27 +176,8 @@ fn page_faces(toml: &str) -> Vec<Typeface> {
 /// scene inlined (base64), nothing fetched.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn page(toml: &str, title: &str, start: f64) -> String {
-    use base64::Engine;
-    let b64 = base64::engine::general_purpose::STANDARD;
-    let faces = page_faces(toml);
-    let (deflated, lengths) = deflated_parts(&faces);
-    let fonts: Vec<String> = faces
-        .iter()
-        .zip(&lengths[1..])
-        .map(|(f, n)| format!("[{}, {n}]", f.index()))
-        .collect();
-    // The title last: nothing it holds is read as a placeholder.
-    with_viewer(TEMPLATE, "{{title}}")
-        .replace("{{script}}", SCRIPT)
-        .replace("{{wasm}}", deflated)
-        .replace("{{wasm_length}}", &lengths[0].to_string())
-        .replace("{{fonts}}", &format!("[{}]", fonts.join(", ")))
-        .replace("{{scene}}", &b64.encode(toml.as_bytes()))
-        .replace(
-            "{{start}}",
-            &format!("{}", if start.is_finite() { start } else { 0.0 }),
-        )
-        .replace("{{title}}", &rotviz_core::text::escape_xml(title))
+    let module = format!("<script>\n{}</script>", module_constants(&page_faces(toml)));
+    filled_page(toml, title, start, &module)
 }
 
 /// The viewer shared by many pages (`rotviz render --out a.html --viewer FILE`): a script
@@ -204,15 +185,33 @@ pub fn page(toml: &str, title: &str, start: f64) -> String {
 /// instead of carrying their own. A site caches it once.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn shared_viewer() -> String {
-    let (deflated, lengths) = deflated_parts(&Typeface::ALL);
-    let fonts: Vec<String> = Typeface::ALL
+    module_constants(&Typeface::ALL)
+}
+
+/// The page of [`page`] that loads the viewer from `viewer_src` (a URL relative to the page,
+/// written with [`shared_viewer`]) instead of carrying it: a few kilobytes a page.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn page_with_shared_viewer(toml: &str, title: &str, start: f64, viewer_src: &str) -> String {
+    let module = format!(
+        "<script src=\"{}\"></script>",
+        rotviz_core::text::escape_xml(viewer_src)
+    );
+    filled_page(toml, title, start, &module)
+}
+
+/// The script constants that carry the viewer's module and the font files of `faces`:
+/// `ROTVIZ_WASM`, one deflated stream in base64, with the module's length and each face's.
+#[cfg(not(target_arch = "wasm32"))]
+fn module_constants(faces: &[Typeface]) -> String {
+    let (deflated, lengths) = deflated_parts(faces);
+    let fonts: Vec<String> = faces
         .iter()
         .zip(&lengths[1..])
         .map(|(f, n)| format!("[{}, {n}]", f.index()))
         .collect();
     format!(
-        "// rotviz's viewer, shared by the pages that name it: the module, then every typeface\n\
-         // ([face, length] pairs), deflated as one stream.\n\
+        "// The viewer's module, then the font files of ROTVIZ_FONTS ([face, length] pairs),\n\
+         // deflated as one stream.\n\
          const ROTVIZ_WASM = \"{deflated}\";\nconst ROTVIZ_WASM_LENGTH = {};\n\
          const ROTVIZ_FONTS = [{}];\n",
         lengths[0],
@@ -220,29 +219,16 @@ pub fn shared_viewer() -> String {
     )
 }
 
-/// The page of [`page`] that loads the viewer from `viewer_src` (a URL relative to the page,
-/// written with [`shared_viewer`]) instead of carrying it: a few kilobytes a page.
+/// The page template with the viewer's elements, its script, `module` (the viewer's script
+/// element), the scene and its start filled in.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn page_with_shared_viewer(toml: &str, title: &str, start: f64, viewer_src: &str) -> String {
+fn filled_page(toml: &str, title: &str, start: f64, module: &str) -> String {
     use base64::Engine;
     let b64 = base64::engine::general_purpose::STANDARD;
-    let (from, to) = (
-        TEMPLATE
-            .find(VIEWER_CONSTANTS_START)
-            .expect("the template's viewer constants"),
-        TEMPLATE
-            .find(VIEWER_CONSTANTS_END)
-            .expect("the template's viewer constants")
-            + VIEWER_CONSTANTS_END.len(),
-    );
-    let template = format!(
-        "{}</script>\n<script src=\"{}\"></script>{}",
-        &TEMPLATE[..from],
-        rotviz_core::text::escape_xml(viewer_src),
-        &TEMPLATE[to..]
-    );
-    with_viewer(&template, "{{title}}")
+    // The title last: nothing it holds is read as a placeholder.
+    with_viewer(TEMPLATE, "{{title}}")
         .replace("{{script}}", SCRIPT)
+        .replace("{{module}}", module)
         .replace("{{scene}}", &b64.encode(toml.as_bytes()))
         .replace(
             "{{start}}",
@@ -250,13 +236,6 @@ pub fn page_with_shared_viewer(toml: &str, title: &str, start: f64, viewer_src: 
         )
         .replace("{{title}}", &rotviz_core::text::escape_xml(title))
 }
-
-/// Where the template's viewer constants begin and end (what a page with a shared viewer
-/// leaves out).
-#[cfg(not(target_arch = "wasm32"))]
-const VIEWER_CONSTANTS_START: &str = "// The viewer's module, then the font files";
-#[cfg(not(target_arch = "wasm32"))]
-const VIEWER_CONSTANTS_END: &str = "const ROTVIZ_FONTS = {{fonts}};\n</script>";
 
 #[cfg(test)]
 mod tests {

@@ -63,15 +63,23 @@ impl GimbalAngles {
     /// The angles at t, carried from `near` (the track's value there) where they are read
     /// from the attitude.
     fn read(&self, motion: &Motion, t: f64, near: Option<EulerAngles>) -> EulerAngles {
+        self.angles_of(motion, t, motion.orientation(t), near)
+    }
+
+    /// The motion's own angles where it has them in the gimbal's convention, else those of
+    /// the attitude `a` it has at t, carried from `near`.
+    fn angles_of(
+        &self,
+        motion: &Motion,
+        t: f64,
+        a: DMat3,
+        near: Option<EulerAngles>,
+    ) -> EulerAngles {
         if self.gimbal.convention() == Convention::TEXTBOOK
             && let Some(angles) = motion.prescribed_euler(t)
         {
             return angles;
         }
-        self.read_attitude(motion.orientation(t), near)
-    }
-
-    fn read_attitude(&self, a: DMat3, near: Option<EulerAngles>) -> EulerAngles {
         let decomposition = self.gimbal.convention().decompose(a);
         let Some(near) = near else {
             return decomposition.angles;
@@ -106,12 +114,7 @@ impl GimbalAngles {
 
     /// The angles at t of the attitude `a` the motion has there.
     pub(crate) fn at(&self, motion: &Motion, t: f64, a: DMat3) -> EulerAngles {
-        if self.gimbal.convention() == Convention::TEXTBOOK
-            && let Some(angles) = motion.prescribed_euler(t)
-        {
-            return angles;
-        }
-        self.read_attitude(a, Some(self.near(t)))
+        self.angles_of(motion, t, a, Some(self.near(t)))
     }
 }
 

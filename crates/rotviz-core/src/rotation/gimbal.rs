@@ -213,6 +213,15 @@ mod tests {
         EulerAngles::new(next(), next(), next())
     }
 
+    /// A middle angle at gimbal lock: θ = 0 (proper), pitch 90° (Tait–Bryan).
+    fn locked_middle(convention: Convention) -> f64 {
+        if convention.is_proper() {
+            0.0
+        } else {
+            FRAC_PI_2
+        }
+    }
+
     fn close(a: DMat3, b: DMat3) -> f64 {
         (a - b)
             .to_cols_array()
@@ -250,11 +259,7 @@ mod tests {
     fn at_lock_the_outer_and_inner_axles_are_parallel() {
         for convention in Convention::all() {
             let gimbal = Gimbal::new(convention);
-            let middle = if convention.is_proper() {
-                0.0
-            } else {
-                FRAC_PI_2
-            };
+            let middle = locked_middle(convention);
             let a = EulerAngles::new(0.4, middle, -1.1);
             let [a1, _, a3] = gimbal.axles(a);
             assert!(a1.cross(a3).length() < 1e-12, "{convention:?}");
@@ -324,11 +329,7 @@ mod tests {
     fn the_split_at_lock_keeps_the_attitude_and_shares_the_change() {
         for convention in Convention::all() {
             let gimbal = Gimbal::new(convention);
-            let middle = if convention.is_proper() {
-                0.0
-            } else {
-                FRAC_PI_2
-            };
+            let middle = locked_middle(convention);
             let near = EulerAngles::new(0.2, middle, 0.1);
             let a = EulerAngles::new(0.9, middle, -0.4);
             let split = gimbal.split_at_lock(a, near);

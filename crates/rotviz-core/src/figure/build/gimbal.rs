@@ -137,6 +137,7 @@ impl Figure {
         let names = gimbal.angle_names();
         let angle_of_ring = gimbal.angle_of_ring();
         let w = 0.5 * parts.width;
+        let pin_look = self.look(Element::Edges, "");
         for k in 0..3 {
             let (u, p) = planes[k];
             let radius = parts.radii[k];
@@ -185,7 +186,6 @@ impl Figure {
                 0 => (radius + w, radius + w + STUB * parts.width),
                 _ => (radius + w, parts.radii[k - 1] - w),
             };
-            let pin_look = self.look(Element::Edges, "");
             for sign in [-1.0, 1.0] {
                 lines.push(Line {
                     points: vec![v(axles[k] * (sign * from)), v(axles[k] * (sign * to))],
